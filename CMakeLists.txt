@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(maxinfo VERSION 0.1.0 DESCRIPTION "Exploration by information-gain maximisation" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MAXINFO_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(MAXINFO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MAXINFO_WERROR "Treat warnings as errors" OFF)
+option(MAXINFO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(cmake/Dependencies.cmake)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(MAXINFO_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(MAXINFO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The commit that built this binary, recorded in every run's meta.json.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE MAXINFO_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE _git_rc)
+if(NOT _git_rc EQUAL 0 OR MAXINFO_GIT_COMMIT STREQUAL "")
+  set(MAXINFO_GIT_COMMIT "unknown")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(gp)
+add_subdirectory(experiments)
+
+if(MAXINFO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MAXINFO_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,21 @@
+# Finds every dependency; a missing one stops CMake with the Debian package to install.
+function(maxinfo_require pkg debian)
+  find_package(${pkg} ${ARGN} QUIET)
+  if(NOT ${pkg}_FOUND)
+    message(FATAL_ERROR "maxinfo needs ${pkg}: install the Debian package '${debian}' "
+                        "(or run: sudo bash scripts/setup.sh)")
+  endif()
+endfunction()
+
+maxinfo_require(Eigen3 libeigen3-dev 3.4 NO_MODULE)
+maxinfo_require(NLopt libnlopt-cxx-dev)
+maxinfo_require(yaml-cpp libyaml-cpp-dev)
+maxinfo_require(nlohmann_json nlohmann-json3-dev)
+maxinfo_require(CLI11 libcli11-dev)
+find_package(Threads REQUIRED)
+if(MAXINFO_BUILD_TESTS)
+  maxinfo_require(GTest libgtest-dev)
+endif()
+if(MAXINFO_BUILD_BENCHMARKS)
+  maxinfo_require(benchmark libbenchmark-dev)
+endif()

@@ -1,0 +1,99 @@
+// Exact GP regression whose Cholesky factor grows by one row per observation (O(n²) per add).
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <random>
+
+#include "gp/kernel.hpp"
+
+namespace maxinfo::gp {
+
+/// Posterior at a batch of points: mean, LATENT variance σ²(x) and predictive σ²(x) + σ_n².
+struct Prediction {
+  Eigen::VectorXd mean;
+  Eigen::VectorXd latent_variance;
+  Eigen::VectorXd predictive_variance;
+};
+
+/// Hyperparameters of a GP: the kernel, the observation-noise variance σ_n² and a constant prior mean.
+struct Hyperparameters {
+  Kernel kernel;
+  double noise_variance;
+  double prior_mean = 0.0;
+};
+
+/// GP regression y = f(x) + ε, ε ~ N(0, σ_n²), f ~ GP(m, k).
+/// Keeps the lower Cholesky factor L of K + σ_n² I (+ per-point jitter, recorded) and w = L⁻¹(y − m),
+/// so that add() costs O(n²) and predict() at m points O(n² m).
+/// Memory: O(n²) for L (capacity grows by doubling) and O(n d) for the inputs.
+class GaussianProcess {
+ public:
+  /// An empty GP; throws UsageError on non-positive/non-finite noise variance.
+  GaussianProcess(Kernel kernel, double noise_variance, double prior_mean = 0.0);
+  explicit GaussianProcess(const Hyperparameters& hp);
+
+  /// Appends one observation in O(n²); escalates jitter 1e-10·10^k (to 1e-4) if the new pivot is not positive.
+  void add(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
+  /// Replaces all data with (X, y) and factorises once in O(n³).
+  void fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y);
+  /// Changes the hyperparameters and refactorises the data already held (O(n³)).
+  void set_hyperparameters(const Hyperparameters& hp);
+  /// Reserves room for n observations so that add() never reallocates below n.
+  void reserve(Eigen::Index n);
+
+  /// Posterior mean and variances at the rows of Xs.
+  Prediction predict(const Eigen::MatrixXd& Xs) const;
+  /// Posterior (latent) covariance matrix of f at the rows of Xs.
+  Eigen::MatrixXd posterior_covariance(const Eigen::MatrixXd& Xs) const;
+  /// num_samples joint posterior draws of f at the rows of Xs (|Xs| × num_samples).
+  Eigen::MatrixXd sample(const Eigen::MatrixXd& Xs, int num_samples, std::mt19937_64& rng) const;
+
+  /// Number of observations.
+  Eigen::Index size() const { return n_; }
+  int dim() const { return kernel_.dim(); }
+  const Kernel& kernel() const { return kernel_; }
+  double noise_variance() const { return noise_variance_; }
+  double prior_mean() const { return prior_mean_; }
+  Hyperparameters hyperparameters() const { return {kernel_, noise_variance_, prior_mean_}; }
+  /// The inputs (n × d) and targets held.
+  Eigen::Ref<const Eigen::MatrixXd> inputs() const { return X_.topRows(n_); }
+  Eigen::Ref<const Eigen::VectorXd> targets() const { return y_.head(n_); }
+  /// The lower Cholesky factor of K + σ_n² I + diag(jitter) (n × n view).
+  Eigen::Ref<const Eigen::MatrixXd> cholesky() const { return L_.topLeftCorner(n_, n_); }
+  /// w = L⁻¹ (y − m): μ(x) = m + v(x)ᵀ w with v(x) = L⁻¹ k(X, x).
+  Eigen::Ref<const Eigen::VectorXd> whitened_targets() const { return w_.head(n_); }
+  /// α = (K + σ_n² I)⁻¹ (y − m), solved on demand (O(n²)).
+  Eigen::VectorXd alpha() const;
+  /// Jitter added to each observation's diagonal (zero unless a pivot needed it).
+  Eigen::Ref<const Eigen::VectorXd> jitter() const { return jitter_.head(n_); }
+  /// How many observations needed jitter so far.
+  int jitter_events() const { return jitter_events_; }
+  /// Incremented whenever the factor is rebuilt (fit or new hyperparameters), so caches know to rebuild.
+  std::uint64_t generation() const { return generation_; }
+  /// log p(y | X, θ) of the data held.
+  double log_marginal_likelihood() const;
+
+ private:
+  void grow(Eigen::Index capacity);
+  void refactor();
+  void check_point(const Eigen::Ref<const Eigen::VectorXd>& x, double y) const;
+
+  Kernel kernel_;
+  double noise_variance_;
+  double prior_mean_;
+  Eigen::Index n_ = 0;
+  Eigen::MatrixXd X_;       // capacity × d
+  Eigen::VectorXd y_;       // capacity
+  Eigen::MatrixXd L_;       // capacity × capacity, lower triangle of the top-left n × n used
+  Eigen::VectorXd w_;       // capacity
+  Eigen::VectorXd jitter_;  // capacity
+  int jitter_events_ = 0;
+  std::uint64_t generation_ = 0;
+};
+
+/// Smallest and largest jitter tried on a failing pivot (1e-10·10^k, k = 0..6).
+inline constexpr double kMinJitter = 1e-10;
+inline constexpr double kMaxJitter = 1e-4;
+
+}  // namespace maxinfo::gp

@@ -1,0 +1,60 @@
+// Log marginal likelihood of GP hyperparameters, its analytic gradient, and NLopt fitting.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gp/gaussian_process.hpp"
+#include "gp/optimizer.hpp"
+
+namespace maxinfo::gp {
+
+/// θ = [log ℓ_1..log ℓ_d, log s², log σ_n²]: the fitted parameters in log space.
+Eigen::VectorXd pack_log_params(const Hyperparameters& hp);
+/// Hyperparameters with θ applied to a template (kernel family and prior mean kept).
+Hyperparameters unpack_log_params(const Hyperparameters& like, const Eigen::VectorXd& theta);
+
+/// log p(y | X, θ) = −½ (y−m)ᵀ K_y⁻¹ (y−m) − ½ log|K_y| − n/2 log 2π, K_y = K + σ_n² I.
+/// When grad is not null it receives ∂/∂θ = ½ tr((ααᵀ − K_y⁻¹) ∂K_y/∂θ) in the pack_log_params order.
+/// Returns −inf if K_y is not positive definite at θ.
+double log_marginal_likelihood(const Hyperparameters& hp, const Eigen::MatrixXd& X,
+                               const Eigen::VectorXd& y, Eigen::VectorXd* grad = nullptr);
+
+/// Box bounds on the hyperparameters (natural units, all positive) and the multi-start plan.
+struct FitOptions {
+  double lengthscale_min = 1e-3, lengthscale_max = 1e3;
+  double outputscale_min = 1e-4, outputscale_max = 1e4;
+  double noise_min = 1e-8, noise_max = 1e4;
+  bool fit_noise = true;           // false keeps σ_n² fixed at its starting value
+  int restarts = 5;                // random starts in addition to the given hyperparameters
+  std::uint64_t seed = 0;          // for the random starts
+  OptimizerOptions optimizer{200, 1e-9};
+};
+
+/// One L-BFGS start: where it began, where it ended and NLopt's status.
+struct FitStart {
+  Eigen::VectorXd theta0, theta;
+  double log_likelihood = 0.0;
+  int evaluations = 0;
+  std::string status;
+  bool ok = false;
+};
+
+/// The best hyperparameters found, their log marginal likelihood, and every start's outcome.
+struct FitResult {
+  Hyperparameters hyperparameters;
+  double log_likelihood = 0.0;
+  std::vector<FitStart> starts;
+  int best_start = -1;
+};
+
+/// Maximises the log marginal likelihood with NLopt LD_LBFGS from `initial` plus random starts.
+/// Random starts are drawn in a data-scaled box (ℓ in [0.05, 2]·range of each input, s² and σ_n²
+/// relative to var(y)) intersected with the bounds. Throws Error listing each start's status if no
+/// start succeeded; UsageError on bad bounds, empty or non-finite data.
+FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::MatrixXd& X,
+                              const Eigen::VectorXd& y, const FitOptions& options = {});
+
+}  // namespace maxinfo::gp

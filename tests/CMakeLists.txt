@@ -1,0 +1,13 @@
+include(GoogleTest)
+
+# maxinfo_add_test(NAME LABEL label SOURCES ... LIBS ...): one GoogleTest binary, labelled for ctest.
+function(maxinfo_add_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(gp)
+add_subdirectory(cli)
