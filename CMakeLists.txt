@@ -17,6 +17,10 @@ option(MAXINFO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 include(cmake/Dependencies.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # g++ 12 reports false positives inside Eigen's AVX-512 kernels and std::string at -O3.
+  add_compile_options(-Wno-maybe-uninitialized -Wno-restrict)
+endif()
 if(MAXINFO_WERROR)
   add_compile_options(-Werror)
 endif()

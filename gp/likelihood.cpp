@@ -155,6 +155,9 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
       result.best_start = static_cast<int>(result.starts.size());
     }
     result.starts.push_back(std::move(start));
+    if (options.on_start_done) {
+      options.on_start_done(static_cast<int>(result.starts.size()), static_cast<int>(starts.size()));
+    }
   }
   if (result.best_start < 0) {
     std::ostringstream msg;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@ struct FitOptions {
   int restarts = 5;                // random starts in addition to the given hyperparameters
   std::uint64_t seed = 0;          // for the random starts
   OptimizerOptions optimizer{200, 1e-9};
+  std::function<void(int done, int total)> on_start_done;  // progress hook, called after each start
 };
 
 /// One L-BFGS start: where it began, where it ended and NLopt's status.

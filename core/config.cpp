@@ -1,0 +1,305 @@
+#include "core/config.hpp"
+
+#include <fstream>
+#include <limits>
+#include <type_traits>
+
+#include "core/error.hpp"
+#include "core/numeric_text.hpp"
+
+namespace maxinfo::core {
+
+namespace {
+
+std::vector<std::string> split_key(const std::string& dotted) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : dotted) {
+    if (c == '.') {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  for (const auto& p : parts) {
+    if (p.empty()) throw UsageError("config key '" + dotted + "' is malformed (empty part)");
+  }
+  return parts;
+}
+
+std::string describe(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "null";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  return "a map";
+}
+
+std::string allowed_keys(const YAML::Node& def, const std::string& prefix) {
+  std::string keys;
+  for (const auto& kv : def) keys += (keys.empty() ? "" : ", ") + kv.first.Scalar();
+  const std::string where = prefix.empty() ? "at the top level" : "under '" + prefix + "'";
+  return "allowed keys " + where + ": " + (keys.empty() ? "(none)" : keys);
+}
+
+std::string join_key(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
+
+[[noreturn]] void type_error(const std::string& key, const std::string& expected,
+                             const YAML::Node& got) {
+  throw UsageError("config key '" + key + "': expected " + expected + ", got " + describe(got));
+}
+
+template <class T>
+T convert(const YAML::Node& n, const std::string& key) {
+  if constexpr (std::is_same_v<T, bool>) {
+    if (n.IsScalar()) {
+      try {
+        return n.as<bool>();
+      } catch (const YAML::Exception&) {
+      }
+    }
+    type_error(key, "true or false", n);
+  } else if constexpr (std::is_same_v<T, double>) {
+    const auto v = n.IsScalar() ? parse_double(n.Scalar()) : std::nullopt;
+    if (!v) type_error(key, "a number", n);
+    return *v;
+  } else if constexpr (std::is_integral_v<T> && std::is_signed_v<T>) {
+    const auto v = n.IsScalar() ? parse_int64(n.Scalar()) : std::nullopt;
+    if (!v || *v < std::numeric_limits<T>::min() || *v > std::numeric_limits<T>::max()) {
+      type_error(key,
+                 "an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+                     std::to_string(std::numeric_limits<T>::max()) + "]",
+                 n);
+    }
+    return static_cast<T>(*v);
+  } else if constexpr (std::is_integral_v<T> && std::is_unsigned_v<T>) {
+    const auto v = n.IsScalar() ? parse_uint64(n.Scalar()) : std::nullopt;
+    if (!v || *v > std::numeric_limits<T>::max()) type_error(key, "a non-negative integer", n);
+    return static_cast<T>(*v);
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    if (!n.IsScalar()) type_error(key, "a string", n);
+    return n.Scalar();
+  } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+    if (!n.IsSequence()) type_error(key, "a list of numbers", n);
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      out.push_back(convert<double>(n[i], key + "[" + std::to_string(i) + "]"));
+    }
+    return out;
+  } else {
+    static_assert(std::is_same_v<T, std::vector<std::string>>, "unsupported config type");
+    if (!n.IsSequence()) type_error(key, "a list of strings", n);
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      out.push_back(convert<std::string>(n[i], key + "[" + std::to_string(i) + "]"));
+    }
+    return out;
+  }
+}
+
+// Block style for maps, flow for lists of scalars, whatever style the input used, so that the
+// resolved config.yaml reads the same however the overrides were spelled.
+void restyle(YAML::Node n) {
+  if (n.IsMap()) {
+    n.SetStyle(YAML::EmitterStyle::Block);
+    for (auto kv : n) restyle(kv.second);
+  } else if (n.IsSequence()) {
+    bool scalars = true;
+    for (auto e : n) {
+      restyle(e);
+      scalars = scalars && (e.IsScalar() || e.IsNull());
+    }
+    n.SetStyle(scalars ? YAML::EmitterStyle::Flow : YAML::EmitterStyle::Block);
+  }
+}
+
+}  // namespace
+
+Config::Config(YAML::Node defaults) : defaults_(YAML::Clone(defaults)) {
+  if (!defaults_.IsDefined() || defaults_.IsNull()) defaults_ = YAML::Node(YAML::NodeType::Map);
+  if (!defaults_.IsMap()) fail("Config: the defaults must be a map, got " + describe(defaults_));
+  root_ = YAML::Clone(defaults_);
+}
+
+void Config::merge_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UsageError("cannot read config file '" + path + "'");
+  YAML::Node node;
+  try {
+    node = YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    throw UsageError("config file '" + path + "' line " + std::to_string(e.mark.line + 1) +
+                     ", column " + std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg);
+  }
+  merge_node(node, "file '" + path + "'");
+}
+
+void Config::merge_node(const YAML::Node& node, const std::string& origin) {
+  if (!node.IsDefined() || node.IsNull()) return;  // an empty file changes nothing
+  if (!node.IsMap()) {
+    throw UsageError("config from " + origin + ": expected a map of keys at the top level, got " +
+                     describe(node));
+  }
+  merge_map(defaults_, root_, node, "", origin);
+}
+
+void Config::merge_map(const YAML::Node& def, YAML::Node cur, const YAML::Node& over,
+                       const std::string& prefix, const std::string& origin) {
+  for (const auto& kv : over) {
+    const std::string key = kv.first.Scalar();
+    const std::string dotted = join_key(prefix, key);
+    const YAML::Node d = def[key];
+    if (!d.IsDefined()) {
+      throw UsageError("unknown config key '" + dotted + "' (from " + origin + "); " +
+                       allowed_keys(def, prefix));
+    }
+    merge_value(d, cur, key, kv.second, dotted, origin);
+  }
+}
+
+void Config::merge_value(const YAML::Node& def, YAML::Node parent, const std::string& key,
+                         const YAML::Node& over, const std::string& dotted,
+                         const std::string& origin) {
+  const std::string where = "config key '" + dotted + "' (from " + origin + "): ";
+  if (def.IsNull()) {
+    parent[key] = YAML::Clone(over);  // an open node: any shape is accepted
+  } else if (def.IsMap()) {
+    if (!over.IsDefined() || over.IsNull()) return;  // "key:" with everything commented out
+    if (!over.IsMap()) {
+      throw UsageError(where + "expected a map, got " + describe(over) + "; " +
+                       allowed_keys(def, dotted));
+    }
+    merge_map(def, parent[key], over, dotted, origin);
+  } else if (def.IsSequence()) {
+    if (!over.IsSequence()) throw UsageError(where + "expected a list, got " + describe(over));
+    parent[key] = YAML::Clone(over);
+  } else {
+    if (!over.IsScalar()) {
+      throw UsageError(where + "expected a single value, got " + describe(over));
+    }
+    parent[key] = YAML::Clone(over);
+  }
+}
+
+void Config::set(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos) {
+    throw UsageError("--set '" + assignment + "': expected KEY=VALUE (for example gp.noise=0.1)");
+  }
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  const std::string origin = "--set " + assignment;
+  if (key.empty()) throw UsageError("--set '" + assignment + "': the key is empty");
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw UsageError("--set '" + assignment + "': invalid YAML value: " + e.msg);
+  }
+  const std::vector<std::string> parts = split_key(key);
+
+  YAML::Node def;
+  def.reset(defaults_);
+  YAML::Node cur;
+  cur.reset(root_);
+  std::string prefix;
+  std::size_t i = 0;
+  // Walk the defaults while they are maps, so every key on the way must be a known one.
+  for (; i < parts.size(); ++i) {
+    const YAML::Node& cdef = def;
+    const std::string dotted = join_key(prefix, parts[i]);
+    if (!cdef.IsMap()) break;
+    const YAML::Node d = cdef[parts[i]];
+    if (!d.IsDefined()) {
+      throw UsageError("unknown config key '" + dotted + "' (from " + origin + "); " +
+                       allowed_keys(cdef, prefix));
+    }
+    if (i + 1 == parts.size()) {
+      merge_value(d, cur, parts[i], value, dotted, origin);
+      return;
+    }
+    def.reset(d);
+    cur.reset(cur[parts[i]]);
+    prefix = dotted;
+  }
+  if (!def.IsNull()) {
+    throw UsageError("config key '" + prefix + "' is " + describe(def) + ", not a map, so '" + key +
+                     "' does not exist (from " + origin + ")");
+  }
+  // Inside an open node: edit the current value in place, creating maps on the way.
+  for (; i < parts.size(); ++i) {
+    if (cur.IsNull()) cur = YAML::Node(YAML::NodeType::Map);
+    if (!cur.IsMap()) {
+      throw UsageError("config key '" + prefix + "' holds " + describe(cur) + ", not a map, so '" +
+                       key + "' cannot be set (from " + origin + ")");
+    }
+    if (i + 1 == parts.size()) {
+      cur[parts[i]] = YAML::Clone(value);
+      return;
+    }
+    const YAML::Node& ccur = cur;
+    if (!ccur[parts[i]].IsDefined()) cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+    cur.reset(cur[parts[i]]);
+    prefix = join_key(prefix, parts[i]);
+  }
+}
+
+YAML::Node Config::lookup(const std::string& dotted_key) const {
+  const std::vector<std::string> parts = split_key(dotted_key);
+  YAML::Node cur;
+  cur.reset(root_);
+  std::string prefix;
+  for (const auto& part : parts) {
+    const YAML::Node& ccur = cur;
+    const std::string dotted = join_key(prefix, part);
+    if (!ccur.IsMap() || !ccur[part].IsDefined()) {
+      throw UsageError("config key '" + dotted_key + "' does not exist" +
+                       (ccur.IsMap() ? " (" + allowed_keys(ccur, prefix) + ")" : ""));
+    }
+    cur.reset(ccur[part]);
+    prefix = dotted;
+  }
+  return cur;
+}
+
+bool Config::has(const std::string& dotted_key) const {
+  try {
+    lookup(dotted_key);
+    return true;
+  } catch (const UsageError&) {
+    return false;
+  }
+}
+
+YAML::Node Config::node(const std::string& dotted_key) const {
+  return YAML::Clone(lookup(dotted_key));
+}
+
+template <class T>
+T Config::get(const std::string& dotted_key) const {
+  return convert<T>(lookup(dotted_key), dotted_key);
+}
+
+std::string Config::to_yaml_string() const {
+  YAML::Node copy = YAML::Clone(root_);
+  restyle(copy);
+  YAML::Emitter out;
+  out << copy;
+  return std::string(out.c_str()) + "\n";
+}
+
+template double Config::get<double>(const std::string&) const;
+template int Config::get<int>(const std::string&) const;
+template long Config::get<long>(const std::string&) const;
+template long long Config::get<long long>(const std::string&) const;
+template unsigned long Config::get<unsigned long>(const std::string&) const;
+template unsigned long long Config::get<unsigned long long>(const std::string&) const;
+template bool Config::get<bool>(const std::string&) const;
+template std::string Config::get<std::string>(const std::string&) const;
+template std::vector<double> Config::get<std::vector<double>>(const std::string&) const;
+template std::vector<std::string> Config::get<std::vector<std::string>>(const std::string&) const;
+
+}  // namespace maxinfo::core

@@ -1,0 +1,24 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace maxinfo::core {
+
+// Parses a whole string as a double (decimal, exponent, inf/nan and YAML's .inf/.nan);
+// nullopt on any trailing garbage, so "1.5abc" is never read as 1.5.
+std::optional<double> parse_double(std::string_view text);
+
+// Parses a whole string as a base-10 signed 64-bit integer; nullopt if not one or out of range.
+std::optional<std::int64_t> parse_int64(std::string_view text);
+
+// Parses a whole string as a base-10 unsigned 64-bit integer (no sign); nullopt otherwise.
+std::optional<std::uint64_t> parse_uint64(std::string_view text);
+
+// The shortest text that reads back to exactly the same double ("inf", "-inf", "nan" for
+// non-finite values).
+std::string format_double(double value);
+
+}  // namespace maxinfo::core

@@ -1,0 +1,329 @@
+#include "core/schedule.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "core/numeric_text.hpp"
+
+namespace maxinfo::core {
+
+namespace {
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+std::string describe_node(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "null";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  return "a map";
+}
+
+// A parameter value as the user wrote it, for "key = value" in messages.
+std::string shown(const YAML::Node& n) {
+  return n.IsScalar() ? n.Scalar() : describe_node(n);
+}
+
+// A number for to_yaml: YAML's own spelling for infinity, else the shortest round-trip text.
+YAML::Node yaml_number(double v) {
+  if (std::isinf(v)) return YAML::Node(v > 0 ? ".inf" : "-.inf");
+  return YAML::Node(format_double(v));
+}
+
+// Reads the parameters of one schedule map, checking keys and values so errors name them.
+class Params {
+ public:
+  Params(const YAML::Node& node, std::string type, std::vector<std::string> allowed)
+      : node_(node), type_(std::move(type)) {
+    if (!node_.IsMap()) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.Scalar();
+      if (key == "type") continue;
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        throw UsageError("schedule '" + type_ + "': unknown parameter '" + key +
+                         "'; allowed: " + (allowed.empty() ? "(none)" : join(allowed)));
+      }
+    }
+  }
+
+  // The parameter as a finite double (or +inf if allow_inf), checked by `ok` whose rule is
+  // spelled out in `range` for the error message.
+  double number(const std::string& key, std::optional<double> fallback,
+                const std::function<bool(double)>& ok, const std::string& range,
+                bool allow_inf = false) const {
+    const YAML::Node v = node_.IsMap() ? node_[key] : YAML::Node();
+    if (!v.IsDefined() || v.IsNull()) {
+      if (fallback) return *fallback;
+      throw UsageError("schedule '" + type_ + "': missing required parameter '" + key + "' (" +
+                       range + ")");
+    }
+    const std::optional<double> x = v.IsScalar() ? parse_double(v.Scalar()) : std::nullopt;
+    if (!x) {
+      throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
+                       " is not a number; allowed: " + range);
+    }
+    const bool finite_enough = std::isfinite(*x) || (allow_inf && *x > 0);
+    if (!finite_enough || !ok(*x)) {
+      throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
+                       " is out of range; allowed: " + range);
+    }
+    return *x;
+  }
+
+  // The parameter as an integer checked by `ok`.
+  std::int64_t integer(const std::string& key, const std::function<bool(std::int64_t)>& ok,
+                       const std::string& range) const {
+    const YAML::Node v = node_.IsMap() ? node_[key] : YAML::Node();
+    if (!v.IsDefined() || v.IsNull()) {
+      throw UsageError("schedule '" + type_ + "': missing required parameter '" + key + "' (" +
+                       range + ")");
+    }
+    const std::optional<std::int64_t> x =
+        v.IsScalar() ? parse_int64(v.Scalar()) : std::optional<std::int64_t>();
+    if (!x || !ok(*x)) {
+      throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
+                       " is invalid; allowed: " + range);
+    }
+    return *x;
+  }
+
+ private:
+  YAML::Node node_;
+  std::string type_;
+};
+
+void check_step(std::int64_t t) {
+  if (t < 1) fail("schedule: step t must be >= 1, got " + std::to_string(t));
+}
+
+class Constant final : public Schedule {
+ public:
+  explicit Constant(double v) : v_(v) {}
+  double value(std::int64_t t, std::int64_t) const override {
+    check_step(t);
+    return v_;
+  }
+  std::string name() const override { return "constant"; }
+  YAML::Node to_yaml() const override {
+    YAML::Node n;
+    n["type"] = name();
+    n["value"] = yaml_number(v_);
+    return n;
+  }
+
+ private:
+  double v_;
+};
+
+class Power final : public Schedule {
+ public:
+  Power(double c, double alpha, double cap) : c_(c), alpha_(alpha), cap_(cap) {}
+  double value(std::int64_t t, std::int64_t) const override {
+    check_step(t);
+    return std::min(cap_, c_ * std::pow(static_cast<double>(t), -alpha_));
+  }
+  std::string name() const override { return "power"; }
+  YAML::Node to_yaml() const override {
+    YAML::Node n;
+    n["type"] = name();
+    n["c"] = yaml_number(c_);
+    n["alpha"] = yaml_number(alpha_);
+    n["cap"] = yaml_number(cap_);
+    return n;
+  }
+
+ private:
+  double c_, alpha_, cap_;
+};
+
+class InverseLog final : public Schedule {
+ public:
+  explicit InverseLog(double c) : c_(c) {}
+  double value(std::int64_t t, std::int64_t) const override {
+    check_step(t);
+    return c_ / std::log(static_cast<double>(t) + std::numbers::e);
+  }
+  std::string name() const override { return "inverse-log"; }
+  YAML::Node to_yaml() const override {
+    YAML::Node n;
+    n["type"] = name();
+    n["c"] = yaml_number(c_);
+    return n;
+  }
+
+ private:
+  double c_;
+};
+
+class Linear final : public Schedule {
+ public:
+  Linear(double start, double end, double fraction) : start_(start), end_(end), frac_(fraction) {}
+  double value(std::int64_t t, std::int64_t horizon) const override {
+    check_step(t);
+    if (horizon < 1) fail("schedule 'linear' needs a horizon >= 1, got " + std::to_string(horizon));
+    const double t_end = frac_ * static_cast<double>(horizon);
+    const double td = static_cast<double>(t);
+    if (td >= t_end || t_end <= 1.0) return end_;
+    return start_ + (end_ - start_) * (td - 1.0) / (t_end - 1.0);
+  }
+  std::string name() const override { return "linear"; }
+  YAML::Node to_yaml() const override {
+    YAML::Node n;
+    n["type"] = name();
+    n["start"] = yaml_number(start_);
+    n["end"] = yaml_number(end_);
+    n["fraction"] = yaml_number(frac_);
+    return n;
+  }
+
+ private:
+  double start_, end_, frac_;
+};
+
+class ExploreFirst final : public Schedule {
+ public:
+  explicit ExploreFirst(std::int64_t steps) : steps_(steps) {}
+  double value(std::int64_t t, std::int64_t) const override {
+    check_step(t);
+    return t <= steps_ ? 1.0 : 0.0;
+  }
+  std::string name() const override { return "explore-first"; }
+  YAML::Node to_yaml() const override {
+    YAML::Node n;
+    n["type"] = name();
+    n["steps"] = steps_;
+    return n;
+  }
+
+ private:
+  std::int64_t steps_;
+};
+
+struct Entry {
+  ScheduleInfo info;
+  std::function<std::unique_ptr<Schedule>(const Params&)> make;
+};
+
+std::vector<std::string> param_names(const ScheduleInfo& info) {
+  std::vector<std::string> names;
+  for (const auto& p : info.params) names.push_back(p.first);
+  return names;
+}
+
+const std::vector<Entry>& registry() {
+  static const std::vector<Entry> entries = [] {
+    const auto nonneg = [](double x) { return x >= 0; };
+    const auto positive = [](double x) { return x > 0; };
+    std::vector<Entry> e;
+    e.push_back(
+        {{"constant", "the same value at every step", {{"value", ""}}}, [](const Params& p) {
+           return std::make_unique<Constant>(p.number(
+               "value", std::nullopt, [](double x) { return x >= 0; }, "a finite number >= 0"));
+         }});
+    e.push_back({{"power",
+                  "min(cap, c * t^-alpha); the paper's default eps_t with c = 1, alpha = 1/3",
+                  {{"c", "1"}, {"alpha", "0.3333333333333333"}, {"cap", "1"}}},
+                 [=](const Params& p) {
+                   const double c = p.number("c", 1.0, positive, "c > 0, finite");
+                   const double alpha = p.number("alpha", 1.0 / 3.0, nonneg, "alpha >= 0, finite");
+                   const double cap =
+                       p.number("cap", 1.0, positive, "cap > 0 (.inf for none)", true);
+                   return std::make_unique<Power>(c, alpha, cap);
+                 }});
+    e.push_back({{"inverse-log", "c / log(t + e)", {{"c", "1"}}}, [=](const Params& p) {
+                   return std::make_unique<InverseLog>(
+                       p.number("c", 1.0, positive, "c > 0, finite"));
+                 }});
+    e.push_back({{"linear",
+                  "from start at t = 1 to end at t = fraction * horizon, then held at end",
+                  {{"start", "1"}, {"end", "0.1"}, {"fraction", "0.75"}}},
+                 [=](const Params& p) {
+                   const double start = p.number("start", 1.0, nonneg, "start >= 0, finite");
+                   const double end = p.number("end", 0.1, nonneg, "end >= 0, finite");
+                   const double frac = p.number(
+                       "fraction", 0.75, [](double x) { return x > 0 && x <= 1; },
+                       "0 < fraction <= 1");
+                   return std::make_unique<Linear>(start, end, frac);
+                 }});
+    e.push_back(
+        {{"explore-first", "1 for t <= steps, then 0", {{"steps", ""}}}, [](const Params& p) {
+           return std::make_unique<ExploreFirst>(p.integer(
+               "steps", [](std::int64_t s) { return s >= 0; }, "an integer >= 0"));
+         }});
+    return e;
+  }();
+  return entries;
+}
+
+std::string valid_types() {
+  std::vector<std::string> names;
+  for (const auto& e : registry()) names.push_back(e.info.name);
+  return join(names);
+}
+
+}  // namespace
+
+std::unique_ptr<Schedule> make_schedule(const YAML::Node& node) {
+  if (node.IsDefined() && node.IsScalar()) {
+    // A bare number is a constant; a bare word is a type with its default parameters.
+    if (parse_double(node.Scalar())) {
+      YAML::Node c;
+      c["type"] = "constant";
+      c["value"] = node.Scalar();
+      return make_schedule(c);
+    }
+    YAML::Node t;
+    t["type"] = node.Scalar();
+    return make_schedule(t);
+  }
+  if (!node.IsDefined() || !node.IsMap()) {
+    throw UsageError("schedule: expected a number or a map {type: NAME, ...}, got " +
+                     describe_node(node) + "; valid types: " + valid_types());
+  }
+  const YAML::Node type = node["type"];
+  if (!type.IsDefined() || !type.IsScalar()) {
+    throw UsageError("schedule: missing 'type' (got " + describe_node(type) +
+                     "); valid types: " + valid_types());
+  }
+  for (const auto& e : registry()) {
+    if (e.info.name == type.Scalar()) return e.make(Params(node, e.info.name, param_names(e.info)));
+  }
+  throw UsageError("schedule: unknown type '" + type.Scalar() + "'; valid types: " + valid_types());
+}
+
+std::vector<ScheduleInfo> list_schedules() {
+  std::vector<ScheduleInfo> out;
+  for (const auto& e : registry()) out.push_back(e.info);
+  return out;
+}
+
+ExploreDecision::ExploreDecision(std::unique_ptr<Schedule> schedule, std::int64_t hold_k)
+    : schedule_(std::move(schedule)), hold_k_(hold_k) {
+  if (!schedule_) fail("ExploreDecision: schedule is null");
+  if (hold_k_ < 1) {
+    throw UsageError("step-switch: hold_k = " + std::to_string(hold_k_) +
+                     " is invalid; allowed: an integer >= 1");
+  }
+}
+
+bool ExploreDecision::explore(std::int64_t t, std::int64_t horizon, Rng& rng) {
+  if (t < 1) fail("ExploreDecision: step t must be >= 1, got " + std::to_string(t));
+  const std::int64_t block = (t - 1) / hold_k_;
+  if (block != block_) {
+    decision_ = uniform01(rng) < schedule_->value(t, horizon);
+    block_ = block;
+  }
+  return decision_;
+}
+
+double ExploreDecision::epsilon(std::int64_t t, std::int64_t horizon) const {
+  return schedule_->value(t, horizon);
+}
+
+}  // namespace maxinfo::core

@@ -1,0 +1,63 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/rng.hpp"
+
+namespace maxinfo::core {
+
+// A value per step (an exploration rate, a temperature, a weight), shared by every module.
+class Schedule {
+ public:
+  virtual ~Schedule() = default;
+  // The value at step t (t starts at 1) of a run of `horizon` steps.
+  virtual double value(std::int64_t t, std::int64_t horizon) const = 0;
+  // The registry type name ("power", "linear", ...).
+  virtual std::string name() const = 0;
+  // {type: NAME, params...}; make_schedule(to_yaml()) rebuilds an equal schedule.
+  virtual YAML::Node to_yaml() const = 0;
+};
+
+// Builds a schedule from {type: NAME, params...} or a bare number (a constant); bad input
+// throws UsageError naming the key, the value and what is allowed.
+std::unique_ptr<Schedule> make_schedule(const YAML::Node& node);
+
+// One registry entry, for `maxinfo list schedules`.
+struct ScheduleInfo {
+  std::string name, description;
+  std::vector<std::pair<std::string, std::string>> params;  // name, default ("" = required)
+};
+
+// Every schedule type, with its parameters and their defaults.
+std::vector<ScheduleInfo> list_schedules();
+
+// step-switch(k): the explore decision is drawn once per block of k steps and held within it,
+// so that deep/ can compare per-step (k = 1) with persistent (k = 32) exploration.
+class ExploreDecision {
+ public:
+  // hold_k >= 1, else UsageError; schedule must not be null.
+  ExploreDecision(std::unique_ptr<Schedule> schedule, std::int64_t hold_k);
+  // Whether to explore at step t; draws uniform01(rng) < epsilon(t) only when t enters a new
+  // block (t = 1, k+1, 2k+1, ... in sequential use), else repeats the block's decision.
+  bool explore(std::int64_t t, std::int64_t horizon, Rng& rng);
+  // The schedule's value at t.
+  double epsilon(std::int64_t t, std::int64_t horizon) const;
+  // The block length k.
+  std::int64_t hold_k() const { return hold_k_; }
+  // The underlying schedule.
+  const Schedule& schedule() const { return *schedule_; }
+
+ private:
+  std::unique_ptr<Schedule> schedule_;
+  std::int64_t hold_k_;
+  std::int64_t block_ = -1;  // the block whose decision is held; -1 before the first draw
+  bool decision_ = false;
+};
+
+}  // namespace maxinfo::core

@@ -1,0 +1,44 @@
+// The `maxinfo` command line: subcommands, and the exit codes (2 bad usage, 1 runtime failure).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "core/error.hpp"
+#include "core/run_folder.hpp"
+#include "experiments/commands.hpp"
+#include "experiments/common.hpp"
+
+int main(int argc, char** argv) {
+  using namespace maxinfo;
+  experiments::set_command_line(argc, argv);
+  CLI::App app{"maxinfo: exploration by information-gain maximisation (MaxInfoRL, ICLR 2025)", "maxinfo"};
+  app.set_version_flag("--version", "maxinfo " + core::version() + " (" + core::git_commit() + ")");
+  app.require_subcommand(1);
+  app.footer("Run 'maxinfo COMMAND --help' for a command's options. Docs: docs/ in the repository.");
+  experiments::CommandRunner runner;
+  experiments::add_gp_command(app, runner);
+  experiments::add_list_command(app, runner);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints CLI11's message and usage
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    return runner ? runner() : 2;
+  } catch (const UsageError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,19 @@
+// Plots through gnuplot: the script is kept in the run folder so users can restyle and rerun it.
+#pragma once
+
+#include <string>
+
+#include "core/run_folder.hpp"
+
+namespace maxinfo::experiments {
+
+/// Writes `script_name` (a gnuplot script whose `OUTPUT` placeholders are set by us) into the
+/// folder and runs it there once for PNG (pngcairo) and once for SVG, producing stem.png and
+/// stem.svg. Throws Error naming the script and gnuplot's exit status if it fails, or telling
+/// the user to install gnuplot-nox if it is missing.
+void render_plot(const core::RunFolder& folder, const std::string& stem, const std::string& body);
+
+/// Quotes a string for a gnuplot script.
+std::string gnuplot_quote(const std::string& s);
+
+}  // namespace maxinfo::experiments

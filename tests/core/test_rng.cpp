@@ -1,0 +1,135 @@
+#include "core/rng.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+
+namespace {
+
+using maxinfo::core::derive_seed;
+using maxinfo::core::make_rng;
+using maxinfo::core::Rng;
+
+TEST(Rng, DeriveSeedIsDeterministic) {
+  EXPECT_EQ(derive_seed(42, {1, 2, 3}), derive_seed(42, {1, 2, 3}));
+  Rng a = make_rng(7, {3, 5});
+  Rng b = make_rng(7, {3, 5});
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(a(), b());
+}
+
+TEST(Rng, DeriveSeedIsOrderAndLengthSensitive) {
+  EXPECT_NE(derive_seed(42, {1, 2}), derive_seed(42, {2, 1}));
+  EXPECT_NE(derive_seed(42, {}), derive_seed(42, {0}));
+  EXPECT_NE(derive_seed(42, {0}), derive_seed(42, {0, 0}));
+  EXPECT_NE(derive_seed(42, {1}), derive_seed(43, {1}));
+}
+
+TEST(Rng, DeriveSeedDistinctAcrossTenThousandCombos) {
+  std::set<std::uint64_t> seeds;
+  for (std::uint64_t rep = 0; rep < 100; ++rep) {
+    for (std::uint64_t pol = 0; pol < 20; ++pol) {
+      for (std::uint64_t purpose = 1; purpose <= 5; ++purpose) {
+        seeds.insert(derive_seed(2024, {rep, pol, purpose}));
+      }
+    }
+  }
+  EXPECT_EQ(seeds.size(), 10000u);
+}
+
+TEST(Rng, Uniform01MeanAndVariance) {
+  Rng rng = make_rng(1, {maxinfo::core::stream_id(maxinfo::core::StreamPurpose::noise)});
+  const int n = 1'000'000;
+  double sum = 0, sum2 = 0, lo = 1, hi = 0;
+  for (int i = 0; i < n; ++i) {
+    const double u = maxinfo::core::uniform01(rng);
+    sum += u;
+    sum2 += u * u;
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+  }
+  const double mean = sum / n, var = sum2 / n - mean * mean;
+  // Standard error of the mean is sqrt(1/12/n) ~ 2.9e-4; 5 sigma.
+  EXPECT_NEAR(mean, 0.5, 1.5e-3);
+  EXPECT_NEAR(var, 1.0 / 12.0, 1e-3);
+  EXPECT_GE(lo, 0.0);
+  EXPECT_LT(hi, 1.0);
+}
+
+TEST(Rng, StandardNormalMoments) {
+  Rng rng = make_rng(2, {5});
+  const int n = 1'000'000;
+  double sum = 0, sum2 = 0;
+  int beyond = 0;
+  for (int i = 0; i < n; ++i) {
+    const double z = maxinfo::core::standard_normal(rng);
+    sum += z;
+    sum2 += z * z;
+    if (std::abs(z) > 1.96) ++beyond;
+  }
+  const double mean = sum / n, var = sum2 / n - mean * mean;
+  // SE(mean) = 1e-3, SE(var) ~ sqrt(2/n) = 1.4e-3, SE(fraction) = sqrt(.05*.95/n) = 2.2e-4.
+  EXPECT_NEAR(mean, 0.0, 5e-3);
+  EXPECT_NEAR(var, 1.0, 7e-3);
+  EXPECT_NEAR(static_cast<double>(beyond) / n, 0.05, 1.1e-3);
+}
+
+TEST(Rng, StandardGumbelMoments) {
+  Rng rng = make_rng(3, {1});
+  const int n = 400'000;
+  double sum = 0, sum2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double g = maxinfo::core::standard_gumbel(rng);
+    ASSERT_TRUE(std::isfinite(g));
+    sum += g;
+    sum2 += g * g;
+  }
+  const double mean = sum / n, var = sum2 / n - mean * mean;
+  const double pi = 3.14159265358979323846;
+  // Mean is the Euler-Mascheroni constant, variance pi^2/6 (SE(mean) ~ 2e-3).
+  EXPECT_NEAR(mean, 0.5772156649, 1e-2);
+  EXPECT_NEAR(var, pi * pi / 6.0, 3e-2);
+}
+
+TEST(Rng, UniformIndexIsUnbiased) {
+  Rng rng = make_rng(4, {2});
+  const std::size_t k = 7;
+  const int n = 700'000;
+  std::vector<int> counts(k, 0);
+  for (int i = 0; i < n; ++i) {
+    const std::size_t j = maxinfo::core::uniform_index(rng, k);
+    ASSERT_LT(j, k);
+    ++counts[j];
+  }
+  double chi2 = 0;
+  const double expected = static_cast<double>(n) / k;
+  for (int c : counts) chi2 += (c - expected) * (c - expected) / expected;
+  // 6 degrees of freedom: P(chi2 > 22.46) = 0.001.
+  EXPECT_LT(chi2, 22.46);
+  EXPECT_THROW(maxinfo::core::uniform_index(rng, 0), maxinfo::Error);
+  EXPECT_EQ(maxinfo::core::uniform_index(rng, 1), 0u);
+}
+
+TEST(Rng, ParallelStreamsMatchAcrossThreadCounts) {
+  const std::size_t tasks = 64;
+  const auto run = [&](std::size_t threads) {
+    std::vector<double> out(tasks);
+    maxinfo::core::parallel_for(tasks, threads, [&](std::size_t i) {
+      Rng rng = make_rng(99, {i, maxinfo::core::stream_id(maxinfo::core::StreamPurpose::policy)});
+      double s = 0;
+      for (int j = 0; j < 1000; ++j) s += maxinfo::core::standard_normal(rng);
+      out[i] = s;
+    });
+    return out;
+  };
+  const std::vector<double> one = run(1);
+  const std::vector<double> four = run(4);
+  EXPECT_EQ(one, four);
+  EXPECT_NE(one[0], one[1]);
+}
+
+}  // namespace

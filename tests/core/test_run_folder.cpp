@@ -1,0 +1,120 @@
+#include "core/run_folder.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using maxinfo::core::AtomicFile;
+using maxinfo::core::RunFolder;
+
+class RunFolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("maxinfo_test_run_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  fs::path dir_;
+};
+
+TEST_F(RunFolderTest, CreatesAndRefusesNonEmptyWithoutForce) {
+  const RunFolder f = RunFolder::create(dir_ / "nested", false);
+  EXPECT_TRUE(fs::is_directory(dir_ / "nested"));
+  EXPECT_EQ(f.path(), dir_ / "nested");
+  RunFolder::create(dir_ / "nested", false);  // empty: accepted
+  f.write_text("a.txt", "x");
+  try {
+    RunFolder::create(dir_ / "nested", false);
+    FAIL() << "non-empty folder accepted";
+  } catch (const maxinfo::UsageError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("is not empty; pass --force to overwrite"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr((dir_ / "nested").string()));
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "nested" / "a.txt"));
+}
+
+TEST_F(RunFolderTest, ForceClearsContents) {
+  fs::create_directories(dir_ / "sub");
+  std::ofstream(dir_ / "old.csv") << "1";
+  std::ofstream(dir_ / "sub" / "x") << "1";
+  const RunFolder f = RunFolder::create(dir_, true);
+  EXPECT_TRUE(fs::is_directory(dir_));
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(RunFolderTest, WriteTextIsAtomicAndLeavesNoTmp) {
+  const RunFolder f = RunFolder::create(dir_, false);
+  f.write_text("config.yaml", "seed: 1\n");
+  f.write_text("config.yaml", "seed: 2\n");
+  f.write_text("plots/a.svg", "<svg/>");
+  EXPECT_EQ(read(dir_ / "config.yaml"), "seed: 2\n");
+  EXPECT_EQ(read(dir_ / "plots" / "a.svg"), "<svg/>");
+  for (const auto& e : fs::recursive_directory_iterator(dir_)) {
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  }
+  EXPECT_THROW(f.write_text("../escape", "x"), maxinfo::Error);
+}
+
+TEST_F(RunFolderTest, AtomicFileWithoutCommitLeavesNothing) {
+  fs::create_directories(dir_);
+  {
+    AtomicFile file(dir_ / "steps.csv");
+    file.stream() << "a,b\n1,2\n";
+    EXPECT_TRUE(fs::exists(dir_ / "steps.csv.tmp"));
+    EXPECT_FALSE(fs::exists(dir_ / "steps.csv"));
+  }
+  EXPECT_TRUE(fs::is_empty(dir_));
+  {
+    AtomicFile file(dir_ / "steps.csv");
+    file.stream() << "a,b\n";
+    file.commit();
+  }
+  EXPECT_EQ(read(dir_ / "steps.csv"), "a,b\n");
+  EXPECT_FALSE(fs::exists(dir_ / "steps.csv.tmp"));
+}
+
+TEST_F(RunFolderTest, OpenExistingRequiresTheFolder) {
+  EXPECT_THROW(RunFolder::open_existing(dir_ / "missing"), maxinfo::UsageError);
+  fs::create_directories(dir_);
+  EXPECT_EQ(RunFolder::open_existing(dir_).path(), dir_);
+}
+
+TEST_F(RunFolderTest, MetaJsonHasTheFields) {
+  RunFolder f = RunFolder::create(dir_, false);
+  f.set_command_line({"maxinfo", "bandit", "--out", dir_.string()});
+  f.write_meta({{"seeds", {{"master", 42}}}, {"threads", 3}, {"experiment", "bandit"}});
+  const auto meta = nlohmann::json::parse(read(dir_ / "meta.json"));
+  for (const char* key : {"version", "git_commit", "command_line", "start_time", "end_time",
+                          "wall_time_s", "threads", "seeds", "host"}) {
+    EXPECT_TRUE(meta.contains(key)) << key;
+  }
+  EXPECT_EQ(meta["version"], maxinfo::core::version());
+  EXPECT_EQ(meta["seeds"]["master"], 42);
+  EXPECT_EQ(meta["threads"], 3);
+  EXPECT_EQ(meta["experiment"], "bandit");
+  EXPECT_EQ(meta["command_line"][1], "bandit");
+  EXPECT_GE(meta["wall_time_s"].get<double>(), 0.0);
+  const std::string start = meta["start_time"];
+  EXPECT_EQ(start.size(), 20u);  // 2024-05-01T12:34:56Z
+  EXPECT_EQ(start.back(), 'Z');
+  EXPECT_EQ(start[10], 'T');
+  EXPECT_LE(start, meta["end_time"].get<std::string>());
+}
+
+}  // namespace

@@ -1,0 +1,157 @@
+#include "core/schedule.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "core/error.hpp"
+
+namespace {
+
+using maxinfo::UsageError;
+using maxinfo::core::ExploreDecision;
+using maxinfo::core::make_schedule;
+using ::testing::HasSubstr;
+
+std::unique_ptr<maxinfo::core::Schedule> from(const std::string& yaml) {
+  return make_schedule(YAML::Load(yaml));
+}
+
+// The UsageError message from building a schedule, or "" if none was thrown.
+std::string error_of(const std::string& yaml) {
+  try {
+    from(yaml);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Schedule, ConstantFromMapAndBareNumber) {
+  EXPECT_DOUBLE_EQ(from("{type: constant, value: 0.25}")->value(17, 100), 0.25);
+  const auto bare = from("0.1");
+  EXPECT_EQ(bare->name(), "constant");
+  EXPECT_DOUBLE_EQ(bare->value(1, 10), 0.1);
+}
+
+TEST(Schedule, PowerClosedForm) {
+  const auto s = from("{type: power}");
+  EXPECT_EQ(s->name(), "power");
+  EXPECT_NEAR(s->value(8, 0), 0.5, 1e-15);  // 8^(-1/3)
+  EXPECT_DOUBLE_EQ(s->value(1, 0), 1.0);
+  EXPECT_DOUBLE_EQ(from("{type: power, c: 4, alpha: 0.5}")->value(4, 0), 1.0);  // capped at 1
+  EXPECT_DOUBLE_EQ(from("{type: power, c: 4, alpha: 0.5, cap: 10}")->value(4, 0), 2.0);
+  EXPECT_DOUBLE_EQ(from("{type: power, c: 2, alpha: 1}")->value(8, 0), 0.25);
+}
+
+TEST(Schedule, InverseLogClosedForm) {
+  const auto s = from("{type: inverse-log, c: 2}");
+  EXPECT_DOUBLE_EQ(s->value(1, 0), 2.0 / std::log(1.0 + std::numbers::e));
+  EXPECT_DOUBLE_EQ(s->value(100, 0), 2.0 / std::log(100.0 + std::numbers::e));
+}
+
+TEST(Schedule, LinearEndpointsAndHold) {
+  const auto s = from("{type: linear, start: 1.0, end: 0.1, fraction: 0.5}");
+  const std::int64_t horizon = 201;  // ends at t = 100.5
+  EXPECT_DOUBLE_EQ(s->value(1, horizon), 1.0);
+  EXPECT_NEAR(s->value(50, horizon), 1.0 - 0.9 * 49.0 / 99.5, 1e-12);
+  EXPECT_DOUBLE_EQ(s->value(101, horizon), 0.1);
+  EXPECT_DOUBLE_EQ(s->value(201, horizon), 0.1);
+  const auto d = from("{type: linear}");  // 1 -> 0.1 over 75% of the horizon
+  EXPECT_DOUBLE_EQ(d->value(1, 101), 1.0);
+  EXPECT_NEAR(d->value(38, 101), 1.0 - 0.9 * 37.0 / 74.75, 1e-12);
+  EXPECT_DOUBLE_EQ(d->value(76, 101), 0.1);
+  EXPECT_THROW(d->value(1, 0), maxinfo::Error);
+}
+
+TEST(Schedule, ExploreFirst) {
+  const auto s = from("{type: explore-first, steps: 3}");
+  EXPECT_DOUBLE_EQ(s->value(1, 10), 1.0);
+  EXPECT_DOUBLE_EQ(s->value(3, 10), 1.0);
+  EXPECT_DOUBLE_EQ(s->value(4, 10), 0.0);
+  EXPECT_DOUBLE_EQ(from("{type: explore-first, steps: 0}")->value(1, 10), 0.0);
+}
+
+TEST(Schedule, RoundTripsThroughYaml) {
+  for (const char* yaml :
+       {"{type: constant, value: 0.3}", "{type: power, c: 0.7, alpha: 0.3, cap: .inf}",
+        "{type: inverse-log, c: 1.5}",
+        "{type: linear, start: 0.9, end: 0.05, fraction: 0.3333333333333333}",
+        "{type: explore-first, steps: 12}"}) {
+    const auto a = from(yaml);
+    const auto b = make_schedule(a->to_yaml());
+    EXPECT_EQ(a->name(), b->name()) << yaml;
+    for (std::int64_t t : {1, 2, 5, 33, 100, 999}) {
+      EXPECT_EQ(a->value(t, 1000), b->value(t, 1000)) << yaml << " t=" << t;
+    }
+  }
+}
+
+TEST(Schedule, ListHasEveryType) {
+  std::vector<std::string> names;
+  for (const auto& info : maxinfo::core::list_schedules()) names.push_back(info.name);
+  EXPECT_THAT(
+      names, ::testing::ElementsAre("constant", "power", "inverse-log", "linear", "explore-first"));
+}
+
+TEST(Schedule, BadInputsNameKeyAndValue) {
+  EXPECT_THAT(error_of("{type: cosine}"), HasSubstr("cosine"));
+  EXPECT_THAT(error_of("{type: cosine}"), HasSubstr("power"));  // lists the valid types
+  EXPECT_THAT(error_of("{type: power, alhpa: 0.3}"), HasSubstr("alhpa"));
+  EXPECT_THAT(error_of("{type: power, alhpa: 0.3}"), HasSubstr("alpha"));  // the allowed ones
+  EXPECT_THAT(error_of("{type: power, alpha: -0.5}"), HasSubstr("alpha = -0.5"));
+  EXPECT_THAT(error_of("{type: power, alpha: -0.5}"), HasSubstr(">= 0"));
+  EXPECT_THAT(error_of("{type: power, c: 0}"), HasSubstr("c = 0"));
+  EXPECT_THAT(error_of("{type: power, c: .nan}"), HasSubstr("c = .nan"));
+  EXPECT_THAT(error_of("{type: inverse-log, c: -1}"), HasSubstr("c = -1"));
+  EXPECT_THAT(error_of("{type: linear, fraction: 1.5}"), HasSubstr("fraction = 1.5"));
+  EXPECT_THAT(error_of("{type: linear, fraction: 0}"), HasSubstr("fraction = 0"));
+  EXPECT_THAT(error_of("{type: linear, start: abc}"), HasSubstr("start = abc"));
+  EXPECT_THAT(error_of("{type: explore-first, steps: -1}"), HasSubstr("steps = -1"));
+  EXPECT_THAT(error_of("{type: explore-first, steps: 2.5}"), HasSubstr("steps = 2.5"));
+  EXPECT_THAT(error_of("{type: explore-first}"), HasSubstr("steps"));
+  EXPECT_THAT(error_of("{c: 1}"), HasSubstr("type"));
+  EXPECT_THAT(error_of("[1, 2]"), HasSubstr("expected a number or a map"));
+  try {
+    ExploreDecision d(from("0.5"), 0);
+    FAIL() << "hold_k = 0 accepted";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("hold_k = 0"));
+  }
+}
+
+TEST(Schedule, ExploreDecisionHoldsWithinBlocks) {
+  const std::int64_t k = 32;
+  ExploreDecision d(from("0.3"), k);
+  auto rng = maxinfo::core::make_rng(5, {1});
+  const std::int64_t blocks = 20000;
+  std::int64_t explored_blocks = 0;
+  bool prev = false;
+  for (std::int64_t t = 1; t <= blocks * k; ++t) {
+    const bool e = d.explore(t, blocks * k, rng);
+    if ((t - 1) % k != 0) {
+      ASSERT_EQ(e, prev) << "decision changed inside a block at t=" << t;
+    } else {
+      explored_blocks += e;
+    }
+    prev = e;
+  }
+  // SE of the frequency is sqrt(0.3 * 0.7 / 20000) = 3.2e-3; 5 sigma.
+  EXPECT_NEAR(static_cast<double>(explored_blocks) / blocks, 0.3, 0.016);
+  EXPECT_DOUBLE_EQ(d.epsilon(5, 100), 0.3);
+}
+
+TEST(Schedule, ExploreDecisionWithKOneIsPerStepDraws) {
+  ExploreDecision d(from("{type: power}"), 1);
+  auto a = maxinfo::core::make_rng(6, {2});
+  auto b = maxinfo::core::make_rng(6, {2});
+  const auto s = from("{type: power}");
+  for (std::int64_t t = 1; t <= 5000; ++t) {
+    const bool expected = maxinfo::core::uniform01(b) < s->value(t, 5000);
+    ASSERT_EQ(d.explore(t, 5000, a), expected) << "t=" << t;
+  }
+}
+
+}  // namespace
