@@ -1,0 +1,5 @@
+maxinfo_add_test(test_cli LABEL unit
+  SOURCES test_cli_gp.cpp
+  LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
+target_compile_definitions(test_cli PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>")
+add_dependencies(test_cli maxinfo)

@@ -1,0 +1,142 @@
+// End-to-end: `maxinfo gp` as a user runs it.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "cli_helpers.hpp"
+#include "core/csv.hpp"
+
+namespace maxinfo::testing {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
+
+TEST(CliGp, BuiltInDataFitsAndWritesEverything) {
+  TempDir dir("gp-builtin");
+  const CommandOutput r = run_maxinfo("gp --quiet --out " + dir.str("run"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("log marginal likelihood"));
+  for (const char* f : {"summary.json", "posterior_data.csv", "posterior_grid.csv", "posterior.png", "posterior.svg",
+                        "posterior.gp", "config.yaml", "meta.json", "data.csv"}) {
+    EXPECT_TRUE(fs::exists(dir.path() / "run" / f)) << f;
+  }
+  for (const auto& e : fs::directory_iterator(dir.path() / "run")) {
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();  // nothing half-written left behind
+  }
+  const nlohmann::json s = read_json(dir.path() / "run/summary.json");
+  EXPECT_EQ(s["n"], 60);
+  EXPECT_EQ(s["kernel"], "matern52");
+  ASSERT_EQ(s["lengthscales"].size(), 1u);
+  const double l = s["lengthscales"][0];
+  EXPECT_GT(l, 0.1);  // sin(3x) has a length scale of a few tenths
+  EXPECT_LT(l, 2.0);
+  // The synthetic noise sd is 0.2 (variance 0.04): the fit should find it within a factor 2.
+  const double noise = s["noise_variance"];
+  EXPECT_GT(noise, 0.02);
+  EXPECT_LT(noise, 0.08);
+  EXPECT_LT(static_cast<double>(s["rmse_at_data"]), 0.3);
+  EXPECT_TRUE(std::isfinite(static_cast<double>(s["log_marginal_likelihood"])));
+  EXPECT_EQ(s["fit"]["starts"].size(), 6u);  // the initial guess + 5 restarts
+  const core::CsvTable grid = core::read_csv(dir.path() / "run/posterior_grid.csv");
+  EXPECT_EQ(grid.rows.size(), 200u);
+  EXPECT_EQ(grid.header, (std::vector<std::string>{"x", "mean", "sd", "sd_predictive"}));
+  const nlohmann::json meta = read_json(dir.path() / "run/meta.json");
+  EXPECT_TRUE(meta.contains("git_commit"));
+  EXPECT_EQ(meta["seeds"]["master"], 0);
+}
+
+TEST(CliGp, SameSeedSameResultOtherSeedOtherData) {
+  TempDir dir("gp-seed");
+  ASSERT_EQ(run_maxinfo("gp --quiet --out " + dir.str("a")).exit_code, 0);
+  ASSERT_EQ(run_maxinfo("gp --quiet --out " + dir.str("b")).exit_code, 0);
+  ASSERT_EQ(run_maxinfo("gp --quiet --seed 7 --out " + dir.str("c")).exit_code, 0);
+  EXPECT_EQ(read_file(dir.path() / "a/summary.json"), read_file(dir.path() / "b/summary.json"));
+  EXPECT_NE(read_file(dir.path() / "a/data.csv"), read_file(dir.path() / "c/data.csv"));
+}
+
+TEST(CliGp, UserCsvInTwoDimensions) {
+  TempDir dir("gp-csv");
+  {
+    std::ofstream f(dir.path() / "points.csv");
+    f << "x1,x2,other,target\n";
+    for (int i = 0; i < 80; ++i) {
+      const double a = (i % 9) / 8.0, b = (i / 9) / 8.0;
+      f << a << "," << b << ",99," << std::sin(3 * a) + b << "\n";
+    }
+  }
+  const CommandOutput r = run_maxinfo("gp --quiet --data " + dir.str("points.csv") +
+                                      " --x x1,x2 --y target --kernel rbf --restarts 2 --out " + dir.str("run"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json s = read_json(dir.path() / "run/summary.json");
+  EXPECT_EQ(s["lengthscales"].size(), 2u);
+  EXPECT_EQ(s["kernel"], "rbf");
+  EXPECT_EQ(s["inputs"], (std::vector<std::string>{"x1", "x2"}));
+  EXPECT_LT(static_cast<double>(s["rmse_at_data"]), 0.05);  // noise-free smooth data
+  EXPECT_FALSE(fs::exists(dir.path() / "run/posterior.png"));  // the band plot is for 1-D data
+  const core::CsvTable grid = core::read_csv(dir.path() / "run/posterior_grid.csv");
+  EXPECT_EQ(grid.rows.size(), 2500u);  // 50 × 50
+}
+
+TEST(CliGp, BadInputExitsTwoWithAClearMessage) {
+  TempDir dir("gp-bad");
+  {
+    std::ofstream f(dir.path() / "bad.csv");
+    f << "x,y\n0.1,1\n0.2,abc\n";
+  }
+  CommandOutput r = run_maxinfo("gp --data " + dir.str("bad.csv") + " --out " + dir.str("o1"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("bad.csv:3:2 'y': 'abc' is not a number"));
+  EXPECT_FALSE(fs::exists(dir.path() / "o1"));  // no folder for a run that never started
+
+  r = run_maxinfo("gp --no-such-flag");
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_maxinfo("gp --data " + dir.str("missing.csv"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("missing.csv"));
+  r = run_maxinfo("gp --kernel cubic --out " + dir.str("o2"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("valid kernels: rbf, matern12, matern32, matern52"));
+  r = run_maxinfo("gp --set restarts=-1 --out " + dir.str("o2"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("'restarts'"));
+  r = run_maxinfo("gp --set no_such_key=1 --out " + dir.str("o2"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("no_such_key"));
+  r = run_maxinfo("gp --data " + dir.str("bad.csv") + " --y nope --out " + dir.str("o2"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("no column 'nope'"));
+}
+
+TEST(CliGp, RefusesANonEmptyFolderWithoutForce) {
+  TempDir dir("gp-force");
+  ASSERT_EQ(run_maxinfo("gp --quiet --out " + dir.str("run")).exit_code, 0);
+  const std::string before = read_file(dir.path() / "run/summary.json");
+  const CommandOutput r = run_maxinfo("gp --quiet --seed 3 --out " + dir.str("run"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("--force"));
+  EXPECT_EQ(read_file(dir.path() / "run/summary.json"), before);  // untouched
+  EXPECT_EQ(run_maxinfo("gp --quiet --seed 3 --force --out " + dir.str("run")).exit_code, 0);
+  EXPECT_NE(read_file(dir.path() / "run/summary.json"), before);
+}
+
+TEST(CliGp, HelpExplainsAndListWorks) {
+  CommandOutput r = run_maxinfo("gp --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("--kernel"));
+  EXPECT_THAT(r.output, HasSubstr("summary.json"));
+  r = run_maxinfo("list schedules");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* name : {"constant", "power", "inverse-log", "linear", "explore-first"}) {
+    EXPECT_THAT(r.output, HasSubstr(name));
+  }
+  EXPECT_EQ(run_maxinfo("").exit_code, 2);  // a subcommand is required
+}
+
+}  // namespace
+}  // namespace maxinfo::testing
