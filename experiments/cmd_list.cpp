@@ -12,7 +12,9 @@ namespace {
 int list_schedules() {
   for (const core::ScheduleInfo& s : core::list_schedules()) {
     std::cout << s.name << "\n    " << s.description << "\n";
-    for (const auto& [param, def] : s.params) std::cout << "    " << param << " (default " << def << ")\n";
+    for (const auto& [param, def] : s.params) {
+      std::cout << "    " << param << (def.empty() ? " (required)" : " (default " + def + ")") << "\n";
+    }
   }
   return 0;
 }
