@@ -50,9 +50,11 @@ Dataset synthetic_data(const core::Config& cfg) {
   const double sd = cfg.get<double>("synthetic.noise_sd");
   if (n < 2) throw UsageError("config key 'synthetic.n': must be >= 2, got " + std::to_string(n));
   if (!(sd >= 0.0) || !std::isfinite(sd)) {
-    throw UsageError("config key 'synthetic.noise_sd': must be >= 0 and finite, got " + core::format_double(sd));
+    throw UsageError("config key 'synthetic.noise_sd': must be >= 0 and finite, got " +
+                     core::format_double(sd));
   }
-  core::Rng rng = core::make_rng(cfg.get<std::uint64_t>("seed"), {core::stream_id(core::StreamPurpose::problem)});
+  core::Rng rng = core::make_rng(cfg.get<std::uint64_t>("seed"),
+                                 {core::stream_id(core::StreamPurpose::problem)});
   Dataset d{Eigen::MatrixXd(n, 1), Eigen::VectorXd(n), {"x"}, "y"};
   for (Eigen::Index i = 0; i < n; ++i) {
     const double x = 4.0 * core::uniform01(rng);
@@ -73,14 +75,18 @@ Dataset csv_data(const core::Config& cfg) {
     for (const std::string& h : table.header)
       if (h != d.y_name) d.x_names.push_back(h);
   }
-  if (d.x_names.empty()) throw UsageError("'" + file + "' has no input column besides '" + d.y_name + "'");
+  if (d.x_names.empty())
+    throw UsageError("'" + file + "' has no input column besides '" + d.y_name + "'");
   std::vector<std::size_t> xcols;
   for (const std::string& name : d.x_names) {
-    if (name == d.y_name) throw UsageError("column '" + name + "' is both an input (--x) and the target (--y)");
+    if (name == d.y_name)
+      throw UsageError("column '" + name + "' is both an input (--x) and the target (--y)");
     xcols.push_back(table.column(name));
   }
   const auto n = static_cast<Eigen::Index>(table.rows.size());
-  if (n < 2) throw UsageError("'" + file + "' has " + std::to_string(n) + " data rows; a fit needs at least 2");
+  if (n < 2)
+    throw UsageError("'" + file + "' has " + std::to_string(n) +
+                     " data rows; a fit needs at least 2");
   d.X.resize(n, static_cast<Eigen::Index>(xcols.size()));
   d.y.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -97,14 +103,19 @@ Eigen::MatrixXd prediction_grid(const Eigen::MatrixXd& X, std::int64_t per_axis_
   const auto d = X.cols();
   std::int64_t per_axis = per_axis_setting;
   if (per_axis == 0) {
-    per_axis = d == 1 ? 200 : d == 2 ? 50 : std::max<std::int64_t>(2, static_cast<std::int64_t>(std::floor(std::pow(2e4, 1.0 / d))));
+    per_axis = d == 1   ? 200
+               : d == 2 ? 50
+                        : std::max<std::int64_t>(
+                              2, static_cast<std::int64_t>(std::floor(std::pow(2e4, 1.0 / d))));
   }
   if (per_axis < 2) {
-    throw UsageError("config key 'grid_points': must be 0 (automatic) or >= 2, got " + std::to_string(per_axis));
+    throw UsageError("config key 'grid_points': must be 0 (automatic) or >= 2, got " +
+                     std::to_string(per_axis));
   }
   const double total = std::pow(static_cast<double>(per_axis), static_cast<double>(d));
   if (total > 1e6) {
-    throw UsageError("config key 'grid_points': " + std::to_string(per_axis) + " per axis in " + std::to_string(d) +
+    throw UsageError("config key 'grid_points': " + std::to_string(per_axis) + " per axis in " +
+                     std::to_string(d) +
                      " dimensions is more than 10^6 grid points; choose a smaller value");
   }
   const Eigen::VectorXd lo = X.colwise().minCoeff(), hi = X.colwise().maxCoeff();
@@ -123,8 +134,9 @@ Eigen::MatrixXd prediction_grid(const Eigen::MatrixXd& X, std::int64_t per_axis_
   return G;
 }
 
-void write_posterior_csv(const core::RunFolder& folder, const std::string& name, const Dataset& data,
-                         const Eigen::MatrixXd& X, const gp::Prediction& p, const Eigen::VectorXd* y) {
+void write_posterior_csv(const core::RunFolder& folder, const std::string& name,
+                         const Dataset& data, const Eigen::MatrixXd& X, const gp::Prediction& p,
+                         const Eigen::VectorXd* y) {
   std::vector<std::string> header = data.x_names;
   if (y) header.push_back(data.y_name);
   for (const char* c : {"mean", "sd", "sd_predictive"}) header.emplace_back(c);
@@ -152,7 +164,8 @@ std::string posterior_plot_body(const Dataset& d, const std::string& kernel_text
     << "set title " << gnuplot_quote("GP posterior: " + kernel_text) << " noenhanced\n"
     << "plot 'posterior_grid.csv' skip 1 using 1:($2-2*$3):($2+2*$3) with filledcurves "
        "fillcolor rgb '#a0c4e8' fillstyle transparent solid 0.5 title 'mean ± 2σ (latent)', \\\n"
-    << "     '' skip 1 using 1:2 with lines linecolor rgb '#1f4e89' linewidth 2 title 'posterior mean', \\\n"
+    << "     '' skip 1 using 1:2 with lines linecolor rgb '#1f4e89' linewidth 2 title 'posterior "
+       "mean', \\\n"
     << "     'posterior_data.csv' skip 1 using 1:2 with points pointtype 7 pointsize 0.6 "
        "linecolor rgb '#c0392b' title 'data'\n";
   return s.str();
@@ -167,10 +180,14 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
   const auto restarts = cfg.get<int>("restarts");
   const auto max_evals = cfg.get<int>("max_evaluations");
   const double noise_init = cfg.get<double>("noise_init");
-  if (restarts < 0) throw UsageError("config key 'restarts': must be >= 0, got " + std::to_string(restarts));
-  if (max_evals < 1) throw UsageError("config key 'max_evaluations': must be >= 1, got " + std::to_string(max_evals));
+  if (restarts < 0)
+    throw UsageError("config key 'restarts': must be >= 0, got " + std::to_string(restarts));
+  if (max_evals < 1)
+    throw UsageError("config key 'max_evaluations': must be >= 1, got " +
+                     std::to_string(max_evals));
   if (!(noise_init > 0.0) || !std::isfinite(noise_init)) {
-    throw UsageError("config key 'noise_init': must be positive, got " + core::format_double(noise_init));
+    throw UsageError("config key 'noise_init': must be positive, got " +
+                     core::format_double(noise_init));
   }
   const Eigen::MatrixXd grid = prediction_grid(data.X, cfg.get<std::int64_t>("grid_points"));
 
@@ -184,7 +201,8 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
   }
 
   // Data-scaled initial guess: ℓ = 0.3·range, s² = var(y), σ_n² = noise_init·var(y), m = mean(y).
-  const Eigen::VectorXd range = (data.X.colwise().maxCoeff() - data.X.colwise().minCoeff()).transpose();
+  const Eigen::VectorXd range =
+      (data.X.colwise().maxCoeff() - data.X.colwise().minCoeff()).transpose();
   const double var_y = std::max((data.y.array() - data.y.mean()).square().mean(), 1e-12);
   Eigen::VectorXd ls = (0.3 * range.array()).max(1e-3);
   const gp::Hyperparameters initial{gp::Kernel(type, ls, var_y), noise_init * var_y, data.y.mean()};
@@ -211,33 +229,39 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
   summary["inputs"] = data.x_names;
   summary["target"] = data.y_name;
   summary["n"] = data.y.size();
-  summary["lengthscales"] = std::vector<double>(k.lengthscales().data(), k.lengthscales().data() + k.dim());
+  summary["lengthscales"] =
+      std::vector<double>(k.lengthscales().data(), k.lengthscales().data() + k.dim());
   summary["outputscale"] = k.outputscale();
   summary["noise_variance"] = fit.hyperparameters.noise_variance;
   summary["prior_mean"] = fit.hyperparameters.prior_mean;
   summary["log_marginal_likelihood"] = fit.log_likelihood;
   summary["jitter_events"] = model.jitter_events();
-  summary["rmse_at_data"] = std::sqrt((at_data.mean - data.y).squaredNorm() / static_cast<double>(data.y.size()));
+  summary["rmse_at_data"] =
+      std::sqrt((at_data.mean - data.y).squaredNorm() / static_cast<double>(data.y.size()));
   nlohmann::json starts = nlohmann::json::array();
   for (const gp::FitStart& s : fit.starts) {
     starts.push_back({{"status", s.status},
                       {"ok", s.ok},
-                      {"log_marginal_likelihood", std::isfinite(s.log_likelihood) ? nlohmann::json(s.log_likelihood) : nlohmann::json(nullptr)},
+                      {"log_marginal_likelihood", std::isfinite(s.log_likelihood)
+                                                      ? nlohmann::json(s.log_likelihood)
+                                                      : nlohmann::json(nullptr)},
                       {"evaluations", s.evaluations}});
   }
-  summary["fit"] = {{"optimizer", "NLopt LD_LBFGS"}, {"best_start", fit.best_start}, {"starts", starts}};
+  summary["fit"] = {
+      {"optimizer", "NLopt LD_LBFGS"}, {"best_start", fit.best_start}, {"starts", starts}};
   folder.write_text("summary.json", summary.dump(2) + "\n");
 
   if (data.X.cols() == 1) render_plot(folder, "posterior", posterior_plot_body(data, k.describe()));
-  folder.write_meta({{"command", "gp"}, {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}}, {"threads", 1}});
+  folder.write_meta(
+      {{"command", "gp"}, {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}}, {"threads", 1}});
 
   std::cout << "GP fit on " << data.y.size() << " points in " << data.X.cols() << "-D ("
             << (builtin ? "built-in synthetic data" : cfg.get<std::string>("data")) << ")\n"
             << "  kernel                   " << k.describe() << "\n"
             << "  noise variance           " << fit.hyperparameters.noise_variance << "\n"
             << "  log marginal likelihood  " << fit.log_likelihood << "\n"
-            << "  L-BFGS starts            " << fit.starts.size() << " (best: " << fit.best_start << ", status '"
-            << fit.starts[static_cast<std::size_t>(fit.best_start)].status << "')\n"
+            << "  L-BFGS starts            " << fit.starts.size() << " (best: " << fit.best_start
+            << ", status '" << fit.starts[static_cast<std::size_t>(fit.best_start)].status << "')\n"
             << "  results                  " << folder.path().string() << "\n";
   return 0;
 }
@@ -245,14 +269,17 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
 }  // namespace
 
 void add_gp_command(CLI::App& app, CommandRunner& runner) {
-  auto* cmd = app.add_subcommand("gp", "Fit GP hyperparameters to a CSV; write the posterior, summary.json and a plot");
+  auto* cmd = app.add_subcommand(
+      "gp", "Fit GP hyperparameters to a CSV; write the posterior, summary.json and a plot");
   cmd->footer(
       "Without --data it runs on a built-in synthetic 1-D data set (config keys: see --help of\n"
       "the keys below; --set KEY=VALUE overrides any, e.g. --set synthetic.n=200).\n"
       "Keys: seed data x y kernel fit_noise noise_init restarts max_evaluations grid_points\n"
       "      synthetic.n synthetic.noise_sd\n"
-      "Writes: summary.json (hyperparameters, log marginal likelihood, each L-BFGS start's status),\n"
-      "posterior_data.csv, posterior_grid.csv, posterior.png/.svg (1-D data), config.yaml, meta.json.\n"
+      "Writes: summary.json (hyperparameters, log marginal likelihood, each L-BFGS start's "
+      "status),\n"
+      "posterior_data.csv, posterior_grid.csv, posterior.png/.svg (1-D data), config.yaml, "
+      "meta.json.\n"
       "Example: maxinfo gp --data points.csv --x x1,x2 --y y --kernel matern52 --out runs/gp1");
   auto common = std::make_shared<CommonOptions>();
   auto data = std::make_shared<std::string>();
@@ -262,7 +289,8 @@ void add_gp_command(CLI::App& app, CommandRunner& runner) {
   auto restarts = std::make_shared<int>(-1);
   cmd->add_option("--data", *data, "CSV file with a header row (default: built-in synthetic data)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--x", *x, "Input columns, comma-separated (default: all but --y)")->delimiter(',');
+  cmd->add_option("--x", *x, "Input columns, comma-separated (default: all but --y)")
+      ->delimiter(',');
   cmd->add_option("--y", *y, "Target column (default: y)");
   cmd->add_option("--kernel", *kernel, "rbf, matern12, matern32 or matern52 (default: matern52)");
   cmd->add_option("--restarts", *restarts, "Random L-BFGS restarts (default: 5)");

@@ -13,7 +13,8 @@ int list_schedules() {
   for (const core::ScheduleInfo& s : core::list_schedules()) {
     std::cout << s.name << "\n    " << s.description << "\n";
     for (const auto& [param, def] : s.params) {
-      std::cout << "    " << param << (def.empty() ? " (required)" : " (default " + def + ")") << "\n";
+      std::cout << "    " << param << (def.empty() ? " (required)" : " (default " + def + ")")
+                << "\n";
     }
   }
   return 0;
@@ -33,7 +34,9 @@ int list_kernels() {
 void add_list_command(CLI::App& app, CommandRunner& runner) {
   auto* cmd = app.add_subcommand("list", "List what the registries hold: kernels, schedules");
   auto what = std::make_shared<std::string>();
-  cmd->add_option("what", *what, "kernels or schedules")->required()->check(CLI::IsMember({"kernels", "schedules"}));
+  cmd->add_option("what", *what, "kernels or schedules")
+      ->required()
+      ->check(CLI::IsMember({"kernels", "schedules"}));
   cmd->callback([what, &runner] {
     runner = [what] { return *what == "kernels" ? list_kernels() : list_schedules(); };
   });

@@ -23,18 +23,22 @@ std::string compact_timestamp() {
 }  // namespace
 
 void add_common_options(CLI::App& app, CommonOptions& options) {
-  app.add_option("--config", options.config_file, "YAML config file; keys override the built-in defaults")
+  app.add_option("--config", options.config_file,
+                 "YAML config file; keys override the built-in defaults")
       ->check(CLI::ExistingFile);
-  app.add_option("--set", options.sets, "Override one config key, e.g. --set gp.restarts=10 (repeatable)");
+  app.add_option("--set", options.sets,
+                 "Override one config key, e.g. --set gp.restarts=10 (repeatable)");
   app.add_option("--out", options.out, "Output folder (default: results/<command>-<UTC time>)");
   app.add_option("--seed", options.seed, "Master seed; every random stream is derived from it")
       ->each([&options](const std::string&) { options.seed_given = true; });
-  app.add_option("--threads", options.threads, "Worker threads (0 = all cores); results do not depend on it");
+  app.add_option("--threads", options.threads,
+                 "Worker threads (0 = all cores); results do not depend on it");
   app.add_flag("--force", options.force, "Overwrite a non-empty output folder");
   app.add_flag("--quiet", options.quiet, "No progress output");
 }
 
-core::Config load_config(YAML::Node defaults, const CommonOptions& options, const YAML::Node& flags) {
+core::Config load_config(YAML::Node defaults, const CommonOptions& options,
+                         const YAML::Node& flags) {
   core::Config config(std::move(defaults));
   if (!options.config_file.empty()) config.merge_file(options.config_file);
   if (flags.IsMap() && flags.size() > 0) config.merge_node(flags, "command-line flags");
@@ -52,7 +56,9 @@ core::RunFolder create_run_folder(const CommonOptions& options, const std::strin
   return folder;
 }
 
-const std::vector<std::string>& command_line() { return stored_command_line(); }
+const std::vector<std::string>& command_line() {
+  return stored_command_line();
+}
 
 void set_command_line(int argc, char** argv) {
   stored_command_line().assign(argv, argv + argc);

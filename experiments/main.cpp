@@ -10,10 +10,12 @@
 int main(int argc, char** argv) {
   using namespace maxinfo;
   experiments::set_command_line(argc, argv);
-  CLI::App app{"maxinfo: exploration by information-gain maximisation (MaxInfoRL, ICLR 2025)", "maxinfo"};
+  CLI::App app{"maxinfo: exploration by information-gain maximisation (MaxInfoRL, ICLR 2025)",
+               "maxinfo"};
   app.set_version_flag("--version", "maxinfo " + core::version() + " (" + core::git_commit() + ")");
   app.require_subcommand(1);
-  app.footer("Run 'maxinfo COMMAND --help' for a command's options. Docs: docs/ in the repository.");
+  app.footer(
+      "Run 'maxinfo COMMAND --help' for a command's options. Docs: docs/ in the repository.");
   experiments::CommandRunner runner;
   experiments::add_gp_command(app, runner);
   experiments::add_list_command(app, runner);

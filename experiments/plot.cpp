@@ -11,8 +11,10 @@ namespace {
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -30,26 +32,31 @@ std::string gnuplot_quote(const std::string& s) {
 
 void render_plot(const core::RunFolder& folder, const std::string& stem, const std::string& body) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
-    throw Error("gnuplot not found: install the Debian package gnuplot-nox (sudo bash scripts/setup.sh)");
+    throw Error(
+        "gnuplot not found: install the Debian package gnuplot-nox (sudo bash scripts/setup.sh)");
   }
   // One script, two terminals: `term` picks the output; `outfile` lets us write to a temporary
   // name and rename, so an interrupted run never leaves a half-written picture.
   const std::string script = stem + ".gp";
   const std::string text =
-      "# Regenerate with: gnuplot -e \"term='png'\" " + script + "  (or term='svg')\n"
+      "# Regenerate with: gnuplot -e \"term='png'\" " + script +
+      "  (or term='svg')\n"
       "if (!exists(\"term\")) term = 'png'\n"
-      "if (!exists(\"outfile\")) outfile = '" + stem + ".' . term\n"
+      "if (!exists(\"outfile\")) outfile = '" +
+      stem +
+      ".' . term\n"
       "if (term eq 'svg') { set terminal svg size 900,600 dynamic enhanced font 'Sans,12' } "
       "else { set terminal pngcairo size 900,600 enhanced font 'Sans,11' }\n"
-      "set output outfile\n" + body;
+      "set output outfile\n" +
+      body;
   folder.write_text(script, text);
   const std::filesystem::path log = folder.path() / (stem + ".gnuplot.log");
   for (const std::string term : {"png", "svg"}) {
     const std::string final_name = stem + "." + term;
     const std::string tmp_name = final_name + ".tmp";
-    const std::string cmd = "cd " + shell_quote(folder.path().string()) + " && gnuplot -e \"term='" + term +
-                            "'; outfile='" + tmp_name + "'\" " + shell_quote(script) + " 2> " +
-                            shell_quote(log.filename().string());
+    const std::string cmd = "cd " + shell_quote(folder.path().string()) +
+                            " && gnuplot -e \"term='" + term + "'; outfile='" + tmp_name + "'\" " +
+                            shell_quote(script) + " 2> " + shell_quote(log.filename().string());
     const int rc = std::system(cmd.c_str());
     if (rc != 0) {
       std::filesystem::remove(folder.path() / tmp_name);

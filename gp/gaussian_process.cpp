@@ -8,24 +8,27 @@
 #include "core/rng.hpp"
 
 namespace maxinfo::gp {
-namespace {
 
-void require_noise(double noise_variance) {
+void require_noise_variance(double noise_variance, const std::string& context) {
   if (!(noise_variance > 0.0) || !std::isfinite(noise_variance)) {
     std::ostringstream msg;
-    msg << "GP noise variance must be positive and finite, got " << noise_variance;
+    msg << context << ": noise variance must be positive and finite, got " << noise_variance;
     throw UsageError(msg.str());
   }
 }
 
+namespace {
+
 // A pivot this small relative to the diagonal is round-off, not information.
-bool pivot_ok(double d2, double diag) { return std::isfinite(d2) && d2 > 1e-14 * diag; }
+bool pivot_ok(double d2, double diag) {
+  return std::isfinite(d2) && d2 > 1e-14 * diag;
+}
 
 }  // namespace
 
 GaussianProcess::GaussianProcess(Kernel kernel, double noise_variance, double prior_mean)
     : kernel_(std::move(kernel)), noise_variance_(noise_variance), prior_mean_(prior_mean) {
-  require_noise(noise_variance_);
+  require_noise_variance(noise_variance_, "GP");
   if (!std::isfinite(prior_mean_)) throw UsageError("GP prior mean must be finite");
   grow(16);
 }
@@ -52,12 +55,14 @@ void GaussianProcess::grow(Eigen::Index capacity) {
   L_.swap(L);
 }
 
-void GaussianProcess::reserve(Eigen::Index n) { grow(n); }
+void GaussianProcess::reserve(Eigen::Index n) {
+  grow(n);
+}
 
 void GaussianProcess::check_point(const Eigen::Ref<const Eigen::VectorXd>& x, double y) const {
   if (x.size() != kernel_.dim()) {
-    throw UsageError("GP of dimension " + std::to_string(kernel_.dim()) + " got a point of dimension " +
-                     std::to_string(x.size()));
+    throw UsageError("GP of dimension " + std::to_string(kernel_.dim()) +
+                     " got a point of dimension " + std::to_string(x.size()));
   }
   if (!x.allFinite()) throw UsageError("GP input x contains NaN or Inf");
   if (!std::isfinite(y)) throw UsageError("GP observation y is NaN or Inf");
@@ -102,12 +107,12 @@ void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) 
 
 void GaussianProcess::fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y) {
   if (X.rows() != y.size()) {
-    throw UsageError("GP fit: " + std::to_string(X.rows()) + " inputs but " + std::to_string(y.size()) +
-                     " targets");
+    throw UsageError("GP fit: " + std::to_string(X.rows()) + " inputs but " +
+                     std::to_string(y.size()) + " targets");
   }
   if (X.cols() != kernel_.dim()) {
-    throw UsageError("GP of dimension " + std::to_string(kernel_.dim()) + " got inputs of dimension " +
-                     std::to_string(X.cols()));
+    throw UsageError("GP of dimension " + std::to_string(kernel_.dim()) +
+                     " got inputs of dimension " + std::to_string(X.cols()));
   }
   if (!X.allFinite()) throw UsageError("GP fit: inputs contain NaN or Inf");
   if (!y.allFinite()) throw UsageError("GP fit: targets contain NaN or Inf");
@@ -124,7 +129,7 @@ void GaussianProcess::set_hyperparameters(const Hyperparameters& hp) {
     throw UsageError("GP hyperparameters: kernel dimension " + std::to_string(hp.kernel.dim()) +
                      " does not match the GP's " + std::to_string(kernel_.dim()));
   }
-  require_noise(hp.noise_variance);
+  require_noise_variance(hp.noise_variance, "GP");
   kernel_ = hp.kernel;
   noise_variance_ = hp.noise_variance;
   prior_mean_ = hp.prior_mean;
@@ -213,7 +218,8 @@ Eigen::MatrixXd GaussianProcess::sample(const Eigen::MatrixXd& Xs, int num_sampl
   const double scale = std::max(S.diagonal().maxCoeff(), 1e-300);
   Eigen::MatrixXd Ls;
   for (double jitter = 0.0;; jitter = jitter == 0.0 ? 1e-12 * scale : jitter * 10.0) {
-    if (jitter > 1e-4 * scale) throw Error("GP sample: posterior covariance not positive semidefinite");
+    if (jitter > 1e-4 * scale)
+      throw Error("GP sample: posterior covariance not positive semidefinite");
     Eigen::LLT<Eigen::MatrixXd> llt(S + jitter * Eigen::MatrixXd::Identity(m, m));
     if (llt.info() == Eigen::Success) {
       Ls = llt.matrixL();

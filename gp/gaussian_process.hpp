@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <random>
+#include <string>
 
 #include "gp/kernel.hpp"
 
@@ -16,7 +17,8 @@ struct Prediction {
   Eigen::VectorXd predictive_variance;
 };
 
-/// Hyperparameters of a GP: the kernel, the observation-noise variance σ_n² and a constant prior mean.
+/// Hyperparameters of a GP: the kernel, the observation-noise variance σ_n² and a constant prior
+/// mean.
 struct Hyperparameters {
   Kernel kernel;
   double noise_variance;
@@ -24,16 +26,17 @@ struct Hyperparameters {
 };
 
 /// GP regression y = f(x) + ε, ε ~ N(0, σ_n²), f ~ GP(m, k).
-/// Keeps the lower Cholesky factor L of K + σ_n² I (+ per-point jitter, recorded) and w = L⁻¹(y − m),
-/// so that add() costs O(n²) and predict() at m points O(n² m).
-/// Memory: O(n²) for L (capacity grows by doubling) and O(n d) for the inputs.
+/// Keeps the lower Cholesky factor L of K + σ_n² I (+ per-point jitter, recorded) and w = L⁻¹(y −
+/// m), so that add() costs O(n²) and predict() at m points O(n² m). Memory: O(n²) for L (capacity
+/// grows by doubling) and O(n d) for the inputs.
 class GaussianProcess {
  public:
   /// An empty GP; throws UsageError on non-positive/non-finite noise variance.
   GaussianProcess(Kernel kernel, double noise_variance, double prior_mean = 0.0);
   explicit GaussianProcess(const Hyperparameters& hp);
 
-  /// Appends one observation in O(n²); escalates jitter 1e-10·10^k (to 1e-4) if the new pivot is not positive.
+  /// Appends one observation in O(n²); escalates jitter 1e-10·10^k (to 1e-4) if the new pivot is
+  /// not positive.
   void add(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
   /// Replaces all data with (X, y) and factorises once in O(n³).
   void fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y);
@@ -69,7 +72,8 @@ class GaussianProcess {
   Eigen::Ref<const Eigen::VectorXd> jitter() const { return jitter_.head(n_); }
   /// How many observations needed jitter so far.
   int jitter_events() const { return jitter_events_; }
-  /// Incremented whenever the factor is rebuilt (fit or new hyperparameters), so caches know to rebuild.
+  /// Incremented whenever the factor is rebuilt (fit or new hyperparameters), so caches know to
+  /// rebuild.
   std::uint64_t generation() const { return generation_; }
   /// log p(y | X, θ) of the data held.
   double log_marginal_likelihood() const;
@@ -91,6 +95,9 @@ class GaussianProcess {
   int jitter_events_ = 0;
   std::uint64_t generation_ = 0;
 };
+
+/// Throws UsageError "<context>: noise variance must be positive and finite, got V" unless 0 < V < inf.
+void require_noise_variance(double noise_variance, const std::string& context);
 
 /// Smallest and largest jitter tried on a failing pivot (1e-10·10^k, k = 0..6).
 inline constexpr double kMinJitter = 1e-10;

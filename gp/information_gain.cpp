@@ -9,20 +9,8 @@
 #include "gp/posterior_cache.hpp"
 
 namespace maxinfo::gp {
-namespace {
-
-void require_noise(double noise_variance) {
-  if (!(noise_variance > 0.0) || !std::isfinite(noise_variance)) {
-    std::ostringstream msg;
-    msg << "information gain: noise variance must be positive and finite, got " << noise_variance;
-    throw UsageError(msg.str());
-  }
-}
-
-}  // namespace
-
 double set_information_gain(const Kernel& kernel, double noise_variance, const Eigen::MatrixXd& A) {
-  require_noise(noise_variance);
+  require_noise_variance(noise_variance, "information gain");
   if (A.rows() == 0) return 0.0;
   if (!A.allFinite()) throw UsageError("information gain: points contain NaN or Inf");
   Eigen::MatrixXd M = kernel.matrix(A) / noise_variance;
@@ -34,7 +22,7 @@ double set_information_gain(const Kernel& kernel, double noise_variance, const E
 
 std::vector<double> cumulative_information_gain(const Kernel& kernel, double noise_variance,
                                                 const Eigen::MatrixXd& X) {
-  require_noise(noise_variance);
+  require_noise_variance(noise_variance, "information gain");
   GaussianProcess gp(kernel, noise_variance);
   gp.reserve(X.rows());
   std::vector<double> out;
@@ -55,8 +43,9 @@ double GreedyGain::upper_bound(std::size_t t) const {
 
 GreedyGain greedy_information_gain(const Kernel& kernel, double noise_variance,
                                    const Eigen::MatrixXd& candidates, int T) {
-  require_noise(noise_variance);
-  if (candidates.rows() == 0) throw UsageError("greedy information gain: the candidate set is empty");
+  require_noise_variance(noise_variance, "information gain");
+  if (candidates.rows() == 0)
+    throw UsageError("greedy information gain: the candidate set is empty");
   if (T < 1) throw UsageError("greedy information gain: T must be >= 1, got " + std::to_string(T));
   GaussianProcess gp(kernel, noise_variance);
   gp.reserve(T);

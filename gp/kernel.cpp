@@ -26,25 +26,34 @@ KernelType parse_kernel_type(const std::string& name) {
   if (name == "matern12") return KernelType::matern12;
   if (name == "matern32") return KernelType::matern32;
   if (name == "matern52") return KernelType::matern52;
-  throw UsageError("unknown kernel '" + name + "'; valid kernels: rbf, matern12, matern32, matern52");
+  throw UsageError("unknown kernel '" + name +
+                   "'; valid kernels: rbf, matern12, matern32, matern52");
 }
 
 std::string kernel_type_name(KernelType type) {
   switch (type) {
-    case KernelType::rbf: return "rbf";
-    case KernelType::matern12: return "matern12";
-    case KernelType::matern32: return "matern32";
-    case KernelType::matern52: return "matern52";
+    case KernelType::rbf:
+      return "rbf";
+    case KernelType::matern12:
+      return "matern12";
+    case KernelType::matern32:
+      return "matern32";
+    case KernelType::matern52:
+      return "matern52";
   }
   return "unknown";
 }
 
-std::vector<std::string> kernel_type_names() { return {"rbf", "matern12", "matern32", "matern52"}; }
+std::vector<std::string> kernel_type_names() {
+  return {"rbf", "matern12", "matern32", "matern52"};
+}
 
 Kernel::Kernel(KernelType type, Eigen::VectorXd lengthscales, double outputscale)
     : type_(type), lengthscales_(std::move(lengthscales)), outputscale_(outputscale) {
-  if (lengthscales_.size() == 0) throw UsageError("kernel needs at least one lengthscale (dimension >= 1)");
-  for (Eigen::Index k = 0; k < lengthscales_.size(); ++k) require_positive("lengthscale", lengthscales_[k]);
+  if (lengthscales_.size() == 0)
+    throw UsageError("kernel needs at least one lengthscale (dimension >= 1)");
+  for (Eigen::Index k = 0; k < lengthscales_.size(); ++k)
+    require_positive("lengthscale", lengthscales_[k]);
   require_positive("outputscale", outputscale_);
   inv_lengthscales_ = lengthscales_.cwiseInverse();
 }
@@ -74,8 +83,10 @@ void Kernel::set_log_params(const Eigen::VectorXd& log_params) {
 
 double Kernel::shape(double r2) const {
   switch (type_) {
-    case KernelType::rbf: return std::exp(-0.5 * r2);
-    case KernelType::matern12: return std::exp(-std::sqrt(r2));
+    case KernelType::rbf:
+      return std::exp(-0.5 * r2);
+    case KernelType::matern12:
+      return std::exp(-std::sqrt(r2));
     case KernelType::matern32: {
       const double a = kSqrt3 * std::sqrt(r2);
       return (1.0 + a) * std::exp(-a);
@@ -90,13 +101,15 @@ double Kernel::shape(double r2) const {
 
 double Kernel::lengthscale_factor(double r2) const {
   switch (type_) {
-    case KernelType::rbf: return std::exp(-0.5 * r2);
+    case KernelType::rbf:
+      return std::exp(-0.5 * r2);
     case KernelType::matern12: {
       if (r2 <= 0.0) return 0.0;  // every (Δ_k/ℓ_k)² is 0 there, so the product is 0
       const double r = std::sqrt(r2);
       return std::exp(-r) / r;
     }
-    case KernelType::matern32: return 3.0 * std::exp(-kSqrt3 * std::sqrt(r2));
+    case KernelType::matern32:
+      return 3.0 * std::exp(-kSqrt3 * std::sqrt(r2));
     case KernelType::matern52: {
       const double a = kSqrt5 * std::sqrt(r2);
       return (5.0 / 3.0) * (1.0 + a) * std::exp(-a);
@@ -117,8 +130,9 @@ double Kernel::operator()(const Eigen::Ref<const Eigen::VectorXd>& x,
 
 Eigen::MatrixXd Kernel::matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const {
   if (A.cols() != dim() || B.cols() != dim()) {
-    throw UsageError("kernel of dimension " + std::to_string(dim()) + " got point sets of dimension " +
-                     std::to_string(A.cols()) + " and " + std::to_string(B.cols()));
+    throw UsageError("kernel of dimension " + std::to_string(dim()) +
+                     " got point sets of dimension " + std::to_string(A.cols()) + " and " +
+                     std::to_string(B.cols()));
   }
   // Scaled, transposed copies so that each point's coordinates are contiguous.
   const Eigen::MatrixXd As = (A * inv_lengthscales_.asDiagonal()).transpose();
@@ -155,7 +169,8 @@ void Kernel::column(const Eigen::MatrixXd& A, const Eigen::Ref<const Eigen::Vect
                     Eigen::Ref<Eigen::VectorXd> out) const {
   if (A.cols() != dim() || x.size() != dim() || out.size() != A.rows()) {
     throw UsageError("kernel column: dimension mismatch (kernel " + std::to_string(dim()) +
-                     ", points " + std::to_string(A.cols()) + ", x " + std::to_string(x.size()) + ")");
+                     ", points " + std::to_string(A.cols()) + ", x " + std::to_string(x.size()) +
+                     ")");
   }
   const Eigen::Index n = A.rows();
   const int d = dim();

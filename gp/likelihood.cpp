@@ -45,8 +45,8 @@ double log_marginal_likelihood(const Hyperparameters& hp, const Eigen::MatrixXd&
   const Eigen::VectorXd r = y.array() - hp.prior_mean;
   const Eigen::VectorXd alpha = llt.solve(r);
   const double logdet = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
-  const double value =
-      -0.5 * r.dot(alpha) - 0.5 * logdet - 0.5 * static_cast<double>(n) * std::log(2.0 * std::numbers::pi);
+  const double value = -0.5 * r.dot(alpha) - 0.5 * logdet -
+                       0.5 * static_cast<double>(n) * std::log(2.0 * std::numbers::pi);
   if (grad != nullptr) {
     // W = ααᵀ − K_y⁻¹; ∂/∂θ_j = ½ Σ W ∘ ∂K_y/∂θ_j.
     Eigen::MatrixXd W = llt.solve(Eigen::MatrixXd::Identity(n, n));
@@ -64,7 +64,8 @@ namespace {
 void check_bound(const char* name, double lo, double hi) {
   if (!(lo > 0.0) || !(hi > lo) || !std::isfinite(hi)) {
     std::ostringstream msg;
-    msg << "fit bounds '" << name << "': need 0 < min < max < inf, got [" << lo << ", " << hi << "]";
+    msg << "fit bounds '" << name << "': need 0 < min < max < inf, got [" << lo << ", " << hi
+        << "]";
     throw UsageError(msg.str());
   }
 }
@@ -76,14 +77,15 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
   if (X.rows() < 2) throw UsageError("fitting hyperparameters needs at least 2 observations");
   if (X.rows() != y.size()) throw UsageError("fit: X and y sizes differ");
   if (X.cols() != initial.kernel.dim()) {
-    throw UsageError("fit: inputs of dimension " + std::to_string(X.cols()) + ", kernel dimension " +
-                     std::to_string(initial.kernel.dim()));
+    throw UsageError("fit: inputs of dimension " + std::to_string(X.cols()) +
+                     ", kernel dimension " + std::to_string(initial.kernel.dim()));
   }
   if (!X.allFinite() || !y.allFinite()) throw UsageError("fit: data contain NaN or Inf");
   check_bound("lengthscale", options.lengthscale_min, options.lengthscale_max);
   check_bound("outputscale", options.outputscale_min, options.outputscale_max);
   check_bound("noise", options.noise_min, options.noise_max);
-  if (options.restarts < 0) throw UsageError("fit restarts must be >= 0, got " + std::to_string(options.restarts));
+  if (options.restarts < 0)
+    throw UsageError("fit restarts must be >= 0, got " + std::to_string(options.restarts));
 
   const int d = initial.kernel.dim();
   const int p = d + 2;
@@ -106,8 +108,8 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
   // Minimise −log p; a non-PD point gets a large finite value so L-BFGS backs off.
   const Objective objective = [&](const Eigen::VectorXd& z, Eigen::VectorXd* g) {
     Eigen::VectorXd full_grad;
-    const double lml =
-        log_marginal_likelihood(unpack_log_params(initial, full_theta(z)), X, y, g ? &full_grad : nullptr);
+    const double lml = log_marginal_likelihood(unpack_log_params(initial, full_theta(z)), X, y,
+                                               g ? &full_grad : nullptr);
     if (!std::isfinite(lml)) {
       if (g) g->setZero(z.size());
       return 1e300;
@@ -116,7 +118,8 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
     return -lml;
   };
 
-  // Starting points: the given hyperparameters (clipped into the box), then data-scaled random ones.
+  // Starting points: the given hyperparameters (clipped into the box), then data-scaled random
+  // ones.
   const Eigen::VectorXd range = (X.colwise().maxCoeff() - X.colwise().minCoeff()).transpose();
   const double var_y = std::max((y.array() - y.mean()).square().mean(), 1e-12);
   core::Rng rng = core::make_rng(options.seed, {0x6669747374617274ULL});
@@ -142,8 +145,8 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
   for (const Eigen::VectorXd& t0 : starts) {
     FitStart start;
     start.theta0 = t0;
-    const OptimizerResult r =
-        minimize(Algorithm::lbfgs, objective, t0.head(free), lower.head(free), upper.head(free), options.optimizer);
+    const OptimizerResult r = minimize(Algorithm::lbfgs, objective, t0.head(free), lower.head(free),
+                                       upper.head(free), options.optimizer);
     start.theta = full_theta(r.x);
     start.evaluations = r.evaluations;
     start.status = r.status;
@@ -156,13 +159,15 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
     }
     result.starts.push_back(std::move(start));
     if (options.on_start_done) {
-      options.on_start_done(static_cast<int>(result.starts.size()), static_cast<int>(starts.size()));
+      options.on_start_done(static_cast<int>(result.starts.size()),
+                            static_cast<int>(starts.size()));
     }
   }
   if (result.best_start < 0) {
     std::ostringstream msg;
     msg << "hyperparameter fit failed: no L-BFGS start succeeded (";
-    for (std::size_t i = 0; i < result.starts.size(); ++i) msg << (i ? "; " : "") << "start " << i << ": " << result.starts[i].status;
+    for (std::size_t i = 0; i < result.starts.size(); ++i)
+      msg << (i ? "; " : "") << "start " << i << ": " << result.starts[i].status;
     msg << ")";
     throw Error(msg.str());
   }

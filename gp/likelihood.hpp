@@ -18,8 +18,8 @@ Eigen::VectorXd pack_log_params(const Hyperparameters& hp);
 Hyperparameters unpack_log_params(const Hyperparameters& like, const Eigen::VectorXd& theta);
 
 /// log p(y | X, θ) = −½ (y−m)ᵀ K_y⁻¹ (y−m) − ½ log|K_y| − n/2 log 2π, K_y = K + σ_n² I.
-/// When grad is not null it receives ∂/∂θ = ½ tr((ααᵀ − K_y⁻¹) ∂K_y/∂θ) in the pack_log_params order.
-/// Returns −inf if K_y is not positive definite at θ.
+/// When grad is not null it receives ∂/∂θ = ½ tr((ααᵀ − K_y⁻¹) ∂K_y/∂θ) in the pack_log_params
+/// order. Returns −inf if K_y is not positive definite at θ.
 double log_marginal_likelihood(const Hyperparameters& hp, const Eigen::MatrixXd& X,
                                const Eigen::VectorXd& y, Eigen::VectorXd* grad = nullptr);
 
@@ -28,9 +28,9 @@ struct FitOptions {
   double lengthscale_min = 1e-3, lengthscale_max = 1e3;
   double outputscale_min = 1e-4, outputscale_max = 1e4;
   double noise_min = 1e-8, noise_max = 1e4;
-  bool fit_noise = true;           // false keeps σ_n² fixed at its starting value
-  int restarts = 5;                // random starts in addition to the given hyperparameters
-  std::uint64_t seed = 0;          // for the random starts
+  bool fit_noise = true;   // false keeps σ_n² fixed at its starting value
+  int restarts = 5;        // random starts in addition to the given hyperparameters
+  std::uint64_t seed = 0;  // for the random starts
   OptimizerOptions optimizer{200, 1e-9};
   std::function<void(int done, int total)> on_start_done;  // progress hook, called after each start
 };

@@ -37,18 +37,30 @@ double trampoline(unsigned n, const double* x, double* grad, void* data) {
 
 std::string describe(nlopt::result r) {
   switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "stopval reached";
-    case nlopt::FTOL_REACHED: return "ftol reached";
-    case nlopt::XTOL_REACHED: return "xtol reached";
-    case nlopt::MAXEVAL_REACHED: return "maxeval reached";
-    case nlopt::MAXTIME_REACHED: return "maxtime reached";
-    case nlopt::FAILURE: return "failure";
-    case nlopt::INVALID_ARGS: return "invalid arguments";
-    case nlopt::OUT_OF_MEMORY: return "out of memory";
-    case nlopt::ROUNDOFF_LIMITED: return "roundoff limited";
-    case nlopt::FORCED_STOP: return "forced stop";
-    default: return "nlopt code " + std::to_string(static_cast<int>(r));
+    case nlopt::SUCCESS:
+      return "success";
+    case nlopt::STOPVAL_REACHED:
+      return "stopval reached";
+    case nlopt::FTOL_REACHED:
+      return "ftol reached";
+    case nlopt::XTOL_REACHED:
+      return "xtol reached";
+    case nlopt::MAXEVAL_REACHED:
+      return "maxeval reached";
+    case nlopt::MAXTIME_REACHED:
+      return "maxtime reached";
+    case nlopt::FAILURE:
+      return "failure";
+    case nlopt::INVALID_ARGS:
+      return "invalid arguments";
+    case nlopt::OUT_OF_MEMORY:
+      return "out of memory";
+    case nlopt::ROUNDOFF_LIMITED:
+      return "roundoff limited";
+    case nlopt::FORCED_STOP:
+      return "forced stop";
+    default:
+      return "nlopt code " + std::to_string(static_cast<int>(r));
   }
 }
 
@@ -64,8 +76,9 @@ OptimizerResult minimize(Algorithm algorithm, const Objective& f, const Eigen::V
   for (unsigned i = 0; i < n; ++i) {
     if (!(lower[i] < upper[i]) || !(x0[i] >= lower[i] && x0[i] <= upper[i])) {
       std::ostringstream msg;
-      msg << "optimizer: coordinate " << i << " needs lower < upper and x0 inside, got lower=" << lower[i]
-          << " x0=" << x0[i] << " upper=" << upper[i];
+      msg << "optimizer: coordinate " << i
+          << " needs lower < upper and x0 inside, got lower=" << lower[i] << " x0=" << x0[i]
+          << " upper=" << upper[i];
       throw UsageError(msg.str());
     }
   }

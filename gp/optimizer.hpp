@@ -24,13 +24,14 @@ struct OptimizerResult {
   Eigen::VectorXd x;
   double value = 0.0;
   int evaluations = 0;
-  int nlopt_code = 0;   // the nlopt_result value (negative = failure)
-  std::string status;   // e.g. "success", "ftol reached", "roundoff limited", "failure: ..."
+  int nlopt_code = 0;  // the nlopt_result value (negative = failure)
+  std::string status;  // e.g. "success", "ftol reached", "roundoff limited", "failure: ..."
   bool ok() const { return nlopt_code > 0 || status == "roundoff limited"; }
 };
 
-/// Minimises f over the box [lower, upper] from x0 (clipped into the box is NOT done: x0 must lie inside).
-/// Throws UsageError on inconsistent sizes or bounds; an NLopt failure is returned in the status.
+/// Minimises f over the box [lower, upper] from x0 (clipped into the box is NOT done: x0 must lie
+/// inside). Throws UsageError on inconsistent sizes or bounds; an NLopt failure is returned in the
+/// status.
 OptimizerResult minimize(Algorithm algorithm, const Objective& f, const Eigen::VectorXd& x0,
                          const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                          const OptimizerOptions& options = {});

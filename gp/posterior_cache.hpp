@@ -15,7 +15,8 @@ namespace maxinfo::gp {
 /// A change of hyperparameters (GP generation) triggers a full O(n²K) rebuild.
 class PosteriorCache {
  public:
-  /// A cache over the rows of arms (K × d); throws UsageError on an empty set or a dimension mismatch.
+  /// A cache over the rows of arms (K × d); throws UsageError on an empty set or a dimension
+  /// mismatch.
   PosteriorCache(const GaussianProcess& gp, Eigen::MatrixXd arms);
 
   /// Brings μ and σ² up to date with the GP (appends new observations, or rebuilds after a refit).
@@ -31,7 +32,7 @@ class PosteriorCache {
   const Eigen::VectorXd& latent_variance() const { return var_; }
   /// Observations folded in so far.
   Eigen::Index size() const { return n_; }
-  /// Bytes of V read and written by the most recent single-observation update (for benchmarks).
+  /// About the bytes one update streams: V read (K·n doubles), its new column, μ and σ² (benchmarks).
   std::size_t bytes_per_update() const;
 
  private:

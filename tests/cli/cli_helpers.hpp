@@ -34,13 +34,16 @@ inline CommandOutput run_maxinfo(const std::string& args) {
 class TempDir {
  public:
   explicit TempDir(const std::string& name)
-      : path_(std::filesystem::temp_directory_path() / ("maxinfo-test-" + name + "-" + std::to_string(::getpid()))) {
+      : path_(std::filesystem::temp_directory_path() /
+              ("maxinfo-test-" + name + "-" + std::to_string(::getpid()))) {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
   ~TempDir() { std::filesystem::remove_all(path_); }
   const std::filesystem::path& path() const { return path_; }
-  std::string str(const std::string& child = "") const { return (child.empty() ? path_ : path_ / child).string(); }
+  std::string str(const std::string& child = "") const {
+    return (child.empty() ? path_ : path_ / child).string();
+  }
 
  private:
   std::filesystem::path path_;

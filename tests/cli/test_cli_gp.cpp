@@ -15,15 +15,17 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
+nlohmann::json read_json(const fs::path& p) {
+  return nlohmann::json::parse(read_file(p));
+}
 
 TEST(CliGp, BuiltInDataFitsAndWritesEverything) {
   TempDir dir("gp-builtin");
   const CommandOutput r = run_maxinfo("gp --quiet --out " + dir.str("run"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("log marginal likelihood"));
-  for (const char* f : {"summary.json", "posterior_data.csv", "posterior_grid.csv", "posterior.png", "posterior.svg",
-                        "posterior.gp", "config.yaml", "meta.json", "data.csv"}) {
+  for (const char* f : {"summary.json", "posterior_data.csv", "posterior_grid.csv", "posterior.png",
+                        "posterior.svg", "posterior.gp", "config.yaml", "meta.json", "data.csv"}) {
     EXPECT_TRUE(fs::exists(dir.path() / "run" / f)) << f;
   }
   for (const auto& e : fs::directory_iterator(dir.path() / "run")) {
@@ -70,14 +72,15 @@ TEST(CliGp, UserCsvInTwoDimensions) {
       f << a << "," << b << ",99," << std::sin(3 * a) + b << "\n";
     }
   }
-  const CommandOutput r = run_maxinfo("gp --quiet --data " + dir.str("points.csv") +
-                                      " --x x1,x2 --y target --kernel rbf --restarts 2 --out " + dir.str("run"));
+  const CommandOutput r =
+      run_maxinfo("gp --quiet --data " + dir.str("points.csv") +
+                  " --x x1,x2 --y target --kernel rbf --restarts 2 --out " + dir.str("run"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json s = read_json(dir.path() / "run/summary.json");
   EXPECT_EQ(s["lengthscales"].size(), 2u);
   EXPECT_EQ(s["kernel"], "rbf");
   EXPECT_EQ(s["inputs"], (std::vector<std::string>{"x1", "x2"}));
-  EXPECT_LT(static_cast<double>(s["rmse_at_data"]), 0.05);  // noise-free smooth data
+  EXPECT_LT(static_cast<double>(s["rmse_at_data"]), 0.05);     // noise-free smooth data
   EXPECT_FALSE(fs::exists(dir.path() / "run/posterior.png"));  // the band plot is for 1-D data
   const core::CsvTable grid = core::read_csv(dir.path() / "run/posterior_grid.csv");
   EXPECT_EQ(grid.rows.size(), 2500u);  // 50 × 50

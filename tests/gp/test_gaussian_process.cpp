@@ -49,7 +49,8 @@ TEST(GaussianProcess, PosteriorEqualsDenseSolve) {
       dense_posterior(k, noise, 0.3, X, y, Xs, mean, var);
       EXPECT_LT((p.mean - mean).cwiseAbs().maxCoeff(), 1e-10) << name;
       EXPECT_LT((p.latent_variance - var.cwiseMax(0.0)).cwiseAbs().maxCoeff(), 1e-10) << name;
-      EXPECT_LT((p.predictive_variance - p.latent_variance).array().abs().maxCoeff() - noise, 1e-15);
+      EXPECT_LT((p.predictive_variance - p.latent_variance).array().abs().maxCoeff() - noise,
+                1e-15);
       const Eigen::MatrixXd S = gp.posterior_covariance(Xs);
       EXPECT_LT((S.diagonal() - var).cwiseAbs().maxCoeff(), 1e-10) << name;
     }
@@ -63,7 +64,8 @@ TEST(GaussianProcess, SequentialAddsEqualBatchFitForGpAndCache) {
   const int n = 500;
   const Eigen::MatrixXd X = testing::uniform_points(n, 2, rng);
   Eigen::VectorXd y(n);
-  for (int i = 0; i < n; ++i) y[i] = std::sin(6 * X(i, 0)) + X(i, 1) + 0.1 * core::standard_normal(rng);
+  for (int i = 0; i < n; ++i)
+    y[i] = std::sin(6 * X(i, 0)) + X(i, 1) + 0.1 * core::standard_normal(rng);
   const Eigen::MatrixXd arms = testing::uniform_points(300, 2, rng);
 
   GaussianProcess seq(k, noise);
@@ -133,7 +135,8 @@ TEST(GaussianProcess, JointSamplesHaveThePosteriorCovariance) {
   const Eigen::MatrixXd C = (F.colwise() - mean) * (F.colwise() - mean).transpose() / (N - 1);
   const Eigen::MatrixXd S = gp.posterior_covariance(Xs);
   const Prediction p = gp.predict(Xs);
-  // Monte Carlo: the standard error of a covariance entry is at most sqrt(2/N)·max σ² ≈ 0.007·max σ².
+  // Monte Carlo: the standard error of a covariance entry is at most sqrt(2/N)·max σ² ≈ 0.007·max
+  // σ².
   const double tol = 5.0 * std::sqrt(2.0 / N) * S.diagonal().maxCoeff();
   EXPECT_LT((C - S).cwiseAbs().maxCoeff(), tol);
   EXPECT_LT((mean - p.mean).cwiseAbs().maxCoeff(), 5.0 * std::sqrt(S.diagonal().maxCoeff() / N));
@@ -164,7 +167,8 @@ TEST(GaussianProcess, BadInputsNameTheProblem) {
   GaussianProcess gp(Kernel::isotropic(KernelType::rbf, 2, 0.5, 1.0), 0.1);
   Eigen::VectorXd x(2);
   x << std::nan(""), 0.0;
-  EXPECT_THAT([&] { gp.add(x, 1.0); }, ::testing::ThrowsMessage<UsageError>(HasSubstr("NaN or Inf")));
+  EXPECT_THAT([&] { gp.add(x, 1.0); },
+              ::testing::ThrowsMessage<UsageError>(HasSubstr("NaN or Inf")));
   EXPECT_THAT([&] { gp.add(Eigen::VectorXd::Zero(3), 1.0); },
               ::testing::ThrowsMessage<UsageError>(HasSubstr("dimension 3")));
   EXPECT_THAT([&] { gp.add(Eigen::VectorXd::Zero(2), INFINITY); },

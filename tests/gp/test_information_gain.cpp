@@ -18,7 +18,8 @@ TEST(InformationGain, OnePointClosedForm) {
   EXPECT_NEAR(core::gaussian_information_gain(0.0, 0.5), 0.0, 1e-15);
   // A single point's set gain is the one-point gain at the prior variance.
   const Kernel k = Kernel::isotropic(KernelType::rbf, 2, 0.5, 2.0);
-  EXPECT_NEAR(set_information_gain(k, 0.5, Eigen::MatrixXd::Zero(1, 2)), 0.5 * std::log(5.0), 1e-14);
+  EXPECT_NEAR(set_information_gain(k, 0.5, Eigen::MatrixXd::Zero(1, 2)), 0.5 * std::log(5.0),
+              1e-14);
 }
 
 TEST(InformationGain, ChainRuleEqualsLogDet) {
@@ -49,7 +50,8 @@ TEST(InformationGain, GreedySetBoundsEveryRandomSet) {
   // Any T-subset's gain is at most γ_T ≤ G_T / (1 − 1/e); the greedy set beats random sets.
   for (int trial = 0; trial < 20; ++trial) {
     Eigen::MatrixXd A(T, 2);
-    for (int t = 0; t < T; ++t) A.row(t) = cand.row(static_cast<Eigen::Index>(core::uniform_index(rng, 400)));
+    for (int t = 0; t < T; ++t)
+      A.row(t) = cand.row(static_cast<Eigen::Index>(core::uniform_index(rng, 400)));
     const double gain = set_information_gain(k, 0.01, A);
     EXPECT_LE(gain, g.upper_bound(T));
     EXPECT_LE(gain, g.lower_bound(T) + 1e-9);

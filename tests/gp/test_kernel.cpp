@@ -24,7 +24,8 @@ TEST(Kernel, ClosedFormsAtUnitScaledDistance) {
   EXPECT_NEAR(Kernel(KernelType::matern32, ls, s2)(x, y),
               s2 * (1 + std::sqrt(3.0) * r) * std::exp(-std::sqrt(3.0) * r), 1e-14);
   EXPECT_NEAR(Kernel(KernelType::matern52, ls, s2)(x, y),
-              s2 * (1 + std::sqrt(5.0) * r + 5.0 * r * r / 3.0) * std::exp(-std::sqrt(5.0) * r), 1e-14);
+              s2 * (1 + std::sqrt(5.0) * r + 5.0 * r * r / 3.0) * std::exp(-std::sqrt(5.0) * r),
+              1e-14);
 }
 
 TEST(Kernel, ArdScalesEachDimension) {
@@ -33,7 +34,7 @@ TEST(Kernel, ArdScalesEachDimension) {
   const Kernel k(KernelType::rbf, ls, 1.0);
   Eigen::VectorXd a(2), b(2), c(2);
   a << 0.0, 0.0;
-  b << 0.1, 0.0;  // one lengthscale along the short axis
+  b << 0.1, 0.0;   // one lengthscale along the short axis
   c << 0.0, 10.0;  // one lengthscale along the long axis
   EXPECT_NEAR(k(a, b), k(a, c), 1e-14);
   EXPECT_NEAR(k(a, b), std::exp(-0.5), 1e-14);

@@ -36,7 +36,8 @@ TEST(Likelihood, GradientMatchesCentralFiniteDifferencesForEveryKernel) {
     for (int trial = 0; trial < 5; ++trial) {
       const Eigen::MatrixXd X = testing::uniform_points(30, 2, rng);
       Eigen::VectorXd y(30);
-      for (int i = 0; i < 30; ++i) y[i] = std::sin(5 * X(i, 0)) * X(i, 1) + 0.1 * core::standard_normal(rng);
+      for (int i = 0; i < 30; ++i)
+        y[i] = std::sin(5 * X(i, 0)) * X(i, 1) + 0.1 * core::standard_normal(rng);
       Eigen::VectorXd ls(2);
       ls << 0.1 + core::uniform01(rng), 0.1 + core::uniform01(rng);
       const Hyperparameters hp{Kernel(parse_kernel_type(name), ls, 0.3 + core::uniform01(rng)),

@@ -18,7 +18,8 @@ const Objective kQuadratic = [](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
 
 TEST(Optimizer, LbfgsAndDirectFindABoxedMinimum) {
   const Eigen::VectorXd lo = Eigen::Vector2d(-1, -1), hi = Eigen::Vector2d(1, 1);
-  const OptimizerResult a = minimize(Algorithm::lbfgs, kQuadratic, Eigen::Vector2d(0.9, 0.9), lo, hi);
+  const OptimizerResult a =
+      minimize(Algorithm::lbfgs, kQuadratic, Eigen::Vector2d(0.9, 0.9), lo, hi);
   EXPECT_TRUE(a.ok()) << a.status;
   EXPECT_NEAR(a.x[0], 0.3, 1e-6);
   EXPECT_NEAR(a.x[1], -0.7, 1e-6);
@@ -26,7 +27,8 @@ TEST(Optimizer, LbfgsAndDirectFindABoxedMinimum) {
   OptimizerOptions opts;
   opts.max_evaluations = 2000;
   opts.relative_tolerance = 1e-6;
-  const OptimizerResult b = minimize(Algorithm::direct_l, kQuadratic, Eigen::Vector2d(0, 0), lo, hi, opts);
+  const OptimizerResult b =
+      minimize(Algorithm::direct_l, kQuadratic, Eigen::Vector2d(0, 0), lo, hi, opts);
   EXPECT_TRUE(b.ok()) << b.status;
   EXPECT_NEAR(b.x[0], 0.3, 1e-2);
   EXPECT_NEAR(b.x[1], -0.7, 1e-2);
@@ -44,9 +46,12 @@ TEST(Optimizer, ObjectiveFailuresSurfaceInTheStatus) {
                                      Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, 1));
   EXPECT_FALSE(r.ok());
   EXPECT_THAT(r.status, HasSubstr("likelihood exploded"));
-  EXPECT_THAT([] { minimize(Algorithm::lbfgs, kQuadratic, Eigen::Vector2d(2, 0), Eigen::Vector2d(-1, -1),
-                            Eigen::Vector2d(1, 1)); },
-              ::testing::ThrowsMessage<UsageError>(HasSubstr("x0 inside")));
+  EXPECT_THAT(
+      [] {
+        minimize(Algorithm::lbfgs, kQuadratic, Eigen::Vector2d(2, 0), Eigen::Vector2d(-1, -1),
+                 Eigen::Vector2d(1, 1));
+      },
+      ::testing::ThrowsMessage<UsageError>(HasSubstr("x0 inside")));
 }
 
 }  // namespace
