@@ -171,6 +171,27 @@ std::string posterior_plot_body(const Dataset& d, const std::string& kernel_text
   return s.str();
 }
 
+// Two heat maps side by side: the posterior mean and the latent sd, with the data on top.
+std::string posterior_map_body(const Dataset& d, const std::string& kernel_text) {
+  std::ostringstream s;
+  const std::string points =
+      "'posterior_data.csv' skip 1 using 1:2:(0) with points pointtype 7 pointsize 0.5 "
+      "linecolor rgb '#e74c3c' title 'data'";
+  s << "set datafile separator ','\n"
+    << "set multiplot layout 1,2 title " << gnuplot_quote("GP posterior: " + kernel_text)
+    << " noenhanced\n"
+    << "set view map\nset size ratio -1\nset autoscale fix\nset key bottom right opaque\n"
+    << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
+    << "set xlabel " << gnuplot_quote(d.x_names[0]) << " noenhanced\n"
+    << "set ylabel " << gnuplot_quote(d.x_names[1]) << " noenhanced\n"
+    << "set title 'posterior mean of " << d.y_name << "' noenhanced\n"
+    << "splot 'posterior_grid.csv' skip 1 using 1:2:3 with image notitle, " << points << "\n"
+    << "set title 'posterior sd (latent)'\n"
+    << "splot 'posterior_grid.csv' skip 1 using 1:2:4 with image notitle, " << points << "\n"
+    << "unset multiplot\n";
+  return s.str();
+}
+
 int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
   const core::Config cfg = load_config(gp_defaults(), opts, flags);
 
@@ -252,6 +273,8 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
   folder.write_text("summary.json", summary.dump(2) + "\n");
 
   if (data.X.cols() == 1) render_plot(folder, "posterior", posterior_plot_body(data, k.describe()));
+  if (data.X.cols() == 2)
+    render_plot(folder, "posterior", posterior_map_body(data, k.describe()), 1200, 540);
   folder.write_meta(
       {{"command", "gp"}, {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}}, {"threads", 1}});
 
@@ -272,14 +295,13 @@ void add_gp_command(CLI::App& app, CommandRunner& runner) {
   auto* cmd = app.add_subcommand(
       "gp", "Fit GP hyperparameters to a CSV; write the posterior, summary.json and a plot");
   cmd->footer(
-      "Without --data it runs on a built-in synthetic 1-D data set (config keys: see --help of\n"
-      "the keys below; --set KEY=VALUE overrides any, e.g. --set synthetic.n=200).\n"
-      "Keys: seed data x y kernel fit_noise noise_init restarts max_evaluations grid_points\n"
-      "      synthetic.n synthetic.noise_sd\n"
-      "Writes: summary.json (hyperparameters, log marginal likelihood, each L-BFGS start's "
-      "status),\n"
-      "posterior_data.csv, posterior_grid.csv, posterior.png/.svg (1-D data), config.yaml, "
-      "meta.json.\n"
+      "Without --data it runs on a built-in synthetic 1-D data set.\n"
+      "Config keys (--config FILE.yaml, or --set KEY=VALUE, e.g. --set synthetic.n=200):\n"
+      "  seed data x y kernel fit_noise noise_init restarts max_evaluations grid_points\n"
+      "  synthetic.n synthetic.noise_sd      (docs/gp.md explains each)\n"
+      "Writes: summary.json (hyperparameters, log marginal likelihood, each L-BFGS start's\n"
+      "status), posterior_data.csv, posterior_grid.csv, posterior.png/.svg (the mean ± 2σ band\n"
+      "for 1-D data, mean and sd maps for 2-D data), config.yaml, meta.json.\n"
       "Example: maxinfo gp --data points.csv --x x1,x2 --y y --kernel matern52 --out runs/gp1");
   auto common = std::make_shared<CommonOptions>();
   auto data = std::make_shared<std::string>();
@@ -294,7 +316,7 @@ void add_gp_command(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--y", *y, "Target column (default: y)");
   cmd->add_option("--kernel", *kernel, "rbf, matern12, matern32 or matern52 (default: matern52)");
   cmd->add_option("--restarts", *restarts, "Random L-BFGS restarts (default: 5)");
-  add_common_options(*cmd, *common);
+  add_common_options(*cmd, *common, /*with_threads=*/false);
   cmd->callback([=, &runner] {
     YAML::Node flags(YAML::NodeType::Map);
     if (!data->empty()) flags["data"] = *data;

@@ -22,17 +22,18 @@ std::string compact_timestamp() {
 
 }  // namespace
 
-void add_common_options(CLI::App& app, CommonOptions& options) {
+void add_common_options(CLI::App& app, CommonOptions& options, bool with_threads) {
   app.add_option("--config", options.config_file,
                  "YAML config file; keys override the built-in defaults")
       ->check(CLI::ExistingFile);
-  app.add_option("--set", options.sets,
-                 "Override one config key, e.g. --set gp.restarts=10 (repeatable)");
+  app.add_option("--set", options.sets, "Override one config key, e.g. --set seed=3 (repeatable)");
   app.add_option("--out", options.out, "Output folder (default: results/<command>-<UTC time>)");
   app.add_option("--seed", options.seed, "Master seed; every random stream is derived from it")
       ->each([&options](const std::string&) { options.seed_given = true; });
-  app.add_option("--threads", options.threads,
-                 "Worker threads (0 = all cores); results do not depend on it");
+  if (with_threads) {
+    app.add_option("--threads", options.threads,
+                   "Worker threads (0 = all cores); results do not depend on it");
+  }
   app.add_flag("--force", options.force, "Overwrite a non-empty output folder");
   app.add_flag("--quiet", options.quiet, "No progress output");
 }

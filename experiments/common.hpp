@@ -24,8 +24,9 @@ struct CommonOptions {
   bool quiet = false;
 };
 
-/// Adds --config, --set, --out, --seed, --threads, --force and --quiet to a subcommand.
-void add_common_options(CLI::App& app, CommonOptions& options);
+/// Adds --config, --set, --out, --seed, --force, --quiet and (where work runs in parallel)
+/// --threads.
+void add_common_options(CLI::App& app, CommonOptions& options, bool with_threads = true);
 
 /// Defaults → --config file → the subcommand's own flags → --set → --seed; unknown keys are errors.
 core::Config load_config(YAML::Node defaults, const CommonOptions& options,

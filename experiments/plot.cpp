@@ -30,7 +30,8 @@ std::string gnuplot_quote(const std::string& s) {
   return out + "\"";
 }
 
-void render_plot(const core::RunFolder& folder, const std::string& stem, const std::string& body) {
+void render_plot(const core::RunFolder& folder, const std::string& stem, const std::string& body,
+                 int width, int height) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
     throw Error(
         "gnuplot not found: install the Debian package gnuplot-nox (sudo bash scripts/setup.sh)");
@@ -38,17 +39,21 @@ void render_plot(const core::RunFolder& folder, const std::string& stem, const s
   // One script, two terminals: `term` picks the output; `outfile` lets us write to a temporary
   // name and rename, so an interrupted run never leaves a half-written picture.
   const std::string script = stem + ".gp";
-  const std::string text =
-      "# Regenerate with: gnuplot -e \"term='png'\" " + script +
-      "  (or term='svg')\n"
-      "if (!exists(\"term\")) term = 'png'\n"
-      "if (!exists(\"outfile\")) outfile = '" +
-      stem +
-      ".' . term\n"
-      "if (term eq 'svg') { set terminal svg size 900,600 dynamic enhanced font 'Sans,12' } "
-      "else { set terminal pngcairo size 900,600 enhanced font 'Sans,11' }\n"
-      "set output outfile\n" +
-      body;
+  const std::string size = std::to_string(width) + "," + std::to_string(height);
+  const std::string text = "# Regenerate with: gnuplot -e \"term='png'\" " + script +
+                           "  (or term='svg')\n"
+                           "if (!exists(\"term\")) term = 'png'\n"
+                           "if (!exists(\"outfile\")) outfile = '" +
+                           stem +
+                           ".' . term\n"
+                           "if (term eq 'svg') { set terminal svg size " +
+                           size +
+                           " dynamic enhanced font 'Sans,12' } "
+                           "else { set terminal pngcairo size " +
+                           size +
+                           " enhanced font 'Sans,11' }\n"
+                           "set output outfile\n" +
+                           body;
   folder.write_text(script, text);
   const std::filesystem::path log = folder.path() / (stem + ".gnuplot.log");
   for (const std::string term : {"png", "svg"}) {

@@ -11,7 +11,8 @@ namespace maxinfo::experiments {
 /// folder and runs it there once for PNG (pngcairo) and once for SVG, producing stem.png and
 /// stem.svg. Throws Error naming the script and gnuplot's exit status if it fails, or telling
 /// the user to install gnuplot-nox if it is missing.
-void render_plot(const core::RunFolder& folder, const std::string& stem, const std::string& body);
+void render_plot(const core::RunFolder& folder, const std::string& stem, const std::string& body,
+                 int width = 900, int height = 600);
 
 /// Quotes a string for a gnuplot script.
 std::string gnuplot_quote(const std::string& s);

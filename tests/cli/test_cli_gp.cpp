@@ -80,10 +80,46 @@ TEST(CliGp, UserCsvInTwoDimensions) {
   EXPECT_EQ(s["lengthscales"].size(), 2u);
   EXPECT_EQ(s["kernel"], "rbf");
   EXPECT_EQ(s["inputs"], (std::vector<std::string>{"x1", "x2"}));
-  EXPECT_LT(static_cast<double>(s["rmse_at_data"]), 0.05);     // noise-free smooth data
-  EXPECT_FALSE(fs::exists(dir.path() / "run/posterior.png"));  // the band plot is for 1-D data
+  EXPECT_LT(static_cast<double>(s["rmse_at_data"]), 0.05);    // noise-free smooth data
+  EXPECT_TRUE(fs::exists(dir.path() / "run/posterior.png"));  // mean and sd maps in 2-D
+  EXPECT_TRUE(fs::exists(dir.path() / "run/posterior.svg"));
+  EXPECT_THAT(read_file(dir.path() / "run/posterior.gp"), HasSubstr("with image"));
   const core::CsvTable grid = core::read_csv(dir.path() / "run/posterior_grid.csv");
   EXPECT_EQ(grid.rows.size(), 2500u);  // 50 × 50
+}
+
+TEST(CliGp, ThreeDimensionsGetAGridButNoPlot) {
+  TempDir dir("gp-3d");
+  {
+    std::ofstream f(dir.path() / "p.csv");
+    f << "a,b,c,y\n";
+    for (int i = 0; i < 30; ++i)
+      f << (i % 3) * 0.5 << "," << (i % 5) * 0.25 << "," << i / 30.0 << "," << i % 7 << "\n";
+  }
+  const CommandOutput r = run_maxinfo("gp --quiet --restarts 1 --data " + dir.str("p.csv") +
+                                      " --out " + dir.str("run"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(dir.path() / "run/posterior.png"));
+  EXPECT_EQ(core::read_csv(dir.path() / "run/posterior_grid.csv").rows.size(),
+            27u * 27u * 27u);  // ⌊20000^⅓⌋ per axis
+}
+
+TEST(CliGp, ConfigFileThenSetOverrides) {
+  TempDir dir("gp-config");
+  const std::string config =
+      std::string(MAXINFO_SOURCE_DIR) + "/experiments/configs/gp-example.yaml";
+  const CommandOutput r = run_maxinfo("gp --quiet --config " + config +
+                                      " --set synthetic.n=150 --out " + dir.str("run"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json s = read_json(dir.path() / "run/summary.json");
+  EXPECT_EQ(s["kernel"], "rbf");             // from the file
+  EXPECT_EQ(s["n"], 150);                    // --set beats the file's 200
+  EXPECT_EQ(s["fit"]["starts"].size(), 9u);  // the file's restarts: 8
+  const std::string resolved = read_file(dir.path() / "run/config.yaml");
+  EXPECT_THAT(resolved, HasSubstr("n: 150"));
+  EXPECT_THAT(resolved, HasSubstr("noise_sd: 0.1"));
+  const nlohmann::json meta = read_json(dir.path() / "run/meta.json");
+  EXPECT_EQ(meta["seeds"]["master"], 1);
 }
 
 TEST(CliGp, BadInputExitsTwoWithAClearMessage) {
