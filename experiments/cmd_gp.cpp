@@ -8,6 +8,7 @@
 #include "core/csv.hpp"
 #include "core/error.hpp"
 #include "core/numeric_text.hpp"
+#include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/rng.hpp"
 #include "experiments/commands.hpp"
@@ -229,6 +230,7 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
   const gp::Hyperparameters initial{gp::Kernel(type, ls, var_y), noise_init * var_y, data.y.mean()};
   gp::FitOptions fit_options;
   fit_options.restarts = restarts;
+  fit_options.threads = opts.threads;
   fit_options.seed = cfg.get<std::uint64_t>("seed");
   fit_options.fit_noise = cfg.get<bool>("fit_noise");
   fit_options.optimizer.max_evaluations = max_evals;
@@ -275,8 +277,9 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
   if (data.X.cols() == 1) render_plot(folder, "posterior", posterior_plot_body(data, k.describe()));
   if (data.X.cols() == 2)
     render_plot(folder, "posterior", posterior_map_body(data, k.describe()), 1200, 540);
-  folder.write_meta(
-      {{"command", "gp"}, {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}}, {"threads", 1}});
+  folder.write_meta({{"command", "gp"},
+                     {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}},
+                     {"threads", opts.threads == 0 ? core::default_threads() : opts.threads}});
 
   std::cout << "GP fit on " << data.y.size() << " points in " << data.X.cols() << "-D ("
             << (builtin ? "built-in synthetic data" : cfg.get<std::string>("data")) << ")\n"
@@ -316,7 +319,7 @@ void add_gp_command(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("--y", *y, "Target column (default: y)");
   cmd->add_option("--kernel", *kernel, "rbf, matern12, matern32 or matern52 (default: matern52)");
   cmd->add_option("--restarts", *restarts, "Random L-BFGS restarts (default: 5)");
-  add_common_options(*cmd, *common, /*with_threads=*/false);
+  add_common_options(*cmd, *common);
   cmd->callback([=, &runner] {
     YAML::Node flags(YAML::NodeType::Map);
     if (!data->empty()) flags["data"] = *data;

@@ -140,24 +140,23 @@ void GaussianProcess::refactor() {
   ++generation_;
   jitter_.head(n_).setZero();
   if (n_ == 0) return;
-  Eigen::MatrixXd K = kernel_.matrix(X_.topRows(n_));
-  K.diagonal().array() += noise_variance_;
+  Eigen::MatrixXd K;
   const double diag = kernel_.diagonal() + noise_variance_;
   double jitter = 0.0;
   for (;;) {
-    Eigen::LLT<Eigen::MatrixXd> llt(K);
-    const bool ok = llt.info() == Eigen::Success &&
-                    (llt.matrixLLT().diagonal().array().square() > 1e-14 * diag).all();
+    kernel_.lower_matrix(X_.topRows(n_), K);
+    K.diagonal().array() += noise_variance_ + jitter;
+    const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(K);  // in place
+    const bool ok =
+        llt.info() == Eigen::Success && (K.diagonal().array().square() > 1e-14 * diag).all();
     if (ok) {
-      L_.topLeftCorner(n_, n_) = llt.matrixL();
+      L_.topLeftCorner(n_, n_).triangularView<Eigen::Lower>() = K;
       break;
     }
-    const double next = jitter == 0.0 ? kMinJitter : jitter * 10.0;
-    if (next > kMaxJitter * 1.0000001) {
+    jitter = jitter == 0.0 ? kMinJitter : jitter * 10.0;
+    if (jitter > kMaxJitter * 1.0000001) {
       throw Error("GP fit: kernel matrix not positive definite even with jitter 1e-4");
     }
-    K.diagonal().array() += next - jitter;
-    jitter = next;
   }
   if (jitter > 0.0) {
     jitter_.head(n_).setConstant(jitter);

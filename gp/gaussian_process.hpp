@@ -96,7 +96,8 @@ class GaussianProcess {
   std::uint64_t generation_ = 0;
 };
 
-/// Throws UsageError "<context>: noise variance must be positive and finite, got V" unless 0 < V < inf.
+/// Throws UsageError "<context>: noise variance must be positive and finite, got V" unless 0 < V <
+/// inf.
 void require_noise_variance(double noise_variance, const std::string& context);
 
 /// Smallest and largest jitter tried on a failing pivot (1e-10·10^k, k = 0..6).

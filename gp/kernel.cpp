@@ -146,22 +146,27 @@ Eigen::MatrixXd Kernel::matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
   return K;
 }
 
-Eigen::MatrixXd Kernel::matrix(const Eigen::MatrixXd& A) const {
+void Kernel::lower_matrix(const Eigen::MatrixXd& A, Eigen::MatrixXd& out) const {
   if (A.cols() != dim()) {
     throw UsageError("kernel of dimension " + std::to_string(dim()) + " got points of dimension " +
                      std::to_string(A.cols()));
   }
   const Eigen::MatrixXd As = (A * inv_lengthscales_.asDiagonal()).transpose();
   const Eigen::Index n = A.rows();
-  Eigen::MatrixXd K(n, n);
+  if (out.rows() != n || out.cols() != n) out.resize(n, n);
+  // Column by column down the lower triangle: contiguous writes in column-major storage.
   for (Eigen::Index j = 0; j < n; ++j) {
-    K(j, j) = outputscale_;
+    out(j, j) = outputscale_;
     for (Eigen::Index i = j + 1; i < n; ++i) {
-      const double v = outputscale_ * shape((As.col(i) - As.col(j)).squaredNorm());
-      K(i, j) = v;
-      K(j, i) = v;
+      out(i, j) = outputscale_ * shape((As.col(i) - As.col(j)).squaredNorm());
     }
   }
+}
+
+Eigen::MatrixXd Kernel::matrix(const Eigen::MatrixXd& A) const {
+  Eigen::MatrixXd K;
+  lower_matrix(A, K);
+  K.triangularView<Eigen::StrictlyUpper>() = K.transpose();
   return K;
 }
 
@@ -223,7 +228,7 @@ void Kernel::accumulate_gradient(const Eigen::MatrixXd& X, const Eigen::MatrixXd
     for (Eigen::Index i = j + 1; i < n; ++i) {
       diff = Xs.col(i) - Xs.col(j);
       const double r2 = diff.squaredNorm();
-      const double w = W(i, j) + W(j, i);  // symmetric pair counted once
+      const double w = 2.0 * W(i, j);  // the pair (i, j) and (j, i) at once, W symmetric
       const double h = w * outputscale_ * lengthscale_factor(r2);
       for (int k = 0; k < d; ++k) acc[k] += h * diff[k] * diff[k];
       acc[d] += w * outputscale_ * shape(r2);

@@ -45,6 +45,9 @@ class Kernel {
   Eigen::MatrixXd matrix(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) const;
   /// K(A, A), symmetric.
   Eigen::MatrixXd matrix(const Eigen::MatrixXd& A) const;
+  /// Writes the lower triangle (with the diagonal) of K(A, A) into out, resized to |A| × |A|
+  /// only if needed; the strict upper triangle is left as it was. For in-place factorisation.
+  void lower_matrix(const Eigen::MatrixXd& A, Eigen::MatrixXd& out) const;
   /// Writes k(A_i, x) for every row i of A into out (length |A|); no allocation.
   void column(const Eigen::MatrixXd& A, const Eigen::Ref<const Eigen::VectorXd>& x,
               Eigen::Ref<Eigen::VectorXd> out) const;
@@ -53,7 +56,8 @@ class Kernel {
 
   /// ∂K(X, X)/∂θ_j for each log-space parameter θ_j (for tests and small problems).
   std::vector<Eigen::MatrixXd> gradient_matrices(const Eigen::MatrixXd& X) const;
-  /// grad_j += Σ_ab W_ab ∂K_ab/∂θ_j without forming the derivative matrices (O(n² d)).
+  /// grad_j += Σ_ab W_ab ∂K_ab/∂θ_j for a SYMMETRIC W, reading only its lower triangle, without
+  /// forming the derivative matrices (O(n² d)).
   void accumulate_gradient(const Eigen::MatrixXd& X, const Eigen::MatrixXd& W,
                            Eigen::Ref<Eigen::VectorXd> grad) const;
 

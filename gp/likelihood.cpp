@@ -1,12 +1,14 @@
 #include "gp/likelihood.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "core/rng.hpp"
 
 namespace maxinfo::gp {
@@ -32,29 +34,34 @@ Hyperparameters unpack_log_params(const Hyperparameters& like, const Eigen::Vect
 }
 
 double log_marginal_likelihood(const Hyperparameters& hp, const Eigen::MatrixXd& X,
-                               const Eigen::VectorXd& y, Eigen::VectorXd* grad) {
+                               const Eigen::VectorXd& y, Eigen::VectorXd* grad,
+                               LikelihoodWorkspace* workspace) {
   const Eigen::Index n = X.rows();
   if (y.size() != n) throw UsageError("log marginal likelihood: X and y sizes differ");
   const int k = hp.kernel.num_params();
   if (grad != nullptr) grad->setZero(k + 1);
   if (n == 0) return 0.0;
-  Eigen::MatrixXd Ky = hp.kernel.matrix(X);
-  Ky.diagonal().array() += hp.noise_variance;
-  Eigen::LLT<Eigen::MatrixXd> llt(Ky);
+  LikelihoodWorkspace local;
+  LikelihoodWorkspace& ws = workspace != nullptr ? *workspace : local;
+  hp.kernel.lower_matrix(X, ws.K);
+  ws.K.diagonal().array() += hp.noise_variance;
+  const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(ws.K);  // in place: ws.K holds L
   if (llt.info() != Eigen::Success) return -std::numeric_limits<double>::infinity();
   const Eigen::VectorXd r = y.array() - hp.prior_mean;
   const Eigen::VectorXd alpha = llt.solve(r);
-  const double logdet = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+  const double logdet = 2.0 * ws.K.diagonal().array().log().sum();
   const double value = -0.5 * r.dot(alpha) - 0.5 * logdet -
                        0.5 * static_cast<double>(n) * std::log(2.0 * std::numbers::pi);
   if (grad != nullptr) {
-    // W = ααᵀ − K_y⁻¹; ∂/∂θ_j = ½ Σ W ∘ ∂K_y/∂θ_j.
-    Eigen::MatrixXd W = llt.solve(Eigen::MatrixXd::Identity(n, n));
-    W = alpha * alpha.transpose() - W;
+    // W = ααᵀ − K_y⁻¹ (symmetric); ∂/∂θ_j = ½ Σ W ∘ ∂K_y/∂θ_j.
+    ws.W.setIdentity(n, n);
+    llt.solveInPlace(ws.W);
+    ws.W *= -1.0;
+    ws.W.noalias() += alpha * alpha.transpose();
     Eigen::VectorXd g = Eigen::VectorXd::Zero(k);
-    hp.kernel.accumulate_gradient(X, W, g);
+    hp.kernel.accumulate_gradient(X, ws.W, g);
     grad->head(k) = 0.5 * g;
-    (*grad)[k] = 0.5 * hp.noise_variance * W.trace();  // ∂K_y/∂log σ_n² = σ_n² I
+    (*grad)[k] = 0.5 * hp.noise_variance * ws.W.trace();  // ∂K_y/∂log σ_n² = σ_n² I
   }
   return value;
 }
@@ -105,19 +112,6 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
     if (!options.fit_noise) t[p - 1] = fixed_log_noise;
     return t;
   };
-  // Minimise −log p; a non-PD point gets a large finite value so L-BFGS backs off.
-  const Objective objective = [&](const Eigen::VectorXd& z, Eigen::VectorXd* g) {
-    Eigen::VectorXd full_grad;
-    const double lml = log_marginal_likelihood(unpack_log_params(initial, full_theta(z)), X, y,
-                                               g ? &full_grad : nullptr);
-    if (!std::isfinite(lml)) {
-      if (g) g->setZero(z.size());
-      return 1e300;
-    }
-    if (g) *g = -full_grad.head(free);
-    return -lml;
-  };
-
   // Starting points: the given hyperparameters (clipped into the box), then data-scaled random
   // ones.
   const Eigen::VectorXd range = (X.colwise().maxCoeff() - X.colwise().minCoeff()).transpose();
@@ -141,26 +135,46 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
     starts.push_back(t.cwiseMax(lower).cwiseMin(upper));
   }
 
-  FitResult result{initial, -std::numeric_limits<double>::infinity(), {}, -1};
-  for (const Eigen::VectorXd& t0 : starts) {
-    FitStart start;
-    start.theta0 = t0;
-    const OptimizerResult r = minimize(Algorithm::lbfgs, objective, t0.head(free), lower.head(free),
-                                       upper.head(free), options.optimizer);
+  // Minimise −log p; a non-PD point gets a large finite value so L-BFGS backs off.
+  auto make_objective = [&](LikelihoodWorkspace& ws) -> Objective {
+    return [&](const Eigen::VectorXd& z, Eigen::VectorXd* g) {
+      Eigen::VectorXd full_grad;
+      const double lml = log_marginal_likelihood(unpack_log_params(initial, full_theta(z)), X, y,
+                                                 g ? &full_grad : nullptr, &ws);
+      if (!std::isfinite(lml)) {
+        if (g) g->setZero(z.size());
+        return 1e300;
+      }
+      if (g) *g = -full_grad.head(free);
+      return -lml;
+    };
+  };
+
+  // Each start is independent: run them in parallel, then pick the best in index order.
+  std::vector<FitStart> outcomes(starts.size());
+  std::atomic<int> done{0};
+  core::parallel_for(starts.size(), options.threads, [&](std::size_t i) {
+    LikelihoodWorkspace ws;
+    const Objective objective = make_objective(ws);
+    FitStart& start = outcomes[i];
+    start.theta0 = starts[i];
+    const OptimizerResult r = minimize(Algorithm::lbfgs, objective, starts[i].head(free),
+                                       lower.head(free), upper.head(free), options.optimizer);
     start.theta = full_theta(r.x);
     start.evaluations = r.evaluations;
     start.status = r.status;
     start.log_likelihood = r.value < 1e299 ? -r.value : -std::numeric_limits<double>::infinity();
     start.ok = r.ok() && std::isfinite(start.log_likelihood);
+    const int finished = ++done;
+    if (options.on_start_done) options.on_start_done(finished, static_cast<int>(starts.size()));
+  });
+  FitResult result{initial, -std::numeric_limits<double>::infinity(), std::move(outcomes), -1};
+  for (std::size_t i = 0; i < result.starts.size(); ++i) {
+    const FitStart& start = result.starts[i];
     if (start.ok && start.log_likelihood > result.log_likelihood) {
       result.log_likelihood = start.log_likelihood;
       result.hyperparameters = unpack_log_params(initial, start.theta);
-      result.best_start = static_cast<int>(result.starts.size());
-    }
-    result.starts.push_back(std::move(start));
-    if (options.on_start_done) {
-      options.on_start_done(static_cast<int>(result.starts.size()),
-                            static_cast<int>(starts.size()));
+      result.best_start = static_cast<int>(i);
     }
   }
   if (result.best_start < 0) {

@@ -17,11 +17,20 @@ Eigen::VectorXd pack_log_params(const Hyperparameters& hp);
 /// Hyperparameters with θ applied to a template (kernel family and prior mean kept).
 Hyperparameters unpack_log_params(const Hyperparameters& like, const Eigen::VectorXd& theta);
 
+/// Scratch matrices reused across likelihood evaluations (one per thread): large n × n buffers
+/// allocated once instead of on every call, which matters when each allocation page-faults.
+struct LikelihoodWorkspace {
+  Eigen::MatrixXd K;  // K_y, factorised in place
+  Eigen::MatrixXd W;  // ααᵀ − K_y⁻¹ for the gradient
+};
+
 /// log p(y | X, θ) = −½ (y−m)ᵀ K_y⁻¹ (y−m) − ½ log|K_y| − n/2 log 2π, K_y = K + σ_n² I.
 /// When grad is not null it receives ∂/∂θ = ½ tr((ααᵀ − K_y⁻¹) ∂K_y/∂θ) in the pack_log_params
-/// order. Returns −inf if K_y is not positive definite at θ.
+/// order. Returns −inf if K_y is not positive definite at θ. Cost O(n³), about 2n³ more for the
+/// K_y⁻¹ of the gradient; the workspace, when given, is reused.
 double log_marginal_likelihood(const Hyperparameters& hp, const Eigen::MatrixXd& X,
-                               const Eigen::VectorXd& y, Eigen::VectorXd* grad = nullptr);
+                               const Eigen::VectorXd& y, Eigen::VectorXd* grad = nullptr,
+                               LikelihoodWorkspace* workspace = nullptr);
 
 /// Box bounds on the hyperparameters (natural units, all positive) and the multi-start plan.
 struct FitOptions {
@@ -32,7 +41,9 @@ struct FitOptions {
   int restarts = 5;        // random starts in addition to the given hyperparameters
   std::uint64_t seed = 0;  // for the random starts
   OptimizerOptions optimizer{200, 1e-9};
-  std::function<void(int done, int total)> on_start_done;  // progress hook, called after each start
+  std::size_t threads = 1;  // starts run in parallel on this many threads (0 = all cores)
+  /// Progress hook, called after each start (from worker threads when threads > 1).
+  std::function<void(int done, int total)> on_start_done;
 };
 
 /// One L-BFGS start: where it began, where it ended and NLopt's status.
@@ -55,7 +66,8 @@ struct FitResult {
 /// Maximises the log marginal likelihood with NLopt LD_LBFGS from `initial` plus random starts.
 /// Random starts are drawn in a data-scaled box (ℓ in [0.05, 2]·range of each input, s² and σ_n²
 /// relative to var(y)) intersected with the bounds. Throws Error listing each start's status if no
-/// start succeeded; UsageError on bad bounds, empty or non-finite data.
+/// start succeeded; UsageError on bad bounds, empty or non-finite data. The result does not depend
+/// on options.threads (ties go to the lowest start index).
 FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::MatrixXd& X,
                               const Eigen::VectorXd& y, const FitOptions& options = {});
 

@@ -32,7 +32,8 @@ class PosteriorCache {
   const Eigen::VectorXd& latent_variance() const { return var_; }
   /// Observations folded in so far.
   Eigen::Index size() const { return n_; }
-  /// About the bytes one update streams: V read (K·n doubles), its new column, μ and σ² (benchmarks).
+  /// About the bytes one update streams: V read (K·n doubles), its new column, μ and σ²
+  /// (benchmarks).
   std::size_t bytes_per_update() const;
 
  private:

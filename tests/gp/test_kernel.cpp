@@ -68,6 +68,7 @@ TEST(Kernel, GradientMatricesMatchFiniteDifferencesAndAccumulate) {
   core::Rng rng = core::make_rng(2, {1});
   const Eigen::MatrixXd X = testing::uniform_points(9, 2, rng);
   Eigen::MatrixXd W = Eigen::MatrixXd::Random(9, 9);
+  W = (W + W.transpose()).eval();  // the contract: W symmetric
   for (const auto& name : kernel_type_names()) {
     Eigen::VectorXd ls(2);
     ls << 0.4, 0.9;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <mutex>
 #include <numbers>
 
 #include "core/error.hpp"
@@ -81,6 +82,52 @@ TEST(Likelihood, FitRecoversAKnownLengthscale) {
   ASSERT_EQ(fit.starts.size(), 2u);
   EXPECT_TRUE(fit.starts[static_cast<std::size_t>(fit.best_start)].ok);
   EXPECT_FALSE(fit.starts[0].status.empty());
+}
+
+TEST(Likelihood, FitIsIdenticalForAnyThreadCount) {
+  core::Rng rng = core::make_rng(24, {1});
+  const Eigen::MatrixXd X = testing::uniform_points(80, 2, rng);
+  Eigen::VectorXd y(80);
+  for (int i = 0; i < 80; ++i)
+    y[i] = std::cos(4 * X(i, 0)) + X(i, 1) * X(i, 1) + 0.05 * core::standard_normal(rng);
+  const Hyperparameters start{Kernel::isotropic(KernelType::matern32, 2, 0.5, 1.0), 0.1, 0.0};
+  FitOptions one, two;
+  one.restarts = two.restarts = 4;
+  one.threads = 1;
+  two.threads = 2;
+  int calls = 0;
+  std::mutex m;  // the hook is called from worker threads
+  two.on_start_done = [&](int, int total) {
+    const std::lock_guard<std::mutex> lock(m);
+    EXPECT_EQ(total, 5);
+    ++calls;
+  };
+  const FitResult a = fit_hyperparameters(start, X, y, one);
+  const FitResult b = fit_hyperparameters(start, X, y, two);
+  EXPECT_EQ(calls, 5);
+  EXPECT_EQ(a.best_start, b.best_start);
+  EXPECT_EQ(pack_log_params(a.hyperparameters),
+            pack_log_params(b.hyperparameters));  // bit-identical
+  ASSERT_EQ(a.starts.size(), b.starts.size());
+  for (std::size_t i = 0; i < a.starts.size(); ++i) {
+    EXPECT_EQ(a.starts[i].status, b.starts[i].status);
+    EXPECT_EQ(a.starts[i].log_likelihood, b.starts[i].log_likelihood);
+  }
+}
+
+TEST(Likelihood, WorkspaceReuseGivesTheSameValueAndGradient) {
+  core::Rng rng = core::make_rng(25, {1});
+  const Hyperparameters hp{Kernel::isotropic(KernelType::rbf, 2, 0.3, 1.0), 0.05, 0.0};
+  LikelihoodWorkspace ws;
+  for (int n : {40, 25, 40}) {  // shrinking and growing the buffers
+    const Eigen::MatrixXd X = testing::uniform_points(n, 2, rng);
+    const Eigen::VectorXd y = testing::normals(n, rng);
+    Eigen::VectorXd g1, g2;
+    const double v1 = log_marginal_likelihood(hp, X, y, &g1);
+    const double v2 = log_marginal_likelihood(hp, X, y, &g2, &ws);
+    EXPECT_EQ(v1, v2);
+    EXPECT_EQ(g1, g2);
+  }
 }
 
 TEST(Likelihood, FitFailuresAreReportedNotSwallowed) {
