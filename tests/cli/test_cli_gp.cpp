@@ -53,10 +53,10 @@ TEST(CliGp, BuiltInDataFitsAndWritesEverything) {
   EXPECT_EQ(meta["seeds"]["master"], 0);
 }
 
-TEST(CliGp, SameSeedSameResultOtherSeedOtherData) {
+TEST(CliGp, SameSeedSameResultForAnyThreadCountOtherSeedOtherData) {
   TempDir dir("gp-seed");
-  ASSERT_EQ(run_maxinfo("gp --quiet --out " + dir.str("a")).exit_code, 0);
-  ASSERT_EQ(run_maxinfo("gp --quiet --out " + dir.str("b")).exit_code, 0);
+  ASSERT_EQ(run_maxinfo("gp --quiet --threads 1 --out " + dir.str("a")).exit_code, 0);
+  ASSERT_EQ(run_maxinfo("gp --quiet --threads 2 --out " + dir.str("b")).exit_code, 0);
   ASSERT_EQ(run_maxinfo("gp --quiet --seed 7 --out " + dir.str("c")).exit_code, 0);
   EXPECT_EQ(read_file(dir.path() / "a/summary.json"), read_file(dir.path() / "b/summary.json"));
   EXPECT_NE(read_file(dir.path() / "a/data.csv"), read_file(dir.path() / "c/data.csv"));
