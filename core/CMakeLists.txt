@@ -6,6 +6,7 @@ add_library(maxinfo_core
   run_folder.cpp
   progress.cpp
   csv.cpp
+  temperature.cpp
   numeric_text.cpp
 )
 add_library(maxinfo::core ALIAS maxinfo_core)
