@@ -29,13 +29,6 @@ std::vector<std::string> split_key(const std::string& dotted) {
   return parts;
 }
 
-std::string describe(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "null";
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  if (n.IsSequence()) return "a list";
-  return "a map";
-}
-
 std::string allowed_keys(const YAML::Node& def, const std::string& prefix) {
   std::string keys;
   for (const auto& kv : def) keys += (keys.empty() ? "" : ", ") + kv.first.Scalar();
@@ -49,7 +42,8 @@ std::string join_key(const std::string& prefix, const std::string& key) {
 
 [[noreturn]] void type_error(const std::string& key, const std::string& expected,
                              const YAML::Node& got) {
-  throw UsageError("config key '" + key + "': expected " + expected + ", got " + describe(got));
+  throw UsageError("config key '" + key + "': expected " + expected + ", got " +
+                   describe_yaml(got));
 }
 
 template <class T>
@@ -120,7 +114,8 @@ void restyle(YAML::Node n) {
 
 Config::Config(YAML::Node defaults) : defaults_(YAML::Clone(defaults)) {
   if (!defaults_.IsDefined() || defaults_.IsNull()) defaults_ = YAML::Node(YAML::NodeType::Map);
-  if (!defaults_.IsMap()) fail("Config: the defaults must be a map, got " + describe(defaults_));
+  if (!defaults_.IsMap())
+    fail("Config: the defaults must be a map, got " + describe_yaml(defaults_));
   root_ = YAML::Clone(defaults_);
 }
 
@@ -141,7 +136,7 @@ void Config::merge_node(const YAML::Node& node, const std::string& origin) {
   if (!node.IsDefined() || node.IsNull()) return;  // an empty file changes nothing
   if (!node.IsMap()) {
     throw UsageError("config from " + origin + ": expected a map of keys at the top level, got " +
-                     describe(node));
+                     describe_yaml(node));
   }
   merge_map(defaults_, root_, node, "", origin);
 }
@@ -169,16 +164,16 @@ void Config::merge_value(const YAML::Node& def, YAML::Node parent, const std::st
   } else if (def.IsMap()) {
     if (!over.IsDefined() || over.IsNull()) return;  // "key:" with everything commented out
     if (!over.IsMap()) {
-      throw UsageError(where + "expected a map, got " + describe(over) + "; " +
+      throw UsageError(where + "expected a map, got " + describe_yaml(over) + "; " +
                        allowed_keys(def, dotted));
     }
     merge_map(def, parent[key], over, dotted, origin);
   } else if (def.IsSequence()) {
-    if (!over.IsSequence()) throw UsageError(where + "expected a list, got " + describe(over));
+    if (!over.IsSequence()) throw UsageError(where + "expected a list, got " + describe_yaml(over));
     parent[key] = YAML::Clone(over);
   } else {
     if (!over.IsScalar()) {
-      throw UsageError(where + "expected a single value, got " + describe(over));
+      throw UsageError(where + "expected a single value, got " + describe_yaml(over));
     }
     parent[key] = YAML::Clone(over);
   }
@@ -226,15 +221,15 @@ void Config::set(const std::string& assignment) {
     prefix = dotted;
   }
   if (!def.IsNull()) {
-    throw UsageError("config key '" + prefix + "' is " + describe(def) + ", not a map, so '" + key +
-                     "' does not exist (from " + origin + ")");
+    throw UsageError("config key '" + prefix + "' is " + describe_yaml(def) + ", not a map, so '" +
+                     key + "' does not exist (from " + origin + ")");
   }
   // Inside an open node: edit the current value in place, creating maps on the way.
   for (; i < parts.size(); ++i) {
     if (cur.IsNull()) cur = YAML::Node(YAML::NodeType::Map);
     if (!cur.IsMap()) {
-      throw UsageError("config key '" + prefix + "' holds " + describe(cur) + ", not a map, so '" +
-                       key + "' cannot be set (from " + origin + ")");
+      throw UsageError("config key '" + prefix + "' holds " + describe_yaml(cur) +
+                       ", not a map, so '" + key + "' cannot be set (from " + origin + ")");
     }
     if (i + 1 == parts.size()) {
       cur[parts[i]] = YAML::Clone(value);
@@ -301,5 +296,12 @@ template bool Config::get<bool>(const std::string&) const;
 template std::string Config::get<std::string>(const std::string&) const;
 template std::vector<double> Config::get<std::vector<double>>(const std::string&) const;
 template std::vector<std::string> Config::get<std::vector<std::string>>(const std::string&) const;
+
+std::string describe_yaml(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "null";
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  return "a map";
+}
 
 }  // namespace maxinfo::core

@@ -62,4 +62,7 @@ extern template std::vector<double> Config::get<std::vector<double>>(const std::
 extern template std::vector<std::string> Config::get<std::vector<std::string>>(
     const std::string&) const;
 
+// A YAML value for error messages: 'text' for a scalar, "a list", "a map" or "null".
+std::string describe_yaml(const YAML::Node& n);
+
 }  // namespace maxinfo::core

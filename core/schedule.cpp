@@ -5,6 +5,7 @@
 #include <functional>
 #include <numbers>
 
+#include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/numeric_text.hpp"
 
@@ -18,16 +19,9 @@ std::string join(const std::vector<std::string>& items) {
   return out;
 }
 
-std::string describe_node(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "null";
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  if (n.IsSequence()) return "a list";
-  return "a map";
-}
-
 // A parameter value as the user wrote it, for "key = value" in messages.
 std::string shown(const YAML::Node& n) {
-  return n.IsScalar() ? n.Scalar() : describe_node(n);
+  return n.IsScalar() ? n.Scalar() : describe_yaml(n);
 }
 
 // A number for to_yaml: YAML's own spelling for infinity, else the shortest round-trip text.
@@ -284,11 +278,11 @@ std::unique_ptr<Schedule> make_schedule(const YAML::Node& node) {
   }
   if (!node.IsDefined() || !node.IsMap()) {
     throw UsageError("schedule: expected a number or a map {type: NAME, ...}, got " +
-                     describe_node(node) + "; valid types: " + valid_types());
+                     describe_yaml(node) + "; valid types: " + valid_types());
   }
   const YAML::Node type = node["type"];
   if (!type.IsDefined() || !type.IsScalar()) {
-    throw UsageError("schedule: missing 'type' (got " + describe_node(type) +
+    throw UsageError("schedule: missing 'type' (got " + describe_yaml(type) +
                      "); valid types: " + valid_types());
   }
   for (const auto& e : registry()) {

@@ -7,7 +7,7 @@
 
 namespace maxinfo::experiments {
 
-/// Writes `script_name` (a gnuplot script whose `OUTPUT` placeholders are set by us) into the
+/// Writes stem.gp (`body` after a header that picks the terminal and output file) into the
 /// folder and runs it there once for PNG (pngcairo) and once for SVG, producing stem.png and
 /// stem.svg. Throws Error naming the script and gnuplot's exit status if it fails, or telling
 /// the user to install gnuplot-nox if it is missing.
