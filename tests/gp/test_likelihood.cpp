@@ -54,7 +54,7 @@ TEST(Likelihood, GradientMatchesCentralFiniteDifferencesForEveryKernel) {
         const double fd = (log_marginal_likelihood(unpack_log_params(hp, tp), X, y) -
                            log_marginal_likelihood(unpack_log_params(hp, tm), X, y)) /
                           (2 * h);
-        EXPECT_NEAR(grad[j], fd, 1e-5 * std::max(1.0, std::abs(fd))) << name << " param " << j;
+        EXPECT_NEAR(grad[j], fd, 1e-5 * std::abs(fd) + 1e-8) << name << " param " << j;
       }
     }
   }
