@@ -1,5 +1,6 @@
 // `maxinfo gp`: fit a GP's hyperparameters to a CSV and write the posterior, a summary and a plot.
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -193,27 +194,13 @@ std::string posterior_map_body(const Dataset& d, const std::string& kernel_text)
   return s.str();
 }
 
-int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
-  const core::Config cfg = load_config(gp_defaults(), opts, flags);
-
-  const bool builtin = cfg.get<std::string>("data").empty();
-  const Dataset data = builtin ? synthetic_data(cfg) : csv_data(cfg);
-  const gp::KernelType type = gp::parse_kernel_type(cfg.get<std::string>("kernel"));
-  const auto restarts = cfg.get<int>("restarts");
+// Fits, predicts and writes every output of `maxinfo gp` into the (new, empty) run folder.
+void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, const core::Config& cfg,
+                  const Dataset& data, const Eigen::MatrixXd& grid, gp::KernelType type,
+                  bool builtin) {
+  const auto restarts = cfg.get<int>("restarts");  // validated by run_gp
   const auto max_evals = cfg.get<int>("max_evaluations");
   const double noise_init = cfg.get<double>("noise_init");
-  if (restarts < 0)
-    throw UsageError("config key 'restarts': must be >= 0, got " + std::to_string(restarts));
-  if (max_evals < 1)
-    throw UsageError("config key 'max_evaluations': must be >= 1, got " +
-                     std::to_string(max_evals));
-  if (!(noise_init > 0.0) || !std::isfinite(noise_init)) {
-    throw UsageError("config key 'noise_init': must be positive, got " +
-                     core::format_double(noise_init));
-  }
-  const Eigen::MatrixXd grid = prediction_grid(data.X, cfg.get<std::int64_t>("grid_points"));
-
-  core::RunFolder folder = create_run_folder(opts, "gp");
   folder.write_text("config.yaml", cfg.to_yaml_string());
   if (builtin) {
     core::AtomicFile file(folder.path() / "data.csv");
@@ -289,6 +276,35 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
             << "  L-BFGS starts            " << fit.starts.size() << " (best: " << fit.best_start
             << ", status '" << fit.starts[static_cast<std::size_t>(fit.best_start)].status << "')\n"
             << "  results                  " << folder.path().string() << "\n";
+}
+
+int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
+  const core::Config cfg = load_config(gp_defaults(), opts, flags);
+
+  const bool builtin = cfg.get<std::string>("data").empty();
+  const Dataset data = builtin ? synthetic_data(cfg) : csv_data(cfg);
+  const gp::KernelType type = gp::parse_kernel_type(cfg.get<std::string>("kernel"));
+  const auto restarts = cfg.get<int>("restarts");
+  const auto max_evals = cfg.get<int>("max_evaluations");
+  const double noise_init = cfg.get<double>("noise_init");
+  if (restarts < 0)
+    throw UsageError("config key 'restarts': must be >= 0, got " + std::to_string(restarts));
+  if (max_evals < 1)
+    throw UsageError("config key 'max_evaluations': must be >= 1, got " +
+                     std::to_string(max_evals));
+  if (!(noise_init > 0.0) || !std::isfinite(noise_init)) {
+    throw UsageError("config key 'noise_init': must be positive, got " +
+                     core::format_double(noise_init));
+  }
+  const Eigen::MatrixXd grid = prediction_grid(data.X, cfg.get<std::int64_t>("grid_points"));
+
+  core::RunFolder folder = create_run_folder(opts, "gp");
+  try {
+    write_gp_run(folder, opts, cfg, data, grid, type, builtin);
+  } catch (...) {
+    std::filesystem::remove_all(folder.path());  // a failed run leaves no half-finished folder
+    throw;
+  }
   return 0;
 }
 

@@ -16,9 +16,10 @@ struct CommandOutput {
   std::string output;  // stdout and stderr together
 };
 
-/// Runs `maxinfo ARGS` through the shell and captures its output and exit code.
-inline CommandOutput run_maxinfo(const std::string& args) {
-  const std::string cmd = std::string(MAXINFO_BINARY) + " " + args + " 2>&1";
+/// Runs `ENV maxinfo ARGS` through the shell (ENV: e.g. "PATH=/x", may be empty) and captures
+/// its output and exit code.
+inline CommandOutput run_maxinfo_env(const std::string& env, const std::string& args) {
+  const std::string cmd = env + " " + std::string(MAXINFO_BINARY) + " " + args + " 2>&1";
   CommandOutput out;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return out;
@@ -28,6 +29,11 @@ inline CommandOutput run_maxinfo(const std::string& args) {
   const int status = pclose(pipe);
   out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return out;
+}
+
+/// Runs `maxinfo ARGS` through the shell and captures its output and exit code.
+inline CommandOutput run_maxinfo(const std::string& args) {
+  return run_maxinfo_env("", args);
 }
 
 /// A fresh empty folder under the system temp dir, removed by the destructor.

@@ -164,6 +164,16 @@ TEST(CliGp, RefusesANonEmptyFolderWithoutForce) {
   EXPECT_NE(read_file(dir.path() / "run/summary.json"), before);
 }
 
+TEST(CliGp, ARuntimeFailureExitsOneAndLeavesNoFolder) {
+  TempDir dir("gp-fail");
+  // Without gnuplot on the PATH the plot step fails after the fit: exit 1, nothing left behind.
+  const CommandOutput r =
+      run_maxinfo_env("PATH=/nonexistent", "gp --quiet --out " + dir.str("run"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.output, HasSubstr("gnuplot not found: install the Debian package gnuplot-nox"));
+  EXPECT_FALSE(fs::exists(dir.path() / "run"));
+}
+
 TEST(CliGp, HelpExplainsAndListWorks) {
   CommandOutput r = run_maxinfo("gp --help");
   EXPECT_EQ(r.exit_code, 0);
