@@ -37,6 +37,16 @@ if(NOT _git_rc EQUAL 0 OR MAXINFO_GIT_COMMIT STREQUAL "")
   set(MAXINFO_GIT_COMMIT "unknown")
 endif()
 
+# maxinfo_add_module(NAME SOURCES ... [PUBLIC libs...] [PRIVATE libs...]): the library
+# maxinfo_NAME with alias maxinfo::NAME, headers included from the repository root.
+function(maxinfo_add_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(maxinfo_${name} ${M_SOURCES})
+  add_library(maxinfo::${name} ALIAS maxinfo_${name})
+  target_include_directories(maxinfo_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(maxinfo_${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE})
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(gp)
 add_subdirectory(experiments)

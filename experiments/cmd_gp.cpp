@@ -310,7 +310,8 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
 
 }  // namespace
 
-void add_gp_command(CLI::App& app, CommandRunner& runner) {
+void add_gp_command(CLI::App& app, CommandRunner& runner,
+                    const std::vector<std::string>& command_line) {
   auto* cmd = app.add_subcommand(
       "gp", "Fit GP hyperparameters to a CSV; write the posterior, summary.json and a plot");
   cmd->footer(
@@ -323,6 +324,7 @@ void add_gp_command(CLI::App& app, CommandRunner& runner) {
       "for 1-D data, mean and sd maps for 2-D data), config.yaml, meta.json.\n"
       "Example: maxinfo gp --data points.csv --x x1,x2 --y y --kernel matern52 --out runs/gp1");
   auto common = std::make_shared<CommonOptions>();
+  common->command_line = command_line;
   auto data = std::make_shared<std::string>();
   auto x = std::make_shared<std::vector<std::string>>();
   auto y = std::make_shared<std::string>();

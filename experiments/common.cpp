@@ -6,11 +6,6 @@
 namespace maxinfo::experiments {
 namespace {
 
-std::vector<std::string>& stored_command_line() {
-  static std::vector<std::string> args;  // written once in main, before any thread starts
-  return args;
-}
-
 std::string compact_timestamp() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm tm{};
@@ -22,7 +17,7 @@ std::string compact_timestamp() {
 
 }  // namespace
 
-void add_common_options(CLI::App& app, CommonOptions& options, bool with_threads) {
+void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_option("--config", options.config_file,
                  "YAML config file; keys override the built-in defaults")
       ->check(CLI::ExistingFile);
@@ -30,10 +25,8 @@ void add_common_options(CLI::App& app, CommonOptions& options, bool with_threads
   app.add_option("--out", options.out, "Output folder (default: results/<command>-<UTC time>)");
   app.add_option("--seed", options.seed, "Master seed; every random stream is derived from it")
       ->each([&options](const std::string&) { options.seed_given = true; });
-  if (with_threads) {
-    app.add_option("--threads", options.threads,
-                   "Worker threads (0 = all cores); results do not depend on it");
-  }
+  app.add_option("--threads", options.threads,
+                 "Worker threads (0 = all cores); results do not depend on it");
   app.add_flag("--force", options.force, "Overwrite a non-empty output folder");
   app.add_flag("--quiet", options.quiet, "No progress output");
 }
@@ -53,16 +46,8 @@ core::RunFolder create_run_folder(const CommonOptions& options, const std::strin
       options.out.empty() ? std::filesystem::path("results") / (name + "-" + compact_timestamp())
                           : std::filesystem::path(options.out);
   core::RunFolder folder = core::RunFolder::create(dir, options.force);
-  folder.set_command_line(command_line());
+  folder.set_command_line(options.command_line);
   return folder;
-}
-
-const std::vector<std::string>& command_line() {
-  return stored_command_line();
-}
-
-void set_command_line(int argc, char** argv) {
-  stored_command_line().assign(argv, argv + argc);
 }
 
 }  // namespace maxinfo::experiments

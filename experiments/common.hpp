@@ -22,11 +22,11 @@ struct CommonOptions {
   std::size_t threads = 0;
   bool force = false;
   bool quiet = false;
+  std::vector<std::string> command_line;  // the process's arguments, recorded in meta.json
 };
 
-/// Adds --config, --set, --out, --seed, --force, --quiet and (where work runs in parallel)
-/// --threads.
-void add_common_options(CLI::App& app, CommonOptions& options, bool with_threads = true);
+/// Adds --config, --set, --out, --seed, --threads, --force and --quiet to a subcommand.
+void add_common_options(CLI::App& app, CommonOptions& options);
 
 /// Defaults → --config file → the subcommand's own flags → --set → --seed; unknown keys are errors.
 core::Config load_config(YAML::Node defaults, const CommonOptions& options,
@@ -34,10 +34,5 @@ core::Config load_config(YAML::Node defaults, const CommonOptions& options,
 
 /// The run folder: --out, or results/<name>-<UTC timestamp> when none was given.
 core::RunFolder create_run_folder(const CommonOptions& options, const std::string& name);
-
-/// The process's command line, for meta.json.
-const std::vector<std::string>& command_line();
-/// Records the command line (called once from main).
-void set_command_line(int argc, char** argv);
 
 }  // namespace maxinfo::experiments

@@ -1,15 +1,16 @@
 // The `maxinfo` command line: subcommands, and the exit codes (2 bad usage, 1 runtime failure).
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/run_folder.hpp"
 #include "experiments/commands.hpp"
-#include "experiments/common.hpp"
 
 int main(int argc, char** argv) {
   using namespace maxinfo;
-  experiments::set_command_line(argc, argv);
+  const std::vector<std::string> command_line(argv, argv + argc);
   CLI::App app{"maxinfo: exploration by information-gain maximisation (MaxInfoRL, ICLR 2025)",
                "maxinfo"};
   app.set_version_flag("--version", "maxinfo " + core::version() + " (" + core::git_commit() + ")");
@@ -17,7 +18,7 @@ int main(int argc, char** argv) {
   app.footer(
       "Run 'maxinfo COMMAND --help' for a command's options. Docs: docs/ in the repository.");
   experiments::CommandRunner runner;
-  experiments::add_gp_command(app, runner);
+  experiments::add_gp_command(app, runner, command_line);
   experiments::add_list_command(app, runner);
   try {
     app.parse(argc, argv);

@@ -50,6 +50,8 @@ TEST(CliGp, BuiltInDataFitsAndWritesEverything) {
   EXPECT_EQ(grid.header, (std::vector<std::string>{"x", "mean", "sd", "sd_predictive"}));
   const nlohmann::json meta = read_json(dir.path() / "run/meta.json");
   EXPECT_TRUE(meta.contains("git_commit"));
+  ASSERT_GE(meta["command_line"].size(), 2u);
+  EXPECT_EQ(meta["command_line"][1], "gp");  // the command is recorded as run
   EXPECT_EQ(meta["seeds"]["master"], 0);
 }
 
