@@ -112,11 +112,34 @@ void restyle(YAML::Node n) {
 
 }  // namespace
 
+namespace {
+
+// Replaces every "!open"-tagged default by null (an open node) in `defaults`, after `root`
+// (a clone) has kept its value with the tag removed.
+void open_tagged(YAML::Node defaults, YAML::Node root) {
+  if (!defaults.IsMap()) return;
+  for (auto kv : defaults) {
+    const std::string key = kv.first.Scalar();
+    YAML::Node d = kv.second;
+    if (d.Tag() == "!open") {
+      YAML::Node value = YAML::Clone(d);
+      value.SetTag("");
+      root[key] = value;
+      defaults[key] = YAML::Node(YAML::NodeType::Null);
+    } else if (d.IsMap()) {
+      open_tagged(d, root[key]);
+    }
+  }
+}
+
+}  // namespace
+
 Config::Config(YAML::Node defaults) : defaults_(YAML::Clone(defaults)) {
   if (!defaults_.IsDefined() || defaults_.IsNull()) defaults_ = YAML::Node(YAML::NodeType::Map);
   if (!defaults_.IsMap())
     fail("Config: the defaults must be a map, got " + describe_yaml(defaults_));
   root_ = YAML::Clone(defaults_);
+  open_tagged(defaults_, root_);
 }
 
 void Config::merge_file(const std::string& path) {

@@ -11,7 +11,9 @@ namespace maxinfo::core {
 // A YAML config whose allowed keys and defaults live in code. Overrides (files, --set) may only
 // name keys the defaults have, so a typo is an error rather than a silently ignored setting.
 // A default that is a map is merged key by key; a default that is null accepts any value and
-// is replaced wholesale (for nodes whose shape depends on a type, such as schedules).
+// is replaced wholesale (for nodes whose shape depends on a type, such as schedules). A default
+// tagged `!open` (e.g. `epsilon: !open {type: power, alpha: 0.33}`) is an open node that starts
+// with that value, so `--set epsilon.alpha=0.5` edits it and a file may replace it wholesale.
 class Config {
  public:
   // `defaults` is the full tree of allowed keys with their default values (deep-copied).

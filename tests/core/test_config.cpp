@@ -169,3 +169,20 @@ TEST(Config, ResolvedYamlRoundTrips) {
 }
 
 }  // namespace
+
+TEST(Config, OpenTaggedDefaultsStartWithTheirValueAndAcceptAnyShape) {
+  const auto defaults =
+      YAML::Load("policy:\n  epsilon: !open {type: power, c: 1, alpha: 0.5}\n  other: 3\n");
+  Config a(defaults);
+  EXPECT_EQ(a.get<std::string>("policy.epsilon.type"), "power");
+  a.set("policy.epsilon.alpha=0.25");  // edits inside the open node
+  EXPECT_DOUBLE_EQ(a.get<double>("policy.epsilon.alpha"), 0.25);
+  EXPECT_DOUBLE_EQ(a.get<double>("policy.epsilon.c"), 1.0);
+  a.set("policy.epsilon.start=1.0");  // a key the default value lacked is accepted
+  EXPECT_DOUBLE_EQ(a.get<double>("policy.epsilon.start"), 1.0);
+  Config b(defaults);
+  b.set("policy.epsilon=0.1");  // replaced wholesale by a constant
+  EXPECT_DOUBLE_EQ(b.get<double>("policy.epsilon"), 0.1);
+  EXPECT_THROW(b.set("policy.typo=1"), UsageError);  // the closed part stays closed
+  EXPECT_EQ(b.to_yaml_string().find("!open"), std::string::npos);
+}

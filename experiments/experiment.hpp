@@ -1,0 +1,59 @@
+// An experiment that `maxinfo compare` can run many variants of: its config defaults, and a
+// run that writes a folder and returns each method's curve and final score.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/config.hpp"
+#include "core/run_folder.hpp"
+
+namespace maxinfo::experiments {
+
+/// How a run is executed (not part of its results): threads, quietness, a progress label.
+struct RunContext {
+  std::size_t threads = 0;  // 0 = every hardware thread
+  bool quiet = false;
+  std::string label;  // prefix for progress lines, e.g. "variant 2/6"
+};
+
+/// One method's (policy's, agent's) mean curve with its standard error, for a combined plot.
+struct MethodCurve {
+  std::string method;
+  std::vector<double> x, mean, se;
+};
+
+/// One method's final score over replicates (e.g. R_T), with its standard error and 95% interval.
+struct MethodScore {
+  std::string method;
+  double mean = 0.0, se = 0.0, lower = 0.0, upper = 0.0;
+  std::size_t replicates = 0;
+};
+
+/// What a run returns to compare: curves for one plot and scores for the ranking (lower is better).
+struct ExperimentOutput {
+  std::string x_label;      // e.g. "t" or "episode"
+  std::string y_label;      // e.g. "cumulative regret R_t"
+  std::string metric_name;  // e.g. "R_T"
+  std::vector<MethodCurve> curves;
+  std::vector<MethodScore> scores;
+};
+
+/// A registered experiment kind ("bandit", "tabular").
+struct Experiment {
+  std::string name;
+  std::string description;
+  std::function<YAML::Node()> defaults;  // every key the config accepts, with its default
+  /// Runs the resolved config into an existing, empty folder (writes config.yaml, CSVs, plots).
+  std::function<ExperimentOutput(const core::Config&, const core::RunFolder&, const RunContext&)>
+      run;
+};
+
+/// The experiments compare knows, passed from main (no global registry).
+using ExperimentRegistry = std::vector<Experiment>;
+
+}  // namespace maxinfo::experiments
