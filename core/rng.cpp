@@ -54,4 +54,33 @@ double standard_gumbel(Rng& rng) {
   return -std::log(-std::log(u));
 }
 
+double standard_gamma(Rng& rng, double shape) {
+  if (!(shape > 0.0) || !std::isfinite(shape)) {
+    throw Error("standard_gamma: shape must be positive and finite");
+  }
+  if (shape < 1.0) {
+    // Gamma(a) = Gamma(a + 1) · U^(1/a): keeps the squeeze method's a >= 1 requirement.
+    const double u = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
+    return standard_gamma(rng, shape + 1.0) * std::pow(u, 1.0 / shape);
+  }
+  const double d = shape - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);
+  for (;;) {
+    double x, v;
+    do {
+      x = standard_normal(rng);
+      v = 1.0 + c * x;
+    } while (v <= 0.0);
+    v = v * v * v;
+    const double u = uniform01(rng);
+    if (u < 1.0 - 0.0331 * x * x * x * x) return d * v;
+    if (u > 0.0 && std::log(u) < 0.5 * x * x + d * (1.0 - v + std::log(v))) return d * v;
+  }
+}
+
+double beta_variate(Rng& rng, double a, double b) {
+  const double x = standard_gamma(rng, a);
+  const double y = standard_gamma(rng, b);
+  return x / (x + y);
+}
+
 }  // namespace maxinfo::core

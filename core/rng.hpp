@@ -40,4 +40,10 @@ std::size_t uniform_index(Rng& rng, std::size_t n);
 // Standard Gumbel(0, 1) by inversion of a uniform strictly inside (0, 1).
 double standard_gumbel(Rng& rng);
 
+// Gamma(shape, 1) by Marsaglia and Tsang (2000); shape > 0 (shape < 1 via the u^(1/shape) boost).
+double standard_gamma(Rng& rng, double shape);
+
+// Beta(a, b) as G_a / (G_a + G_b) with independent gammas; a, b > 0.
+double beta_variate(Rng& rng, double a, double b);
+
 }  // namespace maxinfo::core

@@ -1,6 +1,8 @@
 // `maxinfo list`: print what the registries hold, with parameters and defaults.
 #include <iostream>
 
+#include "bandits/policy.hpp"
+#include "bandits/problem.hpp"
 #include "core/error.hpp"
 #include "core/schedule.hpp"
 #include "experiments/commands.hpp"
@@ -29,16 +31,47 @@ int list_kernels() {
   return 0;
 }
 
+int list_policies() {
+  for (const bandits::PolicyInfo& p : bandits::policy_registry()) {
+    std::string where = p.kernel_problems && p.independent_problems ? "all problems"
+                        : p.kernel_problems                         ? "kernel problems"
+                                                                    : "independent arms";
+    std::cout << p.name << "    [" << where << "]" << (p.citation.empty() ? "" : "  " + p.citation)
+              << "\n    " << p.rule << "\n";
+    for (const bandits::PolicyParam& q : p.params) {
+      std::string def = q.default_yaml;
+      if (def.rfind("!open ", 0) == 0) def = def.substr(6);
+      std::cout << "    " << q.name << " (default " << def << ")\n        " << q.description
+                << "\n";
+    }
+  }
+  std::cout << "Set a parameter with --set policy.NAME.PARAM=VALUE; schedules are listed by "
+               "'maxinfo list schedules'.\n";
+  return 0;
+}
+
+int list_problems() {
+  for (const auto& [name, description] : bandits::list_problems())
+    std::cout << name << "\n    " << description << "\n";
+  return 0;
+}
+
 }  // namespace
 
 void add_list_command(CLI::App& app, CommandRunner& runner) {
-  auto* cmd = app.add_subcommand("list", "List what the registries hold: kernels, schedules");
+  auto* cmd = app.add_subcommand(
+      "list", "List what the registries hold: kernels, schedules, policies, problems");
   auto what = std::make_shared<std::string>();
-  cmd->add_option("what", *what, "kernels or schedules")
+  cmd->add_option("what", *what, "kernels, schedules, policies or problems")
       ->required()
-      ->check(CLI::IsMember({"kernels", "schedules"}));
+      ->check(CLI::IsMember({"kernels", "schedules", "policies", "problems"}));
   cmd->callback([what, &runner] {
-    runner = [what] { return *what == "kernels" ? list_kernels() : list_schedules(); };
+    runner = [what] {
+      if (*what == "kernels") return list_kernels();
+      if (*what == "policies") return list_policies();
+      if (*what == "problems") return list_problems();
+      return list_schedules();
+    };
   });
 }
 

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "experiments/experiment.hpp"
+
 namespace maxinfo::experiments {
 
 /// What main runs once parsing succeeded; returns the process exit code.
@@ -15,7 +17,17 @@ using CommandRunner = std::function<int()>;
 /// command_line (the process's arguments) goes into the run's meta.json.
 void add_gp_command(CLI::App& app, CommandRunner& runner,
                     const std::vector<std::string>& command_line);
-/// `maxinfo list`: what the registries hold (kernels, schedules).
+/// `maxinfo list`: what the registries hold (kernels, schedules, policies, problems).
 void add_list_command(CLI::App& app, CommandRunner& runner);
+/// `maxinfo bandit`: replicated bandit experiments with regret CSVs, a summary and plots.
+void add_bandit_command(CLI::App& app, CommandRunner& runner,
+                        const std::vector<std::string>& command_line);
+/// The bandit experiment as `maxinfo compare` runs it.
+Experiment bandit_experiment();
+/// `maxinfo compare`: variants of a base config run into one folder, plotted and ranked.
+void add_compare_command(CLI::App& app, CommandRunner& runner, const ExperimentRegistry& registry,
+                         const std::vector<std::string>& command_line);
+/// `maxinfo plot DIR`: redraws a run folder's plots from its CSVs.
+void add_plot_command(CLI::App& app, CommandRunner& runner);
 
 }  // namespace maxinfo::experiments

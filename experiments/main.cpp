@@ -20,6 +20,10 @@ int main(int argc, char** argv) {
   experiments::CommandRunner runner;
   experiments::add_gp_command(app, runner, command_line);
   experiments::add_list_command(app, runner);
+  experiments::add_bandit_command(app, runner, command_line);
+  experiments::add_plot_command(app, runner);
+  const experiments::ExperimentRegistry registry = {experiments::bandit_experiment()};
+  experiments::add_compare_command(app, runner, registry, command_line);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -133,3 +133,26 @@ TEST(Rng, ParallelStreamsMatchAcrossThreadCounts) {
 }
 
 }  // namespace
+
+TEST(Rng, GammaAndBetaMomentsMatchClosedForms) {
+  using namespace maxinfo::core;
+  Rng rng = make_rng(9, {4});
+  for (double shape : {0.5, 1.0, 3.5}) {
+    const int n = 200000;
+    double s = 0, ss = 0;
+    for (int i = 0; i < n; ++i) {
+      const double g = standard_gamma(rng, shape);
+      s += g;
+      ss += g * g;
+    }
+    const double m = s / n, var = ss / n - m * m;
+    // mean = var = shape; the Monte-Carlo sd of the mean is sqrt(shape / n) (~0.002).
+    EXPECT_NEAR(m, shape, 5 * std::sqrt(shape / n)) << shape;
+    EXPECT_NEAR(var, shape, 0.03 * shape + 0.01) << shape;
+  }
+  const double a = 2.0, b = 5.0;
+  double s = 0;
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) s += beta_variate(rng, a, b);
+  EXPECT_NEAR(s / n, a / (a + b), 0.003);
+}

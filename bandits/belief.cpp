@@ -1,0 +1,232 @@
+#include "bandits/belief.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+#include "core/information_gain.hpp"
+#include "core/numeric_text.hpp"
+#include "gp/likelihood.hpp"
+
+namespace maxinfo::bandits {
+
+YAML::Node model_defaults() {
+  return YAML::Load(R"(
+model:
+  kernel: problem     # problem = gp-sample's / rkhs's generating kernel (the theory's setting; rbf
+                      # with the lengthscale below for other problems) | rbf | matern12 | matern32 | matern52
+  lengthscale: 0.2    # the model's lengthscale (a number or a list of d) unless kernel is 'problem'
+  outputscale: 1.0
+  noise_sd: problem   # problem = problem.noise_sd, or a positive number
+  prior_mean: 0.0     # the GP's constant prior mean
+  refit_every: 0      # refit hyperparameters by marginal likelihood every k observations; 0 = never
+  refit_restarts: 2   # random L-BFGS starts per refit (beside the current hyperparameters)
+  arm_prior_mean: 0.5   # independent Gaussian arms: prior mean m0 ...
+  arm_prior_count: 1.0  # ... and pseudo-count kappa (prior N(m0, sigma^2 / kappa))
+)");
+}
+
+ModelSettings parse_model(const core::Config& cfg, const ProblemSettings& problem) {
+  ModelSettings m;
+  auto positive = [](double v, const std::string& key) {
+    if (!(v > 0) || !std::isfinite(v)) {
+      usage_fail("config key '" + key + "' = " + core::format_double(v) +
+                 ": must be positive and finite");
+    }
+    return v;
+  };
+  // Noise.
+  const std::string noise_text = cfg.node("model.noise_sd").Scalar();
+  double noise_sd = problem.noise_sd;
+  if (noise_text != "problem") {
+    noise_sd = positive(cfg.get<double>("model.noise_sd"), "model.noise_sd");
+  } else if (problem.noise() == RewardNoise::bernoulli) {
+    noise_sd = 0.5;  // a Bernoulli reward is 1/2-subgaussian
+  } else if (!(noise_sd > 0)) {
+    usage_fail("config key 'model.noise_sd' = problem: the problem is noise-free (problem.noise_sd "
+               "= 0), but the model needs a positive noise; set model.noise_sd");
+  }
+  m.arm_noise_sd = noise_sd;
+  m.arm_prior_mean = cfg.get<double>("model.arm_prior_mean");
+  if (!std::isfinite(m.arm_prior_mean)) usage_fail("config key 'model.arm_prior_mean' must be finite");
+  m.arm_prior_count = positive(cfg.get<double>("model.arm_prior_count"), "model.arm_prior_count");
+  m.refit_every = cfg.get<std::int64_t>("model.refit_every");
+  if (m.refit_every < 0) {
+    usage_fail("config key 'model.refit_every' = " + std::to_string(m.refit_every) +
+               ": must be >= 0 (0 = never refit)");
+  }
+  m.refit_restarts = cfg.get<int>("model.refit_restarts");
+  if (m.refit_restarts < 0) {
+    usage_fail("config key 'model.refit_restarts' = " + std::to_string(m.refit_restarts) +
+               ": must be >= 0");
+  }
+  const double prior_mean = cfg.get<double>("model.prior_mean");
+  if (!std::isfinite(prior_mean)) usage_fail("config key 'model.prior_mean' must be finite");
+  if (problem.kind() == ProblemKind::independent) return m;
+
+  const std::string kernel_text = cfg.get<std::string>("model.kernel");
+  const bool generating = problem.name == "gp-sample" || problem.name == "rkhs";
+  if (kernel_text == "problem" && generating) {
+    m.gp = {problem.kernel, noise_sd * noise_sd, prior_mean};
+    return m;
+  }
+  const gp::KernelType type =
+      kernel_text == "problem" ? gp::KernelType::rbf : gp::parse_kernel_type(kernel_text);
+  Eigen::VectorXd ls(problem.dim);
+  if (cfg.node("model.lengthscale").IsSequence()) {
+    const auto v = cfg.get<std::vector<double>>("model.lengthscale");
+    if (static_cast<int>(v.size()) != problem.dim) {
+      usage_fail("config key 'model.lengthscale': a list of " + std::to_string(v.size()) +
+                 " values, but the problem has d = " + std::to_string(problem.dim));
+    }
+    for (int j = 0; j < problem.dim; ++j) ls[j] = positive(v[j], "model.lengthscale");
+  } else {
+    ls.setConstant(positive(cfg.get<double>("model.lengthscale"), "model.lengthscale"));
+  }
+  m.gp = {gp::Kernel(type, ls, positive(cfg.get<double>("model.outputscale"), "model.outputscale")),
+          noise_sd * noise_sd, prior_mean};
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+GpBelief::GpBelief(const Eigen::MatrixXd& arms, const ModelSettings& model, std::uint64_t seed,
+                   std::int64_t horizon)
+    : ArmBelief(arms.rows()),
+      arms_(arms),
+      model_(model),
+      gp_(model.gp),
+      cache_(gp_, arms),
+      gain_(arms.rows()),
+      seed_(seed) {
+  gp_.reserve(horizon);
+  cache_.reserve(horizon);
+  pulled_.reserve(static_cast<std::size_t>(horizon));
+  refresh_gain();
+}
+
+void GpBelief::refresh_gain() {
+  const Eigen::VectorXd& v = cache_.latent_variance();
+  const double noise = gp_.noise_variance();
+  for (Eigen::Index i = 0; i < gain_.size(); ++i)
+    gain_[i] = core::gaussian_information_gain(v[i], noise);
+}
+
+void GpBelief::refit() {
+  gp::FitOptions options;
+  options.restarts = model_.refit_restarts;
+  options.seed = core::derive_seed(seed_, {static_cast<std::uint64_t>(gp_.size())});
+  options.threads = 1;  // replicates already run in parallel
+  const gp::FitResult fit =
+      gp::fit_hyperparameters(gp_.hyperparameters(), gp_.inputs(), gp_.targets(), options);
+  gp_.set_hyperparameters(fit.hyperparameters);
+}
+
+void GpBelief::observe(Eigen::Index arm, double y) {
+  gp_.add(arms_.row(arm).transpose(), y);
+  pulled_.push_back(arm);
+  ++counts_[static_cast<std::size_t>(arm)];
+  if (model_.refit_every > 0 && gp_.size() % model_.refit_every == 0) refit();
+  cache_.sync(gp_);
+  refresh_gain();
+}
+
+void GpBelief::sample(core::Rng& rng, Eigen::VectorXd& out) {
+  const Eigen::Index K = arms_.rows();
+  if (K > kMaxSampledArms) {
+    usage_fail("joint posterior samples over " + std::to_string(K) + " arms need a " +
+               std::to_string(K) + " x " + std::to_string(K) + " factor; at most " +
+               std::to_string(kMaxSampledArms) + " arms (use arms.type=continuous)");
+  }
+  if (factor_generation_ != gp_.generation()) {
+    prior_cov_ = gp_.kernel().matrix(arms_);
+    // Jitter relative to the prior variance: arms closer than the lengthscale make K(X, X)
+    // numerically singular; 1e-8·s² perturbs a draw far below the observation noise.
+    Eigen::LLT<Eigen::MatrixXd> llt;
+    for (double jitter = 1e-10;; jitter *= 10) {
+      llt.compute(prior_cov_ + jitter * gp_.kernel().diagonal() * Eigen::MatrixXd::Identity(K, K));
+      if (llt.info() == Eigen::Success) break;
+      if (jitter > 1e-4) fail("gp-ts: K(X, X) is not positive definite even with jitter 1e-4");
+    }
+    prior_factor_ = llt.matrixL();
+    factor_generation_ = gp_.generation();
+    z_.resize(K);
+    per_arm_.resize(K);
+  }
+  for (Eigen::Index i = 0; i < K; ++i) z_[i] = core::standard_normal(rng);
+  out.noalias() = prior_factor_.triangularView<Eigen::Lower>() * z_;  // f₀ ~ GP prior on X
+  const Eigen::Index n = gp_.size();
+  const double m = gp_.prior_mean(), sd = std::sqrt(gp_.noise_variance());
+  residual_.resize(n);
+  const auto y = gp_.targets();
+  for (Eigen::Index j = 0; j < n; ++j)
+    residual_[j] = y[j] - m - out[pulled_[static_cast<std::size_t>(j)]] - sd * core::standard_normal(rng);
+  if (n > 0) {
+    const auto L = gp_.cholesky();
+    L.triangularView<Eigen::Lower>().solveInPlace(residual_);
+    L.triangularView<Eigen::Lower>().transpose().solveInPlace(residual_);  // (K_n + σ²I)⁻¹ r
+    // K(X, X_n) u = K(X, X) c with c_a the sum of u over the observations of arm a.
+    per_arm_.setZero();
+    for (Eigen::Index j = 0; j < n; ++j) per_arm_[pulled_[static_cast<std::size_t>(j)]] += residual_[j];
+    out.noalias() += prior_cov_.selfadjointView<Eigen::Lower>() * per_arm_;
+  }
+  out.array() += m;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+IndependentBelief::IndependentBelief(Eigen::Index num_arms, RewardNoise noise,
+                                     const ModelSettings& model)
+    : ArmBelief(num_arms),
+      noise_(noise),
+      m0_(model.arm_prior_mean),
+      kappa_(noise == RewardNoise::bernoulli ? 2.0 : model.arm_prior_count),
+      sigma_(model.arm_noise_sd),
+      sums_(Eigen::VectorXd::Zero(num_arms)),
+      mean_(num_arms),
+      var_(num_arms),
+      gain_(num_arms) {
+  for (Eigen::Index i = 0; i < num_arms; ++i) update_arm(i);
+}
+
+void IndependentBelief::update_arm(Eigen::Index i) {
+  const double N = static_cast<double>(counts_[static_cast<std::size_t>(i)]);
+  if (noise_ == RewardNoise::bernoulli) {
+    const double a = 1.0 + sums_[i], b = 1.0 + N - sums_[i];  // Beta(1, 1) prior
+    mean_[i] = a / (a + b);
+    var_[i] = a * b / ((a + b) * (a + b) * (a + b + 1.0));
+  } else {
+    mean_[i] = (kappa_ * m0_ + sums_[i]) / (kappa_ + N);
+    var_[i] = sigma_ * sigma_ / (kappa_ + N);
+  }
+  gain_[i] = 0.5 * std::log1p(1.0 / (kappa_ + N));
+}
+
+void IndependentBelief::observe(Eigen::Index arm, double y) {
+  ++counts_[static_cast<std::size_t>(arm)];
+  sums_[arm] += y;
+  ++n_;
+  update_arm(arm);
+}
+
+void IndependentBelief::sample(core::Rng& rng, Eigen::VectorXd& out) {
+  out.resize(mean_.size());
+  for (Eigen::Index i = 0; i < mean_.size(); ++i) {
+    if (noise_ == RewardNoise::bernoulli) {
+      const double N = static_cast<double>(counts_[static_cast<std::size_t>(i)]);
+      out[i] = core::beta_variate(rng, 1.0 + sums_[i], 1.0 + N - sums_[i]);
+    } else {
+      out[i] = mean_[i] + std::sqrt(var_[i]) * core::standard_normal(rng);
+    }
+  }
+}
+
+std::unique_ptr<ArmBelief> make_belief(const BanditInstance& instance, const ModelSettings& model,
+                                       std::uint64_t seed, std::int64_t horizon) {
+  if (instance.kind == ProblemKind::independent) {
+    return std::make_unique<IndependentBelief>(instance.num_arms(), instance.noise, model);
+  }
+  return std::make_unique<GpBelief>(instance.arms, model, seed, horizon);
+}
+
+}  // namespace maxinfo::bandits

@@ -1,0 +1,672 @@
+// Every bandit policy, top to bottom: the registry (names, rules, parameters, defaults), then one
+// small class per rule. The generic rules read only the ArmBelief, so each is written once for GP
+// and independent-arm problems.
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "bandits/policy.hpp"
+#include "core/error.hpp"
+#include "core/numeric_text.hpp"
+#include "core/schedule.hpp"
+#include "core/temperature.hpp"
+
+namespace maxinfo::bandits {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const char* kEpsilonDefault = "!open {type: power, c: 1.0, alpha: 0.3333333333333333}";
+const char* kTauDefault = "!open {type: power, c: 1.0, alpha: 0.5}";
+const char* kEntropyDefault = "!open {type: power, c: 1.0, alpha: 0.3333333333333333}";
+const char* kTunerDefault = "{initial: 1.0, learning_rate: 0.01, optimizer: adam}";
+
+std::vector<PolicyParam> boltzmann_params(bool maxinfo) {
+  std::vector<PolicyParam> p = {
+      {"tau", kTauDefault, "temperature tau_t: a schedule, or 'auto' (dual descent to entropy_target)"},
+      {"entropy_target", kEntropyDefault,
+       "with tau: auto, the target entropy is log(K) times this schedule"},
+      {"tau_tuner", kTunerDefault, "with tau: auto, the dual-descent settings for log tau"},
+  };
+  if (maxinfo) {
+    p.push_back({"lambda", "same",
+                 "information weight lambda_t: 'same' (= tau_t, paper eq. 7: exp(mu/tau + I)), a "
+                 "schedule, or 'auto' (dual descent on log lambda against a Polyak policy)"});
+    p.push_back({"lambda_tuner", kTunerDefault, "with lambda: auto, the dual-descent settings"});
+    p.push_back({"polyak", "0.005", "with lambda: auto, the Polyak rate of the target logits"});
+  }
+  return p;
+}
+
+}  // namespace
+
+const std::vector<PolicyInfo>& policy_registry() {
+  static const std::vector<PolicyInfo> registry = {
+      {"greedy", "argmax mu_{t-1}(x)", "", true, true, {}},
+      {"eps-greedy", "with prob. eps_t a uniform random arm, else greedy", "Auer et al. 2002",
+       true, true, {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
+      {"eps-maxinfo",
+       "with prob. eps_t argmax_x I(y_x; f | D) (= max variance), else greedy",
+       "Sukhija et al. 2025 (MaxInfoRL)", true, true,
+       {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
+      {"boltzmann", "sample x with prob. proportional to exp(mu(x) / tau_t)",
+       "Cesa-Bianchi et al. 2017", true, true, boltzmann_params(false)},
+      {"boltzmann-maxinfo",
+       "sample x with prob. proportional to exp((mu(x) + lambda_t I(x)) / tau_t)",
+       "Sukhija et al. 2025 (MaxInfoRL), eq. 7", true, true, boltzmann_params(true)},
+      {"gp-ucb", "argmax mu + sqrt(beta_t) sigma", "Srinivas et al. 2010, Thm 1", true, false,
+       {{"beta", "srinivas", "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
+        {"delta", "0.1", "confidence level delta in (0, 1) of the Srinivas schedule"}}},
+      {"gp-ts", "argmax of one joint posterior sample (pathwise conditioning)",
+       "Russo & Van Roy 2014; Wilson et al. 2020", true, false, {}},
+      {"max-variance", "argmax sigma_{t-1}(x) (pure information; linear regret)", "", true, true,
+       {}},
+      {"ucb1", "pull each arm once, then argmax mean_i + scale sqrt(2 ln t / N_i)",
+       "Auer et al. 2002", false, true,
+       {{"scale", "auto", "'auto' = 1 for Bernoulli arms, the noise sd for Gaussian arms"}}},
+      {"kl-ucb", "argmax max{q : N_i kl(mean_i, q) <= ln t + c ln ln t}",
+       "Garivier & Cappe 2011", false, true,
+       {{"c", "0.0", "coefficient of ln ln t (0 is the usual practical choice)"}}},
+      {"ts", "argmax of a posterior draw (Beta(1,1) or Gaussian prior per arm)",
+       "Thompson 1933; Agrawal & Goyal 2012", false, true, {}},
+      {"boltzmann-gumbel", "argmax mean_i + C / sqrt(N_i) Z_i, Z_i ~ Gumbel(0, 1)",
+       "Cesa-Bianchi et al. 2017", false, true,
+       {{"C", "auto", "'auto' = the noise sd (0.5 for Bernoulli arms), or a positive number"}}},
+  };
+  return registry;
+}
+
+YAML::Node policy_defaults() {
+  std::string text = "policies: [eps-maxinfo, boltzmann-maxinfo, gp-ucb, gp-ts, eps-greedy, "
+                     "boltzmann, greedy]\npolicy:\n";
+  for (const PolicyInfo& p : policy_registry()) {
+    if (p.params.empty()) {
+      text += "  " + p.name + ": {}\n";
+      continue;
+    }
+    text += "  " + p.name + ":\n";
+    for (const PolicyParam& q : p.params) text += "    " + q.name + ": " + q.default_yaml + "\n";
+  }
+  return YAML::Load(text);
+}
+
+// --------------------------------------------------------------------------------------------
+// Parameter parsing (validated once in parse_policies, re-read by the factories).
+
+namespace {
+
+const PolicyInfo* find_policy(const std::string& name) {
+  for (const PolicyInfo& p : policy_registry())
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+std::string policy_names(ProblemKind kind) {
+  std::string s;
+  for (const PolicyInfo& p : policy_registry()) {
+    if (kind == ProblemKind::kernel ? p.kernel_problems : p.independent_problems)
+      s += (s.empty() ? "" : ", ") + p.name;
+  }
+  return s;
+}
+
+// Reads params of one policy; `where` names the config key in errors.
+struct ParamReader {
+  const YAML::Node& params;
+  std::string where;  // e.g. "policy.eps-maxinfo"
+
+  std::string key(const std::string& name) const { return "config key '" + where + "." + name + "'"; }
+  bool is(const std::string& name, const std::string& word) const {
+    const YAML::Node n = params[name];
+    return n.IsScalar() && n.Scalar() == word;
+  }
+  std::unique_ptr<core::Schedule> schedule(const std::string& name) const {
+    try {
+      return core::make_schedule(params[name]);
+    } catch (const UsageError& e) {
+      throw UsageError(key(name) + ": " + e.what());
+    }
+  }
+  double number(const std::string& name) const {
+    const YAML::Node n = params[name];
+    try {
+      return n.as<double>();
+    } catch (const YAML::Exception&) {
+      usage_fail(key(name) + " = " + core::describe_yaml(n) + ": expected a number");
+    }
+  }
+  double positive(const std::string& name) const {
+    const double v = number(name);
+    if (!(v > 0) || !std::isfinite(v)) {
+      usage_fail(key(name) + " = " + core::describe_yaml(params[name]) + ": must be positive");
+    }
+    return v;
+  }
+  core::DualTemperatureOptions tuner(const std::string& name) const {
+    try {
+      return core::dual_temperature_options(params[name]);
+    } catch (const UsageError& e) {
+      throw UsageError(key(name) + ": " + e.what());
+    }
+  }
+};
+
+// Checks every parameter of a spec by parsing it as the factory will.
+void validate_params(const PolicySpec& spec, ProblemKind kind) {
+  const ParamReader r{spec.params, "policy." + spec.name};
+  const std::string& n = spec.name;
+  if (n == "eps-greedy" || n == "eps-maxinfo") {
+    const auto s = r.schedule("epsilon");
+    for (std::int64_t t : {1, 2, 10, 1000}) {
+      const double e = s->value(t, 1000);
+      if (!(e >= 0 && e <= 1)) {
+        usage_fail(r.key("epsilon") + ": eps_t must lie in [0, 1], but the schedule gives " +
+                   core::format_double(e) + " at t = " + std::to_string(t));
+      }
+    }
+  } else if (n == "boltzmann" || n == "boltzmann-maxinfo") {
+    if (!r.is("tau", "auto")) r.schedule("tau");
+    r.schedule("entropy_target");
+    r.tuner("tau_tuner");
+    if (n == "boltzmann-maxinfo") {
+      if (!r.is("lambda", "auto") && !r.is("lambda", "same")) r.schedule("lambda");
+      r.tuner("lambda_tuner");
+      const double rate = r.positive("polyak");
+      if (rate > 1) usage_fail(r.key("polyak") + ": the Polyak rate must lie in (0, 1]");
+    }
+  } else if (n == "gp-ucb") {
+    if (!r.is("beta", "srinivas")) r.positive("beta");
+    const double delta = r.number("delta");
+    if (!(delta > 0 && delta < 1)) {
+      usage_fail(r.key("delta") + " = " + core::format_double(delta) + ": must lie in (0, 1)");
+    }
+  } else if (n == "ucb1") {
+    if (!r.is("scale", "auto")) r.positive("scale");
+  } else if (n == "kl-ucb") {
+    const double c = r.number("c");
+    if (!(c >= 0) || !std::isfinite(c)) usage_fail(r.key("c") + ": must be >= 0");
+  } else if (n == "boltzmann-gumbel") {
+    if (!r.is("C", "auto")) r.positive("C");
+  }
+  (void)kind;
+}
+
+}  // namespace
+
+std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind) {
+  const YAML::Node list = cfg.node("policies");
+  if (!list.IsSequence() || list.size() == 0) {
+    usage_fail("config key 'policies': expected a non-empty list of policy names; valid: " +
+               policy_names(kind));
+  }
+  std::vector<PolicySpec> specs;
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node entry = list[i];
+    PolicySpec spec;
+    YAML::Node overrides;
+    if (entry.IsScalar()) {
+      spec.name = entry.Scalar();
+    } else if (entry.IsMap() && entry["name"] && entry["name"].IsScalar()) {
+      spec.name = entry["name"].Scalar();
+      overrides = entry;
+    } else {
+      usage_fail("config key 'policies[" + std::to_string(i) + "]': expected a policy name or a "
+                 "map {name: NAME, label: LABEL, PARAM: VALUE...}, got " +
+                 core::describe_yaml(entry));
+    }
+    const PolicyInfo* info = find_policy(spec.name);
+    if (info == nullptr) {
+      usage_fail("config key 'policies[" + std::to_string(i) + "]': unknown policy '" + spec.name +
+                 "'; valid: " + policy_names(kind));
+    }
+    const bool applies = kind == ProblemKind::kernel ? info->kernel_problems
+                                                     : info->independent_problems;
+    if (!applies) {
+      usage_fail("policy '" + spec.name + "' does not apply to " +
+                 (kind == ProblemKind::kernel ? "kernel problems (it needs independent arms)"
+                                              : "independent arms (it needs a kernel problem)") +
+                 "; valid here: " + policy_names(kind));
+    }
+    spec.label = spec.name;
+    spec.params = YAML::Clone(cfg.node("policy." + spec.name));
+    if (overrides) {
+      for (auto kv : overrides) {
+        const std::string k = kv.first.Scalar();
+        if (k == "name") continue;
+        if (k == "label") {
+          spec.label = kv.second.Scalar();
+          continue;
+        }
+        if (!spec.params[k]) {
+          std::string valid = "name, label";
+          for (const PolicyParam& p : info->params) valid += ", " + p.name;
+          usage_fail("config key 'policies[" + std::to_string(i) + "]." + k + "': " + spec.name +
+                     " has no parameter '" + k + "'; valid: " + valid);
+        }
+        spec.params[k] = YAML::Clone(kv.second);
+      }
+    }
+    if (spec.label.empty() || spec.label.find_first_of(",\"\n/") != std::string::npos) {
+      usage_fail("policy label '" + spec.label + "': must be non-empty without , \" / or newlines");
+    }
+    if (!labels.insert(spec.label).second) {
+      usage_fail("config key 'policies': the label '" + spec.label + "' appears twice; give "
+                 "repeated policies a distinct label: {name: " + spec.name + ", label: ...}");
+    }
+    validate_params(spec, kind);
+    specs.push_back(std::move(spec));
+  }
+  return specs;
+}
+
+// --------------------------------------------------------------------------------------------
+// Shared helpers.
+
+Eigen::Index argmax_random_tie(const Eigen::Ref<const Eigen::VectorXd>& scores, core::Rng& rng) {
+  Eigen::Index best = 0, ties = 1;
+  double best_value = scores[0];
+  for (Eigen::Index i = 1; i < scores.size(); ++i) {
+    const double v = scores[i];
+    if (v > best_value) {
+      best_value = v;
+      best = i;
+      ties = 1;
+    } else if (v == best_value && core::uniform_index(rng, static_cast<std::size_t>(++ties)) == 0) {
+      best = i;  // reservoir sampling over the tied arms
+    }
+  }
+  return best;
+}
+
+Eigen::Index Policy::recommend() const {
+  Eigen::Index best;
+  belief_->mean().maxCoeff(&best);
+  return best;
+}
+
+double bernoulli_kl(double p, double q) {
+  constexpr double eps = 1e-15;
+  p = std::clamp(p, eps, 1 - eps);  // kl is continuous at the ends; this avoids 0·log 0
+  q = std::clamp(q, eps, 1 - eps);
+  return p * std::log(p / q) + (1 - p) * std::log((1 - p) / (1 - q));
+}
+
+double bernoulli_kl_ucb_index(double p, double n, double bound) {
+  const double level = bound / n;  // find q with kl(p, q) = level
+  if (level <= 0) return p;
+  double q = std::min(1.0, p + std::sqrt(level / 2.0));  // Pinsker: q* ≤ this
+  if (q >= 1.0) {
+    if (bernoulli_kl(p, 1.0 - 1e-15) <= level) return 1.0;
+    q = 1.0 - 1e-12;
+  }
+  // kl(p, ·) is convex and increasing on [p, 1): Newton from above decreases monotonically to q*.
+  for (int i = 0; i < 50; ++i) {
+    const double g = bernoulli_kl(p, q) - level;
+    const double dg = (q - p) / (q * (1 - q));
+    if (g <= 1e-12 || dg <= 0) break;
+    const double next = std::max(p, q - g / dg);
+    if (q - next < 1e-10) {
+      q = next;
+      break;
+    }
+    q = next;
+  }
+  return q;
+}
+
+namespace {
+
+// Boltzmann sampling from logits; returns the arm and fills probabilities (for entropy).
+Eigen::Index sample_softmax(const Eigen::VectorXd& logits, Eigen::VectorXd& prob, core::Rng& rng) {
+  const double top = logits.maxCoeff();
+  prob = (logits.array() - top).exp();
+  const double z = prob.sum();
+  prob /= z;
+  const double u = core::uniform01(rng);
+  double acc = 0.0;
+  for (Eigen::Index i = 0; i < prob.size(); ++i) {
+    acc += prob[i];
+    if (u < acc) return i;
+  }
+  return prob.size() - 1;  // u within round-off of 1
+}
+
+double entropy(const Eigen::VectorXd& prob) {
+  double h = 0.0;
+  for (Eigen::Index i = 0; i < prob.size(); ++i)
+    if (prob[i] > 0) h -= prob[i] * std::log(prob[i]);
+  return h;
+}
+
+Eigen::Index greedy_arm(const ArmBelief& b, core::Rng& rng) {
+  return argmax_random_tie(b.mean(), rng);
+}
+
+// ------------------------------------------------------------------------------- the rules
+
+class Greedy final : public Policy {
+ public:
+  explicit Greedy(std::unique_ptr<ArmBelief> b) : Policy(std::move(b)) {}
+  Eigen::Index select(std::int64_t, std::int64_t, core::Rng& rng) override {
+    info_ = {};
+    return greedy_arm(*belief_, rng);
+  }
+};
+
+// ε-greedy and ε-MaxInfo differ only in where an exploration step goes.
+class EpsilonPolicy final : public Policy {
+ public:
+  EpsilonPolicy(std::unique_ptr<ArmBelief> b, std::unique_ptr<core::Schedule> eps, bool maxinfo)
+      : Policy(std::move(b)), epsilon_(std::move(eps)), maxinfo_(maxinfo) {}
+  Eigen::Index select(std::int64_t t, std::int64_t horizon, core::Rng& rng) override {
+    info_ = {};
+    info_.epsilon = epsilon_->value(t, horizon);
+    info_.explored = core::uniform01(rng) < info_.epsilon;
+    if (!info_.explored) return greedy_arm(*belief_, rng);
+    if (maxinfo_) return argmax_random_tie(belief_->information_gain(), rng);
+    return static_cast<Eigen::Index>(
+        core::uniform_index(rng, static_cast<std::size_t>(belief_->num_arms())));
+  }
+
+ private:
+  std::unique_ptr<core::Schedule> epsilon_;
+  bool maxinfo_;
+};
+
+// Boltzmann and Boltzmann-MaxInfo: π(x) ∝ exp((μ(x) + λ I(x)) / τ), τ and λ scheduled or tuned.
+class BoltzmannPolicy final : public Policy {
+ public:
+  BoltzmannPolicy(std::unique_ptr<ArmBelief> b, const YAML::Node& params, bool maxinfo,
+                  const std::string& where)
+      : Policy(std::move(b)), maxinfo_(maxinfo) {
+    const ParamReader r{params, where};
+    if (r.is("tau", "auto")) {
+      tau_tuner_ = std::make_unique<core::DualTemperature>(r.tuner("tau_tuner"));
+      entropy_target_ = r.schedule("entropy_target");
+    } else {
+      tau_ = r.schedule("tau");
+    }
+    if (maxinfo_) {
+      lambda_same_ = r.is("lambda", "same");
+      if (r.is("lambda", "auto")) {
+        lambda_tuner_ = std::make_unique<core::DualTemperature>(r.tuner("lambda_tuner"));
+        polyak_ = r.positive("polyak");
+      } else if (!lambda_same_) {
+        lambda_ = r.schedule("lambda");
+      }
+    }
+  }
+
+  Eigen::Index select(std::int64_t t, std::int64_t horizon, core::Rng& rng) override {
+    info_ = {};
+    const double tau = tau_tuner_ ? tau_tuner_->value() : tau_->value(t, horizon);
+    double lambda = 0.0;
+    if (maxinfo_) {
+      lambda = lambda_same_ ? tau : lambda_tuner_ ? lambda_tuner_->value() : lambda_->value(t, horizon);
+      info_.lambda = lambda;
+    }
+    info_.tau = tau;
+    if (!(tau > 0) || !std::isfinite(tau)) {
+      fail("boltzmann: the temperature tau_t = " + core::format_double(tau) + " at t = " +
+           std::to_string(t) + " is not positive and finite");
+    }
+    const Eigen::VectorXd& mu = belief_->mean();
+    if (maxinfo_) {
+      logits_ = (mu + lambda * belief_->information_gain()) / tau;
+    } else {
+      logits_ = mu / tau;
+    }
+    const Eigen::Index arm = sample_softmax(logits_, prob_, rng);
+    Eigen::Index greedy;
+    mu.maxCoeff(&greedy);
+    info_.explored = mu[arm] < mu[greedy];
+    if (tau_tuner_) {
+      const double target =
+          std::log(static_cast<double>(belief_->num_arms())) * entropy_target_->value(t, horizon);
+      tau_tuner_->update(entropy(prob_), target);
+    }
+    if (lambda_tuner_) {
+      if (target_logits_.size() == 0) target_logits_ = logits_;
+      core::polyak_update({target_logits_.data(), static_cast<std::size_t>(target_logits_.size())},
+                          {logits_.data(), static_cast<std::size_t>(logits_.size())}, polyak_);
+      const double top = target_logits_.maxCoeff();
+      target_prob_ = (target_logits_.array() - top).exp();
+      target_prob_ /= target_prob_.sum();
+      const Eigen::VectorXd& gain = belief_->information_gain();
+      lambda_tuner_->update(prob_.dot(gain), target_prob_.dot(gain));
+    }
+    return arm;
+  }
+
+ private:
+  bool maxinfo_;
+  std::unique_ptr<core::Schedule> tau_, lambda_, entropy_target_;
+  std::unique_ptr<core::DualTemperature> tau_tuner_, lambda_tuner_;
+  bool lambda_same_ = false;
+  double polyak_ = 0.005;
+  Eigen::VectorXd logits_, prob_, target_logits_, target_prob_;
+};
+
+class GpUcb final : public Policy {
+ public:
+  GpUcb(std::unique_ptr<ArmBelief> b, double fixed_beta, double delta)
+      : Policy(std::move(b)), fixed_beta_(fixed_beta), delta_(delta) {}
+  Eigen::Index select(std::int64_t t, std::int64_t, core::Rng& rng) override {
+    info_ = {};
+    const double K = static_cast<double>(belief_->num_arms());
+    const double beta = std::isnan(fixed_beta_) ? srinivas_beta(K, static_cast<double>(t), delta_)
+                                                : fixed_beta_;
+    score_ = belief_->mean().array() + std::sqrt(beta) * belief_->variance().array().sqrt();
+    const Eigen::Index arm = argmax_random_tie(score_, rng);
+    info_.explored = arm != recommend();
+    return arm;
+  }
+
+ private:
+  double fixed_beta_, delta_;
+  Eigen::VectorXd score_;
+};
+
+// Thompson sampling: argmax of one joint posterior draw (GP pathwise, or per-arm posteriors).
+class Thompson final : public Policy {
+ public:
+  explicit Thompson(std::unique_ptr<ArmBelief> b) : Policy(std::move(b)) {}
+  Eigen::Index select(std::int64_t, std::int64_t, core::Rng& rng) override {
+    info_ = {};
+    belief_->sample(rng, draw_);
+    const Eigen::Index arm = argmax_random_tie(draw_, rng);
+    info_.explored = arm != recommend();
+    return arm;
+  }
+
+ private:
+  Eigen::VectorXd draw_;
+};
+
+class MaxVariance final : public Policy {
+ public:
+  explicit MaxVariance(std::unique_ptr<ArmBelief> b) : Policy(std::move(b)) {}
+  Eigen::Index select(std::int64_t, std::int64_t, core::Rng& rng) override {
+    info_ = {};
+    info_.explored = true;
+    return argmax_random_tie(belief_->variance(), rng);
+  }
+};
+
+// Index policies on independent arms use empirical means sums / counts.
+class IndexPolicy : public Policy {
+ protected:
+  using Policy::Policy;
+  const IndependentBelief& arms() const { return static_cast<const IndependentBelief&>(*belief_); }
+  // The first arm never pulled, or −1: index rules pull every arm once first.
+  Eigen::Index unpulled() const {
+    const auto& c = belief_->counts();
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (c[i] == 0) return static_cast<Eigen::Index>(i);
+    return -1;
+  }
+  double empirical_mean(Eigen::Index i) const {
+    return arms().sums()[i] / static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
+  }
+  Eigen::Index empirical_best() const {
+    Eigen::Index best = 0;
+    double v = -std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < belief_->num_arms(); ++i) {
+      if (belief_->counts()[static_cast<std::size_t>(i)] > 0 && empirical_mean(i) > v) {
+        v = empirical_mean(i);
+        best = i;
+      }
+    }
+    return best;
+  }
+};
+
+class Ucb1 final : public IndexPolicy {
+ public:
+  Ucb1(std::unique_ptr<ArmBelief> b, double scale) : IndexPolicy(std::move(b)), scale_(scale) {}
+  Eigen::Index select(std::int64_t t, std::int64_t, core::Rng&) override {
+    info_ = {};
+    if (const Eigen::Index u = unpulled(); u >= 0) {
+      info_.explored = true;
+      return u;
+    }
+    const double two_log_t = 2.0 * std::log(static_cast<double>(t));
+    Eigen::Index best = 0;
+    double best_index = -std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < belief_->num_arms(); ++i) {
+      const double n = static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
+      const double index = arms().sums()[i] / n + scale_ * std::sqrt(two_log_t / n);
+      if (index > best_index) {
+        best_index = index;
+        best = i;
+      }
+    }
+    info_.explored = best != empirical_best();
+    return best;
+  }
+
+ private:
+  double scale_;
+};
+
+class KlUcb final : public IndexPolicy {
+ public:
+  KlUcb(std::unique_ptr<ArmBelief> b, double c) : IndexPolicy(std::move(b)), c_(c) {}
+  Eigen::Index select(std::int64_t t, std::int64_t, core::Rng&) override {
+    info_ = {};
+    if (const Eigen::Index u = unpulled(); u >= 0) {
+      info_.explored = true;
+      return u;
+    }
+    const double lt = std::log(static_cast<double>(t));
+    const double bound = lt + (c_ > 0 && lt > 1 ? c_ * std::log(lt) : 0.0);
+    const Eigen::Index K = belief_->num_arms();
+    Eigen::Index best = 0;
+    if (arms().noise() == RewardNoise::gaussian) {
+      // Gaussian KL gives the closed form mean + σ sqrt(2 bound / N).
+      const double s = arms().noise_sd();
+      double best_index = -std::numeric_limits<double>::infinity();
+      for (Eigen::Index i = 0; i < K; ++i) {
+        const double n = static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
+        const double index = empirical_mean(i) + s * std::sqrt(2.0 * bound / n);
+        if (index > best_index) {
+          best_index = index;
+          best = i;
+        }
+      }
+    } else {
+      // Lazy: the Pinsker bound p + sqrt(bound / 2N) caps each index, so exact Newton solves
+      // are needed only for arms whose cap beats the best exact index so far.
+      caps_.resize(static_cast<std::size_t>(K));
+      for (Eigen::Index i = 0; i < K; ++i) {
+        const double n = static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
+        caps_[static_cast<std::size_t>(i)] = {std::min(1.0, empirical_mean(i) + std::sqrt(bound / (2 * n))), i};
+      }
+      std::sort(caps_.begin(), caps_.end(), [](auto& a, auto& b) { return a.first > b.first; });
+      double best_index = -1.0;
+      for (const auto& [cap, i] : caps_) {
+        if (cap <= best_index) break;
+        const double n = static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
+        const double index = bernoulli_kl_ucb_index(empirical_mean(i), n, bound);
+        if (index > best_index) {
+          best_index = index;
+          best = i;
+        }
+      }
+    }
+    info_.explored = best != empirical_best();
+    return best;
+  }
+
+ private:
+  double c_;
+  std::vector<std::pair<double, Eigen::Index>> caps_;
+};
+
+class BoltzmannGumbel final : public IndexPolicy {
+ public:
+  BoltzmannGumbel(std::unique_ptr<ArmBelief> b, double C) : IndexPolicy(std::move(b)), C_(C) {}
+  Eigen::Index select(std::int64_t, std::int64_t, core::Rng& rng) override {
+    info_ = {};
+    if (const Eigen::Index u = unpulled(); u >= 0) {
+      info_.explored = true;
+      return u;
+    }
+    Eigen::Index best = 0;
+    double best_index = -std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < belief_->num_arms(); ++i) {
+      const double n = static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
+      const double index = empirical_mean(i) + C_ / std::sqrt(n) * core::standard_gumbel(rng);
+      if (index > best_index) {
+        best_index = index;
+        best = i;
+      }
+    }
+    info_.explored = best != empirical_best();
+    return best;
+  }
+
+ private:
+  double C_;
+};
+
+}  // namespace
+
+std::unique_ptr<Policy> make_policy(const PolicySpec& spec, std::unique_ptr<ArmBelief> belief,
+                                    const BanditInstance& instance) {
+  const ParamReader r{spec.params, "policy." + spec.name};
+  const std::string& n = spec.name;
+  const double noise_sd =
+      instance.noise == RewardNoise::bernoulli ? 0.5 : instance.noise_sd;
+  if (n == "greedy") return std::make_unique<Greedy>(std::move(belief));
+  if (n == "eps-greedy" || n == "eps-maxinfo") {
+    return std::make_unique<EpsilonPolicy>(std::move(belief), r.schedule("epsilon"),
+                                           n == "eps-maxinfo");
+  }
+  if (n == "boltzmann" || n == "boltzmann-maxinfo") {
+    return std::make_unique<BoltzmannPolicy>(std::move(belief), spec.params,
+                                             n == "boltzmann-maxinfo", r.where);
+  }
+  if (n == "gp-ucb") {
+    return std::make_unique<GpUcb>(std::move(belief),
+                                   r.is("beta", "srinivas") ? kNaN : r.positive("beta"),
+                                   r.number("delta"));
+  }
+  if (n == "gp-ts" || n == "ts") return std::make_unique<Thompson>(std::move(belief));
+  if (n == "max-variance") return std::make_unique<MaxVariance>(std::move(belief));
+  if (n == "ucb1") {
+    const double scale = r.is("scale", "auto")
+                             ? (instance.noise == RewardNoise::bernoulli ? 1.0 : noise_sd)
+                             : r.positive("scale");
+    return std::make_unique<Ucb1>(std::move(belief), scale);
+  }
+  if (n == "kl-ucb") return std::make_unique<KlUcb>(std::move(belief), r.number("c"));
+  if (n == "boltzmann-gumbel") {
+    return std::make_unique<BoltzmannGumbel>(std::move(belief),
+                                             r.is("C", "auto") ? noise_sd : r.positive("C"));
+  }
+  fail("make_policy: no factory for policy '" + n + "'");
+}
+
+}  // namespace maxinfo::bandits

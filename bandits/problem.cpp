@@ -1,0 +1,341 @@
+#include "bandits/problem.hpp"
+
+#include <cmath>
+
+#include "bandits/test_functions.hpp"
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/numeric_text.hpp"
+#include "core/rng.hpp"
+
+namespace maxinfo::bandits {
+namespace {
+
+using core::format_double;
+
+const std::vector<std::pair<std::string, std::string>>& problem_table() {
+  static const std::vector<std::pair<std::string, std::string>> table = {
+      {"gp-sample", "f drawn from the GP prior on the arm set (the theory's own setting)"},
+      {"rkhs", "f = sum_j a_j k(., z_j) on random centres, scaled to problem.rkhs_norm"},
+      {"branin", "negated Branin-Hoo rescaled to [0,1]^2 (max -0.397887)"},
+      {"hartmann3", "negated Hartmann-3 on [0,1]^3 (max 3.86278)"},
+      {"hartmann6", "negated Hartmann-6 on [0,1]^6 (max 3.32237)"},
+      {"ackley", "negated Ackley rescaled to [0,1]^d (max 0)"},
+      {"gaussian-arms", "independent arms, Gaussian rewards N(mean, noise_sd^2)"},
+      {"bernoulli-arms", "independent arms, Bernoulli(mean) rewards"},
+  };
+  return table;
+}
+
+bool is_test_function(const std::string& name) {
+  for (const auto& n : test_function_names())
+    if (n == name) return true;
+  return false;
+}
+
+std::string problem_names() {
+  std::string s;
+  for (const auto& [name, _] : problem_table()) s += (s.empty() ? "" : ", ") + name;
+  return s;
+}
+
+std::string where(const std::string& key, const std::string& value) {
+  return "config key '" + key + "' = " + value + ": ";
+}
+
+// Arm coordinates from a CSV file: a header row, then one arm per row, every field a finite number.
+Eigen::MatrixXd read_arm_file(const std::string& file) {
+  if (file.empty()) usage_fail("config key 'arms.file' is empty but arms.type is 'file'");
+  const core::CsvTable table = core::read_csv(file);
+  if (table.rows.size() < 2) {
+    usage_fail(file + ": an arm file needs at least 2 arms (rows), found " +
+               std::to_string(table.rows.size()));
+  }
+  Eigen::MatrixXd X(table.rows.size(), table.header.size());
+  for (std::size_t r = 0; r < table.rows.size(); ++r)
+    for (std::size_t c = 0; c < table.header.size(); ++c)
+      X(r, c) = core::parse_double_field(table, r, c, file);
+  return X;
+}
+
+Eigen::MatrixXd grid_arms(int d, std::int64_t per_axis) {
+  Eigen::Index K = 1;
+  for (int j = 0; j < d; ++j) K *= per_axis;
+  Eigen::MatrixXd X(K, d);
+  for (Eigen::Index i = 0; i < K; ++i) {
+    Eigen::Index rest = i;
+    for (int j = 0; j < d; ++j) {
+      X(i, j) = static_cast<double>(rest % per_axis) / static_cast<double>(per_axis - 1);
+      rest /= per_axis;
+    }
+  }
+  return X;
+}
+
+// A lower Cholesky factor of the PSD matrix K, with the smallest jitter 1e-10·10^k that works.
+Eigen::MatrixXd jittered_cholesky(const Eigen::MatrixXd& K) {
+  for (double jitter = 1e-10; jitter <= 1e-4 * 1.0001; jitter *= 10) {
+    Eigen::LLT<Eigen::MatrixXd> llt(K + jitter * K.diagonal().mean() *
+                                            Eigen::MatrixXd::Identity(K.rows(), K.cols()));
+    if (llt.info() == Eigen::Success) return llt.matrixL();
+  }
+  fail("problem: the prior covariance of the arms is not positive definite even with jitter 1e-4");
+}
+
+}  // namespace
+
+ProblemKind ProblemSettings::kind() const {
+  return (name == "gaussian-arms" || name == "bernoulli-arms") ? ProblemKind::independent
+                                                                : ProblemKind::kernel;
+}
+
+RewardNoise ProblemSettings::noise() const {
+  return name == "bernoulli-arms" ? RewardNoise::bernoulli : RewardNoise::gaussian;
+}
+
+YAML::Node problem_defaults() {
+  return YAML::Load(R"(
+problem:
+  name: gp-sample     # gp-sample | rkhs | branin | hartmann3 | hartmann6 | ackley | gaussian-arms | bernoulli-arms
+  dim: auto           # auto = 2 for gp-sample, rkhs and ackley, the function's own otherwise
+  noise_sd: 0.1       # observation noise sigma_n (gaussian problems), >= 0
+  kernel: rbf         # the generating kernel of gp-sample and rkhs: rbf | matern12 | matern32 | matern52
+  lengthscale: 0.2    # a number, or a list of d numbers (ARD)
+  outputscale: 1.0
+  rkhs_norm: 1.0      # rkhs: the RKHS norm of f
+  rkhs_centers: 20    # rkhs: number of kernel centres
+  means: []           # gaussian-arms / bernoulli-arms: the arm means; [] = arms.count means ~ U[0,1]
+arms:
+  type: random        # random | grid | file | continuous (test functions; policies maximise over the box)
+  count: 500          # random arms (and independent arms without means)
+  per_axis: 20        # grid arms: points per axis (per_axis^d arms)
+  file: ""            # file arms: CSV with a header row, one arm's coordinates per row
+)");
+}
+
+std::vector<std::pair<std::string, std::string>> list_problems() { return problem_table(); }
+
+ProblemSettings parse_problem(const core::Config& cfg) {
+  ProblemSettings s;
+  s.name = cfg.get<std::string>("problem.name");
+  bool known = false;
+  for (const auto& [name, _] : problem_table()) known = known || name == s.name;
+  if (!known) {
+    usage_fail(where("problem.name", "'" + s.name + "'") + "unknown problem; valid: " +
+               problem_names());
+  }
+  s.noise_sd = cfg.get<double>("problem.noise_sd");
+  if (!(s.noise_sd >= 0.0) || !std::isfinite(s.noise_sd)) {
+    usage_fail(where("problem.noise_sd", format_double(s.noise_sd)) + "must be >= 0 and finite");
+  }
+  s.arms_type = cfg.get<std::string>("arms.type");
+  if (s.arms_type != "random" && s.arms_type != "grid" && s.arms_type != "file" &&
+      s.arms_type != "continuous") {
+    usage_fail(where("arms.type", "'" + s.arms_type + "'") +
+               "valid types: random, grid, file, continuous");
+  }
+  s.arm_count = cfg.get<std::int64_t>("arms.count");
+  s.grid_per_axis = cfg.get<std::int64_t>("arms.per_axis");
+  s.arms_file = cfg.get<std::string>("arms.file");
+
+  // Dimension: fixed by a test function, else problem.dim (auto = 2).
+  const std::string dim_text = cfg.node("problem.dim").Scalar();
+  int requested = 0;
+  if (dim_text != "auto") {
+    requested = cfg.get<int>("problem.dim");
+    if (requested < 1 || requested > 50) {
+      usage_fail(where("problem.dim", dim_text) + "must be 'auto' or an integer in [1, 50]");
+    }
+  }
+  if (is_test_function(s.name)) {
+    const TestFunction tf = test_function(s.name);
+    if (tf.dim != 0 && requested != 0 && requested != tf.dim) {
+      usage_fail(where("problem.dim", dim_text) + s.name + " is " + std::to_string(tf.dim) +
+                 "-dimensional; leave problem.dim at auto or set it to " + std::to_string(tf.dim));
+    }
+    s.dim = tf.dim != 0 ? tf.dim : (requested != 0 ? requested : 2);
+  } else {
+    s.dim = requested != 0 ? requested : 2;
+  }
+
+  if (s.kind() == ProblemKind::independent) {
+    s.arm_means = cfg.get<std::vector<double>>("problem.means");
+    if (s.arms_type != "random") {
+      usage_fail(where("arms.type", "'" + s.arms_type + "'") + s.name +
+                 " has independent arms without coordinates; use arms.type=random (and "
+                 "problem.means or arms.count)");
+    }
+    for (std::size_t i = 0; i < s.arm_means.size(); ++i) {
+      const double m = s.arm_means[i];
+      const bool ok = std::isfinite(m) && (s.noise() == RewardNoise::gaussian || (m >= 0 && m <= 1));
+      if (!ok) {
+        usage_fail(where("problem.means[" + std::to_string(i) + "]", format_double(m)) +
+                   (s.noise() == RewardNoise::bernoulli ? "Bernoulli means must lie in [0, 1]"
+                                                         : "means must be finite"));
+      }
+    }
+    const std::int64_t K = s.arm_means.empty() ? s.arm_count : std::int64_t(s.arm_means.size());
+    if (K < 2) usage_fail(where("arms.count", std::to_string(K)) + "a bandit needs K >= 2 arms");
+    if (!s.arm_means.empty()) s.arm_count = K;
+    return s;
+  }
+  if (!s.arm_means.empty() || cfg.get<std::vector<double>>("problem.means").size() > 0) {
+    usage_fail(where("problem.means", "a list") + "only gaussian-arms and bernoulli-arms take means");
+  }
+
+  // The generating kernel (gp-sample, rkhs).
+  const gp::KernelType type = gp::parse_kernel_type(cfg.get<std::string>("problem.kernel"));
+  const YAML::Node ls = cfg.node("problem.lengthscale");
+  Eigen::VectorXd lengthscales(s.dim);
+  if (ls.IsSequence()) {
+    const auto v = cfg.get<std::vector<double>>("problem.lengthscale");
+    if (static_cast<int>(v.size()) != s.dim) {
+      usage_fail(where("problem.lengthscale", "a list of " + std::to_string(v.size())) +
+                 "needs one lengthscale per dimension (" + std::to_string(s.dim) + ")");
+    }
+    for (int j = 0; j < s.dim; ++j) lengthscales[j] = v[j];
+  } else {
+    lengthscales.setConstant(cfg.get<double>("problem.lengthscale"));
+  }
+  for (int j = 0; j < s.dim; ++j) {
+    if (!(lengthscales[j] > 0) || !std::isfinite(lengthscales[j])) {
+      usage_fail(where("problem.lengthscale", format_double(lengthscales[j])) +
+                 "must be positive and finite");
+    }
+  }
+  const double outputscale = cfg.get<double>("problem.outputscale");
+  if (!(outputscale > 0) || !std::isfinite(outputscale)) {
+    usage_fail(where("problem.outputscale", format_double(outputscale)) +
+               "must be positive and finite");
+  }
+  s.kernel = gp::Kernel(type, lengthscales, outputscale);
+  s.rkhs_norm = cfg.get<double>("problem.rkhs_norm");
+  if (!(s.rkhs_norm > 0) || !std::isfinite(s.rkhs_norm)) {
+    usage_fail(where("problem.rkhs_norm", format_double(s.rkhs_norm)) + "must be positive and finite");
+  }
+  s.rkhs_centers = cfg.get<std::int64_t>("problem.rkhs_centers");
+  if (s.rkhs_centers < 1) {
+    usage_fail(where("problem.rkhs_centers", std::to_string(s.rkhs_centers)) + "must be >= 1");
+  }
+
+  if (s.arms_type == "random" && s.arm_count < 2) {
+    usage_fail(where("arms.count", std::to_string(s.arm_count)) + "a bandit needs K >= 2 arms");
+  }
+  if (s.arms_type == "random" && s.arm_count > 20000) {
+    usage_fail(where("arms.count", std::to_string(s.arm_count)) +
+               "at most 20000 arms (the GP cache holds K x T values); use arms.type=continuous");
+  }
+  if (s.arms_type == "grid") {
+    if (s.grid_per_axis < 2) {
+      usage_fail(where("arms.per_axis", std::to_string(s.grid_per_axis)) + "must be >= 2");
+    }
+    const double K = std::pow(static_cast<double>(s.grid_per_axis), s.dim);
+    if (K > 20000) {
+      usage_fail(where("arms.per_axis", std::to_string(s.grid_per_axis)) + "gives " +
+                 format_double(K) + " arms in " + std::to_string(s.dim) +
+                 " dimensions; at most 20000");
+    }
+  }
+  if (s.arms_type == "file") {
+    const Eigen::MatrixXd X = read_arm_file(s.arms_file);  // validated once here
+    if (requested != 0 && X.cols() != s.dim) {
+      usage_fail(s.arms_file + ": " + std::to_string(X.cols()) + " coordinate columns, but " +
+                 "problem.dim is " + std::to_string(s.dim));
+    }
+    if (is_test_function(s.name) && X.cols() != s.dim) {
+      usage_fail(s.arms_file + ": " + std::to_string(X.cols()) + " coordinate columns, but " +
+                 s.name + " is " + std::to_string(s.dim) + "-dimensional");
+    }
+    s.dim = static_cast<int>(X.cols());
+    if (s.dim != s.kernel.dim()) {
+      s.kernel = gp::Kernel::isotropic(type, s.dim, lengthscales[0], outputscale);
+    }
+    if (is_test_function(s.name) && ((X.array() < 0).any() || (X.array() > 1).any())) {
+      usage_fail(s.arms_file + ": " + s.name + " is defined on [0,1]^" + std::to_string(s.dim) +
+                 " but some arm coordinates lie outside it");
+    }
+  }
+  if (s.continuous() && !is_test_function(s.name)) {
+    usage_fail(where("arms.type", "'continuous'") + "needs a test function with a known "
+               "maximum (branin, hartmann3, hartmann6, ackley); " + s.name + " has none");
+  }
+  return s;
+}
+
+double BanditInstance::observe(Eigen::Index arm, std::int64_t t) const {
+  const double shock = shocks[static_cast<std::size_t>(t - 1)];
+  const double v = values[arm];
+  return noise == RewardNoise::bernoulli ? (shock < v ? 1.0 : 0.0) : v + noise_sd * shock;
+}
+
+double BanditInstance::observe_value(double value, std::int64_t t) const {
+  return value + noise_sd * shocks[static_cast<std::size_t>(t - 1)];
+}
+
+double BanditInstance::value_at(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  return test_function(function).value(x);
+}
+
+BanditInstance draw_instance(const ProblemSettings& s, std::uint64_t master_seed,
+                             std::int64_t replicate, std::int64_t horizon) {
+  using core::StreamPurpose;
+  const auto rep = static_cast<std::uint64_t>(replicate);
+  core::Rng problem_rng = core::make_rng(master_seed, {core::stream_id(StreamPurpose::problem), rep});
+  core::Rng noise_rng = core::make_rng(master_seed, {core::stream_id(StreamPurpose::noise), rep});
+  BanditInstance inst;
+  inst.kind = s.kind();
+  inst.noise = s.noise();
+  inst.noise_sd = s.noise_sd;
+  inst.dim = s.dim;
+  inst.shocks.resize(static_cast<std::size_t>(horizon));
+  for (double& z : inst.shocks)
+    z = inst.noise == RewardNoise::bernoulli ? core::uniform01(noise_rng)
+                                             : core::standard_normal(noise_rng);
+
+  if (inst.kind == ProblemKind::independent) {
+    const Eigen::Index K = s.arm_count;
+    inst.arms.resize(K, 0);
+    inst.values.resize(K);
+    for (Eigen::Index i = 0; i < K; ++i)
+      inst.values[i] = s.arm_means.empty() ? core::uniform01(problem_rng) : s.arm_means[i];
+  } else if (s.continuous()) {
+    const TestFunction tf = test_function(s.name);
+    inst.function = s.name;
+    inst.best_value = tf.max_value;
+    return inst;
+  } else {
+    if (s.arms_type == "random") {
+      inst.arms.resize(s.arm_count, s.dim);
+      for (Eigen::Index i = 0; i < inst.arms.rows(); ++i)
+        for (int j = 0; j < s.dim; ++j) inst.arms(i, j) = core::uniform01(problem_rng);
+    } else if (s.arms_type == "grid") {
+      inst.arms = grid_arms(s.dim, s.grid_per_axis);
+    } else {
+      inst.arms = read_arm_file(s.arms_file);
+    }
+    const Eigen::Index K = inst.arms.rows();
+    if (s.name == "gp-sample") {
+      const Eigen::MatrixXd L = jittered_cholesky(s.kernel.matrix(inst.arms));
+      Eigen::VectorXd z(K);
+      for (Eigen::Index i = 0; i < K; ++i) z[i] = core::standard_normal(problem_rng);
+      inst.values = L.triangularView<Eigen::Lower>() * z;
+    } else if (s.name == "rkhs") {
+      Eigen::MatrixXd Z(s.rkhs_centers, s.dim);
+      for (Eigen::Index i = 0; i < Z.rows(); ++i)
+        for (int j = 0; j < s.dim; ++j) Z(i, j) = core::uniform01(problem_rng);
+      Eigen::VectorXd a(Z.rows());
+      for (Eigen::Index i = 0; i < a.size(); ++i) a[i] = core::standard_normal(problem_rng);
+      const double norm = std::sqrt(a.dot(s.kernel.matrix(Z) * a));  // ‖f‖_k² = aᵀ K_ZZ a
+      a *= s.rkhs_norm / norm;
+      inst.values = s.kernel.matrix(inst.arms, Z) * a;
+    } else {
+      const TestFunction tf = test_function(s.name);
+      inst.values.resize(K);
+      for (Eigen::Index i = 0; i < K; ++i) inst.values[i] = tf.value(inst.arms.row(i).transpose());
+    }
+  }
+  inst.best_value = inst.values.maxCoeff(&inst.best_arm);
+  return inst;
+}
+
+}  // namespace maxinfo::bandits

@@ -1,0 +1,76 @@
+// Bandit problems: what the learner does not know (the arm values) and how it is observed.
+// A BanditInstance is one draw of a problem for one replicate, read-only while policies run on it.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "gp/kernel.hpp"
+
+namespace maxinfo::bandits {
+
+/// Kernel problems have arms in [0,1]^d and a smooth f; independent problems have unrelated arms.
+enum class ProblemKind { kernel, independent };
+/// How an arm's observation is drawn around its value.
+enum class RewardNoise { gaussian, bernoulli };
+
+/// A problem's settings, validated: the config's `problem` and `arms` sections.
+struct ProblemSettings {
+  std::string name;  // gp-sample | rkhs | branin | hartmann3 | hartmann6 | ackley |
+                     // gaussian-arms | bernoulli-arms
+  int dim = 2;
+  double noise_sd = 0.1;
+  gp::Kernel kernel = gp::Kernel::isotropic(gp::KernelType::rbf, 2, 0.2, 1.0);  // gp-sample, rkhs
+  double rkhs_norm = 1.0;
+  std::int64_t rkhs_centers = 20;
+  std::vector<double> arm_means;  // independent arms: given means ([] = drawn uniformly in [0,1])
+  std::string arms_type = "random";  // random | grid | file | continuous
+  std::int64_t arm_count = 500;      // random arms; independent arms when no means are given
+  std::int64_t grid_per_axis = 20;   // grid arms
+  std::string arms_file;             // file arms: a CSV of coordinates, one arm per row
+
+  ProblemKind kind() const;
+  RewardNoise noise() const;
+  bool continuous() const { return arms_type == "continuous"; }
+};
+
+/// The config keys of `problem` and `arms` with their defaults (part of `maxinfo bandit`'s config).
+YAML::Node problem_defaults();
+/// Reads and validates the `problem` and `arms` sections; errors name the key, value and range.
+ProblemSettings parse_problem(const core::Config& cfg);
+/// Every problem name, with a one-line description, for `maxinfo list problems`.
+std::vector<std::pair<std::string, std::string>> list_problems();
+
+/// One draw of a problem: arm values, the best arm, and the replicate's common noise sequence.
+struct BanditInstance {
+  ProblemKind kind = ProblemKind::kernel;
+  RewardNoise noise = RewardNoise::gaussian;
+  double noise_sd = 0.1;
+  Eigen::MatrixXd arms;    // K × d arm coordinates (K × 0 for independent arms; empty if continuous)
+  Eigen::VectorXd values;  // f at each arm (the expected reward)
+  double best_value = 0.0;
+  Eigen::Index best_arm = -1;  // -1 in continuous mode
+  std::string function;        // continuous mode: the test-function name
+  int dim = 0;
+  // Common random numbers: step t (1-based) uses shocks[t − 1] whichever arm is played, so every
+  // policy of a replicate sees the same noise sequence: y = f + σ·z (gaussian) or [u < p] (bernoulli).
+  std::vector<double> shocks;
+
+  Eigen::Index num_arms() const { return values.size(); }
+  /// The observation of an arm at step t (1-based, t ≤ horizon).
+  double observe(Eigen::Index arm, std::int64_t t) const;
+  /// The observation of a value f(x) at step t (continuous mode).
+  double observe_value(double value, std::int64_t t) const;
+  /// f(x) at a point of the unit cube (continuous mode only).
+  double value_at(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+};
+
+/// Draws replicate r's instance from its own problem and noise streams under the master seed, so
+/// that every policy, thread count and rerun of a subset sees the same draw.
+BanditInstance draw_instance(const ProblemSettings& settings, std::uint64_t master_seed,
+                             std::int64_t replicate, std::int64_t horizon);
+
+}  // namespace maxinfo::bandits

@@ -1,0 +1,224 @@
+#include "bandits/runner.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/rng.hpp"
+#include "core/statistics.hpp"
+
+namespace maxinfo::bandits {
+namespace {
+
+// A stable 64-bit id of a policy label (FNV-1a), so a policy's streams do not depend on which
+// other policies run beside it or in which order.
+std::uint64_t label_id(const std::string& label) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : label) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+void merge_into(YAML::Node target, const YAML::Node& source) {
+  for (auto kv : source) target[kv.first.Scalar()] = kv.second;
+}
+
+}  // namespace
+
+YAML::Node bandit_defaults() {
+  YAML::Node d = YAML::Load(R"(
+seed: 0             # master seed: every problem draw, noise sequence and policy stream derives from it
+horizon: 2000       # T, steps per run
+replicates: 20      # independent problem draws; every policy sees the same draws and noise
+continuous:
+  candidates: 1000  # continuous mode: Boltzmann policies sample from this many uniform points per step
+  evaluations: 300  # continuous mode: DIRECT-L evaluations per step before the L-BFGS polish
+)");
+  merge_into(d, problem_defaults());
+  merge_into(d, model_defaults());
+  merge_into(d, policy_defaults());
+  return d;
+}
+
+BanditSettings parse_bandit_settings(const core::Config& cfg) {
+  BanditSettings s;
+  s.seed = cfg.get<std::uint64_t>("seed");
+  s.horizon = cfg.get<std::int64_t>("horizon");
+  if (s.horizon < 1 || s.horizon > 1000000) {
+    usage_fail("config key 'horizon' = " + std::to_string(s.horizon) +
+               ": T must be in [1, 1000000]");
+  }
+  s.replicates = cfg.get<std::int64_t>("replicates");
+  if (s.replicates < 1 || s.replicates > 100000) {
+    usage_fail("config key 'replicates' = " + std::to_string(s.replicates) +
+               ": must be in [1, 100000]");
+  }
+  s.problem = parse_problem(cfg);
+  s.model = parse_model(cfg, s.problem);
+  s.policies = parse_policies(cfg, s.problem.kind());
+  s.continuous_candidates = cfg.get<std::int64_t>("continuous.candidates");
+  if (s.continuous_candidates < 2) {
+    usage_fail("config key 'continuous.candidates' = " + std::to_string(s.continuous_candidates) +
+               ": must be >= 2");
+  }
+  s.continuous_evaluations = cfg.get<int>("continuous.evaluations");
+  if (s.continuous_evaluations < 10) {
+    usage_fail("config key 'continuous.evaluations' = " +
+               std::to_string(s.continuous_evaluations) + ": must be >= 10");
+  }
+  if (s.problem.continuous()) {
+    usage_fail("config key 'arms.type' = continuous: the continuous mode is not available in this "
+               "build yet; use arms.type=random with arms.count candidate points");
+  }
+  return s;
+}
+
+RunTrace run_policy(const BanditSettings& settings, const PolicySpec& spec,
+                    const BanditInstance& instance, std::int64_t replicate) {
+  using core::StreamPurpose;
+  const auto rep = static_cast<std::uint64_t>(replicate);
+  const std::uint64_t id = label_id(spec.label);
+  core::Rng rng = core::make_rng(settings.seed, {core::stream_id(StreamPurpose::policy), rep, id});
+  const std::uint64_t belief_seed =
+      core::derive_seed(settings.seed, {core::stream_id(StreamPurpose::init), rep, id});
+  const std::int64_t T = settings.horizon;
+  std::unique_ptr<Policy> policy =
+      make_policy(spec, make_belief(instance, settings.model, belief_seed, T), instance);
+
+  RunTrace tr;
+  const auto n = static_cast<std::size_t>(T);
+  tr.arm.resize(n);
+  tr.observation.resize(n);
+  tr.regret.resize(n);
+  tr.simple_regret.resize(n);
+  tr.explored.resize(n);
+  tr.epsilon.resize(n);
+  tr.tau.resize(n);
+  tr.lambda.resize(n);
+  tr.best_value = instance.best_value;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::int64_t t = 1; t <= T; ++t) {
+    const Eigen::Index arm = policy->select(t, T, rng);
+    const double y = instance.observe(arm, t);
+    policy->observe(arm, y);
+    const auto i = static_cast<std::size_t>(t - 1);
+    const StepInfo& info = policy->step_info();
+    tr.arm[i] = arm;
+    tr.observation[i] = y;
+    tr.regret[i] = instance.best_value - instance.values[arm];
+    tr.simple_regret[i] = instance.best_value - instance.values[policy->recommend()];
+    tr.explored[i] = info.explored ? 1 : 0;
+    tr.epsilon[i] = info.epsilon;
+    tr.tau[i] = info.tau;
+    tr.lambda[i] = info.lambda;
+  }
+  tr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return tr;
+}
+
+BanditResults run_bandit(const BanditSettings& s, std::size_t threads,
+                         const std::function<void(std::size_t, std::size_t)>& on_done) {
+  const auto R = static_cast<std::size_t>(s.replicates);
+  const std::size_t P = s.policies.size();
+  std::vector<BanditInstance> instances(R);
+  core::parallel_for(R, threads, [&](std::size_t r) {
+    instances[r] = draw_instance(s.problem, s.seed, static_cast<std::int64_t>(r), s.horizon);
+  });
+  BanditResults res;
+  res.horizon = s.horizon;
+  res.dim = s.problem.dim;
+  res.continuous = s.problem.continuous();
+  for (const PolicySpec& p : s.policies) res.labels.push_back(p.label);
+  res.traces.assign(P, std::vector<RunTrace>(R));
+  std::atomic<std::size_t> done{0};
+  // Replicate-major order keeps each instance hot in cache while its policies run.
+  core::parallel_for(R * P, threads, [&](std::size_t task) {
+    const std::size_t r = task / P, p = task % P;
+    res.traces[p][r] = run_policy(s, s.policies[p], instances[r], static_cast<std::int64_t>(r));
+    const std::size_t d = ++done;
+    if (on_done) on_done(d, R * P);
+  });
+  return res;
+}
+
+std::vector<double> cumulative_regret(const RunTrace& trace) {
+  std::vector<double> c(trace.regret.size());
+  double acc = 0.0;
+  for (std::size_t i = 0; i < c.size(); ++i) c[i] = acc += trace.regret[i];
+  return c;
+}
+
+MeanCurve mean_curve(const std::vector<RunTrace>& traces,
+                     const std::function<std::vector<double>(const RunTrace&)>& series) {
+  MeanCurve m;
+  if (traces.empty()) return m;
+  std::vector<std::vector<double>> all;
+  for (const RunTrace& t : traces) all.push_back(series(t));
+  const std::size_t n = all.front().size(), R = all.size();
+  m.mean.assign(n, 0.0);
+  m.se.assign(n, 0.0);
+  std::vector<double> column(R);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t r = 0; r < R; ++r) column[r] = all[r][i];
+    m.mean[i] = core::mean(column);
+    m.se[i] = core::standard_error(column);
+  }
+  return m;
+}
+
+std::vector<PolicySummary> summarize(const BanditResults& results, std::uint64_t seed) {
+  std::vector<PolicySummary> out;
+  const std::int64_t T = results.horizon;
+  std::vector<double> t(static_cast<std::size_t>(T));
+  for (std::int64_t i = 0; i < T; ++i) t[static_cast<std::size_t>(i)] = static_cast<double>(i + 1);
+  for (std::size_t p = 0; p < results.labels.size(); ++p) {
+    const auto& traces = results.traces[p];
+    PolicySummary s;
+    s.label = results.labels[p];
+    s.replicates = traces.size();
+    std::vector<std::vector<double>> curves;
+    std::vector<double> final_regret, simple, explored;
+    double seconds = 0.0;
+    for (const RunTrace& tr : traces) {
+      curves.push_back(cumulative_regret(tr));
+      final_regret.push_back(curves.back().back());
+      simple.push_back(tr.simple_regret.back());
+      double e = 0;
+      for (auto x : tr.explored) e += x;
+      explored.push_back(e / static_cast<double>(tr.explored.size()));
+      seconds += tr.seconds;
+    }
+    const core::MeanInterval fr = core::mean_interval(final_regret);
+    s.final_regret_mean = fr.mean;
+    s.final_regret_se = fr.se;
+    s.final_regret_lower = fr.lower;
+    s.final_regret_upper = fr.upper;
+    s.simple_regret_mean = core::mean(simple);
+    s.simple_regret_se = core::standard_error(simple);
+    s.explored_fraction = core::mean(explored);
+    s.microseconds_per_step = 1e6 * seconds / static_cast<double>(traces.size() * T);
+    if (T >= 20) {
+      try {
+        const core::ExponentEstimate e = core::fit_exponent_over_replicates(
+            t, curves, static_cast<double>(T) / 10.0, static_cast<double>(T),
+            core::derive_seed(seed, {p}));
+        s.exponent = e.exponent;
+        s.exponent_lower = e.lower;
+        s.exponent_upper = e.upper;
+      } catch (const Error&) {
+        // zero regret on the whole window: no slope to fit
+        s.exponent = s.exponent_lower = s.exponent_upper = std::nan("");
+      }
+    } else {
+      s.exponent = s.exponent_lower = s.exponent_upper = std::nan("");
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace maxinfo::bandits

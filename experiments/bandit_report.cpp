@@ -1,0 +1,494 @@
+#include "experiments/bandit_report.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/numeric_text.hpp"
+#include "core/statistics.hpp"
+#include "experiments/plot.hpp"
+#include "gp/information_gain.hpp"
+
+namespace maxinfo::experiments {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Distinguishable line colours (gnuplot's default cycle includes a hard-to-see yellow).
+const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
+                         "#17becf", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22"};
+std::string color(std::size_t i) { return std::string("linecolor rgb '") + kColors[i % 10] + "'"; }
+
+std::string field(double v) { return std::isnan(v) ? std::string() : core::format_double(v); }
+
+double parse_or_nan(const core::CsvTable& table, std::size_t row, std::size_t col,
+                    const std::string& file) {
+  if (table.rows[row][col].empty()) return kNaN;
+  return core::parse_double_field(table, row, col, file);
+}
+
+// The mean of a per-step parameter over replicates, ignoring NaN (a policy without it stays NaN).
+std::vector<double> nan_mean(const std::vector<bandits::RunTrace>& traces,
+                             std::vector<double> bandits::RunTrace::*member) {
+  const std::size_t n = traces.front().regret.size();
+  std::vector<double> m(n, kNaN);
+  for (std::size_t i = 0; i < n; ++i) {
+    double s = 0;
+    int c = 0;
+    for (const auto& tr : traces) {
+      const double v = (tr.*member)[i];
+      if (!std::isnan(v)) {
+        s += v;
+        ++c;
+      }
+    }
+    if (c > 0) m[i] = s / c;
+  }
+  return m;
+}
+
+// The t values drawn: every step up to 1000 points, plus a log-spaced set for the log–log plot.
+std::vector<std::size_t> plotted_steps(std::int64_t T) {
+  std::vector<std::size_t> ts;
+  const std::int64_t stride = std::max<std::int64_t>(1, T / 1000);
+  std::vector<bool> pick(static_cast<std::size_t>(T + 1), false);
+  for (std::int64_t t = 1; t <= T; t += stride) pick[static_cast<std::size_t>(t)] = true;
+  for (int k = 0; k <= 200; ++k) {
+    const auto t = static_cast<std::int64_t>(std::llround(std::pow(double(T), k / 200.0)));
+    if (t >= 1 && t <= T) pick[static_cast<std::size_t>(t)] = true;
+  }
+  pick[static_cast<std::size_t>(T)] = true;
+  for (std::size_t t = 1; t < pick.size(); ++t)
+    if (pick[t]) ts.push_back(t);
+  return ts;
+}
+
+std::string format_fixed(double v, int precision) {
+  if (std::isnan(v)) return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(precision) << v;
+  return s.str();
+}
+
+// gnuplot blocks: one per policy (t, R mean, R se, simple mean, simple se, eps, tau, lambda).
+std::string curves_dat(const BanditReport& r) {
+  std::ostringstream s;
+  const auto ts = plotted_steps(r.horizon);
+  for (const PolicyCurves& c : r.curves) {
+    s << "# " << c.label << "\n";
+    for (std::size_t t : ts) {
+      const std::size_t i = t - 1;
+      auto v = [](double x) { return std::isnan(x) ? std::string("NaN") : core::format_double(x); };
+      s << t << " " << v(c.regret_mean[i]) << " " << v(c.regret_se[i]) << " " << v(c.simple_mean[i])
+        << " " << v(c.simple_se[i]) << " " << v(c.epsilon[i]) << " " << v(c.tau[i]) << " "
+        << v(c.lambda[i]) << "\n";
+    }
+    s << "\n\n";
+  }
+  return s.str();
+}
+
+const PolicyCurves* find_curves(const BanditReport& r, const std::string& label) {
+  for (const auto& c : r.curves)
+    if (c.label == label) return &c;
+  return nullptr;
+}
+
+std::string references_dat(const BanditReport& r, std::vector<std::string>& titles) {
+  std::ostringstream s;
+  const auto ts = plotted_steps(r.horizon);
+  const std::size_t anchor = static_cast<std::size_t>(std::max<std::int64_t>(1, r.horizon / 10)) - 1;
+  for (const ReferenceCurve& ref : r.references) {
+    const PolicyCurves* c = find_curves(r, ref.policy);
+    if (c == nullptr || !(c->regret_mean[anchor] > 0) || !(ref.shape[anchor] > 0)) continue;
+    const double scale = c->regret_mean[anchor] / ref.shape[anchor];
+    s << "# " << ref.title << "\n";
+    for (std::size_t t : ts) s << t << " " << core::format_double(scale * ref.shape[t - 1]) << "\n";
+    s << "\n\n";
+    titles.push_back(ref.title);
+  }
+  return s.str();
+}
+
+std::string plot_header(const std::string& title, const std::string& ylabel) {
+  return "set key top left box opaque noenhanced\nset grid\nset xlabel 't'\nset ylabel " +
+         gnuplot_quote(ylabel) + "\nset title " + gnuplot_quote(title) + " noenhanced\n";
+}
+
+std::string band_plot(const BanditReport& r, int mean_col, int se_col) {
+  std::ostringstream s;
+  s << "plot ";
+  for (std::size_t i = 0; i < r.curves.size(); ++i) {
+    const std::string lc = color(i);
+    s << (i ? ", \\\n     " : "") << "'curves.dat' index " << i << " using 1:($" << mean_col
+      << "-$" << se_col << "):($" << mean_col << "+$" << se_col
+      << ") with filledcurves fillstyle transparent solid 0.2 noborder " << lc << " notitle, "
+      << "'' index " << i << " using 1:" << mean_col << " with lines linewidth 2 " << lc
+      << " title " << gnuplot_quote(r.curves[i].label);
+  }
+  return s.str() + "\n";
+}
+
+}  // namespace
+
+BanditReport make_report(const bandits::BanditSettings& settings,
+                         const bandits::BanditResults& results) {
+  BanditReport r;
+  r.horizon = results.horizon;
+  r.title = settings.problem.name + ", K = " +
+            (settings.problem.kind() == bandits::ProblemKind::independent
+                 ? std::to_string(settings.problem.arm_count)
+                 : std::to_string(settings.problem.arms_type == "random"
+                                      ? settings.problem.arm_count
+                                      : -1)) +
+            ", T = " + std::to_string(results.horizon) + ", " +
+            std::to_string(settings.replicates) + " replicates";
+  if (settings.problem.kind() == bandits::ProblemKind::kernel &&
+      settings.problem.arms_type != "random") {
+    r.title = settings.problem.name + " (" + settings.problem.arms_type + " arms), T = " +
+              std::to_string(results.horizon) + ", " + std::to_string(settings.replicates) +
+              " replicates";
+  }
+  for (std::size_t p = 0; p < results.labels.size(); ++p) {
+    const auto& traces = results.traces[p];
+    PolicyCurves c;
+    c.label = results.labels[p];
+    const auto R = bandits::mean_curve(traces, bandits::cumulative_regret);
+    const auto S = bandits::mean_curve(traces, [](const bandits::RunTrace& t) { return t.simple_regret; });
+    c.regret_mean = R.mean;
+    c.regret_se = R.se;
+    c.simple_mean = S.mean;
+    c.simple_se = S.se;
+    c.epsilon = nan_mean(traces, &bandits::RunTrace::epsilon);
+    c.tau = nan_mean(traces, &bandits::RunTrace::tau);
+    c.lambda = nan_mean(traces, &bandits::RunTrace::lambda);
+    r.curves.push_back(std::move(c));
+  }
+  r.summary = bandits::summarize(results, settings.seed);
+
+  const std::int64_t T = results.horizon;
+  for (const auto& spec : settings.policies) {
+    if (spec.name == "eps-maxinfo") {
+      ReferenceCurve ref{"T^{2/3} (eps-maxinfo bound at alpha = 1/3)", spec.label, {}};
+      for (std::int64_t t = 1; t <= T; ++t) ref.shape.push_back(std::pow(double(t), 2.0 / 3.0));
+      r.references.push_back(std::move(ref));
+      break;
+    }
+  }
+  for (const auto& spec : settings.policies) {
+    if (spec.name != "gp-ucb" || settings.problem.kind() != bandits::ProblemKind::kernel) continue;
+    // γ_t ≤ G_t / (1 − 1/e) from the greedy set on replicate 0's arms (Srinivas et al. 2010).
+    const bandits::BanditInstance inst = bandits::draw_instance(settings.problem, settings.seed, 0, 1);
+    const gp::GreedyGain g = gp::greedy_information_gain(
+        settings.model.gp.kernel, settings.model.gp.noise_variance, inst.arms, static_cast<int>(T));
+    ReferenceCurve ref{"sqrt(t beta_t gamma_t) (GP-UCB bound)", spec.label, {}};
+    const double K = static_cast<double>(inst.arms.rows());
+    for (std::int64_t t = 1; t <= T; ++t) {
+      const double beta = bandits::srinivas_beta(K, double(t), 0.1);
+      ref.shape.push_back(std::sqrt(double(t) * beta * g.upper_bound(static_cast<std::size_t>(t))));
+    }
+    r.references.push_back(std::move(ref));
+    break;
+  }
+  return r;
+}
+
+void write_steps_csv(const core::RunFolder& folder, const bandits::BanditResults& results) {
+  core::AtomicFile file(folder.path() / "steps.csv");
+  std::vector<std::string> header = {"policy", "replicate", "t", "arm"};
+  if (results.continuous)
+    for (int j = 0; j < results.dim; ++j) header.push_back("x" + std::to_string(j + 1));
+  for (const char* h : {"observation", "regret", "cumulative_regret", "simple_regret", "explored",
+                        "epsilon", "tau", "lambda"})
+    header.push_back(h);
+  core::CsvWriter csv(file.stream(), header);
+  std::vector<std::string> row(header.size());
+  for (std::size_t p = 0; p < results.labels.size(); ++p) {
+    for (std::size_t r = 0; r < results.traces[p].size(); ++r) {
+      const bandits::RunTrace& tr = results.traces[p][r];
+      double cum = 0.0;
+      for (std::size_t i = 0; i < tr.regret.size(); ++i) {
+        cum += tr.regret[i];
+        std::size_t k = 0;
+        row[k++] = results.labels[p];
+        row[k++] = std::to_string(r);
+        row[k++] = std::to_string(i + 1);
+        row[k++] = std::to_string(tr.arm[i]);
+        if (results.continuous)
+          for (int j = 0; j < results.dim; ++j)
+            row[k++] = core::format_double(tr.point[i * static_cast<std::size_t>(results.dim) + j]);
+        row[k++] = core::format_double(tr.observation[i]);
+        row[k++] = core::format_double(tr.regret[i]);
+        row[k++] = core::format_double(cum);
+        row[k++] = core::format_double(tr.simple_regret[i]);
+        row[k++] = tr.explored[i] ? "1" : "0";
+        row[k++] = field(tr.epsilon[i]);
+        row[k++] = field(tr.tau[i]);
+        row[k++] = field(tr.lambda[i]);
+        csv.row(row);
+      }
+    }
+  }
+  file.commit();
+}
+
+void write_report_csvs(const core::RunFolder& folder, const BanditReport& report) {
+  {
+    core::AtomicFile file(folder.path() / "summary.csv");
+    core::CsvWriter csv(file.stream(),
+                        {"policy", "replicates", "final_regret_mean", "final_regret_se",
+                         "final_regret_ci_lower", "final_regret_ci_upper", "simple_regret_mean",
+                         "simple_regret_se", "exponent", "exponent_ci_lower", "exponent_ci_upper",
+                         "explored_fraction", "us_per_step"});
+    for (const auto& s : report.summary) {
+      csv.row({s.label, std::to_string(s.replicates), field(s.final_regret_mean),
+               field(s.final_regret_se), field(s.final_regret_lower), field(s.final_regret_upper),
+               field(s.simple_regret_mean), field(s.simple_regret_se), field(s.exponent),
+               field(s.exponent_lower), field(s.exponent_upper), field(s.explored_fraction),
+               field(s.microseconds_per_step)});
+    }
+    file.commit();
+  }
+  {
+    core::AtomicFile file(folder.path() / "curves.csv");
+    core::CsvWriter csv(file.stream(),
+                        {"policy", "t", "regret_mean", "regret_se", "simple_regret_mean",
+                         "simple_regret_se", "epsilon", "tau", "lambda"});
+    for (const auto& c : report.curves) {
+      for (std::size_t i = 0; i < c.regret_mean.size(); ++i) {
+        csv.row({c.label, std::to_string(i + 1), field(c.regret_mean[i]), field(c.regret_se[i]),
+                 field(c.simple_mean[i]), field(c.simple_se[i]), field(c.epsilon[i]),
+                 field(c.tau[i]), field(c.lambda[i])});
+      }
+    }
+    file.commit();
+  }
+  {
+    core::AtomicFile file(folder.path() / "references.csv");
+    core::CsvWriter csv(file.stream(), {"reference", "policy", "t", "shape"});
+    for (const auto& ref : report.references)
+      for (std::size_t i = 0; i < ref.shape.size(); ++i)
+        csv.row({ref.title, ref.policy, std::to_string(i + 1), field(ref.shape[i])});
+    file.commit();
+  }
+}
+
+void render_bandit_plots(const core::RunFolder& folder, const BanditReport& r) {
+  folder.write_text("curves.dat", curves_dat(r));
+  std::vector<std::string> ref_titles;
+  const std::string refs = references_dat(r, ref_titles);
+  folder.write_text("references.dat", refs);
+
+  render_plot(folder, "regret",
+              plot_header("Cumulative regret (mean ± s.e.): " + r.title, "R_t") +
+                  "set key top left\n" + band_plot(r, 2, 3));
+
+  std::ostringstream ll;
+  ll << plot_header("Cumulative regret, log-log, fitted exponent b on [T/10, T]: " + r.title,
+                    "R_t")
+     << "set logscale xy\nset format y '10^{%L}'\nset format x '10^{%L}'\n"
+     << "set xrange [1:" << r.horizon << "]\nplot ";
+  for (std::size_t i = 0; i < r.curves.size(); ++i) {
+    const auto& s = r.summary[i];
+    const std::string title = r.curves[i].label + " (b = " + format_fixed(s.exponent, 2) + " [" +
+                              format_fixed(s.exponent_lower, 2) + ", " +
+                              format_fixed(s.exponent_upper, 2) + "])";
+    ll << (i ? ", \\\n     " : "") << "'curves.dat' index " << i
+       << " using 1:($2 > 0 ? $2 : NaN) with lines linewidth 2 " << color(i) << " title "
+       << gnuplot_quote(title);
+  }
+  for (std::size_t k = 0; k < ref_titles.size(); ++k) {
+    ll << ", \\\n     'references.dat' index " << k
+       << " using 1:2 with lines dashtype " << (k == 0 ? 2 : 4)
+       << " linewidth 2 linecolor rgb '" << (k == 0 ? "black" : "#555555") << "' title "
+       << gnuplot_quote(ref_titles[k] + ", scaled at T/10");
+  }
+  ll << "\n";
+  render_plot(folder, "regret_loglog", ll.str());
+
+  render_plot(folder, "simple_regret",
+              plot_header("Simple regret at argmax of the posterior mean: " + r.title,
+                          "f(x*) - f(x_rec)") +
+                  "set key top right\n" + band_plot(r, 4, 5));
+
+  // Exploration parameters: one panel per parameter that some policy has.
+  struct Param {
+    const char* name;
+    int column;
+    std::vector<double> PolicyCurves::*member;
+  };
+  const Param params[] = {{"epsilon_t", 6, &PolicyCurves::epsilon},
+                          {"tau_t", 7, &PolicyCurves::tau},
+                          {"lambda_t", 8, &PolicyCurves::lambda}};
+  std::vector<const Param*> present;
+  for (const Param& p : params) {
+    bool any = false;
+    for (const auto& c : r.curves)
+      for (double v : c.*(p.member)) any = any || !std::isnan(v);
+    if (any) present.push_back(&p);
+  }
+  if (!present.empty()) {
+    std::ostringstream e;
+    e << "set multiplot layout 1," << present.size() << " title "
+      << gnuplot_quote("Exploration parameters (mean over replicates): " + r.title)
+      << " noenhanced\nset grid\nset key top right noenhanced\nset xlabel 't'\nset logscale y\n";
+    for (const Param* p : present) {
+      e << "set title '" << p->name << "'\nplot ";
+      bool first = true;
+      for (std::size_t i = 0; i < r.curves.size(); ++i) {
+        bool has = false;
+        for (double v : r.curves[i].*(p->member)) has = has || !std::isnan(v);
+        if (!has) continue;
+        e << (first ? "" : ", ") << "'curves.dat' index " << i << " using 1:" << p->column
+          << " with lines linewidth 2 " << color(i) << " title "
+          << gnuplot_quote(r.curves[i].label);
+        first = false;
+      }
+      e << "\n";
+    }
+    e << "unset multiplot\n";
+    render_plot(folder, "exploration", e.str(), 420 * static_cast<int>(present.size()) + 180, 480);
+  }
+}
+
+BanditReport read_report(const std::filesystem::path& dir) {
+  BanditReport r;
+  const std::string steps_file = (dir / "steps.csv").string();
+  if (!std::filesystem::exists(steps_file)) {
+    usage_fail("'" + dir.string() + "' has no steps.csv: is it a `maxinfo bandit` run folder?");
+  }
+  const core::CsvTable steps = core::read_csv(steps_file);
+  const std::size_t cp = steps.column("policy"), cr = steps.column("replicate"),
+                    ct = steps.column("t"), creg = steps.column("regret"),
+                    csr = steps.column("simple_regret"), ce = steps.column("epsilon"),
+                    ctau = steps.column("tau"), cl = steps.column("lambda");
+  // policy → replicate → trace, in the order policies first appear.
+  std::vector<std::string> order;
+  std::map<std::string, std::map<std::int64_t, bandits::RunTrace>> traces;
+  for (std::size_t i = 0; i < steps.rows.size(); ++i) {
+    const std::string& label = steps.rows[i][cp];
+    if (!traces.count(label)) order.push_back(label);
+    const auto rep = static_cast<std::int64_t>(core::parse_double_field(steps, i, cr, steps_file));
+    const auto t = static_cast<std::int64_t>(core::parse_double_field(steps, i, ct, steps_file));
+    bandits::RunTrace& tr = traces[label][rep];
+    if (t != static_cast<std::int64_t>(tr.regret.size()) + 1) {
+      usage_fail(steps_file + ":" + std::to_string(steps.lines[i]) + ": expected t = " +
+                 std::to_string(tr.regret.size() + 1) + " for policy " + label + ", replicate " +
+                 std::to_string(rep) + ", found " + std::to_string(t));
+    }
+    tr.regret.push_back(core::parse_double_field(steps, i, creg, steps_file));
+    tr.simple_regret.push_back(core::parse_double_field(steps, i, csr, steps_file));
+    tr.epsilon.push_back(parse_or_nan(steps, i, ce, steps_file));
+    tr.tau.push_back(parse_or_nan(steps, i, ctau, steps_file));
+    tr.lambda.push_back(parse_or_nan(steps, i, cl, steps_file));
+  }
+  if (order.empty()) usage_fail(steps_file + " has no rows");
+  bandits::BanditResults results;
+  for (const std::string& label : order) {
+    results.labels.push_back(label);
+    std::vector<bandits::RunTrace> v;
+    for (auto& [rep, tr] : traces[label]) v.push_back(std::move(tr));
+    results.traces.push_back(std::move(v));
+  }
+  results.horizon = static_cast<std::int64_t>(results.traces[0][0].regret.size());
+  for (const auto& v : results.traces)
+    for (const auto& tr : v)
+      if (static_cast<std::int64_t>(tr.regret.size()) != results.horizon)
+        usage_fail(steps_file + ": the runs have different lengths");
+  r.horizon = results.horizon;
+  for (std::size_t p = 0; p < results.labels.size(); ++p) {
+    const auto& tv = results.traces[p];
+    PolicyCurves c;
+    c.label = results.labels[p];
+    const auto R = bandits::mean_curve(tv, bandits::cumulative_regret);
+    const auto S = bandits::mean_curve(tv, [](const bandits::RunTrace& t) { return t.simple_regret; });
+    c.regret_mean = R.mean;
+    c.regret_se = R.se;
+    c.simple_mean = S.mean;
+    c.simple_se = S.se;
+    c.epsilon = nan_mean(tv, &bandits::RunTrace::epsilon);
+    c.tau = nan_mean(tv, &bandits::RunTrace::tau);
+    c.lambda = nan_mean(tv, &bandits::RunTrace::lambda);
+    r.curves.push_back(std::move(c));
+  }
+  // The summary's timing column comes from the run; everything else is recomputed identically.
+  std::uint64_t seed = 0;
+  const auto cfg_path = dir / "config.yaml";
+  if (std::filesystem::exists(cfg_path)) {
+    const YAML::Node cfg = YAML::LoadFile(cfg_path.string());
+    if (cfg["seed"]) seed = cfg["seed"].as<std::uint64_t>();
+  }
+  r.summary = bandits::summarize(results, seed);
+  const std::string summary_file = (dir / "summary.csv").string();
+  if (std::filesystem::exists(summary_file)) {
+    const core::CsvTable sum = core::read_csv(summary_file);
+    const std::size_t sp = sum.column("policy"), su = sum.column("us_per_step");
+    for (std::size_t i = 0; i < sum.rows.size(); ++i)
+      for (auto& s : r.summary)
+        if (s.label == sum.rows[i][sp]) s.microseconds_per_step = parse_or_nan(sum, i, su, summary_file);
+  }
+  const std::string ref_file = (dir / "references.csv").string();
+  if (std::filesystem::exists(ref_file)) {
+    const core::CsvTable refs = core::read_csv(ref_file);
+    const std::size_t cn = refs.column("reference"), cpol = refs.column("policy"),
+                      cs = refs.column("shape");
+    for (std::size_t i = 0; i < refs.rows.size(); ++i) {
+      if (r.references.empty() || r.references.back().title != refs.rows[i][cn])
+        r.references.push_back({refs.rows[i][cn], refs.rows[i][cpol], {}});
+      r.references.back().shape.push_back(core::parse_double_field(refs, i, cs, ref_file));
+    }
+  }
+  r.title = dir.filename().string();
+  if (std::filesystem::exists(cfg_path)) {
+    const YAML::Node cfg = YAML::LoadFile(cfg_path.string());
+    if (cfg["problem"] && cfg["problem"]["name"]) {
+      r.title = cfg["problem"]["name"].as<std::string>() + ", T = " + std::to_string(r.horizon) +
+                ", " + std::to_string(results.traces[0].size()) + " replicates";
+    }
+  }
+  return r;
+}
+
+void print_summary_table(std::ostream& out, const std::vector<bandits::PolicySummary>& summary) {
+  std::size_t w = 6;
+  for (const auto& s : summary) w = std::max(w, s.label.size());
+  out << std::left << std::setw(static_cast<int>(w) + 2) << "policy" << std::right
+      << std::setw(20) << "R_T (mean +- se)" << std::setw(22) << "95% interval" << std::setw(18)
+      << "simple regret" << std::setw(24) << "exponent b [95%]" << std::setw(10) << "explored"
+      << std::setw(10) << "us/step" << "\n";
+  for (const auto& s : summary) {
+    out << std::left << std::setw(static_cast<int>(w) + 2) << s.label << std::right
+        << std::setw(19)
+        << (format_fixed(s.final_regret_mean, 2) + " +- " + format_fixed(s.final_regret_se, 2))
+        << std::setw(22)
+        << ("[" + format_fixed(s.final_regret_lower, 2) + ", " +
+            format_fixed(s.final_regret_upper, 2) + "]")
+        << std::setw(18) << format_fixed(s.simple_regret_mean, 4) << std::setw(24)
+        << (format_fixed(s.exponent, 3) + " [" + format_fixed(s.exponent_lower, 2) + ", " +
+            format_fixed(s.exponent_upper, 2) + "]")
+        << std::setw(10) << format_fixed(s.explored_fraction, 3) << std::setw(10)
+        << format_fixed(s.microseconds_per_step, 1) << "\n";
+  }
+}
+
+ExperimentOutput to_experiment_output(const BanditReport& report) {
+  ExperimentOutput out;
+  out.x_label = "t";
+  out.y_label = "cumulative regret R_t";
+  out.metric_name = "R_T";
+  for (std::size_t i = 0; i < report.curves.size(); ++i) {
+    const auto& c = report.curves[i];
+    MethodCurve m{c.label, {}, c.regret_mean, c.regret_se};
+    for (std::size_t t = 1; t <= c.regret_mean.size(); ++t) m.x.push_back(double(t));
+    out.curves.push_back(std::move(m));
+    const auto& s = report.summary[i];
+    out.scores.push_back({s.label, s.final_regret_mean, s.final_regret_se, s.final_regret_lower,
+                          s.final_regret_upper, s.replicates});
+  }
+  return out;
+}
+
+}  // namespace maxinfo::experiments

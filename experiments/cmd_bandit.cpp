@@ -1,0 +1,113 @@
+// `maxinfo bandit`: GP and independent-arm bandit experiments (replicates × policies), the tidy
+// step CSV, the summary table and the regret plots; also the "bandit" experiment of compare.
+#include <chrono>
+#include <filesystem>
+#include <limits>
+#include <iostream>
+
+#include "bandits/runner.hpp"
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "core/progress.hpp"
+#include "experiments/bandit_report.hpp"
+#include "experiments/commands.hpp"
+#include "experiments/common.hpp"
+
+namespace maxinfo::experiments {
+namespace {
+
+// Runs a resolved config into an empty folder: the one code path of `bandit` and compare.
+ExperimentOutput run_bandit_experiment(const core::Config& cfg, const core::RunFolder& folder,
+                                       const RunContext& ctx, BanditReport* report_out = nullptr) {
+  const bandits::BanditSettings settings = bandits::parse_bandit_settings(cfg);
+  folder.write_text("config.yaml", cfg.to_yaml_string());
+  const std::size_t tasks = settings.policies.size() * static_cast<std::size_t>(settings.replicates);
+  core::Progress progress(ctx.label.empty() ? "bandit" : ctx.label,
+                          static_cast<std::int64_t>(tasks), ctx.quiet);
+  const auto start = std::chrono::steady_clock::now();
+  const bandits::BanditResults results =
+      bandits::run_bandit(settings, ctx.threads, [&](std::size_t, std::size_t) { progress.advance(); });
+  progress.finish();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_steps_csv(folder, results);
+  BanditReport report = make_report(settings, results);
+  write_report_csvs(folder, report);
+  render_bandit_plots(folder, report);
+  folder.write_meta({{"command", "bandit"},
+                     {"seeds", {{"master", settings.seed}}},
+                     {"threads", ctx.threads == 0 ? core::default_threads() : ctx.threads},
+                     {"run_seconds", seconds}});
+  ExperimentOutput out = to_experiment_output(report);
+  if (report_out != nullptr) *report_out = std::move(report);
+  return out;
+}
+
+int run_bandit_command(const CommonOptions& opts, const YAML::Node& flags) {
+  const core::Config cfg = load_config(bandits::bandit_defaults(), opts, flags);
+  bandits::parse_bandit_settings(cfg);  // bad input fails before a folder exists
+  core::RunFolder folder = create_run_folder(opts, "bandit");
+  BanditReport report;
+  try {
+    run_bandit_experiment(cfg, folder, {opts.threads, opts.quiet, "bandit"}, &report);
+  } catch (...) {
+    std::filesystem::remove_all(folder.path());  // no half-written run folder
+    throw;
+  }
+  std::cout << report.title << "\n";
+  print_summary_table(std::cout, report.summary);
+  std::cout << "results: " << folder.path().string()
+            << " (steps.csv, summary.csv, curves.csv, regret*.png/svg, simple_regret, exploration)\n";
+  return 0;
+}
+
+}  // namespace
+
+Experiment bandit_experiment() {
+  return {"bandit", "GP / independent-arm bandits (maxinfo bandit)", bandits::bandit_defaults,
+          [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
+            return run_bandit_experiment(cfg, folder, ctx);
+          }};
+}
+
+void add_bandit_command(CLI::App& app, CommandRunner& runner,
+                        const std::vector<std::string>& command_line) {
+  auto* cmd = app.add_subcommand(
+      "bandit", "Run bandit policies on replicated problems; write regret CSVs, a summary, plots");
+  cmd->footer(
+      "With no arguments it runs the built-in experiment: gp-sample (RBF, d = 2, K = 500 arms,\n"
+      "sigma_n = 0.1), T = 2000, 20 replicates, policies eps-maxinfo, boltzmann-maxinfo, gp-ucb,\n"
+      "gp-ts, eps-greedy, boltzmann, greedy.\n"
+      "Config sections (--config FILE.yaml or --set KEY=VALUE; docs/bandits.md has every key):\n"
+      "  seed horizon replicates  problem.{name,dim,noise_sd,kernel,lengthscale,...}\n"
+      "  arms.{type,count,per_axis,file}  model.{kernel,noise_sd,refit_every,...}\n"
+      "  policies: [NAME | {name: NAME, label: LABEL, PARAM: VALUE}]\n"
+      "  policy.NAME.PARAM, e.g. --set policy.eps-maxinfo.epsilon.alpha=0.25\n"
+      "'maxinfo list policies' / 'maxinfo list problems' print the registries with defaults.\n"
+      "Writes: steps.csv (tidy, one row per policy, replicate and step), summary.csv,\n"
+      "curves.csv, references.csv, regret / regret_loglog / simple_regret / exploration\n"
+      "(.png, .svg, .gp), config.yaml, meta.json. 'maxinfo plot DIR' redraws the plots.\n"
+      "Example: maxinfo bandit --policies eps-maxinfo,gp-ucb --horizon 500 --out runs/b1");
+  auto common = std::make_shared<CommonOptions>();
+  common->command_line = command_line;
+  auto policies = std::make_shared<std::vector<std::string>>();
+  auto problem = std::make_shared<std::string>();
+  constexpr std::int64_t unset = std::numeric_limits<std::int64_t>::min();
+  auto horizon = std::make_shared<std::int64_t>(unset);
+  auto replicates = std::make_shared<std::int64_t>(unset);
+  cmd->add_option("--policies", *policies, "Policies to run, comma-separated")->delimiter(',');
+  cmd->add_option("--problem", *problem, "Problem name (default: gp-sample)");
+  cmd->add_option("--horizon,-T", *horizon, "Steps per run T (default: 2000)");
+  cmd->add_option("--replicates,-R", *replicates, "Replicates (default: 20)");
+  add_common_options(*cmd, *common);
+  cmd->callback([=, &runner] {
+    YAML::Node flags(YAML::NodeType::Map);
+    if (!policies->empty()) flags["policies"] = *policies;
+    if (!problem->empty()) flags["problem"]["name"] = *problem;
+    if (*horizon != unset) flags["horizon"] = *horizon;
+    if (*replicates != unset) flags["replicates"] = *replicates;
+    runner = [common, flags] { return run_bandit_command(*common, flags); };
+  });
+}
+
+}  // namespace maxinfo::experiments
