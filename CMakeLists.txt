@@ -49,6 +49,8 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(gp)
+add_subdirectory(tabular)
+add_subdirectory(bandits)
 add_subdirectory(experiments)
 
 if(MAXINFO_BUILD_TESTS)

@@ -21,6 +21,7 @@ model:
   prior_mean: 0.0     # the GP's constant prior mean
   refit_every: 0      # refit hyperparameters by marginal likelihood every k observations; 0 = never
   refit_restarts: 2   # random L-BFGS starts per refit (beside the current hyperparameters)
+  representation: auto  # auto | arms (K x K posterior, O(K^2) per step) | data (O(nK + n^2) per step)
   arm_prior_mean: 0.5   # independent Gaussian arms: prior mean m0 ...
   arm_prior_count: 1.0  # ... and pseudo-count kappa (prior N(m0, sigma^2 / kappa))
 )");
@@ -43,12 +44,14 @@ ModelSettings parse_model(const core::Config& cfg, const ProblemSettings& proble
   } else if (problem.noise() == RewardNoise::bernoulli) {
     noise_sd = 0.5;  // a Bernoulli reward is 1/2-subgaussian
   } else if (!(noise_sd > 0)) {
-    usage_fail("config key 'model.noise_sd' = problem: the problem is noise-free (problem.noise_sd "
-               "= 0), but the model needs a positive noise; set model.noise_sd");
+    usage_fail(
+        "config key 'model.noise_sd' = problem: the problem is noise-free (problem.noise_sd "
+        "= 0), but the model needs a positive noise; set model.noise_sd");
   }
   m.arm_noise_sd = noise_sd;
   m.arm_prior_mean = cfg.get<double>("model.arm_prior_mean");
-  if (!std::isfinite(m.arm_prior_mean)) usage_fail("config key 'model.arm_prior_mean' must be finite");
+  if (!std::isfinite(m.arm_prior_mean))
+    usage_fail("config key 'model.arm_prior_mean' must be finite");
   m.arm_prior_count = positive(cfg.get<double>("model.arm_prior_count"), "model.arm_prior_count");
   m.refit_every = cfg.get<std::int64_t>("model.refit_every");
   if (m.refit_every < 0) {
@@ -59,6 +62,11 @@ ModelSettings parse_model(const core::Config& cfg, const ProblemSettings& proble
   if (m.refit_restarts < 0) {
     usage_fail("config key 'model.refit_restarts' = " + std::to_string(m.refit_restarts) +
                ": must be >= 0");
+  }
+  m.representation = cfg.get<std::string>("model.representation");
+  if (m.representation != "auto" && m.representation != "arms" && m.representation != "data") {
+    usage_fail("config key 'model.representation' = '" + m.representation +
+               "': valid: auto, arms, data");
   }
   const double prior_mean = cfg.get<double>("model.prior_mean");
   if (!std::isfinite(prior_mean)) usage_fail("config key 'model.prior_mean' must be finite");
@@ -160,16 +168,155 @@ void GpBelief::sample(core::Rng& rng, Eigen::VectorXd& out) {
   residual_.resize(n);
   const auto y = gp_.targets();
   for (Eigen::Index j = 0; j < n; ++j)
-    residual_[j] = y[j] - m - out[pulled_[static_cast<std::size_t>(j)]] - sd * core::standard_normal(rng);
+    residual_[j] =
+        y[j] - m - out[pulled_[static_cast<std::size_t>(j)]] - sd * core::standard_normal(rng);
   if (n > 0) {
     const auto L = gp_.cholesky();
     L.triangularView<Eigen::Lower>().solveInPlace(residual_);
     L.triangularView<Eigen::Lower>().transpose().solveInPlace(residual_);  // (K_n + σ²I)⁻¹ r
     // K(X, X_n) u = K(X, X) c with c_a the sum of u over the observations of arm a.
     per_arm_.setZero();
-    for (Eigen::Index j = 0; j < n; ++j) per_arm_[pulled_[static_cast<std::size_t>(j)]] += residual_[j];
+    for (Eigen::Index j = 0; j < n; ++j)
+      per_arm_[pulled_[static_cast<std::size_t>(j)]] += residual_[j];
     out.noalias() += prior_cov_.selfadjointView<Eigen::Lower>() * per_arm_;
   }
+  out.array() += m;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+bool use_arm_space(Eigen::Index K, std::int64_t T, const std::string& representation) {
+  if (representation == "arms") return true;
+  if (representation == "data") return false;
+  const double k = static_cast<double>(K), t = static_cast<double>(T);
+  return K <= 6000 && k * k <= k * t / 2 + t * t / 6;
+}
+
+namespace {
+
+// A lower Cholesky factor of K(X, X) with the smallest relative jitter 1e-10·10^j that works.
+Eigen::MatrixXd prior_cholesky(const Eigen::MatrixXd& cov, double scale) {
+  const Eigen::Index K = cov.rows();
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  for (double jitter = 1e-10;; jitter *= 10) {
+    llt.compute(cov + jitter * scale * Eigen::MatrixXd::Identity(K, K));
+    if (llt.info() == Eigen::Success) return llt.matrixL();
+    if (jitter > 1e-4) fail("gp-ts: K(X, X) is not positive definite even with jitter 1e-4");
+  }
+}
+
+}  // namespace
+
+ArmSpaceGpBelief::ArmSpaceGpBelief(const Eigen::MatrixXd& arms, const ModelSettings& model,
+                                   std::uint64_t seed, std::int64_t horizon)
+    : ArmBelief(arms.rows()), arms_(arms), model_(model), hp_(model.gp), seed_(seed) {
+  if (arms.rows() > 6000) {
+    usage_fail("model.representation=arms keeps a K x K covariance; at most 6000 arms, got " +
+               std::to_string(arms.rows()) + " (use model.representation=data)");
+  }
+  pulled_.reserve(static_cast<std::size_t>(horizon));
+  y_.reserve(static_cast<std::size_t>(horizon));
+  sums_ = Eigen::VectorXd::Zero(arms.rows());
+  rebuild();
+}
+
+void ArmSpaceGpBelief::rebuild() {
+  const Eigen::Index K = arms_.rows();
+  const double m = hp_.prior_mean, noise = hp_.noise_variance;
+  hp_.kernel.lower_matrix(arms_, cov_);
+  cov_.triangularView<Eigen::StrictlyUpper>() = cov_.transpose();  // full prior K(X, X)
+  mean_ = Eigen::VectorXd::Constant(K, m);
+  // Pulled arms A with counts N and sums S: conditioning on ȳ_A with noise σ²/N_A is the same
+  // posterior as on every observation; Σ = K − K_XA (K_AA + σ² N⁻¹)⁻¹ K_AX.
+  std::vector<Eigen::Index> A;
+  for (Eigen::Index i = 0; i < K; ++i)
+    if (counts_[static_cast<std::size_t>(i)] > 0) A.push_back(i);
+  if (!A.empty()) {
+    const auto a = static_cast<Eigen::Index>(A.size());
+    Eigen::MatrixXd KXA(K, a), KAA(a, a);
+    Eigen::VectorXd r(a);
+    for (Eigen::Index j = 0; j < a; ++j) {
+      const double n = static_cast<double>(counts_[static_cast<std::size_t>(A[j])]);
+      KXA.col(j) = cov_.col(A[j]);
+      r[j] = sums_[A[j]] / n - m;
+    }
+    for (Eigen::Index j = 0; j < a; ++j) {
+      for (Eigen::Index i = 0; i < a; ++i) KAA(i, j) = cov_(A[i], A[j]);
+      KAA(j, j) += noise / static_cast<double>(counts_[static_cast<std::size_t>(A[j])]);
+    }
+    const Eigen::LLT<Eigen::MatrixXd> llt(KAA);
+    if (llt.info() != Eigen::Success) fail("gp model: K_AA + noise is not positive definite");
+    Eigen::MatrixXd W = llt.matrixL().solve(KXA.transpose());  // L⁻¹ K_AX, a × K
+    mean_.noalias() += W.transpose() * llt.matrixL().solve(r);
+    cov_.noalias() -= W.transpose() * W;
+  }
+  var_ = cov_.diagonal().cwiseMax(0.0);
+  gain_.resize(K);
+  for (Eigen::Index i = 0; i < K; ++i) gain_[i] = core::gaussian_information_gain(var_[i], noise);
+  factor_ready_ = false;
+}
+
+void ArmSpaceGpBelief::refit() {
+  gp::FitOptions options;
+  options.restarts = model_.refit_restarts;
+  options.seed = core::derive_seed(seed_, {static_cast<std::uint64_t>(y_.size())});
+  options.threads = 1;
+  const auto n = static_cast<Eigen::Index>(y_.size());
+  Eigen::MatrixXd X(n, arms_.cols());
+  Eigen::VectorXd y(n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    X.row(j) = arms_.row(pulled_[static_cast<std::size_t>(j)]);
+    y[j] = y_[static_cast<std::size_t>(j)];
+  }
+  hp_ = gp::fit_hyperparameters(hp_, X, y, options).hyperparameters;
+  rebuild();
+}
+
+void ArmSpaceGpBelief::observe(Eigen::Index a, double y) {
+  const Eigen::Index K = arms_.rows();
+  ++counts_[static_cast<std::size_t>(a)];
+  sums_[a] += y;
+  pulled_.push_back(a);
+  y_.push_back(y);
+  if (model_.refit_every > 0 && static_cast<std::int64_t>(y_.size()) % model_.refit_every == 0) {
+    refit();
+    return;
+  }
+  // s = Σ e_a from the lower triangle: row a left of the diagonal, column a from it down.
+  column_.resize(K);
+  column_.head(a) = cov_.row(a).head(a).transpose();
+  column_.tail(K - a) = cov_.col(a).tail(K - a);
+  const double d = hp_.noise_variance + column_[a];
+  mean_ += column_ * ((y - mean_[a]) / d);
+  cov_.selfadjointView<Eigen::Lower>().rankUpdate(column_, -1.0 / d);
+  const double noise = hp_.noise_variance;
+  for (Eigen::Index i = 0; i < K; ++i) {
+    var_[i] = std::max(cov_(i, i), 0.0);  // round-off can push a variance just below 0
+    gain_[i] = core::gaussian_information_gain(var_[i], noise);
+  }
+}
+
+void ArmSpaceGpBelief::sample(core::Rng& rng, Eigen::VectorXd& out) {
+  const Eigen::Index K = arms_.rows();
+  if (!factor_ready_) {
+    Eigen::MatrixXd prior;
+    hp_.kernel.lower_matrix(arms_, prior);
+    prior.triangularView<Eigen::StrictlyUpper>() = prior.transpose();
+    prior_factor_ = prior_cholesky(prior, hp_.kernel.diagonal());
+    factor_ready_ = true;
+  }
+  z_.resize(K);
+  for (Eigen::Index i = 0; i < K; ++i) z_[i] = core::standard_normal(rng);
+  out.noalias() = prior_factor_.triangularView<Eigen::Lower>() * z_;  // f₀ ~ GP(0, k) on X
+  // c = Hᵀ(y − m − H f₀ − ε) summed per arm; the N_a noise draws of an arm sum to √N_a·N(0, σ²).
+  const double m = hp_.prior_mean, sd = std::sqrt(hp_.noise_variance);
+  c_.resize(K);
+  for (Eigen::Index i = 0; i < K; ++i) {
+    const double n = static_cast<double>(counts_[static_cast<std::size_t>(i)]);
+    c_[i] =
+        n > 0 ? sums_[i] - n * (m + out[i]) - sd * std::sqrt(n) * core::standard_normal(rng) : 0.0;
+  }
+  out.noalias() += cov_.selfadjointView<Eigen::Lower>() * (c_ / hp_.noise_variance);
   out.array() += m;
 }
 
@@ -225,6 +372,9 @@ std::unique_ptr<ArmBelief> make_belief(const BanditInstance& instance, const Mod
                                        std::uint64_t seed, std::int64_t horizon) {
   if (instance.kind == ProblemKind::independent) {
     return std::make_unique<IndependentBelief>(instance.num_arms(), instance.noise, model);
+  }
+  if (use_arm_space(instance.arms.rows(), horizon, model.representation)) {
+    return std::make_unique<ArmSpaceGpBelief>(instance.arms, model, seed, horizon);
   }
   return std::make_unique<GpBelief>(instance.arms, model, seed, horizon);
 }

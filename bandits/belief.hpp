@@ -46,6 +46,7 @@ class ArmBelief {
 struct ModelSettings {
   gp::Hyperparameters gp{gp::Kernel::isotropic(gp::KernelType::rbf, 2, 0.2, 1.0), 0.01, 0.0};
   std::int64_t refit_every = 0;  // refit the GP's hyperparameters every k observations; 0 = never
+  std::string representation = "auto";  // auto | arms | data (see use_arm_space)
   int refit_restarts = 2;
   double arm_prior_mean = 0.5;   // independent Gaussian arms: prior N(m0, σ²/κ)
   double arm_prior_count = 1.0;  // κ
@@ -93,6 +94,46 @@ class GpBelief final : public ArmBelief {
   std::uint64_t factor_generation_ = ~std::uint64_t{0};
   Eigen::VectorXd z_, residual_, per_arm_;
 };
+
+/// The GP posterior of a fixed arm set held in ARM space: the K × K posterior covariance Σ and
+/// mean μ of f(X), updated by the rank-one (Kalman) step Σ ← Σ − s sᵀ / (σ² + s_a), s = Σ e_a,
+/// in O(K²) per observation whatever the number of observations n (the data form costs
+/// O(nK + n²)). Joint samples by Matheron's rule in its Kalman-gain form: with f₀ = L_X z,
+/// f = m + f₀ + Σ Hᵀ (y − m − H f₀ − ε) / σ², and Hᵀ(·) summed per arm, so a draw is O(K²).
+/// Memory: two K × K matrices. A hyperparameter refit rebuilds Σ exactly from the per-arm sums.
+class ArmSpaceGpBelief final : public ArmBelief {
+ public:
+  ArmSpaceGpBelief(const Eigen::MatrixXd& arms, const ModelSettings& model, std::uint64_t seed,
+                   std::int64_t horizon);
+  void observe(Eigen::Index arm, double y) override;
+  const Eigen::VectorXd& mean() const override { return mean_; }
+  const Eigen::VectorXd& variance() const override { return var_; }
+  const Eigen::VectorXd& information_gain() const override { return gain_; }
+  void sample(core::Rng& rng, Eigen::VectorXd& out) override;
+  std::int64_t observations() const override { return static_cast<std::int64_t>(y_.size()); }
+  const gp::Hyperparameters& hyperparameters() const { return hp_; }
+
+ private:
+  void rebuild();  // Σ and μ exactly from the per-arm counts and sums (after a refit)
+  void refit();
+
+  const Eigen::MatrixXd& arms_;
+  ModelSettings model_;
+  gp::Hyperparameters hp_;
+  Eigen::MatrixXd cov_;  // Σ, lower triangle (with the diagonal) kept
+  Eigen::VectorXd mean_, var_, gain_, sums_, column_;
+  std::vector<Eigen::Index> pulled_;
+  std::vector<double> y_;
+  std::uint64_t seed_;
+  Eigen::MatrixXd prior_factor_;  // L_X, built on the first sample() per hyperparameter setting
+  bool factor_ready_ = false;
+  Eigen::VectorXd z_, c_;
+};
+
+/// Which GP representation a kernel problem uses: O(K²) per step in arm space, or
+/// O(nK + n²) over the data; auto picks the cheaper for K arms and horizon T (arm space when
+/// K² ≤ K·T/2 + T²/6 and K ≤ 6000).
+bool use_arm_space(Eigen::Index num_arms, std::int64_t horizon, const std::string& representation);
 
 /// Independent arms: Gaussian N(m0, σ²/κ) prior (posterior var σ²/(κ + N)) or Beta(1, 1) prior
 /// for Bernoulli rewards; the gain is ½ log(1 + 1/(κ + N)) (algorithms.md §1, κ = 2 for Beta(1,1)).

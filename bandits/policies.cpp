@@ -23,7 +23,8 @@ const char* kTunerDefault = "{initial: 1.0, learning_rate: 0.01, optimizer: adam
 
 std::vector<PolicyParam> boltzmann_params(bool maxinfo) {
   std::vector<PolicyParam> p = {
-      {"tau", kTauDefault, "temperature tau_t: a schedule, or 'auto' (dual descent to entropy_target)"},
+      {"tau", kTauDefault,
+       "temperature tau_t: a schedule, or 'auto' (dual descent to entropy_target)"},
       {"entropy_target", kEntropyDefault,
        "with tau: auto, the target entropy is log(K) times this schedule"},
       {"tau_tuner", kTunerDefault, "with tau: auto, the dual-descent settings for log tau"},
@@ -43,42 +44,72 @@ std::vector<PolicyParam> boltzmann_params(bool maxinfo) {
 const std::vector<PolicyInfo>& policy_registry() {
   static const std::vector<PolicyInfo> registry = {
       {"greedy", "argmax mu_{t-1}(x)", "", true, true, {}},
-      {"eps-greedy", "with prob. eps_t a uniform random arm, else greedy", "Auer et al. 2002",
-       true, true, {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
+      {"eps-greedy",
+       "with prob. eps_t a uniform random arm, else greedy",
+       "Auer et al. 2002",
+       true,
+       true,
+       {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
       {"eps-maxinfo",
        "with prob. eps_t argmax_x I(y_x; f | D) (= max variance), else greedy",
-       "Sukhija et al. 2025 (MaxInfoRL)", true, true,
+       "Sukhija et al. 2025 (MaxInfoRL)",
+       true,
+       true,
        {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
       {"boltzmann", "sample x with prob. proportional to exp(mu(x) / tau_t)",
        "Cesa-Bianchi et al. 2017", true, true, boltzmann_params(false)},
       {"boltzmann-maxinfo",
        "sample x with prob. proportional to exp((mu(x) + lambda_t I(x)) / tau_t)",
        "Sukhija et al. 2025 (MaxInfoRL), eq. 7", true, true, boltzmann_params(true)},
-      {"gp-ucb", "argmax mu + sqrt(beta_t) sigma", "Srinivas et al. 2010, Thm 1", true, false,
+      {"gp-ucb",
+       "argmax mu + sqrt(beta_t) sigma",
+       "Srinivas et al. 2010, Thm 1",
+       true,
+       false,
        {{"beta", "srinivas", "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
         {"delta", "0.1", "confidence level delta in (0, 1) of the Srinivas schedule"}}},
-      {"gp-ts", "argmax of one joint posterior sample (pathwise conditioning)",
-       "Russo & Van Roy 2014; Wilson et al. 2020", true, false, {}},
-      {"max-variance", "argmax sigma_{t-1}(x) (pure information; linear regret)", "", true, true,
+      {"gp-ts",
+       "argmax of one joint posterior sample (pathwise conditioning)",
+       "Russo & Van Roy 2014; Wilson et al. 2020",
+       true,
+       false,
        {}},
-      {"ucb1", "pull each arm once, then argmax mean_i + scale sqrt(2 ln t / N_i)",
-       "Auer et al. 2002", false, true,
+      {"max-variance",
+       "argmax sigma_{t-1}(x) (pure information; linear regret)",
+       "",
+       true,
+       true,
+       {}},
+      {"ucb1",
+       "pull each arm once, then argmax mean_i + scale sqrt(2 ln t / N_i)",
+       "Auer et al. 2002",
+       false,
+       true,
        {{"scale", "auto", "'auto' = 1 for Bernoulli arms, the noise sd for Gaussian arms"}}},
-      {"kl-ucb", "argmax max{q : N_i kl(mean_i, q) <= ln t + c ln ln t}",
-       "Garivier & Cappe 2011", false, true,
+      {"kl-ucb",
+       "argmax max{q : N_i kl(mean_i, q) <= ln t + c ln ln t}",
+       "Garivier & Cappe 2011",
+       false,
+       true,
        {{"c", "0.0", "coefficient of ln ln t (0 is the usual practical choice)"}}},
-      {"ts", "argmax of a posterior draw (Beta(1,1) or Gaussian prior per arm)",
-       "Thompson 1933; Agrawal & Goyal 2012", false, true, {}},
-      {"boltzmann-gumbel", "argmax mean_i + C / sqrt(N_i) Z_i, Z_i ~ Gumbel(0, 1)",
-       "Cesa-Bianchi et al. 2017", false, true,
+      {"ts",
+       "argmax of a posterior draw (Beta(1,1) or Gaussian prior per arm)",
+       "Thompson 1933; Agrawal & Goyal 2012",
+       false,
+       true,
+       {}},
+      {"boltzmann-gumbel",
+       "argmax mean_i + C / sqrt(N_i) Z_i, Z_i ~ Gumbel(0, 1)",
+       "Cesa-Bianchi et al. 2017",
+       false,
+       true,
        {{"C", "auto", "'auto' = the noise sd (0.5 for Bernoulli arms), or a positive number"}}},
   };
   return registry;
 }
 
 YAML::Node policy_defaults() {
-  std::string text = "policies: [eps-maxinfo, boltzmann-maxinfo, gp-ucb, gp-ts, eps-greedy, "
-                     "boltzmann, greedy]\npolicy:\n";
+  std::string text = "policies: !open default\npolicy:\n";
   for (const PolicyInfo& p : policy_registry()) {
     if (p.params.empty()) {
       text += "  " + p.name + ": {}\n";
@@ -115,7 +146,9 @@ struct ParamReader {
   const YAML::Node& params;
   std::string where;  // e.g. "policy.eps-maxinfo"
 
-  std::string key(const std::string& name) const { return "config key '" + where + "." + name + "'"; }
+  std::string key(const std::string& name) const {
+    return "config key '" + where + "." + name + "'";
+  }
   bool is(const std::string& name, const std::string& word) const {
     const YAML::Node n = params[name];
     return n.IsScalar() && n.Scalar() == word;
@@ -193,11 +226,26 @@ void validate_params(const PolicySpec& spec, ProblemKind kind) {
 
 }  // namespace
 
+std::vector<std::string> default_policies(ProblemKind kind) {
+  if (kind == ProblemKind::kernel) {
+    return {"eps-maxinfo", "boltzmann-maxinfo", "gp-ucb", "gp-ts",
+            "eps-greedy",  "boltzmann",         "greedy"};
+  }
+  return {"eps-maxinfo",      "boltzmann-maxinfo", "ucb1",      "kl-ucb", "ts",
+          "boltzmann-gumbel", "eps-greedy",        "boltzmann", "greedy"};
+}
+
 std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind) {
-  const YAML::Node list = cfg.node("policies");
+  YAML::Node list = cfg.node("policies");
+  if (list.IsScalar() && list.Scalar() == "default") {
+    list = YAML::Node(YAML::NodeType::Sequence);
+    for (const auto& name : default_policies(kind)) list.push_back(name);
+  }
   if (!list.IsSequence() || list.size() == 0) {
-    usage_fail("config key 'policies': expected a non-empty list of policy names; valid: " +
-               policy_names(kind));
+    usage_fail(
+        "config key 'policies': expected 'default' or a non-empty list of policy names; "
+        "valid: " +
+        policy_names(kind));
   }
   std::vector<PolicySpec> specs;
   std::set<std::string> labels;
@@ -211,7 +259,8 @@ std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind
       spec.name = entry["name"].Scalar();
       overrides = entry;
     } else {
-      usage_fail("config key 'policies[" + std::to_string(i) + "]': expected a policy name or a "
+      usage_fail("config key 'policies[" + std::to_string(i) +
+                 "]': expected a policy name or a "
                  "map {name: NAME, label: LABEL, PARAM: VALUE...}, got " +
                  core::describe_yaml(entry));
     }
@@ -220,8 +269,8 @@ std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind
       usage_fail("config key 'policies[" + std::to_string(i) + "]': unknown policy '" + spec.name +
                  "'; valid: " + policy_names(kind));
     }
-    const bool applies = kind == ProblemKind::kernel ? info->kernel_problems
-                                                     : info->independent_problems;
+    const bool applies =
+        kind == ProblemKind::kernel ? info->kernel_problems : info->independent_problems;
     if (!applies) {
       usage_fail("policy '" + spec.name + "' does not apply to " +
                  (kind == ProblemKind::kernel ? "kernel problems (it needs independent arms)"
@@ -251,8 +300,10 @@ std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind
       usage_fail("policy label '" + spec.label + "': must be non-empty without , \" / or newlines");
     }
     if (!labels.insert(spec.label).second) {
-      usage_fail("config key 'policies': the label '" + spec.label + "' appears twice; give "
-                 "repeated policies a distinct label: {name: " + spec.name + ", label: ...}");
+      usage_fail("config key 'policies': the label '" + spec.label +
+                 "' appears twice; give "
+                 "repeated policies a distinct label: {name: " +
+                 spec.name + ", label: ...}");
     }
     validate_params(spec, kind);
     specs.push_back(std::move(spec));
@@ -293,23 +344,24 @@ double bernoulli_kl(double p, double q) {
 }
 
 double bernoulli_kl_ucb_index(double p, double n, double bound) {
-  const double level = bound / n;  // find q with kl(p, q) = level
+  const double level = bound / n;  // find q ≥ p with kl(p, q) = level
   if (level <= 0) return p;
-  double q = std::min(1.0, p + std::sqrt(level / 2.0));  // Pinsker: q* ≤ this
-  if (q >= 1.0) {
+  double hi = std::min(1.0, p + std::sqrt(level / 2.0));  // Pinsker: q* ≤ this
+  if (hi >= 1.0) {
     if (bernoulli_kl(p, 1.0 - 1e-15) <= level) return 1.0;
-    q = 1.0 - 1e-12;
+    hi = 1.0 - 1e-15;
   }
-  // kl(p, ·) is convex and increasing on [p, 1): Newton from above decreases monotonically to q*.
-  for (int i = 0; i < 50; ++i) {
+  // kl(p, ·) is convex and increasing on [p, 1): Newton from above, safeguarded by bisection
+  // on the bracket [lo, hi] (near q = 1 the slope is huge and Newton alone crawls).
+  double lo = p, q = hi, previous = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 100; ++i) {
     const double g = bernoulli_kl(p, q) - level;
-    const double dg = (q - p) / (q * (1 - q));
-    if (g <= 1e-12 || dg <= 0) break;
-    const double next = std::max(p, q - g / dg);
-    if (q - next < 1e-10) {
-      q = next;
-      break;
-    }
+    if (std::abs(g) <= 1e-13 * std::max(1.0, level) || hi - lo <= 1e-13) break;
+    (g > 0 ? hi : lo) = q;
+    const double slope = (q - p) / (q * (1 - q));
+    double next = slope > 0 ? q - g / slope : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi) || std::abs(g) > 0.5 * previous) next = 0.5 * (lo + hi);
+    previous = std::abs(g);
     q = next;
   }
   return q;
@@ -403,13 +455,15 @@ class BoltzmannPolicy final : public Policy {
     const double tau = tau_tuner_ ? tau_tuner_->value() : tau_->value(t, horizon);
     double lambda = 0.0;
     if (maxinfo_) {
-      lambda = lambda_same_ ? tau : lambda_tuner_ ? lambda_tuner_->value() : lambda_->value(t, horizon);
+      lambda = lambda_same_    ? tau
+               : lambda_tuner_ ? lambda_tuner_->value()
+                               : lambda_->value(t, horizon);
       info_.lambda = lambda;
     }
     info_.tau = tau;
     if (!(tau > 0) || !std::isfinite(tau)) {
-      fail("boltzmann: the temperature tau_t = " + core::format_double(tau) + " at t = " +
-           std::to_string(t) + " is not positive and finite");
+      fail("boltzmann: the temperature tau_t = " + core::format_double(tau) +
+           " at t = " + std::to_string(t) + " is not positive and finite");
     }
     const Eigen::VectorXd& mu = belief_->mean();
     if (maxinfo_) {
@@ -455,8 +509,8 @@ class GpUcb final : public Policy {
   Eigen::Index select(std::int64_t t, std::int64_t, core::Rng& rng) override {
     info_ = {};
     const double K = static_cast<double>(belief_->num_arms());
-    const double beta = std::isnan(fixed_beta_) ? srinivas_beta(K, static_cast<double>(t), delta_)
-                                                : fixed_beta_;
+    const double beta =
+        std::isnan(fixed_beta_) ? srinivas_beta(K, static_cast<double>(t), delta_) : fixed_beta_;
     score_ = belief_->mean().array() + std::sqrt(beta) * belief_->variance().array().sqrt();
     const Eigen::Index arm = argmax_random_tie(score_, rng);
     info_.explored = arm != recommend();
@@ -581,7 +635,8 @@ class KlUcb final : public IndexPolicy {
       caps_.resize(static_cast<std::size_t>(K));
       for (Eigen::Index i = 0; i < K; ++i) {
         const double n = static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
-        caps_[static_cast<std::size_t>(i)] = {std::min(1.0, empirical_mean(i) + std::sqrt(bound / (2 * n))), i};
+        caps_[static_cast<std::size_t>(i)] = {
+            std::min(1.0, empirical_mean(i) + std::sqrt(bound / (2 * n))), i};
       }
       std::sort(caps_.begin(), caps_.end(), [](auto& a, auto& b) { return a.first > b.first; });
       double best_index = -1.0;
@@ -637,8 +692,7 @@ std::unique_ptr<Policy> make_policy(const PolicySpec& spec, std::unique_ptr<ArmB
                                     const BanditInstance& instance) {
   const ParamReader r{spec.params, "policy." + spec.name};
   const std::string& n = spec.name;
-  const double noise_sd =
-      instance.noise == RewardNoise::bernoulli ? 0.5 : instance.noise_sd;
+  const double noise_sd = instance.noise == RewardNoise::bernoulli ? 0.5 : instance.noise_sd;
   if (n == "greedy") return std::make_unique<Greedy>(std::move(belief));
   if (n == "eps-greedy" || n == "eps-maxinfo") {
     return std::make_unique<EpsilonPolicy>(std::move(belief), r.schedule("epsilon"),
@@ -649,9 +703,8 @@ std::unique_ptr<Policy> make_policy(const PolicySpec& spec, std::unique_ptr<ArmB
                                              n == "boltzmann-maxinfo", r.where);
   }
   if (n == "gp-ucb") {
-    return std::make_unique<GpUcb>(std::move(belief),
-                                   r.is("beta", "srinivas") ? kNaN : r.positive("beta"),
-                                   r.number("delta"));
+    return std::make_unique<GpUcb>(
+        std::move(belief), r.is("beta", "srinivas") ? kNaN : r.positive("beta"), r.number("delta"));
   }
   if (n == "gp-ts" || n == "ts") return std::make_unique<Thompson>(std::move(belief));
   if (n == "max-variance") return std::make_unique<MaxVariance>(std::move(belief));

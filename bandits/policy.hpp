@@ -66,6 +66,10 @@ const std::vector<PolicyInfo>& policy_registry();
 /// default `policies` list; part of `maxinfo bandit`'s config.
 YAML::Node policy_defaults();
 
+/// The policies `policies: default` runs: the seven for kernel problems; the MaxInfo
+/// rules, the index policies and the classic baselines for independent arms.
+std::vector<std::string> default_policies(ProblemKind kind);
+
 /// A policy chosen for a run: its registry name, its label in outputs, and its resolved params.
 struct PolicySpec {
   std::string name, label;

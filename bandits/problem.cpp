@@ -86,7 +86,7 @@ Eigen::MatrixXd jittered_cholesky(const Eigen::MatrixXd& K) {
 
 ProblemKind ProblemSettings::kind() const {
   return (name == "gaussian-arms" || name == "bernoulli-arms") ? ProblemKind::independent
-                                                                : ProblemKind::kernel;
+                                                               : ProblemKind::kernel;
 }
 
 RewardNoise ProblemSettings::noise() const {
@@ -113,7 +113,9 @@ arms:
 )");
 }
 
-std::vector<std::pair<std::string, std::string>> list_problems() { return problem_table(); }
+std::vector<std::pair<std::string, std::string>> list_problems() {
+  return problem_table();
+}
 
 ProblemSettings parse_problem(const core::Config& cfg) {
   ProblemSettings s;
@@ -121,8 +123,8 @@ ProblemSettings parse_problem(const core::Config& cfg) {
   bool known = false;
   for (const auto& [name, _] : problem_table()) known = known || name == s.name;
   if (!known) {
-    usage_fail(where("problem.name", "'" + s.name + "'") + "unknown problem; valid: " +
-               problem_names());
+    usage_fail(where("problem.name", "'" + s.name + "'") +
+               "unknown problem; valid: " + problem_names());
   }
   s.noise_sd = cfg.get<double>("problem.noise_sd");
   if (!(s.noise_sd >= 0.0) || !std::isfinite(s.noise_sd)) {
@@ -167,11 +169,12 @@ ProblemSettings parse_problem(const core::Config& cfg) {
     }
     for (std::size_t i = 0; i < s.arm_means.size(); ++i) {
       const double m = s.arm_means[i];
-      const bool ok = std::isfinite(m) && (s.noise() == RewardNoise::gaussian || (m >= 0 && m <= 1));
+      const bool ok =
+          std::isfinite(m) && (s.noise() == RewardNoise::gaussian || (m >= 0 && m <= 1));
       if (!ok) {
         usage_fail(where("problem.means[" + std::to_string(i) + "]", format_double(m)) +
                    (s.noise() == RewardNoise::bernoulli ? "Bernoulli means must lie in [0, 1]"
-                                                         : "means must be finite"));
+                                                        : "means must be finite"));
       }
     }
     const std::int64_t K = s.arm_means.empty() ? s.arm_count : std::int64_t(s.arm_means.size());
@@ -180,7 +183,8 @@ ProblemSettings parse_problem(const core::Config& cfg) {
     return s;
   }
   if (!s.arm_means.empty() || cfg.get<std::vector<double>>("problem.means").size() > 0) {
-    usage_fail(where("problem.means", "a list") + "only gaussian-arms and bernoulli-arms take means");
+    usage_fail(where("problem.means", "a list") +
+               "only gaussian-arms and bernoulli-arms take means");
   }
 
   // The generating kernel (gp-sample, rkhs).
@@ -211,7 +215,8 @@ ProblemSettings parse_problem(const core::Config& cfg) {
   s.kernel = gp::Kernel(type, lengthscales, outputscale);
   s.rkhs_norm = cfg.get<double>("problem.rkhs_norm");
   if (!(s.rkhs_norm > 0) || !std::isfinite(s.rkhs_norm)) {
-    usage_fail(where("problem.rkhs_norm", format_double(s.rkhs_norm)) + "must be positive and finite");
+    usage_fail(where("problem.rkhs_norm", format_double(s.rkhs_norm)) +
+               "must be positive and finite");
   }
   s.rkhs_centers = cfg.get<std::int64_t>("problem.rkhs_centers");
   if (s.rkhs_centers < 1) {
@@ -256,8 +261,10 @@ ProblemSettings parse_problem(const core::Config& cfg) {
     }
   }
   if (s.continuous() && !is_test_function(s.name)) {
-    usage_fail(where("arms.type", "'continuous'") + "needs a test function with a known "
-               "maximum (branin, hartmann3, hartmann6, ackley); " + s.name + " has none");
+    usage_fail(where("arms.type", "'continuous'") +
+               "needs a test function with a known "
+               "maximum (branin, hartmann3, hartmann6, ackley); " +
+               s.name + " has none");
   }
   return s;
 }
@@ -280,7 +287,8 @@ BanditInstance draw_instance(const ProblemSettings& s, std::uint64_t master_seed
                              std::int64_t replicate, std::int64_t horizon) {
   using core::StreamPurpose;
   const auto rep = static_cast<std::uint64_t>(replicate);
-  core::Rng problem_rng = core::make_rng(master_seed, {core::stream_id(StreamPurpose::problem), rep});
+  core::Rng problem_rng =
+      core::make_rng(master_seed, {core::stream_id(StreamPurpose::problem), rep});
   core::Rng noise_rng = core::make_rng(master_seed, {core::stream_id(StreamPurpose::noise), rep});
   BanditInstance inst;
   inst.kind = s.kind();

@@ -49,14 +49,15 @@ struct BanditInstance {
   ProblemKind kind = ProblemKind::kernel;
   RewardNoise noise = RewardNoise::gaussian;
   double noise_sd = 0.1;
-  Eigen::MatrixXd arms;    // K × d arm coordinates (K × 0 for independent arms; empty if continuous)
+  Eigen::MatrixXd arms;  // K × d arm coordinates (K × 0 for independent arms; empty if continuous)
   Eigen::VectorXd values;  // f at each arm (the expected reward)
   double best_value = 0.0;
   Eigen::Index best_arm = -1;  // -1 in continuous mode
   std::string function;        // continuous mode: the test-function name
   int dim = 0;
   // Common random numbers: step t (1-based) uses shocks[t − 1] whichever arm is played, so every
-  // policy of a replicate sees the same noise sequence: y = f + σ·z (gaussian) or [u < p] (bernoulli).
+  // policy of a replicate sees the same noise sequence: y = f + σ·z (gaussian) or [u < p]
+  // (bernoulli).
   std::vector<double> shocks;
 
   Eigen::Index num_arms() const { return values.size(); }

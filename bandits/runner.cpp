@@ -67,12 +67,13 @@ BanditSettings parse_bandit_settings(const core::Config& cfg) {
   }
   s.continuous_evaluations = cfg.get<int>("continuous.evaluations");
   if (s.continuous_evaluations < 10) {
-    usage_fail("config key 'continuous.evaluations' = " +
-               std::to_string(s.continuous_evaluations) + ": must be >= 10");
+    usage_fail("config key 'continuous.evaluations' = " + std::to_string(s.continuous_evaluations) +
+               ": must be >= 10");
   }
   if (s.problem.continuous()) {
-    usage_fail("config key 'arms.type' = continuous: the continuous mode is not available in this "
-               "build yet; use arms.type=random with arms.count candidate points");
+    usage_fail(
+        "config key 'arms.type' = continuous: the continuous mode is not available in this "
+        "build yet; use arms.type=random with arms.count candidate points");
   }
   return s;
 }

@@ -33,8 +33,8 @@ BanditSettings parse_bandit_settings(const core::Config& cfg);
 
 /// One policy on one replicate: what it played and what that cost, step by step (t = 1..T).
 struct RunTrace {
-  std::vector<std::int64_t> arm;       // -1 in continuous mode
-  std::vector<double> point;           // continuous mode: the played x, T × d row-major
+  std::vector<std::int64_t> arm;  // -1 in continuous mode
+  std::vector<double> point;      // continuous mode: the played x, T × d row-major
   std::vector<double> observation, regret, simple_regret;
   std::vector<std::uint8_t> explored;
   std::vector<double> epsilon, tau, lambda;  // NaN where the policy has none

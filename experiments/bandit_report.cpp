@@ -20,9 +20,13 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Distinguishable line colours (gnuplot's default cycle includes a hard-to-see yellow).
 const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                          "#17becf", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22"};
-std::string color(std::size_t i) { return std::string("linecolor rgb '") + kColors[i % 10] + "'"; }
+std::string color(std::size_t i) {
+  return std::string("linecolor rgb '") + kColors[i % 10] + "'";
+}
 
-std::string field(double v) { return std::isnan(v) ? std::string() : core::format_double(v); }
+std::string field(double v) {
+  return std::isnan(v) ? std::string() : core::format_double(v);
+}
 
 double parse_or_nan(const core::CsvTable& table, std::size_t row, std::size_t col,
                     const std::string& file) {
@@ -100,7 +104,8 @@ const PolicyCurves* find_curves(const BanditReport& r, const std::string& label)
 std::string references_dat(const BanditReport& r, std::vector<std::string>& titles) {
   std::ostringstream s;
   const auto ts = plotted_steps(r.horizon);
-  const std::size_t anchor = static_cast<std::size_t>(std::max<std::int64_t>(1, r.horizon / 10)) - 1;
+  const std::size_t anchor =
+      static_cast<std::size_t>(std::max<std::int64_t>(1, r.horizon / 10)) - 1;
   for (const ReferenceCurve& ref : r.references) {
     const PolicyCurves* c = find_curves(r, ref.policy);
     if (c == nullptr || !(c->regret_mean[anchor] > 0) || !(ref.shape[anchor] > 0)) continue;
@@ -123,8 +128,8 @@ std::string band_plot(const BanditReport& r, int mean_col, int se_col) {
   s << "plot ";
   for (std::size_t i = 0; i < r.curves.size(); ++i) {
     const std::string lc = color(i);
-    s << (i ? ", \\\n     " : "") << "'curves.dat' index " << i << " using 1:($" << mean_col
-      << "-$" << se_col << "):($" << mean_col << "+$" << se_col
+    s << (i ? ", \\\n     " : "") << "'curves.dat' index " << i << " using 1:($" << mean_col << "-$"
+      << se_col << "):($" << mean_col << "+$" << se_col
       << ") with filledcurves fillstyle transparent solid 0.2 noborder " << lc << " notitle, "
       << "'' index " << i << " using 1:" << mean_col << " with lines linewidth 2 " << lc
       << " title " << gnuplot_quote(r.curves[i].label);
@@ -141,23 +146,23 @@ BanditReport make_report(const bandits::BanditSettings& settings,
   r.title = settings.problem.name + ", K = " +
             (settings.problem.kind() == bandits::ProblemKind::independent
                  ? std::to_string(settings.problem.arm_count)
-                 : std::to_string(settings.problem.arms_type == "random"
-                                      ? settings.problem.arm_count
-                                      : -1)) +
+                 : std::to_string(
+                       settings.problem.arms_type == "random" ? settings.problem.arm_count : -1)) +
             ", T = " + std::to_string(results.horizon) + ", " +
             std::to_string(settings.replicates) + " replicates";
   if (settings.problem.kind() == bandits::ProblemKind::kernel &&
       settings.problem.arms_type != "random") {
-    r.title = settings.problem.name + " (" + settings.problem.arms_type + " arms), T = " +
-              std::to_string(results.horizon) + ", " + std::to_string(settings.replicates) +
-              " replicates";
+    r.title = settings.problem.name + " (" + settings.problem.arms_type +
+              " arms), T = " + std::to_string(results.horizon) + ", " +
+              std::to_string(settings.replicates) + " replicates";
   }
   for (std::size_t p = 0; p < results.labels.size(); ++p) {
     const auto& traces = results.traces[p];
     PolicyCurves c;
     c.label = results.labels[p];
     const auto R = bandits::mean_curve(traces, bandits::cumulative_regret);
-    const auto S = bandits::mean_curve(traces, [](const bandits::RunTrace& t) { return t.simple_regret; });
+    const auto S =
+        bandits::mean_curve(traces, [](const bandits::RunTrace& t) { return t.simple_regret; });
     c.regret_mean = R.mean;
     c.regret_se = R.se;
     c.simple_mean = S.mean;
@@ -181,7 +186,8 @@ BanditReport make_report(const bandits::BanditSettings& settings,
   for (const auto& spec : settings.policies) {
     if (spec.name != "gp-ucb" || settings.problem.kind() != bandits::ProblemKind::kernel) continue;
     // γ_t ≤ G_t / (1 − 1/e) from the greedy set on replicate 0's arms (Srinivas et al. 2010).
-    const bandits::BanditInstance inst = bandits::draw_instance(settings.problem, settings.seed, 0, 1);
+    const bandits::BanditInstance inst =
+        bandits::draw_instance(settings.problem, settings.seed, 0, 1);
     const gp::GreedyGain g = gp::greedy_information_gain(
         settings.model.gp.kernel, settings.model.gp.noise_variance, inst.arms, static_cast<int>(T));
     ReferenceCurve ref{"sqrt(t beta_t gamma_t) (GP-UCB bound)", spec.label, {}};
@@ -238,11 +244,11 @@ void write_steps_csv(const core::RunFolder& folder, const bandits::BanditResults
 void write_report_csvs(const core::RunFolder& folder, const BanditReport& report) {
   {
     core::AtomicFile file(folder.path() / "summary.csv");
-    core::CsvWriter csv(file.stream(),
-                        {"policy", "replicates", "final_regret_mean", "final_regret_se",
-                         "final_regret_ci_lower", "final_regret_ci_upper", "simple_regret_mean",
-                         "simple_regret_se", "exponent", "exponent_ci_lower", "exponent_ci_upper",
-                         "explored_fraction", "us_per_step"});
+    core::CsvWriter csv(
+        file.stream(),
+        {"policy", "replicates", "final_regret_mean", "final_regret_se", "final_regret_ci_lower",
+         "final_regret_ci_upper", "simple_regret_mean", "simple_regret_se", "exponent",
+         "exponent_ci_lower", "exponent_ci_upper", "explored_fraction", "us_per_step"});
     for (const auto& s : report.summary) {
       csv.row({s.label, std::to_string(s.replicates), field(s.final_regret_mean),
                field(s.final_regret_se), field(s.final_regret_lower), field(s.final_regret_upper),
@@ -287,8 +293,7 @@ void render_bandit_plots(const core::RunFolder& folder, const BanditReport& r) {
                   "set key top left\n" + band_plot(r, 2, 3));
 
   std::ostringstream ll;
-  ll << plot_header("Cumulative regret, log-log, fitted exponent b on [T/10, T]: " + r.title,
-                    "R_t")
+  ll << plot_header("Cumulative regret, log-log, fitted exponent b on [T/10, T]: " + r.title, "R_t")
      << "set logscale xy\nset format y '10^{%L}'\nset format x '10^{%L}'\n"
      << "set xrange [1:" << r.horizon << "]\nplot ";
   for (std::size_t i = 0; i < r.curves.size(); ++i) {
@@ -301,18 +306,17 @@ void render_bandit_plots(const core::RunFolder& folder, const BanditReport& r) {
        << gnuplot_quote(title);
   }
   for (std::size_t k = 0; k < ref_titles.size(); ++k) {
-    ll << ", \\\n     'references.dat' index " << k
-       << " using 1:2 with lines dashtype " << (k == 0 ? 2 : 4)
-       << " linewidth 2 linecolor rgb '" << (k == 0 ? "black" : "#555555") << "' title "
-       << gnuplot_quote(ref_titles[k] + ", scaled at T/10");
+    ll << ", \\\n     'references.dat' index " << k << " using 1:2 with lines dashtype "
+       << (k == 0 ? 2 : 4) << " linewidth 2 linecolor rgb '" << (k == 0 ? "black" : "#555555")
+       << "' title " << gnuplot_quote(ref_titles[k] + ", scaled at T/10");
   }
   ll << "\n";
   render_plot(folder, "regret_loglog", ll.str());
 
-  render_plot(folder, "simple_regret",
-              plot_header("Simple regret at argmax of the posterior mean: " + r.title,
-                          "f(x*) - f(x_rec)") +
-                  "set key top right\n" + band_plot(r, 4, 5));
+  render_plot(
+      folder, "simple_regret",
+      plot_header("Simple regret at argmax of the posterior mean: " + r.title, "f(x*) - f(x_rec)") +
+          "set key top right\n" + band_plot(r, 4, 5));
 
   // Exploration parameters: one panel per parameter that some policy has.
   struct Param {
@@ -375,9 +379,9 @@ BanditReport read_report(const std::filesystem::path& dir) {
     const auto t = static_cast<std::int64_t>(core::parse_double_field(steps, i, ct, steps_file));
     bandits::RunTrace& tr = traces[label][rep];
     if (t != static_cast<std::int64_t>(tr.regret.size()) + 1) {
-      usage_fail(steps_file + ":" + std::to_string(steps.lines[i]) + ": expected t = " +
-                 std::to_string(tr.regret.size() + 1) + " for policy " + label + ", replicate " +
-                 std::to_string(rep) + ", found " + std::to_string(t));
+      usage_fail(steps_file + ":" + std::to_string(steps.lines[i]) +
+                 ": expected t = " + std::to_string(tr.regret.size() + 1) + " for policy " + label +
+                 ", replicate " + std::to_string(rep) + ", found " + std::to_string(t));
     }
     tr.regret.push_back(core::parse_double_field(steps, i, creg, steps_file));
     tr.simple_regret.push_back(core::parse_double_field(steps, i, csr, steps_file));
@@ -404,7 +408,8 @@ BanditReport read_report(const std::filesystem::path& dir) {
     PolicyCurves c;
     c.label = results.labels[p];
     const auto R = bandits::mean_curve(tv, bandits::cumulative_regret);
-    const auto S = bandits::mean_curve(tv, [](const bandits::RunTrace& t) { return t.simple_regret; });
+    const auto S =
+        bandits::mean_curve(tv, [](const bandits::RunTrace& t) { return t.simple_regret; });
     c.regret_mean = R.mean;
     c.regret_se = R.se;
     c.simple_mean = S.mean;
@@ -428,7 +433,8 @@ BanditReport read_report(const std::filesystem::path& dir) {
     const std::size_t sp = sum.column("policy"), su = sum.column("us_per_step");
     for (std::size_t i = 0; i < sum.rows.size(); ++i)
       for (auto& s : r.summary)
-        if (s.label == sum.rows[i][sp]) s.microseconds_per_step = parse_or_nan(sum, i, su, summary_file);
+        if (s.label == sum.rows[i][sp])
+          s.microseconds_per_step = parse_or_nan(sum, i, su, summary_file);
   }
   const std::string ref_file = (dir / "references.csv").string();
   if (std::filesystem::exists(ref_file)) {
@@ -455,13 +461,13 @@ BanditReport read_report(const std::filesystem::path& dir) {
 void print_summary_table(std::ostream& out, const std::vector<bandits::PolicySummary>& summary) {
   std::size_t w = 6;
   for (const auto& s : summary) w = std::max(w, s.label.size());
-  out << std::left << std::setw(static_cast<int>(w) + 2) << "policy" << std::right
-      << std::setw(20) << "R_T (mean +- se)" << std::setw(22) << "95% interval" << std::setw(18)
-      << "simple regret" << std::setw(24) << "exponent b [95%]" << std::setw(10) << "explored"
-      << std::setw(10) << "us/step" << "\n";
+  out << std::left << std::setw(static_cast<int>(w) + 2) << "policy" << std::right << std::setw(20)
+      << "R_T (mean +- se)" << std::setw(22) << "95% interval" << std::setw(18) << "simple regret"
+      << std::setw(24) << "exponent b [95%]" << std::setw(10) << "explored" << std::setw(10)
+      << "us/step"
+      << "\n";
   for (const auto& s : summary) {
-    out << std::left << std::setw(static_cast<int>(w) + 2) << s.label << std::right
-        << std::setw(19)
+    out << std::left << std::setw(static_cast<int>(w) + 2) << s.label << std::right << std::setw(19)
         << (format_fixed(s.final_regret_mean, 2) + " +- " + format_fixed(s.final_regret_se, 2))
         << std::setw(22)
         << ("[" + format_fixed(s.final_regret_lower, 2) + ", " +

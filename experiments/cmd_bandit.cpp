@@ -2,8 +2,8 @@
 // step CSV, the summary table and the regret plots; also the "bandit" experiment of compare.
 #include <chrono>
 #include <filesystem>
-#include <limits>
 #include <iostream>
+#include <limits>
 
 #include "bandits/runner.hpp"
 #include "core/error.hpp"
@@ -21,12 +21,13 @@ ExperimentOutput run_bandit_experiment(const core::Config& cfg, const core::RunF
                                        const RunContext& ctx, BanditReport* report_out = nullptr) {
   const bandits::BanditSettings settings = bandits::parse_bandit_settings(cfg);
   folder.write_text("config.yaml", cfg.to_yaml_string());
-  const std::size_t tasks = settings.policies.size() * static_cast<std::size_t>(settings.replicates);
+  const std::size_t tasks =
+      settings.policies.size() * static_cast<std::size_t>(settings.replicates);
   core::Progress progress(ctx.label.empty() ? "bandit" : ctx.label,
                           static_cast<std::int64_t>(tasks), ctx.quiet);
   const auto start = std::chrono::steady_clock::now();
-  const bandits::BanditResults results =
-      bandits::run_bandit(settings, ctx.threads, [&](std::size_t, std::size_t) { progress.advance(); });
+  const bandits::BanditResults results = bandits::run_bandit(
+      settings, ctx.threads, [&](std::size_t, std::size_t) { progress.advance(); });
   progress.finish();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -56,8 +57,9 @@ int run_bandit_command(const CommonOptions& opts, const YAML::Node& flags) {
   }
   std::cout << report.title << "\n";
   print_summary_table(std::cout, report.summary);
-  std::cout << "results: " << folder.path().string()
-            << " (steps.csv, summary.csv, curves.csv, regret*.png/svg, simple_regret, exploration)\n";
+  std::cout
+      << "results: " << folder.path().string()
+      << " (steps.csv, summary.csv, curves.csv, regret*.png/svg, simple_regret, exploration)\n";
   return 0;
 }
 

@@ -51,7 +51,8 @@ std::vector<std::string> split_values(const std::string& text) {
 Variation parse_vary(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
-    usage_fail("--vary '" + text + "': expected KEY=V1,V2,... (for example "
+    usage_fail("--vary '" + text +
+               "': expected KEY=V1,V2,... (for example "
                "policy.eps-maxinfo.epsilon.alpha=0.25,0.333,0.5)");
   }
   Variation v{text.substr(0, eq), split_values(text.substr(eq + 1))};
@@ -97,7 +98,8 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
   if (base["experiment"]) {
     const std::string in_file = base["experiment"].Scalar();
     if (!name.empty() && name != in_file) {
-      usage_fail("--experiment " + name + " contradicts 'experiment: " + in_file + "' in " + o.base);
+      usage_fail("--experiment " + name + " contradicts 'experiment: " + in_file + "' in " +
+                 o.base);
     }
     name = in_file;
     base.remove("experiment");
@@ -154,7 +156,8 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
       const std::string dir = "variant-" + std::to_string(i + 1);
       core::RunFolder folder = core::RunFolder::create(top.path() / dir, false);
       folder.set_command_line(o.common.command_line);
-      if (!o.common.quiet) std::cerr << "[" << i + 1 << "/" << n << "] " << variants[i].label << "\n";
+      if (!o.common.quiet)
+        std::cerr << "[" << i + 1 << "/" << n << "] " << variants[i].label << "\n";
       const ExperimentOutput out =
           experiment.run(variants[i].cfg, folder,
                          {o.common.threads, o.common.quiet,
@@ -181,8 +184,9 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
     // compare.csv and the ranking (lower is better).
     std::vector<std::size_t> order(rows.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return rows[a].score.mean < rows[b].score.mean; });
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return rows[a].score.mean < rows[b].score.mean;
+    });
     {
       core::AtomicFile file(top.path() / "compare.csv");
       core::CsvWriter csv(file.stream(), {"rank", "variant", "folder", "method", metric + "_mean",
@@ -196,8 +200,8 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
     }
     top.write_text("comparison.dat", curves.str());
     std::ostringstream body;
-    body << "set key outside right top box noenhanced\nset grid\nset xlabel " << gnuplot_quote(x_label)
-         << "\nset ylabel " << gnuplot_quote(y_label) << "\nset title "
+    body << "set key outside right top box noenhanced\nset grid\nset xlabel "
+         << gnuplot_quote(x_label) << "\nset ylabel " << gnuplot_quote(y_label) << "\nset title "
          << gnuplot_quote("compare: " + experiment.name + " (mean ± s.e.)") << " noenhanced\nplot ";
     for (std::size_t i = 0; i < titles.size(); ++i) {
       const std::string lc = "linecolor " + std::to_string(i + 1);
@@ -209,12 +213,13 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
     }
     body << "\n";
     render_plot(top, "comparison", body.str(), 1300, 650);
-    top.write_meta({{"command", "compare"},
-                    {"experiment", experiment.name},
-                    {"base", o.base},
-                    {"vary", o.vary},
-                    {"variants", meta_variants},
-                    {"threads", o.common.threads == 0 ? core::default_threads() : o.common.threads}});
+    top.write_meta(
+        {{"command", "compare"},
+         {"experiment", experiment.name},
+         {"base", o.base},
+         {"vary", o.vary},
+         {"variants", meta_variants},
+         {"threads", o.common.threads == 0 ? core::default_threads() : o.common.threads}});
 
     std::size_t wv = 7, wm = 6;
     for (const Row& r : rows) {
@@ -256,7 +261,9 @@ void add_compare_command(CLI::App& app, CommandRunner& runner, const ExperimentR
       "folder with the experiment's own outputs. The ranking and compare.csv order every\n"
       "(variant, method) by the final score (R_T for bandits) with 95% t intervals.\n"
       "The base config may name its experiment with a top-level 'experiment: NAME' key.\n"
-      "Experiments: " + names + "\n"
+      "Experiments: " +
+      names +
+      "\n"
       "Examples:\n"
       "  maxinfo compare --base experiments/configs/compare-eps-maxinfo-alpha.yaml \\\n"
       "      --vary policy.eps-maxinfo.epsilon.alpha=0.25,0.3333,0.5\n"
@@ -277,9 +284,8 @@ void add_compare_command(CLI::App& app, CommandRunner& runner, const ExperimentR
   cmd->add_option("--threads", o->common.threads, "Worker threads (0 = all cores)");
   cmd->add_flag("--force", o->common.force, "Overwrite a non-empty output folder");
   cmd->add_flag("--quiet", o->common.quiet, "No progress output");
-  cmd->callback([o, &runner, &registry] {
-    runner = [o, &registry] { return run_compare(*o, registry); };
-  });
+  cmd->callback(
+      [o, &runner, &registry] { runner = [o, &registry] { return run_compare(*o, registry); }; });
 }
 
 }  // namespace maxinfo::experiments

@@ -1,4 +1,5 @@
-// `maxinfo plot DIR`: redraw a run folder's plots from its CSVs (after editing them, or to restyle).
+// `maxinfo plot DIR`: redraw a run folder's plots from its CSVs (after editing them, or to
+// restyle).
 #include <filesystem>
 #include <fstream>
 #include <iostream>

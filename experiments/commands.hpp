@@ -27,6 +27,11 @@ Experiment bandit_experiment();
 /// `maxinfo compare`: variants of a base config run into one folder, plotted and ranked.
 void add_compare_command(CLI::App& app, CommandRunner& runner, const ExperimentRegistry& registry,
                          const std::vector<std::string>& command_line);
+/// `maxinfo tabular check|run|sweep`: Theorem 3.1 checks, exploration runs, the DeepSea sweep.
+void add_tabular_command(CLI::App& app, CommandRunner& runner,
+                         const std::vector<std::string>& command_line);
+/// The tabular exploration run as `maxinfo compare` runs it.
+Experiment tabular_experiment();
 /// `maxinfo plot DIR`: redraws a run folder's plots from its CSVs.
 void add_plot_command(CLI::App& app, CommandRunner& runner);
 

@@ -19,10 +19,12 @@ int main(int argc, char** argv) {
       "Run 'maxinfo COMMAND --help' for a command's options. Docs: docs/ in the repository.");
   experiments::CommandRunner runner;
   experiments::add_gp_command(app, runner, command_line);
+  experiments::add_tabular_command(app, runner, command_line);
   experiments::add_list_command(app, runner);
   experiments::add_bandit_command(app, runner, command_line);
   experiments::add_plot_command(app, runner);
-  const experiments::ExperimentRegistry registry = {experiments::bandit_experiment()};
+  const experiments::ExperimentRegistry registry = {experiments::bandit_experiment(),
+                                                    experiments::tabular_experiment()};
   experiments::add_compare_command(app, runner, registry, command_line);
   try {
     app.parse(argc, argv);

@@ -1,5 +1,6 @@
 #include "gp/gaussian_process.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -190,6 +191,42 @@ Prediction GaussianProcess::predict(const Eigen::MatrixXd& Xs) const {
   }
   p.latent_variance = p.latent_variance.cwiseMax(0.0);  // round-off can dip below 0
   p.predictive_variance = p.latent_variance.array() + noise_variance_;
+  return p;
+}
+
+PointPosterior GaussianProcess::predict_point(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                              bool want_gradient) const {
+  if (x.size() != kernel_.dim()) {
+    throw UsageError("GP predict_point: point of dimension " + std::to_string(x.size()) +
+                     ", GP dimension " + std::to_string(kernel_.dim()));
+  }
+  if (!x.allFinite()) throw UsageError("GP predict_point: x contains NaN or Inf");
+  const int d = kernel_.dim();
+  PointPosterior p;
+  p.mean = prior_mean_;
+  p.latent_variance = kernel_.diagonal();
+  if (want_gradient) {
+    p.mean_gradient = Eigen::VectorXd::Zero(d);
+    p.variance_gradient = Eigen::VectorXd::Zero(d);
+  }
+  if (n_ == 0) return p;
+  const Eigen::MatrixXd X = inputs();
+  Eigen::VectorXd v(n_);
+  kernel_.column(X, x, v);
+  // Keep the Ref alive: a triangular view of the temporary cholesky() would dangle.
+  const Eigen::Ref<const Eigen::MatrixXd> chol = cholesky();
+  const auto L = chol.triangularView<Eigen::Lower>();
+  L.solveInPlace(v);  // v = L⁻¹ k
+  p.mean += v.dot(whitened_targets());
+  p.latent_variance = std::max(p.latent_variance - v.squaredNorm(), 0.0);
+  if (want_gradient) {
+    Eigen::MatrixXd J;
+    kernel_.input_gradient(x, X, J);
+    // μ = m + kᵀ α with α = L⁻ᵀ w; σ² = s² − kᵀ (K + σ_n² I)⁻¹ k, and ∂k(x, x)/∂x = 0 here.
+    p.mean_gradient.noalias() = J * alpha();
+    L.adjoint().solveInPlace(v);  // now v = L⁻ᵀ L⁻¹ k
+    p.variance_gradient.noalias() = -2.0 * (J * v);
+  }
   return p;
 }
 

@@ -17,6 +17,14 @@ struct Prediction {
   Eigen::VectorXd predictive_variance;
 };
 
+/// Posterior at one point with optional gradients w.r.t. the input (for continuous acquisition).
+struct PointPosterior {
+  double mean = 0.0;
+  double latent_variance = 0.0;   // σ²(x), clamped at 0 against round-off like predict()
+  Eigen::VectorXd mean_gradient;  // ∇μ(x) = J α (empty unless asked for)
+  Eigen::VectorXd variance_gradient;  // ∇σ²(x) = −2 J (K + σ_n² I)⁻¹ k (empty unless asked for)
+};
+
 /// Hyperparameters of a GP: the kernel, the observation-noise variance σ_n² and a constant prior
 /// mean.
 struct Hyperparameters {
@@ -47,6 +55,11 @@ class GaussianProcess {
 
   /// Posterior mean and variances at the rows of Xs.
   Prediction predict(const Eigen::MatrixXd& Xs) const;
+  /// Posterior mean and latent variance at one point in O(n²), with their gradients w.r.t. x
+  /// when want_gradient (J = ∂k(x, X_n)/∂x, d × n, from Kernel::input_gradient). The variance
+  /// gradient is that of the unclamped σ²(x).
+  PointPosterior predict_point(const Eigen::Ref<const Eigen::VectorXd>& x,
+                               bool want_gradient) const;
   /// Posterior (latent) covariance matrix of f at the rows of Xs.
   Eigen::MatrixXd posterior_covariance(const Eigen::MatrixXd& Xs) const;
   /// num_samples joint posterior draws of f at the rows of Xs (|Xs| × num_samples).

@@ -197,6 +197,29 @@ void Kernel::column(const Eigen::MatrixXd& A, const Eigen::Ref<const Eigen::Vect
   }
 }
 
+void Kernel::input_gradient(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::MatrixXd& A,
+                            Eigen::MatrixXd& out) const {
+  if (A.cols() != dim() || x.size() != dim()) {
+    throw UsageError("kernel input_gradient: kernel of dimension " + std::to_string(dim()) +
+                     " got x of dimension " + std::to_string(x.size()) +
+                     " and points of dimension " + std::to_string(A.cols()));
+  }
+  const Eigen::Index n = A.rows();
+  const int d = dim();
+  if (out.rows() != d || out.cols() != n) out.resize(d, n);
+  // ∂r²/∂x_k = 2 Δ_k / ℓ_k² and dk/dr² = −s² h(r) / 2, with Δ = x − A_i.
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double r2 = 0.0;
+    for (int k = 0; k < d; ++k) {
+      const double u = (x[k] - A(i, k)) * inv_lengthscales_[k];
+      r2 += u * u;
+    }
+    const double c = -outputscale_ * lengthscale_factor(r2);  // Matérn ½: h(0) = 0 by definition
+    for (int k = 0; k < d; ++k)
+      out(k, i) = c * (x[k] - A(i, k)) * inv_lengthscales_[k] * inv_lengthscales_[k];
+  }
+}
+
 std::vector<Eigen::MatrixXd> Kernel::gradient_matrices(const Eigen::MatrixXd& X) const {
   const Eigen::Index n = X.rows();
   std::vector<Eigen::MatrixXd> grads(num_params(), Eigen::MatrixXd::Zero(n, n));

@@ -51,6 +51,11 @@ class Kernel {
   /// Writes k(A_i, x) for every row i of A into out (length |A|); no allocation.
   void column(const Eigen::MatrixXd& A, const Eigen::Ref<const Eigen::VectorXd>& x,
               Eigen::Ref<Eigen::VectorXd> out) const;
+  /// out (d × |A|, resized only if needed) gets ∂k(x, A_i)/∂x in column i, for every row A_i.
+  /// The Matérn-½ kernel is not differentiable at r = 0 (a cusp); its gradient there is defined
+  /// as 0, the midpoint of the one-sided derivatives.
+  void input_gradient(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::MatrixXd& A,
+                      Eigen::MatrixXd& out) const;
   /// k(x, x) = s² for every stationary kernel here.
   double diagonal() const { return outputscale_; }
 
@@ -65,7 +70,8 @@ class Kernel {
   std::string describe() const;
 
  private:
-  // g(r) and, for ∂/∂log ℓ_k, h(r) with ∂k/∂log ℓ_k = s² h(r) (Δ_k / ℓ_k)².
+  // g(r) and, for ∂/∂log ℓ_k, h(r) with ∂k/∂log ℓ_k = s² h(r) (Δ_k / ℓ_k)². Since
+  // h = −g'(r)/r, the same h gives the input gradient ∂k/∂x_k = −s² h(r) Δ_k / ℓ_k².
   double shape(double r2) const;
   double lengthscale_factor(double r2) const;
 

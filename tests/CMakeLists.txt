@@ -10,4 +10,6 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(gp)
+add_subdirectory(bandits)
+add_subdirectory(tabular)
 add_subdirectory(cli)

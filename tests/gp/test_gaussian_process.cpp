@@ -163,6 +163,49 @@ TEST(GaussianProcess, DuplicateAndNearDuplicateInputsStayFinite) {
   EXPECT_TRUE(batch.predict(x.transpose()).mean.allFinite());
 }
 
+TEST(GaussianProcess, PredictPointMatchesPredictAndCentralDifferences) {
+  core::Rng rng = core::make_rng(12, {1});
+  for (const auto& name : kernel_type_names()) {
+    const int d = 3;
+    const Kernel k = random_kernel(parse_kernel_type(name), d, rng);
+    GaussianProcess gp(k, 0.05, -0.2);
+    gp.fit(testing::uniform_points(30, d, rng), testing::normals(30, rng));
+    const Eigen::MatrixXd Xs = testing::uniform_points(6, d, rng);
+    const Prediction batch = gp.predict(Xs);
+    for (int i = 0; i < Xs.rows(); ++i) {
+      const Eigen::VectorXd x = Xs.row(i).transpose();
+      const PointPosterior p = gp.predict_point(x, true);
+      EXPECT_NEAR(p.mean, batch.mean[i], 1e-12) << name;
+      EXPECT_NEAR(p.latent_variance, batch.latent_variance[i], 1e-12) << name;
+      const PointPosterior no_grad = gp.predict_point(x, false);
+      EXPECT_EQ(no_grad.mean, p.mean);
+      EXPECT_EQ(no_grad.mean_gradient.size(), 0);
+      for (int c = 0; c < d; ++c) {
+        const double h = 1e-6;
+        Eigen::VectorXd xp = x, xm = x;
+        xp[c] += h;
+        xm[c] -= h;
+        const PointPosterior pp = gp.predict_point(xp, false), pm = gp.predict_point(xm, false);
+        const double fd_mean = (pp.mean - pm.mean) / (2 * h);
+        const double fd_var = (pp.latent_variance - pm.latent_variance) / (2 * h);
+        EXPECT_NEAR(p.mean_gradient[c], fd_mean, 1e-7 + 1e-5 * std::abs(fd_mean)) << name << c;
+        EXPECT_NEAR(p.variance_gradient[c], fd_var, 1e-7 + 1e-5 * std::abs(fd_var)) << name << c;
+      }
+    }
+  }
+}
+
+TEST(GaussianProcess, PredictPointWithoutDataIsThePrior) {
+  const GaussianProcess gp(Kernel::isotropic(KernelType::matern52, 2, 0.5, 1.7), 0.1, 0.4);
+  const PointPosterior p = gp.predict_point(Eigen::Vector2d(0.3, 0.6), true);
+  EXPECT_EQ(p.mean, 0.4);
+  EXPECT_EQ(p.latent_variance, 1.7);
+  EXPECT_EQ(p.mean_gradient, Eigen::VectorXd::Zero(2));
+  EXPECT_EQ(p.variance_gradient, Eigen::VectorXd::Zero(2));
+  EXPECT_THAT([&] { gp.predict_point(Eigen::VectorXd::Zero(3), true); },
+              ::testing::ThrowsMessage<UsageError>(HasSubstr("point of dimension 3")));
+}
+
 TEST(GaussianProcess, BadInputsNameTheProblem) {
   GaussianProcess gp(Kernel::isotropic(KernelType::rbf, 2, 0.5, 1.0), 0.1);
   Eigen::VectorXd x(2);

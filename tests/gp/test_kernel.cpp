@@ -92,6 +92,59 @@ TEST(Kernel, GradientMatricesMatchFiniteDifferencesAndAccumulate) {
   }
 }
 
+TEST(Kernel, InputGradientMatchesCentralDifferencesForEveryFamily) {
+  core::Rng rng = core::make_rng(3, {1});
+  const Eigen::MatrixXd A = testing::uniform_points(8, 3, rng);
+  Eigen::VectorXd ls(3);
+  ls << 0.3, 0.8, 1.5;  // ARD: a wrong ℓ_k² factor on any one axis would show
+  for (const auto& name : kernel_type_names()) {
+    const Kernel k(parse_kernel_type(name), ls, 1.7);
+    for (int trial = 0; trial < 5; ++trial) {
+      const Eigen::VectorXd x = testing::uniform_points(1, 3, rng).row(0).transpose();
+      Eigen::MatrixXd J;
+      k.input_gradient(x, A, J);
+      ASSERT_EQ(J.rows(), 3);
+      ASSERT_EQ(J.cols(), 8);
+      for (int i = 0; i < 8; ++i) {
+        for (int c = 0; c < 3; ++c) {
+          const double h = 1e-6;
+          Eigen::VectorXd xp = x, xm = x;
+          xp[c] += h;
+          xm[c] -= h;
+          const double fd = (k(xp, A.row(i).transpose()) - k(xm, A.row(i).transpose())) / (2 * h);
+          EXPECT_NEAR(J(c, i), fd, 1e-7 + 1e-5 * std::abs(fd)) << name << " i=" << i << " c=" << c;
+        }
+      }
+    }
+  }
+}
+
+TEST(Kernel, InputGradientClosedFormsAndTheMatern12Cusp) {
+  // 1-D RBF: ∂/∂x s² exp(−(x − a)²/(2ℓ²)) = −s² (x − a)/ℓ² exp(−(x − a)²/(2ℓ²)).
+  const double s2 = 2.0, l = 0.4, x = 0.9, a = 0.3;
+  Eigen::MatrixXd J;
+  Kernel::isotropic(KernelType::rbf, 1, l, s2)
+      .input_gradient(Eigen::VectorXd::Constant(1, x), Eigen::MatrixXd::Constant(1, 1, a), J);
+  EXPECT_NEAR(J(0, 0), -s2 * (x - a) / (l * l) * std::exp(-(x - a) * (x - a) / (2 * l * l)), 1e-14);
+  // At r = 0 the smooth kernels have a zero gradient; Matérn ½ has a cusp (one-sided slopes
+  // ∓s²/ℓ) and input_gradient defines its value there as 0.
+  const Eigen::MatrixXd same = Eigen::MatrixXd::Constant(1, 2, 0.5);
+  for (const auto& name : kernel_type_names()) {
+    const Kernel k(parse_kernel_type(name), Eigen::VectorXd::Constant(2, l), s2);
+    k.input_gradient(Eigen::VectorXd::Constant(2, 0.5), same, J);
+    EXPECT_EQ(J.cwiseAbs().maxCoeff(), 0.0) << name;
+  }
+  const Kernel m12 = Kernel::isotropic(KernelType::matern12, 1, l, s2);
+  const Eigen::VectorXd at = Eigen::VectorXd::Constant(1, 0.5);
+  const double h = 1e-7;
+  const double right = (m12((at.array() + h).matrix(), at) - m12(at, at)) / h;
+  const double left = (m12(at, at) - m12((at.array() - h).matrix(), at)) / h;
+  EXPECT_NEAR(right, -s2 / l, 1e-5);
+  EXPECT_NEAR(left, s2 / l, 1e-5);
+  EXPECT_THAT([&] { m12.input_gradient(Eigen::VectorXd::Zero(2), same.leftCols(1), J); },
+              ::testing::ThrowsMessage<UsageError>(HasSubstr("x of dimension 2")));
+}
+
 TEST(Kernel, BadInputsNameTheProblem) {
   EXPECT_THAT([] { parse_kernel_type("cubic"); },
               ::testing::ThrowsMessage<UsageError>(HasSubstr("valid kernels: rbf, matern12")));

@@ -1,0 +1,42 @@
+// Benchmark objectives for the GP bandit, rescaled to the unit cube and negated to be MAXIMISED.
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+namespace maxinfo::bandits {
+
+/// Negated Branin–Hoo on [0,1]²: u maps affinely to x1 ∈ [−5, 10], x2 ∈ [0, 15]; max −5/(4π).
+double branin(const Eigen::Ref<const Eigen::VectorXd>& u);
+/// Negated Hartmann-3 on [0,1]³ (its usual domain already); max ≈ 3.86278.
+double hartmann3(const Eigen::Ref<const Eigen::VectorXd>& u);
+/// Negated Hartmann-6 on [0,1]⁶ (its usual domain already); max ≈ 3.32237.
+double hartmann6(const Eigen::Ref<const Eigen::VectorXd>& u);
+/// Negated Ackley (a = 20, b = 0.2, c = 2π) in any d ≥ 1: u maps to [−32.768, 32.768]^d; max 0.
+double ackley(const Eigen::Ref<const Eigen::VectorXd>& u);
+
+/// One benchmark objective: name, dimension, value on [0,1]^d, known maximum and a maximiser.
+struct TestFunction {
+  using ValueFn = double (*)(const Eigen::Ref<const Eigen::VectorXd>&);
+
+  std::string name;
+  int dim = 0;             // 0 = any dimension d >= 1
+  double max_value = 0.0;  // sup over [0,1]^d (never below the value at maximiser())
+  ValueFn fn = nullptr;
+
+  /// f(u) for u in [0,1]^d; throws UsageError on a wrong dimension or u outside the cube.
+  double value(const Eigen::Ref<const Eigen::VectorXd>& u) const;
+  /// One maximiser in unit coordinates; d is required (>= 1) when dim == 0, else 0 or dim.
+  Eigen::VectorXd maximiser(int d = 0) const;
+  /// The dimension to use: dim itself, or d when dim == 0; throws UsageError when d does not fit.
+  int resolve_dim(int d) const;
+};
+
+/// The registry entry for "branin", "hartmann3", "hartmann6" or "ackley"; an unknown name throws
+/// UsageError listing the valid ones.
+TestFunction test_function(const std::string& name);
+/// Every registered name, in a stable order.
+std::vector<std::string> test_function_names();
+
+}  // namespace maxinfo::bandits

@@ -1,0 +1,625 @@
+// `maxinfo tabular check|run|sweep`: Theorem 3.1's checks on an MDP, exploration runs with regret
+// and coverage, and bsuite's DeepSea sweep (docs/tabular.md).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/numeric_text.hpp"
+#include "core/parallel.hpp"
+#include "core/progress.hpp"
+#include "core/statistics.hpp"
+#include "experiments/commands.hpp"
+#include "experiments/common.hpp"
+#include "experiments/plot.hpp"
+#include "tabular/checks.hpp"
+#include "tabular/experiment.hpp"
+
+namespace maxinfo::experiments {
+namespace {
+
+namespace tab = maxinfo::tabular;
+
+// The env block shared by every tabular subcommand.
+constexpr const char* kEnvDefaults = R"(
+env:
+  name: deepsea        # riverswim | riverswim-sl | deepsea | chain | garnet | gridworld
+  size: 0              # 0 = the env's default (riverswim 6, deepsea 10, chain 5, garnet 50, gridworld 6)
+  actions: 0           # garnet: actions (0 = 4)
+  branching: 0         # garnet: successors per (s, a) (0 = 3)
+  fail_prob: 0.1       # chain: the move goes the other way with this probability
+  slip: 0              # gridworld: a uniformly random move with this probability
+  mapping_seed: 42     # deepsea: bsuite's action-mapping seed (its sweep uses 42)
+  randomize_actions: true  # deepsea: false = action 1 is right everywhere (debug)
+  seed: 0              # garnet: the draw
+  horizon: 0           # episode length; 0 = the env's default
+)";
+
+// Every key `maxinfo tabular run` (and compare's "tabular") accepts, with its default.
+YAML::Node run_defaults() {
+  YAML::Node n = YAML::Load(std::string(R"(
+seed: 0
+gamma: 0.99            # the agents' planning / TD discount and the env's gamma
+episodes: 500
+replicates: 5
+agents: [q-learning, soft-q, maxinfo-soft, eps-maxinfo, psrl, ucbvi]
+sweep:
+  sizes: [4, 6, 8, 10, 12]   # DeepSea N of `tabular sweep`; each runs min(episodes, 2^N + 100) episodes
+)") + kEnvDefaults);
+  n["agent"] = tab::agent_defaults();
+  return n;
+}
+
+// Every key `maxinfo tabular check` accepts.
+YAML::Node check_defaults() {
+  return YAML::Load(std::string(R"(
+seed: 0
+mdp: ""               # an MDP file (docs/tabular.md); "" = the built-in env below
+gamma: 0.9            # the env's discount (a file gives its own)
+alpha: 0.1            # entropy temperature, > 0
+beta: 0.5             # information weight, >= 0
+bonus_samples: 10     # I(s,a) = the Dirichlet gain after this many seeded draws per (s, a)
+prior: 1              # that posterior's Dirichlet prior per successor
+pairs: 50             # random Q pairs for the contraction check
+)") + kEnvDefaults);
+}
+
+tab::EnvParams env_params(const core::Config& cfg) {
+  tab::EnvParams p;
+  p.name = cfg.get<std::string>("env.name");
+  p.size = cfg.get<std::int64_t>("env.size");
+  p.actions = cfg.get<std::int64_t>("env.actions");
+  p.branching = cfg.get<std::int64_t>("env.branching");
+  p.fail_prob = cfg.get<double>("env.fail_prob");
+  p.slip = cfg.get<double>("env.slip");
+  p.mapping_seed = cfg.get<std::uint64_t>("env.mapping_seed");
+  p.randomize_actions = cfg.get<bool>("env.randomize_actions");
+  p.seed = cfg.get<std::uint64_t>("env.seed");
+  p.horizon = cfg.get<std::int64_t>("env.horizon");
+  p.gamma = cfg.get<double>("gamma");
+  for (const char* k : {"size", "actions", "branching", "horizon"})
+    if (cfg.get<std::int64_t>(std::string("env.") + k) < 0)
+      throw UsageError(std::string("config key 'env.") + k + "': must be >= 0 (0 = default), got " +
+                       std::to_string(cfg.get<std::int64_t>(std::string("env.") + k)));
+  if (!(p.fail_prob >= 0.0))
+    throw UsageError("config key 'env.fail_prob': must lie in [0, 1], got " +
+                     core::format_double(p.fail_prob));
+  if (!(p.slip >= 0.0))
+    throw UsageError("config key 'env.slip': must lie in [0, 1], got " +
+                     core::format_double(p.slip));
+  return p;
+}
+
+std::vector<std::string> agent_names(const core::Config& cfg) {
+  const auto names = cfg.get<std::vector<std::string>>("agents");
+  if (names.empty()) throw UsageError("config key 'agents': give at least one agent");
+  std::set<std::string> seen;
+  for (const std::string& n : names) {
+    if (!seen.insert(n).second)
+      throw UsageError("config key 'agents': '" + n + "' is listed twice");
+    if (!cfg.root()["agent"][n].IsDefined())
+      tab::make_agent(n, YAML::Node(), {1, 1, 1, 1, 0.5});  // throws the unknown-agent message
+  }
+  return names;
+}
+
+std::int64_t positive(const core::Config& cfg, const std::string& key) {
+  const auto v = cfg.get<std::int64_t>(key);
+  if (v < 1) throw UsageError("config key '" + key + "': must be >= 1, got " + std::to_string(v));
+  return v;
+}
+
+// The resolved config with every ~ schedule replaced by the one that ran.
+std::string resolved_yaml(const core::Config& cfg, const std::vector<std::string>& agents) {
+  YAML::Node root = YAML::Clone(cfg.root());
+  for (const std::string& a : agents)
+    root["agent"][a] = tab::resolved_agent_params(a, cfg.root()["agent"][a]);
+  YAML::Emitter e;
+  e << root;
+  return std::string(e.c_str()) + "\n";
+}
+
+std::string env_help() {
+  std::ostringstream o;
+  o << "Environments (--env NAME or env.name; parameters env.KEY, default in brackets):\n";
+  for (const tab::EnvInfo& e : tab::list_environments()) {
+    o << "  " << std::left << std::setw(13) << e.name << e.description << "\n"
+      << std::string(15, ' ');
+    for (const auto& [k, v] : e.params) o << k << " [" << v << "]  ";
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string agent_help() {
+  std::ostringstream o;
+  o << "Agents (--agents a,b; parameters agent.NAME.KEY, defaults shown):\n";
+  for (const tab::AgentInfo& a : tab::list_agents()) {
+    o << "  " << a.name << ": " << a.description << "\n";
+    std::istringstream lines(a.defaults_yaml);
+    std::string line;
+    while (std::getline(lines, line)) o << "      " << line << "\n";
+  }
+  return o.str();
+}
+
+// ---------- run ----------
+
+struct RunSlot {
+  tab::EpisodeLog log;
+};
+
+std::string curve_plot(const std::vector<std::string>& agents, int value_col, int se_col,
+                       const std::string& ylabel, const std::string& title, bool log_y) {
+  std::ostringstream s;
+  s << "set key top left box opaque\nset grid\nset xlabel 'episode'\nset ylabel "
+    << gnuplot_quote(ylabel) << "\n"
+    << "set title " << gnuplot_quote(title) << " noenhanced\n"
+    << (log_y ? "set logscale y\n" : "") << "plot ";
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    s << (i ? ", \\\n     " : "") << "'curves.dat' index " << i << " using 1:($" << value_col
+      << "-$" << se_col << "):($" << value_col << "+$" << se_col
+      << ") with filledcurves fillstyle transparent solid 0.2 noborder"
+      << " linecolor " << i + 1 << " notitle, \\\n     '' index " << i << " using 1:" << value_col
+      << " with lines linewidth 2 linecolor " << i + 1 << " title " << gnuplot_quote(agents[i])
+      << " noenhanced";
+  }
+  s << "\n";
+  return s.str();
+}
+
+ExperimentOutput run_tabular(const core::Config& cfg, const core::RunFolder& folder,
+                             const RunContext& ctx) {
+  const tab::Environment env = tab::make_environment(env_params(cfg));
+  const std::vector<std::string> agents = agent_names(cfg);
+  const std::int64_t episodes = positive(cfg, "episodes"), replicates = positive(cfg, "replicates");
+  const auto seed = cfg.get<std::uint64_t>("seed");
+  const tab::AgentContext actx{env.mdp.num_states, env.mdp.num_actions, env.horizon, episodes,
+                               env.mdp.gamma};
+  for (const std::string& a : agents)
+    tab::make_agent(a, cfg.root()["agent"][a], actx);  // validate first
+  folder.write_text("config.yaml", resolved_yaml(cfg, agents));
+
+  const std::size_t n_tasks = agents.size() * static_cast<std::size_t>(replicates);
+  std::vector<RunSlot> slots(n_tasks);
+  core::Progress progress(ctx.label.empty() ? "tabular run" : ctx.label,
+                          static_cast<std::int64_t>(n_tasks), ctx.quiet);
+  core::parallel_for(n_tasks, ctx.threads, [&](std::size_t i) {
+    const std::size_t ai = i % agents.size();
+    const auto rep = static_cast<std::uint64_t>(i / agents.size());
+    auto agent = tab::make_agent(agents[ai], cfg.root()["agent"][agents[ai]], actx);
+    core::Rng env_rng =
+        core::make_rng(seed, {rep, ai, core::stream_id(core::StreamPurpose::noise)});
+    core::Rng agent_rng =
+        core::make_rng(seed, {rep, ai, core::stream_id(core::StreamPurpose::policy)});
+    slots[i].log = tab::run_episodes(env, *agent, episodes, env_rng, agent_rng);
+    progress.advance();
+  });
+  progress.finish();
+
+  // tidy CSV, one row per agent × replicate × episode
+  {
+    core::AtomicFile f(folder.path() / "episodes.csv");
+    core::CsvWriter csv(f.stream(),
+                        {"agent", "replicate", "episode", "return", "regret", "cumulative_regret",
+                         "states_visited", "bad_episode", "information_weight"});
+    for (std::size_t ai = 0; ai < agents.size(); ++ai)
+      for (std::int64_t r = 0; r < replicates; ++r) {
+        const tab::EpisodeLog& log = slots[static_cast<std::size_t>(r) * agents.size() + ai].log;
+        double cum = 0.0;
+        for (std::size_t e = 0; e < log.returns.size(); ++e) {
+          cum += log.regrets[e];
+          csv.write(agents[ai], r, static_cast<std::int64_t>(e + 1), log.returns[e], log.regrets[e],
+                    cum, log.states_visited[e], static_cast<int>(log.bad[e]),
+                    log.information_weight[e]);
+        }
+      }
+    f.commit();
+  }
+
+  ExperimentOutput out;
+  out.x_label = "episode";
+  out.y_label = "cumulative regret";
+  out.metric_name = "cumulative regret at the last episode";
+  std::ostringstream dat;
+  core::AtomicFile sf(folder.path() / "summary.csv");
+  core::CsvWriter summary(
+      sf.stream(), {"agent", "replicates", "episodes", "final_cumulative_regret_mean",
+                    "final_cumulative_regret_se", "ci95_lower", "ci95_upper", "states_visited_mean",
+                    "total_states", "first_solved_episode_mean", "solved_fraction"});
+  nlohmann::json seeds = nlohmann::json::object();
+  for (std::size_t ai = 0; ai < agents.size(); ++ai) {
+    MethodCurve curve{agents[ai], {}, {}, {}};
+    std::vector<double> final_regret, states, solved_at;
+    double solved = 0;
+    std::vector<std::vector<double>> cum(static_cast<std::size_t>(replicates)), cover(cum.size());
+    for (std::int64_t r = 0; r < replicates; ++r) {
+      const tab::EpisodeLog& log = slots[static_cast<std::size_t>(r) * agents.size() + ai].log;
+      double c = 0.0;
+      for (std::size_t e = 0; e < log.returns.size(); ++e) {
+        c += log.regrets[e];
+        cum[static_cast<std::size_t>(r)].push_back(c);
+        cover[static_cast<std::size_t>(r)].push_back(static_cast<double>(log.states_visited[e]));
+      }
+      final_regret.push_back(c);
+      states.push_back(static_cast<double>(log.states_visited.back()));
+      const std::int64_t fs = tab::first_solved_episode(log.bad);
+      solved_at.push_back(fs > 0 ? static_cast<double>(fs) : std::nan(""));
+      solved += fs > 0 ? 1 : 0;
+    }
+    for (std::int64_t e = 0; e < episodes; ++e) {
+      std::vector<double> col, ccol;
+      for (std::int64_t r = 0; r < replicates; ++r) {
+        col.push_back(cum[static_cast<std::size_t>(r)][static_cast<std::size_t>(e)]);
+        ccol.push_back(cover[static_cast<std::size_t>(r)][static_cast<std::size_t>(e)]);
+      }
+      curve.x.push_back(static_cast<double>(e + 1));
+      curve.mean.push_back(core::mean(col));
+      curve.se.push_back(core::standard_error(col));
+      dat << e + 1 << ' ' << core::format_double(curve.mean.back()) << ' '
+          << core::format_double(curve.se.back()) << ' ' << core::format_double(core::mean(ccol))
+          << ' ' << core::format_double(core::standard_error(ccol)) << '\n';
+    }
+    dat << "\n\n";  // a gnuplot index block per agent
+    const core::MeanInterval mi = core::mean_interval(final_regret);
+    std::vector<double> solved_ok;
+    for (double x : solved_at)
+      if (!std::isnan(x)) solved_ok.push_back(x);
+    summary.write(agents[ai], replicates, episodes, mi.mean, mi.se, mi.lower, mi.upper,
+                  core::mean(states), env.mdp.num_states,
+                  solved_ok.empty() ? std::string("") : core::format_double(core::mean(solved_ok)),
+                  solved / static_cast<double>(replicates));
+    out.curves.push_back(std::move(curve));
+    out.scores.push_back({agents[ai], mi.mean, mi.se, mi.lower, mi.upper, mi.n});
+  }
+  sf.commit();
+  folder.write_text("curves.dat", dat.str());
+  render_plot(folder, "regret",
+              curve_plot(agents, 2, 3, "cumulative regret (mean ± se)", env.description, false));
+  render_plot(folder, "coverage",
+              curve_plot(agents, 4, 5,
+                         "distinct states visited (of " + std::to_string(env.mdp.num_states) + ")",
+                         env.description, false));
+  folder.write_meta(
+      {{"command", "tabular run"},
+       {"seeds",
+        {{"master", seed}, {"streams", "derive_seed(master, {replicate, agent index, purpose})"}}},
+       {"environment", env.description},
+       {"optimal_return", env.optimal_return},
+       {"threads", ctx.threads == 0 ? core::default_threads() : ctx.threads}});
+  return out;
+}
+
+int run_command(const CommonOptions& opts, const YAML::Node& flags) {
+  const core::Config cfg = load_config(run_defaults(), opts, flags);
+  // validate before a folder exists, so bad input leaves nothing behind
+  const tab::Environment env = tab::make_environment(env_params(cfg));
+  const std::vector<std::string> agents = agent_names(cfg);
+  const tab::AgentContext actx{env.mdp.num_states, env.mdp.num_actions, env.horizon,
+                               positive(cfg, "episodes"), env.mdp.gamma};
+  positive(cfg, "replicates");
+  for (const std::string& a : agents) tab::make_agent(a, cfg.root()["agent"][a], actx);
+  core::RunFolder folder = create_run_folder(opts, "tabular-run");
+  try {
+    const ExperimentOutput out = run_tabular(cfg, folder, {opts.threads, opts.quiet, ""});
+    std::cout << env.description << ", " << cfg.get<std::int64_t>("episodes") << " episodes x "
+              << cfg.get<std::int64_t>("replicates") << " replicates (optimal return per episode "
+              << env.optimal_return << ")\n";
+    std::cout << "  " << std::left << std::setw(14) << "agent"
+              << "cumulative regret (mean, 95% interval)\n";
+    for (const MethodScore& s : out.scores)
+      std::cout << "  " << std::setw(14) << s.method << s.mean << "  [" << s.lower << ", "
+                << s.upper << "]\n";
+    std::cout << "  results       " << folder.path().string() << "\n";
+  } catch (...) {
+    std::filesystem::remove_all(folder.path());
+    throw;
+  }
+  return 0;
+}
+
+// ---------- sweep ----------
+
+int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
+  const core::Config cfg = load_config(run_defaults(), opts, flags);
+  const std::vector<std::string> agents = agent_names(cfg);
+  const std::int64_t episodes = positive(cfg, "episodes"), replicates = positive(cfg, "replicates");
+  const auto seed = cfg.get<std::uint64_t>("seed");
+  const auto sizes_d = cfg.get<std::vector<double>>("sweep.sizes");
+  std::vector<std::int64_t> sizes;
+  for (double d : sizes_d) {
+    if (d != std::floor(d) || d < 1 || d > 2000)
+      throw UsageError("config key 'sweep.sizes': " + core::format_double(d) +
+                       " is not an integer in [1, 2000]");
+    sizes.push_back(static_cast<std::int64_t>(d));
+  }
+  if (sizes.empty()) throw UsageError("config key 'sweep.sizes': give at least one size");
+  tab::EnvParams ep = env_params(cfg);
+  ep.name = "deepsea";
+  std::vector<tab::Environment> envs;
+  for (std::int64_t n : sizes) {
+    ep.size = n;
+    envs.push_back(tab::make_environment(ep));
+    const tab::AgentContext actx{envs.back().mdp.num_states, 2, envs.back().horizon, episodes,
+                                 envs.back().mdp.gamma};
+    for (const std::string& a : agents) tab::make_agent(a, cfg.root()["agent"][a], actx);
+  }
+  core::RunFolder folder = create_run_folder(opts, "tabular-sweep");
+  try {
+    folder.write_text("config.yaml", resolved_yaml(cfg, agents));
+    const std::size_t per_size = agents.size() * static_cast<std::size_t>(replicates);
+    const std::size_t n_tasks = per_size * sizes.size();
+    std::vector<std::int64_t> first(n_tasks, 0), ran(n_tasks, 0);
+    core::Progress progress("deepsea sweep", static_cast<std::int64_t>(n_tasks), opts.quiet);
+    core::parallel_for(n_tasks, opts.threads, [&](std::size_t i) {
+      const std::size_t si = i / per_size, ai = i % agents.size();
+      const auto rep = static_cast<std::uint64_t>((i % per_size) / agents.size());
+      const tab::Environment& env = envs[si];
+      // the criterion is decided by episode 2^N + 100, so nothing later can change it
+      const double cap =
+          std::ldexp(1.0, static_cast<int>(std::min<std::int64_t>(sizes[si], 60))) + 100.0;
+      const std::int64_t budget =
+          std::min<std::int64_t>(episodes, static_cast<std::int64_t>(std::min(cap, 9e18)));
+      const tab::AgentContext actx{env.mdp.num_states, 2, env.horizon, budget, env.mdp.gamma};
+      auto agent = tab::make_agent(agents[ai], cfg.root()["agent"][agents[ai]], actx);
+      const auto n = static_cast<std::uint64_t>(sizes[si]);
+      core::Rng er =
+          core::make_rng(seed, {n, rep, ai, core::stream_id(core::StreamPurpose::noise)});
+      core::Rng ar =
+          core::make_rng(seed, {n, rep, ai, core::stream_id(core::StreamPurpose::policy)});
+      const tab::EpisodeLog log = tab::run_episodes(env, *agent, budget, er, ar);
+      first[i] = tab::deepsea_solved(log.bad, sizes[si]) ? tab::first_solved_episode(log.bad) : 0;
+      ran[i] = budget;
+      progress.advance();
+    });
+    progress.finish();
+    core::AtomicFile f(folder.path() / "sweep.csv");
+    core::CsvWriter csv(f.stream(), {"agent", "size", "replicate", "episodes_run", "solved",
+                                     "first_solved_episode"});
+    std::ostringstream dat;
+    core::AtomicFile sf(folder.path() / "summary.csv");
+    core::CsvWriter summary(
+        sf.stream(), {"agent", "largest_size_solved", "sizes_solved", "sizes_tried", "score"});
+    std::cout
+        << "DeepSea sweep (bsuite criterion: bad-episode running mean < 0.9 before episode 2^N + "
+           "100;\n"
+           "a size counts as solved by an agent when at least half of its replicates solve it)\n";
+    for (std::size_t ai = 0; ai < agents.size(); ++ai) {
+      std::int64_t largest = 0, count = 0;
+      for (std::size_t si = 0; si < sizes.size(); ++si) {
+        std::int64_t ok = 0;
+        for (std::int64_t r = 0; r < replicates; ++r) {
+          const std::size_t i = si * per_size + static_cast<std::size_t>(r) * agents.size() + ai;
+          csv.write(agents[ai], sizes[si], r, ran[i], first[i] > 0, first[i]);
+          ok += first[i] > 0 ? 1 : 0;
+        }
+        const double frac = static_cast<double>(ok) / static_cast<double>(replicates);
+        dat << sizes[si] << ' ' << core::format_double(frac) << '\n';
+        if (2 * ok >= replicates) {
+          largest = std::max(largest, sizes[si]);
+          ++count;
+        }
+      }
+      dat << "\n\n";
+      summary.write(agents[ai], largest, count, static_cast<std::int64_t>(sizes.size()),
+                    static_cast<double>(count) / static_cast<double>(sizes.size()));
+      std::cout << "  " << std::left << std::setw(14) << agents[ai]
+                << "largest N solved: " << largest << "  (" << count << " of " << sizes.size()
+                << " sizes)\n";
+    }
+    f.commit();
+    sf.commit();
+    folder.write_text("curves.dat", dat.str());
+    std::ostringstream plot;
+    plot << "set key bottom left box opaque\nset grid\nset xlabel 'DeepSea size N'\nset ylabel "
+            "'fraction of replicates solved'\n"
+         << "set yrange [-0.05:1.05]\nset title 'bsuite DeepSea sweep'\nplot ";
+    for (std::size_t i = 0; i < agents.size(); ++i)
+      plot << (i ? ", " : "") << "'curves.dat' index " << i
+           << " using 1:2 with linespoints linewidth 2 title " << gnuplot_quote(agents[i])
+           << " noenhanced";
+    plot << "\n";
+    render_plot(folder, "sweep", plot.str());
+    folder.write_meta({{"command", "tabular sweep"},
+                       {"seeds",
+                        {{"master", seed},
+                         {"streams", "derive_seed(master, {N, replicate, agent index, purpose})"}}},
+                       {"threads", opts.threads == 0 ? core::default_threads() : opts.threads}});
+    std::cout << "  results       " << folder.path().string() << "\n";
+  } catch (...) {
+    std::filesystem::remove_all(folder.path());
+    throw;
+  }
+  return 0;
+}
+
+// ---------- check ----------
+
+int check_command(const CommonOptions& opts, const YAML::Node& flags) {
+  const core::Config cfg = load_config(check_defaults(), opts, flags);
+  const std::string file = cfg.get<std::string>("mdp");
+  std::string what;
+  tab::SparseMdp mdp;
+  if (file.empty()) {
+    const tab::Environment env = tab::make_environment(env_params(cfg));
+    mdp = env.mdp;
+    what = env.description + " gamma=" + core::format_double(mdp.gamma);
+  } else {
+    mdp = tab::load_mdp_file(file);
+    what = file + " (S=" + std::to_string(mdp.num_states) +
+           ", A=" + std::to_string(mdp.num_actions) + ", gamma=" + core::format_double(mdp.gamma) +
+           ")";
+  }
+  tab::CheckOptions o;
+  o.params = {cfg.get<double>("alpha"), cfg.get<double>("beta")};
+  if (!(o.params.alpha > 0.0) || !std::isfinite(o.params.alpha))
+    throw UsageError("config key 'alpha': must be > 0 and finite, got " +
+                     core::format_double(o.params.alpha));
+  if (!(o.params.beta >= 0.0) || !std::isfinite(o.params.beta))
+    throw UsageError("config key 'beta': must be >= 0 and finite, got " +
+                     core::format_double(o.params.beta));
+  o.bonus_samples = cfg.get<std::int64_t>("bonus_samples");
+  if (o.bonus_samples < 0)
+    throw UsageError("config key 'bonus_samples': must be >= 0, got " +
+                     std::to_string(o.bonus_samples));
+  o.prior = cfg.get<double>("prior");
+  if (!(o.prior > 0.0))
+    throw UsageError("config key 'prior': must be > 0, got " + core::format_double(o.prior));
+  o.pairs = cfg.get<int>("pairs");
+  if (o.pairs < 1)
+    throw UsageError("config key 'pairs': must be >= 1, got " + std::to_string(o.pairs));
+  o.seed = cfg.get<std::uint64_t>("seed");
+  core::RunFolder folder = create_run_folder(opts, "tabular-check");
+  try {
+    folder.write_text("config.yaml", cfg.to_yaml_string());
+    const tab::CheckReport rep = tab::run_theory_checks(mdp, o);
+    std::cout << "Theorem 3.1 checks on " << what << ", alpha=" << o.params.alpha
+              << ", beta=" << o.params.beta << "\n";
+    std::cout << "  " << std::left << std::setw(28) << "check" << std::setw(14) << "measured"
+              << std::setw(14) << "bound"
+              << "result   quantity\n";
+    core::AtomicFile f(folder.path() / "checks.csv");
+    core::CsvWriter csv(f.stream(), {"check", "quantity", "measured", "bound", "pass", "note"});
+    for (const tab::CheckRow& r : rep.rows) {
+      std::ostringstream m, b;
+      m << std::setprecision(6) << r.measured;
+      b << std::setprecision(6) << r.bound;
+      std::cout << "  " << std::setw(28) << r.check << std::setw(14) << m.str() << std::setw(14)
+                << b.str() << (r.pass ? "PASS     " : "FAIL     ") << r.quantity
+                << (r.note.empty() ? "" : "  (" + r.note + ")") << "\n";
+      csv.write(r.check, r.quantity, r.measured, r.bound, r.pass, r.note);
+    }
+    f.commit();
+    core::AtomicFile ef(folder.path() / "convergence.csv");
+    core::CsvWriter ecsv(ef.stream(), {"k", "error", "gamma_k_reference"});
+    for (std::size_t k = 0; k < rep.vi_errors.size(); ++k)
+      ecsv.write(static_cast<std::int64_t>(k), rep.vi_errors[k],
+                 rep.vi_errors.front() * std::pow(mdp.gamma, static_cast<double>(k)));
+    ef.commit();
+    std::ostringstream plot;
+    plot << "set datafile separator ','\nset key top right box opaque\nset grid\nset logscale "
+            "y\nset format y '10^{%T}'\n"
+         << "set xlabel 'iteration k'\nset ylabel '||Q_k - Q*||_inf'\n"
+         << "set title " << gnuplot_quote("soft value iteration: " + what) << " noenhanced\n"
+         << "plot 'convergence.csv' skip 1 using 1:($2 > 0 ? $2 : 1/0) with lines linewidth 2 "
+            "title '||Q_k - Q*||', \\\n"
+         << "     '' skip 1 using 1:3 with lines dashtype 2 linewidth 2 title 'e_0 gamma^k'\n";
+    render_plot(folder, "convergence", plot.str());
+    folder.write_meta({{"command", "tabular check"},
+                       {"seeds", {{"master", o.seed}}},
+                       {"all_pass", rep.all_pass}});
+    std::cout << (rep.all_pass ? "All checks PASS" : "Some checks FAIL") << "; results "
+              << folder.path().string() << "\n";
+    return rep.all_pass ? 0 : 1;
+  } catch (...) {
+    std::filesystem::remove_all(folder.path());
+    throw;
+  }
+}
+
+}  // namespace
+
+Experiment tabular_experiment() {
+  return {"tabular",
+          "episodic tabular exploration (maxinfo tabular run): cumulative regret per agent",
+          run_defaults, run_tabular};
+}
+
+void add_tabular_command(CLI::App& app, CommandRunner& runner,
+                         const std::vector<std::string>& command_line) {
+  auto* tab_cmd = app.add_subcommand(
+      "tabular", "Tabular MDPs: Theorem 3.1 checks, exploration runs, DeepSea sweep");
+  tab_cmd->require_subcommand(1);
+  tab_cmd->footer(env_help() + agent_help() + "Docs: docs/tabular.md");
+
+  // check
+  {
+    auto* cmd = tab_cmd->add_subcommand(
+        "check", "Verify the soft Bellman theory checks 1-6 on an env or MDP file");
+    auto common = std::make_shared<CommonOptions>();
+    common->command_line = command_line;
+    auto env = std::make_shared<std::string>();
+    auto mdp = std::make_shared<std::string>();
+    auto alpha = std::make_shared<double>(std::nan(""));
+    auto beta = std::make_shared<double>(std::nan(""));
+    cmd->add_option("--env", *env, "Built-in environment (default: deepsea)");
+    cmd->add_option("--mdp", *mdp, "MDP file in the YAML format of docs/tabular.md")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--alpha", *alpha, "Entropy temperature alpha > 0 (default 0.1)");
+    cmd->add_option("--beta", *beta, "Information weight beta >= 0 (default 0.5)");
+    add_common_options(*cmd, *common);
+    cmd->footer(
+        "Prints each check, its measured value and bound, PASS or FAIL; exits 1 on any FAIL.\n"
+        "Writes checks.csv, convergence.csv and convergence.png/.svg (||Q_k - Q*|| against k on a "
+        "log\n"
+        "axis beside e_0 gamma^k) into --out (default results/tabular-check-<UTC time>).\n"
+        "Config keys: seed mdp gamma alpha beta bonus_samples prior pairs env.* (see 'maxinfo "
+        "tabular --help').\n"
+        "Example: maxinfo tabular check --env riverswim --alpha 0.05 --beta 1 --out runs/check1");
+    cmd->callback([=, &runner] {
+      if (!env->empty() && !mdp->empty())
+        throw CLI::ValidationError("--env and --mdp", "give at most one of them");
+      YAML::Node flags(YAML::NodeType::Map);
+      if (!env->empty()) flags["env"]["name"] = *env;
+      if (!mdp->empty()) flags["mdp"] = *mdp;
+      if (!std::isnan(*alpha)) flags["alpha"] = *alpha;
+      if (!std::isnan(*beta)) flags["beta"] = *beta;
+      runner = [common, flags] { return check_command(*common, flags); };
+    });
+  }
+  // run and sweep share their flags
+  for (const bool sweep : {false, true}) {
+    auto* cmd = tab_cmd->add_subcommand(
+        sweep ? "sweep" : "run",
+        sweep ? "bsuite DeepSea sweep over N: the largest N each agent solves"
+              : "Episodic exploration run: regret, coverage, summary and plots");
+    auto common = std::make_shared<CommonOptions>();
+    common->command_line = command_line;
+    auto env = std::make_shared<std::string>();
+    auto agents = std::make_shared<std::vector<std::string>>();
+    auto sizes = std::make_shared<std::vector<std::int64_t>>();
+    auto episodes = std::make_shared<std::int64_t>(-1);
+    auto replicates = std::make_shared<std::int64_t>(-1);
+    if (!sweep) cmd->add_option("--env", *env, "Built-in environment (default: deepsea)");
+    if (sweep)
+      cmd->add_option("--sizes", *sizes, "DeepSea sizes N, comma-separated (default 4,6,8,10,12)")
+          ->delimiter(',');
+    cmd->add_option("--agents", *agents, "Agents, comma-separated (default: all six)")
+        ->delimiter(',');
+    cmd->add_option("--episodes", *episodes, "Episodes per run (default 500)");
+    cmd->add_option("--replicates", *replicates, "Independent replicates per agent (default 5)");
+    add_common_options(*cmd, *common);
+    cmd->footer(
+        sweep
+            ? "Writes sweep.csv (agent, size, replicate, solved, first_solved_episode), "
+              "summary.csv\n"
+              "(largest N solved per agent) and sweep.png/.svg.\n"
+              "Example: maxinfo tabular sweep --agents maxinfo-soft,psrl,q-learning --sizes 4,8,12 "
+              "--episodes 2000"
+            : "Writes episodes.csv (agent, replicate, episode, return, regret, cumulative_regret,\n"
+              "states_visited, bad_episode, information_weight), summary.csv, regret.png/.svg and\n"
+              "coverage.png/.svg, config.yaml, meta.json.\n"
+              "Example: maxinfo tabular run --env deepsea --set env.size=20 --agents "
+              "maxinfo-soft,psrl "
+              "--episodes 1000 --replicates 5");
+    cmd->callback([=, &runner] {
+      YAML::Node flags(YAML::NodeType::Map);
+      if (!env->empty()) flags["env"]["name"] = *env;
+      if (!agents->empty()) flags["agents"] = *agents;
+      if (!sizes->empty()) flags["sweep"]["sizes"] = *sizes;
+      if (*episodes != -1) flags["episodes"] = *episodes;
+      if (*replicates != -1) flags["replicates"] = *replicates;
+      runner = [common, flags, sweep] {
+        return sweep ? sweep_command(*common, flags) : run_command(*common, flags);
+      };
+    });
+  }
+}
+
+}  // namespace maxinfo::experiments

@@ -1,0 +1,562 @@
+#include "tabular/agents.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "core/config.hpp"
+#include "core/error.hpp"
+#include "core/numeric_text.hpp"
+#include "core/schedule.hpp"
+#include "core/temperature.hpp"
+#include "tabular/dirichlet.hpp"
+#include "tabular/soft_bellman.hpp"
+
+namespace maxinfo::tabular {
+namespace {
+
+// ---------- parameters ----------
+
+struct ParamReader {
+  const YAML::Node& node;
+  std::string agent;
+
+  std::string key(const std::string& k) const {
+    return "config key 'agent." + agent + "." + k + "'";
+  }
+  double number(const std::string& k, double lo, double hi, bool lo_open,
+                const char* allowed) const {
+    const YAML::Node n = node[k];
+    if (!n.IsDefined() || !n.IsScalar()) usage_fail(key(k) + ": missing or not a number");
+    const std::optional<double> v = core::parse_double(n.Scalar());
+    if (!v || !(lo_open ? *v > lo : *v >= lo) || !(*v <= hi) || std::isnan(*v))
+      usage_fail(key(k) + ": '" + n.Scalar() + "' is not allowed; " + allowed);
+    return *v;
+  }
+  bool flag(const std::string& k) const {
+    const YAML::Node n = node[k];
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      usage_fail(key(k) + ": must be true or false, got " + core::describe_yaml(n));
+    }
+  }
+  std::unique_ptr<core::Schedule> schedule(const std::string& k, const char* fallback) const {
+    const YAML::Node n = node[k];
+    const YAML::Node use = (!n.IsDefined() || n.IsNull()) ? YAML::Load(fallback) : n;
+    try {
+      return core::make_schedule(use);
+    } catch (const UsageError& e) {
+      usage_fail(key(k) + ": " + e.what());
+    }
+  }
+};
+
+// Default schedules of the null (~) parameters, as YAML.
+constexpr const char* kQLearningEpsilon = "{type: constant, value: 0.1}";
+constexpr const char* kSoftQAlpha = "{type: constant, value: 0.05}";
+constexpr const char* kMaxInfoBeta = "{type: constant, value: 1}";
+constexpr const char* kEpsMaxInfoEpsilon = "{type: linear, start: 1, end: 0.1, fraction: 0.75}";
+
+Index random_argmax(const double* q, Index A, core::Rng& rng) {
+  double best = -std::numeric_limits<double>::infinity();
+  Index count = 0, pick = 0;
+  for (Index a = 0; a < A; ++a) {
+    if (q[a] > best) {
+      best = q[a];
+      count = 1;
+      pick = a;
+    } else if (q[a] == best) {
+      // reservoir sampling over ties, so a fresh table does not always pick action 0
+      ++count;
+      if (core::uniform_index(rng, static_cast<std::size_t>(count)) == 0) pick = a;
+    }
+  }
+  return pick;
+}
+
+Index sample_row(const double* p, Index A, core::Rng& rng) {
+  double u = core::uniform01(rng);
+  for (Index a = 0; a + 1 < A; ++a) {
+    u -= p[a];
+    if (u < 0.0) return a;
+  }
+  return A - 1;
+}
+
+// ---------- model-free agents ----------
+
+class QLearning final : public Agent {
+ public:
+  QLearning(const ParamReader& r, const AgentContext& c)
+      : c_(c),
+        epsilon_(r.schedule("epsilon", kQLearningEpsilon)),
+        lr_(r.number("learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1")),
+        q_(QTable::Constant(c.num_states, c.num_actions,
+                            r.number("initial_q", -1e12, 1e12, false, "a finite number"))) {}
+  void begin_episode(std::int64_t episode, core::Rng&) override {
+    eps_ = epsilon_->value(episode, c_.episodes);
+  }
+  Index act(Index s, core::Rng& rng) override {
+    if (core::uniform01(rng) < eps_)
+      return static_cast<Index>(core::uniform_index(rng, static_cast<std::size_t>(c_.num_actions)));
+    return random_argmax(q_.row(s).data(), c_.num_actions, rng);
+  }
+  void observe(Index s, Index a, double r, Index next, bool terminal) override {
+    const double target = r + (terminal ? 0.0 : c_.gamma * q_.row(next).maxCoeff());
+    q_(s, a) += lr_ * (target - q_(s, a));
+  }
+
+ private:
+  AgentContext c_;
+  std::unique_ptr<core::Schedule> epsilon_;
+  double lr_, eps_ = 0.0;
+  QTable q_;
+};
+
+class SoftQLearning final : public Agent {
+ public:
+  SoftQLearning(const ParamReader& r, const AgentContext& c)
+      : c_(c),
+        alpha_(r.schedule("alpha", kSoftQAlpha)),
+        lr_(r.number("learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1")),
+        q_(QTable::Zero(c.num_states, c.num_actions)) {}
+  void begin_episode(std::int64_t episode, core::Rng&) override {
+    alpha_now_ = alpha_->value(episode, c_.episodes);
+    if (!(alpha_now_ > 0.0))
+      fail("soft-q: the alpha schedule reached " + core::format_double(alpha_now_) +
+           "; it must stay > 0");
+  }
+  Index act(Index s, core::Rng& rng) override {
+    const Policy p = soft_improvement(q_.row(s), QTable(), {alpha_now_, 0.0});
+    return sample_row(p.data(), c_.num_actions, rng);
+  }
+  void observe(Index s, Index a, double r, Index next, bool terminal) override {
+    const double v =
+        terminal ? 0.0 : soft_state_value(q_.row(next), QTable(), {alpha_now_, 0.0})[0];
+    q_(s, a) += lr_ * (r + c_.gamma * v - q_(s, a));
+  }
+
+ private:
+  AgentContext c_;
+  std::unique_ptr<core::Schedule> alpha_;
+  double lr_, alpha_now_ = 1.0;
+  QTable q_;
+};
+
+// ---------- the Bayesian model shared by the model-based agents ----------
+
+// Transition weights in "lumped" form: explicit successors with weights, plus `rest` weight spread
+// uniformly over the states not listed, so a Dirichlet over all S states costs O(observed).
+struct LumpedModel {
+  std::vector<std::vector<std::pair<Index, double>>> rows;  // per (s, a)
+  std::vector<double> rest;                                 // per (s, a)
+};
+
+class Posterior {
+ public:
+  Posterior(const ParamReader& r, const AgentContext& c)
+      : c_(c),
+        prior_(
+            r.number("prior", 0.0, 1e6, true, "prior > 0 (Dirichlet concentration per successor)")),
+        kappa_(r.number("reward_kappa", 0.0, 1e12, true,
+                        "reward_kappa > 0 (prior precision in pseudo-samples)")),
+        noise_(r.number("reward_noise", 0.0, 1e12, true, "reward_noise > 0 (reward noise sd)")) {
+    const std::size_t n = static_cast<std::size_t>(c.num_states) * c.num_actions;
+    counts_.resize(n);
+    visits_.assign(n, 0.0);
+    reward_sum_.assign(n, 0.0);
+    terminal_.assign(static_cast<std::size_t>(c.num_states), 0);
+    gain_ = QTable(c.num_states, c.num_actions);
+    const double fresh = fresh_gain();
+    gain_.setConstant(fresh);
+  }
+
+  void observe(Index s, Index a, double r, Index next, bool terminal) {
+    const std::size_t k = idx(s, a);
+    auto& row = counts_[k];
+    auto it = std::find_if(row.begin(), row.end(), [&](const auto& e) { return e.first == next; });
+    if (it == row.end())
+      row.emplace_back(next, 1.0);
+    else
+      it->second += 1.0;
+    visits_[k] += 1.0;
+    reward_sum_[k] += r;
+    if (terminal) terminal_[static_cast<std::size_t>(next)] = 1;
+    std::vector<double> n;
+    n.reserve(row.size());
+    for (const auto& e : row) n.push_back(e.second);
+    gain_(s, a) = dirichlet_information_gain_sparse(n, prior_, c_.num_states) +
+                  gaussian_reward_information_gain(kappa_, visits_[k]);
+  }
+
+  // the §1 gain of one more transition plus one more reward at (s, a)
+  const QTable& information_gain() const { return gain_; }
+  double visits(Index s, Index a) const { return visits_[idx(s, a)]; }
+
+  QTable reward_mean() const {
+    QTable r(c_.num_states, c_.num_actions);
+    for (std::size_t k = 0; k < visits_.size(); ++k)
+      r.data()[k] = reward_sum_[k] / (kappa_ + visits_[k]);
+    return r;
+  }
+  QTable reward_sample(core::Rng& rng) const {
+    QTable r = reward_mean();
+    for (std::size_t k = 0; k < visits_.size(); ++k)
+      r.data()[k] += noise_ / std::sqrt(kappa_ + visits_[k]) * core::standard_normal(rng);
+    return r;
+  }
+  LumpedModel mean_model() const {
+    LumpedModel m;
+    m.rows.resize(counts_.size());
+    m.rest.resize(counts_.size());
+    for (std::size_t k = 0; k < counts_.size(); ++k) {
+      for (const auto& [t, n] : counts_[k]) m.rows[k].emplace_back(t, n + prior_);
+      m.rest[k] =
+          prior_ * static_cast<double>(c_.num_states - static_cast<Index>(counts_[k].size()));
+    }
+    return m;
+  }
+  // A posterior draw: Gamma weights for the observed successors and for the lumped rest, whose
+  // mass is then spread evenly (the within-rest split is its mean: an approximation, documented).
+  LumpedModel sample_model(core::Rng& rng) const {
+    LumpedModel m;
+    m.rows.resize(counts_.size());
+    m.rest.resize(counts_.size());
+    for (std::size_t k = 0; k < counts_.size(); ++k) {
+      for (const auto& [t, n] : counts_[k])
+        m.rows[k].emplace_back(t, sample_gamma(n + prior_, rng));
+      const auto unseen = c_.num_states - static_cast<Index>(counts_[k].size());
+      m.rest[k] = unseen > 0 ? sample_gamma(prior_ * unseen, rng) : 0.0;
+    }
+    return m;
+  }
+  const std::vector<std::uint8_t>& terminal() const { return terminal_; }
+  const AgentContext& context() const { return c_; }
+
+ private:
+  std::size_t idx(Index s, Index a) const {
+    return static_cast<std::size_t>(s) * c_.num_actions + a;
+  }
+  double fresh_gain() const {
+    return dirichlet_information_gain_sparse({}, prior_, c_.num_states) +
+           gaussian_reward_information_gain(kappa_, 0.0);
+  }
+
+  AgentContext c_;
+  double prior_, kappa_, noise_;
+  std::vector<std::vector<std::pair<Index, double>>> counts_;
+  std::vector<double> visits_, reward_sum_;
+  std::vector<std::uint8_t> terminal_;
+  QTable gain_;
+};
+
+// Soft value iteration on a lumped model; known terminal states have value 0. Warm-started from q.
+void plan(const LumpedModel& m, const QTable& reward, const QTable& bonus, SoftParams p,
+          double gamma, const std::vector<std::uint8_t>& terminal, double tolerance,
+          std::int64_t max_sweeps, QTable& q) {
+  const Index S = static_cast<Index>(reward.rows()), A = static_cast<Index>(reward.cols());
+  if (q.rows() != S || q.cols() != A) q = QTable::Zero(S, A);
+  QTable next(S, A);
+  for (std::int64_t sweep = 0; sweep < max_sweeps; ++sweep) {
+    Eigen::VectorXd v = soft_state_value(q, bonus, p);
+    for (Index s = 0; s < S; ++s)
+      if (terminal[static_cast<std::size_t>(s)]) v[s] = 0.0;
+    const double total_v = v.sum();
+    for (std::size_t k = 0; k < m.rows.size(); ++k) {
+      double listed = 0.0, listed_v = 0.0, weight = 0.0;
+      for (const auto& [t, w] : m.rows[k]) {
+        listed += w * v[t];
+        listed_v += v[t];
+        weight += w;
+      }
+      const auto unseen = S - static_cast<Index>(m.rows[k].size());
+      double expect = listed;
+      if (unseen > 0 && m.rest[k] > 0.0) expect += m.rest[k] * (total_v - listed_v) / unseen;
+      weight += m.rest[k];
+      next.data()[k] = reward.data()[k] + gamma * expect / weight;
+    }
+    const double d = sup_distance(next, q);
+    q.swap(next);
+    if (d <= tolerance) return;
+  }
+}
+
+struct PlanSettings {
+  double tolerance;
+  std::int64_t max_sweeps;
+  explicit PlanSettings(const ParamReader& r)
+      : tolerance(r.number("plan_tolerance", 0.0, 1.0, true, "0 < plan_tolerance <= 1")),
+        max_sweeps(static_cast<std::int64_t>(
+            r.number("plan_max_sweeps", 1.0, 1e9, false, "plan_max_sweeps >= 1"))) {}
+};
+
+class MaxInfoSoft final : public Agent {
+ public:
+  MaxInfoSoft(const ParamReader& r, const AgentContext& c)
+      : c_(c),
+        post_(r, c),
+        plan_(r),
+        alpha_(r.number("alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)")),
+        beta_(r.schedule("beta", kMaxInfoBeta)),
+        auto_(r.flag("beta_auto")),
+        polyak_(r.number("polyak", 0.0, 1.0, true, "0 < polyak <= 1")) {
+    if (auto_) {
+      core::DualTemperatureOptions o;
+      o.initial = r.number("beta_initial", 0.0, 1e12, true, "beta_initial > 0");
+      o.learning_rate = r.number("beta_learning_rate", 0.0, 1e3, true, "beta_learning_rate > 0");
+      tuner_.emplace(o);
+    }
+  }
+  void begin_episode(std::int64_t episode, core::Rng&) override {
+    if (auto_) {
+      // MaxInfoSAC's rule in tabular form: compare the gain the policy collects on the states it
+      // visited with the gain a Polyak-averaged copy of the policy would collect there
+      if (!visited_.empty() && target_.size() != 0) {
+        double now = 0.0, slow = 0.0;
+        for (Index s : visited_) {
+          now += policy_.row(s).dot(post_.information_gain().row(s));
+          slow += target_.row(s).dot(post_.information_gain().row(s));
+        }
+        tuner_->update(now / visited_.size(), slow / visited_.size());
+      }
+      beta_now_ = tuner_->value();
+    } else {
+      beta_now_ = beta_->value(episode, c_.episodes);
+    }
+    visited_.clear();
+    plan(post_.mean_model(), post_.reward_mean(), post_.information_gain(), {alpha_, beta_now_},
+         c_.gamma, post_.terminal(), plan_.tolerance, plan_.max_sweeps, q_);
+    policy_ = soft_improvement(q_, post_.information_gain(), {alpha_, beta_now_});
+    if (target_.size() == 0)
+      target_ = policy_;
+    else
+      target_ = (1.0 - polyak_) * target_ + polyak_ * policy_;
+  }
+  Index act(Index s, core::Rng& rng) override {
+    visited_.push_back(s);
+    return sample_row(policy_.row(s).data(), c_.num_actions, rng);
+  }
+  void observe(Index s, Index a, double r, Index next, bool terminal) override {
+    post_.observe(s, a, r, next, terminal);
+  }
+  double information_weight() const override { return beta_now_; }
+
+ private:
+  AgentContext c_;
+  Posterior post_;
+  PlanSettings plan_;
+  double alpha_;
+  std::unique_ptr<core::Schedule> beta_;
+  bool auto_;
+  double polyak_;
+  std::optional<core::DualTemperature> tuner_;
+  double beta_now_ = 0.0;
+  QTable q_;
+  Policy policy_, target_;
+  std::vector<Index> visited_;
+};
+
+class EpsMaxInfo final : public Agent {
+ public:
+  EpsMaxInfo(const ParamReader& r, const AgentContext& c)
+      : c_(c),
+        post_(r, c),
+        plan_(r),
+        alpha_(r.number("alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)")),
+        explore_(r.schedule("epsilon", kEpsMaxInfoEpsilon),
+                 static_cast<std::int64_t>(r.number(
+                     "hold", 1.0, 1e12, false, "hold >= 1 (steps an explore decision is kept)"))) {}
+  void begin_episode(std::int64_t, core::Rng&) override {
+    const LumpedModel m = post_.mean_model();
+    plan(m, post_.reward_mean(), QTable(), {alpha_, 0.0}, c_.gamma, post_.terminal(),
+         plan_.tolerance, plan_.max_sweeps, q_ext_);
+    // the intrinsic policy maximises the information gain alone (reward 0, β = 1)
+    plan(m, QTable::Zero(c_.num_states, c_.num_actions), post_.information_gain(), {alpha_, 1.0},
+         c_.gamma, post_.terminal(), plan_.tolerance, plan_.max_sweeps, q_int_);
+    pi_ext_ = soft_improvement(q_ext_, QTable(), {alpha_, 0.0});
+    pi_int_ = soft_improvement(q_int_, post_.information_gain(), {alpha_, 1.0});
+  }
+  Index act(Index s, core::Rng& rng) override {
+    ++step_;
+    const bool explore = explore_.explore(step_, c_.episodes * c_.horizon, rng);
+    return sample_row((explore ? pi_int_ : pi_ext_).row(s).data(), c_.num_actions, rng);
+  }
+  void observe(Index s, Index a, double r, Index next, bool terminal) override {
+    post_.observe(s, a, r, next, terminal);
+  }
+  double information_weight() const override {
+    return explore_.epsilon(std::max<std::int64_t>(step_, 1), c_.episodes * c_.horizon);
+  }
+
+ private:
+  AgentContext c_;
+  Posterior post_;
+  PlanSettings plan_;
+  double alpha_;
+  core::ExploreDecision explore_;
+  std::int64_t step_ = 0;
+  QTable q_ext_, q_int_;
+  Policy pi_ext_, pi_int_;
+};
+
+class Psrl final : public Agent {
+ public:
+  Psrl(const ParamReader& r, const AgentContext& c) : c_(c), post_(r, c), plan_(r) {}
+  void begin_episode(std::int64_t, core::Rng& rng) override {
+    plan(post_.sample_model(rng), post_.reward_sample(rng), QTable(), {0.0, 0.0}, c_.gamma,
+         post_.terminal(), plan_.tolerance, plan_.max_sweeps, q_);
+  }
+  Index act(Index s, core::Rng& rng) override {
+    return random_argmax(q_.row(s).data(), c_.num_actions, rng);
+  }
+  void observe(Index s, Index a, double r, Index next, bool terminal) override {
+    post_.observe(s, a, r, next, terminal);
+  }
+
+ private:
+  AgentContext c_;
+  Posterior post_;
+  PlanSettings plan_;
+  QTable q_;
+};
+
+class Ucbvi final : public Agent {
+ public:
+  Ucbvi(const ParamReader& r, const AgentContext& c)
+      : c_(c),
+        post_(r, c),
+        plan_(r),
+        scale_(r.number("bonus_scale", 0.0, 1e12, false, "bonus_scale >= 0")),
+        delta_(r.number("delta", 0.0, 1.0, true, "0 < delta <= 1")) {}
+  void begin_episode(std::int64_t, core::Rng&) override {
+    // UCBVI-CH's Hoeffding bonus (Azar et al. 2017) scaled by the episode length
+    const double L =
+        std::log(5.0 * c_.num_states * c_.num_actions * c_.episodes * c_.horizon / delta_);
+    QTable reward = post_.reward_mean();
+    for (Index s = 0; s < c_.num_states; ++s)
+      for (Index a = 0; a < c_.num_actions; ++a)
+        reward(s, a) += scale_ * c_.horizon * std::sqrt(L / std::max(1.0, post_.visits(s, a)));
+    plan(post_.mean_model(), reward, QTable(), {0.0, 0.0}, c_.gamma, post_.terminal(),
+         plan_.tolerance, plan_.max_sweeps, q_);
+  }
+  Index act(Index s, core::Rng& rng) override {
+    return random_argmax(q_.row(s).data(), c_.num_actions, rng);
+  }
+  void observe(Index s, Index a, double r, Index next, bool terminal) override {
+    post_.observe(s, a, r, next, terminal);
+  }
+
+ private:
+  AgentContext c_;
+  Posterior post_;
+  PlanSettings plan_;
+  double scale_, delta_;
+  QTable q_;
+};
+
+constexpr const char* kModel =
+    "prior: 0.001         # Dirichlet concentration per successor state (small: sharp models)\n"
+    "reward_kappa: 1      # reward prior N(0, reward_noise^2 / reward_kappa)\n"
+    "reward_noise: 0.3    # reward noise sd assumed by the posterior\n"
+    "plan_tolerance: 1.0e-6  # soft value iteration stops at this sup-norm step\n"
+    "plan_max_sweeps: 5000\n";
+
+}  // namespace
+
+std::vector<AgentInfo> list_agents() {
+  return {
+      {"q-learning",
+       "Q-learning with epsilon-greedy actions; epsilon ~ = constant 0.1 (per episode)",
+       "epsilon: ~          # schedule over episodes; ~ = {type: constant, value: 0.1}\n"
+       "learning_rate: 0.1\ninitial_q: 0\n"},
+      {"soft-q",
+       "soft (Boltzmann) Q-learning: pi ~ exp(Q/alpha), soft TD target; alpha ~ = constant 0.05",
+       "alpha: ~            # schedule over episodes; ~ = {type: constant, value: "
+       "0.05}\nlearning_rate: 0.1\n"},
+      {"maxinfo-soft",
+       "MaxInfo soft agent: posterior-mean model, bonus = Dirichlet + reward information gain, "
+       "soft VI each "
+       "episode with pi ~ exp((Q + beta I)/alpha); beta scheduled (~ = constant 1) or auto-tuned",
+       std::string("alpha: 0.01\nbeta: ~             # schedule over episodes; ~ = {type: "
+                   "constant, value: 1}\n"
+                   "beta_auto: false    # true: dual descent on log beta (MaxInfoSAC's rule)\n"
+                   "beta_initial: 1\nbeta_learning_rate: 0.05\npolyak: 0.05        # target policy "
+                   "averaging rate per episode\n") +
+           kModel},
+      {"eps-maxinfo",
+       "epsilon-MaxInfo: w.p. epsilon act with the policy planned for the information gain alone, "
+       "else the "
+       "extrinsic one; epsilon ~ = linear 1 -> 0.1 over 75% of the steps",
+       std::string("alpha: 0.01\nepsilon: ~          # schedule over steps; ~ = {type: linear, "
+                   "start: 1, end: 0.1, fraction: 0.75}\n"
+                   "hold: 1             # steps an explore decision is held (step-switch k)\n") +
+           kModel},
+      {"psrl",
+       "posterior sampling (Osband et al. 2013): plan greedily in one posterior draw per episode",
+       kModel},
+      {"ucbvi",
+       "UCBVI-CH style optimism: empirical model + Hoeffding bonus scale * H * sqrt(L / n)",
+       std::string("bonus_scale: 0.1\ndelta: 0.1\n") + kModel},
+  };
+}
+
+YAML::Node agent_defaults() {
+  YAML::Node n(YAML::NodeType::Map);
+  for (const AgentInfo& a : list_agents()) n[a.name] = YAML::Load(a.defaults_yaml);
+  return n;
+}
+
+std::unique_ptr<Agent> make_agent(const std::string& name, const YAML::Node& params,
+                                  const AgentContext& c) {
+  if (c.num_states < 1 || c.num_actions < 1 || c.horizon < 1 || c.episodes < 1)
+    usage_fail("make_agent: the context needs positive sizes, horizon and episodes");
+  const ParamReader r{params, name};
+  if (name == "q-learning") return std::make_unique<QLearning>(r, c);
+  if (name == "soft-q") return std::make_unique<SoftQLearning>(r, c);
+  if (name == "maxinfo-soft") return std::make_unique<MaxInfoSoft>(r, c);
+  if (name == "eps-maxinfo") return std::make_unique<EpsMaxInfo>(r, c);
+  if (name == "psrl") return std::make_unique<Psrl>(r, c);
+  if (name == "ucbvi") return std::make_unique<Ucbvi>(r, c);
+  usage_fail("config key 'agents': unknown agent '" + name +
+             "'; allowed: q-learning, soft-q, maxinfo-soft, eps-maxinfo, psrl, ucbvi");
+}
+
+YAML::Node resolved_agent_params(const std::string& name, const YAML::Node& params) {
+  YAML::Node out = YAML::Clone(params);
+  const ParamReader r{params, name};
+  auto fill = [&](const char* key, const char* fallback) {
+    if (params[key].IsDefined()) out[key] = r.schedule(key, fallback)->to_yaml();
+  };
+  if (name == "q-learning") fill("epsilon", kQLearningEpsilon);
+  if (name == "soft-q") fill("alpha", kSoftQAlpha);
+  if (name == "maxinfo-soft") fill("beta", kMaxInfoBeta);
+  if (name == "eps-maxinfo") fill("epsilon", kEpsMaxInfoEpsilon);
+  return out;
+}
+
+double sample_gamma(double shape, core::Rng& rng) {
+  if (!(shape > 0.0) || !std::isfinite(shape))
+    fail("sample_gamma: shape must be positive, got " + core::format_double(shape));
+  if (shape < 1.0) {
+    double u;
+    do u = core::uniform01(rng);
+    while (u <= 0.0);
+    return sample_gamma(shape + 1.0, rng) * std::pow(u, 1.0 / shape);
+  }
+  const double d = shape - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);
+  for (;;) {
+    double x, v;
+    do {
+      x = core::standard_normal(rng);
+      v = 1.0 + c * x;
+    } while (v <= 0.0);
+    v = v * v * v;
+    const double u = core::uniform01(rng);
+    if (u < 1.0 - 0.0331 * x * x * x * x) return d * v;
+    if (u > 0.0 && std::log(u) < 0.5 * x * x + d * (1.0 - v + std::log(v))) return d * v;
+  }
+}
+
+}  // namespace maxinfo::tabular

@@ -1,0 +1,81 @@
+// The six checks of Theorem 3.1 (algorithms.md §4) as measurements on a given MDP: each returns
+// the measured number and its bound, so tests can also show that a broken operator fails them.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "tabular/soft_bellman.hpp"
+
+namespace maxinfo::tabular {
+
+/// An operator on Q tables (T*, T^π, or a deliberately broken variant in tests).
+using QOperator = std::function<QTable(const QTable&)>;
+
+/// The largest ratio ‖T Q1 − T Q2‖∞ / ‖Q1 − Q2‖∞ and the largest (T Q1 − T Q2)+ for Q2 ≥ Q1.
+struct ContractionMeasurement {
+  double modulus = 0.0;
+  double monotonicity_violation = 0.0;
+};
+
+/// Measures the operator on `pairs` random pairs with entries uniform in ±scale (every third
+/// pair differs by a constant shift, the direction in which soft operators are tightest).
+ContractionMeasurement measure_contraction(const QOperator& op, Index num_states, Index num_actions,
+                                           int pairs, double scale, core::Rng& rng);
+
+/// max_k max_{s,a} (Q_k − Q_{k+1})+: how far a sequence of Q^{π_k} is from monotone improvement.
+double improvement_violation(const std::vector<QTable>& q_sequence);
+
+/// The geometric rate (e_last / e_first)^{1/(last − first)} of errors e_k above `floor`,
+/// and the largest single-step ratio e_{k+1} / e_k among them.
+struct RateFit {
+  double fitted_rate = 0.0;
+  double worst_ratio = 0.0;
+  std::int64_t points = 0;
+};
+RateFit fit_geometric_rate(const std::vector<double>& errors, double floor);
+
+/// A posterior-mean model of `mdp` after `samples_per_pair` seeded draws of each (s, a), with a
+/// Dirichlet(prior) over all S successors (rewards known), and its Dirichlet information gains.
+struct SampledPosterior {
+  SparseMdp mean_model;
+  QTable information_gain;
+};
+SampledPosterior sampled_posterior(const SparseMdp& mdp, std::int64_t samples_per_pair,
+                                   double prior, std::uint64_t seed);
+
+/// max_s ½ Σ_a |π1(a|s) − π2(a|s)|.
+double policy_tv_distance(const Policy& p1, const Policy& p2);
+
+/// One row of the check table.
+struct CheckRow {
+  std::string check;     // "1 contraction T*", ...
+  std::string quantity;  // what was measured
+  double measured = 0.0;
+  double bound = 0.0;  // measured must be ≤ bound (or ≥ for rows marked lower)
+  bool pass = false;
+  std::string note;
+};
+
+/// Settings of run_theory_checks.
+struct CheckOptions {
+  SoftParams params{0.1, 0.5};
+  std::int64_t bonus_samples = 10;  // I(s,a) = the Dirichlet gain after this many draws per (s,a)
+  double prior = 1.0;               // Dirichlet prior of that posterior
+  int pairs = 50;                   // random Q pairs for check 1
+  std::uint64_t seed = 0;
+};
+
+/// Everything `maxinfo tabular check` reports, plus ‖Q_k − Q*‖∞ of soft value iteration.
+struct CheckReport {
+  std::vector<CheckRow> rows;
+  std::vector<double> vi_errors;   // ‖Q_k − Q*‖∞, k = 0, 1, ...
+  std::int64_t vi_iterations = 0;  // to 1e-10
+  bool all_pass = false;
+};
+CheckReport run_theory_checks(const SparseMdp& mdp, const CheckOptions& options);
+
+}  // namespace maxinfo::tabular

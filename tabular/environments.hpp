@@ -1,0 +1,64 @@
+// Built-in environments as SparseMdps with an episode length: RiverSwim (two variants), bsuite's
+// DeepSea, rlberry's Chain, random Garnet MDPs and a sparse-goal gridworld (docs/tabular.md).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tabular/mdp.hpp"
+
+namespace maxinfo::tabular {
+
+/// Parameters of a built-in environment; 0 (or a negative probability) means the env's default.
+struct EnvParams {
+  std::string name = "deepsea";
+  std::int64_t size = 0;            // chain length, DeepSea N, Garnet S, gridworld side
+  std::int64_t actions = 0;         // Garnet A (default 4)
+  std::int64_t branching = 0;       // Garnet successors per (s, a) (default 3)
+  double fail_prob = -1.0;          // Chain: the move goes the other way (default 0.1)
+  double slip = -1.0;               // gridworld: a uniformly random move instead (default 0)
+  std::uint64_t mapping_seed = 42;  // DeepSea action mapping (bsuite's sweep uses 42)
+  bool randomize_actions = true;    // DeepSea: false = action 1 is right everywhere (debug)
+  std::uint64_t seed = 0;           // Garnet draw
+  std::int64_t horizon = 0;         // episode length (default per env)
+  double gamma = 0.99;              // the MDP's discount, for planning and the checks
+};
+
+/// An environment: the true MDP, its episode length and what the experiment reports need.
+struct Environment {
+  std::string name;         // registry name
+  std::string description;  // with its parameters, e.g. "deepsea N=10 mapping_seed=42"
+  SparseMdp mdp;
+  std::int64_t horizon = 0;
+  std::vector<std::uint8_t> terminal;  // per state: entering it ends the episode (absorbing, r = 0)
+  std::vector<std::uint8_t>
+      bad_action;  // per (s, a): bsuite's "bad episode" (DeepSea: left on the diagonal)
+  double optimal_return = 0.0;  // max expected return of one episode from ρ0
+};
+
+/// One registry entry, for --help and `maxinfo list envs`.
+struct EnvInfo {
+  std::string name, description;
+  std::vector<std::pair<std::string, std::string>> params;  // key, default
+};
+
+/// Every built-in environment with its parameters.
+std::vector<EnvInfo> list_environments();
+
+/// Builds a built-in environment; an unknown name or a bad parameter throws UsageError naming
+/// the config key (env.NAME), the value and what is allowed.
+Environment make_environment(const EnvParams& params);
+
+/// bsuite's DeepSea action mapping: numpy RandomState(seed).binomial(1, 0.5, [N, N]) row-major,
+/// reproduced as MT19937 with 53-bit doubles and binomial inversion (1 iff u > 0.5).
+std::vector<std::uint8_t> deepsea_action_mapping(std::int64_t size, std::uint64_t seed);
+
+/// DeepSea's state index of cell (row, column), column ≤ row; the terminal is N(N+1)/2.
+Index deepsea_state(std::int64_t size, std::int64_t row, std::int64_t column);
+
+/// The two-state MDP of pymdptoolbox's small() example (γ = 0.9), with golden soft values.
+SparseMdp two_state_example(double gamma = 0.9);
+
+}  // namespace maxinfo::tabular

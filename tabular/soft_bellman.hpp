@@ -1,0 +1,100 @@
+// Soft Bellman operators with an entropy temperature α and an information weight β on a bonus
+// I(s, a) ≥ 0 (algorithms.md §4; MaxInfoRL, Sukhija et al. 2025, Theorem 3.1), and their solvers.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "tabular/mdp.hpp"
+
+namespace maxinfo::tabular {
+
+/// α ≥ 0 is the entropy temperature (α = 0: the hard max / greedy limit); β ≥ 0 weighs I(s, a).
+struct SoftParams {
+  double alpha = 1.0;
+  double beta = 0.0;
+};
+
+/// Throws UsageError unless α and β are finite and ≥ 0 and the bonus is empty (I ≡ 0) or S×A.
+void validate_soft(const SparseMdp& mdp, const QTable& bonus, SoftParams params);
+
+/// V(s) = α log Σ_a exp((Q(s,a) + β I(s,a)) / α), by a max-shifted log-sum-exp (max at α = 0).
+Eigen::VectorXd soft_state_value(const QTable& q, const QTable& bonus, SoftParams params);
+
+/// Soft policy improvement: π(a|s) ∝ exp((Q(s,a) + β I(s,a)) / α); at α = 0 uniform over argmax.
+Policy soft_improvement(const QTable& q, const QTable& bonus, SoftParams params);
+
+/// V^π(s) = Σ_a π(a|s) [Q(s,a) − α log π(a|s) + β I(s,a)], with 0 log 0 = 0.
+Eigen::VectorXd policy_state_value(const QTable& q, const Policy& policy, const QTable& bonus,
+                                   SoftParams params);
+
+/// (B V)(s, a) = r(s, a) + γ Σ_{s'} P(s'|s, a) V(s').
+QTable bellman_backup(const SparseMdp& mdp, const Eigen::VectorXd& v);
+
+/// Writes B V into out (resized to S×A) without allocating when out already has the shape.
+void bellman_backup_into(const SparseMdp& mdp, const Eigen::VectorXd& v, QTable& out);
+
+/// T* Q = B soft_state_value(Q): the soft optimality operator.
+QTable apply_soft_optimality(const SparseMdp& mdp, const QTable& q, const QTable& bonus,
+                             SoftParams params);
+
+/// T^π Q = B policy_state_value(Q, π): the soft policy evaluation operator.
+QTable apply_soft_evaluation(const SparseMdp& mdp, const QTable& q, const Policy& policy,
+                             const QTable& bonus, SoftParams params);
+
+/// ‖x − y‖∞ over every entry (shapes must match).
+double sup_distance(const QTable& x, const QTable& y);
+
+/// Stopping rule and limits of the iterative solvers.
+struct IterationOptions {
+  double tolerance = 1e-10;  // stop once the bound ‖Q_k − Q*‖∞ ≤ γ/(1−γ)·‖Q_k − Q_{k−1}‖∞ is below
+  std::int64_t max_iterations = 1'000'000;
+  bool keep_history = false;  // keep every iterate Q_k (checks and plots; memory S·A per step)
+};
+
+/// An iterative solver's answer: the last iterate, the steps ‖Q_k − Q_{k−1}‖∞ and optionally Q_k.
+struct IterationResult {
+  QTable q;
+  std::int64_t iterations = 0;
+  bool converged = false;
+  std::vector<double> steps;
+  std::vector<QTable> history;  // Q_0, Q_1, ... when keep_history
+};
+
+/// Soft value iteration Q_{k+1} = T* Q_k from `initial` (empty = zeros).
+IterationResult soft_value_iteration(const SparseMdp& mdp, const QTable& bonus, SoftParams params,
+                                     const IterationOptions& options = {},
+                                     const QTable& initial = QTable());
+
+/// Iterative soft policy evaluation Q_{k+1} = T^π Q_k from zeros.
+IterationResult soft_policy_evaluation_iterative(const SparseMdp& mdp, const Policy& policy,
+                                                 const QTable& bonus, SoftParams params,
+                                                 const IterationOptions& options = {});
+
+/// Exact soft policy evaluation: solves (I − γ P_π) V = c_π by sparse LU, then Q = B V.
+QTable soft_policy_evaluation_exact(const SparseMdp& mdp, const Policy& policy, const QTable& bonus,
+                                    SoftParams params);
+
+/// Soft policy iteration's trace: Q^{π_k} for k = 0, 1, ... and the final policy.
+struct PolicyIterationResult {
+  QTable q;
+  Policy policy;
+  std::int64_t iterations = 0;
+  bool converged = false;
+  std::vector<QTable> q_history;  // Q^{π_0}, Q^{π_1}, ...
+};
+
+/// Exact evaluation then improvement from `initial` (empty = uniform) until ‖Q^{π_{k+1}} −
+/// Q^{π_k}‖∞ ≤ tolerance (or the greedy policy repeats at α = 0).
+PolicyIterationResult soft_policy_iteration(const SparseMdp& mdp, const QTable& bonus,
+                                            SoftParams params, const IterationOptions& options = {},
+                                            const Policy& initial = Policy());
+
+/// Throws UsageError unless the policy is S×A with rows in [0, 1] summing to 1 within 1e-9.
+void validate_policy(const SparseMdp& mdp, const Policy& policy);
+
+/// Finite-horizon hard values: V_h(s) = max_a r + Σ P V_{h+1}, undiscounted, V_H = 0; returns V_0.
+Eigen::VectorXd finite_horizon_optimal_values(const SparseMdp& mdp, std::int64_t horizon);
+
+}  // namespace maxinfo::tabular

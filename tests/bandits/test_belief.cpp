@@ -1,0 +1,172 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bandits/belief.hpp"
+#include "core/rng.hpp"
+#include "gp/gaussian_process.hpp"
+#include "test_helpers.hpp"
+
+namespace {
+
+using namespace maxinfo;
+using namespace maxinfo::bandits;
+using maxinfo::bandits::testing::settings_with;
+
+// Feeds the same observations (with repeats) to a belief and to an exact GaussianProcess.
+struct Replay {
+  std::vector<Eigen::Index> arms;
+  std::vector<double> y;
+};
+
+Replay random_replay(const BanditInstance& inst, int n, std::uint64_t seed) {
+  core::Rng rng = core::make_rng(seed, {1});
+  Replay r;
+  for (int j = 0; j < n; ++j) {
+    // Half the pulls concentrate on 5 arms, as a converging policy's do.
+    const auto a = static_cast<Eigen::Index>(j % 2 ? core::uniform_index(rng, 5)
+                                                   : core::uniform_index(rng, inst.num_arms()));
+    r.arms.push_back(a);
+    r.y.push_back(inst.values[a] + inst.noise_sd * core::standard_normal(rng));
+  }
+  return r;
+}
+
+void expect_matches_exact_gp(ArmBelief& belief, const BanditInstance& inst,
+                             const gp::Hyperparameters& hp, const Replay& r, double tol) {
+  gp::GaussianProcess exact(hp);
+  for (std::size_t j = 0; j < r.arms.size(); ++j) {
+    belief.observe(r.arms[j], r.y[j]);
+    exact.add(inst.arms.row(r.arms[j]).transpose(), r.y[j]);
+  }
+  const gp::Prediction p = exact.predict(inst.arms);
+  EXPECT_LT((belief.mean() - p.mean).cwiseAbs().maxCoeff(), tol);
+  EXPECT_LT((belief.variance() - p.latent_variance).cwiseAbs().maxCoeff(), tol);
+  for (Eigen::Index i = 0; i < inst.num_arms(); ++i) {
+    EXPECT_NEAR(belief.information_gain()[i],
+                0.5 * std::log1p(p.latent_variance[i] / hp.noise_variance), tol * 100);
+  }
+  EXPECT_EQ(belief.observations(), static_cast<std::int64_t>(r.arms.size()));
+}
+
+TEST(GpBeliefs, ArmSpaceAndDataFormsEqualTheExactPosterior) {
+  const BanditSettings s = settings_with({"arms.count=120"});
+  const BanditInstance inst = draw_instance(s.problem, 3, 0, 400);
+  const Replay r = random_replay(inst, 400, 9);
+  ArmSpaceGpBelief arm_space(inst.arms, s.model, 1, 400);
+  expect_matches_exact_gp(arm_space, inst, s.model.gp, r, 1e-8);
+  GpBelief data_form(inst.arms, s.model, 1, 400);
+  expect_matches_exact_gp(data_form, inst, s.model.gp, r, 1e-8);
+}
+
+TEST(GpBeliefs, RefitRebuildsTheArmSpacePosteriorExactly) {
+  BanditSettings s = settings_with(
+      {"arms.count=80", "model.kernel=matern52", "model.lengthscale=0.5", "model.refit_every=50"});
+  const BanditInstance inst = draw_instance(s.problem, 4, 0, 150);
+  const Replay r = random_replay(inst, 150, 5);
+  ArmSpaceGpBelief belief(inst.arms, s.model, 11, 150);
+  for (std::size_t j = 0; j < r.arms.size(); ++j) belief.observe(r.arms[j], r.y[j]);
+  // After the refit at n = 150 the posterior is the exact one under the fitted hyperparameters.
+  const gp::Hyperparameters fitted = belief.hyperparameters();
+  EXPECT_NE(fitted.kernel.lengthscales()[0], 0.5);
+  gp::GaussianProcess exact(fitted);
+  for (std::size_t j = 0; j < r.arms.size(); ++j)
+    exact.add(inst.arms.row(r.arms[j]).transpose(), r.y[j]);
+  const gp::Prediction p = exact.predict(inst.arms);
+  EXPECT_LT((belief.mean() - p.mean).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT((belief.variance() - p.latent_variance).cwiseAbs().maxCoeff(), 1e-7);
+}
+
+// Sample mean and covariance of many draws against the exact posterior; returns the largest
+// covariance error in units of its Monte-Carlo standard error.
+double covariance_z_score(const Eigen::MatrixXd& draws, const Eigen::VectorXd& mean,
+                          const Eigen::MatrixXd& cov, double* mean_z) {
+  const double N = static_cast<double>(draws.cols());
+  const Eigen::VectorXd m = draws.rowwise().mean();
+  const Eigen::MatrixXd c = draws.colwise() - m;
+  const Eigen::MatrixXd S = c * c.transpose() / (N - 1);
+  double worst = 0, worst_mean = 0;
+  for (Eigen::Index i = 0; i < cov.rows(); ++i) {
+    worst_mean = std::max(worst_mean, std::abs(m[i] - mean[i]) / std::sqrt(cov(i, i) / N));
+    for (Eigen::Index j = 0; j <= i; ++j) {
+      // Var of a sample covariance ≈ (Σ_ii Σ_jj + Σ_ij²) / N for Gaussian data.
+      const double se = std::sqrt((cov(i, i) * cov(j, j) + cov(i, j) * cov(i, j)) / N);
+      worst = std::max(worst, std::abs(S(i, j) - cov(i, j)) / se);
+    }
+  }
+  *mean_z = worst_mean;
+  return worst;
+}
+
+TEST(GpBeliefs, PathwiseSamplesHaveTheJointPosteriorAndIndependentDrawsDoNot) {
+  const BanditSettings s = settings_with({"arms.count=12", "problem.lengthscale=0.4"});
+  const BanditInstance inst = draw_instance(s.problem, 8, 0, 40);
+  const Replay r = random_replay(inst, 40, 3);
+  ArmSpaceGpBelief arm_space(inst.arms, s.model, 1, 40);
+  GpBelief data_form(inst.arms, s.model, 1, 40);
+  gp::GaussianProcess exact(s.model.gp);
+  for (std::size_t j = 0; j < r.arms.size(); ++j) {
+    arm_space.observe(r.arms[j], r.y[j]);
+    data_form.observe(r.arms[j], r.y[j]);
+    exact.add(inst.arms.row(r.arms[j]).transpose(), r.y[j]);
+  }
+  const Eigen::VectorXd mean = exact.predict(inst.arms).mean;
+  const Eigen::MatrixXd cov = exact.posterior_covariance(inst.arms);
+  const int N = 20000;
+  core::Rng rng = core::make_rng(21, {2});
+  Eigen::MatrixXd a(12, N), d(12, N), independent(12, N);
+  Eigen::VectorXd draw;
+  for (int k = 0; k < N; ++k) {
+    arm_space.sample(rng, draw);
+    a.col(k) = draw;
+    data_form.sample(rng, draw);
+    d.col(k) = draw;
+    for (int i = 0; i < 12; ++i)  // the classic bug: each arm sampled on its own
+      independent(i, k) = mean[i] + std::sqrt(cov(i, i)) * core::standard_normal(rng);
+  }
+  double mz = 0;
+  // 78 covariance entries: a max |z| of 4.5 is rare for a correct sampler.
+  EXPECT_LT(covariance_z_score(a, mean, cov, &mz), 4.5);
+  EXPECT_LT(mz, 4.5);
+  EXPECT_LT(covariance_z_score(d, mean, cov, &mz), 4.5);
+  EXPECT_LT(mz, 4.5);
+  EXPECT_GT(covariance_z_score(independent, mean, cov, &mz), 10.0);  // the check catches it
+}
+
+TEST(IndependentBeliefs, GaussianAndBetaPosteriorsInClosedForm) {
+  ModelSettings m;
+  m.arm_prior_mean = 0.5;
+  m.arm_prior_count = 2.0;
+  m.arm_noise_sd = 0.3;
+  IndependentBelief g(3, RewardNoise::gaussian, m);
+  g.observe(1, 1.0);
+  g.observe(1, 2.0);
+  // N(m0, σ²/κ) prior: mean (κ m0 + Σy)/(κ + N), variance σ²/(κ + N), gain ½ log(1 + 1/(κ + N)).
+  EXPECT_DOUBLE_EQ(g.mean()[1], (2 * 0.5 + 3.0) / 4.0);
+  EXPECT_DOUBLE_EQ(g.variance()[1], 0.09 / 4.0);
+  EXPECT_DOUBLE_EQ(g.information_gain()[1], 0.5 * std::log1p(1.0 / 4.0));
+  EXPECT_DOUBLE_EQ(g.mean()[0], 0.5);
+  IndependentBelief b(2, RewardNoise::bernoulli, m);
+  for (double y : {1.0, 1.0, 0.0}) b.observe(0, y);
+  // Beta(1 + 2, 1 + 1): mean 3/5, variance ab / ((a+b)²(a+b+1)) = 6 / 150.
+  EXPECT_DOUBLE_EQ(b.mean()[0], 0.6);
+  EXPECT_DOUBLE_EQ(b.variance()[0], 6.0 / 150.0);
+  core::Rng rng = core::make_rng(1, {1});
+  double s = 0;
+  Eigen::VectorXd draw;
+  for (int k = 0; k < 20000; ++k) {
+    b.sample(rng, draw);
+    s += draw[0];
+  }
+  EXPECT_NEAR(s / 20000, 0.6, 0.006);
+}
+
+TEST(GpBeliefs, RepresentationChoiceFollowsTheCostModel) {
+  EXPECT_TRUE(use_arm_space(500, 2000, "auto"));      // 2.5e5 ≤ 5e5 + 6.7e5
+  EXPECT_FALSE(use_arm_space(5000, 200, "auto"));     // K² ≫ K T / 2 + T² / 6
+  EXPECT_FALSE(use_arm_space(8000, 100000, "auto"));  // K × K too large to hold
+  EXPECT_TRUE(use_arm_space(5000, 200, "arms"));
+  EXPECT_FALSE(use_arm_space(10, 2000, "data"));
+}
+
+}  // namespace

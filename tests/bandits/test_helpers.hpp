@@ -1,0 +1,24 @@
+// Building bandit settings from config overrides, for the bandit tests.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "bandits/runner.hpp"
+#include "core/config.hpp"
+
+namespace maxinfo::bandits::testing {
+
+/// The default bandit config with each "key=value" override applied.
+inline core::Config bandit_config(const std::vector<std::string>& sets) {
+  core::Config cfg(bandit_defaults());
+  for (const auto& s : sets) cfg.set(s);
+  return cfg;
+}
+
+/// Validated settings from overrides of the default config.
+inline BanditSettings settings_with(const std::vector<std::string>& sets) {
+  return parse_bandit_settings(bandit_config(sets));
+}
+
+}  // namespace maxinfo::bandits::testing

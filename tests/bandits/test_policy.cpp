@@ -1,0 +1,168 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bandits/policy.hpp"
+#include "core/error.hpp"
+#include "test_helpers.hpp"
+
+namespace {
+
+using namespace maxinfo;
+using namespace maxinfo::bandits;
+using maxinfo::bandits::testing::bandit_config;
+using maxinfo::bandits::testing::settings_with;
+using ::testing::HasSubstr;
+
+std::string usage_message(const std::vector<std::string>& sets) {
+  try {
+    settings_with(sets);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(BanditFormulas, SrinivasBetaAndKlUcbIndex) {
+  // β_t = 2 log(K t² π² / (6δ)): K = 500, t = 10, δ = 0.1.
+  EXPECT_NEAR(srinivas_beta(500, 10, 0.1), 2 * std::log(500 * 100 * M_PI * M_PI / 0.6), 1e-12);
+  for (double p : {0.0, 0.1, 0.5, 0.93}) {
+    for (double n : {1.0, 10.0, 300.0}) {
+      const double bound = std::log(1000.0);
+      const double q = bernoulli_kl_ucb_index(p, n, bound);
+      ASSERT_GE(q, p);
+      ASSERT_LE(q, 1.0);
+      // q solves n kl(p, q) = bound unless the bound is out of reach below q = 1.
+      if (q < 1.0) {
+        EXPECT_NEAR(n * bernoulli_kl(p, q), bound, 1e-6 * bound) << p << " " << n;
+      }
+      // Bisection reference.
+      double lo = p, hi = 1.0;
+      for (int i = 0; i < 200; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (n * bernoulli_kl(p, mid) > bound ? hi : lo) = mid;
+      }
+      EXPECT_NEAR(q, lo, 1e-7) << p << " " << n;
+    }
+  }
+}
+
+TEST(BanditFormulas, ArgmaxBreaksTiesUniformly) {
+  core::Rng rng = core::make_rng(1, {1});
+  Eigen::VectorXd v(5);
+  v << 1, 3, 2, 3, 3;
+  int counts[5] = {0, 0, 0, 0, 0};
+  for (int k = 0; k < 30000; ++k) ++counts[argmax_random_tie(v, rng)];
+  EXPECT_EQ(counts[0] + counts[2], 0);
+  for (int i : {1, 3, 4}) EXPECT_NEAR(counts[i] / 30000.0, 1.0 / 3, 0.015);
+}
+
+// A policy over a fixed independent-arm belief with chosen counts and sums.
+struct Fixture {
+  BanditSettings settings;
+  BanditInstance instance;
+  std::unique_ptr<Policy> policy;
+  Fixture(const std::string& name, const std::vector<std::string>& extra, std::vector<int> pulls) {
+    std::vector<std::string> sets = {"problem.name=gaussian-arms", "problem.means=[0.1, 0.5, 0.2]",
+                                     "problem.noise_sd=0.2", "policies=[" + name + "]"};
+    sets.insert(sets.end(), extra.begin(), extra.end());
+    settings = settings_with(sets);
+    instance = draw_instance(settings.problem, 0, 0, 100);
+    auto belief = make_belief(instance, settings.model, 0, 100);
+    for (std::size_t a = 0; a < pulls.size(); ++a)
+      for (int k = 0; k < pulls[a]; ++k)
+        belief->observe(static_cast<Eigen::Index>(a), instance.values[a]);
+    policy = make_policy(settings.policies[0], std::move(belief), instance);
+  }
+};
+
+TEST(BanditPolicies, EpsMaxInfoExploresAtTheMostInformativeArm) {
+  // ε = 1: always the arm with the largest gain (the least observed); ε = 0: always greedy.
+  Fixture explore("eps-maxinfo", {"policy.eps-maxinfo.epsilon=1.0"}, {5, 9, 1});
+  Fixture exploit("eps-maxinfo", {"policy.eps-maxinfo.epsilon=0.0"}, {5, 9, 1});
+  core::Rng rng = core::make_rng(2, {1});
+  for (int k = 0; k < 50; ++k) {
+    EXPECT_EQ(explore.policy->select(k + 1, 100, rng), 2);
+    EXPECT_TRUE(explore.policy->step_info().explored);
+    EXPECT_EQ(exploit.policy->select(k + 1, 100, rng), 1);
+    EXPECT_DOUBLE_EQ(exploit.policy->step_info().epsilon, 0.0);
+  }
+}
+
+TEST(BanditPolicies, BoltzmannMaxInfoSamplesExpMuOverTauPlusGain) {
+  // Paper eq. 7 (λ = τ): π ∝ exp(μ/τ + I). Empirical frequencies against the closed form, and the
+  // same tolerance rejects plain Boltzmann's exp(μ/τ) (the information term matters here).
+  const double tau = 0.1;
+  Fixture f("boltzmann-maxinfo", {"policy.boltzmann-maxinfo.tau=0.1"}, {20, 20, 1});
+  const ArmBelief& b = f.policy->belief();
+  Eigen::VectorXd with_gain = (b.mean() / tau + b.information_gain()).array().exp();
+  Eigen::VectorXd without = (b.mean() / tau).array().exp();
+  with_gain /= with_gain.sum();
+  without /= without.sum();
+  core::Rng rng = core::make_rng(3, {1});
+  const int N = 40000;
+  Eigen::VectorXd freq = Eigen::VectorXd::Zero(3);
+  for (int k = 0; k < N; ++k) freq[f.policy->select(5, 100, rng)] += 1.0 / N;
+  auto max_z = [&](const Eigen::VectorXd& p) {
+    double z = 0;
+    for (int i = 0; i < 3; ++i)
+      z = std::max(z, std::abs(freq[i] - p[i]) / std::sqrt(p[i] * (1 - p[i]) / N + 1e-12));
+    return z;
+  };
+  EXPECT_LT(max_z(with_gain), 4.0);
+  EXPECT_GT(max_z(without), 8.0);
+  EXPECT_DOUBLE_EQ(f.policy->step_info().lambda, tau);
+}
+
+TEST(BanditPolicies, AutoTunedTemperatureReachesTheEntropyTarget) {
+  // τ by dual descent toward H̄ = log(K)·0.5 on a fixed belief: the policy entropy settles there.
+  Fixture f("boltzmann",
+            {"policy.boltzmann.tau=auto", "policy.boltzmann.entropy_target=0.5",
+             "policy.boltzmann.tau_tuner={initial: 1.0, learning_rate: 0.05}"},
+            {20, 20, 20});
+  core::Rng rng = core::make_rng(4, {1});
+  for (int k = 0; k < 3000; ++k) f.policy->select(k + 1, 3000, rng);
+  const double tau = f.policy->step_info().tau;
+  Eigen::VectorXd p = (f.policy->belief().mean() / tau).array().exp();
+  p /= p.sum();
+  const double H = -(p.array() * p.array().log()).sum();
+  EXPECT_NEAR(H, 0.5 * std::log(3.0), 0.05);
+}
+
+TEST(BanditPolicies, IndexPoliciesPullEveryArmFirstThenUseTheirIndex) {
+  Fixture ucb("ucb1", {}, {0, 0, 0});
+  core::Rng rng = core::make_rng(5, {1});
+  for (Eigen::Index a = 0; a < 3; ++a) {
+    EXPECT_EQ(ucb.policy->select(a + 1, 100, rng), a);
+    ucb.policy->observe(a, ucb.instance.values[a]);
+  }
+  // After pulls {50, 50, 1}: arm 2's bonus sqrt(2 ln t / 1) dominates its lower mean.
+  Fixture late("ucb1", {}, {50, 50, 1});
+  EXPECT_EQ(late.policy->select(101, 200, rng), 2);
+  Fixture kl("kl-ucb", {}, {50, 50, 50});
+  EXPECT_EQ(kl.policy->select(151, 200, rng), 1);
+}
+
+TEST(BanditPolicies, RegistryErrorsListWhatIsValid) {
+  EXPECT_THAT(usage_message({"policies=[gp-ucb, nope]"}),
+              HasSubstr("unknown policy 'nope'; valid: greedy, eps-greedy, eps-maxinfo"));
+  EXPECT_THAT(usage_message({"policies=[ucb1]"}), HasSubstr("does not apply to kernel problems"));
+  EXPECT_THAT(usage_message({"problem.name=gaussian-arms", "policies=[gp-ts]"}),
+              HasSubstr("does not apply to independent arms"));
+  EXPECT_THAT(usage_message({"policies=[{name: eps-maxinfo, alfa: 1}]"}),
+              HasSubstr("eps-maxinfo has no parameter 'alfa'; valid: name, label, epsilon"));
+  EXPECT_THAT(usage_message({"policies=[greedy, greedy]"}), HasSubstr("appears twice"));
+  EXPECT_THAT(usage_message({"policy.eps-greedy.epsilon=1.5", "policies=[eps-greedy]"}),
+              HasSubstr("eps_t must lie in [0, 1]"));
+  EXPECT_THAT(usage_message({"policy.eps-maxinfo.epsilon.alpha=-1"}),
+              HasSubstr("policy.eps-maxinfo.epsilon"));
+  EXPECT_THAT(usage_message({"policy.gp-ucb.delta=2"}), HasSubstr("'policy.gp-ucb.delta'"));
+  EXPECT_THAT(usage_message({"policy.boltzmann.tau=sometimes"}), HasSubstr("policy.boltzmann.tau"));
+  // A schedule parameter is edited inside the open default.
+  const BanditSettings s = settings_with({"policy.eps-maxinfo.epsilon.alpha=0.25"});
+  EXPECT_DOUBLE_EQ(s.policies[0].params["epsilon"]["alpha"].as<double>(), 0.25);
+  EXPECT_EQ(s.policies[0].params["epsilon"]["type"].as<std::string>(), "power");
+}
+
+}  // namespace

@@ -1,0 +1,122 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "bandits/problem.hpp"
+#include "core/error.hpp"
+#include "test_helpers.hpp"
+
+namespace {
+
+using namespace maxinfo;
+using namespace maxinfo::bandits;
+using maxinfo::bandits::testing::settings_with;
+using ::testing::HasSubstr;
+
+std::string usage_message(const std::vector<std::string>& sets) {
+  try {
+    settings_with(sets);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(BanditProblem, GpSampleDrawIsDeterministicPerReplicateAndHasPriorVariance) {
+  const BanditSettings s = settings_with({"arms.count=400"});
+  const BanditInstance a = draw_instance(s.problem, 7, 3, 10);
+  const BanditInstance b = draw_instance(s.problem, 7, 3, 10);
+  const BanditInstance c = draw_instance(s.problem, 7, 4, 10);
+  EXPECT_EQ(a.values, b.values);
+  EXPECT_EQ(a.arms, b.arms);
+  EXPECT_NE(a.values, c.values);
+  EXPECT_EQ(a.shocks, b.shocks);
+  // f ~ GP(0, k) with s² = 1: E f(x)² = 1. Pool 20 replicates of 400 correlated values.
+  double ss = 0;
+  int n = 0;
+  for (int r = 0; r < 20; ++r) {
+    const BanditInstance inst = draw_instance(s.problem, 1, r, 1);
+    ss += inst.values.squaredNorm();
+    n += static_cast<int>(inst.values.size());
+  }
+  EXPECT_NEAR(ss / n, 1.0, 0.25);
+  // The best arm is the argmax of the values.
+  EXPECT_DOUBLE_EQ(a.best_value, a.values.maxCoeff());
+  EXPECT_DOUBLE_EQ(a.values[a.best_arm], a.best_value);
+}
+
+TEST(BanditProblem, CommonRandomNumbersAndNoiseModels) {
+  const BanditSettings s = settings_with({"problem.noise_sd=0.5"});
+  const BanditInstance inst = draw_instance(s.problem, 2, 0, 50);
+  for (std::int64_t t = 1; t <= 50; ++t) {
+    // Step t's shock is shared by every arm: y − f is the same whichever arm is played.
+    EXPECT_NEAR(inst.observe(0, t) - inst.values[0], inst.observe(7, t) - inst.values[7], 1e-12);
+    EXPECT_NEAR(inst.observe(0, t) - inst.values[0], 0.5 * inst.shocks[t - 1], 1e-12);
+  }
+  const BanditSettings b =
+      settings_with({"problem.name=bernoulli-arms", "problem.means=[0.2, 0.9]"});
+  const BanditInstance bi = draw_instance(b.problem, 2, 0, 20000);
+  double hits = 0;
+  for (std::int64_t t = 1; t <= 20000; ++t) hits += bi.observe(1, t);
+  EXPECT_NEAR(hits / 20000, 0.9, 0.01);
+  EXPECT_EQ(bi.best_arm, 1);
+}
+
+TEST(BanditProblem, RkhsFunctionHasTheRequestedNormScale) {
+  const BanditSettings s = settings_with({"problem.name=rkhs", "problem.rkhs_norm=2.0"});
+  const BanditSettings t = settings_with({"problem.name=rkhs", "problem.rkhs_norm=1.0"});
+  const BanditInstance a = draw_instance(s.problem, 5, 0, 1);
+  const BanditInstance b = draw_instance(t.problem, 5, 0, 1);
+  // Same centres and coefficients, scaled to twice the RKHS norm: f doubles pointwise.
+  EXPECT_LT((a.values - 2.0 * b.values).cwiseAbs().maxCoeff(), 1e-12);
+  // |f(x)| ≤ ‖f‖_k sqrt(k(x, x)) (reproducing property and Cauchy–Schwarz).
+  EXPECT_LE(a.values.cwiseAbs().maxCoeff(), 2.0 + 1e-12);
+}
+
+TEST(BanditProblem, GridFileAndTestFunctionArms) {
+  const BanditSettings g = settings_with({"arms.type=grid", "arms.per_axis=5"});
+  const BanditInstance gi = draw_instance(g.problem, 0, 0, 1);
+  ASSERT_EQ(gi.arms.rows(), 25);
+  EXPECT_DOUBLE_EQ(gi.arms(24, 0), 1.0);
+  EXPECT_DOUBLE_EQ(gi.arms(24, 1), 1.0);
+  const BanditSettings h = settings_with({"problem.name=hartmann6", "arms.count=50"});
+  EXPECT_EQ(h.problem.dim, 6);
+  const BanditInstance hi = draw_instance(h.problem, 0, 0, 1);
+  EXPECT_EQ(hi.arms.cols(), 6);
+  EXPECT_LE(hi.best_value, 3.3224);
+
+  const auto dir = std::filesystem::temp_directory_path() / "maxinfo_arm_file_test";
+  std::filesystem::create_directories(dir);
+  const auto good = (dir / "arms.csv").string(), bad = (dir / "bad.csv").string();
+  std::ofstream(good) << "x1,x2\n0.1,0.2\n0.5,0.5\n0.9,0.1\n";
+  std::ofstream(bad) << "x1,x2\n0.1,0.2\n0.5,nan\n";
+  const BanditSettings f = settings_with({"arms.type=file", "arms.file=" + good});
+  const BanditInstance fi = draw_instance(f.problem, 0, 0, 1);
+  EXPECT_EQ(fi.arms.rows(), 3);
+  EXPECT_DOUBLE_EQ(fi.arms(1, 1), 0.5);
+  EXPECT_THAT(usage_message({"arms.type=file", "arms.file=" + bad}),
+              HasSubstr("bad.csv:3:2 'x2': 'nan' is not finite"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BanditProblem, BadInputNamesKeyValueAndRange) {
+  EXPECT_THAT(usage_message({"problem.name=banana"}),
+              HasSubstr("unknown problem; valid: gp-sample, rkhs, branin"));
+  EXPECT_THAT(usage_message({"arms.count=1"}),
+              HasSubstr("'arms.count' = 1: a bandit needs K >= 2"));
+  EXPECT_THAT(usage_message({"problem.noise_sd=-0.1"}),
+              HasSubstr("'problem.noise_sd' = -0.1: must be >= 0"));
+  EXPECT_THAT(usage_message({"horizon=0"}), HasSubstr("'horizon' = 0: T must be in [1, 1000000]"));
+  EXPECT_THAT(usage_message({"problem.name=hartmann6", "problem.dim=2"}),
+              HasSubstr("hartmann6 is 6-dimensional"));
+  EXPECT_THAT(usage_message({"problem.name=bernoulli-arms", "problem.means=[0.5, 1.5]"}),
+              HasSubstr("Bernoulli means must lie in [0, 1]"));
+  EXPECT_THAT(usage_message({"arms.type=lattice"}),
+              HasSubstr("valid types: random, grid, file, continuous"));
+  EXPECT_THAT(usage_message({"problem.noise_sd=0"}), HasSubstr("the problem is noise-free"));
+}
+
+}  // namespace

@@ -1,0 +1,410 @@
+// Unit tests of tabular/: the MDP model and its file format, the soft operators and solvers
+// against closed forms and golden values, the Dirichlet gain, the environments and the agents.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "tabular/agents.hpp"
+#include "tabular/checks.hpp"
+#include "tabular/dirichlet.hpp"
+#include "tabular/environments.hpp"
+#include "tabular/experiment.hpp"
+#include "tabular/soft_bellman.hpp"
+
+namespace maxinfo::tabular {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+// A file under a per-process temp folder, removed with the folder at the end of the test.
+class TempFiles {
+ public:
+  TempFiles() : dir_(fs::temp_directory_path() / ("maxinfo-tab-" + std::to_string(::getpid()))) {
+    fs::create_directories(dir_);
+  }
+  ~TempFiles() { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+
+ private:
+  fs::path dir_;
+};
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "(no UsageError)";
+}
+
+TEST(Mdp, BuilderMergesDuplicatesAndValidates) {
+  MdpBuilder b(2, 1, 0.5);
+  b.add_transition(0, 0, 1, 0.25);
+  b.add_transition(0, 0, 1, 0.25);
+  b.add_transition(0, 0, 0, 0.5);
+  b.add_transition(1, 0, 1, 1.0);
+  const SparseMdp m = b.build();
+  EXPECT_EQ(m.num_transitions(), 3);
+  EXPECT_EQ(m.next_state[0], 0);
+  EXPECT_DOUBLE_EQ(m.probability[1], 0.5);
+}
+
+TEST(Mdp, ValidationErrorsNameTheProblem) {
+  EXPECT_THAT(error_of([] { MdpBuilder(2, 1, 1.0); }),
+              HasSubstr("'gamma' must lie in [0, 1), got 1"));
+  EXPECT_THAT(error_of([] {
+                MdpBuilder b(2, 1, 0.9, "f.yaml");
+                b.add_transition(0, 0, 1, 0.7);
+                b.add_transition(1, 0, 1, 1.0);
+                b.build();
+              }),
+              HasSubstr("f.yaml: transition (s=0, a=0): probabilities sum to 0.7"));
+  EXPECT_THAT(error_of([] {
+                MdpBuilder b(2, 1, 0.9);
+                b.add_transition(0, 0, 1, 1.0);
+                b.build();
+              }),
+              HasSubstr("transition (s=1, a=0) has no successor"));
+  EXPECT_THAT(error_of([] { MdpBuilder(2, 1, 0.9).add_transition(0, 0, 5, 1.0); }),
+              HasSubstr("next state 5 is outside [0, 1]"));
+  EXPECT_THAT(error_of([] { MdpBuilder(2, 1, 0.9).add_transition(0, 0, 1, 1.5); }),
+              HasSubstr("probability 1.5 is outside [0, 1]"));
+  EXPECT_THAT(error_of([] {
+                MdpBuilder b(1, 1, 0.9);
+                b.add_transition(0, 0, 0, 1.0);
+                b.set_initial(Eigen::VectorXd::Constant(1, 0.5));
+                b.build();
+              }),
+              HasSubstr("'initial' sums to 0.5"));
+}
+
+TEST(Mdp, YamlRoundTripAndCsvTriplets) {
+  TempFiles t;
+  const SparseMdp m = two_state_example();
+  const SparseMdp back = load_mdp_file(t.write("small.yaml", mdp_to_yaml(m)));
+  EXPECT_EQ(back.next_state, m.next_state);
+  EXPECT_EQ(back.probability, m.probability);
+  EXPECT_EQ(back.reward, m.reward);
+  t.write("p.csv",
+          "state,action,next_state,probability\n0,0,0,0.5\n0,0,1,0.5\n1,0,0,0.8\n1,0,1,0.2\n0,1,1,"
+          "1\n1,1,0,"
+          "0.1\n1,1,1,0.9\n");
+  const SparseMdp csv = load_mdp_file(t.write(
+      "c.yaml",
+      "states: 2\nactions: 2\ngamma: 0.9\nrewards: [[5, 10], [-1, 2]]\ntransitions_csv: p.csv\n"));
+  EXPECT_EQ(csv.probability, m.probability);
+}
+
+TEST(Mdp, BadFilesGetClearErrors) {
+  TempFiles t;
+  const std::string head = "states: 2\nactions: 1\ngamma: 0.9\nrewards: [[0], [1]]\n";
+  auto err = [&](const std::string& body) {
+    const fs::path p = t.write("bad.yaml", body);
+    return error_of([&] { load_mdp_file(p); });
+  };
+  EXPECT_THAT(
+      err(head + "transitions: [[0, 0, 1, 1], [1, 0, 1, 0.5]]\n"),
+      HasSubstr("transition (s=1, a=0): probabilities sum to 0.5, must sum to 1 within 1e-9"));
+  EXPECT_THAT(err(head + "transitions: [[0, 0, 1, 1]]\nextra: 1\n"),
+              HasSubstr("unknown key 'extra'"));
+  EXPECT_THAT(err(head), HasSubstr("exactly one of 'transitions' and 'transitions_csv'"));
+  EXPECT_THAT(err(head + "transitions: [[0, 0, 1.5, 1], [1, 0, 1, 1]]\n"),
+              HasSubstr("transitions[0][2] (next_state)' must be an integer index, got 1.5"));
+  EXPECT_THAT(err(head + "transitions: [[0, 0, 1, x], [1, 0, 1, 1]]\n"),
+              HasSubstr("key 'transitions[0][3]' must be a number, got 'x'"));
+  EXPECT_THAT(err("states: 2\nactions: 1\ngamma: 1.2\nrewards: [[0], [1]]\ntransitions: []\n"),
+              HasSubstr("'gamma' must lie in [0, 1), got 1.2"));
+  EXPECT_THAT(err("states: 2\nactions: 1\ngamma: 0.9\nrewards: [[0]]\ntransitions: []\n"),
+              HasSubstr("key 'rewards' must be a list of 2 rows"));
+  EXPECT_THAT(err(head + "transitions_csv: missing.csv\n"), HasSubstr("does not exist"));
+  EXPECT_THAT(error_of([] { load_mdp_file("/nonexistent/x.yaml"); }), HasSubstr("does not exist"));
+}
+
+TEST(SoftBellman, LogSumExpIsStableAtTinyAndZeroAlpha) {
+  QTable q(1, 3);
+  q << 1000.0, 999.0, -1000.0;
+  const double v0 = soft_state_value(q, QTable(), {0.0, 0.0})[0];
+  EXPECT_EQ(v0, 1000.0);
+  const double v_tiny = soft_state_value(q, QTable(), {1e-300, 0.0})[0];
+  EXPECT_EQ(v_tiny, 1000.0);
+  const double v1 = soft_state_value(q, QTable(), {1.0, 0.0})[0];
+  EXPECT_NEAR(v1, 1000.0 + std::log(1.0 + std::exp(-1.0)), 1e-12);
+  const double v_big = soft_state_value(q, QTable(), {1e6, 0.0})[0];
+  EXPECT_TRUE(std::isfinite(v_big));
+  // α log Σ exp(Q/α) = α log|A| + mean Q + var Q / (2α) + O(1/α²) for large α
+  const double mean = 999.0 / 3.0, var = (1e6 + 998001.0 + 1e6) / 3.0 - mean * mean;
+  EXPECT_NEAR(v_big, 1e6 * std::log(3.0) + mean + var / 2e6, 1e-3);
+  const Policy p = soft_improvement(q, QTable(), {0.0, 0.0});
+  EXPECT_EQ(p(0, 0), 1.0);
+  EXPECT_EQ(p(0, 2), 0.0);
+  QTable tie(1, 2);
+  tie << 1.0, 1.0;
+  EXPECT_EQ(soft_improvement(tie, QTable(), {0.0, 0.0})(0, 1), 0.5);
+  // the bonus enters as β I
+  QTable bonus(1, 3);
+  bonus << 0.0, 3.0, 0.0;
+  EXPECT_EQ(soft_state_value(q, bonus, {0.0, 1.0})[0], 1002.0);
+}
+
+TEST(SoftBellman, PolicyValueOfTheSoftPolicyEqualsTheSoftValue) {
+  // V^π for π ∝ exp(Q/α) equals α log Σ exp(Q/α): the identity behind soft optimality
+  QTable q(2, 3);
+  q << 0.3, -1.2, 2.0, 5.0, 5.0, 4.0;
+  QTable bonus(2, 3);
+  bonus << 0.1, 0.5, 0.0, 0.2, 0.0, 1.0;
+  const SoftParams p{0.7, 0.4};
+  const Eigen::VectorXd v = soft_state_value(q, bonus, p);
+  const Eigen::VectorXd vp = policy_state_value(q, soft_improvement(q, bonus, p), bonus, p);
+  EXPECT_NEAR((v - vp).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+}
+
+// Golden values: pymdptoolbox's small() MDP (reference/anchors_rl.md §1.4), measured independently.
+TEST(Golden, TwoStateHardAndSoftValues) {
+  const SparseMdp m = two_state_example(0.9);
+  const auto hard = soft_value_iteration(m, QTable(), {0.0, 0.0});
+  const Eigen::VectorXd v = soft_state_value(hard.q, QTable(), {0.0, 0.0});
+  EXPECT_NEAR(v[0], 42.44186, 1e-5);
+  EXPECT_NEAR(v[1], 36.04651, 1e-5);
+  const auto soft = soft_value_iteration(m, QTable(), {1.0, 0.0});
+  const Eigen::VectorXd vs = soft_state_value(soft.q, QTable(), {1.0, 0.0});
+  EXPECT_NEAR(vs[0], 44.665746, 1e-6);
+  EXPECT_NEAR(vs[1], 38.398469, 1e-6);
+  const Policy pi = soft_improvement(soft.q, QTable(), {1.0, 0.0});
+  EXPECT_NEAR(pi(0, 0), 0.101586, 1e-6);
+  EXPECT_NEAR(pi(0, 1), 0.898414, 1e-6);
+  EXPECT_NEAR(pi(1, 0), 0.720790, 1e-6);
+  EXPECT_NEAR(pi(1, 1), 0.279210, 1e-6);
+  const auto cold = soft_value_iteration(m, QTable(), {0.1, 0.0});
+  const Eigen::VectorXd vc = soft_state_value(cold.q, QTable(), {0.1, 0.0});
+  EXPECT_NEAR(vc[0], 42.441878, 1e-6);
+  EXPECT_NEAR(vc[1], 36.046531, 1e-6);
+  // soft policy iteration reaches the same soft values
+  const auto pir = soft_policy_iteration(m, QTable(), {1.0, 0.0});
+  EXPECT_NEAR(soft_state_value(pir.q, QTable(), {1.0, 0.0})[0], 44.665746, 1e-6);
+}
+
+TEST(Golden, RiverSwimOsbandOptimalValues) {
+  const std::vector<std::pair<double, std::vector<double>>> golden = {
+      {0.9, {1.3045, 1.546, 2.0714, 2.804, 3.7988, 5.1469}},
+      {0.95, {4.669, 5.079, 5.901, 6.906, 8.088, 9.473}},
+      {0.99, {37.855, 38.492, 39.694, 41.011, 42.383, 43.802}}};
+  for (const auto& [gamma, values] : golden) {
+    EnvParams p;
+    p.name = "riverswim";
+    p.gamma = gamma;
+    const Environment env = make_environment(p);
+    const auto vi = soft_value_iteration(env.mdp, QTable(), {0.0, 0.0});
+    const Eigen::VectorXd v = soft_state_value(vi.q, QTable(), {0.0, 0.0});
+    for (Index s = 0; s < 6; ++s)
+      EXPECT_NEAR(v[s], values[s], 1e-3) << "gamma " << gamma << " s" << s;
+    const Policy pi = soft_improvement(vi.q, QTable(), {0.0, 0.0});
+    for (Index s = 0; s < 6; ++s) EXPECT_EQ(pi(s, 1), 1.0) << "always right, s" << s;
+    // the exact evaluation of the optimal policy gives the same values
+    const QTable qe = soft_policy_evaluation_exact(env.mdp, pi, QTable(), {0.0, 0.0});
+    EXPECT_NEAR(qe(0, 1), v[0], 1e-9);
+  }
+}
+
+TEST(Dirichlet, DigammaKnownValues) {
+  constexpr double euler = 0.57721566490153286;
+  EXPECT_NEAR(digamma(1.0), -euler, 1e-13);
+  EXPECT_NEAR(digamma(0.5), -euler - 2.0 * std::numbers::ln2, 1e-13);
+  EXPECT_NEAR(digamma(10.0), -euler + 7129.0 / 2520.0, 1e-13);  // ψ(n) = −γ + H_{n−1}
+  EXPECT_NEAR(digamma(1e-3), -1000.0 - euler + 1.6449340668e-3 - 1.2020569e-6 + 1.0823232e-9,
+              1e-11);  // Laurent series
+}
+
+TEST(Dirichlet, InformationGainClosedForms) {
+  // Beta(1, 1): H(1/2) − [ψ(3) − ψ(2)] = log 2 − 1/2
+  const std::vector<double> uniform{1.0, 1.0};
+  EXPECT_NEAR(dirichlet_information_gain(uniform), std::numbers::ln2 - 0.5, 1e-13);
+  // Beta(a, b) against the definition H(E θ) − E[H(θ)] by numerical integration
+  const double a = 2.5, b = 0.7;
+  const int n = 200000;
+  double expected_entropy = 0.0, norm = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double x = (i + 0.5) / n;
+    const double w = std::pow(x, a - 1) * std::pow(1 - x, b - 1);
+    expected_entropy += w * (-x * std::log(x) - (1 - x) * std::log(1 - x));
+    norm += w;
+  }
+  const double m = a / (a + b);
+  const double by_definition =
+      -m * std::log(m) - (1 - m) * std::log(1 - m) - expected_entropy / norm;
+  const std::vector<double> ab{a, b};
+  EXPECT_NEAR(dirichlet_information_gain(ab), by_definition, 2e-4);
+  // the sparse form equals the dense one; the gain decreases with counts and tends to 0
+  const std::vector<double> dense{0.1 + 3.0, 0.1, 0.1 + 1.0, 0.1, 0.1};
+  const std::vector<double> counts{3.0, 1.0};
+  EXPECT_NEAR(dirichlet_information_gain_sparse(counts, 0.1, 5), dirichlet_information_gain(dense),
+              1e-13);
+  double prev = dirichlet_information_gain_sparse({}, 0.1, 5);
+  for (double c : {1.0, 10.0, 100.0, 1e4}) {
+    const std::vector<double> cs{c, c};
+    const double g = dirichlet_information_gain_sparse(cs, 0.1, 5);
+    EXPECT_LT(g, prev);
+    prev = g;
+  }
+  EXPECT_LT(prev, 1e-3);
+  EXPECT_NEAR(gaussian_reward_information_gain(1.0, 0.0), 0.5 * std::log(2.0), 1e-15);
+}
+
+TEST(Environments, DeepSeaMatchesBsuite) {
+  EnvParams p;
+  p.name = "deepsea";
+  p.size = 10;
+  const Environment e = make_environment(p);
+  EXPECT_EQ(e.mdp.num_states, 56);
+  EXPECT_EQ(e.horizon, 10);
+  EXPECT_NEAR(e.optimal_return, 0.99, 1e-12);  // 1 − 0.01 (N right moves at 0.01/N each)
+  // the mapping is a fair coin per cell and fixed by its seed
+  const auto m1 = deepsea_action_mapping(50, 42), m2 = deepsea_action_mapping(50, 42);
+  EXPECT_EQ(m1, m2);
+  double ones = 0;
+  for (auto x : m1) ones += x;
+  EXPECT_NEAR(ones / m1.size(), 0.5, 0.04);
+  EXPECT_NE(deepsea_action_mapping(50, 43), m1);
+  // right in (r, c) is the mapped action: reward −0.01/N, column + 1
+  const Index s00 = deepsea_state(10, 0, 0);
+  const Index right = m1.empty() ? 0 : deepsea_action_mapping(10, 42)[0];
+  EXPECT_NEAR(e.mdp.reward(s00, right), -0.001, 1e-15);
+  EXPECT_EQ(e.mdp.next_state[static_cast<std::size_t>(e.mdp.row_start[e.mdp.row(s00, right)])],
+            deepsea_state(10, 1, 1));
+  EXPECT_EQ(e.bad_action[static_cast<std::size_t>(e.mdp.row(s00, 1 - right))], 1);
+  // the uniformly random policy reaches the treasure w.p. 2^-N: the expected return is tiny
+  const Policy uniform = Policy::Constant(56, 2, 0.5);
+  const QTable q =
+      soft_policy_evaluation_exact(with_gamma(e.mdp, 0.999999), uniform, QTable(), {0.0, 0.0});
+  EXPECT_LT(0.5 * (q(0, 0) + q(0, 1)), 0.0);
+  p.randomize_actions = false;
+  EXPECT_NEAR(make_environment(p).mdp.reward(s00, 1), -0.001, 1e-15);
+}
+
+TEST(Environments, AllBuildAndBadParametersAreNamed) {
+  for (const EnvInfo& info : list_environments()) {
+    EnvParams p;
+    p.name = info.name;
+    const Environment e = make_environment(p);
+    EXPECT_GT(e.optimal_return, 0.0) << info.name;
+    EXPECT_EQ(e.terminal.size(), static_cast<std::size_t>(e.mdp.num_states));
+  }
+  EnvParams p;
+  p.name = "nope";
+  EXPECT_THAT(error_of([&] { make_environment(p); }),
+              HasSubstr("unknown environment 'nope'; allowed: riverswim"));
+  p.name = "garnet";
+  p.size = 5;
+  p.branching = 6;
+  EXPECT_THAT(error_of([&] { make_environment(p); }),
+              HasSubstr("config key 'env.branching': 6 is not allowed"));
+  p.name = "chain";
+  p.fail_prob = 2.0;
+  EXPECT_THAT(error_of([&] { make_environment(p); }), HasSubstr("env.fail_prob"));
+}
+
+TEST(Environments, GarnetHasTheRequestedShapeAndIsSeeded) {
+  EnvParams p;
+  p.name = "garnet";
+  p.size = 100;
+  p.actions = 5;
+  p.branching = 7;
+  const Environment a = make_environment(p), b = make_environment(p);
+  EXPECT_EQ(a.mdp.num_transitions(), 100 * 5 * 7);
+  EXPECT_EQ(a.mdp.probability, b.mdp.probability);
+  p.seed = 1;
+  EXPECT_NE(make_environment(p).mdp.probability, a.mdp.probability);
+}
+
+TEST(Solvers, IterativeAndExactEvaluationAgreeAndVIStopsWithinTolerance) {
+  EnvParams p;
+  p.name = "garnet";
+  p.gamma = 0.9;
+  const Environment e = make_environment(p);
+  const SoftParams sp{0.3, 0.0};
+  const Policy uniform = Policy::Constant(e.mdp.num_states, e.mdp.num_actions, 0.25);
+  const QTable exact = soft_policy_evaluation_exact(e.mdp, uniform, QTable(), sp);
+  const auto iter = soft_policy_evaluation_iterative(e.mdp, uniform, QTable(), sp);
+  EXPECT_LT(sup_distance(exact, iter.q), 1e-9);
+  IterationOptions o;
+  o.tolerance = 1e-6;
+  const auto vi = soft_value_iteration(e.mdp, QTable(), sp, o);
+  const auto pi = soft_policy_iteration(e.mdp, QTable(), sp);
+  EXPECT_TRUE(vi.converged);
+  EXPECT_LE(sup_distance(vi.q, pi.q), 1e-6);   // the stopping rule's promise
+  EXPECT_GT(sup_distance(vi.q, pi.q), 1e-12);  // and it did stop early, not at the fixed point
+}
+
+TEST(Experiment, SolvedCriterionIsBsuites) {
+  std::vector<std::uint8_t> bad(100, 1);
+  EXPECT_EQ(first_solved_episode(bad), 0);
+  // after 20 bad episodes, good ones: the running bad fraction drops below 0.9 at episode 23
+  std::vector<std::uint8_t> b(20, 1);
+  b.resize(40, 0);
+  EXPECT_EQ(first_solved_episode(b), 23);  // 20/23 = 0.87 < 0.9, 20/22 = 0.909
+  EXPECT_TRUE(deepsea_solved(b, 4));       // 23 < 2^4 + 100
+  std::vector<std::uint8_t> late(200, 1);
+  late.resize(2000, 0);
+  EXPECT_FALSE(deepsea_solved(late, 6));  // first below 0.9 at 223 > 2^6 + 100 = 164
+}
+
+TEST(Agents, SameSeedSameRunAndBadParamsAreNamed) {
+  EnvParams p;
+  p.name = "riverswim";
+  const Environment env = make_environment(p);
+  const AgentContext c{env.mdp.num_states, env.mdp.num_actions, env.horizon, 30, 0.95};
+  const YAML::Node defaults = agent_defaults();
+  for (const AgentInfo& info : list_agents()) {
+    auto run = [&] {
+      auto agent = make_agent(info.name, defaults[info.name], c);
+      core::Rng er = core::make_rng(7, {1}), ar = core::make_rng(7, {2});
+      return run_episodes(env, *agent, 30, er, ar);
+    };
+    const EpisodeLog a = run(), b = run();
+    EXPECT_EQ(a.returns, b.returns) << info.name;
+    ASSERT_EQ(a.returns.size(), 30u);
+    for (std::size_t i = 0; i < a.returns.size(); ++i)
+      EXPECT_NEAR(a.regrets[i], env.optimal_return - a.returns[i], 1e-12);
+    EXPECT_GE(a.states_visited.back(), 1);
+  }
+  YAML::Node bad = YAML::Clone(defaults["q-learning"]);
+  bad["learning_rate"] = 0;
+  EXPECT_THAT(error_of([&] { make_agent("q-learning", bad, c); }),
+              HasSubstr("config key 'agent.q-learning.learning_rate': '0' is not allowed; 0 < "
+                        "learning_rate <= 1"));
+  bad = YAML::Clone(defaults["maxinfo-soft"]);
+  bad["beta"] = YAML::Load("{type: wobble}");
+  EXPECT_THAT(error_of([&] { make_agent("maxinfo-soft", bad, c); }),
+              HasSubstr("agent.maxinfo-soft.beta"));
+  EXPECT_THAT(error_of([&] { make_agent("sarsa", defaults["psrl"], c); }),
+              HasSubstr("unknown agent 'sarsa'"));
+}
+
+TEST(Agents, GammaSamplerMoments) {
+  core::Rng rng = core::make_rng(3, {1});
+  for (double shape : {0.1, 1.0, 7.5}) {
+    double s = 0, s2 = 0;
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+      const double x = sample_gamma(shape, rng);
+      s += x;
+      s2 += x * x;
+    }
+    const double mean = s / n, var = s2 / n - mean * mean;
+    EXPECT_NEAR(mean, shape, 0.02 * std::max(1.0, shape)) << shape;
+    EXPECT_NEAR(var, shape, 0.05 * std::max(1.0, shape)) << shape;
+  }
+}
+
+}  // namespace
+}  // namespace maxinfo::tabular
