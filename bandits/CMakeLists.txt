@@ -1,3 +1,3 @@
 maxinfo_add_module(bandits
-  SOURCES problem.cpp belief.cpp policies.cpp runner.cpp test_functions.cpp
+  SOURCES problem.cpp belief.cpp policies.cpp runner.cpp continuous.cpp test_functions.cpp
   PUBLIC maxinfo::core maxinfo::gp Eigen3::Eigen)

@@ -58,11 +58,11 @@ YAML::Node model_defaults();
 /// Reads `model`; "problem" values take the problem's kernel and noise (the theory's setting).
 ModelSettings parse_model(const core::Config& cfg, const ProblemSettings& problem);
 
-/// GP posterior over a fixed arm set: an incremental GaussianProcess plus its PosteriorCache
-/// (O(nK) per observation); joint samples by pathwise conditioning (Matheron's rule, Wilson et
-/// al. 2020): f = m + f₀ + K(X, X_n)(K_n + σ²I)⁻¹(y − m − f₀(X_n) − ε) with the prior draw
-/// f₀ = L_X z from a Cholesky factor of K(X, X) computed once per hyperparameter setting, so a
-/// draw costs O(K² + n²) instead of a K × K posterior factorisation.
+/// GP posterior over a fixed arm set in DATA form: an incremental GaussianProcess plus its
+/// PosteriorCache (O(nK + n²) per observation); joint samples by pathwise conditioning (Matheron's
+/// rule, Wilson et al. 2020): f = m + f₀ + K(X, X_n)(K_n + σ²I)⁻¹(y − m − f₀(X_n) − ε) with the
+/// prior draw f₀ = L_X z from a Cholesky factor of K(X, X) computed once per hyperparameter
+/// setting, so a draw costs O(K² + n²) instead of a K × K posterior factorisation.
 class GpBelief final : public ArmBelief {
  public:
   /// A belief over the rows of arms; seed drives hyperparameter refits' random starts.

@@ -367,9 +367,6 @@ double bernoulli_kl_ucb_index(double p, double n, double bound) {
   return q;
 }
 
-namespace {
-
-// Boltzmann sampling from logits; returns the arm and fills probabilities (for entropy).
 Eigen::Index sample_softmax(const Eigen::VectorXd& logits, Eigen::VectorXd& prob, core::Rng& rng) {
   const double top = logits.maxCoeff();
   prob = (logits.array() - top).exp();
@@ -383,6 +380,8 @@ Eigen::Index sample_softmax(const Eigen::VectorXd& logits, Eigen::VectorXd& prob
   }
   return prob.size() - 1;  // u within round-off of 1
 }
+
+namespace {
 
 double entropy(const Eigen::VectorXd& prob) {
   double h = 0.0;

@@ -88,6 +88,10 @@ std::unique_ptr<Policy> make_policy(const PolicySpec& spec, std::unique_ptr<ArmB
 /// argmax of scores with ties broken uniformly at random (exact ties happen at the start).
 Eigen::Index argmax_random_tie(const Eigen::Ref<const Eigen::VectorXd>& scores, core::Rng& rng);
 
+/// Draws an index with probability softmax(logits) (shifted by the max for stability) and fills
+/// prob with those probabilities.
+Eigen::Index sample_softmax(const Eigen::VectorXd& logits, Eigen::VectorXd& prob, core::Rng& rng);
+
 /// GP-UCB's β_t = 2 log(K t² π² / (6δ)) (Srinivas et al. 2010, Theorem 1; t starts at 1).
 inline double srinivas_beta(double num_arms, double t, double delta) {
   return 2.0 * std::log(num_arms * t * t * M_PI * M_PI / (6.0 * delta));

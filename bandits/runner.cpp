@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "bandits/continuous.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "core/rng.hpp"
@@ -31,6 +32,7 @@ void merge_into(YAML::Node target, const YAML::Node& source) {
 
 YAML::Node bandit_defaults() {
   YAML::Node d = YAML::Load(R"(
+experiment: bandit  # which experiment a config is for (maxinfo compare reads it)
 seed: 0             # master seed: every problem draw, noise sequence and policy stream derives from it
 horizon: 2000       # T, steps per run
 replicates: 20      # independent problem draws; every policy sees the same draws and noise
@@ -46,6 +48,10 @@ continuous:
 
 BanditSettings parse_bandit_settings(const core::Config& cfg) {
   BanditSettings s;
+  if (const auto e = cfg.get<std::string>("experiment"); e != "bandit") {
+    usage_fail("config key 'experiment' = '" + e + "': this config is for `maxinfo " + e +
+               "`, not `maxinfo bandit`");
+  }
   s.seed = cfg.get<std::uint64_t>("seed");
   s.horizon = cfg.get<std::int64_t>("horizon");
   if (s.horizon < 1 || s.horizon > 1000000) {
@@ -71,15 +77,26 @@ BanditSettings parse_bandit_settings(const core::Config& cfg) {
                ": must be >= 10");
   }
   if (s.problem.continuous()) {
-    usage_fail(
-        "config key 'arms.type' = continuous: the continuous mode is not available in this "
-        "build yet; use arms.type=random with arms.count candidate points");
+    for (const PolicySpec& p : s.policies) {
+      if (p.name == "ucb1" || p.name == "kl-ucb" || p.name == "ts" || p.name == "boltzmann-gumbel")
+        usage_fail("policy '" + p.name + "' needs independent arms; it has no continuous mode");
+      for (const char* key : {"tau", "lambda"}) {
+        const YAML::Node n = p.params[key];
+        if ((p.name == "boltzmann" || p.name == "boltzmann-maxinfo") && n && n.IsScalar() &&
+            n.Scalar() == "auto") {
+          usage_fail("config key 'policy." + p.name + "." + key +
+                     "' = auto: auto-tuned temperatures need a fixed arm set; in the continuous "
+                     "mode give a schedule");
+        }
+      }
+    }
   }
   return s;
 }
 
 RunTrace run_policy(const BanditSettings& settings, const PolicySpec& spec,
                     const BanditInstance& instance, std::int64_t replicate) {
+  if (!instance.function.empty()) return run_continuous_policy(settings, spec, instance, replicate);
   using core::StreamPurpose;
   const auto rep = static_cast<std::uint64_t>(replicate);
   const std::uint64_t id = label_id(spec.label);
@@ -206,7 +223,7 @@ std::vector<PolicySummary> summarize(const BanditResults& results, std::uint64_t
       try {
         const core::ExponentEstimate e = core::fit_exponent_over_replicates(
             t, curves, static_cast<double>(T) / 10.0, static_cast<double>(T),
-            core::derive_seed(seed, {p}));
+            core::derive_seed(seed, {label_id(s.label)}));
         s.exponent = e.exponent;
         s.exponent_lower = e.lower;
         s.exponent_upper = e.upper;

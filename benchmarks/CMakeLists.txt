@@ -1,1 +1,3 @@
 add_subdirectory(gp)
+add_subdirectory(bandits)
+add_subdirectory(tabular)

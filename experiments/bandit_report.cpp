@@ -176,24 +176,37 @@ BanditReport make_report(const bandits::BanditSettings& settings,
 
   const std::int64_t T = results.horizon;
   for (const auto& spec : settings.policies) {
-    if (spec.name == "eps-maxinfo") {
-      ReferenceCurve ref{"T^{2/3} (eps-maxinfo bound at alpha = 1/3)", spec.label, {}};
-      for (std::int64_t t = 1; t <= T; ++t) ref.shape.push_back(std::pow(double(t), 2.0 / 3.0));
-      r.references.push_back(std::move(ref));
-      break;
-    }
+    // The ε-MaxInfo bound O(T^{1−α} polylog + T^{2α}) (algorithms.md §2) for a power schedule.
+    const YAML::Node eps = spec.params["epsilon"];
+    if (spec.name != "eps-maxinfo" || !eps.IsMap() || !eps["type"] ||
+        eps["type"].Scalar() != "power")
+      continue;
+    const double alpha = eps["alpha"] ? eps["alpha"].as<double>() : 1.0 / 3.0;
+    const double b = std::max(1.0 - alpha, 2.0 * alpha);
+    std::ostringstream title;
+    title << "T^{" << std::setprecision(3) << b << "} (eps-maxinfo bound at alpha = " << alpha
+          << ")";
+    ReferenceCurve ref{title.str(), spec.label, {}};
+    for (std::int64_t t = 1; t <= T; ++t) ref.shape.push_back(std::pow(double(t), b));
+    r.references.push_back(std::move(ref));
+    break;
   }
   for (const auto& spec : settings.policies) {
-    if (spec.name != "gp-ucb" || settings.problem.kind() != bandits::ProblemKind::kernel) continue;
+    if (spec.name != "gp-ucb" || settings.problem.kind() != bandits::ProblemKind::kernel ||
+        settings.problem.continuous())
+      continue;
     // γ_t ≤ G_t / (1 − 1/e) from the greedy set on replicate 0's arms (Srinivas et al. 2010).
     const bandits::BanditInstance inst =
         bandits::draw_instance(settings.problem, settings.seed, 0, 1);
     const gp::GreedyGain g = gp::greedy_information_gain(
         settings.model.gp.kernel, settings.model.gp.noise_variance, inst.arms, static_cast<int>(T));
     ReferenceCurve ref{"sqrt(t beta_t gamma_t) (GP-UCB bound)", spec.label, {}};
+    const double delta = spec.params["delta"].as<double>();
     const double K = static_cast<double>(inst.arms.rows());
     for (std::int64_t t = 1; t <= T; ++t) {
-      const double beta = bandits::srinivas_beta(K, double(t), 0.1);
+      const double beta = spec.params["beta"].Scalar() == "srinivas"
+                              ? bandits::srinivas_beta(K, double(t), delta)
+                              : spec.params["beta"].as<double>();
       ref.shape.push_back(std::sqrt(double(t) * beta * g.upper_bound(static_cast<std::size_t>(t))));
     }
     r.references.push_back(std::move(ref));
@@ -368,7 +381,8 @@ BanditReport read_report(const std::filesystem::path& dir) {
   const std::size_t cp = steps.column("policy"), cr = steps.column("replicate"),
                     ct = steps.column("t"), creg = steps.column("regret"),
                     csr = steps.column("simple_regret"), ce = steps.column("epsilon"),
-                    ctau = steps.column("tau"), cl = steps.column("lambda");
+                    ctau = steps.column("tau"), cl = steps.column("lambda"),
+                    cx = steps.column("explored");
   // policy → replicate → trace, in the order policies first appear.
   std::vector<std::string> order;
   std::map<std::string, std::map<std::int64_t, bandits::RunTrace>> traces;
@@ -388,6 +402,7 @@ BanditReport read_report(const std::filesystem::path& dir) {
     tr.epsilon.push_back(parse_or_nan(steps, i, ce, steps_file));
     tr.tau.push_back(parse_or_nan(steps, i, ctau, steps_file));
     tr.lambda.push_back(parse_or_nan(steps, i, cl, steps_file));
+    tr.explored.push_back(steps.rows[i][cx] == "1" ? 1 : 0);
   }
   if (order.empty()) usage_fail(steps_file + " has no rows");
   bandits::BanditResults results;

@@ -44,6 +44,7 @@ env:
 // Every key `maxinfo tabular run` (and compare's "tabular") accepts, with its default.
 YAML::Node run_defaults() {
   YAML::Node n = YAML::Load(std::string(R"(
+experiment: tabular    # which experiment a config is for (maxinfo compare reads it)
 seed: 0
 gamma: 0.99            # the agents' planning / TD discount and the env's gamma
 episodes: 500
@@ -176,6 +177,10 @@ std::string curve_plot(const std::vector<std::string>& agents, int value_col, in
 
 ExperimentOutput run_tabular(const core::Config& cfg, const core::RunFolder& folder,
                              const RunContext& ctx) {
+  if (const auto e = cfg.get<std::string>("experiment"); e != "tabular") {
+    usage_fail("config key 'experiment' = '" + e + "': this config is for `maxinfo " + e +
+               "`, not `maxinfo tabular run`");
+  }
   const tab::Environment env = tab::make_environment(env_params(cfg));
   const std::vector<std::string> agents = agent_names(cfg);
   const std::int64_t episodes = positive(cfg, "episodes"), replicates = positive(cfg, "replicates");

@@ -1,7 +1,7 @@
 // Theory checks on the theory's own setting (f drawn from the GP prior, RBF, d = 1 and 2,
 // T = 2000, 10 replicates, fixed seeds): sublinear regret of the MaxInfo rules and GP-UCB, the
-// paired advantage of ε-MaxInfo over ε-greedy, linear regret of pure information maximisation
-// (which shows the check can fail), the variance-sum lemma, and UCB1's textbook bound.
+// paired information advantage of ε-MaxInfo over ε-greedy, linear regret of pure information
+// maximisation (which shows the check can fail), the variance-sum lemma, and UCB1's textbook bound.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,0 +1,152 @@
+// End-to-end: `maxinfo bandit`, `plot`, `compare` and `list` as a user runs them.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "cli_helpers.hpp"
+#include "core/csv.hpp"
+
+namespace maxinfo::testing {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+const std::string kSmall = "bandit --quiet -T 100 -R 3 --set arms.count=60 ";
+
+TEST(CliBandit, SmallRunWritesTidyCsvSummaryPlotsAndMeta) {
+  TempDir dir("bandit-small");
+  const CommandOutput r =
+      run_maxinfo(kSmall + "--policies eps-maxinfo,gp-ucb --out " + dir.str("run"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("eps-maxinfo"));
+  EXPECT_THAT(r.output, HasSubstr("exponent b"));
+  const fs::path run = dir.path() / "run";
+  for (const char* f : {"steps.csv", "summary.csv", "curves.csv", "references.csv", "config.yaml",
+                        "meta.json", "regret.png", "regret.svg", "regret_loglog.png",
+                        "simple_regret.png", "exploration.png", "regret.gp"})
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+  const core::CsvTable steps = core::read_csv(run / "steps.csv");
+  EXPECT_EQ(steps.rows.size(), 2u * 3u * 100u);
+  EXPECT_EQ(steps.header.front(), "policy");
+  const std::size_t cum = steps.column("cumulative_regret"), reg = steps.column("regret");
+  // cumulative_regret is the running sum of regret within each (policy, replicate).
+  double acc = 0;
+  for (std::size_t i = 0; i < 100; ++i) {
+    acc += std::stod(steps.rows[i][reg]);
+    EXPECT_NEAR(std::stod(steps.rows[i][cum]), acc, 1e-9 * (1 + acc));
+  }
+  const core::CsvTable summary = core::read_csv(run / "summary.csv");
+  ASSERT_EQ(summary.rows.size(), 2u);
+  EXPECT_EQ(summary.rows[1][0], "gp-ucb");
+}
+
+TEST(CliBandit, ThreadCountDoesNotChangeResultsAndFoldersAreProtected) {
+  TempDir dir("bandit-threads");
+  const std::string args = kSmall + "--policies gp-ts,boltzmann-maxinfo ";
+  ASSERT_EQ(run_maxinfo(args + "--threads 1 --out " + dir.str("a")).exit_code, 0);
+  ASSERT_EQ(run_maxinfo(args + "--threads 2 --out " + dir.str("b")).exit_code, 0);
+  EXPECT_EQ(read_file(dir.path() / "a" / "steps.csv"), read_file(dir.path() / "b" / "steps.csv"));
+  const CommandOutput again = run_maxinfo(args + "--out " + dir.str("a"));
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_THAT(again.output, HasSubstr("--force"));
+  EXPECT_EQ(run_maxinfo(args + "--force --out " + dir.str("a")).exit_code, 0);
+}
+
+TEST(CliBandit, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
+  TempDir dir("bandit-bad");
+  const CommandOutput unknown =
+      run_maxinfo("bandit --policies gp-ucb,banana --out " + dir.str("x"));
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.output, HasSubstr("unknown policy 'banana'; valid: greedy"));
+  const CommandOutput horizon = run_maxinfo("bandit -T 0 --out " + dir.str("x"));
+  EXPECT_EQ(horizon.exit_code, 2);
+  EXPECT_THAT(horizon.output, HasSubstr("'horizon' = 0"));
+  const CommandOutput alpha =
+      run_maxinfo("bandit --set policy.eps-maxinfo.epsilon.alpha=-0.5 --out " + dir.str("x"));
+  EXPECT_EQ(alpha.exit_code, 2);
+  EXPECT_THAT(alpha.output, HasSubstr("policy.eps-maxinfo.epsilon"));
+  std::ofstream(dir.path() / "arms.csv") << "x1,x2\n0.1,0.2\n0.3,NaN\n";
+  const CommandOutput nan =
+      run_maxinfo("bandit --set arms.type=file --set arms.file=" + dir.str("arms.csv") + " --out " +
+                  dir.str("x"));
+  EXPECT_EQ(nan.exit_code, 2);
+  EXPECT_THAT(nan.output, HasSubstr("arms.csv:3:2 'x2': 'NaN' is not finite"));
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
+}
+
+TEST(CliBandit, PlotRedrawsFromTheCsvs) {
+  TempDir dir("bandit-plot");
+  ASSERT_EQ(run_maxinfo(kSmall + "--policies eps-greedy --out " + dir.str("run")).exit_code, 0);
+  const fs::path run = dir.path() / "run";
+  const std::string summary = read_file(run / "summary.csv");
+  fs::remove(run / "regret.png");
+  fs::remove(run / "regret_loglog.svg");
+  const CommandOutput r = run_maxinfo("plot " + run.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(run / "regret.png"));
+  EXPECT_TRUE(fs::exists(run / "regret_loglog.svg"));
+  EXPECT_EQ(read_file(run / "summary.csv"), summary);  // recomputed identically from steps.csv
+  EXPECT_EQ(run_maxinfo("plot " + dir.str("nothing-here")).exit_code, 2);
+}
+
+TEST(CliBandit, CompareRunsEveryVariantAndRanksThem) {
+  TempDir dir("bandit-compare");
+  std::ofstream(dir.path() / "base.yaml")
+      << "experiment: bandit\nhorizon: 80\nreplicates: 3\narms: {count: 40}\n"
+         "policies: [eps-maxinfo]\n";
+  const CommandOutput r = run_maxinfo("compare --quiet --base " + dir.str("base.yaml") +
+                                      " --vary policy.eps-maxinfo.epsilon.alpha=0.25,0.5"
+                                      " --vary 'policy.eps-maxinfo.epsilon.c=0.5,1' --out " +
+                                      dir.str("cmp"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("Ranking by R_T"));
+  const core::CsvTable table = core::read_csv(dir.path() / "cmp" / "compare.csv");
+  ASSERT_EQ(table.rows.size(), 4u);
+  double previous = -1;
+  for (const auto& row : table.rows) {
+    const double m = std::stod(row[table.column("R_T_mean")]);
+    EXPECT_GE(m, previous);  // ranked
+    previous = m;
+  }
+  for (int v = 1; v <= 4; ++v)
+    EXPECT_TRUE(fs::exists(dir.path() / "cmp" / ("variant-" + std::to_string(v)) / "steps.csv"));
+  EXPECT_TRUE(fs::exists(dir.path() / "cmp" / "comparison.png"));
+  const CommandOutput bad = run_maxinfo("compare --base " + dir.str("base.yaml") +
+                                        " --vary policy.eps-maxinfo.nope=1 --out " + dir.str("c2"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir.path() / "c2"));
+}
+
+TEST(CliBandit, ListsAndOtherModes) {
+  const CommandOutput p = run_maxinfo("list policies");
+  ASSERT_EQ(p.exit_code, 0);
+  for (const char* name : {"eps-maxinfo", "boltzmann-maxinfo", "gp-ucb", "gp-ts", "kl-ucb",
+                           "boltzmann-gumbel", "max-variance", "epsilon (default {type: power"})
+    EXPECT_THAT(p.output, HasSubstr(name));
+  EXPECT_THAT(run_maxinfo("list problems").output, HasSubstr("hartmann6"));
+  TempDir dir("bandit-modes");
+  const CommandOutput arms =
+      run_maxinfo("bandit --quiet -T 200 -R 2 --problem bernoulli-arms --out " + dir.str("arms"));
+  ASSERT_EQ(arms.exit_code, 0) << arms.output;
+  EXPECT_THAT(arms.output, HasSubstr("kl-ucb"));  // the independent-arm default policies
+  const CommandOutput cont = run_maxinfo(
+      "bandit --quiet -T 12 -R 1 --problem hartmann3 --set arms.type=continuous "
+      "--policies gp-ucb,gp-ts,eps-maxinfo --out " +
+      dir.str("cont"));
+  ASSERT_EQ(cont.exit_code, 0) << cont.output;
+  const core::CsvTable steps = core::read_csv(dir.path() / "cont" / "steps.csv");
+  EXPECT_EQ(steps.rows.size(), 36u);
+  const std::size_t x3 = steps.column("x3"), regret = steps.column("regret");
+  for (const auto& row : steps.rows) {
+    const double x = std::stod(row[x3]);
+    EXPECT_GE(x, 0.0);
+    EXPECT_LE(x, 1.0);
+    EXPECT_GE(std::stod(row[regret]), -1e-9);  // f ≤ the known maximum 3.86278
+  }
+}
+
+}  // namespace
+}  // namespace maxinfo::testing
