@@ -51,6 +51,7 @@ add_subdirectory(core)
 add_subdirectory(gp)
 add_subdirectory(tabular)
 add_subdirectory(bandits)
+add_subdirectory(deep)
 add_subdirectory(experiments)
 
 if(MAXINFO_BUILD_TESTS)

@@ -562,6 +562,21 @@ class IndexPolicy : public Policy {
   double empirical_mean(Eigen::Index i) const {
     return arms().sums()[i] / static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
   }
+  // argmax_i index(i, N_i) over arms (every arm has been pulled), first index on ties.
+  template <class Index>
+  Eigen::Index best_by(Index index) const {
+    Eigen::Index best = 0;
+    double best_index = -std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < belief_->num_arms(); ++i) {
+      const double v =
+          index(i, static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]));
+      if (v > best_index) {
+        best_index = v;
+        best = i;
+      }
+    }
+    return best;
+  }
   Eigen::Index empirical_best() const {
     Eigen::Index best = 0;
     double v = -std::numeric_limits<double>::infinity();
@@ -585,16 +600,9 @@ class Ucb1 final : public IndexPolicy {
       return u;
     }
     const double two_log_t = 2.0 * std::log(static_cast<double>(t));
-    Eigen::Index best = 0;
-    double best_index = -std::numeric_limits<double>::infinity();
-    for (Eigen::Index i = 0; i < belief_->num_arms(); ++i) {
-      const double n = static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
-      const double index = arms().sums()[i] / n + scale_ * std::sqrt(two_log_t / n);
-      if (index > best_index) {
-        best_index = index;
-        best = i;
-      }
-    }
+    const Eigen::Index best = best_by([&](Eigen::Index i, double n) {
+      return arms().sums()[i] / n + scale_ * std::sqrt(two_log_t / n);
+    });
     info_.explored = best != empirical_best();
     return best;
   }
@@ -618,16 +626,10 @@ class KlUcb final : public IndexPolicy {
     Eigen::Index best = 0;
     if (arms().noise() == RewardNoise::gaussian) {
       // Gaussian KL gives the closed form mean + σ sqrt(2 bound / N).
-      const double s = arms().noise_sd();
-      double best_index = -std::numeric_limits<double>::infinity();
-      for (Eigen::Index i = 0; i < K; ++i) {
-        const double n = static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
-        const double index = empirical_mean(i) + s * std::sqrt(2.0 * bound / n);
-        if (index > best_index) {
-          best_index = index;
-          best = i;
-        }
-      }
+      const double sd = arms().noise_sd();
+      best = best_by([&](Eigen::Index k, double n) {
+        return empirical_mean(k) + sd * std::sqrt(2.0 * bound / n);
+      });
     } else {
       // Lazy: the Pinsker bound p + sqrt(bound / 2N) caps each index, so exact Newton solves
       // are needed only for arms whose cap beats the best exact index so far.
@@ -667,16 +669,9 @@ class BoltzmannGumbel final : public IndexPolicy {
       info_.explored = true;
       return u;
     }
-    Eigen::Index best = 0;
-    double best_index = -std::numeric_limits<double>::infinity();
-    for (Eigen::Index i = 0; i < belief_->num_arms(); ++i) {
-      const double n = static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
-      const double index = empirical_mean(i) + C_ / std::sqrt(n) * core::standard_gumbel(rng);
-      if (index > best_index) {
-        best_index = index;
-        best = i;
-      }
-    }
+    const Eigen::Index best = best_by([&](Eigen::Index k, double n) {
+      return empirical_mean(k) + C_ / std::sqrt(n) * core::standard_gumbel(rng);
+    });
     info_.explored = best != empirical_best();
     return best;
   }

@@ -13,6 +13,13 @@ maxinfo_require(yaml-cpp libyaml-cpp-dev)
 maxinfo_require(nlohmann_json nlohmann-json3-dev)
 maxinfo_require(CLI11 libcli11-dev)
 find_package(Threads REQUIRED)
+# MuJoCo's imported target hard-codes /usr/include/libqhull_r/ (libqhull-dev) and its config
+# calls find_dependency(OpenGL); check qhull first so the failure names the right package.
+if(NOT EXISTS /usr/include/libqhull_r/libqhull_r.h)
+  message(FATAL_ERROR "maxinfo needs the qhull headers that MuJoCo's CMake config references: "
+                      "install the Debian package 'libqhull-dev' (or run: sudo bash scripts/setup.sh)")
+endif()
+maxinfo_require(mujoco libmujoco-dev 2.2)
 if(MAXINFO_BUILD_TESTS)
   maxinfo_require(GTest libgtest-dev)
 endif()

@@ -54,6 +54,28 @@ std::vector<double> nan_mean(const std::vector<bandits::RunTrace>& traces,
   return m;
 }
 
+// Every policy's mean curves over its replicates.
+std::vector<PolicyCurves> policy_curves(const bandits::BanditResults& results) {
+  std::vector<PolicyCurves> out;
+  for (std::size_t p = 0; p < results.labels.size(); ++p) {
+    const auto& traces = results.traces[p];
+    PolicyCurves c;
+    c.label = results.labels[p];
+    const auto R = bandits::mean_curve(traces, bandits::cumulative_regret);
+    const auto S =
+        bandits::mean_curve(traces, [](const bandits::RunTrace& t) { return t.simple_regret; });
+    c.regret_mean = R.mean;
+    c.regret_se = R.se;
+    c.simple_mean = S.mean;
+    c.simple_se = S.se;
+    c.epsilon = nan_mean(traces, &bandits::RunTrace::epsilon);
+    c.tau = nan_mean(traces, &bandits::RunTrace::tau);
+    c.lambda = nan_mean(traces, &bandits::RunTrace::lambda);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 // The t values drawn: every step up to 1000 points, plus a log-spaced set for the log–log plot.
 std::vector<std::size_t> plotted_steps(std::int64_t T) {
   std::vector<std::size_t> ts;
@@ -156,22 +178,7 @@ BanditReport make_report(const bandits::BanditSettings& settings,
               " arms), T = " + std::to_string(results.horizon) + ", " +
               std::to_string(settings.replicates) + " replicates";
   }
-  for (std::size_t p = 0; p < results.labels.size(); ++p) {
-    const auto& traces = results.traces[p];
-    PolicyCurves c;
-    c.label = results.labels[p];
-    const auto R = bandits::mean_curve(traces, bandits::cumulative_regret);
-    const auto S =
-        bandits::mean_curve(traces, [](const bandits::RunTrace& t) { return t.simple_regret; });
-    c.regret_mean = R.mean;
-    c.regret_se = R.se;
-    c.simple_mean = S.mean;
-    c.simple_se = S.se;
-    c.epsilon = nan_mean(traces, &bandits::RunTrace::epsilon);
-    c.tau = nan_mean(traces, &bandits::RunTrace::tau);
-    c.lambda = nan_mean(traces, &bandits::RunTrace::lambda);
-    r.curves.push_back(std::move(c));
-  }
+  r.curves = policy_curves(results);
   r.summary = bandits::summarize(results, settings.seed);
 
   const std::int64_t T = results.horizon;
@@ -418,22 +425,7 @@ BanditReport read_report(const std::filesystem::path& dir) {
       if (static_cast<std::int64_t>(tr.regret.size()) != results.horizon)
         usage_fail(steps_file + ": the runs have different lengths");
   r.horizon = results.horizon;
-  for (std::size_t p = 0; p < results.labels.size(); ++p) {
-    const auto& tv = results.traces[p];
-    PolicyCurves c;
-    c.label = results.labels[p];
-    const auto R = bandits::mean_curve(tv, bandits::cumulative_regret);
-    const auto S =
-        bandits::mean_curve(tv, [](const bandits::RunTrace& t) { return t.simple_regret; });
-    c.regret_mean = R.mean;
-    c.regret_se = R.se;
-    c.simple_mean = S.mean;
-    c.simple_se = S.se;
-    c.epsilon = nan_mean(tv, &bandits::RunTrace::epsilon);
-    c.tau = nan_mean(tv, &bandits::RunTrace::tau);
-    c.lambda = nan_mean(tv, &bandits::RunTrace::lambda);
-    r.curves.push_back(std::move(c));
-  }
+  r.curves = policy_curves(results);
   // The summary's timing column comes from the run; everything else is recomputed identically.
   std::uint64_t seed = 0;
   const auto cfg_path = dir / "config.yaml";

@@ -35,22 +35,32 @@ void validate_soft(const SparseMdp& mdp, const QTable& bonus, SoftParams p) {
 }
 
 Eigen::VectorXd soft_state_value(const QTable& q, const QTable& bonus, SoftParams p) {
+  // One flat array of exponents, so Eigen's vectorised exp runs over all S·A entries at once (a
+  // scalar std::exp per (s, a) made the sweep compute-bound: docs/performance.md, Tabular).
+  const bool plain = bonus.size() == 0 || p.beta == 0.0;
   const auto S = static_cast<Index>(q.rows());
   const auto A = static_cast<Index>(q.cols());
-  Eigen::VectorXd v(S);
+  Eigen::ArrayXd z(static_cast<Eigen::Index>(S) * A);
+  Eigen::VectorXd m(S);
   for (Index s = 0; s < S; ++s) {
-    double m = -std::numeric_limits<double>::infinity();
-    for (Index a = 0; a < A; ++a) m = std::max(m, shifted(q, bonus, p.beta, s, a));
-    if (p.alpha == 0.0) {
-      v[s] = m;
-      continue;
+    double top = -std::numeric_limits<double>::infinity();
+    for (Index a = 0; a < A; ++a) {
+      const double x = plain ? q(s, a) : q(s, a) + p.beta * bonus(s, a);
+      z[static_cast<Eigen::Index>(s) * A + a] = x;
+      top = std::max(top, x);
     }
-    // max-shifted: every exponent is ≤ 0, so nothing overflows however small α is
-    double sum = 0.0;
-    for (Index a = 0; a < A; ++a) sum += std::exp((shifted(q, bonus, p.beta, s, a) - m) / p.alpha);
-    v[s] = m + p.alpha * std::log(sum);
+    m[s] = top;
   }
-  return v;
+  if (p.alpha == 0.0) return m;
+  // max-shifted: every exponent is ≤ 0, so nothing overflows however small α is
+  const double inv_alpha = 1.0 / p.alpha;
+  for (Index s = 0; s < S; ++s)
+    z.segment(static_cast<Eigen::Index>(s) * A, A) =
+        (z.segment(static_cast<Eigen::Index>(s) * A, A) - m[s]) * inv_alpha;
+  z = z.exp();
+  Eigen::ArrayXd sums(S);
+  for (Index s = 0; s < S; ++s) sums[s] = z.segment(static_cast<Eigen::Index>(s) * A, A).sum();
+  return m.array() + p.alpha * sums.log();  // vectorised log too
 }
 
 Policy soft_improvement(const QTable& q, const QTable& bonus, SoftParams p) {

@@ -6,6 +6,7 @@
 
 #include "bandits/runner.hpp"
 #include "core/config.hpp"
+#include "core/error.hpp"
 
 namespace maxinfo::bandits::testing {
 
@@ -19,6 +20,16 @@ inline core::Config bandit_config(const std::vector<std::string>& sets) {
 /// Validated settings from overrides of the default config.
 inline BanditSettings settings_with(const std::vector<std::string>& sets) {
   return parse_bandit_settings(bandit_config(sets));
+}
+
+/// The UsageError message that parsing these overrides raises, or "(no error)".
+inline std::string usage_message(const std::vector<std::string>& sets) {
+  try {
+    settings_with(sets);
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "(no error)";
 }
 
 }  // namespace maxinfo::bandits::testing

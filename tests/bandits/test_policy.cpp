@@ -13,16 +13,8 @@ using namespace maxinfo;
 using namespace maxinfo::bandits;
 using maxinfo::bandits::testing::bandit_config;
 using maxinfo::bandits::testing::settings_with;
+using maxinfo::bandits::testing::usage_message;
 using ::testing::HasSubstr;
-
-std::string usage_message(const std::vector<std::string>& sets) {
-  try {
-    settings_with(sets);
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(BanditFormulas, SrinivasBetaAndKlUcbIndex) {
   // β_t = 2 log(K t² π² / (6δ)): K = 500, t = 10, δ = 0.1.

@@ -14,16 +14,8 @@ namespace {
 using namespace maxinfo;
 using namespace maxinfo::bandits;
 using maxinfo::bandits::testing::settings_with;
+using maxinfo::bandits::testing::usage_message;
 using ::testing::HasSubstr;
-
-std::string usage_message(const std::vector<std::string>& sets) {
-  try {
-    settings_with(sets);
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(BanditProblem, GpSampleDrawIsDeterministicPerReplicateAndHasPriorVariance) {
   const BanditSettings s = settings_with({"arms.count=400"});

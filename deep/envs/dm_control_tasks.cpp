@@ -1,0 +1,181 @@
+#include "deep/envs/dm_control_tasks.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+#include "deep/envs/rewards.hpp"
+
+namespace maxinfo::deep {
+namespace {
+
+// Row-major 3x3 xmat entries: zz = 8, xz = 2 (dm_control's naming).
+constexpr int kZZ = 8;
+constexpr int kXZ = 2;
+
+// dm_control's quadratic small-control term tolerance(u, margin 1, value 0): 1 - u^2 on |u| < 1.
+double small_control_term(double u) {
+  return tolerance(u, 0.0, 0.0, 1.0, Sigmoid::quadratic, 0.0);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------- pendulum
+
+PendulumSwingup::PendulumSwingup(ModelPtr model, std::string model_file)
+    : MujocoEnvironment("pendulum-swingup", std::move(model), std::move(model_file),
+                        {.joints = {"hinge"}, .actuators = {"torque"}, .bodies = {"pole"}}, 3) {
+  const int hinge = object_id(this->model(), mjOBJ_JOINT, "hinge");
+  hinge_qpos_ = this->model()->jnt_qposadr[hinge];
+  hinge_dof_ = this->model()->jnt_dofadr[hinge];
+  pole_body_ = object_id(this->model(), mjOBJ_BODY, "pole");
+}
+
+void PendulumSwingup::initialize_episode(core::Rng& rng) {
+  mutable_data()->qpos[hinge_qpos_] = uniform(rng, -std::numbers::pi, std::numbers::pi);
+}
+
+Eigen::VectorXd PendulumSwingup::observation() const {
+  const mjData* d = data();
+  Eigen::VectorXd obs(3);
+  obs << d->xmat[9 * pole_body_ + kZZ], d->xmat[9 * pole_body_ + kXZ], d->qvel[hinge_dof_];
+  return obs;
+}
+
+double PendulumSwingup::reward() const {
+  const double cos_bound = std::cos(8.0 * std::numbers::pi / 180.0);
+  return tolerance(data()->xmat[9 * pole_body_ + kZZ], cos_bound, 1.0);
+}
+
+// ---------------------------------------------------------------------------- cartpole
+
+namespace {
+
+std::string cartpole_name(bool swing_up, bool sparse) {
+  return std::string("cartpole-") + (swing_up ? "swingup" : "balance") + (sparse ? "_sparse" : "");
+}
+
+}  // namespace
+
+Cartpole::Cartpole(ModelPtr model, std::string model_file, bool swing_up, bool sparse)
+    : MujocoEnvironment(
+          cartpole_name(swing_up, sparse), std::move(model), std::move(model_file),
+          {.joints = {"slider", "hinge_1"}, .actuators = {"slide"}, .bodies = {"pole_1"}}, 5),
+      swing_up_(swing_up),
+      sparse_(sparse) {
+  const mjModel* m = this->model();
+  const int slider = object_id(m, mjOBJ_JOINT, "slider");
+  const int hinge = object_id(m, mjOBJ_JOINT, "hinge_1");
+  slider_qpos_ = m->jnt_qposadr[slider];
+  hinge_qpos_ = m->jnt_qposadr[hinge];
+  slider_dof_ = m->jnt_dofadr[slider];
+  hinge_dof_ = m->jnt_dofadr[hinge];
+  pole_body_ = object_id(m, mjOBJ_BODY, "pole_1");
+}
+
+void Cartpole::initialize_episode(core::Rng& rng) {
+  mjData* d = mutable_data();
+  if (swing_up_) {
+    d->qpos[slider_qpos_] = 0.01 * core::standard_normal(rng);
+    d->qpos[hinge_qpos_] = std::numbers::pi + 0.01 * core::standard_normal(rng);
+  } else {
+    d->qpos[slider_qpos_] = uniform(rng, -0.1, 0.1);
+    d->qpos[hinge_qpos_] = uniform(rng, -0.034, 0.034);
+  }
+  for (int i = 0; i < model()->nv; ++i) d->qvel[i] = 0.01 * core::standard_normal(rng);
+}
+
+Eigen::VectorXd Cartpole::observation() const {
+  const mjData* d = data();
+  Eigen::VectorXd obs(5);
+  obs << d->qpos[slider_qpos_], d->xmat[9 * pole_body_ + kZZ], d->xmat[9 * pole_body_ + kXZ],
+      d->qvel[slider_dof_], d->qvel[hinge_dof_];
+  return obs;
+}
+
+double Cartpole::reward() const {
+  const mjData* d = data();
+  const double x = d->qpos[slider_qpos_];
+  const double cos_theta = d->xmat[9 * pole_body_ + kZZ];
+  if (sparse_) {
+    return tolerance(x, -0.25, 0.25) * tolerance(cos_theta, 0.995, 1.0);
+  }
+  const double upright = (cos_theta + 1.0) / 2.0;
+  const double centered = (1.0 + tolerance(x, 0.0, 0.0, 2.0)) / 2.0;
+  const double small_control = (4.0 + small_control_term(d->ctrl[0])) / 5.0;
+  const double small_velocity = (1.0 + tolerance(d->qvel[hinge_dof_], 0.0, 0.0, 5.0)) / 2.0;
+  return upright * small_control * small_velocity * centered;
+}
+
+// ---------------------------------------------------------------------------- point mass
+
+PointMass::PointMass(ModelPtr model, std::string model_file)
+    : MujocoEnvironment("point_mass-easy", std::move(model), std::move(model_file),
+                        {.joints = {"root_x", "root_y"},
+                         .actuators = {"t1", "t2"},
+                         .geoms = {"pointmass", "target"}},
+                        4) {
+  mass_geom_ = object_id(this->model(), mjOBJ_GEOM, "pointmass");
+  target_geom_ = object_id(this->model(), mjOBJ_GEOM, "target");
+}
+
+void PointMass::initialize_episode(core::Rng& rng) {
+  randomize_limited_and_rotational_joints(rng);
+}
+
+Eigen::VectorXd PointMass::observation() const {
+  const mjData* d = data();
+  Eigen::VectorXd obs(4);
+  obs << d->qpos[0], d->qpos[1], d->qvel[0], d->qvel[1];
+  return obs;
+}
+
+double PointMass::reward() const {
+  const mjModel* m = model();
+  const mjData* d = data();
+  const Eigen::Map<const Eigen::Vector3d> mass(d->geom_xpos + 3 * mass_geom_);
+  const Eigen::Map<const Eigen::Vector3d> target(d->geom_xpos + 3 * target_geom_);
+  const double target_size = m->geom_size[3 * target_geom_];
+  const double near = tolerance((mass - target).norm(), 0.0, target_size, target_size);
+  double control = 0.0;
+  for (int i = 0; i < m->nu; ++i) control += small_control_term(d->ctrl[i]);
+  control /= m->nu;
+  return near * (control + 4.0) / 5.0;
+}
+
+// ---------------------------------------------------------------------------- reacher
+
+Reacher::Reacher(ModelPtr model, std::string model_file, std::string name, double target_size)
+    : MujocoEnvironment(std::move(name), std::move(model), std::move(model_file),
+                        {.joints = {"shoulder", "wrist"},
+                         .actuators = {"shoulder", "wrist"},
+                         .geoms = {"finger"}},
+                        6),
+      target_size_(target_size) {
+  finger_geom_ = object_id(this->model(), mjOBJ_GEOM, "finger");
+}
+
+void Reacher::initialize_episode(core::Rng& rng) {
+  randomize_limited_and_rotational_joints(rng);
+  const double angle = uniform(rng, 0.0, 2.0 * std::numbers::pi);
+  const double radius = uniform(rng, 0.05, 0.20);
+  target_ = {radius * std::sin(angle), radius * std::cos(angle)};
+}
+
+Eigen::VectorXd Reacher::observation() const {
+  const mjData* d = data();
+  const double* finger = d->geom_xpos + 3 * finger_geom_;
+  Eigen::VectorXd obs(6);
+  obs << d->qpos[0], d->qpos[1], target_.x() - finger[0], target_.y() - finger[1], d->qvel[0],
+      d->qvel[1];
+  return obs;
+}
+
+double Reacher::reward() const {
+  const double* finger = data()->geom_xpos + 3 * finger_geom_;
+  const double dist = (target_ - Eigen::Vector2d(finger[0], finger[1])).norm();
+  const double radii = target_size_ + model()->geom_size[3 * finger_geom_];
+  return tolerance(dist, 0.0, radii);
+}
+
+}  // namespace maxinfo::deep

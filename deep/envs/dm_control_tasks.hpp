@@ -1,0 +1,83 @@
+#pragma once
+
+// dm_control suite tasks on our own MJCF files (deep/assets), rewards and observations as
+// dm_control defines them (../shared/reference/anchors_rl.md §3.4). All have 1000 control
+// steps per episode and one physics step per control step.
+
+#include "deep/envs/mujoco_env.hpp"
+
+namespace maxinfo::deep {
+
+// pendulum-swingup: reward 1 iff the pole is within 8 degrees of upright; obs (zz, xz, qvel).
+class PendulumSwingup : public MujocoEnvironment {
+ public:
+  // The task on model (needs joint hinge, actuator torque, body pole).
+  PendulumSwingup(ModelPtr model, std::string model_file);
+
+ protected:
+  void initialize_episode(core::Rng& rng) override;
+  Eigen::VectorXd observation() const override;
+  double reward() const override;
+
+ private:
+  int hinge_qpos_, hinge_dof_, pole_body_;
+};
+
+// cartpole-{balance,swingup}[_sparse]: obs (cart x, pole zz, pole xz, qvel); dense reward
+// upright * centered * small_control * small_velocity, sparse reward 1 iff |x| <= .25 and
+// cos(theta) >= .995.
+class Cartpole : public MujocoEnvironment {
+ public:
+  // The task on model (needs joints slider and hinge_1, actuator slide, body pole_1).
+  Cartpole(ModelPtr model, std::string model_file, bool swing_up, bool sparse);
+
+ protected:
+  void initialize_episode(core::Rng& rng) override;
+  Eigen::VectorXd observation() const override;
+  double reward() const override;
+
+ private:
+  bool swing_up_, sparse_;
+  int slider_qpos_, hinge_qpos_, slider_dof_, hinge_dof_, pole_body_;
+};
+
+// point_mass-easy: reward tolerance(|mass - target|, (0, .015), margin .015) times the small
+// control factor (mean quadratic tolerance of ctrl + 4) / 5; obs (qpos, qvel).
+class PointMass : public MujocoEnvironment {
+ public:
+  // The task on model (needs joints root_x and root_y, actuators t1 and t2, geoms pointmass and
+  // target).
+  PointMass(ModelPtr model, std::string model_file);
+
+ protected:
+  void initialize_episode(core::Rng& rng) override;
+  Eigen::VectorXd observation() const override;
+  double reward() const override;
+
+ private:
+  int mass_geom_, target_geom_;
+};
+
+// reacher-{easy,hard}: sparse reward 1 iff the finger is within target radius + finger radius
+// of the target in the plane; obs (qpos, finger-to-target xy, qvel). The target lives in the
+// task (not in the shared model), drawn at angle ~ U(0, 2 pi), radius ~ U(.05, .2).
+class Reacher : public MujocoEnvironment {
+ public:
+  // The task on model with target radius target_size (.05 easy, .015 hard); needs joints
+  // shoulder and wrist, actuators shoulder and wrist, geom finger.
+  Reacher(ModelPtr model, std::string model_file, std::string name, double target_size);
+  // The current target position (x, y).
+  Eigen::Vector2d target() const { return target_; }
+
+ protected:
+  void initialize_episode(core::Rng& rng) override;
+  Eigen::VectorXd observation() const override;
+  double reward() const override;
+
+ private:
+  double target_size_;
+  int finger_geom_;
+  Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
+};
+
+}  // namespace maxinfo::deep

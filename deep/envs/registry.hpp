@@ -1,0 +1,23 @@
+#pragma once
+
+// Environments by name: the gym classic-control tasks and the dm_control-style MuJoCo tasks.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "deep/envs/environment.hpp"
+
+namespace maxinfo::deep {
+
+// Names make_environment() accepts, in a fixed order.
+std::vector<std::string> environment_names();
+
+// The named task; model_file (env.model) replaces the task's MJCF from deep/assets and must
+// hold the joint and actuator names the task needs (UsageError naming what is missing, or the
+// file and MuJoCo's message when it does not load); classic-control tasks take no model_file.
+// Gym tasks come wrapped in their gym TimeLimit (pendulum 200, mountaincar-continuous 999).
+std::unique_ptr<Environment> make_environment(const std::string& name,
+                                              const std::string& model_file = "");
+
+}  // namespace maxinfo::deep
