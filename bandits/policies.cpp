@@ -343,17 +343,14 @@ double bernoulli_kl(double p, double q) {
   return p * std::log(p / q) + (1 - p) * std::log((1 - p) / (1 - q));
 }
 
-double bernoulli_kl_ucb_index(double p, double n, double bound) {
-  const double level = bound / n;  // find q ≥ p with kl(p, q) = level
+double bernoulli_kl_ucb_solve(double p, double level, double lo, double hi) {
   if (level <= 0) return p;
-  double hi = std::min(1.0, p + std::sqrt(level / 2.0));  // Pinsker: q* ≤ this
-  if (hi >= 1.0) {
-    if (bernoulli_kl(p, 1.0 - 1e-15) <= level) return 1.0;
-    hi = 1.0 - 1e-15;
-  }
+  hi = std::min(hi, 1.0 - 1e-15);
+  if (bernoulli_kl(p, hi) <= level) return hi >= 1.0 - 1e-15 ? 1.0 : hi;
+  lo = std::max(lo, p);
   // kl(p, ·) is convex and increasing on [p, 1): Newton from above, safeguarded by bisection
   // on the bracket [lo, hi] (near q = 1 the slope is huge and Newton alone crawls).
-  double lo = p, q = hi, previous = std::numeric_limits<double>::infinity();
+  double q = hi, previous = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 100; ++i) {
     const double g = bernoulli_kl(p, q) - level;
     if (std::abs(g) <= 1e-13 * std::max(1.0, level) || hi - lo <= 1e-13) break;
@@ -365,6 +362,13 @@ double bernoulli_kl_ucb_index(double p, double n, double bound) {
     q = next;
   }
   return q;
+}
+
+double bernoulli_kl_ucb_index(double p, double n, double bound) {
+  const double level = bound / n;  // find q ≥ p with kl(p, q) = level
+  // Pinsker (kl ≥ 2(q − p)²) caps the root at p + sqrt(level / 2).
+  return bernoulli_kl_ucb_solve(p, level, p,
+                                std::min(1.0, p + std::sqrt(std::max(level, 0.0) / 2.0)));
 }
 
 Eigen::Index sample_softmax(const Eigen::VectorXd& logits, Eigen::VectorXd& prob, core::Rng& rng) {
@@ -631,33 +635,59 @@ class KlUcb final : public IndexPolicy {
         return empirical_mean(k) + sd * std::sqrt(2.0 * bound / n);
       });
     } else {
-      // Lazy: the Pinsker bound p + sqrt(bound / 2N) caps each index, so exact Newton solves
-      // are needed only for arms whose cap beats the best exact index so far.
-      caps_.resize(static_cast<std::size_t>(K));
-      for (Eigen::Index i = 0; i < K; ++i) {
-        const double n = static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
-        caps_[static_cast<std::size_t>(i)] = {
-            std::min(1.0, empirical_mean(i) + std::sqrt(bound / (2 * n))), i};
-      }
-      std::sort(caps_.begin(), caps_.end(), [](auto& a, auto& b) { return a.first > b.first; });
+      // Lazy and incremental: an arm whose counts did not change since its last exact index q₀
+      // (at level ℓ₀) has its new index in [q₀, q₀ + (ℓ − ℓ₀)/kl'(p, q₀)] (kl(p, ·) is increasing
+      // and convex, so its tangent at q₀ overshoots the root); other arms use the Pinsker cap.
+      // Exact Newton solves are needed only where a cap beats the best exact index so far.
+      cache_.resize(static_cast<std::size_t>(K));
       double best_index = -1.0;
-      for (const auto& [cap, i] : caps_) {
-        if (cap <= best_index) break;
-        const double n = static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
-        const double index = bernoulli_kl_ucb_index(empirical_mean(i), n, bound);
-        if (index > best_index) {
-          best_index = index;
+      auto exact = [&](Eigen::Index i) {
+        Cached& c = cache_[static_cast<std::size_t>(i)];
+        c.q = bernoulli_kl_ucb_solve(c.p, c.level, c.lower, c.cap);
+        c.exact_level = c.level;
+        c.count = belief_->counts()[static_cast<std::size_t>(i)];
+        c.fresh = true;
+        if (c.q > best_index) {
+          best_index = c.q;
           best = i;
         }
+      };
+      Eigen::Index lead = 0;
+      for (Eigen::Index i = 0; i < K; ++i) {
+        Cached& c = cache_[static_cast<std::size_t>(i)];
+        const std::int64_t count = belief_->counts()[static_cast<std::size_t>(i)];
+        const double n = static_cast<double>(count);
+        c.p = empirical_mean(i);
+        c.level = bound / n;
+        c.fresh = false;
+        if (c.count == count && c.q < 1.0 && c.q > c.p) {
+          c.lower = c.q;
+          c.cap = std::min(1.0, c.q + (c.level - c.exact_level) * c.q * (1 - c.q) / (c.q - c.p));
+        } else {
+          c.lower = c.p;
+          c.cap = std::min(1.0, c.p + std::sqrt(c.level / 2.0));
+          c.count = -1;
+        }
+        if (c.lower > cache_[static_cast<std::size_t>(lead)].lower) lead = i;
       }
+      exact(lead);
+      for (Eigen::Index i = 0; i < K; ++i)
+        if (!cache_[static_cast<std::size_t>(i)].fresh &&
+            cache_[static_cast<std::size_t>(i)].cap > best_index)
+          exact(i);
     }
     info_.explored = best != empirical_best();
     return best;
   }
 
  private:
+  struct Cached {
+    double p = 0, level = 0, lower = 0, cap = 1, q = 0, exact_level = 0;
+    std::int64_t count = -1;  // the arm's count when q was computed (-1: none)
+    bool fresh = false;       // q computed at this step
+  };
   double c_;
-  std::vector<std::pair<double, Eigen::Index>> caps_;
+  std::vector<Cached> cache_;
 };
 
 class BoltzmannGumbel final : public IndexPolicy {

@@ -100,6 +100,9 @@ inline double srinivas_beta(double num_arms, double t, double delta) {
 /// The Bernoulli KL-UCB index max{q ≥ p : n·kl(p, q) ≤ bound} (Garivier & Cappé 2011), by
 /// Newton's method from the Pinsker upper bound (monotone convergence from above).
 double bernoulli_kl_ucb_index(double p, double n, double bound);
+/// The root q of kl(p, q) = level in the bracket [lo, hi] (lo ≤ q* ≤ hi), or hi's end when
+/// kl(p, hi) ≤ level; safeguarded Newton.
+double bernoulli_kl_ucb_solve(double p, double level, double lo, double hi);
 /// kl(p, q) between Bernoulli(p) and Bernoulli(q).
 double bernoulli_kl(double p, double q);
 

@@ -158,3 +158,46 @@ TEST(BanditPolicies, RegistryErrorsListWhatIsValid) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(BanditPolicies, LazyKlUcbPicksTheExactArgmaxEveryStep) {
+  // The incremental caps must never skip the true argmax of the exact KL-UCB indices.
+  const BanditSettings s = settings_with({"problem.name=bernoulli-arms",
+                                          "problem.means=[0.9, 0.85, 0.8, 0.5, 0.2, 0.05]",
+                                          "policies=[kl-ucb]", "horizon=3000"});
+  const BanditInstance inst = draw_instance(s.problem, 3, 0, 3000);
+  auto policy = make_policy(s.policies[0], make_belief(inst, s.model, 0, 3000), inst);
+  const auto& arms = static_cast<const IndependentBelief&>(policy->belief());
+  core::Rng rng = core::make_rng(1, {1});
+  int checked = 0;
+  for (std::int64_t t = 1; t <= 3000; ++t) {
+    const Eigen::Index a = policy->select(t, 3000, rng);
+    bool all_pulled = true;
+    for (auto c : arms.counts()) all_pulled = all_pulled && c > 0;
+    if (all_pulled) {
+      double best = -1;
+      Eigen::Index best_arm = -1;
+      for (Eigen::Index i = 0; i < 6; ++i) {
+        const double n = static_cast<double>(arms.counts()[static_cast<std::size_t>(i)]);
+        const double q = bernoulli_kl_ucb_index(arms.sums()[i] / n, n, std::log(double(t)));
+        if (q > best) {
+          best = q;
+          best_arm = i;
+        }
+      }
+      if (a != best_arm) {
+        const auto idx = [&](Eigen::Index i) {
+          const double n = static_cast<double>(arms.counts()[static_cast<std::size_t>(i)]);
+          return bernoulli_kl_ucb_index(arms.sums()[i] / n, n, std::log(double(t)));
+        };
+        ASSERT_NEAR(idx(a), idx(best_arm), 1e-9) << "t = " << t;  // only a numerical tie may differ
+      }
+      ++checked;
+    }
+    policy->observe(a, inst.observe(a, t));
+  }
+  EXPECT_GT(checked, 2990);
+}
+
+}  // namespace
