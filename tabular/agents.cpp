@@ -401,13 +401,10 @@ class EpsMaxInfo final : public Agent {
   Policy pi_ext_, pi_int_;
 };
 
-class Psrl final : public Agent {
+// Planning on a posterior model: greedy in the planned Q, the posterior updated on every
+// transition.
+class ModelBasedAgent : public Agent {
  public:
-  Psrl(const ParamReader& r, const AgentContext& c) : c_(c), post_(r, c), plan_(r) {}
-  void begin_episode(std::int64_t, core::Rng& rng) override {
-    plan(post_.sample_model(rng), post_.reward_sample(rng), QTable(), {0.0, 0.0}, c_.gamma,
-         post_.terminal(), plan_.tolerance, plan_.max_sweeps, q_);
-  }
   Index act(Index s, core::Rng& rng) override {
     return random_argmax(q_.row(s).data(), c_.num_actions, rng);
   }
@@ -415,19 +412,27 @@ class Psrl final : public Agent {
     post_.observe(s, a, r, next, terminal);
   }
 
- private:
+ protected:
+  ModelBasedAgent(const ParamReader& r, const AgentContext& c) : c_(c), post_(r, c), plan_(r) {}
   AgentContext c_;
   Posterior post_;
   PlanSettings plan_;
   QTable q_;
 };
 
-class Ucbvi final : public Agent {
+class Psrl final : public ModelBasedAgent {
+ public:
+  Psrl(const ParamReader& r, const AgentContext& c) : ModelBasedAgent(r, c) {}
+  void begin_episode(std::int64_t, core::Rng& rng) override {
+    plan(post_.sample_model(rng), post_.reward_sample(rng), QTable(), {0.0, 0.0}, c_.gamma,
+         post_.terminal(), plan_.tolerance, plan_.max_sweeps, q_);
+  }
+};
+
+class Ucbvi final : public ModelBasedAgent {
  public:
   Ucbvi(const ParamReader& r, const AgentContext& c)
-      : c_(c),
-        post_(r, c),
-        plan_(r),
+      : ModelBasedAgent(r, c),
         scale_(r.number("bonus_scale", 0.0, 1e12, false, "bonus_scale >= 0")),
         delta_(r.number("delta", 0.0, 1.0, true, "0 < delta <= 1")) {}
   void begin_episode(std::int64_t, core::Rng&) override {
@@ -441,19 +446,9 @@ class Ucbvi final : public Agent {
     plan(post_.mean_model(), reward, QTable(), {0.0, 0.0}, c_.gamma, post_.terminal(),
          plan_.tolerance, plan_.max_sweeps, q_);
   }
-  Index act(Index s, core::Rng& rng) override {
-    return random_argmax(q_.row(s).data(), c_.num_actions, rng);
-  }
-  void observe(Index s, Index a, double r, Index next, bool terminal) override {
-    post_.observe(s, a, r, next, terminal);
-  }
 
  private:
-  AgentContext c_;
-  Posterior post_;
-  PlanSettings plan_;
   double scale_, delta_;
-  QTable q_;
 };
 
 constexpr const char* kModel =
