@@ -80,6 +80,14 @@ const std::vector<PolicyInfo>& policy_registry() {
        true,
        true,
        {}},
+      {"ids",
+       "information-directed sampling: the distribution on two arms minimising "
+       "(expected gap)^2 / (expected gain), gaps from the UCB/LCB bounds",
+       "Russo & Van Roy 2014; Kirschner & Krause 2018",
+       true,
+       true,
+       {{"beta", "srinivas", "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
+        {"delta", "0.1", "confidence level delta in (0, 1) of the Srinivas schedule"}}},
       {"ucb1",
        "pull each arm once, then argmax mean_i + scale sqrt(2 ln t / N_i)",
        "Auer et al. 2002",
@@ -207,7 +215,7 @@ void validate_params(const PolicySpec& spec, ProblemKind kind) {
       const double rate = r.positive("polyak");
       if (rate > 1) usage_fail(r.key("polyak") + ": the Polyak rate must lie in (0, 1]");
     }
-  } else if (n == "gp-ucb") {
+  } else if (n == "gp-ucb" || n == "ids") {
     if (!r.is("beta", "srinivas")) r.positive("beta");
     const double delta = r.number("delta");
     if (!(delta > 0 && delta < 1)) {
@@ -334,6 +342,29 @@ Eigen::Index Policy::recommend() const {
   Eigen::Index best;
   belief_->mean().maxCoeff(&best);
   return best;
+}
+
+std::pair<double, double> ids_mixture(double gap_a, double gain_a, double gap_b, double gain_b) {
+  // ratio(p) = (Δ_b + p dΔ)² / (I_b + p dI); its stationary point solves 2 dΔ G = D dI.
+  auto ratio = [&](double p) {
+    const double D = gap_b + p * (gap_a - gap_b), G = gain_b + p * (gain_a - gain_b);
+    if (G <= 0) return D <= 0 ? 0.0 : std::numeric_limits<double>::infinity();
+    return D * D / G;
+  };
+  const double dD = gap_a - gap_b, dG = gain_a - gain_b;
+  double best_p = 1.0, best = ratio(1.0);
+  if (const double r0 = ratio(0.0); r0 < best) {
+    best = r0;
+    best_p = 0.0;
+  }
+  if (dD != 0 && dG != 0) {
+    const double p = (gap_b * dG - 2 * dD * gain_b) / (dD * dG);
+    if (p > 0 && p < 1 && ratio(p) < best) {
+      best = ratio(p);
+      best_p = p;
+    }
+  }
+  return {best_p, best};
 }
 
 double bernoulli_kl(double p, double q) {
@@ -551,6 +582,46 @@ class MaxVariance final : public Policy {
   }
 };
 
+// Information-directed sampling (Russo & Van Roy 2014; Kirschner & Krause 2018): gap estimates
+// Δ̂(x) = max_x' u(x') − l(x) from the confidence bounds μ ± √β σ, gains I(x); the minimiser of
+// (p Δ̂_a + (1−p) Δ̂_b)² / (p I_a + (1−p) I_b) over two-arm mixtures, with a = argmin Δ̂ (the
+// optimal support has at most two arms; fixing one at the smallest gap keeps a step O(K)).
+class InformationDirected final : public Policy {
+ public:
+  InformationDirected(std::unique_ptr<ArmBelief> b, double fixed_beta, double delta)
+      : Policy(std::move(b)), fixed_beta_(fixed_beta), delta_(delta) {}
+  Eigen::Index select(std::int64_t t, std::int64_t, core::Rng& rng) override {
+    info_ = {};
+    const Eigen::Index K = belief_->num_arms();
+    const double beta = std::isnan(fixed_beta_)
+                            ? srinivas_beta(static_cast<double>(K), static_cast<double>(t), delta_)
+                            : fixed_beta_;
+    const Eigen::ArrayXd width = std::sqrt(beta) * belief_->variance().array().sqrt();
+    const double top = (belief_->mean().array() + width).maxCoeff();
+    gap_ = (top - (belief_->mean().array() - width)).max(0.0);
+    const Eigen::VectorXd& gain = belief_->information_gain();
+    Eigen::Index a;
+    gap_.minCoeff(&a);
+    double best_ratio = std::numeric_limits<double>::infinity(), best_p = 1.0;
+    Eigen::Index best_b = a;
+    for (Eigen::Index b = 0; b < K; ++b) {
+      const auto [p, ratio] = ids_mixture(gap_[a], gain[a], gap_[b], gain[b]);
+      if (ratio < best_ratio) {
+        best_ratio = ratio;
+        best_p = p;
+        best_b = b;
+      }
+    }
+    const Eigen::Index arm = core::uniform01(rng) < best_p ? a : best_b;
+    info_.explored = arm != recommend();
+    return arm;
+  }
+
+ private:
+  double fixed_beta_, delta_;
+  Eigen::ArrayXd gap_;
+};
+
 // Index policies on independent arms use empirical means sums / counts.
 class IndexPolicy : public Policy {
  protected:
@@ -732,6 +803,10 @@ std::unique_ptr<Policy> make_policy(const PolicySpec& spec, std::unique_ptr<ArmB
   }
   if (n == "gp-ts" || n == "ts") return std::make_unique<Thompson>(std::move(belief));
   if (n == "max-variance") return std::make_unique<MaxVariance>(std::move(belief));
+  if (n == "ids") {
+    return std::make_unique<InformationDirected>(
+        std::move(belief), r.is("beta", "srinivas") ? kNaN : r.positive("beta"), r.number("delta"));
+  }
   if (n == "ucb1") {
     const double scale = r.is("scale", "auto")
                              ? (instance.noise == RewardNoise::bernoulli ? 1.0 : noise_sd)

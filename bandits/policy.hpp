@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -103,6 +104,9 @@ double bernoulli_kl_ucb_index(double p, double n, double bound);
 /// The root q of kl(p, q) = level in the bracket [lo, hi] (lo ≤ q* ≤ hi), or hi's end when
 /// kl(p, hi) ≤ level; safeguarded Newton.
 double bernoulli_kl_ucb_solve(double p, double level, double lo, double hi);
+/// IDS on two arms: the p in [0, 1] minimising (p Δ_a + (1−p) Δ_b)² / (p I_a + (1−p) I_b), and
+/// that minimum (closed form: the endpoints and the stationary point).
+std::pair<double, double> ids_mixture(double gap_a, double gain_a, double gap_b, double gain_b);
 /// kl(p, q) between Bernoulli(p) and Bernoulli(q).
 double bernoulli_kl(double p, double q);
 

@@ -201,3 +201,30 @@ TEST(BanditPolicies, LazyKlUcbPicksTheExactArgmaxEveryStep) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(BanditFormulas, IdsMixtureMinimisesTheInformationRatio) {
+  // Against a fine grid over p for a few gap/gain pairs, including the interior optimum case.
+  const double cases[][4] = {{0.0, 0.01, 1.0, 0.5},
+                             {0.2, 0.05, 0.6, 0.4},
+                             {0.5, 0.3, 0.1, 0.01},
+                             {0.3, 0.2, 0.3, 0.2},
+                             {0.05, 0.001, 0.9, 0.9}};
+  for (const auto& c : cases) {
+    const auto [p, ratio] = ids_mixture(c[0], c[1], c[2], c[3]);
+    double grid = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 100000; ++k) {
+      const double q = k / 100000.0;
+      const double D = q * c[0] + (1 - q) * c[2], G = q * c[1] + (1 - q) * c[3];
+      grid = std::min(grid, D * D / G);
+    }
+    EXPECT_NEAR(ratio, grid, 1e-7 * (1 + grid)) << c[0] << " " << c[1];
+    EXPECT_GE(p, 0.0);
+    EXPECT_LE(p, 1.0);
+  }
+  // A zero-gap arm with any information is chosen outright: the ratio is 0.
+  EXPECT_DOUBLE_EQ(ids_mixture(0.0, 0.1, 0.5, 0.5).first, 1.0);
+}
+
+}  // namespace

@@ -39,7 +39,7 @@ TheoryRun run_gp_sample(int dim) {
   run.settings = settings_with({"problem.dim=" + std::to_string(dim), "horizon=2000",
                                 "replicates=10", "seed=2025",
                                 "policies=[eps-maxinfo, eps-greedy, boltzmann-maxinfo, gp-ucb, "
-                                "max-variance]"});
+                                "max-variance, ids]"});
   run.results = run_bandit(run.settings, 0);
   for (const PolicySummary& s : summarize(run.results, run.settings.seed)) run.summary[s.label] = s;
   return run;
@@ -73,6 +73,7 @@ TEST_P(GpSampleTheory, EpsMaxInfoIsSublinear) {
 TEST_P(GpSampleTheory, BoltzmannMaxInfoAndGpUcbAreSublinear) {
   expect_sublinear(run().summary.at("boltzmann-maxinfo"));
   expect_sublinear(run().summary.at("gp-ucb"));
+  expect_sublinear(run().summary.at("ids"));
 }
 
 TEST_P(GpSampleTheory, MaxVarianceIsLinearSoTheCheckCanFail) {
