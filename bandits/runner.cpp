@@ -80,6 +80,8 @@ BanditSettings parse_bandit_settings(const core::Config& cfg) {
     for (const PolicySpec& p : s.policies) {
       if (p.name == "ucb1" || p.name == "kl-ucb" || p.name == "ts" || p.name == "boltzmann-gumbel")
         usage_fail("policy '" + p.name + "' needs independent arms; it has no continuous mode");
+      if (p.name == "ids")
+        usage_fail("policy 'ids' has no continuous mode (its two-arm mixture needs an arm set)");
       for (const char* key : {"tau", "lambda"}) {
         const YAML::Node n = p.params[key];
         if ((p.name == "boltzmann" || p.name == "boltzmann-maxinfo") && n && n.IsScalar() &&

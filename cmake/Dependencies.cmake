@@ -20,6 +20,12 @@ if(NOT EXISTS /usr/include/libqhull_r/libqhull_r.h)
                       "install the Debian package 'libqhull-dev' (or run: sudo bash scripts/setup.sh)")
 endif()
 maxinfo_require(mujoco libmujoco-dev 2.2)
+# libtorch's config sets TORCH_LIBRARIES and TORCH_INCLUDE_DIRS (used as SYSTEM includes by
+# deep/nets so its headers' warnings do not trip -Werror); it expects OpenBLAS at run time.
+maxinfo_require(Torch libtorch-dev 1.13)
+# maxinfo_require is a function, so the variables above stayed in its scope; now that Torch is
+# known to be there, find it again here to define them for deep/nets.
+find_package(Torch 1.13 REQUIRED QUIET)
 if(MAXINFO_BUILD_TESTS)
   maxinfo_require(GTest libgtest-dev)
 endif()

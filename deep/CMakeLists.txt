@@ -6,3 +6,5 @@ maxinfo_add_module(deep
 # Where the tasks' default MJCF files live (tests and the binary read them from the source tree).
 set(MAXINFO_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH "Folder of deep/assets MJCF files")
 target_compile_definitions(maxinfo_deep PRIVATE MAXINFO_ASSET_DIR="${MAXINFO_ASSET_DIR}")
+# maxinfo::deep_nets (libtorch) lives in its own library so the environments stay torch-free.
+add_subdirectory(nets)
