@@ -120,14 +120,20 @@ void GpBelief::refresh_gain() {
     gain_[i] = core::gaussian_information_gain(v[i], noise);
 }
 
-void GpBelief::refit() {
+gp::Hyperparameters refit_hyperparameters(const gp::Hyperparameters& current,
+                                          const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                          const Eigen::Ref<const Eigen::VectorXd>& y,
+                                          const ModelSettings& model, std::uint64_t seed) {
   gp::FitOptions options;
-  options.restarts = model_.refit_restarts;
-  options.seed = core::derive_seed(seed_, {static_cast<std::uint64_t>(gp_.size())});
-  options.threads = 1;  // replicates already run in parallel
-  const gp::FitResult fit =
-      gp::fit_hyperparameters(gp_.hyperparameters(), gp_.inputs(), gp_.targets(), options);
-  gp_.set_hyperparameters(fit.hyperparameters);
+  options.restarts = model.refit_restarts;
+  options.seed = core::derive_seed(seed, {static_cast<std::uint64_t>(y.size())});
+  options.threads = 1;
+  return gp::fit_hyperparameters(current, X, y, options).hyperparameters;
+}
+
+void GpBelief::refit() {
+  gp_.set_hyperparameters(
+      refit_hyperparameters(gp_.hyperparameters(), gp_.inputs(), gp_.targets(), model_, seed_));
 }
 
 void GpBelief::observe(Eigen::Index arm, double y) {
@@ -257,18 +263,11 @@ void ArmSpaceGpBelief::rebuild() {
 }
 
 void ArmSpaceGpBelief::refit() {
-  gp::FitOptions options;
-  options.restarts = model_.refit_restarts;
-  options.seed = core::derive_seed(seed_, {static_cast<std::uint64_t>(y_.size())});
-  options.threads = 1;
   const auto n = static_cast<Eigen::Index>(y_.size());
   Eigen::MatrixXd X(n, arms_.cols());
-  Eigen::VectorXd y(n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    X.row(j) = arms_.row(pulled_[static_cast<std::size_t>(j)]);
-    y[j] = y_[static_cast<std::size_t>(j)];
-  }
-  hp_ = gp::fit_hyperparameters(hp_, X, y, options).hyperparameters;
+  for (Eigen::Index j = 0; j < n; ++j) X.row(j) = arms_.row(pulled_[static_cast<std::size_t>(j)]);
+  hp_ =
+      refit_hyperparameters(hp_, X, Eigen::Map<const Eigen::VectorXd>(y_.data(), n), model_, seed_);
   rebuild();
 }
 

@@ -95,6 +95,13 @@ class GpBelief final : public ArmBelief {
   Eigen::VectorXd z_, residual_, per_arm_;
 };
 
+/// Hyperparameters refitted by marginal likelihood from `current` on (X, y), with the model's
+/// restarts, one thread (replicates already run in parallel) and a seed derived from (seed, n).
+gp::Hyperparameters refit_hyperparameters(const gp::Hyperparameters& current,
+                                          const Eigen::Ref<const Eigen::MatrixXd>& X,
+                                          const Eigen::Ref<const Eigen::VectorXd>& y,
+                                          const ModelSettings& model, std::uint64_t seed);
+
 /// The GP posterior of a fixed arm set held in ARM space: the K × K posterior covariance Σ and
 /// mean μ of f(X), updated by the rank-one (Kalman) step Σ ← Σ − s sᵀ / (σ² + s_a), s = Σ e_a,
 /// in O(K²) per observation whatever the number of observations n (the data form costs

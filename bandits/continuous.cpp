@@ -41,8 +41,7 @@ RunTrace run_continuous_policy(const BanditSettings& s, const PolicySpec& spec,
     }
   }
   const auto rep = static_cast<std::uint64_t>(replicate);
-  std::uint64_t id = 1469598103934665603ULL;  // FNV-1a of the label, as run_policy uses
-  for (unsigned char c : spec.label) id = (id ^ c) * 1099511628211ULL;
+  const std::uint64_t id = label_id(spec.label);
   core::Rng rng = core::make_rng(s.seed, {core::stream_id(core::StreamPurpose::policy), rep, id});
   const std::uint64_t refit_seed =
       core::derive_seed(s.seed, {core::stream_id(core::StreamPurpose::init), rep, id});
@@ -157,13 +156,8 @@ RunTrace run_continuous_policy(const BanditSettings& s, const PolicySpec& spec,
     const double y = inst.observe_value(f, t);
     model.add(x, y);
     if (s.model.refit_every > 0 && model.size() % s.model.refit_every == 0) {
-      gp::FitOptions options;
-      options.restarts = s.model.refit_restarts;
-      options.seed = core::derive_seed(refit_seed, {static_cast<std::uint64_t>(model.size())});
-      options.threads = 1;
-      model.set_hyperparameters(
-          gp::fit_hyperparameters(model.hyperparameters(), model.inputs(), model.targets(), options)
-              .hyperparameters);
+      model.set_hyperparameters(refit_hyperparameters(model.hyperparameters(), model.inputs(),
+                                                      model.targets(), s.model, refit_seed));
     }
     // The recommendation: the observed point of largest posterior mean, μ(X_n) = y − σ² α.
     const Eigen::VectorXd mu_data = model.targets() - model.noise_variance() * model.alpha();

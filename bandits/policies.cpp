@@ -193,7 +193,7 @@ struct ParamReader {
 };
 
 // Checks every parameter of a spec by parsing it as the factory will.
-void validate_params(const PolicySpec& spec, ProblemKind kind) {
+void validate_params(const PolicySpec& spec) {
   const ParamReader r{spec.params, "policy." + spec.name};
   const std::string& n = spec.name;
   if (n == "eps-greedy" || n == "eps-maxinfo") {
@@ -229,7 +229,6 @@ void validate_params(const PolicySpec& spec, ProblemKind kind) {
   } else if (n == "boltzmann-gumbel") {
     if (!r.is("C", "auto")) r.positive("C");
   }
-  (void)kind;
 }
 
 }  // namespace
@@ -313,7 +312,7 @@ std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind
                  "repeated policies a distinct label: {name: " +
                  spec.name + ", label: ...}");
     }
-    validate_params(spec, kind);
+    validate_params(spec);
     specs.push_back(std::move(spec));
   }
   return specs;

@@ -13,22 +13,20 @@
 namespace maxinfo::bandits {
 namespace {
 
-// A stable 64-bit id of a policy label (FNV-1a), so a policy's streams do not depend on which
-// other policies run beside it or in which order.
+void merge_into(YAML::Node target, const YAML::Node& source) {
+  for (auto kv : source) target[kv.first.Scalar()] = kv.second;
+}
+
+}  // namespace
+
 std::uint64_t label_id(const std::string& label) {
-  std::uint64_t h = 1469598103934665603ULL;
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
   for (unsigned char c : label) {
     h ^= c;
     h *= 1099511628211ULL;
   }
   return h;
 }
-
-void merge_into(YAML::Node target, const YAML::Node& source) {
-  for (auto kv : source) target[kv.first.Scalar()] = kv.second;
-}
-
-}  // namespace
 
 YAML::Node bandit_defaults() {
   YAML::Node d = YAML::Load(R"(

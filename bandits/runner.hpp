@@ -56,6 +56,10 @@ struct BanditResults {
 BanditResults run_bandit(const BanditSettings& settings, std::size_t threads,
                          const std::function<void(std::size_t, std::size_t)>& on_done = {});
 
+/// A stable 64-bit id of a policy label (FNV-1a), so a policy's streams do not depend on which
+/// other policies run beside it or in which order.
+std::uint64_t label_id(const std::string& label);
+
 /// Runs one policy on one replicate (the unit run_bandit parallelises; for tests and benchmarks).
 RunTrace run_policy(const BanditSettings& settings, const PolicySpec& spec,
                     const BanditInstance& instance, std::int64_t replicate);

@@ -37,7 +37,8 @@ void RunningNormalizerImpl::update(const torch::Tensor& batch) {
   const torch::Tensor delta = batch_mean - mean_;
   const torch::Tensor new_mean = mean_ + delta * (n_b / total);
   const torch::Tensor m2 = var_ * n_a + batch_var * n_b + delta * delta * (n_a * n_b / total);
-  // Before the first batch var_ holds the placeholder 1 with weight n_a = 0, so it drops out.
+  // Before the first batch var_ holds 1 with weight n_a = 0, so that initial value drops out of the
+  // pooled merge.
   var_.copy_(m2 / total);
   mean_.copy_(new_mean);
   count_.copy_(torch::clamp_max(total, max_count_));
