@@ -17,14 +17,14 @@ std::string CsvWriter::to_field(float v) {
   return std::string(buf.data(), end);
 }
 
-CsvWriter::CsvWriter(std::ostream& out, std::vector<std::string> header)
+CsvWriter::CsvWriter(std::ostream& out, std::vector<std::string> header, bool write_header)
     : out_(out), header_(std::move(header)) {
   if (header_.empty()) fail("CsvWriter: the header is empty");
   std::string line;
   for (std::size_t i = 0; i < header_.size(); ++i) {
     line += (i ? "," : "") + csv_quote(header_[i]);
   }
-  out_ << line << '\n';
+  if (write_header) out_ << line << '\n';
 }
 
 void CsvWriter::row(const std::vector<std::string>& fields) {

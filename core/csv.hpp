@@ -16,8 +16,9 @@ namespace maxinfo::core {
 // Writes a tidy CSV: the header at construction, then rows of exactly as many fields.
 class CsvWriter {
  public:
-  // Writes the header line to out (which must outlive the writer).
-  CsvWriter(std::ostream& out, std::vector<std::string> header);
+  // Writes the header line to out (which must outlive the writer) unless write_header is false
+  // (appending to a file that already has it).
+  CsvWriter(std::ostream& out, std::vector<std::string> header, bool write_header = true);
   // Writes one row of already formatted fields, quoting as needed; a size mismatch throws Error.
   void row(const std::vector<std::string>& fields);
   // Writes one row from values: numbers in shortest round-trip form, strings quoted if needed.

@@ -52,6 +52,13 @@ class ExploreDecision {
   std::int64_t hold_k() const { return hold_k_; }
   // The underlying schedule.
   const Schedule& schedule() const { return *schedule_; }
+  // The held block and its decision, for checkpoints (block -1: nothing drawn yet).
+  std::pair<std::int64_t, bool> state() const { return {block_, decision_}; }
+  // Restores a state() so a resumed run keeps holding the same block's decision.
+  void restore(std::pair<std::int64_t, bool> state) {
+    block_ = state.first;
+    decision_ = state.second;
+  }
 
  private:
   std::unique_ptr<Schedule> schedule_;

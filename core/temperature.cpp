@@ -104,6 +104,18 @@ void DualTemperature::update(double measured, double target) {
   log_ = held;
 }
 
+void DualTemperature::restore(const State& state) {
+  if (!std::isfinite(state.log_value) || !std::isfinite(state.m) || !std::isfinite(state.v) ||
+      state.v < 0.0 || state.steps < 0) {
+    throw Error("temperature restore: the saved state is not finite or not valid");
+  }
+  log_ = state.log_value;
+  m_ = state.m;
+  v_ = state.v;
+  steps_ = state.steps;
+  saturated_ = state.saturated;
+}
+
 double DualTemperature::value() const {
   return std::exp(log_);
 }

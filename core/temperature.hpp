@@ -49,6 +49,17 @@ class DualTemperature {
   bool saturated() const { return saturated_; }
   const DualTemperatureOptions& options() const { return options_; }
 
+  /// Everything update() changes, for checkpoints: restore(state()) resumes bit-identically.
+  struct State {
+    double log_value = 0.0, m = 0.0, v = 0.0;
+    std::int64_t steps = 0;
+    bool saturated = false;
+  };
+  /// The tuner's current state.
+  State state() const { return {log_, m_, v_, steps_, saturated_}; }
+  /// Restores a state() taken from a tuner with the same options; a non-finite value throws Error.
+  void restore(const State& state);
+
  private:
   DualTemperatureOptions options_;
   double log_;

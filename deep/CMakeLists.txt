@@ -8,3 +8,5 @@ set(MAXINFO_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH "Folder of
 target_compile_definitions(maxinfo_deep PRIVATE MAXINFO_ASSET_DIR="${MAXINFO_ASSET_DIR}")
 # maxinfo::deep_nets (libtorch) lives in its own library so the environments stay torch-free.
 add_subdirectory(nets)
+add_subdirectory(agents)
+add_subdirectory(train)

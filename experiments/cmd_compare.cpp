@@ -151,6 +151,7 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
     std::ostringstream curves;  // gnuplot blocks, one per (variant, method)
     std::vector<std::string> titles;
     std::string x_label = "t", y_label, metric = "score";
+    bool higher_is_better = false;
     nlohmann::json meta_variants = nlohmann::json::array();
     for (std::size_t i = 0; i < variants.size(); ++i) {
       const std::string dir = "variant-" + std::to_string(i + 1);
@@ -165,6 +166,7 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
       x_label = out.x_label;
       y_label = out.y_label;
       metric = out.metric_name;
+      higher_is_better = out.higher_is_better;
       for (const auto& s : out.scores) rows.push_back({variants[i].label, s.method, s, i});
       for (const auto& c : out.curves) {
         curves << "# " << variants[i].label << " | " << c.method << "\n";
@@ -181,11 +183,12 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
       meta_variants.push_back({{"folder", dir}, {"sets", variants[i].sets}});
     }
 
-    // compare.csv and the ranking (lower is better).
+    // compare.csv and the ranking (lower is better unless the experiment says otherwise).
     std::vector<std::size_t> order(rows.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return rows[a].score.mean < rows[b].score.mean;
+      return higher_is_better ? rows[a].score.mean > rows[b].score.mean
+                              : rows[a].score.mean < rows[b].score.mean;
     });
     {
       core::AtomicFile file(top.path() / "compare.csv");
@@ -226,7 +229,9 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
       wv = std::max(wv, r.variant.size());
       wm = std::max(wm, r.method.size());
     }
-    std::cout << "Ranking by " << metric << " (lower is better; 95% t intervals over replicates)\n"
+    std::cout << "Ranking by " << metric
+              << (higher_is_better ? " (higher is better" : " (lower is better")
+              << "; 95% t intervals over replicates)\n"
               << std::left << std::setw(6) << "rank" << std::setw(static_cast<int>(wv) + 2)
               << "variant" << std::setw(static_cast<int>(wm) + 2) << "method" << std::right
               << std::setw(22) << (metric + " (mean +- se)") << std::setw(24) << "95% interval"

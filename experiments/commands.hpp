@@ -32,6 +32,11 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
                          const std::vector<std::string>& command_line);
 /// The tabular exploration run as `maxinfo compare` runs it.
 Experiment tabular_experiment();
+/// `maxinfo deep train|eval`: SAC-family agents with evaluation, checkpoints and resume.
+void add_deep_command(CLI::App& app, CommandRunner& runner,
+                      const std::vector<std::string>& command_line);
+/// The deep training run as `maxinfo compare` runs it.
+Experiment deep_experiment();
 /// `maxinfo plot DIR`: redraws a run folder's plots from its CSVs.
 void add_plot_command(CLI::App& app, CommandRunner& runner);
 

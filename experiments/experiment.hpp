@@ -36,9 +36,10 @@ struct MethodScore {
 
 /// What a run returns to compare: curves for one plot and scores for the ranking (lower is better).
 struct ExperimentOutput {
-  std::string x_label;      // e.g. "t" or "episode"
-  std::string y_label;      // e.g. "cumulative regret R_t"
-  std::string metric_name;  // e.g. "R_T"
+  std::string x_label;            // e.g. "t" or "episode"
+  std::string y_label;            // e.g. "cumulative regret R_t"
+  std::string metric_name;        // e.g. "R_T"
+  bool higher_is_better = false;  // e.g. a final return (the ranking then sorts descending)
   std::vector<MethodCurve> curves;
   std::vector<MethodScore> scores;
 };

@@ -22,9 +22,11 @@ int main(int argc, char** argv) {
   experiments::add_tabular_command(app, runner, command_line);
   experiments::add_list_command(app, runner);
   experiments::add_bandit_command(app, runner, command_line);
+  experiments::add_deep_command(app, runner, command_line);
   experiments::add_plot_command(app, runner);
   const experiments::ExperimentRegistry registry = {experiments::bandit_experiment(),
-                                                    experiments::tabular_experiment()};
+                                                    experiments::tabular_experiment(),
+                                                    experiments::deep_experiment()};
   experiments::add_compare_command(app, runner, registry, command_line);
   try {
     app.parse(argc, argv);

@@ -74,6 +74,8 @@ class EnsembleImpl : public torch::nn::Module {
   RunningNormalizer& output_normalizer() { return output_norm_; }
   // The ensemble's optimiser (its state belongs in checkpoints).
   torch::optim::Adam& optimizer() { return *optimizer_; }
+  // The ensemble's optimiser, read-only.
+  const torch::optim::Adam& optimizer() const { return *optimizer_; }
   // The options it was built with.
   const EnsembleOptions& options() const { return options_; }
 

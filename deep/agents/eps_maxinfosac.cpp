@@ -1,0 +1,122 @@
+// ε-MaxInfoSAC (algorithms.md §5; the official torch code's MaxInfo ε-greedy): two SAC learners
+// on one replay buffer. The extrinsic learner is trained on the task reward and is the one
+// evaluated; the intrinsic learner is trained on the ensemble's information gain at the stored
+// transition, IG(s, a), alone. Before each block of k environment steps the explore decision is
+// drawn with probability ε(t) (default linear 1.0 → 0.1 at 75% of training) and held for the
+// block; the chosen learner acts. Each update trains both learners and the ensemble on one batch.
+
+#include <torch/torch.h>
+
+#include "core/schedule.hpp"
+#include "deep/agents/archive.hpp"
+#include "deep/agents/information_bonus.hpp"
+#include "deep/agents/registry.hpp"
+#include "deep/agents/settings.hpp"
+
+namespace maxinfo::deep {
+namespace {
+
+class EpsMaxInfoSac : public Agent {
+ public:
+  EpsMaxInfoSac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
+                c10::Device device, std::uint64_t seed)
+      : extrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, seed),
+        intrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, core::splitmix64(seed + 2)),
+        decision_(core::make_schedule(agent["epsilon"]),
+                  read_integer(agent, "hold_steps", "agent.hold_steps", 1)),
+        rng_(core::make_rng(seed, {core::stream_id(core::StreamPurpose::policy)})) {
+    torch::manual_seed(core::splitmix64(seed + 1));
+    ensemble_ = Ensemble(parse_ensemble_options(agent, obs_dim, act_dim), device);
+  }
+
+  std::string name() const override { return "eps-maxinfosac"; }
+
+  Eigen::VectorXd act(const Eigen::VectorXd& obs, std::int64_t step,
+                      std::int64_t horizon) override {
+    const bool explore = decision_.explore(step, horizon, rng_);
+    epsilon_ = decision_.epsilon(step, horizon);
+    ++acted_;
+    if (explore) ++explored_;
+    SacLearner& who = explore ? intrinsic_ : extrinsic_;
+    return to_vector(who.sample_action(to_batch_tensor(obs, who.device())));
+  }
+
+  Eigen::VectorXd evaluate(const Eigen::VectorXd& obs) override {
+    return to_vector(extrinsic_.deterministic_action(to_batch_tensor(obs, extrinsic_.device())));
+  }
+
+  std::vector<double> update(const TransitionBatch& batch, bool want_metrics) override {
+    TransitionBatch intrinsic_batch = batch;
+    {
+      torch::NoGradGuard no_grad;
+      intrinsic_batch.reward = ensemble_->information_gain(batch.obs, batch.action);
+    }
+    const SacStepStats e = extrinsic_.update(batch, nullptr);
+    const SacStepStats i = intrinsic_.update(intrinsic_batch, nullptr);
+    const torch::Tensor ensemble_loss =
+        ensemble_->train_step(batch.obs, batch.action, batch.next_obs, batch.reward);
+    if (!want_metrics) return {};
+    const double explored = acted_ > 0 ? static_cast<double>(explored_) / acted_ : 0.0;
+    acted_ = explored_ = 0;  // the fraction covers the steps since the last logged update
+    return {scalar(e.critic_loss),
+            scalar(e.actor_loss),
+            e.alpha,
+            scalar(e.entropy),
+            scalar(e.q_mean),
+            scalar(i.critic_loss),
+            i.alpha,
+            scalar(intrinsic_batch.reward.mean()),
+            scalar(ensemble_loss),
+            epsilon_,
+            explored};
+  }
+
+  std::vector<std::string> metric_names() const override {
+    return {"critic_loss",           "actor_loss",      "alpha",     "entropy",      "q_mean",
+            "intrinsic_critic_loss", "intrinsic_alpha", "info_gain", "ensemble_mse", "epsilon",
+            "explore_fraction"};
+  }
+
+  void save(torch::serialize::OutputArchive& archive) const override {
+    extrinsic_.save(archive, "extrinsic");
+    intrinsic_.save(archive, "intrinsic");
+    write_trainable(archive, "ensemble", *ensemble_, ensemble_->optimizer());
+    const auto [block, held] = decision_.state();
+    write_int(archive, "explore/block", block);
+    write_int(archive, "explore/decision", held ? 1 : 0);
+    write_int(archive, "explore/acted", acted_);
+    write_int(archive, "explore/explored", explored_);
+    write_double(archive, "explore/epsilon", epsilon_);
+    write_rng(archive, "explore/rng", rng_);
+  }
+
+  void load(torch::serialize::InputArchive& archive) override {
+    extrinsic_.load(archive, "extrinsic");
+    intrinsic_.load(archive, "intrinsic");
+    read_trainable(archive, "ensemble", *ensemble_, ensemble_->optimizer());
+    decision_.restore(
+        {read_int(archive, "explore/block"), read_int(archive, "explore/decision") != 0});
+    acted_ = read_int(archive, "explore/acted");
+    explored_ = read_int(archive, "explore/explored");
+    epsilon_ = read_double(archive, "explore/epsilon");
+    read_rng(archive, "explore/rng", rng_);
+  }
+
+ private:
+  SacLearner extrinsic_, intrinsic_;
+  Ensemble ensemble_{nullptr};
+  core::ExploreDecision decision_;
+  core::Rng rng_;
+  double epsilon_ = 1.0;
+  std::int64_t acted_ = 0, explored_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Agent> make_eps_maxinfosac(const YAML::Node& agent, std::int64_t obs_dim,
+                                           std::int64_t act_dim, c10::Device device,
+                                           std::uint64_t seed) {
+  return std::make_unique<EpsMaxInfoSac>(agent, obs_dim, act_dim, device, seed);
+}
+
+}  // namespace maxinfo::deep

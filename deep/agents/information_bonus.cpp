@@ -1,0 +1,109 @@
+#include "deep/agents/information_bonus.hpp"
+
+#include <torch/torch.h>
+
+#include "deep/agents/archive.hpp"
+#include "deep/agents/settings.hpp"
+
+namespace maxinfo::deep {
+
+EnsembleOptions parse_ensemble_options(const YAML::Node& agent, std::int64_t obs_dim,
+                                       std::int64_t act_dim) {
+  const YAML::Node e = agent["ensemble"];
+  EnsembleOptions o;
+  o.obs_dim = obs_dim;
+  o.act_dim = act_dim;
+  o.members = read_integer(e, "members", "agent.ensemble.members", 2);
+  o.hidden = read_widths(e, "agent.ensemble.hidden");
+  o.learning_rate = read_positive(e, "learning_rate", "agent.ensemble.learning_rate");
+  o.noise_std = read_positive(e, "noise_std", "agent.ensemble.noise_std");
+  return o;
+}
+
+InformationBonus::InformationBonus(EnsembleOptions ensemble, c10::Device device, std::uint64_t seed,
+                                   std::optional<core::DualTemperatureOptions> tuning,
+                                   double weight, const TanhGaussianActor& actor, double tau,
+                                   c10::optional<at::Generator> generator)
+    : tuning_(tuning.has_value()), weight_(weight), tau_(tau), generator_(std::move(generator)) {
+  torch::manual_seed(seed);
+  ensemble_ = Ensemble(std::move(ensemble), device);
+  ig_stats_ = RunningNormalizer(1, 1e-3, 1e6, device);
+  if (tuning_) {
+    beta_.emplace(*tuning);
+    target_actor_ = make_target(actor);
+  }
+}
+
+torch::Tensor InformationBonus::target_bonus(const torch::Tensor& next_obs,
+                                             const torch::Tensor& next_action) {
+  torch::NoGradGuard no_grad;
+  const torch::Tensor ig = ensemble_->information_gain(next_obs, next_action);
+  return beta() * ig_stats_->normalize(ig.unsqueeze(-1)).squeeze(-1);
+}
+
+torch::Tensor InformationBonus::actor_bonus(const torch::Tensor& obs, const torch::Tensor& action) {
+  const std::int64_t b = obs.size(0);
+  torch::Tensor ig;
+  if (tuning_) {
+    torch::Tensor target_action;
+    {
+      torch::NoGradGuard no_grad;
+      target_action = target_actor_->sample(obs, generator_).action;
+    }
+    // One 2B pass for π and π̄ (the official code's concatenated batch).
+    const torch::Tensor both =
+        ensemble_->information_gain(torch::cat({obs, obs}), torch::cat({action, target_action}));
+    ig = both.slice(0, 0, b);
+    const torch::Tensor target_ig = both.slice(0, b).detach();
+    ig_stats_->update(both.detach().unsqueeze(-1));
+    last_target_ig_ = target_ig.mean();
+    last_std_target_ig_ = ig_stats_->normalize(last_target_ig_.reshape({1, 1})).reshape({});
+  } else {
+    ig = ensemble_->information_gain(obs, action);
+    ig_stats_->update(ig.detach().unsqueeze(-1));
+  }
+  last_ig_ = ig.detach().mean();
+  last_std_ig_ = ig_stats_->normalize(last_ig_.reshape({1, 1})).reshape({});
+  return beta() * ig_stats_->normalize(ig.unsqueeze(-1)).squeeze(-1);
+}
+
+void InformationBonus::after_actor_step(const TanhGaussianActor& actor) {
+  if (!tuning_) return;
+  // log β · (IĜ_π − IĜ_π̄): β grows while the current policy finds less information than the
+  // lagging target policy, i.e. while exploration is being given up too fast.
+  beta_->update(last_std_ig_.item<double>(), last_std_target_ig_.item<double>());
+  polyak_update(*target_actor_, *actor, tau_);
+}
+
+torch::Tensor InformationBonus::train_ensemble(const TransitionBatch& batch) {
+  return ensemble_->train_step(batch.obs, batch.action, batch.next_obs, batch.reward);
+}
+
+void InformationBonus::save(torch::serialize::OutputArchive& archive,
+                            const std::string& prefix) const {
+  write_trainable(archive, prefix + "/ensemble", *ensemble_, ensemble_->optimizer());
+  torch::serialize::OutputArchive stats;
+  ig_stats_->save(stats);
+  archive.write(prefix + "/ig_stats", stats);
+  if (tuning_) {
+    write_temperature(archive, prefix + "/beta", *beta_);
+    torch::serialize::OutputArchive t;
+    target_actor_->save(t);
+    archive.write(prefix + "/target_actor", t);
+  }
+}
+
+void InformationBonus::load(torch::serialize::InputArchive& archive, const std::string& prefix) {
+  read_trainable(archive, prefix + "/ensemble", *ensemble_, ensemble_->optimizer());
+  torch::serialize::InputArchive stats;
+  archive.read(prefix + "/ig_stats", stats);
+  ig_stats_->load(stats);
+  if (tuning_) {
+    read_temperature(archive, prefix + "/beta", *beta_);
+    torch::serialize::InputArchive t;
+    archive.read(prefix + "/target_actor", t);
+    target_actor_->load(t);
+  }
+}
+
+}  // namespace maxinfo::deep

@@ -1,0 +1,90 @@
+// MaxInfoSAC (Sukhija et al. 2025, algorithms.md §5): SAC whose soft value carries β times the
+// dynamics ensemble's standardised information gain, in the critic target at (s', a' ~ π) and in
+// the actor loss at (s, a ~ π) with the gradient flowing through the ensemble into a. β is tuned
+// against a Polyak target actor; α exactly as in SAC. Per update, in the official JAX order:
+// critic, target critic, actor (with the 2B information-gain pass), α, β and the target actor,
+// then one ensemble step on the same batch.
+
+#include <torch/torch.h>
+
+#include "deep/agents/information_bonus.hpp"
+#include "deep/agents/registry.hpp"
+#include "deep/agents/settings.hpp"
+
+namespace maxinfo::deep {
+namespace {
+
+class MaxInfoSac : public Agent {
+ public:
+  MaxInfoSac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
+             c10::Device device, std::uint64_t seed)
+      : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed),
+        bonus_(parse_ensemble_options(agent, obs_dim, act_dim), device, core::splitmix64(seed + 1),
+               beta_tuning(agent), read_positive(agent["beta"], "initial", "agent.beta.initial"),
+               learner_.actor(), learner_.settings().tau, learner_.generator()) {}
+
+  std::string name() const override { return "maxinfosac"; }
+
+  Eigen::VectorXd act(const Eigen::VectorXd& obs, std::int64_t, std::int64_t) override {
+    return to_vector(learner_.sample_action(to_batch_tensor(obs, learner_.device())));
+  }
+
+  Eigen::VectorXd evaluate(const Eigen::VectorXd& obs) override {
+    return to_vector(learner_.deterministic_action(to_batch_tensor(obs, learner_.device())));
+  }
+
+  std::vector<double> update(const TransitionBatch& batch, bool want_metrics) override {
+    const double beta = bonus_.beta();
+    const SacStepStats s = learner_.update(batch, &bonus_);
+    bonus_.after_actor_step(learner_.actor());
+    const torch::Tensor ensemble_loss = bonus_.train_ensemble(batch);
+    if (!want_metrics) return {};
+    return {scalar(s.critic_loss),
+            scalar(s.actor_loss),
+            s.alpha,
+            beta,
+            scalar(s.entropy),
+            scalar(s.q_mean),
+            scalar(bonus_.last_info_gain()),
+            scalar(bonus_.last_target_info_gain()),
+            scalar(ensemble_loss)};
+  }
+
+  std::vector<std::string> metric_names() const override {
+    return {"critic_loss", "actor_loss",       "alpha",       "beta", "entropy", "q_mean",
+            "info_gain",   "target_info_gain", "ensemble_mse"};
+  }
+
+  void save(torch::serialize::OutputArchive& archive) const override {
+    learner_.save(archive, "sac");
+    bonus_.save(archive, "bonus");
+  }
+
+  void load(torch::serialize::InputArchive& archive) override {
+    learner_.load(archive, "sac");
+    bonus_.load(archive, "bonus");
+  }
+
+ private:
+  static std::optional<core::DualTemperatureOptions> beta_tuning(const YAML::Node& agent) {
+    const YAML::Node b = agent["beta"];
+    if (!read_bool(b, "tune", "agent.beta.tune")) return std::nullopt;
+    core::DualTemperatureOptions o;
+    o.initial = read_positive(b, "initial", "agent.beta.initial");
+    o.learning_rate = read_positive(b, "learning_rate", "agent.beta.learning_rate");
+    return o;
+  }
+
+  SacLearner learner_;
+  InformationBonus bonus_;
+};
+
+}  // namespace
+
+std::unique_ptr<Agent> make_maxinfosac(const YAML::Node& agent, std::int64_t obs_dim,
+                                       std::int64_t act_dim, c10::Device device,
+                                       std::uint64_t seed) {
+  return std::make_unique<MaxInfoSac>(agent, obs_dim, act_dim, device, seed);
+}
+
+}  // namespace maxinfo::deep

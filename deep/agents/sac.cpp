@@ -1,0 +1,188 @@
+#include "deep/agents/sac.hpp"
+
+#include <torch/torch.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "deep/agents/archive.hpp"
+#include "deep/agents/settings.hpp"
+
+namespace maxinfo::deep {
+
+SacSettings parse_sac_settings(const YAML::Node& agent) {
+  SacSettings s;
+  s.hidden = read_widths(agent, "agent.hidden");
+  s.learning_rate = read_positive(agent, "learning_rate", "agent.learning_rate");
+  s.gamma = read_number(
+      agent, "gamma", "agent.gamma", [](double g) { return g >= 0 && g < 1; }, "0 <= gamma < 1");
+  s.tau = read_number(
+      agent, "tau", "agent.tau", [](double t) { return t > 0 && t <= 1; }, "0 < tau <= 1");
+  s.initial_alpha = read_positive(agent["alpha"], "initial", "agent.alpha.initial");
+  s.tune_alpha = read_bool(agent["alpha"], "tune", "agent.alpha.tune");
+  const YAML::Node h = agent["target_entropy"];
+  if (h && h.IsScalar() && h.as<std::string>() == "auto") {
+    s.target_entropy_auto = true;
+  } else {
+    s.target_entropy_auto = false;
+    s.target_entropy = read_number(
+        agent, "target_entropy", "agent.target_entropy", [](double) { return true; },
+        "'auto' or a finite number");
+  }
+  return s;
+}
+
+SacLearner::SacLearner(std::int64_t obs_dim, std::int64_t act_dim, SacSettings settings,
+                       c10::Device device, std::uint64_t seed)
+    : settings_(std::move(settings)),
+      device_(device),
+      target_entropy_(settings_.target_entropy_auto ? -static_cast<double>(act_dim)
+                                                    : settings_.target_entropy),
+      alpha_([&] {
+        core::DualTemperatureOptions o;
+        o.initial = settings_.initial_alpha;
+        o.learning_rate = settings_.learning_rate;
+        return o;
+      }()) {
+  // Initial weights come from torch's global generator: seed it so the networks depend only on
+  // the run's seed (the sampling generator below is separate, so later draws do not race it).
+  torch::manual_seed(seed);
+  actor_ = TanhGaussianActor(ActorOptions{obs_dim, act_dim, settings_.hidden}, device);
+  critic_ = TwinCritic(CriticOptions{obs_dim, act_dim, settings_.hidden}, device);
+  target_critic_ = make_target(critic_);
+  actor_opt_ = std::make_unique<torch::optim::Adam>(
+      actor_->parameters(), torch::optim::AdamOptions(settings_.learning_rate));
+  critic_opt_ = std::make_unique<torch::optim::Adam>(
+      critic_->parameters(), torch::optim::AdamOptions(settings_.learning_rate));
+  if (device.is_cpu()) {
+    generator_ = at::make_generator<at::CPUGeneratorImpl>(core::splitmix64(seed ^ 0x5ac));
+  }
+}
+
+double SacLearner::alpha() const {
+  return settings_.tune_alpha ? alpha_.value() : settings_.initial_alpha;
+}
+
+SacStepStats SacLearner::update(const TransitionBatch& batch, ExplorationBonus* bonus) {
+  SacStepStats stats;
+  const double alpha_now = alpha();
+  stats.alpha = alpha_now;
+
+  // Critic: the soft target under the current policy, no gradient anywhere in it.
+  torch::Tensor target;
+  {
+    torch::NoGradGuard no_grad;
+    ActorSample next = actor_->sample(batch.next_obs, generator_);
+    torch::Tensor soft =
+        target_critic_->min_q(batch.next_obs, next.action) - alpha_now * next.log_prob;
+    if (bonus != nullptr) soft = soft + bonus->target_bonus(batch.next_obs, next.action);
+    target = batch.reward + settings_.gamma * (1.0 - batch.terminated) * soft;
+  }
+  auto [q1, q2] = critic_->forward(batch.obs, batch.action);
+  const torch::Tensor critic_loss = (q1 - target).square().mean() + (q2 - target).square().mean();
+  critic_opt_->zero_grad();
+  critic_loss.backward();
+  critic_opt_->step();
+  polyak_update(*target_critic_, *critic_, settings_.tau);
+
+  // Actor: gradients only for the actor's weights (the critic and any bonus network are read,
+  // not trained, so their weight gradients would be wasted work).
+  ActorSample pi = actor_->sample(batch.obs, generator_);
+  torch::Tensor value = critic_->min_q(batch.obs, pi.action);
+  if (bonus != nullptr) value = value + bonus->actor_bonus(batch.obs, pi.action);
+  const torch::Tensor actor_loss = (alpha_now * pi.log_prob - value).mean();
+  std::vector<torch::Tensor> params = actor_->parameters();
+  std::vector<torch::Tensor> grads = torch::autograd::grad({actor_loss}, params);
+  for (std::size_t i = 0; i < params.size(); ++i) params[i].mutable_grad() = grads[i];
+  actor_opt_->step();
+
+  // α: descend log α · (H − H̄), H estimated by −mean log π on this batch.
+  const torch::Tensor entropy = -pi.log_prob.detach().mean();
+  if (settings_.tune_alpha) alpha_.update(entropy.item<double>(), target_entropy_);
+
+  stats.critic_loss = critic_loss.detach();
+  stats.actor_loss = actor_loss.detach();
+  stats.q_mean = q1.detach().mean();
+  stats.entropy = entropy;
+  return stats;
+}
+
+torch::Tensor SacLearner::sample_action(const torch::Tensor& obs) {
+  torch::NoGradGuard no_grad;
+  return actor_->sample(obs, generator_).action;
+}
+
+torch::Tensor SacLearner::deterministic_action(const torch::Tensor& obs) {
+  torch::NoGradGuard no_grad;
+  return actor_->deterministic_action(obs);
+}
+
+void SacLearner::save(torch::serialize::OutputArchive& archive, const std::string& prefix) const {
+  write_trainable(archive, prefix + "/actor", *actor_, *actor_opt_);
+  write_trainable(archive, prefix + "/critic", *critic_, *critic_opt_);
+  torch::serialize::OutputArchive t;
+  target_critic_->save(t);
+  archive.write(prefix + "/target_critic", t);
+  write_temperature(archive, prefix + "/alpha", alpha_);
+  if (generator_) write_generator(archive, prefix + "/generator", *generator_);
+}
+
+void SacLearner::load(torch::serialize::InputArchive& archive, const std::string& prefix) {
+  read_trainable(archive, prefix + "/actor", *actor_, *actor_opt_);
+  read_trainable(archive, prefix + "/critic", *critic_, *critic_opt_);
+  torch::serialize::InputArchive t;
+  archive.read(prefix + "/target_critic", t);
+  target_critic_->load(t);
+  read_temperature(archive, prefix + "/alpha", alpha_);
+  if (generator_) read_generator(archive, prefix + "/generator", *generator_);
+}
+
+torch::Tensor to_batch_tensor(const Eigen::VectorXd& v, c10::Device device) {
+  torch::Tensor t = torch::empty({1, static_cast<std::int64_t>(v.size())}, torch::kFloat32);
+  float* p = t.data_ptr<float>();
+  for (Eigen::Index i = 0; i < v.size(); ++i) p[i] = static_cast<float>(v[i]);
+  return device.is_cpu() ? t : t.to(device);
+}
+
+Eigen::VectorXd to_vector(const torch::Tensor& t) {
+  const torch::Tensor c = t.detach().to(torch::kCPU, torch::kFloat64).contiguous().reshape({-1});
+  return Eigen::Map<const Eigen::VectorXd>(c.data_ptr<double>(), c.numel());
+}
+
+double scalar(const torch::Tensor& t) {
+  return t.item<double>();
+}
+
+Sac::Sac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
+         std::uint64_t seed)
+    : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed) {}
+
+Eigen::VectorXd Sac::act(const Eigen::VectorXd& obs, std::int64_t, std::int64_t) {
+  return to_vector(learner_.sample_action(to_batch_tensor(obs, learner_.device())));
+}
+
+Eigen::VectorXd Sac::evaluate(const Eigen::VectorXd& obs) {
+  return to_vector(learner_.deterministic_action(to_batch_tensor(obs, learner_.device())));
+}
+
+std::vector<double> Sac::update(const TransitionBatch& batch, bool want_metrics) {
+  const SacStepStats s = learner_.update(batch, nullptr);
+  if (!want_metrics) return {};
+  return {scalar(s.critic_loss), scalar(s.actor_loss), s.alpha, scalar(s.entropy),
+          scalar(s.q_mean)};
+}
+
+std::vector<std::string> Sac::metric_names() const {
+  return {"critic_loss", "actor_loss", "alpha", "entropy", "q_mean"};
+}
+
+void Sac::save(torch::serialize::OutputArchive& archive) const {
+  learner_.save(archive, "sac");
+}
+
+void Sac::load(torch::serialize::InputArchive& archive) {
+  learner_.load(archive, "sac");
+}
+
+}  // namespace maxinfo::deep

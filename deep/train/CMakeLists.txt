@@ -1,0 +1,5 @@
+# maxinfo::deep_train: the environment loop of `maxinfo deep train` (evaluation, logs,
+# checkpoints, resume).
+maxinfo_add_module(deep_train
+  SOURCES trainer.cpp
+  PUBLIC maxinfo::deep_agents maxinfo::deep)

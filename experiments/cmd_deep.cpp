@@ -1,0 +1,317 @@
+// `maxinfo deep train|eval`: SAC-family agents on MuJoCo and classic-control tasks, with
+// evaluation, logs, checkpoints, resume and plots (docs/deep.md).
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/statistics.hpp"
+#include "deep/agents/registry.hpp"
+#include "deep/envs/registry.hpp"
+#include "deep/nets/device.hpp"
+#include "deep/train/trainer.hpp"
+#include "experiments/commands.hpp"
+#include "experiments/common.hpp"
+#include "experiments/deep_report.hpp"
+
+namespace maxinfo::experiments {
+namespace fs = std::filesystem;
+namespace {
+
+// The deep config: the trainer's keys plus how many seeds a command trains.
+YAML::Node deep_config_defaults() {
+  YAML::Node n = deep::deep_defaults();
+  n["replicates"] = 1;  // seeds seed .. seed+replicates-1; each in OUT/seed-S when > 1
+  return n;
+}
+
+std::int64_t replicates_of(const core::Config& cfg) {
+  const auto r = cfg.get<std::int64_t>("replicates");
+  if (r < 1) usage_fail("replicates = " + std::to_string(r) + ": expected an integer >= 1");
+  return r;
+}
+
+// libtorch's intra-op threads for this process (0 = the default of 1: measured fastest on two
+// cores with OpenBLAS, docs/performance.md).
+void set_torch_threads(std::size_t threads) {
+  torch::set_num_threads(threads == 0 ? 1 : static_cast<int>(threads));
+}
+
+// The folder of replicate r of a run in top (top itself when there is one replicate).
+fs::path seed_folder(const fs::path& top, std::int64_t replicates, std::uint64_t seed) {
+  return replicates == 1 ? top : top / ("seed-" + std::to_string(seed));
+}
+
+// Trains one seed into dir (fresh, or resumed from its checkpoint), then writes its meta.json
+// and plots.
+deep::TrainSummary train_seed(const core::Config& cfg, const fs::path& dir, bool resume,
+                              const RunContext& ctx, const std::vector<std::string>& command_line) {
+  core::RunFolder folder = core::RunFolder::open_existing(dir);
+  folder.set_command_line(command_line);
+  if (!resume) folder.write_text("config.yaml", cfg.to_yaml_string());
+  deep::TrainHooks hooks;
+  hooks.quiet = ctx.quiet;
+  const deep::TrainSummary s = deep::train(cfg, dir, resume, hooks);
+  folder.write_meta({{"command", "deep train"},
+                     {"complete", true},
+                     {"steps", s.steps_done},
+                     {"steps_per_second_last_session", s.steps_per_second},
+                     {"torch_threads", torch::get_num_threads()},
+                     {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}}});
+  render_deep_plots(folder, {read_deep_run(dir)});
+  return s;
+}
+
+bool seed_complete(const fs::path& dir) {
+  std::ifstream in(dir / "meta.json");
+  if (!in) return false;
+  try {
+    return nlohmann::json::parse(in).value("complete", false);
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
+// Trains every replicate of cfg under top; resume continues unfinished seeds and skips done ones.
+ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top, bool resume,
+                           const RunContext& ctx, const std::vector<std::string>& command_line) {
+  const std::int64_t replicates = replicates_of(base);
+  const auto seed0 = base.get<std::uint64_t>("seed");
+  std::vector<DeepRun> runs;
+  for (std::int64_t r = 0; r < replicates; ++r) {
+    const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(r);
+    core::Config cfg = base;
+    cfg.set("seed=" + std::to_string(seed));
+    cfg.set("replicates=1");
+    const fs::path dir = seed_folder(top.path(), replicates, seed);
+    if (replicates > 1) fs::create_directories(dir);
+    if (resume && seed_complete(dir)) {
+      if (!ctx.quiet) std::cerr << "seed " << seed << ": complete, skipped\n";
+    } else {
+      const bool has_checkpoint = fs::exists(dir / "checkpoint.pt");
+      if (resume && !has_checkpoint && !ctx.quiet)
+        std::cerr << "seed " << seed << ": no checkpoint yet, starting it from step 0\n";
+      if (!ctx.quiet && replicates > 1)
+        std::cerr << "[seed " << seed << ", " << r + 1 << "/" << replicates << "]\n";
+      train_seed(cfg, dir, resume && has_checkpoint, ctx, command_line);
+    }
+    runs.push_back(read_deep_run(dir));
+  }
+  if (replicates > 1) {
+    top.write_text("config.yaml", base.to_yaml_string());
+    render_deep_plots(top, runs);
+    top.write_meta({{"command", "deep train"}, {"complete", true}, {"replicates", replicates}});
+  }
+  ExperimentOutput out;
+  out.x_label = "agent steps";
+  out.y_label = "evaluation return";
+  out.metric_name = "final evaluation return";
+  out.higher_is_better = true;
+  out.curves = learning_curves(runs);
+  std::vector<double> finals;
+  for (const DeepRun& r : runs) {
+    const core::CsvTable t = core::read_csv(r.dir / "eval.csv");
+    const std::size_t cs = t.column("step"), cr = t.column("return");
+    double last_step = -1;
+    std::vector<double> last;
+    for (std::size_t i = 0; i < t.rows.size(); ++i) {
+      const double step = core::parse_double_field(t, i, cs, t.source);
+      if (step > last_step) {
+        last_step = step;
+        last.clear();
+      }
+      last.push_back(core::parse_double_field(t, i, cr, t.source));
+    }
+    finals.push_back(core::mean(last));
+  }
+  const auto agent = base.get<std::string>("agent.name");
+  if (finals.size() > 1) {
+    const core::MeanInterval mi = core::mean_interval(finals);
+    out.scores.push_back({agent, mi.mean, mi.se, mi.lower, mi.upper, mi.n});
+  } else {
+    out.scores.push_back({agent, finals[0], 0.0, finals[0], finals[0], 1});
+  }
+  return out;
+}
+
+// Fails before any folder exists when the config cannot run (bad env, agent or key values).
+void validate(const core::Config& cfg) {
+  if (const auto e = cfg.get<std::string>("experiment"); e != "deep") {
+    usage_fail("config key 'experiment' = '" + e + "': this config is for `maxinfo " + e +
+               "`, not `maxinfo deep train`");
+  }
+  replicates_of(cfg);
+  auto env =
+      deep::make_environment(cfg.get<std::string>("env.name"), cfg.get<std::string>("env.model"));
+  deep::choose_device(cfg.get<std::string>("device"));
+  deep::make_agent(cfg.node("agent"), env->observation_spec().size(), env->action_spec().size(),
+                   c10::Device(c10::kCPU), 0);
+}
+
+void print_final(const ExperimentOutput& out, const fs::path& dir) {
+  const MethodScore& s = out.scores.front();
+  std::cout << s.method << ": final evaluation return " << std::fixed << std::setprecision(1)
+            << s.mean;
+  if (s.replicates > 1) std::cout << " +- " << s.se << " (" << s.replicates << " seeds)";
+  std::cout << "\nresults: " << dir.string()
+            << " (eval.csv, train.csv, episodes.csv, learning_curve.png, temperatures.png"
+            << (fs::exists(dir / "coverage.png") ? ", coverage.png" : "") << ", checkpoint.pt)\n";
+}
+
+int train_command(const CommonOptions& opts, const YAML::Node& flags, const std::string& resume) {
+  set_torch_threads(opts.threads);
+  if (!resume.empty()) {
+    if (!opts.config_file.empty() || !opts.sets.empty() || flags.size() > 0 || opts.seed_given ||
+        !opts.out.empty() || opts.force) {
+      usage_fail("--resume " + resume +
+                 ": the run continues with its saved config.yaml; drop --config, --set, --out, "
+                 "--seed, --force and the --env/--agent/--steps/--device flags");
+    }
+    if (!fs::exists(fs::path(resume) / "config.yaml"))
+      usage_fail("--resume " + resume + ": no config.yaml in it (not a deep run folder)");
+    core::Config cfg(deep_config_defaults());
+    cfg.merge_file((fs::path(resume) / "config.yaml").string());
+    const core::RunFolder top = core::RunFolder::open_existing(resume);
+    const ExperimentOutput out =
+        train_all(cfg, top, true, {opts.threads, opts.quiet, ""}, opts.command_line);
+    print_final(out, top.path());
+    return 0;
+  }
+  const core::Config cfg = load_config(deep_config_defaults(), opts, flags);
+  validate(cfg);
+  core::RunFolder top = create_run_folder(
+      opts, "deep-" + cfg.get<std::string>("agent.name") + "-" + cfg.get<std::string>("env.name"));
+  // A fresh run removes its folder when it fails before its first checkpoint; after one, the
+  // folder stays so that --resume can continue it.
+  try {
+    const ExperimentOutput out =
+        train_all(cfg, top, false, {opts.threads, opts.quiet, ""}, opts.command_line);
+    print_final(out, top.path());
+  } catch (...) {
+    bool any_checkpoint = false;
+    for (const auto& e : fs::recursive_directory_iterator(top.path()))
+      if (e.path().filename() == "checkpoint.pt") any_checkpoint = true;
+    if (!any_checkpoint) {
+      fs::remove_all(top.path());
+    } else {
+      std::cerr << "the run stopped; its last checkpoint is kept: continue with maxinfo deep train "
+                   "--resume "
+                << top.path().string() << "\n";
+    }
+    throw;
+  }
+  return 0;
+}
+
+int eval_command(const std::string& run, std::int64_t episodes, std::uint64_t seed,
+                 std::size_t threads) {
+  set_torch_threads(threads);
+  if (episodes < 1) usage_fail("--episodes = " + std::to_string(episodes) + ": expected >= 1");
+  if (!is_deep_run(run)) usage_fail("--run " + run + ": not a deep run folder");
+  const deep::EvalResult r = deep::evaluate_checkpoint(run, episodes, seed);
+  const DeepRun info = read_deep_run(run);
+  std::cout << info.agent << " on " << info.env << ", checkpoint at step " << r.step << ", "
+            << episodes << " deterministic episodes (seed " << seed << "):\n";
+  for (std::size_t i = 0; i < r.returns.size(); ++i)
+    std::cout << "  episode " << i << ": " << std::fixed << std::setprecision(2) << r.returns[i]
+              << "\n";
+  std::cout << "mean return " << core::mean(r.returns);
+  if (r.returns.size() > 1) std::cout << " +- " << core::standard_error(r.returns) << " (s.e.)";
+  std::cout << "\n";
+  return 0;
+}
+
+std::string env_list() {
+  std::string s;
+  for (const std::string& n : deep::environment_names()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+std::string agent_list() {
+  std::string s;
+  for (const deep::AgentInfo& a : deep::agent_infos())
+    s += "  " + a.name + ": " + a.description + "\n";
+  return s;
+}
+
+}  // namespace
+
+Experiment deep_experiment() {
+  return {"deep", "deep RL training (maxinfo deep train): evaluation return per agent",
+          deep_config_defaults,
+          [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
+            set_torch_threads(ctx.threads);
+            validate(cfg);
+            folder.write_text("config.yaml", cfg.to_yaml_string());
+            return train_all(cfg, folder, false, ctx, {});
+          }};
+}
+
+void add_deep_command(CLI::App& app, CommandRunner& runner,
+                      const std::vector<std::string>& command_line) {
+  auto* deep_cmd = app.add_subcommand(
+      "deep", "Deep RL on MuJoCo and classic control: sac, maxinfosac, eps-maxinfosac, ...");
+  deep_cmd->require_subcommand(1);
+  deep_cmd->footer("Environments: " + env_list() + "\nAgents:\n" + agent_list() +
+                   "Docs: docs/deep.md");
+  {
+    auto* cmd = deep_cmd->add_subcommand("train", "Train an agent; evaluate, log, checkpoint");
+    auto common = std::make_shared<CommonOptions>();
+    common->command_line = command_line;
+    auto env = std::make_shared<std::string>();
+    auto agent = std::make_shared<std::string>();
+    auto device = std::make_shared<std::string>();
+    auto resume = std::make_shared<std::string>();
+    auto steps = std::make_shared<std::int64_t>(-1);
+    cmd->add_option("--env", *env, "Task (default pendulum-swingup): " + env_list());
+    cmd->add_option("--agent", *agent,
+                    "sac | maxinfosac | eps-maxinfosac | sac-intrinsic (default maxinfosac)");
+    cmd->add_option("--steps", *steps, "Agent steps, after action repeat (default 50000)");
+    cmd->add_option("--device", *device, "cpu (default) | cuda | cuda:N");
+    cmd->add_option("--resume", *resume,
+                    "Continue a stopped run folder from its last checkpoint (its config.yaml "
+                    "is used as saved)");
+    add_common_options(*cmd, *common);
+    cmd->footer(
+        "Writes config.yaml, train.csv (losses, alpha, beta, information gain, entropy, steps/s\n"
+        "every log_every steps), eval.csv (deterministic returns every eval.every steps),\n"
+        "episodes.csv, states.csv (pendulum tasks), checkpoint.pt (atomic, at the first episode "
+        "end\n"
+        "after every checkpoint_every steps), learning_curve.png, temperatures.png, coverage.png\n"
+        "(pendulum tasks) and meta.json. --threads sets libtorch's intra-op threads (default 1).\n"
+        "Config keys: seed device steps batch_size buffer_size random_steps replicates\n"
+        "eval.every eval.episodes log_every checkpoint_every env.{name,model,action_repeat,\n"
+        "action_cost} agent.{name,hidden,learning_rate,gamma,tau,alpha,target_entropy,ensemble,\n"
+        "beta,lambda,epsilon,hold_steps}.\n"
+        "Example: maxinfo deep train --env pendulum-swingup --agent maxinfosac --steps 50000 "
+        "--seed 0 --out runs/mis0");
+    cmd->callback([=, &runner] {
+      YAML::Node flags(YAML::NodeType::Map);
+      if (!env->empty()) flags["env"]["name"] = *env;
+      if (!agent->empty()) flags["agent"]["name"] = *agent;
+      if (!device->empty()) flags["device"] = *device;
+      if (*steps != -1) flags["steps"] = *steps;
+      runner = [common, flags, resume] { return train_command(*common, flags, *resume); };
+    });
+  }
+  {
+    auto* cmd = deep_cmd->add_subcommand("eval", "Evaluate a run's checkpoint deterministically");
+    auto run = std::make_shared<std::string>();
+    auto episodes = std::make_shared<std::int64_t>(10);
+    auto seed = std::make_shared<std::uint64_t>(12345);
+    auto threads = std::make_shared<std::size_t>(0);
+    cmd->add_option("--run", *run, "A deep train run folder")->required();
+    cmd->add_option("--episodes", *episodes, "Episodes (default 10)");
+    cmd->add_option("--seed", *seed, "Seed of the evaluation episodes (default 12345)");
+    cmd->add_option("--threads", *threads, "libtorch intra-op threads (default 1)");
+    cmd->callback(
+        [=, &runner] { runner = [=] { return eval_command(*run, *episodes, *seed, *threads); }; });
+  }
+}
+
+}  // namespace maxinfo::experiments
