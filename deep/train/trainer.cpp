@@ -275,8 +275,8 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
   bool need_reset = true;
   double episode_return = 0.0;
   std::int64_t episode_length = 0;
-  const std::int64_t resume_point = st.step;
 
+  bool stop = false;
   auto evaluate_now = [&]() {
     ++st.evals;
     EvalResult r{st.step, run_evaluation(*agent, *eval_env, s.eval_episodes, s.seed,
@@ -286,6 +286,7 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
     }
     eval_log.flush();
     progress.set_status(eval_status(r.returns));
+    if (hooks.after_eval && !hooks.after_eval(r)) stop = true;
     summary.evals.push_back(std::move(r));
   };
 
@@ -360,7 +361,7 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
         summary.last_checkpoint = (folder / kCheckpoint).string();
       }
     }
-    if (hooks.keep_going && !hooks.keep_going(t)) break;
+    if (stop || (hooks.keep_going && !hooks.keep_going(t))) break;
   }
   progress.finish();
   episode_log.flush();
@@ -369,7 +370,6 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
   const double secs =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.steps_per_second = (st.step - first_step) / std::max(1e-9, secs);
-  (void)resume_point;
   return summary;
 }
 

@@ -47,6 +47,8 @@ struct TrainHooks {
   // Called after every agent step with the step count; return false to stop at once (as a kill
   // would: no checkpoint is written on the way out).
   std::function<bool(std::int64_t)> keep_going;
+  // Called after every evaluation; return false to stop the run there (e.g. a target reached).
+  std::function<bool(const EvalResult&)> after_eval;
   bool quiet = false;  // no progress bar
 };
 

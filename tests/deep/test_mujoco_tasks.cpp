@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
@@ -23,7 +25,8 @@ const std::vector<std::string> kMujocoTasks = {"pendulum-swingup",
                                                "cartpole-swingup_sparse",
                                                "point_mass-easy",
                                                "reacher-easy",
-                                               "reacher-hard"};
+                                               "reacher-hard",
+                                               "cheetah-run"};
 
 std::string read(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -77,6 +80,7 @@ TEST(MujocoTasks, DeterministicUnderASeed) {
   EXPECT_EQ(make_environment("cartpole-swingup")->observation_spec().size(), 5);
   EXPECT_EQ(make_environment("point_mass-easy")->action_spec().size(), 2);
   EXPECT_EQ(make_environment("reacher-hard")->observation_spec().size(), 6);
+  EXPECT_EQ(make_environment("cheetah-run")->observation_spec().size(), 17);
 }
 
 // dm_control's 1000-step limit truncates (bootstrap), never terminates; then step() refuses.
@@ -252,6 +256,205 @@ TEST(MujocoTasks, ReacherTargetInTheTask) {
     EXPECT_NEAR(obs[2], reacher.target().x() - reacher.data()->geom_xpos[3 * finger], 1e-12);
     EXPECT_LE(std::abs(obs[1]), 160.0 * std::numbers::pi / 180.0 + 1e-12);
   }
+}
+
+// ---------------------------------------------------------------------------- cheetah-run
+
+// The x velocity of the centre of mass of the subtree rooted at body root, from the bodies'
+// COM Jacobians and masses (independent of MuJoCo's subtree_linvel and sensordata).
+double subtree_com_x_velocity(const mjModel* m, const mjData* d, int root) {
+  std::vector<mjtNum> jacp(3 * m->nv), jacr(3 * m->nv);
+  double momentum = 0.0, mass = 0.0;
+  for (int b = 1; b < m->nbody; ++b) {
+    int a = b;
+    while (a != root && a != 0) a = m->body_parentid[a];
+    if (a != root) continue;
+    mj_jacBodyCom(m, d, jacp.data(), jacr.data(), b);
+    double vx = 0.0;
+    for (int k = 0; k < m->nv; ++k) vx += jacp[k] * d->qvel[k];  // row 0 of jacp: x
+    momentum += m->body_mass[b] * vx;
+    mass += m->body_mass[b];
+  }
+  return momentum / mass;
+}
+
+Eigen::VectorXd random_action(core::Rng& rng, Eigen::Index n) {
+  Eigen::VectorXd a(n);
+  for (Eigen::Index i = 0; i < n; ++i) a[i] = 2.0 * core::uniform01(rng) - 1.0;
+  return a;
+}
+
+// The registry's cheetah-run: dm_control's sizes (obs 17 = qpos[1:] and qvel, action 6, 1000
+// steps of 0.01 s) and the MJCF's 14 kg, 9 DoF and gears.
+TEST(MujocoTasks, CheetahRunLoadsWithDmControlSizes) {
+  auto env = make_environment("cheetah-run");
+  auto& cheetah = dynamic_cast<CheetahRun&>(*env);
+  EXPECT_EQ(env->name(), "cheetah-run");
+  EXPECT_EQ(env->observation_spec().size(), 17);
+  EXPECT_EQ(env->action_spec().size(), 6);
+  EXPECT_EQ(env->action_spec().high, Eigen::VectorXd::Ones(6));
+  EXPECT_EQ(cheetah.step_limit(), 1000);
+  EXPECT_EQ(env->physics_steps_per_step(), 1);
+  const mjModel* m = cheetah.model();
+  EXPECT_EQ(m->opt.timestep, 0.01);
+  EXPECT_EQ(m->nq, 9);
+  EXPECT_EQ(m->nv, 9);
+  EXPECT_NEAR(m->body_subtreemass[0], 14.0, 1e-9);
+  const std::vector<double> gears = {120, 90, 60, 90, 60, 30};
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(m->actuator_gear[6 * i], gears[i]) << i;
+  const Eigen::VectorXd obs = env->reset(3);
+  const mjData* d = cheetah.data();
+  for (int i = 1; i < 9; ++i) EXPECT_EQ(obs[i - 1], d->qpos[i]) << i;
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(obs[8 + i], d->qvel[i]) << i;
+}
+
+// Same seed and actions: bit-identical observations and rewards over a whole episode, in two
+// environments and after a second reset of one; another seed starts elsewhere.
+TEST(MujocoTasks, CheetahRunDeterministicUnderASeed) {
+  auto a = make_environment("cheetah-run");
+  auto b = make_environment("cheetah-run");
+  const std::vector<double> first = rollout(*a, 21, 1000);
+  EXPECT_EQ(first, rollout(*b, 21, 1000));
+  rollout(*a, 5, 50);
+  EXPECT_EQ(first, rollout(*a, 21, 1000));
+  EXPECT_NE(a->reset(21), a->reset(22));
+}
+
+// reset: every limited joint inside its range, time 0 after the 200 settling steps, the torso
+// let down from its .7 m start, and the pose differs between seeds; the limited joints are
+// drawn ~ U(range) and rooty is left at 0.
+TEST(MujocoTasks, CheetahRunResetSettlesInsideTheJointRanges) {
+  auto env = make_environment("cheetah-run");
+  auto& cheetah = dynamic_cast<CheetahRun&>(*env);
+  const mjModel* m = cheetah.model();
+  std::vector<double> lo(m->njnt, 1e9), hi(m->njnt, -1e9);
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    SCOPED_TRACE(seed);
+    env->reset(seed);
+    const mjData* d = cheetah.data();
+    EXPECT_EQ(d->time, 0.0);
+    EXPECT_LT(d->qpos[1], -0.05);  // rootz: the torso fell onto its legs while settling
+    for (int j = 0; j < m->njnt; ++j) {
+      const double q = d->qpos[m->jnt_qposadr[j]];
+      lo[j] = std::min(lo[j], q);
+      hi[j] = std::max(hi[j], q);
+      if (!m->jnt_limited[j]) continue;
+      EXPECT_GE(q, m->jnt_range[2 * j]) << mj_id2name(m, mjOBJ_JOINT, j);
+      EXPECT_LE(q, m->jnt_range[2 * j + 1]) << mj_id2name(m, mjOBJ_JOINT, j);
+    }
+  }
+  for (int j = 0; j < m->njnt; ++j) EXPECT_GT(hi[j] - lo[j], 1e-3) << mj_id2name(m, mjOBJ_JOINT, j);
+  // one step later the clock reads one timestep
+  env->step(Eigen::VectorXd::Zero(6));
+  EXPECT_NEAR(cheetah.data()->time, 0.01, 1e-15);
+  // the joint springs pull any pose back while settling, so look at the draws themselves: with
+  // a 1e-6 s timestep the 200 settling steps move the joints by < 1e-4 rad
+  auto frozen = make_environment(
+      "cheetah-run", variant("cheetah.xml", "<option timestep=\"0.01\"/>",
+                             "<option timestep=\"1e-6\"/>", "maxinfo_cheetah_frozen.xml"));
+  auto& fc = dynamic_cast<CheetahRun&>(*frozen);
+  std::fill(lo.begin(), lo.end(), 1e9);
+  std::fill(hi.begin(), hi.end(), -1e9);
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    frozen->reset(seed);
+    const mjData* d = fc.data();
+    EXPECT_EQ(d->time, 0.0);
+    EXPECT_NEAR(d->qpos[2], 0.0, 1e-4);  // rooty, unlimited: not randomised
+    for (int j = 3; j < m->njnt; ++j) {
+      const double q = d->qpos[m->jnt_qposadr[j]];
+      EXPECT_GE(q, m->jnt_range[2 * j]) << mj_id2name(m, mjOBJ_JOINT, j) << " seed " << seed;
+      EXPECT_LE(q, m->jnt_range[2 * j + 1]) << mj_id2name(m, mjOBJ_JOINT, j) << " seed " << seed;
+      lo[j] = std::min(lo[j], q);
+      hi[j] = std::max(hi[j], q);
+    }
+  }
+  for (int j = 3; j < m->njnt; ++j) {  // 50 uniform draws cover most of the range
+    EXPECT_GT(hi[j] - lo[j], 0.8 * (m->jnt_range[2 * j + 1] - m->jnt_range[2 * j]))
+        << mj_id2name(m, mjOBJ_JOINT, j);
+  }
+}
+
+// reward = clip(v / 10, 0, 1) for v the torso subtree COM x velocity of the state after the
+// step, computed here from the COM Jacobians; it is not the velocity before the step.
+TEST(MujocoTasks, CheetahRunRewardIsTheClippedTorsoSubtreeSpeed) {
+  auto env = make_environment("cheetah-run");
+  auto& cheetah = dynamic_cast<CheetahRun&>(*env);
+  const mjModel* m = cheetah.model();
+  const int torso = mj_name2id(m, mjOBJ_BODY, "torso");
+  core::Rng rng = core::make_rng(9, {2});
+  int inside = 0, capped = 0, zero = 0;
+  for (double push : {0.0, 4.0, 7.5, 12.0, -3.0}) {
+    SCOPED_TRACE(push);
+    env->reset(static_cast<std::uint64_t>(push + 10));
+    Eigen::VectorXd qpos(9), qvel(9);
+    for (int i = 0; i < 9; ++i) qpos[i] = cheetah.data()->qpos[i];
+    for (int i = 0; i < 9; ++i) qvel[i] = cheetah.data()->qvel[i];
+    qvel[0] = push;  // rootx velocity
+    cheetah.set_state(qpos, qvel);
+    for (int t = 0; t < 20; ++t) {
+      const double before = subtree_com_x_velocity(m, cheetah.data(), torso);
+      const StepResult r = env->step(random_action(rng, 6));
+      const double v = subtree_com_x_velocity(m, cheetah.data(), torso);
+      ASSERT_NEAR(cheetah.speed(), v, 1e-10) << t;
+      ASSERT_NEAR(r.reward, std::clamp(v / 10.0, 0.0, 1.0), 1e-11) << t;
+      ASSERT_GT(std::abs(v - before), 1e-6) << t;  // a stale reading would fail the line above
+      inside += r.reward > 0.0 && r.reward < 1.0;
+      capped += r.reward == 1.0;
+      zero += r.reward == 0.0;
+    }
+  }
+  EXPECT_GT(inside, 0);
+  EXPECT_GT(capped, 0);
+  EXPECT_GT(zero, 0);
+}
+
+// 1000 steps of 0.01 s: truncated exactly at the last, never terminated; then step() refuses.
+TEST(MujocoTasks, CheetahRunTruncatesAfter1000Steps) {
+  auto env = make_environment("cheetah-run");
+  auto& cheetah = dynamic_cast<CheetahRun&>(*env);
+  core::Rng rng = core::make_rng(4, {3});
+  env->reset(1);
+  for (int t = 1; t <= 1000; ++t) {
+    const StepResult r = env->step(random_action(rng, 6));
+    ASSERT_EQ(r.truncated, t == 1000) << t;
+    ASSERT_FALSE(r.terminated) << t;
+  }
+  EXPECT_NEAR(cheetah.data()->time, 10.0, 1e-9);
+  EXPECT_THROW(env->step(Eigen::VectorXd::Zero(6)), Error);
+  env->reset(2);
+  EXPECT_FALSE(env->step(Eigen::VectorXd::Zero(6)).truncated);
+}
+
+// env.model swaps: the pendulum is no cheetah (a missing joint named), a cheetah without the
+// torso subtreelinvel sensor is refused, a heavier-headed cheetah loads.
+TEST(MujocoTasks, CheetahRunModelOverrideErrors) {
+  const std::string pendulum =
+      (std::filesystem::path(MAXINFO_TEST_ASSET_DIR) / "pendulum.xml").string();
+  try {
+    make_environment("cheetah-run", pendulum);
+    FAIL() << "expected an error";
+  } catch (const UsageError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("joint 'rootx'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("actuator 'bthigh'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("body 'torso'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(pendulum), std::string::npos) << msg;
+    EXPECT_NE(msg.find("cheetah-run"), std::string::npos) << msg;
+  }
+  const std::string no_sensor =
+      variant("cheetah.xml", "<subtreelinvel name=\"torso_subtreelinvel\" body=\"torso\"/>", "",
+              "maxinfo_cheetah_nosensor.xml");
+  try {
+    make_environment("cheetah-run", no_sensor);
+    FAIL() << "expected an error";
+  } catch (const UsageError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("subtreelinvel sensor on body 'torso'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(no_sensor), std::string::npos) << msg;
+  }
+  EXPECT_NO_THROW(make_environment(
+      "cheetah-run", variant("cheetah.xml", "size=\"0.046 0.15\"/>",
+                             "size=\"0.046 0.15\" mass=\"2\"/>", "maxinfo_cheetah_head.xml")));
 }
 
 }  // namespace

@@ -1,0 +1,281 @@
+// The agents and the trainer: the bonus reaches the critic target and the actor loss, ε-MaxInfo's
+// explore decisions follow ε and are held for k steps, β is tuned while λ is not, a killed and
+// resumed run reproduces the uninterrupted one, and SAC solves the gym pendulum.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/config.hpp"
+#include "core/csv.hpp"
+#include "core/numeric_text.hpp"
+#include "core/rng.hpp"
+#include "core/statistics.hpp"
+#include "deep/agents/registry.hpp"
+#include "deep/agents/sac.hpp"
+#include "deep/train/trainer.hpp"
+
+namespace maxinfo::deep {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A scratch folder removed at the end of the test.
+struct Scratch {
+  fs::path path;
+  explicit Scratch(const std::string& name)
+      : path(fs::temp_directory_path() /
+             ("maxinfo-deep-" + name + "-" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~Scratch() { fs::remove_all(path); }
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A small, fast agent block (the shapes are what the tests need, not what learning needs).
+YAML::Node tiny_agent(const std::string& name) {
+  YAML::Node a = agent_defaults();
+  a["name"] = name;
+  a["hidden"] = YAML::Load("[32, 32]");
+  a["ensemble"]["hidden"] = YAML::Load("[32, 32]");
+  a["ensemble"]["members"] = 3;
+  return a;
+}
+
+TransitionBatch random_batch(std::int64_t b, std::int64_t obs, std::int64_t act,
+                             std::uint64_t seed) {
+  torch::manual_seed(seed);
+  return {torch::randn({b, obs}), torch::rand({b, act}) * 2 - 1, torch::randn({b}),
+          torch::randn({b, obs}), torch::zeros({b})};
+}
+
+// A bonus of fixed value in the critic target and −k‖a − a0‖² in the actor loss.
+class FixedBonus : public ExplorationBonus {
+ public:
+  FixedBonus(double target_value, double pull, double a0)
+      : target_(target_value), pull_(pull), a0_(a0) {}
+  torch::Tensor target_bonus(const torch::Tensor& next_obs, const torch::Tensor&) override {
+    return torch::full({next_obs.size(0)}, target_);
+  }
+  torch::Tensor actor_bonus(const torch::Tensor&, const torch::Tensor& action) override {
+    return -pull_ * (action - a0_).square().sum(-1);
+  }
+
+ private:
+  double target_, pull_, a0_;
+};
+
+TEST(SacLearner, BonusEntersTheCriticTargetAsASoftValueTerm) {
+  torch::set_num_threads(1);
+  // r = 0, no termination, α ≈ 0, γ = 0.5 and τ = 1: Q = γ (Q + c) has the fixed point
+  // γ c / (1 − γ) = c, so Q approaches 10 with the bonus and 0 without it.
+  SacSettings s;
+  s.hidden = {32, 32};
+  s.learning_rate = 3e-3;
+  s.gamma = 0.5;
+  s.tau = 1.0;
+  s.initial_alpha = 1e-8;
+  s.tune_alpha = false;
+  TransitionBatch batch = random_batch(64, 3, 1, 7);
+  batch.reward = torch::zeros({64});
+  for (const double c : {0.0, 10.0}) {
+    SacLearner learner(3, 1, s, c10::Device(c10::kCPU), 11);
+    FixedBonus bonus(c, 0.0, 0.0);
+    SacStepStats stats;
+    for (int i = 0; i < 1500; ++i) stats = learner.update(batch, &bonus);
+    EXPECT_NEAR(stats.q_mean.item<double>(), c, 0.1 * c + 0.3) << "bonus " << c;
+  }
+}
+
+TEST(SacLearner, ActorBonusGradientReachesThePolicyThroughTheAction) {
+  torch::set_num_threads(1);
+  SacSettings s;
+  s.hidden = {32, 32};
+  s.learning_rate = 3e-3;
+  const TransitionBatch batch = random_batch(64, 3, 1, 8);
+  auto mean_action = [&](double pull) {
+    SacLearner learner(3, 1, s, c10::Device(c10::kCPU), 12);
+    FixedBonus bonus(0.0, pull, 0.6);
+    for (int i = 0; i < 400; ++i) learner.update(batch, &bonus);
+    return learner.deterministic_action(batch.obs).mean().item<double>();
+  };
+  // A strong pull toward a0 = 0.6 moves the deterministic action there; without it, it does not.
+  EXPECT_NEAR(mean_action(200.0), 0.6, 0.1);
+  EXPECT_GT(std::abs(mean_action(0.0) - 0.6), 0.2);
+}
+
+std::vector<double> metrics_of(Agent& agent, const TransitionBatch& batch, const char* name) {
+  const std::vector<std::string> names = agent.metric_names();
+  const std::vector<double> m = agent.update(batch, true);
+  const auto it = std::find(names.begin(), names.end(), name);
+  EXPECT_NE(it, names.end()) << name;
+  return {m[static_cast<std::size_t>(it - names.begin())]};
+}
+
+TEST(EpsMaxInfoSac, ExploresWithProbabilityEpsilonAndHoldsEachDecisionForKSteps) {
+  torch::set_num_threads(1);
+  const TransitionBatch batch = random_batch(16, 3, 1, 9);
+  const Eigen::VectorXd obs = Eigen::VectorXd::Zero(3);
+  {
+    YAML::Node a = tiny_agent("eps-maxinfosac");
+    a["epsilon"] = 0.3;
+    a["hold_steps"] = 1;
+    auto agent = make_agent(a, 3, 1, c10::Device(c10::kCPU), 5);
+    for (int t = 1; t <= 3000; ++t) agent->act(obs, t, 3000);
+    const double frac = metrics_of(*agent, batch, "explore_fraction")[0];
+    EXPECT_NEAR(frac, 0.3, 0.03);  // binomial s.d. 0.008
+  }
+  {
+    YAML::Node a = tiny_agent("eps-maxinfosac");
+    a["epsilon"] = 0.5;
+    a["hold_steps"] = 25;
+    auto agent = make_agent(a, 3, 1, c10::Device(c10::kCPU), 6);
+    int explored_blocks = 0;
+    for (int block = 0; block < 40; ++block) {
+      for (int i = 1; i <= 25; ++i) agent->act(obs, block * 25 + i, 1000);
+      const double frac = metrics_of(*agent, batch, "explore_fraction")[0];
+      EXPECT_TRUE(frac == 0.0 || frac == 1.0) << "block " << block << " mixed: " << frac;
+      explored_blocks += frac == 1.0;
+    }
+    EXPECT_GT(explored_blocks, 8);
+    EXPECT_LT(explored_blocks, 32);
+  }
+}
+
+TEST(InformationBonus, BetaIsTunedInMaxInfoSacAndLambdaStaysFixed) {
+  torch::set_num_threads(1);
+  const TransitionBatch batch = random_batch(32, 3, 1, 10);
+  auto maxinfo = make_agent(tiny_agent("maxinfosac"), 3, 1, c10::Device(c10::kCPU), 1);
+  auto fixed = make_agent(tiny_agent("sac-intrinsic"), 3, 1, c10::Device(c10::kCPU), 1);
+  double beta = 1.0, lambda = 1.0;
+  for (int i = 0; i < 50; ++i) {
+    beta = metrics_of(*maxinfo, batch, "beta")[0];
+    lambda = metrics_of(*fixed, batch, "lambda")[0];
+  }
+  EXPECT_NE(beta, 1.0);
+  EXPECT_GT(beta, 0.9);  // 50 Adam steps of 3e-4 on log β move it by at most e^±0.015
+  EXPECT_LT(beta, 1.1);
+  EXPECT_EQ(lambda, 1.0);
+}
+
+// A small pendulum run for the trainer tests.
+core::Config small_run(const std::string& agent, std::int64_t steps) {
+  core::Config cfg(deep_defaults());
+  cfg.set("env.name=pendulum");
+  cfg.set("steps=" + std::to_string(steps));
+  cfg.set("batch_size=32");
+  cfg.set("eval.every=250");
+  cfg.set("eval.episodes=2");
+  cfg.set("checkpoint_every=300");
+  cfg.set("log_every=100");
+  YAML::Node a = tiny_agent(agent);
+  if (agent == "eps-maxinfosac") a["hold_steps"] = 7;
+  YAML::Node over;
+  over["agent"] = a;
+  cfg.merge_node(over, "test");
+  return cfg;
+}
+
+// train.csv without its timing column (steps_per_second differs between runs by nature).
+std::string train_log_without_timing(const fs::path& dir) {
+  const core::CsvTable t = core::read_csv(dir / "train.csv");
+  const std::size_t sps = t.column("steps_per_second");
+  std::string out;
+  for (const auto& row : t.rows)
+    for (std::size_t i = 0; i < row.size(); ++i)
+      if (i != sps) out += row[i] + (i + 1 == row.size() ? "\n" : ",");
+  return out;
+}
+
+class ResumeTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ResumeTest, AKilledAndResumedRunReproducesTheUninterruptedOne) {
+  torch::set_num_threads(1);
+  const core::Config cfg = small_run(GetParam(), 1000);
+  Scratch a("resume-a-" + GetParam()), b("resume-b-" + GetParam());
+  TrainHooks quiet;
+  quiet.quiet = true;
+  const TrainSummary whole = train(cfg, a.path, false, quiet);
+  ASSERT_EQ(whole.steps_done, 1000);
+
+  // Killed at step 700: the last checkpoint is the one at the end of the episode at step 600.
+  TrainHooks kill = quiet;
+  kill.keep_going = [](std::int64_t t) { return t < 700; };
+  const TrainSummary first = train(cfg, b.path, false, kill);
+  ASSERT_EQ(first.steps_done, 700);
+  ASSERT_TRUE(fs::exists(b.path / "checkpoint.pt"));
+  const TrainSummary rest = train(cfg, b.path, true, quiet);
+  EXPECT_EQ(rest.steps_done, 1000);
+  // The resumed part evaluated at 750 and 1000 again; the returns equal the whole run's.
+  ASSERT_GE(rest.evals.size(), 2u);
+  EXPECT_EQ(rest.evals.front().step, 750);
+  EXPECT_EQ(rest.evals.front().returns, whole.evals[2].returns);
+  for (const char* f : {"eval.csv", "episodes.csv", "states.csv"})
+    EXPECT_EQ(slurp(a.path / f), slurp(b.path / f)) << f;
+  EXPECT_EQ(train_log_without_timing(a.path), train_log_without_timing(b.path));
+}
+
+INSTANTIATE_TEST_SUITE_P(Agents, ResumeTest,
+                         ::testing::Values("sac", "maxinfosac", "eps-maxinfosac", "sac-intrinsic"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           std::replace(n.begin(), n.end(), '-', '_');
+                           return n;
+                         });
+
+TEST(Trainer, ResultsDoNotDependOnTheTorchThreadCount) {
+  const core::Config cfg = small_run("maxinfosac", 500);
+  Scratch one("threads-1"), two("threads-2");
+  TrainHooks quiet;
+  quiet.quiet = true;
+  torch::set_num_threads(1);
+  train(cfg, one.path, false, quiet);
+  torch::set_num_threads(2);
+  train(cfg, two.path, false, quiet);
+  torch::set_num_threads(1);
+  EXPECT_EQ(slurp(one.path / "eval.csv"), slurp(two.path / "eval.csv"));
+}
+
+// SAC with the official defaults on the gym pendulum: mean evaluation return >= -300 within 20k
+// steps (it gets there in a few thousand); a learning rate too small to learn does not, which
+// shows the check can fail.
+double best_pendulum_return(double learning_rate, std::int64_t steps) {
+  torch::set_num_threads(1);
+  core::Config cfg(deep_defaults());
+  cfg.set("env.name=pendulum");
+  cfg.set("agent.name=sac");
+  cfg.set("agent.learning_rate=" + core::format_double(learning_rate));
+  cfg.set("steps=" + std::to_string(steps));
+  cfg.set("eval.every=1000");
+  cfg.set("checkpoint_every=100000");
+  Scratch dir("pendulum-" + std::to_string(steps));
+  double best = -1e9;
+  TrainHooks hooks;
+  hooks.quiet = true;
+  hooks.after_eval = [&](const EvalResult& r) {
+    best = std::max(best, core::mean(r.returns));
+    return best < -300.0;  // stop once the target is reached
+  };
+  train(cfg, dir.path, false, hooks);
+  return best;
+}
+
+TEST(Trainer, SacReachesMinus300OnGymPendulumWithin20kSteps) {
+  EXPECT_GE(best_pendulum_return(3e-4, 20000), -300.0);
+}
+
+TEST(Trainer, SacWithAVanishingLearningRateDoesNotSolvePendulum) {
+  EXPECT_LT(best_pendulum_return(1e-7, 3000), -300.0);
+}
+
+}  // namespace
+}  // namespace maxinfo::deep
