@@ -1,9 +1,12 @@
 #include "deep/envs/dm_control_tasks.hpp"
 
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 
+#include "core/error.hpp"
 #include "deep/envs/rewards.hpp"
 
 namespace maxinfo::deep {
@@ -176,6 +179,91 @@ double Reacher::reward() const {
   const double dist = (target_ - Eigen::Vector2d(finger[0], finger[1])).norm();
   const double radii = target_size_ + model()->geom_size[3 * finger_geom_];
   return tolerance(dist, 0.0, radii);
+}
+
+// ---------------------------------------------------------------------------- cheetah
+
+namespace {
+
+// dm_control's cheetah: physics steps run at reset to let the randomised pose settle.
+constexpr int kCheetahSettleSteps = 200;
+// dm_control's run speed: the reward is 1 from this torso subtree x velocity on.
+constexpr double kCheetahRunSpeed = 10.0;
+
+}  // namespace
+
+CheetahRun::CheetahRun(ModelPtr model, std::string model_file)
+    : MujocoEnvironment("cheetah-run", std::move(model), std::move(model_file),
+                        {.joints = {"rootx", "rootz", "rooty", "bthigh", "bshin", "bfoot", "fthigh",
+                                    "fshin", "ffoot"},
+                         .actuators = {"bthigh", "bshin", "bfoot", "fthigh", "fshin", "ffoot"},
+                         .bodies = {"torso"}},
+                        17) {
+  const mjModel* m = this->model();
+  // obs = (qpos[1:], qvel) has 17 entries only for the 9 one-DoF joints with rootx first
+  if (m->nq != 9 || m->nv != 9 || m->jnt_qposadr[object_id(m, mjOBJ_JOINT, "rootx")] != 0) {
+    usage_fail("env.model '" + this->model_file() +
+               "' cannot serve task cheetah-run: it has nq = " + std::to_string(m->nq) +
+               ", nv = " + std::to_string(m->nv) + " (needs 9 and 9, joint 'rootx' first)");
+  }
+  const int torso = object_id(m, mjOBJ_BODY, "torso");
+  speed_adr_ = -1;
+  for (int s = 0; s < m->nsensor; ++s) {
+    if (m->sensor_type[s] == mjSENS_SUBTREELINVEL && m->sensor_objid[s] == torso) {
+      speed_adr_ = m->sensor_adr[s];
+      break;
+    }
+  }
+  if (speed_adr_ < 0) {
+    usage_fail("env.model '" + this->model_file() +
+               "' cannot serve task cheetah-run: it lacks a subtreelinvel sensor on body 'torso'");
+  }
+}
+
+double CheetahRun::speed() const {
+  return data()->sensordata[speed_adr_];
+}
+
+void CheetahRun::initialize_episode(core::Rng& rng) {
+  const mjModel* m = model();
+  mjData* d = mutable_data();
+  // limited joints only (rooty is an unlimited hinge and stays 0), in joint order
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_limited[j]) {
+      d->qpos[m->jnt_qposadr[j]] = uniform(rng, m->jnt_range[2 * j], m->jnt_range[2 * j + 1]);
+    }
+  }
+  // dm_control's physics.step(nstep=200), legacy_step: as MujocoEnvironment::step, the first
+  // sub-step is mj_step2 on the stages that the reset's mj_forward left (ctrl is 0 throughout)
+  constexpr std::array<int, 3> kBad{mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC};
+  std::array<int, 3> before{};
+  for (std::size_t i = 0; i < kBad.size(); ++i) before[i] = d->warning[kBad[i]].number;
+  if (m->opt.integrator == mjINT_RK4) {
+    for (int i = 0; i < kCheetahSettleSteps; ++i) mj_step(m, d);
+  } else {
+    mj_step2(m, d);
+    for (int i = 1; i < kCheetahSettleSteps; ++i) mj_step(m, d);
+  }
+  mj_step1(m, d);
+  for (std::size_t i = 0; i < kBad.size(); ++i) {
+    if (d->warning[kBad[i]].number != before[i]) {
+      fail("cheetah-run: MuJoCo found a bad state while the initial pose settled");
+    }
+  }
+  d->time = 0.0;
+}
+
+Eigen::VectorXd CheetahRun::observation() const {
+  const mjData* d = data();
+  Eigen::VectorXd obs(17);
+  for (int i = 1; i < 9; ++i) obs[i - 1] = d->qpos[i];
+  for (int i = 0; i < 9; ++i) obs[8 + i] = d->qvel[i];
+  return obs;
+}
+
+double CheetahRun::reward() const {
+  return tolerance(speed(), kCheetahRunSpeed, std::numeric_limits<double>::infinity(),
+                   kCheetahRunSpeed, Sigmoid::linear, 0.0);
 }
 
 }  // namespace maxinfo::deep

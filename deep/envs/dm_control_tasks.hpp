@@ -80,4 +80,25 @@ class Reacher : public MujocoEnvironment {
   Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
 };
 
+// cheetah-run: reward tolerance(torso subtree x velocity, (10, inf), margin 10, linear, value 0)
+// = clip(v / 10, 0, 1), read from the model's subtreelinvel sensor on the torso; obs (qpos[1:],
+// qvel). Episodes start with the limited joints ~ U(range), then 200 physics steps (ctrl 0) to
+// settle, then time 0.
+class CheetahRun : public MujocoEnvironment {
+ public:
+  // The task on model (needs joints rootx, rootz, rooty, bthigh, bshin, bfoot, fthigh, fshin,
+  // ffoot, the actuators bthigh to ffoot, body torso with a subtreelinvel sensor, nq = nv = 9).
+  CheetahRun(ModelPtr model, std::string model_file);
+  // The torso's subtree linear velocity along x, as the reward reads it.
+  double speed() const;
+
+ protected:
+  void initialize_episode(core::Rng& rng) override;
+  Eigen::VectorXd observation() const override;
+  double reward() const override;
+
+ private:
+  int speed_adr_;  // sensordata index of the torso subtreelinvel x
+};
+
 }  // namespace maxinfo::deep

@@ -59,6 +59,10 @@ const std::vector<Entry>& entries() {
        [](ModelPtr m, std::string f) {
          return std::make_unique<Reacher>(std::move(m), std::move(f), "reacher-hard", 0.015);
        }},
+      {"cheetah-run", "cheetah.xml",
+       [](ModelPtr m, std::string f) {
+         return std::make_unique<CheetahRun>(std::move(m), std::move(f));
+       }},
   };
   return kEntries;
 }
