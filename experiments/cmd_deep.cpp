@@ -23,11 +23,9 @@ namespace maxinfo::experiments {
 namespace fs = std::filesystem;
 namespace {
 
-// The deep config: the trainer's keys plus how many seeds a command trains.
+// The deep config (the trainer's keys, replicates included).
 YAML::Node deep_config_defaults() {
-  YAML::Node n = deep::deep_defaults();
-  n["replicates"] = 1;  // seeds seed .. seed+replicates-1; each in OUT/seed-S when > 1
-  return n;
+  return deep::deep_defaults();
 }
 
 std::int64_t replicates_of(const core::Config& cfg) {

@@ -44,6 +44,7 @@ eval:
   episodes: 5          # deterministic episodes per evaluation
 log_every: 1000        # agent steps between train.csv rows
 checkpoint_every: 10000   # a checkpoint at the first episode end after each multiple
+replicates: 1          # maxinfo deep train: seeds seed .. seed+replicates-1, each in OUT/seed-S when > 1
 )");
   n["agent"] = agent_defaults();
   return n;

@@ -4,3 +4,9 @@ maxinfo_add_test(test_cli LABEL unit
 target_compile_definitions(test_cli PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
                                            MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli maxinfo)
+# test_cli_deep (label deep): `maxinfo deep` end to end (trains small networks with libtorch).
+maxinfo_add_test(test_cli_deep LABEL deep
+  SOURCES test_cli_deep.cpp
+  LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
+target_compile_definitions(test_cli_deep PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>")
+add_dependencies(test_cli_deep maxinfo)

@@ -1,0 +1,128 @@
+// End-to-end: `maxinfo deep train|eval`, `plot` of several deep runs, resume after a real kill,
+// and the errors users get for bad input.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "cli_helpers.hpp"
+#include "core/csv.hpp"
+
+namespace maxinfo::testing {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+// A fast pendulum run: small networks, short evaluations.
+const std::string kSmall =
+    "deep train --quiet --env pendulum --set batch_size=32 --set 'agent.hidden=[32,32]' "
+    "--set 'agent.ensemble.hidden=[32,32]' --set eval.every=250 --set eval.episodes=2 "
+    "--set checkpoint_every=300 --set log_every=100 ";
+
+TEST(CliDeep, TrainWritesLogsCheckpointAndPlotsThenEvalAndPlotReadThem) {
+  TempDir dir("deep-train");
+  const CommandOutput r =
+      run_maxinfo(kSmall + "--agent maxinfosac --steps 600 --out " + dir.str("a"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("maxinfosac: final evaluation return"));
+  const fs::path run = dir.path() / "a";
+  for (const char* f : {"config.yaml", "meta.json", "train.csv", "eval.csv", "episodes.csv",
+                        "states.csv", "checkpoint.pt", "learning_curve.png", "learning_curve.svg",
+                        "temperatures.png", "coverage.png", "coverage.csv"})
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+  const core::CsvTable train = core::read_csv(run / "train.csv");
+  for (const char* c : {"critic_loss", "actor_loss", "alpha", "beta", "entropy", "info_gain",
+                        "target_info_gain", "steps_per_second"})
+    EXPECT_NO_THROW(train.column(c)) << c;
+  EXPECT_EQ(train.rows.size(), 6u);
+  const core::CsvTable eval = core::read_csv(run / "eval.csv");
+  EXPECT_EQ(eval.rows.size(), 2u * 3u);  // steps 250, 500, 600 (the end) x 2 episodes
+
+  const CommandOutput e = run_maxinfo("deep eval --run " + run.string() + " --episodes 3");
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  EXPECT_THAT(e.output, HasSubstr("checkpoint at step 600"));
+  EXPECT_THAT(e.output, HasSubstr("mean return"));
+
+  ASSERT_EQ(run_maxinfo(kSmall + "--agent sac --steps 600 --out " + dir.str("b")).exit_code, 0);
+  const CommandOutput p =
+      run_maxinfo("plot " + run.string() + " " + dir.str("b") + " --out " + dir.str("plots"));
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  const core::CsvTable curve = core::read_csv(dir.path() / "plots" / "learning_curve.csv");
+  EXPECT_EQ(curve.rows.size(), 2u * 3u);  // two agents x three evaluation steps
+  EXPECT_TRUE(fs::exists(dir.path() / "plots" / "coverage.png"));
+
+  // A finished run is left alone by --resume; a used folder is refused without --force.
+  const CommandOutput again = run_maxinfo("deep train --resume " + run.string());
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_THAT(again.output, HasSubstr("complete, skipped"));
+  const CommandOutput used = run_maxinfo(kSmall + "--steps 600 --out " + run.string());
+  EXPECT_EQ(used.exit_code, 2);
+  EXPECT_THAT(used.output, HasSubstr("--force"));
+}
+
+TEST(CliDeep, AKilledRunResumesToTheSameEvaluationReturns) {
+  TempDir dir("deep-kill");
+  const std::string args = kSmall + "--agent eps-maxinfosac --set agent.hold_steps=8 --steps 3000 ";
+  ASSERT_EQ(run_maxinfo(args + "--out " + dir.str("whole")).exit_code, 0);
+
+  // Start the same run in the background and SIGKILL it once its first checkpoint exists.
+  const fs::path killed = dir.path() / "killed", pid_file = dir.path() / "pid";
+  const std::string cmd = std::string(MAXINFO_BINARY) + " " + args + "--out " + killed.string() +
+                          " > /dev/null 2>&1 & echo $! > " + pid_file.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto start = std::chrono::steady_clock::now();
+  while (!fs::exists(killed / "checkpoint.pt") &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(fs::exists(killed / "checkpoint.pt"));
+  pid_t pid = 0;
+  std::ifstream(pid_file) >> pid;
+  ASSERT_GT(pid, 0);
+  ::kill(pid, SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_FALSE(fs::exists(killed / "meta.json")) << "the run finished before it was killed";
+
+  const CommandOutput r = run_maxinfo("deep train --quiet --resume " + killed.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(read_file(dir.path() / "whole" / "eval.csv"), read_file(killed / "eval.csv"));
+  EXPECT_EQ(read_file(dir.path() / "whole" / "episodes.csv"), read_file(killed / "episodes.csv"));
+}
+
+TEST(CliDeep, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
+  TempDir dir("deep-bad");
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases = {
+      {"--agent nope", "agent.name = 'nope' is unknown; known: sac, maxinfosac"},
+      {"--env nope", "env.name = 'nope' is unknown; known: pendulum"},
+      {"--steps 0", "steps = '0': expected an integer >= 1"},
+      {"--set agent.gamma=1", "agent.gamma = '1': expected 0 <= gamma < 1"},
+      {"--set agent.typo=1", "typo"},
+      {"--set env.model=/nonexistent.xml --env cartpole-swingup", "/nonexistent.xml"},
+      {"--env pendulum --set env.model=x.xml", "takes no MuJoCo model"},
+      {"--device cuda:7", "--device cuda:7"},
+      {"--set 'agent.hidden=[0]'", "agent.hidden"},
+  };
+  for (const Case& c : cases) {
+    const CommandOutput r = run_maxinfo("deep train --quiet " + c.args + " --out " + dir.str("x"));
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.message)) << c.args;
+    EXPECT_FALSE(fs::exists(dir.path() / "x")) << c.args;
+  }
+  const CommandOutput resume_set =
+      run_maxinfo("deep train --resume " + dir.str() + " --set seed=1");
+  EXPECT_EQ(resume_set.exit_code, 2);
+  EXPECT_THAT(resume_set.output, HasSubstr("saved config.yaml"));
+  const CommandOutput resume_none = run_maxinfo("deep train --resume " + dir.str());
+  EXPECT_EQ(resume_none.exit_code, 2);
+  EXPECT_THAT(resume_none.output, HasSubstr("no config.yaml"));
+}
+
+}  // namespace
+}  // namespace maxinfo::testing
