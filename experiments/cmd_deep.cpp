@@ -34,10 +34,10 @@ std::int64_t replicates_of(const core::Config& cfg) {
   return r;
 }
 
-// libtorch's intra-op threads for this process (0 = the default of 1: measured fastest on two
-// cores with OpenBLAS, docs/performance.md).
+// libtorch's and OpenBLAS's threads for this process, and the allocator (0 = the default of 1:
+// measured fastest on two cores, docs/performance.md).
 void set_torch_threads(std::size_t threads) {
-  torch::set_num_threads(threads == 0 ? 1 : static_cast<int>(threads));
+  deep::configure_cpu_runtime(threads == 0 ? 1 : static_cast<int>(threads));
 }
 
 // The folder of replicate r of a run in top (top itself when there is one replicate).
@@ -157,8 +157,10 @@ void print_final(const ExperimentOutput& out, const fs::path& dir) {
             << s.mean;
   if (s.replicates > 1) std::cout << " +- " << s.se << " (" << s.replicates << " seeds)";
   std::cout << "\nresults: " << dir.string()
-            << " (eval.csv, train.csv, episodes.csv, learning_curve.png, temperatures.png"
-            << (fs::exists(dir / "coverage.png") ? ", coverage.png" : "") << ", checkpoint.pt)\n";
+            << " (eval.csv, train.csv, episodes.csv, learning_curve.png"
+            << (fs::exists(dir / "temperatures.png") ? ", temperatures.png" : "")
+            << (fs::exists(dir / "coverage.png") ? ", coverage.png" : "")
+            << (fs::exists(dir / "checkpoint.pt") ? ", checkpoint.pt" : "") << ")\n";
 }
 
 int train_command(const CommonOptions& opts, const YAML::Node& flags, const std::string& resume) {

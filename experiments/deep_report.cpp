@@ -188,6 +188,7 @@ void render_deep_plots(const core::RunFolder& out, const std::vector<DeepRun>& r
       const core::CsvTable t = core::read_csv(r.dir / "train.csv");
       for (const std::string name : {"alpha", "beta", "lambda", "epsilon", "intrinsic_alpha"}) {
         if (std::find(t.header.begin(), t.header.end(), name) == t.header.end()) continue;
+        if (t.rows.empty()) continue;  // a run shorter than log_every has no train.csv rows
         const std::size_t cs = t.column("step"), cv = t.column(name);
         dat << "# " << agent << " " << name << "\n";
         for (std::size_t i = 0; i < t.rows.size(); ++i)
@@ -204,9 +205,8 @@ void render_deep_plots(const core::RunFolder& out, const std::vector<DeepRun>& r
     for (std::size_t i = 0; i < series.size(); ++i)
       body << (i ? ", \\\n     " : "") << "'temperatures.dat' index " << i
            << " using 1:2 with lines linewidth 2 title " << gnuplot_quote(series[i]);
-    if (series.empty()) body << "1/0 notitle";
     body << "\n";
-    render_plot(out, "temperatures", body.str(), 1100, 600);
+    if (!series.empty()) render_plot(out, "temperatures", body.str(), 1100, 600);
   }
 
   // Pendulum coverage (paper Fig. 4): states by training phase, and the visited fraction.

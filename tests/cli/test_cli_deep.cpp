@@ -124,5 +124,18 @@ TEST(CliDeep, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
   EXPECT_THAT(resume_none.output, HasSubstr("no config.yaml"));
 }
 
+TEST(CliDeep, ShippedConfigsRun) {
+  TempDir dir("deep-configs");
+  for (const char* name :
+       {"deep-eps-maxinfosac", "deep-pendulum-swingup", "deep-cartpole-swingup-sparse"}) {
+    const std::string file =
+        std::string(MAXINFO_SOURCE_DIR) + "/experiments/configs/" + name + ".yaml";
+    const CommandOutput r =
+        run_maxinfo("deep train --quiet --config " + file +
+                    " --steps 2 --set replicates=1 --set eval.episodes=1 --out " + dir.str(name));
+    EXPECT_EQ(r.exit_code, 0) << name << "\n" << r.output;
+  }
+}
+
 }  // namespace
 }  // namespace maxinfo::testing
