@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
@@ -34,10 +35,13 @@ std::int64_t replicates_of(const core::Config& cfg) {
   return r;
 }
 
-// libtorch's and OpenBLAS's threads for this process, and the allocator (0 = the default of 1:
-// measured fastest on two cores, docs/performance.md).
-void set_torch_threads(std::size_t threads) {
-  deep::configure_cpu_runtime(threads == 0 ? 1 : static_cast<int>(threads));
+// One libtorch and one OpenBLAS thread (more per operation were slower on two cores: the
+// matrices are small, docs/performance.md) and the tuned allocator; returns the compute threads
+// the learners get for their independent networks (--threads; 0 = every core).
+int set_compute_threads(std::size_t threads) {
+  deep::configure_cpu_runtime(1);
+  return threads == 0 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
+                      : static_cast<int>(threads);
 }
 
 // The folder of replicate r of a run in top (top itself when there is one replicate).
@@ -54,12 +58,13 @@ deep::TrainSummary train_seed(const core::Config& cfg, const fs::path& dir, bool
   if (!resume) folder.write_text("config.yaml", cfg.to_yaml_string());
   deep::TrainHooks hooks;
   hooks.quiet = ctx.quiet;
+  hooks.threads = set_compute_threads(ctx.threads);
   const deep::TrainSummary s = deep::train(cfg, dir, resume, hooks);
   folder.write_meta({{"command", "deep train"},
                      {"complete", true},
                      {"steps", s.steps_done},
                      {"steps_per_second_last_session", s.steps_per_second},
-                     {"torch_threads", torch::get_num_threads()},
+                     {"compute_threads", hooks.threads},
                      {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}}});
   render_deep_plots(folder, {read_deep_run(dir)});
   return s;
@@ -164,7 +169,6 @@ void print_final(const ExperimentOutput& out, const fs::path& dir) {
 }
 
 int train_command(const CommonOptions& opts, const YAML::Node& flags, const std::string& resume) {
-  set_torch_threads(opts.threads);
   if (!resume.empty()) {
     if (!opts.config_file.empty() || !opts.sets.empty() || flags.size() > 0 || opts.seed_given ||
         !opts.out.empty() || opts.force) {
@@ -210,7 +214,7 @@ int train_command(const CommonOptions& opts, const YAML::Node& flags, const std:
 
 int eval_command(const std::string& run, std::int64_t episodes, std::uint64_t seed,
                  std::size_t threads) {
-  set_torch_threads(threads);
+  set_compute_threads(threads);
   if (episodes < 1) usage_fail("--episodes = " + std::to_string(episodes) + ": expected >= 1");
   if (!is_deep_run(run)) usage_fail("--run " + run + ": not a deep run folder");
   const deep::EvalResult r = deep::evaluate_checkpoint(run, episodes, seed);
@@ -245,7 +249,6 @@ Experiment deep_experiment() {
   return {"deep", "deep RL training (maxinfo deep train): evaluation return per agent",
           deep_config_defaults,
           [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
-            set_torch_threads(ctx.threads);
             validate(cfg);
             folder.write_text("config.yaml", cfg.to_yaml_string());
             return train_all(cfg, folder, false, ctx, {});
@@ -283,7 +286,8 @@ void add_deep_command(CLI::App& app, CommandRunner& runner,
         "episodes.csv, states.csv (pendulum tasks), checkpoint.pt (atomic, at the first episode "
         "end\n"
         "after every checkpoint_every steps), learning_curve.png, temperatures.png, coverage.png\n"
-        "(pendulum tasks) and meta.json. --threads sets libtorch's intra-op threads (default 1).\n"
+        "(pendulum tasks) and meta.json. --threads: compute threads (default: all cores; the twin\n"
+        "critic's heads run side by side; results do not depend on it).\n"
         "Config keys: seed device steps batch_size buffer_size random_steps replicates\n"
         "eval.every eval.episodes log_every checkpoint_every env.{name,model,action_repeat,\n"
         "action_cost} agent.{name,hidden,learning_rate,gamma,tau,alpha,target_entropy,ensemble,\n"
@@ -308,7 +312,7 @@ void add_deep_command(CLI::App& app, CommandRunner& runner,
     cmd->add_option("--run", *run, "A deep train run folder")->required();
     cmd->add_option("--episodes", *episodes, "Episodes (default 10)");
     cmd->add_option("--seed", *seed, "Seed of the evaluation episodes (default 12345)");
-    cmd->add_option("--threads", *threads, "libtorch intra-op threads (default 1)");
+    cmd->add_option("--threads", *threads, "Compute threads (default: all cores)");
     cmd->callback(
         [=, &runner] { runner = [=] { return eval_command(*run, *episodes, *seed, *threads); }; });
   }

@@ -193,8 +193,11 @@ deep::ReplayBuffer random_buffer(core::Rng& rng) {
 
 // Updates per second of agent `name` through make_agent/update, batches pre-sampled from the
 // buffer (sampling is timed separately in BM_ReplaySample).
+// Args: libtorch intra-op threads, and the agent's task threads (make_agent's threads: the twin
+// critic's heads side by side). maxinfo deep train runs torch 1 / task = --threads.
 void BM_Update(benchmark::State& state, const std::string& name) {
   const int threads = static_cast<int>(state.range(0));
+  const int task_threads = static_cast<int>(state.range(1));
   torch::set_num_threads(threads);
   core::Rng rng = core::make_rng(kSeed, {core::stream_id(core::StreamPurpose::problem)});
   const deep::ReplayBuffer buffer = random_buffer(rng);
@@ -204,7 +207,7 @@ void BM_Update(benchmark::State& state, const std::string& name) {
   YAML::Node node = deep::agent_defaults();
   node["name"] = name;
   std::unique_ptr<deep::Agent> agent =
-      deep::make_agent(node, kObs, kAct, c10::Device(c10::kCPU), kSeed);
+      deep::make_agent(node, kObs, kAct, c10::Device(c10::kCPU), kSeed, task_threads);
   for (int i = 0; i < kWarmup; ++i) agent->update(batches[i % kBatches], false);
 
   std::size_t k = 0;
@@ -214,7 +217,7 @@ void BM_Update(benchmark::State& state, const std::string& name) {
     benchmark::DoNotOptimize(out);
   }
   const double s = seconds_since(start) / static_cast<double>(state.iterations());
-  update_seconds()[{name, threads}] = s;
+  update_seconds()[{name, threads * 10 + task_threads}] = s;
 
   const double flops = agent_flops(name);
   const double gflops = flops / s / 1e9;
@@ -222,11 +225,13 @@ void BM_Update(benchmark::State& state, const std::string& name) {
   state.counters["GFLOP_per_update"] = flops / 1e9;
   state.counters["GFLOP/s"] = gflops;
   state.counters["torch_threads"] = torch::get_num_threads();
+  state.counters["task_threads"] = task_threads;
   if (auto it = matmul_gflops().find(threads); it != matmul_gflops().end()) {
     state.counters["vs_matmul"] = gflops / it->second;
   }
   if (name != "sac") {
-    if (auto it = update_seconds().find({"sac", threads}); it != update_seconds().end()) {
+    if (auto it = update_seconds().find({"sac", threads * 10 + task_threads});
+        it != update_seconds().end()) {
       state.counters["vs_sac_flop_scaled"] = s / (it->second * flops / sac_flops(kBatch));
     }
   }
@@ -235,27 +240,31 @@ void BM_Update(benchmark::State& state, const std::string& name) {
   }
 }
 BENCHMARK_CAPTURE(BM_Update, sac, std::string("sac"))
-    ->Arg(1)
-    ->Arg(2)
-    ->ArgName("threads")
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Args({2, 1})
+    ->ArgNames({"torch", "task"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Update, maxinfosac, std::string("maxinfosac"))
-    ->Arg(1)
-    ->Arg(2)
-    ->ArgName("threads")
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Args({2, 1})
+    ->ArgNames({"torch", "task"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Update, eps_maxinfosac, std::string("eps-maxinfosac"))
-    ->Arg(1)
-    ->Arg(2)
-    ->ArgName("threads")
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Args({2, 1})
+    ->ArgNames({"torch", "task"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Update, sac_intrinsic, std::string("sac-intrinsic"))
-    ->Arg(1)
-    ->Arg(2)
-    ->ArgName("threads")
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Args({2, 1})
+    ->ArgNames({"torch", "task"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

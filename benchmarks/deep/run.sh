@@ -84,13 +84,13 @@ for tag, what in tags.items():
         if m:
             print(f"   matmul 256^3, torch threads={t}: {m['GFLOP/s']:.1f} GFLOP/s")
     for a in agents:
-        for t in (1, 2):
-            b = r.get(f"BM_Update/{a}/threads:{t}/real_time")
+        for t, k in ((1, 1), (1, 2), (2, 1)):
+            b = r.get(f"BM_Update/{a}/torch:{t}/task:{k}/real_time")
             if not b:
                 continue
             extra = (f", time/(sac_time*flops/flops_sac) {b['vs_sac_flop_scaled']:.2f}"
                      if "vs_sac_flop_scaled" in b else "")
-            print(f"   {a:15s} threads={t}: {b['updates_per_s']:7.1f} updates/s, "
+            print(f"   {a:15s} torch={t} task={k}: {b['updates_per_s']:7.1f} updates/s, "
                   f"{b['GFLOP_per_update']:.3f} GFLOP/update, {b['GFLOP/s']:5.1f} GFLOP/s, "
                   f"achieved/matmul {b.get('vs_matmul', float('nan')):.2f}{extra}")
     for c in (1, 0):
@@ -102,15 +102,16 @@ for tag, what in tags.items():
                       f"{b['real_time']:6.2f} ms")
 
 def best(agent, tags_):
-    return max((runs[tag][k]["updates_per_s"], t, tag) for tag in tags_ for t in (1, 2)
-               for k in [f"BM_Update/{agent}/threads:{t}/real_time"] if k in runs[tag])
+    return max((runs[tag][k]["updates_per_s"], f"torch {t}, task {j}", tag) for tag in tags_
+               for t, j in ((1, 1), (1, 2), (2, 1))
+               for k in [f"BM_Update/{agent}/torch:{t}/task:{j}/real_time"] if k in runs[tag])
 
 print("-- best C++ configuration per agent, default malloc (and with malloc tuned)")
 for a in agents:
     u, t, tag = best(a, default_tags)
     um, tm, _ = best(a, ["ob1-malloc"])
-    print(f"   {a:15s}: {u:7.1f} updates/s (torch threads={t}, {tags[tag]});  "
-          f"malloc tuned: {um:7.1f} (torch threads={tm}), x{um / u:.2f}")
+    print(f"   {a:15s}: {u:7.1f} updates/s ({t}, {tags[tag]});  "
+          f"malloc tuned: {um:7.1f} ({tm}), x{um / u:.2f}")
 
 if py_ok:
     py_best = None
@@ -123,6 +124,9 @@ if py_ok:
                     py_best = (u, ug, t, ob)
     u, ug, t, ob = py_best
     cu = best("sac", default_tags)[0]
+    ct = best("sac", ["ob1-malloc"])
+    print(f"   C++/Python sac ratio, C++ as maxinfo deep train runs it (OpenBLAS 1, malloc tuned, "
+          f"best of {ct[1]}): {ct[0] / u:.2f}")
     print(f"   python sac (CleanRL)  : {u:7.1f} updates/s (torch threads={t}, "
           f"OPENBLAS_NUM_THREADS={ob}); with autograd.grad for the actor there: {ug:.1f}")
     print(f"   C++/Python sac ratio (best vs best, default malloc): {cu / u:.2f}")

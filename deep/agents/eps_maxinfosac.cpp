@@ -19,9 +19,10 @@ namespace {
 class EpsMaxInfoSac : public Agent {
  public:
   EpsMaxInfoSac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
-                c10::Device device, std::uint64_t seed)
-      : extrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, seed),
-        intrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, core::splitmix64(seed + 2)),
+                c10::Device device, std::uint64_t seed, int threads)
+      : extrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, seed, threads),
+        intrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, core::splitmix64(seed + 2),
+                   threads),
         decision_(core::make_schedule(agent["epsilon"]),
                   read_integer(agent, "hold_steps", "agent.hold_steps", 1)),
         rng_(core::make_rng(seed, {core::stream_id(core::StreamPurpose::policy)})) {
@@ -115,8 +116,8 @@ class EpsMaxInfoSac : public Agent {
 
 std::unique_ptr<Agent> make_eps_maxinfosac(const YAML::Node& agent, std::int64_t obs_dim,
                                            std::int64_t act_dim, c10::Device device,
-                                           std::uint64_t seed) {
-  return std::make_unique<EpsMaxInfoSac>(agent, obs_dim, act_dim, device, seed);
+                                           std::uint64_t seed, int threads) {
+  return std::make_unique<EpsMaxInfoSac>(agent, obs_dim, act_dim, device, seed, threads);
 }
 
 }  // namespace maxinfo::deep

@@ -17,8 +17,8 @@ namespace {
 class MaxInfoSac : public Agent {
  public:
   MaxInfoSac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
-             c10::Device device, std::uint64_t seed)
-      : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed),
+             c10::Device device, std::uint64_t seed, int threads)
+      : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed, threads),
         bonus_(parse_ensemble_options(agent, obs_dim, act_dim), device, core::splitmix64(seed + 1),
                beta_tuning(agent), read_positive(agent["beta"], "initial", "agent.beta.initial"),
                learner_.actor(), learner_.settings().tau, learner_.generator()) {}
@@ -82,9 +82,9 @@ class MaxInfoSac : public Agent {
 }  // namespace
 
 std::unique_ptr<Agent> make_maxinfosac(const YAML::Node& agent, std::int64_t obs_dim,
-                                       std::int64_t act_dim, c10::Device device,
-                                       std::uint64_t seed) {
-  return std::make_unique<MaxInfoSac>(agent, obs_dim, act_dim, device, seed);
+                                       std::int64_t act_dim, c10::Device device, std::uint64_t seed,
+                                       int threads) {
+  return std::make_unique<MaxInfoSac>(agent, obs_dim, act_dim, device, seed, threads);
 }
 
 }  // namespace maxinfo::deep

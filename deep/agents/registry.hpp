@@ -28,19 +28,21 @@ const std::vector<AgentInfo>& agent_infos();
 YAML::Node agent_defaults();
 
 // The agent named agent["name"] from the resolved agent block; UsageError listing the known
-// names when it is unknown, or naming the key of a bad value.
+// names when it is unknown, or naming the key of a bad value. threads >= 2 lets its learners run
+// independent networks side by side (results do not change).
 std::unique_ptr<Agent> make_agent(const YAML::Node& agent, std::int64_t obs_dim,
-                                  std::int64_t act_dim, c10::Device device, std::uint64_t seed);
+                                  std::int64_t act_dim, c10::Device device, std::uint64_t seed,
+                                  int threads = 1);
 
 // The makers behind make_agent (one file each).
 std::unique_ptr<Agent> make_maxinfosac(const YAML::Node& agent, std::int64_t obs_dim,
-                                       std::int64_t act_dim, c10::Device device,
-                                       std::uint64_t seed);
+                                       std::int64_t act_dim, c10::Device device, std::uint64_t seed,
+                                       int threads = 1);
 std::unique_ptr<Agent> make_eps_maxinfosac(const YAML::Node& agent, std::int64_t obs_dim,
                                            std::int64_t act_dim, c10::Device device,
-                                           std::uint64_t seed);
+                                           std::uint64_t seed, int threads = 1);
 std::unique_ptr<Agent> make_sac_intrinsic(const YAML::Node& agent, std::int64_t obs_dim,
                                           std::int64_t act_dim, c10::Device device,
-                                          std::uint64_t seed);
+                                          std::uint64_t seed, int threads = 1);
 
 }  // namespace maxinfo::deep

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <thread>
 
 #include "core/error.hpp"
 #include "deep/agents/archive.hpp"
@@ -34,7 +35,7 @@ SacSettings parse_sac_settings(const YAML::Node& agent) {
 }
 
 SacLearner::SacLearner(std::int64_t obs_dim, std::int64_t act_dim, SacSettings settings,
-                       c10::Device device, std::uint64_t seed)
+                       c10::Device device, std::uint64_t seed, int threads)
     : settings_(std::move(settings)),
       device_(device),
       target_entropy_(settings_.target_entropy_auto ? -static_cast<double>(act_dim)
@@ -44,7 +45,8 @@ SacLearner::SacLearner(std::int64_t obs_dim, std::int64_t act_dim, SacSettings s
         o.initial = settings_.initial_alpha;
         o.learning_rate = settings_.learning_rate;
         return o;
-      }()) {
+      }()),
+      parallel_heads_(threads >= 2 && device.is_cpu()) {
   // Initial weights come from torch's global generator: seed it so the networks depend only on
   // the run's seed (the sampling generator below is separate, so later draws do not race it).
   torch::manual_seed(seed);
@@ -69,20 +71,52 @@ SacStepStats SacLearner::update(const TransitionBatch& batch, ExplorationBonus* 
   const double alpha_now = alpha();
   stats.alpha = alpha_now;
 
-  // Critic: the soft target under the current policy, no gradient anywhere in it.
-  torch::Tensor target;
+  // Critic: the soft target under the current policy, no gradient anywhere in it; then one Adam
+  // step on Σ_i mean (Q_i − y)². Each head's target value, loss and backward pass only touch that
+  // head's weights, so with two threads the heads run side by side.
+  ActorSample next;
+  torch::Tensor soft_extra;  // −α log π(a'|s') + b̄(s', a')
   {
     torch::NoGradGuard no_grad;
-    ActorSample next = actor_->sample(batch.next_obs, generator_);
-    torch::Tensor soft =
-        target_critic_->min_q(batch.next_obs, next.action) - alpha_now * next.log_prob;
-    if (bonus != nullptr) soft = soft + bonus->target_bonus(batch.next_obs, next.action);
-    target = batch.reward + settings_.gamma * (1.0 - batch.terminated) * soft;
+    next = actor_->sample(batch.next_obs, generator_);
+    soft_extra = -alpha_now * next.log_prob;
+    if (bonus != nullptr)
+      soft_extra = soft_extra + bonus->target_bonus(batch.next_obs, next.action);
   }
-  auto [q1, q2] = critic_->forward(batch.obs, batch.action);
-  const torch::Tensor critic_loss = (q1 - target).square().mean() + (q2 - target).square().mean();
   critic_opt_->zero_grad();
-  critic_loss.backward();
+  torch::Tensor target_q[2], q[2], loss[2];
+  torch::Tensor target;
+  auto target_head = [&](int i) {
+    torch::NoGradGuard no_grad;
+    target_q[i] = target_critic_->head(i, batch.next_obs, next.action);
+  };
+  auto train_head = [&](int i) {
+    q[i] = critic_->head(i, batch.obs, batch.action);
+    loss[i] = (q[i] - target).square().mean();
+    loss[i].backward();
+  };
+  auto make_target = [&] {
+    torch::NoGradGuard no_grad;
+    target = batch.reward + settings_.gamma * (1.0 - batch.terminated) *
+                                (torch::min(target_q[0], target_q[1]) + soft_extra);
+  };
+  if (parallel_heads_) {
+    std::thread other([&] { target_head(1); });
+    target_head(0);
+    other.join();
+    make_target();
+    std::thread other2([&] { train_head(1); });
+    train_head(0);
+    other2.join();
+  } else {
+    target_head(0);
+    target_head(1);
+    make_target();
+    train_head(0);
+    train_head(1);
+  }
+  const torch::Tensor critic_loss = loss[0].detach() + loss[1].detach();
+  const torch::Tensor q1 = q[0];
   critic_opt_->step();
   polyak_update(*target_critic_, *critic_, settings_.tau);
 
@@ -155,8 +189,8 @@ double scalar(const torch::Tensor& t) {
 }
 
 Sac::Sac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
-         std::uint64_t seed)
-    : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed) {}
+         std::uint64_t seed, int threads)
+    : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed, threads) {}
 
 Eigen::VectorXd Sac::act(const Eigen::VectorXd& obs, std::int64_t, std::int64_t) {
   return to_vector(learner_.sample_action(to_batch_tensor(obs, learner_.device())));

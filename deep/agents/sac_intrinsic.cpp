@@ -14,8 +14,8 @@ namespace {
 class SacIntrinsic : public Agent {
  public:
   SacIntrinsic(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
-               c10::Device device, std::uint64_t seed)
-      : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed),
+               c10::Device device, std::uint64_t seed, int threads)
+      : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed, threads),
         bonus_(
             parse_ensemble_options(agent, obs_dim, act_dim), device, core::splitmix64(seed + 1),
             std::nullopt,
@@ -71,8 +71,8 @@ class SacIntrinsic : public Agent {
 
 std::unique_ptr<Agent> make_sac_intrinsic(const YAML::Node& agent, std::int64_t obs_dim,
                                           std::int64_t act_dim, c10::Device device,
-                                          std::uint64_t seed) {
-  return std::make_unique<SacIntrinsic>(agent, obs_dim, act_dim, device, seed);
+                                          std::uint64_t seed, int threads) {
+  return std::make_unique<SacIntrinsic>(agent, obs_dim, act_dim, device, seed, threads);
 }
 
 }  // namespace maxinfo::deep

@@ -25,6 +25,11 @@ std::pair<torch::Tensor, torch::Tensor> TwinCriticImpl::forward(const torch::Ten
   return {q1_->forward(x).squeeze(-1), q2_->forward(x).squeeze(-1)};
 }
 
+torch::Tensor TwinCriticImpl::head(int i, const torch::Tensor& obs, const torch::Tensor& action) {
+  if (i != 0 && i != 1) fail("TwinCritic::head: i must be 0 or 1");
+  return (i == 0 ? q1_ : q2_)->forward(torch::cat({obs, action}, -1)).squeeze(-1);
+}
+
 torch::Tensor TwinCriticImpl::min_q(const torch::Tensor& obs, const torch::Tensor& action) {
   auto [q1, q2] = forward(obs, action);
   return torch::min(q1, q2);

@@ -26,6 +26,9 @@ class TwinCriticImpl : public torch::nn::Module {
   // (Q_1, Q_2) of observations [B, obs_dim] and actions [B, act_dim], each [B].
   std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& obs,
                                                   const torch::Tensor& action);
+  // Q_i alone (i = 0 or 1) on concat(s, a), [B]; the two heads are independent networks, so they
+  // can be evaluated and differentiated on two threads at once.
+  torch::Tensor head(int i, const torch::Tensor& obs, const torch::Tensor& action);
   // min(Q_1, Q_2), [B]: the clipped double-Q value used in targets and the actor loss.
   torch::Tensor min_q(const torch::Tensor& obs, const torch::Tensor& action);
   // The options it was built with.

@@ -239,9 +239,9 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
   std::unique_ptr<Environment> eval_env = make_run_env(s);
   const auto obs_dim = static_cast<std::int64_t>(env->observation_spec().size());
   const auto act_dim = static_cast<std::int64_t>(env->action_spec().size());
-  std::unique_ptr<Agent> agent =
-      make_agent(s.agent, obs_dim, act_dim, device,
-                 core::derive_seed(s.seed, {core::stream_id(core::StreamPurpose::init)}));
+  std::unique_ptr<Agent> agent = make_agent(
+      s.agent, obs_dim, act_dim, device,
+      core::derive_seed(s.seed, {core::stream_id(core::StreamPurpose::init)}), hooks.threads);
   ReplayBuffer buffer(s.buffer_size, obs_dim, act_dim, device);
 
   LoopState st;

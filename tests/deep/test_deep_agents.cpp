@@ -232,15 +232,18 @@ INSTANTIATE_TEST_SUITE_P(Agents, ResumeTest,
                            return n;
                          });
 
-TEST(Trainer, ResultsDoNotDependOnTheTorchThreadCount) {
+TEST(Trainer, ResultsDoNotDependOnTheThreadCount) {
   const core::Config cfg = small_run("maxinfosac", 500);
   Scratch one("threads-1"), two("threads-2");
   TrainHooks quiet;
   quiet.quiet = true;
+  // One thread everywhere, against two libtorch threads and the twin heads on two threads.
   torch::set_num_threads(1);
   train(cfg, one.path, false, quiet);
   torch::set_num_threads(2);
-  train(cfg, two.path, false, quiet);
+  TrainHooks two_threads = quiet;
+  two_threads.threads = 2;
+  train(cfg, two.path, false, two_threads);
   torch::set_num_threads(1);
   EXPECT_EQ(slurp(one.path / "eval.csv"), slurp(two.path / "eval.csv"));
 }
