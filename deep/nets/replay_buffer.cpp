@@ -1,5 +1,6 @@
 #include "deep/nets/replay_buffer.hpp"
 
+#include <limits>
 #include <torch/serialize/archive.h>
 #include <torch/types.h>
 
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/numeric_text.hpp"
 
 namespace maxinfo::deep {
 
@@ -24,6 +26,10 @@ torch::Tensor checked_row(std::span<const double> values, std::int64_t dim, cons
   for (std::int64_t i = 0; i < dim; ++i) {
     if (!std::isfinite(values[i])) {
       fail(std::string("ReplayBuffer::add: ") + what + "[" + std::to_string(i) + "] is not finite");
+    }
+    if (std::abs(values[i]) > std::numeric_limits<float>::max()) {
+      fail(std::string("ReplayBuffer::add: ") + what + "[" + std::to_string(i) + "] = " +
+           core::format_double(values[i]) + " is not finite in the buffer's float32");
     }
     out[i] = static_cast<float>(values[i]);
   }
@@ -56,6 +62,10 @@ ReplayBuffer::ReplayBuffer(std::int64_t capacity, std::int64_t obs_dim, std::int
 void ReplayBuffer::add(std::span<const double> obs, std::span<const double> action, double reward,
                        std::span<const double> next_obs, bool terminated) {
   if (!std::isfinite(reward)) fail("ReplayBuffer::add: reward is not finite");
+  if (std::abs(reward) > std::numeric_limits<float>::max()) {
+    fail("ReplayBuffer::add: reward = " + core::format_double(reward) +
+         " is not finite in the buffer's float32");
+  }
   const torch::Tensor o = checked_row(obs, obs_dim_, "obs");
   const torch::Tensor a = checked_row(action, act_dim_, "action");
   const torch::Tensor n = checked_row(next_obs, obs_dim_, "next_obs");

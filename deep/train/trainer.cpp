@@ -307,6 +307,7 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
         action[i] = 2.0 * core::uniform01(st.rng) - 1.0;
     } else {
       action = agent->act(obs, t, s.steps);
+      check_finite(action, "the agent's action", t);
     }
     const StepResult r = env->step(action);
     check_finite(r.observation, "the observation", t);
@@ -324,18 +325,22 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
     st.step = t;
 
     const bool log_now = t % s.log_every == 0;
-    const std::vector<double> metrics = agent->update(buffer.sample(s.batch_size, st.rng), log_now);
+    const bool episode_end = r.terminated || r.truncated;
+    const bool checkpoint_now = episode_end && (t >= st.next_checkpoint || t == s.steps);
+    // Metrics cost device-to-host copies, so they are read only when logged or before a
+    // checkpoint: a checkpoint is written only after an update whose losses were all finite.
+    const std::vector<double> metrics =
+        agent->update(buffer.sample(s.batch_size, st.rng), log_now || checkpoint_now);
     ++window_steps;
     progress.advance();
+    for (std::size_t i = 0; i < metrics.size(); ++i) {
+      if (!std::isfinite(metrics[i])) {
+        fail("training metric " + agent->metric_names()[i] + " is not finite at step " +
+             std::to_string(t) + "; the run stops here and the last checkpoint is left as it was");
+      }
+    }
 
     if (log_now) {
-      for (std::size_t i = 0; i < metrics.size(); ++i) {
-        if (!std::isfinite(metrics[i])) {
-          fail("training metric " + agent->metric_names()[i] + " is not finite at step " +
-               std::to_string(t) +
-               "; the run stops here and the last checkpoint is left as it was");
-        }
-      }
       const auto now = std::chrono::steady_clock::now();
       const double sps =
           window_steps / std::max(1e-9, std::chrono::duration<double>(now - window_start).count());
@@ -350,11 +355,11 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
     }
     if (t % s.eval_every == 0 || t == s.steps) evaluate_now();
 
-    if (r.terminated || r.truncated) {
+    if (episode_end) {
       st.last_return = episode_return;
       episode_log.csv().write(t, st.episode - 1, episode_return, episode_length);
       need_reset = true;
-      if (t >= st.next_checkpoint || t == s.steps) {
+      if (checkpoint_now) {
         while (st.next_checkpoint <= t) st.next_checkpoint += s.checkpoint_every;
         episode_log.flush();
         if (state_log) state_log->flush();

@@ -11,4 +11,4 @@ maxinfo_add_test(test_deep_nets LABEL deep
 # test_deep_agents (label deep): the agents, the trainer, checkpoints and resume.
 maxinfo_add_test(test_deep_agents LABEL deep
   SOURCES test_deep_agents.cpp
-  LIBS maxinfo::deep_train)
+  LIBS maxinfo::deep_train GTest::gmock)

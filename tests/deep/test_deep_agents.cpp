@@ -1,6 +1,7 @@
 // The agents and the trainer: the bonus reaches the critic target and the actor loss, ε-MaxInfo's
 // explore decisions follow ε and are held for k steps, β is tuned while λ is not, a killed and
 // resumed run reproduces the uninterrupted one, and SAC solves the gym pendulum.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -10,6 +11,7 @@
 
 #include "core/config.hpp"
 #include "core/csv.hpp"
+#include "core/error.hpp"
 #include "core/numeric_text.hpp"
 #include "core/rng.hpp"
 #include "core/statistics.hpp"
@@ -222,6 +224,32 @@ TEST_P(ResumeTest, AKilledAndResumedRunReproducesTheUninterruptedOne) {
   for (const char* f : {"eval.csv", "episodes.csv", "states.csv"})
     EXPECT_EQ(slurp(a.path / f), slurp(b.path / f)) << f;
   EXPECT_EQ(train_log_without_timing(a.path), train_log_without_timing(b.path));
+}
+
+TEST(Trainer, NonFiniteLossesStopTheRunAndLeaveTheLastCheckpointIntact) {
+  torch::set_num_threads(1);
+  const core::Config cfg = small_run("sac", 1000);
+  Scratch dir("nonfinite");
+  TrainHooks kill;
+  kill.quiet = true;
+  kill.keep_going = [](std::int64_t t) { return t < 450; };
+  train(cfg, dir.path, false, kill);
+  const std::string before = slurp(dir.path / "checkpoint.pt");
+  ASSERT_FALSE(before.empty());
+  // Resumed with an action cost of 1e30 per unit action: rewards stay finite in float32, the
+  // squared TD errors overflow, so the run must stop before it writes another checkpoint.
+  core::Config poisoned = cfg;
+  poisoned.set("env.action_cost=1e30");
+  poisoned.set("log_every=100000");  // only the pre-checkpoint check can catch it in time
+  TrainHooks quiet;
+  quiet.quiet = true;
+  try {
+    train(poisoned, dir.path, true, quiet);
+    FAIL() << "a run with non-finite losses finished";
+  } catch (const Error& e) {
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("not finite"));
+  }
+  EXPECT_EQ(slurp(dir.path / "checkpoint.pt"), before);
 }
 
 INSTANTIATE_TEST_SUITE_P(Agents, ResumeTest,
