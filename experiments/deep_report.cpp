@@ -223,7 +223,8 @@ void render_deep_plots(const core::RunFolder& out, const std::vector<DeepRun>& r
     std::map<std::int64_t, std::vector<double>> by_step;
     for (const DeepRun* r : pend) {
       if (r->agent != agent) continue;
-      for (const auto& [step, fr] : coverage_fraction(r->dir, 1000)) {
+      for (const auto& [step, fr] :
+           coverage_fraction(r->dir, std::max<std::int64_t>(1, r->steps / 50))) {
         csv.write(agent, r->seed, step, fr);
         by_step[step].push_back(fr);
       }

@@ -124,6 +124,17 @@ TEST(CliDeep, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
   EXPECT_THAT(resume_none.output, HasSubstr("no config.yaml"));
 }
 
+TEST(CliDeep, ListShowsEnvironmentsAndAgents) {
+  const CommandOutput envs = run_maxinfo("list envs");
+  ASSERT_EQ(envs.exit_code, 0) << envs.output;
+  EXPECT_THAT(envs.output, HasSubstr("cheetah-run    obs 17, act 6"));
+  EXPECT_THAT(envs.output, HasSubstr("pendulum-swingup    obs 3, act 1"));
+  const CommandOutput agents = run_maxinfo("list agents");
+  ASSERT_EQ(agents.exit_code, 0) << agents.output;
+  for (const char* a : {"sac", "maxinfosac", "eps-maxinfosac", "sac-intrinsic", "hold_steps"})
+    EXPECT_THAT(agents.output, HasSubstr(a));
+}
+
 TEST(CliDeep, ShippedConfigsRun) {
   TempDir dir("deep-configs");
   for (const char* name :
