@@ -7,31 +7,21 @@
 
 #include <torch/torch.h>
 
-#include "deep/agents/information_bonus.hpp"
+#include "deep/agents/bonus_sac_agent.hpp"
 #include "deep/agents/registry.hpp"
 #include "deep/agents/settings.hpp"
 
 namespace maxinfo::deep {
 namespace {
 
-class MaxInfoSac : public Agent {
+class MaxInfoSac : public BonusSacAgent {
  public:
   MaxInfoSac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
              c10::Device device, std::uint64_t seed, int threads)
-      : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed, threads),
-        bonus_(parse_ensemble_options(agent, obs_dim, act_dim), device, core::splitmix64(seed + 1),
-               beta_tuning(agent), read_positive(agent["beta"], "initial", "agent.beta.initial"),
-               learner_.actor(), learner_.settings().tau, learner_.generator()) {}
+      : BonusSacAgent(agent, obs_dim, act_dim, device, seed, threads, beta_tuning(agent),
+                      read_positive(agent["beta"], "initial", "agent.beta.initial")) {}
 
   std::string name() const override { return "maxinfosac"; }
-
-  Eigen::VectorXd act(const Eigen::VectorXd& obs, std::int64_t, std::int64_t) override {
-    return to_vector(learner_.sample_action(to_batch_tensor(obs, learner_.device())));
-  }
-
-  Eigen::VectorXd evaluate(const Eigen::VectorXd& obs) override {
-    return to_vector(learner_.deterministic_action(to_batch_tensor(obs, learner_.device())));
-  }
 
   std::vector<double> update(const TransitionBatch& batch, bool want_metrics) override {
     const double beta = bonus_.beta();
@@ -55,16 +45,6 @@ class MaxInfoSac : public Agent {
             "info_gain",   "target_info_gain", "ensemble_mse"};
   }
 
-  void save(torch::serialize::OutputArchive& archive) const override {
-    learner_.save(archive, "sac");
-    bonus_.save(archive, "bonus");
-  }
-
-  void load(torch::serialize::InputArchive& archive) override {
-    learner_.load(archive, "sac");
-    bonus_.load(archive, "bonus");
-  }
-
  private:
   static std::optional<core::DualTemperatureOptions> beta_tuning(const YAML::Node& agent) {
     const YAML::Node b = agent["beta"];
@@ -74,9 +54,6 @@ class MaxInfoSac : public Agent {
     o.learning_rate = read_positive(b, "learning_rate", "agent.beta.learning_rate");
     return o;
   }
-
-  SacLearner learner_;
-  InformationBonus bonus_;
 };
 
 }  // namespace
