@@ -124,6 +124,29 @@ TEST(CliDeep, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
   EXPECT_THAT(resume_none.output, HasSubstr("no config.yaml"));
 }
 
+TEST(CliDeep, CompareRanksScheduleVariantsByFinalReturnOverSeeds) {
+  TempDir dir("deep-compare");
+  {
+    std::ofstream base(dir.path() / "base.yaml");
+    base << "experiment: deep\nenv: {name: pendulum}\nsteps: 200\nreplicates: 2\n"
+            "batch_size: 32\neval: {every: 100, episodes: 2}\n"
+            "agent: {name: eps-maxinfosac, hidden: [32, 32], ensemble: {members: 3, "
+            "hidden: [32, 32], learning_rate: 0.0003, noise_std: 0.001}}\n";
+  }
+  const CommandOutput r = run_maxinfo("compare --quiet --base " + dir.str("base.yaml") +
+                                      " --vary agent.hold_steps=1,32 --out " + dir.str("cmp"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("higher is better"));
+  const core::CsvTable ranking = core::read_csv(dir.path() / "cmp" / "compare.csv");
+  ASSERT_EQ(ranking.rows.size(), 2u);
+  const std::size_t mean = ranking.column("final evaluation return_mean");
+  EXPECT_GE(std::stod(ranking.rows[0][mean]), std::stod(ranking.rows[1][mean]));
+  EXPECT_EQ(ranking.rows[0][ranking.column("replicates")], "2");
+  for (const char* f : {"variant-1/seed-0/eval.csv", "variant-2/seed-1/eval.csv",
+                        "variant-1/learning_curve.png", "comparison.png"})
+    EXPECT_TRUE(fs::exists(dir.path() / "cmp" / f)) << f;
+}
+
 TEST(CliDeep, ListShowsEnvironmentsAndAgents) {
   const CommandOutput envs = run_maxinfo("list envs");
   ASSERT_EQ(envs.exit_code, 0) << envs.output;
