@@ -12,6 +12,7 @@
 #include "deep/agents/information_bonus.hpp"
 #include "deep/agents/registry.hpp"
 #include "deep/agents/settings.hpp"
+#include "deep/agents/side_by_side.hpp"
 
 namespace maxinfo::deep {
 namespace {
@@ -20,9 +21,11 @@ class EpsMaxInfoSac : public Agent {
  public:
   EpsMaxInfoSac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
                 c10::Device device, std::uint64_t seed, int threads)
-      : extrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, seed, threads),
+      // With two threads the learners themselves run side by side, so each gets one.
+      : extrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, seed, 1),
         intrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, core::splitmix64(seed + 2),
-                   threads),
+                   1),
+        parallel_(threads >= 2 && device.is_cpu()),
         decision_(core::make_schedule(agent["epsilon"]),
                   read_integer(agent, "hold_steps", "agent.hold_steps", 1)),
         rng_(core::make_rng(seed, {core::stream_id(core::StreamPurpose::policy)})) {
@@ -52,10 +55,17 @@ class EpsMaxInfoSac : public Agent {
       torch::NoGradGuard no_grad;
       intrinsic_batch.reward = ensemble_->information_gain(batch.obs, batch.action);
     }
-    const SacStepStats e = extrinsic_.update(batch, nullptr);
-    const SacStepStats i = intrinsic_.update(intrinsic_batch, nullptr);
-    const torch::Tensor ensemble_loss =
-        ensemble_->train_step(batch.obs, batch.action, batch.next_obs, batch.reward);
+    // The two learners and the ensemble share nothing but the batch: with two threads the
+    // intrinsic learner trains beside the extrinsic one and the ensemble (same operations, so the
+    // same results as one thread).
+    SacStepStats e, i;
+    torch::Tensor ensemble_loss;
+    auto extrinsic_and_ensemble = [&] {
+      e = extrinsic_.update(batch, nullptr);
+      ensemble_loss = ensemble_->train_step(batch.obs, batch.action, batch.next_obs, batch.reward);
+    };
+    side_by_side(parallel_, extrinsic_and_ensemble,
+                 [&] { i = intrinsic_.update(intrinsic_batch, nullptr); });
     if (!want_metrics) return {};
     const double explored = acted_ > 0 ? static_cast<double>(explored_) / acted_ : 0.0;
     acted_ = explored_ = 0;  // the fraction covers the steps since the last logged update
@@ -105,6 +115,7 @@ class EpsMaxInfoSac : public Agent {
 
  private:
   SacLearner extrinsic_, intrinsic_;
+  bool parallel_;
   Ensemble ensemble_{nullptr};
   core::ExploreDecision decision_;
   core::Rng rng_;

@@ -4,11 +4,11 @@
 
 #include <cmath>
 #include <sstream>
-#include <thread>
 
 #include "core/error.hpp"
 #include "deep/agents/archive.hpp"
 #include "deep/agents/settings.hpp"
+#include "deep/agents/side_by_side.hpp"
 
 namespace maxinfo::deep {
 
@@ -100,21 +100,11 @@ SacStepStats SacLearner::update(const TransitionBatch& batch, ExplorationBonus* 
     target = batch.reward + settings_.gamma * (1.0 - batch.terminated) *
                                 (torch::min(target_q[0], target_q[1]) + soft_extra);
   };
-  if (parallel_heads_) {
-    std::thread other([&] { target_head(1); });
-    target_head(0);
-    other.join();
-    make_target();
-    std::thread other2([&] { train_head(1); });
-    train_head(0);
-    other2.join();
-  } else {
-    target_head(0);
-    target_head(1);
-    make_target();
-    train_head(0);
-    train_head(1);
-  }
+  side_by_side(
+      parallel_heads_, [&] { target_head(0); }, [&] { target_head(1); });
+  make_target();
+  side_by_side(
+      parallel_heads_, [&] { train_head(0); }, [&] { train_head(1); });
   const torch::Tensor critic_loss = loss[0].detach() + loss[1].detach();
   const torch::Tensor q1 = q[0];
   critic_opt_->step();

@@ -261,19 +261,23 @@ INSTANTIATE_TEST_SUITE_P(Agents, ResumeTest,
                          });
 
 TEST(Trainer, ResultsDoNotDependOnTheThreadCount) {
-  const core::Config cfg = small_run("maxinfosac", 500);
-  Scratch one("threads-1"), two("threads-2");
-  TrainHooks quiet;
-  quiet.quiet = true;
-  // One thread everywhere, against two libtorch threads and the twin heads on two threads.
-  torch::set_num_threads(1);
-  train(cfg, one.path, false, quiet);
-  torch::set_num_threads(2);
-  TrainHooks two_threads = quiet;
-  two_threads.threads = 2;
-  train(cfg, two.path, false, two_threads);
-  torch::set_num_threads(1);
-  EXPECT_EQ(slurp(one.path / "eval.csv"), slurp(two.path / "eval.csv"));
+  for (const std::string agent : {"maxinfosac", "eps-maxinfosac"}) {
+    const core::Config cfg = small_run(agent, 500);
+    Scratch one("threads-1-" + agent), two("threads-2-" + agent);
+    TrainHooks quiet;
+    quiet.quiet = true;
+    // One thread everywhere, against two libtorch threads and the agent's independent networks
+    // (twin heads, ε-MaxInfoSAC's two learners) on two threads.
+    torch::set_num_threads(1);
+    train(cfg, one.path, false, quiet);
+    torch::set_num_threads(2);
+    TrainHooks two_threads = quiet;
+    two_threads.threads = 2;
+    train(cfg, two.path, false, two_threads);
+    torch::set_num_threads(1);
+    EXPECT_EQ(slurp(one.path / "eval.csv"), slurp(two.path / "eval.csv")) << agent;
+    EXPECT_EQ(train_log_without_timing(one.path), train_log_without_timing(two.path)) << agent;
+  }
 }
 
 // SAC with the official defaults on the gym pendulum: mean evaluation return >= -300 within 20k
