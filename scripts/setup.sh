@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package the whole toolkit needs (idempotent; as root, no prompts).
+# Installs every Debian package the whole toolkit needs (idempotent; as root, no prompts);
+# --bench also installs the benchmarks' comparison packages.
 set -euo pipefail
 
 packages=(
@@ -11,6 +12,8 @@ packages=(
   libtorch-dev libopenblas0-pthread
   gnuplot-nox
 )
+# `scripts/setup.sh --bench` adds what benchmarks/deep/run.sh compares against (PyTorch-Python).
+if [ "${1:-}" = "--bench" ]; then packages+=(python3-torch); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -19,6 +19,7 @@ bin="$root/build/release/benchmarks/bench_deep"
 mkdir -p "$out"
 
 cd "$root"
+bash scripts/setup.sh --bench
 cmake --preset release >"$out/configure.log"
 cmake --build build/release -j2 --target bench_deep
 
