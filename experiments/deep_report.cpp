@@ -173,7 +173,7 @@ void render_deep_plots(const core::RunFolder& out, const std::vector<DeepRun>& r
   std::vector<std::string> titles;
   for (const MethodCurve& c : curves) titles.push_back(c.method);
   render_plot(out, "learning_curve",
-              "set key bottom right noenhanced\nset grid\nset xlabel 'agent steps'\n"
+              "set key top left noenhanced\nset grid\nset xlabel 'agent steps'\n"
               "set ylabel 'evaluation return (mean ± s.e.)'\nset title " +
                   gnuplot_quote("learning curves: " + env_title) + " noenhanced\n" +
                   band_plot("learning_curve.dat", curves.size(), titles));

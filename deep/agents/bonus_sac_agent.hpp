@@ -14,7 +14,7 @@ class BonusSacAgent : public Agent {
  public:
   // The learner from the agent block; the bonus with its ensemble, β tuning (or none) and weight.
   BonusSacAgent(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
-                c10::Device device, std::uint64_t seed, int threads,
+                c10::Device device, std::uint64_t seed,
                 std::optional<core::DualTemperatureOptions> tuning, double weight);
   Eigen::VectorXd act(const Eigen::VectorXd& obs, std::int64_t step, std::int64_t horizon) override;
   Eigen::VectorXd evaluate(const Eigen::VectorXd& obs) override;

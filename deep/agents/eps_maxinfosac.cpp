@@ -21,10 +21,8 @@ class EpsMaxInfoSac : public Agent {
  public:
   EpsMaxInfoSac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
                 c10::Device device, std::uint64_t seed, int threads)
-      // With two threads the learners themselves run side by side, so each gets one.
-      : extrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, seed, 1),
-        intrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, core::splitmix64(seed + 2),
-                   1),
+      : extrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, seed),
+        intrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, core::splitmix64(seed + 2)),
         parallel_(threads >= 2 && device.is_cpu()),
         decision_(core::make_schedule(agent["epsilon"]),
                   read_integer(agent, "hold_steps", "agent.hold_steps", 1)),

@@ -17,8 +17,8 @@ namespace {
 class MaxInfoSac : public BonusSacAgent {
  public:
   MaxInfoSac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
-             c10::Device device, std::uint64_t seed, int threads)
-      : BonusSacAgent(agent, obs_dim, act_dim, device, seed, threads, beta_tuning(agent),
+             c10::Device device, std::uint64_t seed)
+      : BonusSacAgent(agent, obs_dim, act_dim, device, seed, beta_tuning(agent),
                       read_positive(agent["beta"], "initial", "agent.beta.initial")) {}
 
   std::string name() const override { return "maxinfosac"; }
@@ -60,8 +60,8 @@ class MaxInfoSac : public BonusSacAgent {
 
 std::unique_ptr<Agent> make_maxinfosac(const YAML::Node& agent, std::int64_t obs_dim,
                                        std::int64_t act_dim, c10::Device device, std::uint64_t seed,
-                                       int threads) {
-  return std::make_unique<MaxInfoSac>(agent, obs_dim, act_dim, device, seed, threads);
+                                       int /*threads: one learner*/) {
+  return std::make_unique<MaxInfoSac>(agent, obs_dim, act_dim, device, seed);
 }
 
 }  // namespace maxinfo::deep

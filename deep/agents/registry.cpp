@@ -47,7 +47,7 @@ std::unique_ptr<Agent> make_agent(const YAML::Node& agent, std::int64_t obs_dim,
                                   std::int64_t act_dim, c10::Device device, std::uint64_t seed,
                                   int threads) {
   const std::string name = agent["name"].as<std::string>();
-  if (name == "sac") return std::make_unique<Sac>(agent, obs_dim, act_dim, device, seed, threads);
+  if (name == "sac") return std::make_unique<Sac>(agent, obs_dim, act_dim, device, seed);
   if (name == "maxinfosac") return make_maxinfosac(agent, obs_dim, act_dim, device, seed, threads);
   if (name == "eps-maxinfosac")
     return make_eps_maxinfosac(agent, obs_dim, act_dim, device, seed, threads);

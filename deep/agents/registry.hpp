@@ -28,8 +28,8 @@ const std::vector<AgentInfo>& agent_infos();
 YAML::Node agent_defaults();
 
 // The agent named agent["name"] from the resolved agent block; UsageError listing the known
-// names when it is unknown, or naming the key of a bad value. threads >= 2 lets its learners run
-// independent networks side by side (results do not change).
+// names when it is unknown, or naming the key of a bad value. threads >= 2 lets an agent with
+// independent learners (eps-maxinfosac) train them side by side (results do not change).
 std::unique_ptr<Agent> make_agent(const YAML::Node& agent, std::int64_t obs_dim,
                                   std::int64_t act_dim, c10::Device device, std::uint64_t seed,
                                   int threads = 1);

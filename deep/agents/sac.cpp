@@ -8,7 +8,6 @@
 #include "core/error.hpp"
 #include "deep/agents/archive.hpp"
 #include "deep/agents/settings.hpp"
-#include "deep/agents/side_by_side.hpp"
 
 namespace maxinfo::deep {
 
@@ -35,7 +34,7 @@ SacSettings parse_sac_settings(const YAML::Node& agent) {
 }
 
 SacLearner::SacLearner(std::int64_t obs_dim, std::int64_t act_dim, SacSettings settings,
-                       c10::Device device, std::uint64_t seed, int threads)
+                       c10::Device device, std::uint64_t seed)
     : settings_(std::move(settings)),
       device_(device),
       target_entropy_(settings_.target_entropy_auto ? -static_cast<double>(act_dim)
@@ -45,8 +44,7 @@ SacLearner::SacLearner(std::int64_t obs_dim, std::int64_t act_dim, SacSettings s
         o.initial = settings_.initial_alpha;
         o.learning_rate = settings_.learning_rate;
         return o;
-      }()),
-      parallel_heads_(threads >= 2 && device.is_cpu()) {
+      }()) {
   // Initial weights come from torch's global generator: seed it so the networks depend only on
   // the run's seed (the sampling generator below is separate, so later draws do not race it).
   torch::manual_seed(seed);
@@ -72,8 +70,8 @@ SacStepStats SacLearner::update(const TransitionBatch& batch, ExplorationBonus* 
   stats.alpha = alpha_now;
 
   // Critic: the soft target under the current policy, no gradient anywhere in it; then one Adam
-  // step on Σ_i mean (Q_i − y)². Each head's target value, loss and backward pass only touch that
-  // head's weights, so with two threads the heads run side by side.
+  // step on Σ_i mean (Q_i − y)². (Running the two heads on two threads was measured slower: the
+  // 256-wide products are too small to pay for it, docs/performance.md.)
   ActorSample next;
   torch::Tensor soft_extra;  // −α log π(a'|s') + b̄(s', a')
   {
@@ -100,11 +98,11 @@ SacStepStats SacLearner::update(const TransitionBatch& batch, ExplorationBonus* 
     target = batch.reward + settings_.gamma * (1.0 - batch.terminated) *
                                 (torch::min(target_q[0], target_q[1]) + soft_extra);
   };
-  side_by_side(
-      parallel_heads_, [&] { target_head(0); }, [&] { target_head(1); });
+  target_head(0);
+  target_head(1);
   make_target();
-  side_by_side(
-      parallel_heads_, [&] { train_head(0); }, [&] { train_head(1); });
+  train_head(0);
+  train_head(1);
   const torch::Tensor critic_loss = loss[0].detach() + loss[1].detach();
   const torch::Tensor q1 = q[0];
   critic_opt_->step();
@@ -179,8 +177,8 @@ double scalar(const torch::Tensor& t) {
 }
 
 Sac::Sac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
-         std::uint64_t seed, int threads)
-    : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed, threads) {}
+         std::uint64_t seed)
+    : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed) {}
 
 Eigen::VectorXd Sac::act(const Eigen::VectorXd& obs, std::int64_t, std::int64_t) {
   return to_vector(learner_.sample_action(to_batch_tensor(obs, learner_.device())));

@@ -61,10 +61,8 @@ struct SacStepStats {
 class SacLearner {
  public:
   // Builds the networks on device, initialised from seed (torch's generator is seeded here).
-  // threads >= 2 lets the twin critic's two heads run their target, forward and backward passes
-  // on two threads at once (same operations, so the same results as threads = 1).
   SacLearner(std::int64_t obs_dim, std::int64_t act_dim, SacSettings settings, c10::Device device,
-             std::uint64_t seed, int threads = 1);
+             std::uint64_t seed);
 
   // One critic step, Polyak target update, actor step and α step on batch, with bonus (may be
   // null) added to the soft value.
@@ -99,7 +97,6 @@ class SacLearner {
   std::unique_ptr<torch::optim::Adam> actor_opt_, critic_opt_;
   core::DualTemperature alpha_;
   c10::optional<at::Generator> generator_;
-  bool parallel_heads_;
 };
 
 // Eigen vector -> float32 tensor [1, n] on device.
@@ -114,7 +111,7 @@ class Sac : public Agent {
  public:
   // SAC from the agent block of a config.
   Sac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
-      std::uint64_t seed, int threads = 1);
+      std::uint64_t seed);
   std::string name() const override { return "sac"; }
   Eigen::VectorXd act(const Eigen::VectorXd& obs, std::int64_t step, std::int64_t horizon) override;
   Eigen::VectorXd evaluate(const Eigen::VectorXd& obs) override;

@@ -14,8 +14,8 @@ namespace {
 class SacIntrinsic : public BonusSacAgent {
  public:
   SacIntrinsic(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
-               c10::Device device, std::uint64_t seed, int threads)
-      : BonusSacAgent(agent, obs_dim, act_dim, device, seed, threads, std::nullopt,
+               c10::Device device, std::uint64_t seed)
+      : BonusSacAgent(agent, obs_dim, act_dim, device, seed, std::nullopt,
                       read_number(
                           agent, "lambda", "agent.lambda", [](double x) { return x >= 0; },
                           "a number >= 0")) {}
@@ -48,8 +48,8 @@ class SacIntrinsic : public BonusSacAgent {
 
 std::unique_ptr<Agent> make_sac_intrinsic(const YAML::Node& agent, std::int64_t obs_dim,
                                           std::int64_t act_dim, c10::Device device,
-                                          std::uint64_t seed, int threads) {
-  return std::make_unique<SacIntrinsic>(agent, obs_dim, act_dim, device, seed, threads);
+                                          std::uint64_t seed, int /*threads: one learner*/) {
+  return std::make_unique<SacIntrinsic>(agent, obs_dim, act_dim, device, seed);
 }
 
 }  // namespace maxinfo::deep

@@ -267,7 +267,7 @@ TEST(Trainer, ResultsDoNotDependOnTheThreadCount) {
     TrainHooks quiet;
     quiet.quiet = true;
     // One thread everywhere, against two libtorch threads and the agent's independent networks
-    // (twin heads, ε-MaxInfoSAC's two learners) on two threads.
+    // (ε-MaxInfoSAC's two learners) on two threads.
     torch::set_num_threads(1);
     train(cfg, one.path, false, quiet);
     torch::set_num_threads(2);
