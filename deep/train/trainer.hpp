@@ -50,7 +50,7 @@ struct TrainHooks {
   // Called after every evaluation; return false to stop the run there (e.g. a target reached).
   std::function<bool(const EvalResult&)> after_eval;
   bool quiet = false;  // no progress bar
-  int threads = 1;  // compute threads for the agent's independent networks (results do not change)
+  int threads = 1;  // compute threads for the agent's independent learners (results do not change)
 };
 
 // Trains the agent of cfg into folder (a fresh run folder holding config.yaml). With resume, the
