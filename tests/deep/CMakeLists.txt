@@ -12,3 +12,8 @@ maxinfo_add_test(test_deep_nets LABEL deep
 maxinfo_add_test(test_deep_agents LABEL deep
   SOURCES test_deep_agents.cpp
   LIBS maxinfo::deep_train GTest::gmock)
+# deep_experiments (label slow, not in CI): the docs/deep.md experiments end to end (~70 min).
+add_test(NAME deep_experiments
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/deep_experiments.sh $<TARGET_FILE:maxinfo>
+          ${PROJECT_BINARY_DIR}/deep-experiments)
+set_tests_properties(deep_experiments PROPERTIES LABELS slow TIMEOUT 10800)
