@@ -1,8 +1,8 @@
 #include "deep/nets/replay_buffer.hpp"
 
-#include <limits>
 #include <torch/serialize/archive.h>
 #include <torch/types.h>
+#include <limits>
 
 #include <cmath>
 #include <string>
@@ -28,8 +28,8 @@ torch::Tensor checked_row(std::span<const double> values, std::int64_t dim, cons
       fail(std::string("ReplayBuffer::add: ") + what + "[" + std::to_string(i) + "] is not finite");
     }
     if (std::abs(values[i]) > std::numeric_limits<float>::max()) {
-      fail(std::string("ReplayBuffer::add: ") + what + "[" + std::to_string(i) + "] = " +
-           core::format_double(values[i]) + " is not finite in the buffer's float32");
+      fail(std::string("ReplayBuffer::add: ") + what + "[" + std::to_string(i) +
+           "] = " + core::format_double(values[i]) + " is not finite in the buffer's float32");
     }
     out[i] = static_cast<float>(values[i]);
   }
