@@ -18,6 +18,7 @@
 //   env:     steps_per_s and physics_steps_per_s.
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
+#include <algorithm>
 
 #include <Eigen/Core>
 #include <chrono>
@@ -239,35 +240,6 @@ void BM_Update(benchmark::State& state, const std::string& name) {
     state.counters["GFLOP_per_update_executed"] = maxinfosac_flops(kBatch, true) / 1e9;
   }
 }
-BENCHMARK_CAPTURE(BM_Update, sac, std::string("sac"))
-    ->Args({1, 1})
-    ->Args({1, 2})
-    ->Args({2, 1})
-    ->ArgNames({"torch", "task"})
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Update, maxinfosac, std::string("maxinfosac"))
-    ->Args({1, 1})
-    ->Args({1, 2})
-    ->Args({2, 1})
-    ->ArgNames({"torch", "task"})
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Update, eps_maxinfosac, std::string("eps-maxinfosac"))
-    ->Args({1, 1})
-    ->Args({1, 2})
-    ->Args({2, 1})
-    ->ArgNames({"torch", "task"})
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Update, sac_intrinsic, std::string("sac-intrinsic"))
-    ->Args({1, 1})
-    ->Args({1, 2})
-    ->Args({2, 1})
-    ->ArgNames({"torch", "task"})
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond);
-
 // MaxInfoSAC's actor-phase information gain alone: arg 1 = as the agent does it (one 2B-row pass
 // [π; π̄] with grad, backward from the first B rows, which autograd runs on all 2B rows), arg 0 =
 // the π rows with grad and the π̄ rows in a separate no-grad pass. Both compute the same values;
@@ -357,6 +329,18 @@ void BM_EnvStep(benchmark::State& state, const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // sac first: the other agents' vs_sac_flop_scaled counters divide by its time.
+  for (const char* agent : {"sac", "maxinfosac", "eps-maxinfosac", "sac-intrinsic"}) {
+    std::string id = agent;
+    std::replace(id.begin(), id.end(), '-', '_');
+    benchmark::RegisterBenchmark(("BM_Update/" + id).c_str(), BM_Update, std::string(agent))
+        ->Args({1, 1})
+        ->Args({1, 2})
+        ->Args({2, 1})
+        ->ArgNames({"torch", "task"})
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+  }
   for (const std::string& name : deep::environment_names()) {
     benchmark::RegisterBenchmark(("BM_EnvStep/" + name).c_str(), BM_EnvStep, name)
         ->UseRealTime()

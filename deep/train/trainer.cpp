@@ -311,8 +311,7 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
     }
     const StepResult r = env->step(action);
     check_finite(r.observation, "the observation", t);
-    if (!std::isfinite(r.reward))
-      check_finite(Eigen::VectorXd::Constant(1, r.reward), "the reward", t);
+    check_finite(Eigen::VectorXd::Constant(1, r.reward), "the reward", t);
     buffer.add(std::span<const double>(obs.data(), obs.size()),
                std::span<const double>(action.data(), action.size()), r.reward,
                std::span<const double>(r.observation.data(), r.observation.size()), r.terminated);
