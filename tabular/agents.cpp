@@ -259,8 +259,10 @@ void plan(const LumpedModel& m, const QTable& reward, const QTable& bonus, SoftP
   const Index S = static_cast<Index>(reward.rows()), A = static_cast<Index>(reward.cols());
   if (q.rows() != S || q.cols() != A) q = QTable::Zero(S, A);
   QTable next(S, A);
+  Eigen::VectorXd v(S);
+  SoftValueScratch scratch;
   for (std::int64_t sweep = 0; sweep < max_sweeps; ++sweep) {
-    Eigen::VectorXd v = soft_state_value(q, bonus, p);
+    soft_state_value_into(q, bonus, p, v, scratch);
     for (Index s = 0; s < S; ++s)
       if (terminal[static_cast<std::size_t>(s)]) v[s] = 0.0;
     const double total_v = v.sum();

@@ -34,33 +34,69 @@ void validate_soft(const SparseMdp& mdp, const QTable& bonus, SoftParams p) {
   }
 }
 
-Eigen::VectorXd soft_state_value(const QTable& q, const QTable& bonus, SoftParams p) {
-  // One flat array of exponents, so Eigen's vectorised exp runs over all S·A entries at once (a
+void soft_state_value_into(const QTable& q, const QTable& bonus, SoftParams p, Eigen::VectorXd& v,
+                           SoftValueScratch& scratch) {
+  // Flat arrays of exponents, so Eigen's vectorised exp and log run over all entries at once (a
   // scalar std::exp per (s, a) made the sweep compute-bound: docs/performance.md, Tabular).
   const bool plain = bonus.size() == 0 || p.beta == 0.0;
-  const auto S = static_cast<Index>(q.rows());
-  const auto A = static_cast<Index>(q.cols());
-  Eigen::ArrayXd z(static_cast<Eigen::Index>(S) * A);
-  Eigen::VectorXd m(S);
-  for (Index s = 0; s < S; ++s) {
+  const auto S = static_cast<Eigen::Index>(q.rows());
+  const auto A = static_cast<Eigen::Index>(q.cols());
+  v.resize(S);
+  const double* qp = q.data();
+  const double* bp = plain ? nullptr : bonus.data();
+  const double beta = p.beta;
+  Eigen::ArrayXd& z = scratch.exponents;
+  if (A == 2) {
+    // Two actions: V = max + α log(1 + exp(−|x₀ − x₁| / α)), one exp and one log per state.
+    if (p.alpha == 0.0) {
+      for (Eigen::Index s = 0; s < S; ++s) {
+        const double x0 = plain ? qp[2 * s] : qp[2 * s] + beta * bp[2 * s];
+        const double x1 = plain ? qp[2 * s + 1] : qp[2 * s + 1] + beta * bp[2 * s + 1];
+        v[s] = std::max(x0, x1);
+      }
+      return;
+    }
+    const double neg_inv_alpha = -1.0 / p.alpha;
+    z.resize(S);
+    for (Eigen::Index s = 0; s < S; ++s) {
+      const double x0 = plain ? qp[2 * s] : qp[2 * s] + beta * bp[2 * s];
+      const double x1 = plain ? qp[2 * s + 1] : qp[2 * s + 1] + beta * bp[2 * s + 1];
+      v[s] = std::max(x0, x1);
+      z[s] = std::abs(x0 - x1) * neg_inv_alpha;  // ≤ 0: nothing overflows however small α is
+    }
+    // two passes: exp and log fused in one loop spill their polynomial constants (measured slower)
+    z = z.exp();
+    v.array() += p.alpha * (1.0 + z).log();
+    return;
+  }
+  z.resize(S * A);
+  for (Eigen::Index s = 0; s < S; ++s) {
     double top = -std::numeric_limits<double>::infinity();
-    for (Index a = 0; a < A; ++a) {
-      const double x = plain ? q(s, a) : q(s, a) + p.beta * bonus(s, a);
-      z[static_cast<Eigen::Index>(s) * A + a] = x;
+    for (Eigen::Index a = 0; a < A; ++a) {
+      const Eigen::Index k = s * A + a;
+      const double x = plain ? qp[k] : qp[k] + beta * bp[k];
+      z[k] = x;
       top = std::max(top, x);
     }
-    m[s] = top;
+    v[s] = top;
   }
-  if (p.alpha == 0.0) return m;
+  if (p.alpha == 0.0) return;
   // max-shifted: every exponent is ≤ 0, so nothing overflows however small α is
   const double inv_alpha = 1.0 / p.alpha;
-  for (Index s = 0; s < S; ++s)
-    z.segment(static_cast<Eigen::Index>(s) * A, A) =
-        (z.segment(static_cast<Eigen::Index>(s) * A, A) - m[s]) * inv_alpha;
+  for (Eigen::Index s = 0; s < S; ++s)
+    z.segment(s * A, A) = (z.segment(s * A, A) - v[s]) * inv_alpha;
   z = z.exp();
-  Eigen::ArrayXd sums(S);
-  for (Index s = 0; s < S; ++s) sums[s] = z.segment(static_cast<Eigen::Index>(s) * A, A).sum();
-  return m.array() + p.alpha * sums.log();  // vectorised log too
+  Eigen::ArrayXd& sums = scratch.sums;
+  sums.resize(S);
+  for (Eigen::Index s = 0; s < S; ++s) sums[s] = z.segment(s * A, A).sum();
+  v.array() += p.alpha * sums.log();  // vectorised log too
+}
+
+Eigen::VectorXd soft_state_value(const QTable& q, const QTable& bonus, SoftParams p) {
+  Eigen::VectorXd v;
+  SoftValueScratch scratch;
+  soft_state_value_into(q, bonus, p, v, scratch);
+  return v;
 }
 
 Policy soft_improvement(const QTable& q, const QTable& bonus, SoftParams p) {
@@ -98,6 +134,18 @@ Eigen::VectorXd policy_state_value(const QTable& q, const Policy& pi, const QTab
   return v;
 }
 
+namespace {
+
+// The one-successor backup as a separate loop over restrict pointers, so the compiler may gather
+// V with vector instructions.
+void backup_one_successor(std::int64_t rows, const Index* __restrict next,
+                          const double* __restrict prob, const double* __restrict r,
+                          const double* __restrict v, double g, double* __restrict o) {
+  for (std::int64_t k = 0; k < rows; ++k) o[k] = r[k] + g * prob[k] * v[next[k]];
+}
+
+}  // namespace
+
 void bellman_backup_into(const SparseMdp& m, const Eigen::VectorXd& v, QTable& out) {
   if (out.rows() != m.num_states || out.cols() != m.num_actions)
     out.resize(m.num_states, m.num_actions);
@@ -109,6 +157,11 @@ void bellman_backup_into(const SparseMdp& m, const Eigen::VectorXd& v, QTable& o
   const double* vp = v.data();
   double* o = out.data();
   const double g = m.gamma;
+  if (m.num_transitions() == rows) {
+    // Deterministic MDPs (DeepSea, chains): every row has exactly one successor, no inner loop.
+    backup_one_successor(rows, next, prob, r, vp, g, o);
+    return;
+  }
   for (std::int64_t k = 0; k < rows; ++k) {
     double acc = 0.0;
     for (std::int64_t j = start[k]; j < start[k + 1]; ++j) acc += prob[j] * vp[next[j]];
@@ -175,8 +228,9 @@ IterationResult soft_value_iteration(const SparseMdp& m, const QTable& bonus, So
   if (q0.rows() != m.num_states || q0.cols() != m.num_actions)
     usage_fail("soft_value_iteration: the initial Q must be S x A");
   Eigen::VectorXd v(m.num_states);
+  SoftValueScratch scratch;
   return iterate(m, o, std::move(q0), [&](const QTable& q, QTable& out) {
-    v = soft_state_value(q, bonus, p);
+    soft_state_value_into(q, bonus, p, v, scratch);
     bellman_backup_into(m, v, out);
   });
 }

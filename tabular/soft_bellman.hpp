@@ -22,6 +22,15 @@ void validate_soft(const SparseMdp& mdp, const QTable& bonus, SoftParams params)
 /// V(s) = α log Σ_a exp((Q(s,a) + β I(s,a)) / α), by a max-shifted log-sum-exp (max at α = 0).
 Eigen::VectorXd soft_state_value(const QTable& q, const QTable& bonus, SoftParams params);
 
+/// Buffers reused by soft_state_value_into, so repeated sweeps allocate nothing.
+struct SoftValueScratch {
+  Eigen::ArrayXd exponents, sums;
+};
+
+/// soft_state_value written into v (resized to S), reusing the scratch buffers.
+void soft_state_value_into(const QTable& q, const QTable& bonus, SoftParams params,
+                           Eigen::VectorXd& v, SoftValueScratch& scratch);
+
 /// Soft policy improvement: π(a|s) ∝ exp((Q(s,a) + β I(s,a)) / α); at α = 0 uniform over argmax.
 Policy soft_improvement(const QTable& q, const QTable& bonus, SoftParams params);
 

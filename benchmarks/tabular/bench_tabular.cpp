@@ -41,8 +41,9 @@ void BM_SoftValueIterationSweep(benchmark::State& state) {
   const tab::QTable bonus = tab::QTable::Constant(m.num_states, m.num_actions, 0.1);
   tab::QTable q = tab::QTable::Zero(m.num_states, m.num_actions), next = q;
   Eigen::VectorXd v(m.num_states);
+  tab::SoftValueScratch scratch;
   for (auto _ : state) {
-    v = tab::soft_state_value(q, bonus, {0.1, 0.5});
+    tab::soft_state_value_into(q, bonus, {0.1, 0.5}, v, scratch);
     tab::bellman_backup_into(m, v, next);
     q.swap(next);
     benchmark::DoNotOptimize(q.data());

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <random>
 
 #include "core/error.hpp"
 #include "tabular/agents.hpp"
@@ -157,6 +158,56 @@ TEST(SoftBellman, LogSumExpIsStableAtTinyAndZeroAlpha) {
   EXPECT_EQ(soft_state_value(q, bonus, {0.0, 1.0})[0], 1002.0);
 }
 
+// The two-action fast path (one exp and one log per state) and the general path both match a
+// direct long-double α log Σ exp(x/α), with and without the bonus, and reusing one scratch.
+TEST(SoftBellman, StateValueMatchesDirectLogSumExpForEveryActionCount) {
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  SoftValueScratch scratch;
+  Eigen::VectorXd v;
+  for (const Eigen::Index A : {1, 2, 3, 5}) {
+    QTable q(7, A), bonus(7, A);
+    for (Eigen::Index k = 0; k < q.size(); ++k) {
+      q.data()[k] = u(gen);
+      bonus.data()[k] = std::abs(u(gen));
+    }
+    for (const SoftParams p :
+         {SoftParams{0.3, 0.0}, SoftParams{0.3, 0.7}, SoftParams{2.0, 1.5}, SoftParams{0.0, 0.7}}) {
+      soft_state_value_into(q, bonus, p, v, scratch);
+      for (Eigen::Index s = 0; s < q.rows(); ++s) {
+        long double top = -1e300L, sum = 0.0L;
+        for (Eigen::Index a = 0; a < A; ++a)
+          top = std::max<long double>(top, q(s, a) + p.beta * bonus(s, a));
+        for (Eigen::Index a = 0; a < A; ++a)
+          sum += p.alpha == 0.0 ? 0.0L : std::exp((q(s, a) + p.beta * bonus(s, a) - top) / p.alpha);
+        const long double direct = p.alpha == 0.0 ? top : top + p.alpha * std::log(sum);
+        EXPECT_NEAR(v[s], static_cast<double>(direct), 1e-13) << "A=" << A << " s=" << s;
+      }
+      EXPECT_EQ(v, soft_state_value(q, bonus, p));
+    }
+  }
+}
+
+// The backup's one-successor fast path (DeepSea) equals the sum written out per transition.
+TEST(SoftBellman, BackupMatchesTheSumOverSuccessors) {
+  for (const char* name : {"deepsea", "garnet", "riverswim"}) {
+    EnvParams p;
+    p.name = name;
+    const Environment e = make_environment(p);
+    const SparseMdp& m = e.mdp;
+    Eigen::VectorXd v(m.num_states);
+    for (Index s = 0; s < m.num_states; ++s) v[s] = std::sin(1.0 + s);
+    const QTable b = bellman_backup(m, v);
+    for (Index s = 0; s < m.num_states; ++s)
+      for (Index a = 0; a < m.num_actions; ++a) {
+        double acc = 0.0;
+        for (auto j = m.row_start[m.row(s, a)]; j < m.row_start[m.row(s, a) + 1]; ++j)
+          acc += m.probability[j] * v[m.next_state[j]];
+        EXPECT_DOUBLE_EQ(b(s, a), m.reward(s, a) + m.gamma * acc) << name;
+      }
+  }
+}
+
 TEST(SoftBellman, PolicyValueOfTheSoftPolicyEqualsTheSoftValue) {
   // V^π for π ∝ exp(Q/α) equals α log Σ exp(Q/α): the identity behind soft optimality
   QTable q(2, 3);
@@ -291,6 +342,23 @@ TEST(Environments, DeepSeaMatchesBsuite) {
   EXPECT_NEAR(make_environment(p).mdp.reward(s00, 1), -0.001, 1e-15);
 }
 
+// Golden bits from numpy 1.24.2 (Debian bookworm):
+// numpy.random.RandomState(seed).binomial(1, 0.5, [N, N]).flatten(), printed as digits.
+TEST(Environments, DeepSeaMappingMatchesNumpyBits) {
+  const auto bits = [](std::int64_t n, std::uint64_t seed) {
+    std::string out;
+    for (auto x : deepsea_action_mapping(n, seed)) out += static_cast<char>('0' + x);
+    return out;
+  };
+  EXPECT_EQ(
+      bits(10, 42),
+      "0111000111011000010010000101101001110010000101011011111100000010010101100111100011000011"
+      "100111101000");
+  EXPECT_EQ(bits(5, 0), "1111010110111100011111010");
+  EXPECT_EQ(bits(20, 7).substr(0, 64),
+            "0101111000110001001011011011100000011010001001010100110001111100");
+}
+
 TEST(Environments, AllBuildAndBadParametersAreNamed) {
   for (const EnvInfo& info : list_environments()) {
     EnvParams p;
@@ -388,6 +456,45 @@ TEST(Agents, SameSeedSameRunAndBadParamsAreNamed) {
               HasSubstr("agent.maxinfo-soft.beta"));
   EXPECT_THAT(error_of([&] { make_agent("sarsa", defaults["psrl"], c); }),
               HasSubstr("unknown agent 'sarsa'"));
+}
+
+// maxinfo-soft's auto-tuned β (MaxInfoSAC's dual rule on log β, fed with the information gain the
+// current and the Polyak-averaged policy collect on the visited states):
+// - with polyak = 1 the two policies coincide, the gradient is zero and β stays at beta_initial;
+// - with a lagging target, last episode's policy has just used up the gain of the actions it
+//   favoured (its own visits shrank their I), so it collects less than the target and β rises;
+//   a flipped sign would make it fall;
+// - the steps shrink as the bonus vanishes.
+TEST(Agents, MaxInfoSoftAutoBetaFollowsTheDualRule) {
+  EnvParams p;
+  p.name = "deepsea";
+  p.size = 8;
+  const Environment env = make_environment(p);
+  const std::int64_t episodes = 80;
+  const AgentContext c{env.mdp.num_states, env.mdp.num_actions, env.horizon, episodes, 0.99};
+  auto betas = [&](double polyak) {
+    YAML::Node cfg = YAML::Clone(agent_defaults()["maxinfo-soft"]);
+    cfg["beta_auto"] = true;
+    cfg["beta_initial"] = 2.0;
+    cfg["beta_learning_rate"] = 0.05;
+    cfg["polyak"] = polyak;
+    auto agent = make_agent("maxinfo-soft", cfg, c);
+    core::Rng er = core::make_rng(3, {1}), ar = core::make_rng(3, {2});
+    return run_episodes(env, *agent, episodes, er, ar).information_weight;
+  };
+  const std::vector<double> fixed = betas(1.0);
+  ASSERT_EQ(fixed.size(), static_cast<std::size_t>(episodes));
+  for (double b : fixed) EXPECT_EQ(b, 2.0);
+  const std::vector<double> tuned = betas(0.05);
+  EXPECT_EQ(tuned.front(), 2.0);  // no visited states before the first episode: no update
+  for (double b : tuned) EXPECT_TRUE(std::isfinite(b) && b > 0.0);
+  EXPECT_GT(tuned.back(), 4.0);
+  double early = 0.0, late = 0.0;
+  for (std::size_t k = 3; k < 13; ++k) early += std::abs(std::log(tuned[k] / tuned[k - 1]));
+  for (std::size_t k = tuned.size() - 10; k < tuned.size(); ++k)
+    late += std::abs(std::log(tuned[k] / tuned[k - 1]));
+  EXPECT_LT(late, 0.5 * early);
+  EXPECT_EQ(tuned, betas(0.05));
 }
 
 TEST(Agents, GammaSamplerMoments) {
