@@ -110,15 +110,13 @@ double ensemble_train_flops(double b) {
 }
 
 // MaxInfoSAC: SAC + target bonus (ensemble on B rows, no grad) + the tuned actor bonus (target
-// actor on B rows, one 2B-row ensemble forward, backward to the action for the first B rows) +
-// one ensemble training step on B rows. `executed_2b_backward`: count the backward through the
-// ensemble on all 2B rows, as autograd runs it (the slice's gradient is zero-filled to 2B rows),
-// instead of the B rows that need it.
-double maxinfosac_flops(double b, bool executed_2b_backward = false) {
+// actor on B rows, one 2B-row ensemble forward, backward to the action for the first B rows only:
+// Ensemble::information_gain_pair) + one ensemble training step on B rows.
+double maxinfosac_flops(double b) {
   double f = sac_flops(b);
   f += fwd(kEnsemble.all, b);
   f += fwd(kActor.all, b) + fwd(kEnsemble.all, 2 * b);
-  f += fwd(kEnsemble.all, executed_2b_backward ? 2 * b : b);
+  f += fwd(kEnsemble.all, b);
   f += ensemble_train_flops(b);
   return f;
 }
@@ -236,16 +234,14 @@ void BM_Update(benchmark::State& state, const std::string& name) {
       state.counters["vs_sac_flop_scaled"] = s / (it->second * flops / sac_flops(kBatch));
     }
   }
-  if (name == "maxinfosac") {
-    state.counters["GFLOP_per_update_executed"] = maxinfosac_flops(kBatch, true) / 1e9;
-  }
 }
-// MaxInfoSAC's actor-phase information gain alone: arg 1 = as the agent does it (one 2B-row pass
-// [π; π̄] with grad, backward from the first B rows, which autograd runs on all 2B rows), arg 0 =
-// the π rows with grad and the π̄ rows in a separate no-grad pass. Both compute the same values;
-// the difference is the cost of the backward through the target-policy rows.
+// MaxInfoSAC's actor-phase information gain alone, three ways that compute the same values:
+// mode 1 = as the agent does it (Ensemble::information_gain_pair: one 2B-row forward [π; π̄],
+// backward over the π rows only); mode 2 = autograd on the same 2B-row pass, whose backward runs
+// over all 2B rows (the π̄ half multiplies zeros); mode 0 = the π rows with grad and the π̄ rows in
+// a separate no-grad pass.
 void BM_EnsembleActorPass(benchmark::State& state) {
-  const bool concatenated = state.range(0) != 0;
+  const std::int64_t mode = state.range(0);
   torch::set_num_threads(static_cast<int>(state.range(1)));
   torch::manual_seed(kSeed);
   deep::EnsembleOptions o;
@@ -259,7 +255,9 @@ void BM_EnsembleActorPass(benchmark::State& state) {
   const torch::Tensor action = (torch::rand({kBatch, kAct}) * 2 - 1).requires_grad_(true);
   auto once = [&] {
     torch::Tensor ig;
-    if (concatenated) {
+    if (mode == 1) {
+      ig = ensemble->information_gain_pair(obs, action, target_action).first;
+    } else if (mode == 2) {
       const torch::Tensor both =
           ensemble->information_gain(torch::cat({obs, obs}), torch::cat({action, target_action}));
       ig = both.slice(0, 0, kBatch);
@@ -280,8 +278,8 @@ void BM_EnsembleActorPass(benchmark::State& state) {
       (fwd(kEnsemble.all, 2 * kBatch) + fwd(kEnsemble.all, kBatch)) / 1e9;
 }
 BENCHMARK(BM_EnsembleActorPass)
-    ->ArgsProduct({{1, 0}, {1, 2}})
-    ->ArgNames({"concatenated", "threads"})
+    ->ArgsProduct({{1, 2, 0}, {1}})
+    ->ArgNames({"mode", "threads"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -94,13 +94,12 @@ for tag, what in tags.items():
             print(f"   {a:15s} torch={t} task={k}: {b['updates_per_s']:7.1f} updates/s, "
                   f"{b['GFLOP_per_update']:.3f} GFLOP/update, {b['GFLOP/s']:5.1f} GFLOP/s, "
                   f"achieved/matmul {b.get('vs_matmul', float('nan')):.2f}{extra}")
-    for c in (1, 0):
-        for t in (1, 2):
-            b = r.get(f"BM_EnsembleActorPass/concatenated:{c}/threads:{t}/real_time")
-            if b:
-                how = "one 2B pass (as maxinfosac)" if c else "B with grad + B no-grad"
-                print(f"   ensemble actor-phase IG + grad, {how:27s} threads={t}: "
-                      f"{b['real_time']:6.2f} ms")
+    hows = {1: "2B forward, B backward (as maxinfosac)", 2: "2B forward, autograd 2B backward",
+            0: "B with grad + B no-grad"}
+    for c, how in hows.items():
+        b = r.get(f"BM_EnsembleActorPass/mode:{c}/threads:1/real_time")
+        if b:
+            print(f"   ensemble actor-phase IG + grad, {how:38s}: {b['real_time']:6.2f} ms")
 
 def best(agent, tags_):
     return max((runs[tag][k]["updates_per_s"], f"torch {t}, task {j}", tag) for tag in tags_

@@ -2,6 +2,8 @@
 
 #include <torch/torch.h>
 
+#include <tuple>
+
 #include "deep/agents/archive.hpp"
 #include "deep/agents/settings.hpp"
 
@@ -42,7 +44,6 @@ torch::Tensor InformationBonus::target_bonus(const torch::Tensor& next_obs,
 }
 
 torch::Tensor InformationBonus::actor_bonus(const torch::Tensor& obs, const torch::Tensor& action) {
-  const std::int64_t b = obs.size(0);
   torch::Tensor ig;
   if (tuning_) {
     torch::Tensor target_action;
@@ -50,12 +51,11 @@ torch::Tensor InformationBonus::actor_bonus(const torch::Tensor& obs, const torc
       torch::NoGradGuard no_grad;
       target_action = target_actor_->sample(obs, generator_).action;
     }
-    // One 2B pass for π and π̄ (the official code's concatenated batch).
-    const torch::Tensor both =
-        ensemble_->information_gain(torch::cat({obs, obs}), torch::cat({action, target_action}));
-    ig = both.slice(0, 0, b);
-    const torch::Tensor target_ig = both.slice(0, b).detach();
-    ig_stats_->update(both.detach().unsqueeze(-1));
+    // One 2B pass for π and π̄ (the official code's concatenated batch), back-propagated over
+    // π's B rows only.
+    torch::Tensor target_ig;
+    std::tie(ig, target_ig) = ensemble_->information_gain_pair(obs, action, target_action);
+    ig_stats_->update(torch::cat({ig.detach(), target_ig}).unsqueeze(-1));
     last_target_ig_ = target_ig.mean();
     last_std_target_ig_ = ig_stats_->normalize(last_target_ig_.reshape({1, 1})).reshape({});
   } else {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "deep/agents/archive.hpp"
@@ -51,10 +52,10 @@ SacLearner::SacLearner(std::int64_t obs_dim, std::int64_t act_dim, SacSettings s
   actor_ = TanhGaussianActor(ActorOptions{obs_dim, act_dim, settings_.hidden}, device);
   critic_ = TwinCritic(CriticOptions{obs_dim, act_dim, settings_.hidden}, device);
   target_critic_ = make_target(critic_);
-  actor_opt_ = std::make_unique<torch::optim::Adam>(
-      actor_->parameters(), torch::optim::AdamOptions(settings_.learning_rate));
-  critic_opt_ = std::make_unique<torch::optim::Adam>(
-      critic_->parameters(), torch::optim::AdamOptions(settings_.learning_rate));
+  AdamSettings adam;
+  adam.learning_rate = settings_.learning_rate;
+  actor_opt_ = std::make_unique<FusedAdam>(actor_->parameters(), adam);
+  critic_opt_ = std::make_unique<FusedAdam>(critic_->parameters(), adam);
   if (device.is_cpu()) {
     generator_ = at::make_generator<at::CPUGeneratorImpl>(core::splitmix64(seed ^ 0x5ac));
   }
@@ -70,47 +71,31 @@ SacStepStats SacLearner::update(const TransitionBatch& batch, ExplorationBonus* 
   stats.alpha = alpha_now;
 
   // Critic: the soft target under the current policy, no gradient anywhere in it; then one Adam
-  // step on Σ_i mean (Q_i − y)². (Running the two heads on two threads was measured slower: the
-  // 256-wide products are too small to pay for it, docs/performance.md.)
-  ActorSample next;
-  torch::Tensor soft_extra;  // −α log π(a'|s') + b̄(s', a')
+  // step on Σ_i mean (Q_i − y)², one backward pass for both heads. (Computing the target on a
+  // second thread beside the critic's forward pass was measured no faster: docs/performance.md.)
+  torch::Tensor target;
   {
     torch::NoGradGuard no_grad;
-    next = actor_->sample(batch.next_obs, generator_);
-    soft_extra = -alpha_now * next.log_prob;
+    const ActorSample next = actor_->sample(batch.next_obs, generator_);
+    torch::Tensor soft_extra = -alpha_now * next.log_prob;  // −α log π(a'|s') + b̄(s', a')
     if (bonus != nullptr)
       soft_extra = soft_extra + bonus->target_bonus(batch.next_obs, next.action);
+    const auto [tq1, tq2] = target_critic_->forward(batch.next_obs, next.action);
+    target = batch.reward +
+             settings_.gamma * (1.0 - batch.terminated) * (torch::min(tq1, tq2) + soft_extra);
   }
   critic_opt_->zero_grad();
-  torch::Tensor target_q[2], q[2], loss[2];
-  torch::Tensor target;
-  auto target_head = [&](int i) {
-    torch::NoGradGuard no_grad;
-    target_q[i] = target_critic_->head(i, batch.next_obs, next.action);
-  };
-  auto train_head = [&](int i) {
-    q[i] = critic_->head(i, batch.obs, batch.action);
-    loss[i] = (q[i] - target).square().mean();
-    loss[i].backward();
-  };
-  auto make_target = [&] {
-    torch::NoGradGuard no_grad;
-    target = batch.reward + settings_.gamma * (1.0 - batch.terminated) *
-                                (torch::min(target_q[0], target_q[1]) + soft_extra);
-  };
-  target_head(0);
-  target_head(1);
-  make_target();
-  train_head(0);
-  train_head(1);
-  const torch::Tensor critic_loss = loss[0].detach() + loss[1].detach();
-  const torch::Tensor q1 = q[0];
+  const auto [q1, q2] = critic_->forward(batch.obs, batch.action);
+  const torch::Tensor loss1 = (q1 - target).square().mean();
+  const torch::Tensor loss2 = (q2 - target).square().mean();
+  (loss1 + loss2).backward();
+  const torch::Tensor critic_loss = loss1.detach() + loss2.detach();
   critic_opt_->step();
   polyak_update(*target_critic_, *critic_, settings_.tau);
 
   // Actor: gradients only for the actor's weights (the critic and any bonus network are read,
   // not trained, so their weight gradients would be wasted work).
-  ActorSample pi = actor_->sample(batch.obs, generator_);
+  const ActorSample pi = actor_->sample(batch.obs, generator_);
   torch::Tensor value = critic_->min_q(batch.obs, pi.action);
   if (bonus != nullptr) value = value + bonus->actor_bonus(batch.obs, pi.action);
   const torch::Tensor actor_loss = (alpha_now * pi.log_prob - value).mean();

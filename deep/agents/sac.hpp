@@ -8,7 +8,6 @@
 // where b is an ExplorationBonus (none for plain SAC; β·IG for MaxInfoSAC).
 
 #include <ATen/core/Generator.h>
-#include <torch/optim/adam.h>
 
 #include <cstdint>
 #include <memory>
@@ -19,6 +18,7 @@
 
 #include "core/temperature.hpp"
 #include "deep/agents/agent.hpp"
+#include "deep/nets/fused_adam.hpp"
 #include "deep/nets/tanh_gaussian_actor.hpp"
 #include "deep/nets/twin_critic.hpp"
 
@@ -94,7 +94,7 @@ class SacLearner {
   double target_entropy_;
   TanhGaussianActor actor_{nullptr};
   TwinCritic critic_{nullptr}, target_critic_{nullptr};
-  std::unique_ptr<torch::optim::Adam> actor_opt_, critic_opt_;
+  std::unique_ptr<FusedAdam> actor_opt_, critic_opt_;
   core::DualTemperature alpha_;
   c10::optional<at::Generator> generator_;
 };

@@ -1,7 +1,7 @@
 #include "deep/nets/ensemble.hpp"
 
+#include <torch/autograd.h>
 #include <torch/nn/init.h>
-#include <torch/optim/adam.h>
 
 #include <cmath>
 #include <string>
@@ -45,8 +45,9 @@ EnsembleImpl::EnsembleImpl(EnsembleOptions options, c10::Device device)
   to(device);
   // After to(): register_parameter's tensors are moved in place, so the optimiser's references
   // stay valid either way, but building it last keeps that reasoning unnecessary.
-  optimizer_ = std::make_unique<torch::optim::Adam>(parameters(),
-                                                    torch::optim::AdamOptions(o.learning_rate));
+  AdamSettings adam;
+  adam.learning_rate = o.learning_rate;
+  optimizer_ = std::make_unique<FusedAdam>(parameters(), adam);
 }
 
 EnsembleImpl::~EnsembleImpl() = default;
@@ -85,6 +86,72 @@ torch::Tensor EnsembleImpl::information_gain_from_predictions(
   torch::Tensor ig =
       options_.aggregation == InfoGainAggregation::mean ? per_dim.mean(-1) : per_dim.sum(-1);
   return options_.half ? 0.5 * ig : ig;
+}
+
+namespace {
+
+// The member forward over [x_grad; x_const] rows, whose backward propagates into x_grad only,
+// through the saved pre-activations of those rows: autograd on one 2B-row product would run the
+// backward over all 2B rows (half of it multiplying zeros) and could not be told otherwise.
+class SplitRowsForward : public torch::autograd::Function<SplitRowsForward> {
+ public:
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x_grad,
+                               const torch::Tensor& x_const, const EnsembleImpl* ensemble) {
+    const auto& w = ensemble->weights();
+    const auto& b = ensemble->biases();
+    const Activation act = ensemble->options().activation;
+    const std::int64_t rows = x_grad.size(0);
+    const std::int64_t e = ensemble->options().members;
+    const torch::Tensor x = torch::cat({x_grad, x_const});
+    torch::Tensor h = x.unsqueeze(0).expand({e, x.size(0), x.size(1)});
+    torch::autograd::variable_list saved;
+    for (std::size_t l = 0; l < w.size(); ++l) {
+      saved.push_back(w[l]);
+      h = torch::baddbmm(b[l], h, w[l]);
+      if (l + 1 < w.size()) {
+        saved.push_back(h.slice(1, 0, rows));  // pre-activation of the rows with a gradient
+        h = activate(h, act);
+      }
+    }
+    ctx->save_for_backward(saved);
+    ctx->saved_data["rows"] = rows;
+    ctx->saved_data["silu"] = act == Activation::silu;
+    return h;
+  }
+
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grad_outputs) {
+    const auto saved = ctx->get_saved_variables();
+    const std::int64_t rows = ctx->saved_data["rows"].toInt();
+    const bool silu = ctx->saved_data["silu"].toBool();
+    torch::Tensor g = grad_outputs[0].slice(1, 0, rows);
+    // saved = W_0, z_0, W_1, z_1, ..., W_{L-1}: walk it backwards
+    for (std::size_t k = saved.size(); k-- > 0;) {
+      const torch::Tensor& w = saved[k];
+      g = torch::bmm(g, w.transpose(1, 2));
+      if (k == 0) break;
+      const torch::Tensor& z = saved[--k];  // the pre-activation feeding W_k
+      // ATen's fused kernels, as autograd would call them (one pass instead of five)
+      g = silu ? at::silu_backward(g, z) : at::threshold_backward(g, z, 0);
+    }
+    return {g.sum(0), torch::Tensor(), torch::Tensor()};
+  }
+};
+
+}  // namespace
+
+std::pair<torch::Tensor, torch::Tensor> EnsembleImpl::information_gain_pair(
+    const torch::Tensor& obs, const torch::Tensor& action, const torch::Tensor& other_action) {
+  const std::int64_t rows = obs.size(0);
+  const torch::Tensor x = input_norm_->normalize(torch::cat({obs, action}, -1));
+  torch::Tensor x_other;
+  {
+    torch::NoGradGuard no_grad;
+    x_other = input_norm_->normalize(torch::cat({obs, other_action}, -1));
+  }
+  const torch::Tensor both =
+      information_gain_from_predictions(SplitRowsForward::apply(x, x_other, this));
+  return {both.slice(0, 0, rows), both.slice(0, rows).detach()};
 }
 
 torch::Tensor EnsembleImpl::information_gain(const torch::Tensor& obs,

@@ -9,14 +9,12 @@
 // mean over the obs_dim + 1 output dimensions by default (the official code's choice).
 
 #include <memory>
+#include <utility>
 #include <vector>
 
+#include "deep/nets/fused_adam.hpp"
 #include "deep/nets/mlp.hpp"
 #include "deep/nets/running_normalizer.hpp"
-
-namespace torch::optim {
-class Adam;
-}  // namespace torch::optim
 
 namespace maxinfo::deep {
 
@@ -43,7 +41,6 @@ class EnsembleImpl : public torch::nn::Module {
   // Builds E independently initialised members (orthogonal √2 kernels, zero biases, as jaxrl) on
   // device; UsageError on bad sizes or settings.
   explicit EnsembleImpl(EnsembleOptions options, c10::Device device = c10::Device(c10::kCPU));
-  // Out of line, where torch::optim::Adam is a complete type.
   ~EnsembleImpl() override;
 
   // Member predictions in normalised output units, [E, B, obs_dim + 1], from a normalised input
@@ -55,6 +52,13 @@ class EnsembleImpl : public torch::nn::Module {
   torch::Tensor predict(const torch::Tensor& obs, const torch::Tensor& action);
   // IG(s, a) per row, [B]; differentiable in the action (MaxInfoSAC's actor loss needs that).
   torch::Tensor information_gain(const torch::Tensor& obs, const torch::Tensor& action);
+  // IG of (obs, action) and of (obs, other_action), [B] each, from one batched pass over the 2B
+  // rows per layer. Only the first IG is differentiable, in its action alone: the backward runs
+  // over B rows and computes no weight gradients (for the actor loss, which trains neither the
+  // ensemble nor the second policy). Hidden activations must be ReLU or SiLU.
+  std::pair<torch::Tensor, torch::Tensor> information_gain_pair(const torch::Tensor& obs,
+                                                                const torch::Tensor& action,
+                                                                const torch::Tensor& other_action);
   // IG from normalised member predictions [E, B, D] (the formula alone), [B].
   torch::Tensor information_gain_from_predictions(const torch::Tensor& predictions) const;
 
@@ -73,9 +77,9 @@ class EnsembleImpl : public torch::nn::Module {
   // Normaliser of [s' - s, r].
   RunningNormalizer& output_normalizer() { return output_norm_; }
   // The ensemble's optimiser (its state belongs in checkpoints).
-  torch::optim::Adam& optimizer() { return *optimizer_; }
+  FusedAdam& optimizer() { return *optimizer_; }
   // The ensemble's optimiser, read-only.
-  const torch::optim::Adam& optimizer() const { return *optimizer_; }
+  const FusedAdam& optimizer() const { return *optimizer_; }
   // The options it was built with.
   const EnsembleOptions& options() const { return options_; }
 
@@ -83,7 +87,7 @@ class EnsembleImpl : public torch::nn::Module {
   EnsembleOptions options_;
   std::vector<torch::Tensor> weights_, biases_;
   RunningNormalizer input_norm_{nullptr}, output_norm_{nullptr};
-  std::unique_ptr<torch::optim::Adam> optimizer_;
+  std::unique_ptr<FusedAdam> optimizer_;
 };
 TORCH_MODULE(Ensemble);
 

@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "core/error.hpp"
+#include "deep/nets/fused_adam.hpp"
 #include "deep/nets/tanh_gaussian_actor.hpp"
 #include "deep/nets/twin_critic.hpp"
 
@@ -167,6 +169,71 @@ TEST_F(DeepNets, ActorTargetIsAFrozenEqualCopy) {
   const torch::Tensor obs = torch::randn({4, 3});
   EXPECT_TRUE(torch::equal(target->deterministic_action(obs), actor->deterministic_action(obs)));
   for (const auto& p : target->parameters()) EXPECT_FALSE(p.requires_grad());
+}
+
+// FusedAdam follows torch::optim::Adam step for step (same gradients, both bias corrections), keeps
+// untouched a parameter with no gradient, and round-trips its state through an archive.
+TEST_F(DeepNets, FusedAdamMatchesTorchAdam) {
+  const std::vector<std::int64_t> shapes[] = {{300, 70}, {70}, {5, 3, 2}};
+  std::vector<torch::Tensor> ours, theirs;
+  for (const auto& shape : shapes) {
+    const torch::Tensor init = torch::randn(shape);
+    ours.push_back(init.clone().requires_grad_(true));
+    theirs.push_back(init.clone().requires_grad_(true));
+  }
+  AdamSettings settings;
+  settings.learning_rate = 1e-2;
+  FusedAdam fused(ours, settings);
+  torch::optim::Adam reference(theirs, torch::optim::AdamOptions(1e-2));
+  const torch::Tensor frozen = ours[1].detach().clone();
+  for (int step = 0; step < 20; ++step) {
+    fused.zero_grad();
+    reference.zero_grad();
+    for (std::size_t i = 0; i < ours.size(); ++i) {
+      if (i == 1 && step < 10) continue;  // no gradient yet: Adam leaves it alone
+      const torch::Tensor g = torch::randn(ours[i].sizes()) * (1.0 + step);
+      ours[i].mutable_grad() = g.clone();
+      theirs[i].mutable_grad() = g.clone();
+    }
+    fused.step();
+    reference.step();
+    if (step == 9) EXPECT_TRUE(torch::equal(ours[1], frozen));
+  }
+  EXPECT_EQ(fused.steps(), 20);
+  for (std::size_t i = 0; i < ours.size(); ++i) {
+    // float32 rounding of a few operations per step, on steps of size about lr
+    EXPECT_LE((ours[i] - theirs[i]).abs().max().item<double>(), 1e-5) << i;
+  }
+  // (each step moves a weight by about lr = 1e-2, so a wrong bias correction or eps placement
+  // would be far outside 1e-5)
+  // save / load: a fresh optimiser continues exactly as the original
+  torch::serialize::OutputArchive out;
+  fused.save(out);
+  std::stringstream buffer;
+  out.save_to(buffer);
+  std::vector<torch::Tensor> copy;
+  for (const auto& p : ours) copy.push_back(p.detach().clone().requires_grad_(true));
+  FusedAdam restored(copy, settings);
+  torch::serialize::InputArchive in;
+  in.load_from(buffer);
+  restored.load(in);
+  EXPECT_EQ(restored.steps(), 20);
+  for (std::size_t i = 0; i < ours.size(); ++i) {
+    const torch::Tensor g = torch::randn(ours[i].sizes());
+    ours[i].mutable_grad() = g.clone();
+    copy[i].mutable_grad() = g.clone();
+  }
+  fused.step();
+  restored.step();
+  for (std::size_t i = 0; i < ours.size(); ++i) EXPECT_TRUE(torch::equal(ours[i], copy[i]));
+  std::vector<torch::Tensor> wrong{torch::zeros({3}, torch::requires_grad())};
+  FusedAdam mismatched(wrong, settings);
+  torch::serialize::InputArchive again;
+  std::stringstream buffer2;
+  out.save_to(buffer2);
+  again.load_from(buffer2);
+  EXPECT_THROW(mismatched.load(again), maxinfo::Error);
+  EXPECT_THROW(FusedAdam({torch::zeros({2})}, settings), maxinfo::Error);  // no requires_grad
 }
 
 }  // namespace

@@ -151,6 +151,36 @@ TEST_F(DeepNetsEnsemble, InformationGainIsDifferentiableInTheAction) {
   EXPECT_GT(act.grad().abs().sum().item<double>(), 0.0);
 }
 
+// information_gain_pair's hand-written backward (over the first B rows only) gives the values of
+// two separate passes and autograd's gradient in the action, for both hidden activations, with
+// the input normaliser away from the identity; it leaves the ensemble's weights without gradients.
+TEST_F(DeepNetsEnsemble, InformationGainPairMatchesAutogradOnSeparatePasses) {
+  for (const Activation act : {Activation::silu, Activation::relu}) {
+    Ensemble ens(EnsembleOptions{
+        .obs_dim = 3, .act_dim = 2, .members = 4, .hidden = {16, 12}, .activation = act});
+    ens->input_normalizer()->update(torch::randn({50, 5}) * 3 + 1);
+    const torch::Tensor obs = torch::randn({9, 3});
+    const torch::Tensor other = torch::rand({9, 2}) * 2 - 1;
+    const torch::Tensor a0 = torch::rand({9, 2}) * 2 - 1;
+    const torch::Tensor mine = a0.clone().requires_grad_(true);
+    const torch::Tensor ref = a0.clone().requires_grad_(true);
+    const torch::Tensor weights = torch::randn({9});  // a non-uniform upstream gradient
+    const auto [ig, other_ig] = ens->information_gain_pair(obs, mine, other);
+    EXPECT_FALSE(other_ig.requires_grad());
+    const torch::Tensor g_mine = torch::autograd::grad({(ig * weights).sum()}, {mine})[0];
+    const torch::Tensor ig_ref = ens->information_gain(obs, ref);
+    const torch::Tensor g_ref = torch::autograd::grad({(ig_ref * weights).sum()}, {ref})[0];
+    EXPECT_LE((ig - ig_ref).abs().max().item<double>(), 1e-4);  // float32, IG about 10
+    {
+      torch::NoGradGuard no_grad;
+      EXPECT_LE((other_ig - ens->information_gain(obs, other)).abs().max().item<double>(), 1e-4);
+    }
+    EXPECT_GT(g_ref.abs().max().item<double>(), 1e-3);
+    EXPECT_LE((g_mine - g_ref).abs().max().item<double>(), 1e-4 * g_ref.abs().max().item<double>());
+    for (const auto& w : ens->weights()) EXPECT_FALSE(w.grad().defined());
+  }
+}
+
 TEST_F(DeepNetsEnsemble, StateWithNormalisersRoundTripsAndPredictIsInRawUnits) {
   Ensemble ens(EnsembleOptions{.obs_dim = 3, .act_dim = 1, .hidden = {16}});
   const Data d = make_data(64);
