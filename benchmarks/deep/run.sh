@@ -34,20 +34,22 @@ echo "output: $out"
 # update then pays a page fault per 4 KiB when it touches them again. Matmul runs first in each
 # process (the vs_matmul counters use the matmul rate of the same process and thread count).
 malloc_env=(MALLOC_MMAP_THRESHOLD_=33554432 MALLOC_TRIM_THRESHOLD_=268435456 MALLOC_TOP_PAD_=67108864)
-run_bench() {  # run_bench TAG FILTER ENV...
-  local tag=$1 filter=$2
-  shift 2
+run_bench() {  # run_bench TAG FILTER REPETITIONS ENV...
+  local tag=$1 filter=$2 reps=$3
+  shift 3
   echo "== bench_deep [$tag] $*; load before: $(uptime)"
   env "$@" /usr/bin/time -o "$out/time_$tag.txt" -f '%e s wall, %R minor page faults' \
     "$bin" --benchmark_min_time="$min_time" --benchmark_filter="$filter" \
+    --benchmark_repetitions="$reps" \
     --benchmark_out="$out/bench_$tag.json" --benchmark_out_format=json \
     --benchmark_counters_tabular=true | tee "$out/bench_$tag.txt"
   echo "bench_deep [$tag]: $(cat "$out/time_$tag.txt")"
 }
 updates='BM_Matmul|BM_Update|BM_EnsembleActorPass'
-run_bench ob1 "$updates" OPENBLAS_NUM_THREADS=1
-run_bench ob2 '.*' OPENBLAS_NUM_THREADS=2  # environments and replay sampling once: no BLAS there
-run_bench ob1-malloc "$updates" OPENBLAS_NUM_THREADS=1 "${malloc_env[@]}"
+run_bench ob1 "$updates" 1 OPENBLAS_NUM_THREADS=1
+run_bench ob2 '.*' 1 OPENBLAS_NUM_THREADS=2  # environments and replay sampling once: no BLAS there
+# What maxinfo deep train runs: three repetitions, medians reported (the machine is shared).
+run_bench ob1-malloc "$updates" 3 OPENBLAS_NUM_THREADS=1 "${malloc_env[@]}"
 
 py_ok=0
 if "$python" -c 'import torch' 2>/dev/null; then
@@ -71,8 +73,13 @@ tags = {"ob1": "OPENBLAS_NUM_THREADS=1", "ob2": "OPENBLAS_NUM_THREADS=2",
 default_tags = ["ob1", "ob2"]  # default malloc: the configurations the other programs run in
 
 def load(tag):
+    # single runs as they are; repeated runs by their median (name without the _median suffix)
     with open(f"{out}/bench_{tag}.json") as f:
-        return {b["name"]: b for b in json.load(f)["benchmarks"] if b.get("run_type") == "iteration"}
+        bench = json.load(f)["benchmarks"]
+    medians = {b["run_name"]: b for b in bench if b.get("aggregate_name") == "median"}
+    if medians:
+        return medians
+    return {b["name"]: b for b in bench if b.get("run_type") == "iteration"}
 
 runs = {tag: load(tag) for tag in tags}
 agents = ["sac", "maxinfosac", "eps_maxinfosac", "sac_intrinsic"]
