@@ -769,8 +769,15 @@ class BoltzmannGumbel final : public IndexPolicy {
       info_.explored = true;
       return u;
     }
+    // One Gumbel(0, 1) draw per arm, −log(−log u) with u strictly inside (0, 1) as in
+    // core::standard_gumbel, drawn in arm order; the logarithms as two vectorised passes.
+    const Eigen::Index K = belief_->num_arms();
+    gumbel_.resize(K);
+    for (Eigen::Index k = 0; k < K; ++k)
+      gumbel_[k] = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
+    gumbel_ = -(-gumbel_.log()).log();
     const Eigen::Index best = best_by([&](Eigen::Index k, double n) {
-      return empirical_mean(k) + C_ / std::sqrt(n) * core::standard_gumbel(rng);
+      return empirical_mean(k) + C_ / std::sqrt(n) * gumbel_[k];
     });
     info_.explored = best != empirical_best();
     return best;
@@ -778,6 +785,7 @@ class BoltzmannGumbel final : public IndexPolicy {
 
  private:
   double C_;
+  Eigen::ArrayXd gumbel_;
 };
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "core/rng.hpp"
 
+#include "core/normal_pairs.hpp"
+
 #include <cmath>
 
 #include "core/error.hpp"
@@ -54,20 +56,41 @@ double standard_gumbel(Rng& rng) {
   return -std::log(-std::log(u));
 }
 
-double standard_gamma(Rng& rng, double shape) {
+double NormalPairs::next(Rng& rng) {
+  if (has_spare_) {
+    has_spare_ = false;
+    return spare_;
+  }
+  for (;;) {
+    const double u = 2.0 * uniform01(rng) - 1.0;
+    const double v = 2.0 * uniform01(rng) - 1.0;
+    const double s = u * u + v * v;
+    if (s > 0.0 && s < 1.0) {
+      const double f = std::sqrt(-2.0 * std::log(s) / s);
+      spare_ = v * f;
+      has_spare_ = true;
+      return u * f;
+    }
+  }
+}
+
+namespace {
+
+template <class Normal>
+double gamma_by_squeeze(Rng& rng, double shape, Normal&& normal) {
   if (!(shape > 0.0) || !std::isfinite(shape)) {
     throw Error("standard_gamma: shape must be positive and finite");
   }
   if (shape < 1.0) {
     // Gamma(a) = Gamma(a + 1) · U^(1/a): keeps the squeeze method's a >= 1 requirement.
     const double u = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
-    return standard_gamma(rng, shape + 1.0) * std::pow(u, 1.0 / shape);
+    return gamma_by_squeeze(rng, shape + 1.0, normal) * std::pow(u, 1.0 / shape);
   }
   const double d = shape - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);
   for (;;) {
     double x, v;
     do {
-      x = standard_normal(rng);
+      x = normal();
       v = 1.0 + c * x;
     } while (v <= 0.0);
     v = v * v * v;
@@ -77,9 +100,25 @@ double standard_gamma(Rng& rng, double shape) {
   }
 }
 
+}  // namespace
+
+double standard_gamma(Rng& rng, double shape) {
+  return gamma_by_squeeze(rng, shape, [&] { return standard_normal(rng); });
+}
+
+double standard_gamma(Rng& rng, double shape, NormalPairs& normals) {
+  return gamma_by_squeeze(rng, shape, [&] { return normals.next(rng); });
+}
+
 double beta_variate(Rng& rng, double a, double b) {
   const double x = standard_gamma(rng, a);
   const double y = standard_gamma(rng, b);
+  return x / (x + y);
+}
+
+double beta_variate(Rng& rng, double a, double b, NormalPairs& normals) {
+  const double x = standard_gamma(rng, a, normals);
+  const double y = standard_gamma(rng, b, normals);
   return x / (x + y);
 }
 

@@ -1,3 +1,4 @@
+#include "core/normal_pairs.hpp"
 #include "core/rng.hpp"
 
 #include <gtest/gtest.h>
@@ -134,6 +135,30 @@ TEST(Rng, ParallelStreamsMatchAcrossThreadCounts) {
 
 }  // namespace
 
+// Both values of each polar pair are used: the stream has the normal's moments and tail, and
+// consecutive values (the two halves of a pair) are uncorrelated.
+TEST(Rng, NormalPairsMomentsAndIndependenceOfThePairHalves) {
+  Rng rng = make_rng(2, {6});
+  maxinfo::core::NormalPairs normals;
+  const int n = 1'000'000;
+  double sum = 0, sum2 = 0, cross = 0, prev = 0;
+  int beyond = 0;
+  for (int i = 0; i < n; ++i) {
+    const double z = normals.next(rng);
+    sum += z;
+    sum2 += z * z;
+    if (i % 2 == 1) cross += z * prev;  // the second half times the first half of its pair
+    prev = z;
+    if (std::abs(z) > 1.96) ++beyond;
+  }
+  const double mean = sum / n, var = sum2 / n - mean * mean;
+  EXPECT_NEAR(mean, 0.0, 5e-3);
+  EXPECT_NEAR(var, 1.0, 7e-3);
+  EXPECT_NEAR(static_cast<double>(beyond) / n, 0.05, 1.1e-3);
+  // SE of the mean product over n/2 pairs is sqrt(2/n) = 1.4e-3
+  EXPECT_NEAR(cross / (n / 2), 0.0, 7e-3);
+}
+
 TEST(Rng, GammaAndBetaMomentsMatchClosedForms) {
   using namespace maxinfo::core;
   Rng rng = make_rng(9, {4});
@@ -155,4 +180,28 @@ TEST(Rng, GammaAndBetaMomentsMatchClosedForms) {
   const int n = 100000;
   for (int i = 0; i < n; ++i) s += beta_variate(rng, a, b);
   EXPECT_NEAR(s / n, a / (a + b), 0.003);
+  // the same with normals from a NormalPairs stream
+  NormalPairs normals;
+  for (double shape : {0.5, 1.0, 3.5}) {
+    const int m = 200000;
+    double g1 = 0, g2 = 0;
+    for (int i = 0; i < m; ++i) {
+      const double g = standard_gamma(rng, shape, normals);
+      g1 += g;
+      g2 += g * g;
+    }
+    const double mean = g1 / m, var = g2 / m - mean * mean;
+    EXPECT_NEAR(mean, shape, 5 * std::sqrt(shape / m)) << shape;
+    EXPECT_NEAR(var, shape, 0.03 * shape + 0.01) << shape;
+  }
+  double sb = 0, sb2 = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = beta_variate(rng, a, b, normals);
+    sb += x;
+    sb2 += x * x;
+  }
+  const double mb = sb / n;
+  EXPECT_NEAR(mb, a / (a + b), 0.003);
+  // Var Beta(2, 5) = ab / ((a + b)^2 (a + b + 1)) = 10 / 392
+  EXPECT_NEAR(sb2 / n - mb * mb, 10.0 / 392.0, 1e-3);
 }
