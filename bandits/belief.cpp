@@ -5,8 +5,8 @@
 
 #include "core/error.hpp"
 #include "core/information_gain.hpp"
-#include "core/normal_pairs.hpp"
 #include "core/numeric_text.hpp"
+#include "core/ziggurat.hpp"
 #include "gp/likelihood.hpp"
 
 namespace maxinfo::bandits {
@@ -358,13 +358,12 @@ void IndependentBelief::observe(Eigen::Index arm, double y) {
 
 void IndependentBelief::sample(core::Rng& rng, Eigen::VectorXd& out) {
   out.resize(mean_.size());
-  core::NormalPairs normals;  // both values of each polar pair: half the cost per draw
   for (Eigen::Index i = 0; i < mean_.size(); ++i) {
     if (noise_ == RewardNoise::bernoulli) {
       const double N = static_cast<double>(counts_[static_cast<std::size_t>(i)]);
-      out[i] = core::beta_variate(rng, 1.0 + sums_[i], 1.0 + N - sums_[i], normals);
+      out[i] = core::beta_variate_ziggurat(rng, 1.0 + sums_[i], 1.0 + N - sums_[i]);
     } else {
-      out[i] = mean_[i] + std::sqrt(var_[i]) * normals.next(rng);
+      out[i] = mean_[i] + std::sqrt(var_[i]) * core::ziggurat_normal(rng);
     }
   }
 }

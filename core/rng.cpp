@@ -1,6 +1,6 @@
 #include "core/rng.hpp"
 
-#include "core/normal_pairs.hpp"
+#include "core/ziggurat.hpp"
 
 #include <cmath>
 
@@ -56,24 +56,6 @@ double standard_gumbel(Rng& rng) {
   return -std::log(-std::log(u));
 }
 
-double NormalPairs::next(Rng& rng) {
-  if (has_spare_) {
-    has_spare_ = false;
-    return spare_;
-  }
-  for (;;) {
-    const double u = 2.0 * uniform01(rng) - 1.0;
-    const double v = 2.0 * uniform01(rng) - 1.0;
-    const double s = u * u + v * v;
-    if (s > 0.0 && s < 1.0) {
-      const double f = std::sqrt(-2.0 * std::log(s) / s);
-      spare_ = v * f;
-      has_spare_ = true;
-      return u * f;
-    }
-  }
-}
-
 namespace {
 
 template <class Normal>
@@ -106,8 +88,8 @@ double standard_gamma(Rng& rng, double shape) {
   return gamma_by_squeeze(rng, shape, [&] { return standard_normal(rng); });
 }
 
-double standard_gamma(Rng& rng, double shape, NormalPairs& normals) {
-  return gamma_by_squeeze(rng, shape, [&] { return normals.next(rng); });
+double standard_gamma_ziggurat(Rng& rng, double shape) {
+  return gamma_by_squeeze(rng, shape, [&] { return ziggurat_normal(rng); });
 }
 
 double beta_variate(Rng& rng, double a, double b) {
@@ -116,9 +98,9 @@ double beta_variate(Rng& rng, double a, double b) {
   return x / (x + y);
 }
 
-double beta_variate(Rng& rng, double a, double b, NormalPairs& normals) {
-  const double x = standard_gamma(rng, a, normals);
-  const double y = standard_gamma(rng, b, normals);
+double beta_variate_ziggurat(Rng& rng, double a, double b) {
+  const double x = standard_gamma_ziggurat(rng, a);
+  const double y = standard_gamma_ziggurat(rng, b);
   return x / (x + y);
 }
 

@@ -1,14 +1,15 @@
-#include "core/normal_pairs.hpp"
 #include "core/rng.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <vector>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "core/ziggurat.hpp"
 
 namespace {
 
@@ -135,28 +136,38 @@ TEST(Rng, ParallelStreamsMatchAcrossThreadCounts) {
 
 }  // namespace
 
-// Both values of each polar pair are used: the stream has the normal's moments and tail, and
-// consecutive values (the two halves of a pair) are uncorrelated.
-TEST(Rng, NormalPairsMomentsAndIndependenceOfThePairHalves) {
+// The ziggurat's normals: moments, the 5% two-sided tail, the mass beyond the tail start r =
+// 3.654 (drawn by the base layer's tail sampler: 2.58e-4), and the Kolmogorov-Smirnov distance
+// to Φ over 400k draws (a wrong layer table or wedge test moves it well past 3e-3).
+TEST(Rng, ZigguratNormalMatchesTheNormalDistribution) {
   Rng rng = make_rng(2, {6});
-  maxinfo::core::NormalPairs normals;
-  const int n = 1'000'000;
-  double sum = 0, sum2 = 0, cross = 0, prev = 0;
-  int beyond = 0;
+  const int n = 400'000;
+  std::vector<double> z(n);
+  double sum = 0, sum2 = 0, sum4 = 0;
+  int beyond = 0, tail = 0;
   for (int i = 0; i < n; ++i) {
-    const double z = normals.next(rng);
-    sum += z;
-    sum2 += z * z;
-    if (i % 2 == 1) cross += z * prev;  // the second half times the first half of its pair
-    prev = z;
-    if (std::abs(z) > 1.96) ++beyond;
+    z[i] = maxinfo::core::ziggurat_normal(rng);
+    sum += z[i];
+    sum2 += z[i] * z[i];
+    sum4 += z[i] * z[i] * z[i] * z[i];
+    if (std::abs(z[i]) > 1.96) ++beyond;
+    if (std::abs(z[i]) > 3.6541528853610088) ++tail;
   }
   const double mean = sum / n, var = sum2 / n - mean * mean;
-  EXPECT_NEAR(mean, 0.0, 5e-3);
-  EXPECT_NEAR(var, 1.0, 7e-3);
-  EXPECT_NEAR(static_cast<double>(beyond) / n, 0.05, 1.1e-3);
-  // SE of the mean product over n/2 pairs is sqrt(2/n) = 1.4e-3
-  EXPECT_NEAR(cross / (n / 2), 0.0, 7e-3);
+  EXPECT_NEAR(mean, 0.0, 8e-3);
+  EXPECT_NEAR(var, 1.0, 1.1e-2);
+  EXPECT_NEAR(sum4 / n, 3.0, 0.06);  // SE of the 4th moment: sqrt(96 / n) = 0.015
+  EXPECT_NEAR(static_cast<double>(beyond) / n, 0.05, 1.8e-3);
+  // expected 2Φ(−r) n = 103, Poisson sd 10
+  EXPECT_NEAR(tail, 2.0 * 0.5 * std::erfc(3.6541528853610088 / std::sqrt(2.0)) * n, 45.0);
+  std::sort(z.begin(), z.end());
+  double ks = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double cdf = 0.5 * std::erfc(-z[i] / std::sqrt(2.0));
+    ks = std::max({ks, std::abs(cdf - static_cast<double>(i) / n),
+                   std::abs(cdf - static_cast<double>(i + 1) / n)});
+  }
+  EXPECT_LT(ks, 1.63 / std::sqrt(static_cast<double>(n)));  // the KS test's 1% critical value
 }
 
 TEST(Rng, GammaAndBetaMomentsMatchClosedForms) {
@@ -180,13 +191,12 @@ TEST(Rng, GammaAndBetaMomentsMatchClosedForms) {
   const int n = 100000;
   for (int i = 0; i < n; ++i) s += beta_variate(rng, a, b);
   EXPECT_NEAR(s / n, a / (a + b), 0.003);
-  // the same with normals from a NormalPairs stream
-  NormalPairs normals;
+  // the same with ziggurat normals
   for (double shape : {0.5, 1.0, 3.5}) {
     const int m = 200000;
     double g1 = 0, g2 = 0;
     for (int i = 0; i < m; ++i) {
-      const double g = standard_gamma(rng, shape, normals);
+      const double g = standard_gamma_ziggurat(rng, shape);
       g1 += g;
       g2 += g * g;
     }
@@ -196,7 +206,7 @@ TEST(Rng, GammaAndBetaMomentsMatchClosedForms) {
   }
   double sb = 0, sb2 = 0;
   for (int i = 0; i < n; ++i) {
-    const double x = beta_variate(rng, a, b, normals);
+    const double x = beta_variate_ziggurat(rng, a, b);
     sb += x;
     sb2 += x * x;
   }
