@@ -197,7 +197,9 @@ TEST_F(DeepNets, FusedAdamMatchesTorchAdam) {
     }
     fused.step();
     reference.step();
-    if (step == 9) EXPECT_TRUE(torch::equal(ours[1], frozen));
+    if (step == 9) {
+      EXPECT_TRUE(torch::equal(ours[1], frozen));
+    }
   }
   EXPECT_EQ(fused.steps(), 20);
   for (std::size_t i = 0; i < ours.size(); ++i) {
