@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
@@ -170,48 +171,42 @@ TEST(Rng, ZigguratNormalMatchesTheNormalDistribution) {
   EXPECT_LT(ks, 1.63 / std::sqrt(static_cast<double>(n)));  // the KS test's 1% critical value
 }
 
+namespace {
+
+// Mean and variance of n draws.
+template <class Draw>
+std::pair<double, double> moments(int n, Draw&& draw) {
+  double s = 0, ss = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = draw();
+    s += x;
+    ss += x * x;
+  }
+  return {s / n, ss / n - (s / n) * (s / n)};
+}
+
+}  // namespace
+
+// Gamma(shape) has mean = var = shape, Beta(2, 5) mean 2/7 and variance ab/((a+b)²(a+b+1)) =
+// 10/392; both for the polar-normal draws and for the ziggurat-normal ones.
 TEST(Rng, GammaAndBetaMomentsMatchClosedForms) {
   using namespace maxinfo::core;
   Rng rng = make_rng(9, {4});
-  for (double shape : {0.5, 1.0, 3.5}) {
-    const int n = 200000;
-    double s = 0, ss = 0;
-    for (int i = 0; i < n; ++i) {
-      const double g = standard_gamma(rng, shape);
-      s += g;
-      ss += g * g;
+  for (const bool ziggurat : {false, true}) {
+    for (double shape : {0.5, 1.0, 3.5}) {
+      const int n = 200000;
+      const auto [m, var] = moments(n, [&] {
+        return ziggurat ? standard_gamma_ziggurat(rng, shape) : standard_gamma(rng, shape);
+      });
+      // the Monte-Carlo sd of the mean is sqrt(shape / n) (~0.002)
+      EXPECT_NEAR(m, shape, 5 * std::sqrt(shape / n)) << shape << " " << ziggurat;
+      EXPECT_NEAR(var, shape, 0.03 * shape + 0.01) << shape << " " << ziggurat;
     }
-    const double m = s / n, var = ss / n - m * m;
-    // mean = var = shape; the Monte-Carlo sd of the mean is sqrt(shape / n) (~0.002).
-    EXPECT_NEAR(m, shape, 5 * std::sqrt(shape / n)) << shape;
-    EXPECT_NEAR(var, shape, 0.03 * shape + 0.01) << shape;
+    const double a = 2.0, b = 5.0;
+    const auto [m, var] = moments(100000, [&] {
+      return ziggurat ? beta_variate_ziggurat(rng, a, b) : beta_variate(rng, a, b);
+    });
+    EXPECT_NEAR(m, a / (a + b), 0.003) << ziggurat;
+    EXPECT_NEAR(var, 10.0 / 392.0, 1e-3) << ziggurat;
   }
-  const double a = 2.0, b = 5.0;
-  double s = 0;
-  const int n = 100000;
-  for (int i = 0; i < n; ++i) s += beta_variate(rng, a, b);
-  EXPECT_NEAR(s / n, a / (a + b), 0.003);
-  // the same with ziggurat normals
-  for (double shape : {0.5, 1.0, 3.5}) {
-    const int m = 200000;
-    double g1 = 0, g2 = 0;
-    for (int i = 0; i < m; ++i) {
-      const double g = standard_gamma_ziggurat(rng, shape);
-      g1 += g;
-      g2 += g * g;
-    }
-    const double mean = g1 / m, var = g2 / m - mean * mean;
-    EXPECT_NEAR(mean, shape, 5 * std::sqrt(shape / m)) << shape;
-    EXPECT_NEAR(var, shape, 0.03 * shape + 0.01) << shape;
-  }
-  double sb = 0, sb2 = 0;
-  for (int i = 0; i < n; ++i) {
-    const double x = beta_variate_ziggurat(rng, a, b);
-    sb += x;
-    sb2 += x * x;
-  }
-  const double mb = sb / n;
-  EXPECT_NEAR(mb, a / (a + b), 0.003);
-  // Var Beta(2, 5) = ab / ((a + b)^2 (a + b + 1)) = 10 / 392
-  EXPECT_NEAR(sb2 / n - mb * mb, 10.0 / 392.0, 1e-3);
 }
