@@ -769,12 +769,11 @@ class BoltzmannGumbel final : public IndexPolicy {
       info_.explored = true;
       return u;
     }
-    // One Gumbel(0, 1) draw per arm, −log(−log u) with u strictly inside (0, 1) as in
-    // core::standard_gumbel, drawn in arm order; the logarithms as two vectorised passes.
+    // One Gumbel(0, 1) draw per arm, −log(−log u) as core::standard_gumbel computes it, drawn in
+    // arm order; the logarithms as two vectorised passes.
     const Eigen::Index K = belief_->num_arms();
     gumbel_.resize(K);
-    for (Eigen::Index k = 0; k < K; ++k)
-      gumbel_[k] = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
+    for (Eigen::Index k = 0; k < K; ++k) gumbel_[k] = core::open_uniform01(rng);
     gumbel_ = -(-gumbel_.log()).log();
     const Eigen::Index best = best_by([&](Eigen::Index k, double n) {
       return empirical_mean(k) + C_ / std::sqrt(n) * gumbel_[k];

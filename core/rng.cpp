@@ -31,6 +31,10 @@ double uniform01(Rng& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
+double open_uniform01(Rng& rng) {
+  return (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
+}
+
 double standard_normal(Rng& rng) {
   for (;;) {
     const double u = 2.0 * uniform01(rng) - 1.0;
@@ -52,7 +56,7 @@ std::size_t uniform_index(Rng& rng, std::size_t n) {
 }
 
 double standard_gumbel(Rng& rng) {
-  const double u = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
+  const double u = open_uniform01(rng);
   return -std::log(-std::log(u));
 }
 
@@ -65,7 +69,7 @@ double gamma_by_squeeze(Rng& rng, double shape, Normal&& normal) {
   }
   if (shape < 1.0) {
     // Gamma(a) = Gamma(a + 1) · U^(1/a): keeps the squeeze method's a >= 1 requirement.
-    const double u = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
+    const double u = open_uniform01(rng);
     return gamma_by_squeeze(rng, shape + 1.0, normal) * std::pow(u, 1.0 / shape);
   }
   const double d = shape - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);

@@ -31,6 +31,9 @@ Rng make_rng(std::uint64_t master, std::initializer_list<std::uint64_t> stream_i
 // Uniform on [0, 1) with 53 random bits; our own so results match across standard libraries.
 double uniform01(Rng& rng);
 
+// Uniform strictly inside (0, 1) (53 bits, shifted by half a step), safe to take the log of.
+double open_uniform01(Rng& rng);
+
 // Standard normal by the Marsaglia polar method (no trigonometry; one value per call).
 double standard_normal(Rng& rng);
 

@@ -51,8 +51,8 @@ double ziggurat_normal(Rng& rng) {
       // the base layer beyond r: Marsaglia's exponential rejection sampler for the normal tail
       double a, b;
       do {
-        a = -std::log((static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53) / kTail;
-        b = -std::log((static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53);
+        a = -std::log(open_uniform01(rng)) / kTail;
+        b = -std::log(open_uniform01(rng));
       } while (2.0 * b < a * a);
       return u < 0.0 ? -(kTail + a) : kTail + a;
     }

@@ -17,6 +17,7 @@
 //            time / (sac_time · flops / flops_sac): 1 means the extra work runs at SAC's rate;
 //   env:     steps_per_s and physics_steps_per_s.
 #include <benchmark/benchmark.h>
+#include <dlfcn.h>
 #include <torch/torch.h>
 #include <algorithm>
 
@@ -175,6 +176,39 @@ void BM_Matmul(benchmark::State& state) {
 }
 BENCHMARK(BM_Matmul)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(
     benchmark::kMicrosecond);
+
+// The same product through oneDNN's dnnl_sgemm (row-major), which Debian's libtorch loads with
+// libdnnl.so.2: found at run time, skipped when absent. Not used by the agents; it prices what
+// moving their products onto it would gain (docs/performance.md, Deep, session 4).
+void BM_MatmulDnnl(benchmark::State& state) {
+  using Sgemm = int (*)(char, char, std::int64_t, std::int64_t, std::int64_t, float, const float*,
+                        std::int64_t, const float*, std::int64_t, float, float*, std::int64_t);
+  auto* sgemm = reinterpret_cast<Sgemm>(dlsym(RTLD_DEFAULT, "dnnl_sgemm"));
+  if (sgemm == nullptr) {
+    state.SkipWithError("dnnl_sgemm is not in this process");
+    return;
+  }
+  torch::set_num_threads(1);  // oneDNN's OpenMP team follows libtorch's thread count
+  torch::manual_seed(kSeed);
+  const torch::Tensor a = torch::randn({kMatmulN, kMatmulN});
+  const torch::Tensor b = torch::randn({kMatmulN, kMatmulN});
+  torch::Tensor c = torch::empty({kMatmulN, kMatmulN});
+  const std::int64_t n = kMatmulN;
+  auto once = [&] {
+    sgemm('N', 'N', n, n, n, 1.0f, a.data_ptr<float>(), n, b.data_ptr<float>(), n, 0.0f,
+          c.data_ptr<float>(), n);
+  };
+  for (int i = 0; i < kWarmup; ++i) once();
+  const auto start = Clock::now();
+  for (auto _ : state) {
+    once();
+    benchmark::DoNotOptimize(c.data_ptr());
+  }
+  const double s = seconds_since(start);
+  state.counters["GFLOP/s"] = 2.0 * n * n * n * static_cast<double>(state.iterations()) / s / 1e9;
+  state.counters["max_abs_diff_vs_torch_mm"] = (torch::mm(a, b) - c).abs().max().item<double>();
+}
+BENCHMARK(BM_MatmulDnnl)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 // A buffer of kBufferSize random transitions (obs ~ N(0, 1), actions ~ U[-1, 1], next_obs = obs +
 // 0.1·N(0, 1), reward ~ U[0, 1], 1% terminated).

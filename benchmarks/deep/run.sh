@@ -91,6 +91,9 @@ for tag, what in tags.items():
         m = r.get(f"BM_Matmul/threads:{t}/real_time")
         if m:
             print(f"   matmul 256^3, torch threads={t}: {m['GFLOP/s']:.1f} GFLOP/s")
+    d = r.get("BM_MatmulDnnl/real_time")
+    if d and "GFLOP/s" in d:
+        print(f"   matmul 256^3 via dnnl_sgemm (not used by the agents): {d['GFLOP/s']:.1f} GFLOP/s")
     for a in agents:
         for t, k in ((1, 1), (1, 2), (2, 1)):
             b = r.get(f"BM_Update/{a}/torch:{t}/task:{k}/real_time")

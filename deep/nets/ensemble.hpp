@@ -41,6 +41,7 @@ class EnsembleImpl : public torch::nn::Module {
   // Builds E independently initialised members (orthogonal √2 kernels, zero biases, as jaxrl) on
   // device; UsageError on bad sizes or settings.
   explicit EnsembleImpl(EnsembleOptions options, c10::Device device = c10::Device(c10::kCPU));
+  // Frees the optimiser with the module.
   ~EnsembleImpl() override;
 
   // Member predictions in normalised output units, [E, B, obs_dim + 1], from a normalised input

@@ -63,6 +63,25 @@ TEST(Rng, Uniform01MeanAndVariance) {
   EXPECT_LT(hi, 1.0);
 }
 
+// open_uniform01 never returns 0 (so its log is finite) and is uniform: mean 1/2, variance 1/12.
+TEST(Rng, OpenUniformStaysInsideTheIntervalWithUniformMoments) {
+  Rng rng = make_rng(3, {5});
+  const int n = 1'000'000;
+  double sum = 0, sum2 = 0, lo = 1, hi = 0;
+  for (int i = 0; i < n; ++i) {
+    const double u = maxinfo::core::open_uniform01(rng);
+    sum += u;
+    sum2 += u * u;
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+  }
+  const double mean = sum / n;
+  EXPECT_NEAR(mean, 0.5, 1.5e-3);
+  EXPECT_NEAR(sum2 / n - mean * mean, 1.0 / 12.0, 1e-3);
+  EXPECT_GT(lo, 0.0);
+  EXPECT_LT(hi, 1.0);
+}
+
 TEST(Rng, StandardNormalMoments) {
   Rng rng = make_rng(2, {5});
   const int n = 1'000'000;
