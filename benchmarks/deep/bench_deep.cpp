@@ -19,6 +19,7 @@
 #include <benchmark/benchmark.h>
 #include <dlfcn.h>
 #include <torch/torch.h>
+#include <torch/csrc/autograd/profiler_legacy.h>
 #include <algorithm>
 
 #include <Eigen/Core>
@@ -35,6 +36,7 @@
 #include "deep/agents/registry.hpp"
 #include "deep/envs/registry.hpp"
 #include "deep/nets/ensemble.hpp"
+#include "deep/nets/gemm.hpp"
 #include "deep/nets/replay_buffer.hpp"
 
 namespace {
@@ -251,6 +253,10 @@ void BM_Update(benchmark::State& state, const std::string& name) {
   }
   const double s = seconds_since(start) / static_cast<double>(state.iterations());
   update_seconds()[{name, threads * 10 + task_threads}] = s;
+  if (const char* prof = std::getenv("MAXINFO_PROFILE_DIR"); prof != nullptr) {
+    torch::autograd::profiler::RecordProfile guard(std::string(prof) + "/" + name + ".json");
+    for (int i = 0; i < 20; ++i) agent->update(batches[i % kBatches], false);
+  }
 
   const double flops = agent_flops(name);
   const double gflops = flops / s / 1e9;
@@ -378,6 +384,11 @@ int main(int argc, char** argv) {
         ->UseRealTime()
         ->Unit(benchmark::kMicrosecond);
   }
+  // MAXINFO_SGEMM=torch routes the agents' products through torch::mm/bmm (OpenBLAS) instead of
+  // oneDNN, to price the difference in one build.
+  const char* sgemm = std::getenv("MAXINFO_SGEMM");
+  if (sgemm != nullptr && std::string(sgemm) == "torch") deep::use_onednn_sgemm(false);
+  benchmark::AddCustomContext("agent_sgemm", deep::onednn_sgemm_enabled() ? "onednn" : "torch");
   const char* blas = std::getenv("OPENBLAS_NUM_THREADS");
   benchmark::AddCustomContext("OPENBLAS_NUM_THREADS", blas != nullptr ? blas : "unset");
   benchmark::AddCustomContext("flops_sac", std::to_string(sac_flops(kBatch)));

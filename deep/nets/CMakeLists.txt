@@ -3,7 +3,7 @@
 # so that maxinfo::deep (the environments) never pays libtorch's compile time.
 maxinfo_add_module(deep_nets
   SOURCES device.cpp mlp.cpp tanh_gaussian_actor.cpp twin_critic.cpp replay_buffer.cpp
-          running_normalizer.cpp ensemble.cpp fused_adam.cpp
+          running_normalizer.cpp ensemble.cpp fused_adam.cpp gemm.cpp
   PUBLIC maxinfo::core Eigen3::Eigen ${TORCH_LIBRARIES})
 # libtorch's headers warn under -Wall -Wextra -Wpedantic; as SYSTEM includes they cannot break the
 # -Werror build, while our own code keeps every warning.

@@ -3,10 +3,15 @@
 #include <torch/autograd.h>
 #include <torch/nn/init.h>
 
+#include <Eigen/Core>
+
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
+#include "deep/nets/gemm.hpp"
 
 namespace maxinfo::deep {
 
@@ -53,18 +58,13 @@ EnsembleImpl::EnsembleImpl(EnsembleOptions options, c10::Device device)
 EnsembleImpl::~EnsembleImpl() = default;
 
 torch::Tensor EnsembleImpl::forward_normalized(const torch::Tensor& input) {
-  const std::int64_t e = options_.members;
-  torch::Tensor h;
-  if (input.dim() == 2) {
-    h = input.unsqueeze(0).expand({e, input.size(0), input.size(1)});
-  } else if (input.dim() == 3 && input.size(0) == e) {
-    h = input;
-  } else {
+  if (!(input.dim() == 2 || (input.dim() == 3 && input.size(0) == options_.members))) {
     fail("Ensemble: input must be [B, in] or [E, B, in]");
   }
+  torch::Tensor h = input;
   for (std::size_t l = 0; l < weights_.size(); ++l) {
-    // biases_ [E, 1, out] broadcast over the batch inside baddbmm: one kernel per layer.
-    h = torch::baddbmm(biases_[l], h, weights_[l]);
+    // One batched product per layer; a [B, in] input is read by every member without a copy.
+    h = batched_linear(h, weights_[l], biases_[l]);
     if (l + 1 < weights_.size()) h = activate(h, options_.activation);
   }
   return h;
@@ -78,10 +78,100 @@ torch::Tensor EnsembleImpl::predict(const torch::Tensor& obs, const torch::Tenso
   return output_norm_->denormalize(forward(obs, action));
 }
 
+namespace {
+
+// IG per row from float32 CPU predictions [E, B, D], and its gradient, in one pass each: torch's
+// var over the leading (member) dimension is a strided reduction, and with log1p and mean it took
+// ~600 µs on [5, 256, 18], more than the ensemble's 256-row forward products. Sums in double.
+class InformationGainFunction : public torch::autograd::Function<InformationGainFunction> {
+ public:
+  // scale multiplies the sum over dimensions (1/D for the mean, ½ for the Gaussian channel).
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& pred,
+                               double noise_var, double scale) {
+    const torch::Tensor p = pred.contiguous();
+    const std::int64_t e = p.size(0), b = p.size(1), d = p.size(2);
+    torch::Tensor out = torch::empty({b}, p.options());
+    const float* x = p.data_ptr<float>();
+    float* y = out.data_ptr<float>();
+    std::vector<double> mean(static_cast<std::size_t>(d)), var(static_cast<std::size_t>(d));
+    // var/σ² for every (row, dim), then one vectorised log1p over all of them
+    Eigen::ArrayXXf ratio(d, b);
+    for (std::int64_t r = 0; r < b; ++r) {
+      member_moments(x, e, b, d, r, mean, var);
+      for (std::int64_t k = 0; k < d; ++k) ratio(k, r) = static_cast<float>(var[k] / noise_var);
+    }
+    Eigen::Map<Eigen::ArrayXf>(y, b) =
+        (ratio.log1p().colwise().sum() * static_cast<float>(scale)).transpose();
+    ctx->save_for_backward({p});
+    ctx->saved_data["noise_var"] = noise_var;
+    ctx->saved_data["scale"] = scale;
+    return out;
+  }
+
+  // dIG_r/dμ_{m,r,k} = scale · (2/E)(μ_{m,r,k} − mean_{r,k}) / (σ² + var_{r,k}).
+  static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
+                                                 torch::autograd::variable_list grads) {
+    const torch::Tensor p = ctx->get_saved_variables()[0];
+    const double noise_var = ctx->saved_data["noise_var"].toDouble();
+    const double scale = ctx->saved_data["scale"].toDouble();
+    const torch::Tensor g = grads[0].contiguous();
+    const std::int64_t e = p.size(0), b = p.size(1), d = p.size(2);
+    torch::Tensor gp = torch::empty_like(p);
+    const float* x = p.data_ptr<float>();
+    const float* gy = g.data_ptr<float>();
+    float* gx = gp.data_ptr<float>();
+    std::vector<double> mean(static_cast<std::size_t>(d)), var(static_cast<std::size_t>(d));
+    for (std::int64_t r = 0; r < b; ++r) {
+      member_moments(x, e, b, d, r, mean, var);
+      const double c = gy[r] * scale * 2.0 / static_cast<double>(e);
+      for (std::int64_t k = 0; k < d; ++k) var[k] = c / (noise_var + var[k]);
+      for (std::int64_t m = 0; m < e; ++m) {
+        const float* row = x + (m * b + r) * d;
+        float* grow = gx + (m * b + r) * d;
+        for (std::int64_t k = 0; k < d; ++k) {
+          grow[k] = static_cast<float>(var[k] * (row[k] - mean[k]));
+        }
+      }
+    }
+    return {gp, torch::Tensor(), torch::Tensor()};
+  }
+
+ private:
+  // Mean and population variance over the members of row r, per dimension.
+  static void member_moments(const float* x, std::int64_t e, std::int64_t b, std::int64_t d,
+                             std::int64_t r, std::vector<double>& mean, std::vector<double>& var) {
+    std::fill(mean.begin(), mean.end(), 0.0);
+    std::fill(var.begin(), var.end(), 0.0);
+    for (std::int64_t m = 0; m < e; ++m) {
+      const float* row = x + (m * b + r) * d;
+      for (std::int64_t k = 0; k < d; ++k) mean[k] += row[k];
+    }
+    for (std::int64_t k = 0; k < d; ++k) mean[k] /= static_cast<double>(e);
+    for (std::int64_t m = 0; m < e; ++m) {
+      const float* row = x + (m * b + r) * d;
+      for (std::int64_t k = 0; k < d; ++k) {
+        const double dev = row[k] - mean[k];
+        var[k] += dev * dev;
+      }
+    }
+    for (std::int64_t k = 0; k < d; ++k) var[k] /= static_cast<double>(e);
+  }
+};
+
+}  // namespace
+
 torch::Tensor EnsembleImpl::information_gain_from_predictions(
     const torch::Tensor& predictions) const {
-  const torch::Tensor epistemic_var = predictions.var(0, /*unbiased=*/false);
   const double noise_var = options_.noise_std * options_.noise_std;
+  if (predictions.device().is_cpu() && predictions.scalar_type() == torch::kFloat &&
+      predictions.dim() == 3) {
+    const double per_dim = options_.aggregation == InfoGainAggregation::mean
+                               ? 1.0 / static_cast<double>(predictions.size(2))
+                               : 1.0;
+    return InformationGainFunction::apply(predictions, noise_var,
+                                          options_.half ? 0.5 * per_dim : per_dim);
+  }
+  const torch::Tensor epistemic_var = predictions.var(0, /*unbiased=*/false);
   torch::Tensor per_dim = torch::log1p(epistemic_var / noise_var);
   torch::Tensor ig =
       options_.aggregation == InfoGainAggregation::mean ? per_dim.mean(-1) : per_dim.sum(-1);
@@ -101,13 +191,11 @@ class SplitRowsForward : public torch::autograd::Function<SplitRowsForward> {
     const auto& b = ensemble->biases();
     const Activation act = ensemble->options().activation;
     const std::int64_t rows = x_grad.size(0);
-    const std::int64_t e = ensemble->options().members;
-    const torch::Tensor x = torch::cat({x_grad, x_const});
-    torch::Tensor h = x.unsqueeze(0).expand({e, x.size(0), x.size(1)});
+    torch::Tensor h = torch::cat({x_grad, x_const});  // [2B, in], shared by the members
     torch::autograd::variable_list saved;
     for (std::size_t l = 0; l < w.size(); ++l) {
       saved.push_back(w[l]);
-      h = torch::baddbmm(b[l], h, w[l]);
+      h = batched_linear_forward(h, w[l], b[l]);
       if (l + 1 < w.size()) {
         saved.push_back(h.slice(1, 0, rows));  // pre-activation of the rows with a gradient
         h = activate(h, act);
@@ -128,13 +216,14 @@ class SplitRowsForward : public torch::autograd::Function<SplitRowsForward> {
     // saved = W_0, z_0, W_1, z_1, ..., W_{L-1}: walk it backwards
     for (std::size_t k = saved.size(); k-- > 0;) {
       const torch::Tensor& w = saved[k];
-      g = torch::bmm(g, w.transpose(1, 2));
+      // the first layer's input is shared by the members: its gradient sums over them
+      g = batched_linear_input_grad(g, w, /*sum_members=*/k == 0);
       if (k == 0) break;
       const torch::Tensor& z = saved[--k];  // the pre-activation feeding W_k
       // ATen's fused kernels, as autograd would call them (one pass instead of five)
       g = silu ? at::silu_backward(g, z) : at::threshold_backward(g, z, 0);
     }
-    return {g.sum(0), torch::Tensor(), torch::Tensor()};
+    return {g, torch::Tensor(), torch::Tensor()};
   }
 };
 

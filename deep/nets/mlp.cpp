@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "deep/nets/gemm.hpp"
 
 namespace maxinfo::deep {
 
@@ -43,7 +44,7 @@ MlpImpl::MlpImpl(MlpOptions options, c10::Device device) : options_(std::move(op
 torch::Tensor MlpImpl::forward(const torch::Tensor& x) {
   torch::Tensor h = x;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
-    h = layers_[i]->forward(h);
+    h = linear(h, layers_[i]->weight, layers_[i]->bias);
     if (i + 1 < layers_.size() || options_.activate_output) h = activate(h, options_.activation);
   }
   return h;

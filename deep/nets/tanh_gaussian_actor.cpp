@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "deep/nets/gemm.hpp"
 
 namespace maxinfo::deep {
 
@@ -57,7 +58,9 @@ TanhGaussianActorImpl::TanhGaussianActorImpl(ActorOptions options, c10::Device d
 
 std::pair<torch::Tensor, torch::Tensor> TanhGaussianActorImpl::forward(const torch::Tensor& obs) {
   const torch::Tensor h = trunk_->forward(obs);
-  return {mean_head_->forward(h), torch::clamp(log_std_head_->forward(h), kLogStdMin, kLogStdMax)};
+  return {
+      linear(h, mean_head_->weight, mean_head_->bias),
+      torch::clamp(linear(h, log_std_head_->weight, log_std_head_->bias), kLogStdMin, kLogStdMax)};
 }
 
 ActorSample TanhGaussianActorImpl::sample(const torch::Tensor& obs,

@@ -75,6 +75,35 @@ TEST_F(DeepNetsEnsemble, InformationGainFollowsTheFormulaAndItsSwitches) {
   EXPECT_NEAR(ig[0].item<double>(), std::log1p(2e-6 / 4e-6) + std::log1p(8e-6 / 4e-6), 1e-9);
 }
 
+TEST_F(DeepNetsEnsemble, InformationGainFastPathMatchesTheFormulaAndItsGradient) {
+  // Float32 CPU predictions take a hand-written pass (value and gradient); float64 takes the torch
+  // expression of the formula, which autograd differentiates: the reference.
+  const torch::Tensor mu = 1e-3 * torch::randn({5, 7, 4});  // spreads comparable to σ_n
+  const torch::Tensor up = torch::randn({7});
+  for (const InfoGainAggregation agg : {InfoGainAggregation::mean, InfoGainAggregation::sum}) {
+    for (const bool half : {false, true}) {
+      EnsembleOptions o{.obs_dim = 3, .act_dim = 1, .members = 5, .hidden = {4}};
+      o.aggregation = agg;
+      o.half = half;
+      o.noise_std = 2e-3;
+      const Ensemble ens(o);
+      const torch::Tensor p32 = mu.clone().requires_grad_(true);
+      const torch::Tensor p64 = mu.to(torch::kFloat64).requires_grad_(true);
+      const torch::Tensor ig32 = ens->information_gain_from_predictions(p32);
+      const torch::Tensor ig64 = ens->information_gain_from_predictions(p64);
+      ASSERT_EQ(ig32.scalar_type(), torch::kFloat);
+      EXPECT_GT(ig64.min().item<double>(), 0.01);
+      EXPECT_LE((ig32.to(torch::kFloat64) - ig64).abs().max().item<double>(),
+                1e-5 * ig64.abs().max().item<double>());
+      const torch::Tensor g32 = torch::autograd::grad({(ig32 * up).sum()}, {p32})[0];
+      const torch::Tensor g64 =
+          torch::autograd::grad({(ig64 * up.to(torch::kFloat64)).sum()}, {p64})[0];
+      EXPECT_LE((g32.to(torch::kFloat64) - g64).abs().max().item<double>(),
+                1e-4 * g64.abs().max().item<double>());
+    }
+  }
+}
+
 // A small fixed data set: s in [-1, 1]³, a in [-1, 1], s' = s + 0.1 sin(2s + a), r = cos(s_0) a.
 struct Data {
   torch::Tensor obs, act, next_obs, reward;

@@ -1,0 +1,52 @@
+#pragma once
+
+// The deep module's matrix products. On the CPU in float32 they go to oneDNN's dnnl_sgemm, found
+// at run time in libdnnl.so.2 (which Debian's libtorch already loads): it has AVX-512 kernels
+// where the CPU does, about twice the rate of the OpenBLAS Haswell kernels torch::mm reaches here
+// (docs/performance.md, Deep). Each call runs on one OpenMP thread, so results never depend on the
+// thread count. Elsewhere (another device or dtype, oneDNN absent, or switched off) the same
+// functions use torch's own products. The layers are autograd functions whose backward computes
+// only the gradients that are needed.
+
+#include <torch/torch.h>
+
+#include <cstdint>
+
+namespace maxinfo::deep {
+
+// True when dnnl_sgemm is present in this process.
+bool onednn_sgemm_available();
+
+// Switches the CPU float32 products between oneDNN (true, the default when present) and torch's
+// own (false, for benchmarks and tests); returns the previous setting. Process-wide.
+bool use_onednn_sgemm(bool on);
+
+// True when CPU float32 products currently go to oneDNN.
+bool onednn_sgemm_enabled();
+
+// Row-major C[m, n] = alpha·op(A)·op(B) + beta·C on one thread; op transposes when trans_* is
+// true. Uses oneDNN when enabled, else torch::mm on views of the same memory.
+void sgemm(bool trans_a, bool trans_b, std::int64_t m, std::int64_t n, std::int64_t k, float alpha,
+           const float* a, std::int64_t lda, const float* b, std::int64_t ldb, float beta, float* c,
+           std::int64_t ldc);
+
+// y = x·Wᵀ + b for x [..., in], W [out, in] and b [out] (torch::nn::Linear's layout);
+// differentiable in all three.
+torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& weight,
+                     const torch::Tensor& bias);
+
+// y[e] = x[e]·W[e] + b[e] for x [E, B, in], or x [B, in] shared by all members, W [E, in, out]
+// and b [E, 1, out]: one call per layer of the batched ensemble; differentiable in all three.
+torch::Tensor batched_linear(const torch::Tensor& x, const torch::Tensor& weight,
+                             const torch::Tensor& bias);
+
+// batched_linear's value without autograd, [E, B, out] (for hand-written backward passes).
+torch::Tensor batched_linear_forward(const torch::Tensor& x, const torch::Tensor& weight,
+                                     const torch::Tensor& bias);
+
+// The input gradient of batched_linear given g = dL/dy [E, B, out]: g[e]·W[e]ᵀ, [E, B, in], or
+// summed over the members, [B, in], when sum_members (the shared-input case); no autograd.
+torch::Tensor batched_linear_input_grad(const torch::Tensor& g, const torch::Tensor& weight,
+                                        bool sum_members);
+
+}  // namespace maxinfo::deep
