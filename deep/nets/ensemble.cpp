@@ -64,8 +64,9 @@ torch::Tensor EnsembleImpl::forward_normalized(const torch::Tensor& input) {
   torch::Tensor h = input;
   for (std::size_t l = 0; l < weights_.size(); ++l) {
     // One batched product per layer; a [B, in] input is read by every member without a copy.
-    h = batched_linear(h, weights_[l], biases_[l]);
-    if (l + 1 < weights_.size()) h = activate(h, options_.activation);
+    const bool hidden = l + 1 < weights_.size();
+    h = batched_linear(h, weights_[l], biases_[l],
+                       hidden ? nonlinearity(options_.activation) : Nonlinearity::none);
   }
   return h;
 }
@@ -189,21 +190,23 @@ class SplitRowsForward : public torch::autograd::Function<SplitRowsForward> {
                                const torch::Tensor& x_const, const EnsembleImpl* ensemble) {
     const auto& w = ensemble->weights();
     const auto& b = ensemble->biases();
-    const Activation act = ensemble->options().activation;
+    const Nonlinearity act = nonlinearity(ensemble->options().activation);
     const std::int64_t rows = x_grad.size(0);
     torch::Tensor h = torch::cat({x_grad, x_const});  // [2B, in], shared by the members
     torch::autograd::variable_list saved;
     for (std::size_t l = 0; l < w.size(); ++l) {
       saved.push_back(w[l]);
-      h = batched_linear_forward(h, w[l], b[l]);
       if (l + 1 < w.size()) {
-        saved.push_back(h.slice(1, 0, rows));  // pre-activation of the rows with a gradient
-        h = activate(h, act);
+        torch::Tensor z;
+        h = batched_linear_forward(h, w[l], b[l], act, &z);
+        saved.push_back(z.slice(1, 0, rows));  // pre-activation of the rows with a gradient
+      } else {
+        h = batched_linear_forward(h, w[l], b[l]);
       }
     }
     ctx->save_for_backward(saved);
     ctx->saved_data["rows"] = rows;
-    ctx->saved_data["silu"] = act == Activation::silu;
+    ctx->saved_data["act"] = static_cast<std::int64_t>(act);
     return h;
   }
 
@@ -211,7 +214,7 @@ class SplitRowsForward : public torch::autograd::Function<SplitRowsForward> {
                                                  torch::autograd::variable_list grad_outputs) {
     const auto saved = ctx->get_saved_variables();
     const std::int64_t rows = ctx->saved_data["rows"].toInt();
-    const bool silu = ctx->saved_data["silu"].toBool();
+    const auto act = static_cast<Nonlinearity>(ctx->saved_data["act"].toInt());
     torch::Tensor g = grad_outputs[0].slice(1, 0, rows);
     // saved = W_0, z_0, W_1, z_1, ..., W_{L-1}: walk it backwards
     for (std::size_t k = saved.size(); k-- > 0;) {
@@ -220,8 +223,7 @@ class SplitRowsForward : public torch::autograd::Function<SplitRowsForward> {
       g = batched_linear_input_grad(g, w, /*sum_members=*/k == 0);
       if (k == 0) break;
       const torch::Tensor& z = saved[--k];  // the pre-activation feeding W_k
-      // ATen's fused kernels, as autograd would call them (one pass instead of five)
-      g = silu ? at::silu_backward(g, z) : at::threshold_backward(g, z, 0);
+      g = activation_backward(std::move(g), z, act);
     }
     return {g, torch::Tensor(), torch::Tensor()};
   }

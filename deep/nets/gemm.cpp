@@ -2,6 +2,9 @@
 
 #include <dlfcn.h>
 
+#include <Eigen/Core>
+
+#include <algorithm>
 #include <atomic>
 #include <string>
 #include <vector>
@@ -74,13 +77,58 @@ float* ptr(torch::Tensor& t) {
   return t.data_ptr<float>();
 }
 
-// [rows, out] = x·Wᵀ + b for contiguous x [rows, in] and W [out, in].
-torch::Tensor affine_rows(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b) {
-  if (!fast(x)) return torch::addmm(b, x, w.t());
+// z ← z + b row by row over a contiguous [rows, out] block, then y = act(z) (y is z itself unless
+// act is SiLU, whose backward needs z). Eigen's vectorised exp: one pass instead of torch's two
+// (bias, then activation) and no autograd node of its own.
+void bias_activation(float* z, float* y, const float* b, std::int64_t rows, std::int64_t out,
+                     Nonlinearity act) {
+  Eigen::Map<Eigen::ArrayXXf> zm(z, out, rows);
+  const Eigen::Map<const Eigen::ArrayXf> bias(b, out);
+  switch (act) {
+    case Nonlinearity::none:
+      zm.colwise() += bias;
+      break;
+    case Nonlinearity::relu:
+      for (std::int64_t r = 0; r < rows; ++r) zm.col(r) = (zm.col(r) + bias).max(0.0f);
+      break;
+    case Nonlinearity::silu: {
+      zm.colwise() += bias;
+      Eigen::Map<Eigen::ArrayXXf> ym(y, out, rows);
+      ym = zm / (1.0f + (-zm).exp());
+      break;
+    }
+  }
+}
+
+// torch's own ops for the same thing (other devices and dtypes).
+torch::Tensor torch_activation(const torch::Tensor& z, Nonlinearity act) {
+  switch (act) {
+    case Nonlinearity::relu:
+      return torch::relu(z);
+    case Nonlinearity::silu:
+      return torch::silu(z);
+    case Nonlinearity::none:
+      break;
+  }
+  return z;
+}
+
+// [rows, out] = act(x·Wᵀ + b) for contiguous x [rows, in] and W [out, in]; *pre receives x·Wᵀ + b
+// when act is SiLU.
+torch::Tensor affine_rows(const torch::Tensor& x, const torch::Tensor& w, const torch::Tensor& b,
+                          Nonlinearity act, torch::Tensor* pre) {
+  if (!fast(x)) {
+    const torch::Tensor z = torch::addmm(b, x, w.t());
+    if (pre != nullptr) *pre = z;
+    return torch_activation(z, act);
+  }
   const std::int64_t rows = x.size(0), in = w.size(1), out = w.size(0);
-  torch::Tensor y = torch::empty({rows, out}, x.options());
-  y.copy_(b.expand({rows, out}));
-  onednn_sgemm(false, true, rows, out, in, 1.0f, cptr(x), in, cptr(w), in, 1.0f, ptr(y), out);
+  torch::Tensor z = torch::empty({rows, out}, x.options());
+  onednn_sgemm(false, true, rows, out, in, 1.0f, cptr(x), in, cptr(w), in, 0.0f, ptr(z), out);
+  torch::Tensor y = act == Nonlinearity::silu ? torch::empty_like(z) : z;
+  const torch::Tensor bc = b.contiguous();
+  bias_activation(ptr(z), ptr(y), cptr(bc), rows, out, act);
+  if (pre != nullptr) *pre = z;
   return y;
 }
 
@@ -128,7 +176,8 @@ torch::Tensor batched_weight_grad(const torch::Tensor& x, const torch::Tensor& g
 class LinearFunction : public torch::autograd::Function<LinearFunction> {
  public:
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
-                               const torch::Tensor& weight, const torch::Tensor& bias) {
+                               const torch::Tensor& weight, const torch::Tensor& bias,
+                               Nonlinearity act) {
     const std::int64_t in = weight.size(1), out = weight.size(0);
     if (x.size(-1) != in || bias.dim() != 1 || bias.size(0) != out) {
       fail("linear: expected x [..., " + std::to_string(in) + "] and b [" + std::to_string(out) +
@@ -136,11 +185,15 @@ class LinearFunction : public torch::autograd::Function<LinearFunction> {
     }
     const torch::Tensor x2 = x.reshape({-1, in}).contiguous();
     const torch::Tensor w = weight.contiguous();
-    ctx->save_for_backward({x2, w});
+    torch::Tensor z;
+    const torch::Tensor y = affine_rows(x2, w, bias, act, &z);
+    // The activation's backward needs the output's sign (ReLU) or the pre-activation (SiLU).
+    ctx->save_for_backward({x2, w, act == Nonlinearity::silu ? z : y});
+    ctx->saved_data["act"] = static_cast<std::int64_t>(act);
     ctx->saved_data["shape"] = x.sizes().vec();
     std::vector<std::int64_t> shape = x.sizes().vec();
     shape.back() = out;
-    return affine_rows(x2, w, bias).view(shape);
+    return y.view(shape);
   }
 
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
@@ -148,14 +201,16 @@ class LinearFunction : public torch::autograd::Function<LinearFunction> {
     const auto saved = ctx->get_saved_variables();
     const torch::Tensor& x2 = saved[0];
     const torch::Tensor& w = saved[1];
-    const torch::Tensor g = grads[0].reshape({-1, w.size(0)}).contiguous();
+    const auto act = static_cast<Nonlinearity>(ctx->saved_data["act"].toInt());
+    const torch::Tensor g =
+        activation_backward(grads[0].reshape({-1, w.size(0)}).contiguous(), saved[2], act);
     torch::Tensor gx, gw, gb;
     if (ctx->needs_input_grad(0)) {
       gx = matmul(g, false, w, false).view(ctx->saved_data["shape"].toIntVector());
     }
     if (ctx->needs_input_grad(1)) gw = matmul(g, true, x2, false);
     if (ctx->needs_input_grad(2)) gb = g.sum(0);
-    return {gx, gw, gb};
+    return {gx, gw, gb, torch::Tensor()};
   }
 };
 
@@ -163,11 +218,15 @@ class LinearFunction : public torch::autograd::Function<LinearFunction> {
 class BatchedLinearFunction : public torch::autograd::Function<BatchedLinearFunction> {
  public:
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& x,
-                               const torch::Tensor& weight, const torch::Tensor& bias) {
+                               const torch::Tensor& weight, const torch::Tensor& bias,
+                               Nonlinearity act) {
     const torch::Tensor xc = x.contiguous();
     const torch::Tensor w = weight.contiguous();
-    ctx->save_for_backward({xc, w});
-    return batched_linear_forward(xc, w, bias);
+    torch::Tensor z;
+    const torch::Tensor y = batched_linear_forward(xc, w, bias, act, &z);
+    ctx->save_for_backward({xc, w, act == Nonlinearity::silu ? z : y});
+    ctx->saved_data["act"] = static_cast<std::int64_t>(act);
+    return y;
   }
 
   static torch::autograd::variable_list backward(torch::autograd::AutogradContext* ctx,
@@ -175,12 +234,13 @@ class BatchedLinearFunction : public torch::autograd::Function<BatchedLinearFunc
     const auto saved = ctx->get_saved_variables();
     const torch::Tensor& x = saved[0];
     const torch::Tensor& w = saved[1];
-    const torch::Tensor g = grads[0].contiguous();
+    const auto act = static_cast<Nonlinearity>(ctx->saved_data["act"].toInt());
+    const torch::Tensor g = activation_backward(grads[0].contiguous(), saved[2], act);
     torch::Tensor gx, gw, gb;
     if (ctx->needs_input_grad(0)) gx = batched_linear_input_grad(g, w, x.dim() == 2);
     if (ctx->needs_input_grad(1)) gw = batched_weight_grad(x, g);
     if (ctx->needs_input_grad(2)) gb = g.sum(1, /*keepdim=*/true);
-    return {gx, gw, gb};
+    return {gx, gw, gb, torch::Tensor()};
   }
 };
 
@@ -224,36 +284,76 @@ void sgemm(bool trans_a, bool trans_b, std::int64_t m, std::int64_t n, std::int6
   }
 }
 
-torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& weight,
-                     const torch::Tensor& bias) {
-  return LinearFunction::apply(x, weight, bias);
+torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias,
+                     Nonlinearity act) {
+  return LinearFunction::apply(x, weight, bias, act);
 }
 
 torch::Tensor batched_linear(const torch::Tensor& x, const torch::Tensor& weight,
-                             const torch::Tensor& bias) {
+                             const torch::Tensor& bias, Nonlinearity act) {
   check_batched(x, weight, bias);
-  return BatchedLinearFunction::apply(x, weight, bias);
+  return BatchedLinearFunction::apply(x, weight, bias, act);
+}
+
+torch::Tensor activation_backward(torch::Tensor g, const torch::Tensor& saved, Nonlinearity act) {
+  if (act == Nonlinearity::none) return g;
+  if (!fast(g)) {
+    return act == Nonlinearity::relu ? at::threshold_backward(g, saved, 0)
+                                     : at::silu_backward(g, saved);
+  }
+  const torch::Tensor gc = g.contiguous();
+  const torch::Tensor sc = saved.contiguous();
+  // A gradient nobody else holds is overwritten: writing a fresh multi-megabyte tensor costs a
+  // cache miss per line, and the ensemble's layers make that most of this function's time.
+  const bool own =
+      gc.is_contiguous() && gc.use_count() <= 2 && !gc.is_view() && gc.storage().use_count() == 1;
+  torch::Tensor out = own ? gc : torch::empty_like(gc);
+  const std::int64_t n = gc.numel();
+  const Eigen::Map<const Eigen::ArrayXf> gm(cptr(gc), n), t(cptr(sc), n);
+  Eigen::Map<Eigen::ArrayXf> o(ptr(out), n);
+  if (act == Nonlinearity::relu) {
+    o = (t > 0.0f).select(gm, 0.0f);
+  } else {
+    // d silu(z)/dz = σ(z)(1 + z(1 − σ(z))), σ kept per block of 256 so that exp runs once per
+    // element and o may be g's own memory.
+    constexpr Eigen::Index kBlock = 256;
+    Eigen::Array<float, kBlock, 1> sig;
+    for (Eigen::Index i = 0; i < n; i += kBlock) {
+      const Eigen::Index len = std::min<Eigen::Index>(kBlock, n - i);
+      const auto ts = t.segment(i, len);
+      sig.head(len) = (1.0f + (-ts).exp()).inverse();
+      o.segment(i, len) = gm.segment(i, len) * sig.head(len) * (1.0f + ts * (1.0f - sig.head(len)));
+    }
+  }
+  return out;
 }
 
 torch::Tensor batched_linear_forward(const torch::Tensor& x, const torch::Tensor& weight,
-                                     const torch::Tensor& bias) {
+                                     const torch::Tensor& bias, Nonlinearity act,
+                                     torch::Tensor* pre_activation) {
   check_batched(x, weight, bias);
   const bool shared = x.dim() == 2;
   const std::int64_t e = weight.size(0), in = weight.size(1), out = weight.size(2);
   const std::int64_t rows = x.size(-2);
   if (!fast(x)) {
     const torch::Tensor h = shared ? x.unsqueeze(0).expand({e, rows, in}) : x;
-    return torch::baddbmm(bias, h, weight);
+    const torch::Tensor z = torch::baddbmm(bias, h, weight);
+    if (pre_activation != nullptr) *pre_activation = z;
+    return torch_activation(z, act);
   }
   const torch::Tensor xc = x.contiguous();
   const torch::Tensor w = weight.contiguous();
-  torch::Tensor y = torch::empty({e, rows, out}, x.options());
-  y.copy_(bias.expand({e, rows, out}));
+  const torch::Tensor bc = bias.contiguous();
+  torch::Tensor z = torch::empty({e, rows, out}, x.options());
+  torch::Tensor y = act == Nonlinearity::silu ? torch::empty_like(z) : z;
   for (std::int64_t m = 0; m < e; ++m) {
     const float* xm = cptr(xc) + (shared ? 0 : m * rows * in);
-    onednn_sgemm(false, false, rows, out, in, 1.0f, xm, in, cptr(w) + m * in * out, out, 1.0f,
-                 ptr(y) + m * rows * out, out);
+    float* zm = ptr(z) + m * rows * out;
+    onednn_sgemm(false, false, rows, out, in, 1.0f, xm, in, cptr(w) + m * in * out, out, 0.0f, zm,
+                 out);
+    bias_activation(zm, ptr(y) + m * rows * out, cptr(bc) + m * out, rows, out, act);
   }
+  if (pre_activation != nullptr) *pre_activation = z;
   return y;
 }
 

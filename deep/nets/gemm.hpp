@@ -30,19 +30,31 @@ void sgemm(bool trans_a, bool trans_b, std::int64_t m, std::int64_t n, std::int6
            const float* a, std::int64_t lda, const float* b, std::int64_t ldb, float beta, float* c,
            std::int64_t ldc);
 
-// y = x·Wᵀ + b for x [..., in], W [out, in] and b [out] (torch::nn::Linear's layout);
+// The activation a layer applies in the same pass as its bias (and within its autograd node).
+enum class Nonlinearity { none, relu, silu };
+
+// y = act(x·Wᵀ + b) for x [..., in], W [out, in] and b [out] (torch::nn::Linear's layout);
 // differentiable in all three.
-torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& weight,
-                     const torch::Tensor& bias);
+torch::Tensor linear(const torch::Tensor& x, const torch::Tensor& weight, const torch::Tensor& bias,
+                     Nonlinearity act = Nonlinearity::none);
 
-// y[e] = x[e]·W[e] + b[e] for x [E, B, in], or x [B, in] shared by all members, W [E, in, out]
-// and b [E, 1, out]: one call per layer of the batched ensemble; differentiable in all three.
+// y[e] = act(x[e]·W[e] + b[e]) for x [E, B, in], or x [B, in] shared by all members,
+// W [E, in, out] and b [E, 1, out]: one call per layer of the batched ensemble; differentiable in
+// all three.
 torch::Tensor batched_linear(const torch::Tensor& x, const torch::Tensor& weight,
-                             const torch::Tensor& bias);
+                             const torch::Tensor& bias, Nonlinearity act = Nonlinearity::none);
 
-// batched_linear's value without autograd, [E, B, out] (for hand-written backward passes).
+// batched_linear's value without autograd, [E, B, out] (for hand-written backward passes);
+// *pre_activation, when given, receives what activation_backward needs: x·W + b (for ReLU, on
+// the CPU fast path, the output itself, which has the same signs).
 torch::Tensor batched_linear_forward(const torch::Tensor& x, const torch::Tensor& weight,
-                                     const torch::Tensor& bias);
+                                     const torch::Tensor& bias,
+                                     Nonlinearity act = Nonlinearity::none,
+                                     torch::Tensor* pre_activation = nullptr);
+
+// dL/dz from g = dL/dy for y = act(z), given z (or, for ReLU, y itself); no autograd. Works in
+// g's memory when the caller passes its only handle (std::move), else in a new tensor.
+torch::Tensor activation_backward(torch::Tensor g, const torch::Tensor& saved, Nonlinearity act);
 
 // The input gradient of batched_linear given g = dL/dy [E, B, out]: g[e]·W[e]ᵀ, [E, B, in], or
 // summed over the members, [B, in], when sum_members (the shared-input case); no autograd.

@@ -20,6 +20,10 @@ torch::Tensor activate(const torch::Tensor& x, Activation activation) {
   fail("activate: unknown activation");
 }
 
+Nonlinearity nonlinearity(Activation activation) {
+  return activation == Activation::relu ? Nonlinearity::relu : Nonlinearity::silu;
+}
+
 MlpImpl::MlpImpl(MlpOptions options, c10::Device device) : options_(std::move(options)) {
   std::vector<std::int64_t> widths{options_.in};
   widths.insert(widths.end(), options_.hidden.begin(), options_.hidden.end());
@@ -44,8 +48,10 @@ MlpImpl::MlpImpl(MlpOptions options, c10::Device device) : options_(std::move(op
 torch::Tensor MlpImpl::forward(const torch::Tensor& x) {
   torch::Tensor h = x;
   for (std::size_t i = 0; i < layers_.size(); ++i) {
-    h = linear(h, layers_[i]->weight, layers_[i]->bias);
-    if (i + 1 < layers_.size() || options_.activate_output) h = activate(h, options_.activation);
+    const bool act = i + 1 < layers_.size() || options_.activate_output;
+    // the activation is fused into the layer: one pass over its output, one autograd node
+    h = linear(h, layers_[i]->weight, layers_[i]->bias,
+               act ? nonlinearity(options_.activation) : Nonlinearity::none);
   }
   return h;
 }

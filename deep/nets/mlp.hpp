@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "deep/nets/gemm.hpp"
+
 namespace maxinfo::deep {
 
 // Hidden-layer nonlinearity: ReLU for SAC's actor and critic, SiLU for the dynamics ensemble.
@@ -17,6 +19,9 @@ enum class Activation { relu, silu };
 
 // Applies activation elementwise.
 torch::Tensor activate(const torch::Tensor& x, Activation activation);
+
+// The fused-layer form of activation (deep/nets/gemm.hpp).
+Nonlinearity nonlinearity(Activation activation);
 
 // Shape and style of an Mlp.
 struct MlpOptions {

@@ -34,6 +34,15 @@ double max_abs(const torch::Tensor& t) {
   return t.abs().max().item<double>();
 }
 
+// torch's float64 reference of each fused activation.
+torch::Tensor reference_activation(const torch::Tensor& z, Nonlinearity act) {
+  if (act == Nonlinearity::relu) return torch::relu(z);
+  if (act == Nonlinearity::silu) return torch::silu(z);
+  return z;
+}
+
+const Nonlinearity kActivations[] = {Nonlinearity::none, Nonlinearity::relu, Nonlinearity::silu};
+
 TEST_F(DeepNetsGemm, OneDnnIsFoundAndOnByDefaultWithDebiansLibtorch) {
   // Debian's libtorch links libdnnl.so.2; without it every product silently costs 2x.
   ASSERT_TRUE(onednn_sgemm_available());
@@ -80,27 +89,35 @@ TEST_F(DeepNetsGemm, SgemmMatchesAFloat64ProductForEveryTransposeCaseAndStride) 
 TEST_F(DeepNetsGemm, LinearMatchesTorchLinearInValueAndEveryGradient) {
   for (bool onednn : backends()) {
     use_onednn_sgemm(onednn);
-    for (const std::vector<std::int64_t>& shape :
-         {std::vector<std::int64_t>{11, 9}, std::vector<std::int64_t>{2, 5, 9}}) {
-      const torch::Tensor x0 = torch::randn(shape);
-      const torch::Tensor w0 = torch::randn({4, 9});
-      const torch::Tensor b0 = torch::randn({4});
-      auto leaf = [](const torch::Tensor& t, bool f64) {
-        return (f64 ? t.to(torch::kFloat64) : t.clone()).requires_grad_(true);
-      };
-      const torch::Tensor x = leaf(x0, false), w = leaf(w0, false), b = leaf(b0, false);
-      const torch::Tensor xr = leaf(x0, true), wr = leaf(w0, true), br = leaf(b0, true);
-      const torch::Tensor y = linear(x, w, b);
-      const torch::Tensor yr = torch::nn::functional::linear(xr, wr, br);
-      ASSERT_EQ(y.sizes(), yr.sizes());
-      EXPECT_LE(max_abs(y.to(torch::kFloat64) - yr), 1e-5);
-      // A non-uniform upstream gradient, so transposed or swapped factors cannot pass.
-      const torch::Tensor up = torch::randn(yr.sizes());
-      (y * up).sum().backward();
-      (yr * up.to(torch::kFloat64)).sum().backward();
-      EXPECT_LE(max_abs(x.grad().to(torch::kFloat64) - xr.grad()), 1e-5);
-      EXPECT_LE(max_abs(w.grad().to(torch::kFloat64) - wr.grad()), 1e-4);
-      EXPECT_LE(max_abs(b.grad().to(torch::kFloat64) - br.grad()), 1e-4);
+    for (const Nonlinearity act : kActivations) {
+      for (const std::vector<std::int64_t>& shape :
+           {std::vector<std::int64_t>{11, 9}, std::vector<std::int64_t>{2, 5, 9}}) {
+        const torch::Tensor x0 = torch::randn(shape);
+        const torch::Tensor w0 = torch::randn({4, 9});
+        const torch::Tensor b0 = torch::randn({4});
+        auto leaf = [](const torch::Tensor& t, bool f64) {
+          return (f64 ? t.to(torch::kFloat64) : t.clone()).requires_grad_(true);
+        };
+        const torch::Tensor x = leaf(x0, false), w = leaf(w0, false), b = leaf(b0, false);
+        const torch::Tensor xr = leaf(x0, true), wr = leaf(w0, true), br = leaf(b0, true);
+        const torch::Tensor y = linear(x, w, b, act);
+        const torch::Tensor yr =
+            reference_activation(torch::nn::functional::linear(xr, wr, br), act);
+        ASSERT_EQ(y.sizes(), yr.sizes());
+        EXPECT_LE(max_abs(y.to(torch::kFloat64) - yr), 1e-5);
+        // Both signs occur, so the ReLU mask is exercised.
+        if (act == Nonlinearity::relu) {
+          EXPECT_GT((yr == 0).sum().item<int>(), 0);
+          EXPECT_GT((yr > 0).sum().item<int>(), 0);
+        }
+        // A non-uniform upstream gradient, so transposed or swapped factors cannot pass.
+        const torch::Tensor up = torch::randn(yr.sizes());
+        (y * up).sum().backward();
+        (yr * up.to(torch::kFloat64)).sum().backward();
+        EXPECT_LE(max_abs(x.grad().to(torch::kFloat64) - xr.grad()), 1e-5);
+        EXPECT_LE(max_abs(w.grad().to(torch::kFloat64) - wr.grad()), 1e-4);
+        EXPECT_LE(max_abs(b.grad().to(torch::kFloat64) - br.grad()), 1e-4);
+      }
     }
   }
 }
@@ -119,7 +136,9 @@ TEST_F(DeepNetsGemm, BatchedLinearMatchesBaddbmmForSharedAndPerMemberInputs) {
   const std::int64_t e = 3, rows = 10, in = 6, out = 4;
   for (bool onednn : backends()) {
     use_onednn_sgemm(onednn);
-    for (bool shared : {true, false}) {
+    for (const auto& [shared, act] :
+         {std::pair{true, Nonlinearity::none}, std::pair{false, Nonlinearity::none},
+          std::pair{true, Nonlinearity::silu}, std::pair{false, Nonlinearity::relu}}) {
       const torch::Tensor x0 = shared ? torch::randn({rows, in}) : torch::randn({e, rows, in});
       const torch::Tensor w0 = torch::randn({e, in, out});
       const torch::Tensor b0 = torch::randn({e, 1, out});
@@ -129,19 +148,29 @@ TEST_F(DeepNetsGemm, BatchedLinearMatchesBaddbmmForSharedAndPerMemberInputs) {
       const torch::Tensor xr = x0.to(torch::kFloat64).requires_grad_(true);
       const torch::Tensor wr = w0.to(torch::kFloat64).requires_grad_(true);
       const torch::Tensor br = b0.to(torch::kFloat64).requires_grad_(true);
-      const torch::Tensor y = batched_linear(x, w, b);
-      const torch::Tensor yr =
+      const torch::Tensor y = batched_linear(x, w, b, act);
+      const torch::Tensor zr =
           torch::baddbmm(br, shared ? xr.unsqueeze(0).expand({e, rows, in}) : xr, wr);
+      const torch::Tensor yr = reference_activation(zr, act);
       EXPECT_LE(max_abs(y.to(torch::kFloat64) - yr), 1e-5);
-      EXPECT_LE(max_abs(batched_linear_forward(x0, w0, b0) - y.detach()), 0.0);
+      torch::Tensor z;
+      EXPECT_LE(max_abs(batched_linear_forward(x0, w0, b0, act, &z) - y.detach()), 0.0);
+      // ReLU's pre-activation may be its output (the fast path works in place): same signs.
+      if (act != Nonlinearity::relu) EXPECT_LE(max_abs(z.to(torch::kFloat64) - zr), 1e-5);
       const torch::Tensor up = torch::randn({e, rows, out});
       (y * up).sum().backward();
-      (yr * up.to(torch::kFloat64)).sum().backward();
+      (yr * up.to(torch::kFloat64)).sum().backward({}, /*retain_graph=*/true);
       EXPECT_LE(max_abs(x.grad().to(torch::kFloat64) - xr.grad()), 1e-5) << "shared " << shared;
+      // activation_backward on z, then the input-gradient helper, give the same input gradient.
+      const torch::Tensor gz = activation_backward(up, z, act);
+      const torch::Tensor gzr =
+          torch::autograd::grad({(yr * up.to(torch::kFloat64)).sum()}, {zr},
+                                /*grad_outputs=*/{}, /*retain_graph=*/true)[0];
+      EXPECT_LE(max_abs(gz.to(torch::kFloat64) - gzr), 1e-5);
       EXPECT_LE(max_abs(w.grad().to(torch::kFloat64) - wr.grad()), 1e-4);
       EXPECT_LE(max_abs(b.grad().to(torch::kFloat64) - br.grad()), 1e-4);
       // The hand-written-backward helper gives the same input gradient.
-      const torch::Tensor g = batched_linear_input_grad(up, w0, shared);
+      const torch::Tensor g = batched_linear_input_grad(gz, w0, shared);
       EXPECT_LE(max_abs(g.to(torch::kFloat64) - xr.grad()), 1e-5);
     }
   }
