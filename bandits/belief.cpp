@@ -332,8 +332,15 @@ IndependentBelief::IndependentBelief(Eigen::Index num_arms, RewardNoise noise,
       sums_(Eigen::VectorXd::Zero(num_arms)),
       mean_(num_arms),
       var_(num_arms),
-      gain_(num_arms) {
+      gain_(num_arms),
+      gain_is_stale_(static_cast<std::size_t>(num_arms), 0),
+      sd_(num_arms),
+      beta_a_(Eigen::VectorXd::Zero(num_arms)),  // 0: no shape yet
+      beta_b_(Eigen::VectorXd::Zero(num_arms)),
+      shape_(static_cast<std::size_t>(num_arms)),
+      draw_is_stale_(static_cast<std::size_t>(num_arms), 0) {
   for (Eigen::Index i = 0; i < num_arms; ++i) update_arm(i);
+  information_gain();  // the prior's gains
 }
 
 void IndependentBelief::update_arm(Eigen::Index i) {
@@ -346,7 +353,25 @@ void IndependentBelief::update_arm(Eigen::Index i) {
     mean_[i] = (kappa_ * m0_ + sums_[i]) / (kappa_ + N);
     var_[i] = sigma_ * sigma_ / (kappa_ + N);
   }
-  gain_[i] = 0.5 * std::log1p(1.0 / (kappa_ + N));
+  const auto k = static_cast<std::size_t>(i);
+  if (!gain_is_stale_[k]) {
+    gain_is_stale_[k] = 1;
+    stale_gain_.push_back(i);
+  }
+  if (!draw_is_stale_[k]) {
+    draw_is_stale_[k] = 1;
+    stale_draw_.push_back(i);
+  }
+}
+
+const Eigen::VectorXd& IndependentBelief::information_gain() const {
+  for (const Eigen::Index i : stale_gain_) {
+    const double N = static_cast<double>(counts_[static_cast<std::size_t>(i)]);
+    gain_[i] = 0.5 * std::log1p(1.0 / (kappa_ + N));
+    gain_is_stale_[static_cast<std::size_t>(i)] = 0;
+  }
+  stale_gain_.clear();
+  return gain_;
 }
 
 void IndependentBelief::observe(Eigen::Index arm, double y) {
@@ -357,14 +382,28 @@ void IndependentBelief::observe(Eigen::Index arm, double y) {
 }
 
 void IndependentBelief::sample(core::Rng& rng, Eigen::VectorXd& out) {
-  out.resize(mean_.size());
-  for (Eigen::Index i = 0; i < mean_.size(); ++i) {
+  for (const Eigen::Index i : stale_draw_) {
     if (noise_ == RewardNoise::bernoulli) {
+      // An observation changes a (y = 1) or b (y = 0): only that gamma's constants are redone.
       const double N = static_cast<double>(counts_[static_cast<std::size_t>(i)]);
-      out[i] = core::beta_variate_ziggurat(rng, 1.0 + sums_[i], 1.0 + N - sums_[i]);
+      const double a = 1.0 + sums_[i], b = 1.0 + N - sums_[i];
+      auto& shape = shape_[static_cast<std::size_t>(i)];
+      if (a != beta_a_[i]) shape.a = core::gamma_shape(beta_a_[i] = a);
+      if (b != beta_b_[i]) shape.b = core::gamma_shape(beta_b_[i] = b);
     } else {
-      out[i] = mean_[i] + std::sqrt(var_[i]) * core::ziggurat_normal(rng);
+      sd_[i] = std::sqrt(var_[i]);
     }
+    draw_is_stale_[static_cast<std::size_t>(i)] = 0;
+  }
+  stale_draw_.clear();
+  out.resize(mean_.size());
+  const std::span<double> draws(out.data(), static_cast<std::size_t>(out.size()));
+  if (noise_ == RewardNoise::bernoulli) {
+    // Beta(1 + S_i, 1 + N_i − S_i) from each arm's gamma constants
+    core::beta_variates_ziggurat(rng, shape_, draws);
+  } else {
+    core::ziggurat_normals(rng, draws);
+    out = mean_ + sd_.cwiseProduct(out);
   }
 }
 

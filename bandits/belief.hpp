@@ -12,6 +12,7 @@
 #include "bandits/problem.hpp"
 #include "core/config.hpp"
 #include "core/rng.hpp"
+#include "core/ziggurat.hpp"
 #include "gp/gaussian_process.hpp"
 #include "gp/posterior_cache.hpp"
 
@@ -150,7 +151,7 @@ class IndependentBelief final : public ArmBelief {
   void observe(Eigen::Index arm, double y) override;
   const Eigen::VectorXd& mean() const override { return mean_; }
   const Eigen::VectorXd& variance() const override { return var_; }
-  const Eigen::VectorXd& information_gain() const override { return gain_; }
+  const Eigen::VectorXd& information_gain() const override;
   void sample(core::Rng& rng, Eigen::VectorXd& out) override;
   std::int64_t observations() const override { return n_; }
   /// Sum of the observations of each arm (empirical means are sums / counts).
@@ -163,7 +164,18 @@ class IndependentBelief final : public ArmBelief {
 
   RewardNoise noise_;
   double m0_, kappa_, sigma_;
-  Eigen::VectorXd sums_, mean_, var_, gain_;
+  Eigen::VectorXd sums_, mean_, var_;
+  // The gains are brought up to date when read, for the arms observed since (a log1p per
+  // observation that Thompson sampling and the index policies never read).
+  mutable Eigen::VectorXd gain_;
+  mutable std::vector<Eigen::Index> stale_gain_;  // each arm at most once
+  mutable std::vector<char> gain_is_stale_;
+  // What sample() draws from, brought up to date there for the arms observed since: sqrt(var_)
+  // of Gaussian arms; each Bernoulli arm's Beta(a, b) and its gamma constants.
+  Eigen::VectorXd sd_, beta_a_, beta_b_;
+  std::vector<core::BetaShape> shape_;
+  std::vector<Eigen::Index> stale_draw_;  // each arm at most once
+  std::vector<char> draw_is_stale_;
   std::int64_t n_ = 0;
 };
 

@@ -373,17 +373,29 @@ double bernoulli_kl(double p, double q) {
   return p * std::log(p / q) + (1 - p) * std::log((1 - p) / (1 - q));
 }
 
-double bernoulli_kl_ucb_solve(double p, double level, double lo, double hi) {
-  if (level <= 0) return p;
+namespace {
+
+// The root of kl(p, ·) = level from the bracket [lo, hi] as bernoulli_kl_ucb_solve documents it,
+// with kl(p, q) given by kl_at(q), and kl at the returned q when it was evaluated there.
+struct KlRoot {
+  double q, kl;
+  bool has_kl;  // kl = kl(p, q); false when q was not evaluated (level <= 0, or no convergence)
+};
+
+template <class KlAt>
+KlRoot kl_root(const KlAt& kl_at, double p, double level, double lo, double hi) {
+  if (level <= 0) return {p, 0.0, false};
   hi = std::min(hi, 1.0 - 1e-15);
-  if (bernoulli_kl(p, hi) <= level) return hi >= 1.0 - 1e-15 ? 1.0 : hi;
+  const double kl_hi = kl_at(hi);
+  if (kl_hi <= level) return {hi >= 1.0 - 1e-15 ? 1.0 : hi, kl_hi, true};
   lo = std::max(lo, p);
   // kl(p, ·) is convex and increasing on [p, 1): Newton from above, safeguarded by bisection
   // on the bracket [lo, hi] (near q = 1 the slope is huge and Newton alone crawls).
-  double q = hi, previous = std::numeric_limits<double>::infinity();
+  double q = hi, k = kl_hi, previous = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 100; ++i) {
-    const double g = bernoulli_kl(p, q) - level;
-    if (std::abs(g) <= 1e-13 * std::max(1.0, level) || hi - lo <= 1e-13) break;
+    if (i > 0) k = kl_at(q);
+    const double g = k - level;
+    if (std::abs(g) <= 1e-13 * std::max(1.0, level) || hi - lo <= 1e-13) return {q, k, true};
     (g > 0 ? hi : lo) = q;
     const double slope = (q - p) / (q * (1 - q));
     double next = slope > 0 ? q - g / slope : 0.5 * (lo + hi);
@@ -391,7 +403,51 @@ double bernoulli_kl_ucb_solve(double p, double level, double lo, double hi) {
     previous = std::abs(g);
     q = next;
   }
-  return q;
+  return {q, 0.0, false};
+}
+
+// Margin of the branch and bound in q: brackets closer than this are resolved by exact solves,
+// far above the solver's round-off and tolerance in q.
+constexpr double kKlMargin = 1e-9;
+
+// Log-free upper bounds of the root of kl(p, q) = level, q ≥ p: from
+// kl(p, q) = ∫_p^q (q − x)/(x(1 − x)) dx ≥ (q − p)² / (2 max_[p,q] x(1 − x)); the max is
+// p(1 − p) for p ≥ 1/2, q(1 − q) when q ≤ 1/2, and 1/4 (Pinsker) always.
+double kl_cap(double p, double level) {
+  const double pinsker = p + std::sqrt(level / 2.0);
+  double cap = pinsker;
+  if (p >= 0.5) {
+    cap = p + std::sqrt(2.0 * p * (1.0 - p) * level);
+  } else {
+    // the larger root of (q − p)² = 2 level q(1 − q); a bound when it is at most 1/2
+    const double b = p + level, a = 1.0 + 2.0 * level;
+    const double r = (b + std::sqrt(b * b - a * p * p)) / a;
+    if (r <= 0.5) cap = r;
+  }
+  return std::min(1.0, std::min(cap, pinsker) + 1e-12);  // + round-off: a cap must not undershoot
+}
+
+// Every arm's level bound / n and bracket from its reference point, in one vectorised pass:
+// kl(p, ·) convex and increasing, so q_ref lies below the root when kl_ref <= level (and stays
+// below at higher levels: known_lo), and one Newton step from q_ref overshoots the root from
+// either side.
+void tangent_brackets(std::size_t K, double bound, const double* __restrict q_ref,
+                      const double* __restrict kl_ref, const double* __restrict slope_inv,
+                      const double* __restrict inv_n, double* __restrict known_lo,
+                      double* __restrict level, double* __restrict lo, double* __restrict hi) {
+  for (std::size_t i = 0; i < K; ++i) {
+    const double l = bound * inv_n[i], g = kl_ref[i] - l;
+    const double below = g <= 0 ? std::max(known_lo[i], q_ref[i]) : known_lo[i];
+    level[i] = l;
+    known_lo[i] = lo[i] = below;
+    hi[i] = std::min(1.0, q_ref[i] - g * slope_inv[i]);
+  }
+}
+
+}  // namespace
+
+double bernoulli_kl_ucb_solve(double p, double level, double lo, double hi) {
+  return kl_root([p](double q) { return bernoulli_kl(p, q); }, p, level, lo, hi).q;
 }
 
 double bernoulli_kl_ucb_index(double p, double n, double bound) {
@@ -399,6 +455,162 @@ double bernoulli_kl_ucb_index(double p, double n, double bound) {
   // Pinsker (kl ≥ 2(q − p)²) caps the root at p + sqrt(level / 2).
   return bernoulli_kl_ucb_solve(p, level, p,
                                 std::min(1.0, p + std::sqrt(std::max(level, 0.0) / 2.0)));
+}
+
+double KlUcbArgmax::kl(std::size_t i, double q) const {
+  // bernoulli_kl(p, q) with p's terms once per count: both clamped to [1e-15, 1 − 1e-15]
+  ++evaluations_;
+  q = std::clamp(q, 1e-15, 1 - 1e-15);
+  return entropy_[i] - pc_[i] * std::log(q) - omp_[i] * std::log(1 - q);
+}
+
+void KlUcbArgmax::refresh(std::size_t i, std::int64_t count, double sum) {
+  // New counts, new p: the old reference point becomes a warm start for the new root.
+  if (!saturated_[i] && q_ref_[i] > p_[i]) hint_[i] = q_ref_[i];
+  if (count_[i] > 0 && (saturated_[i] || q_ref_[i] > p_[i])) no_ref_.push_back(i);
+  count_[i] = count;
+  inv_n_[i] = 1.0 / static_cast<double>(count);
+  p_[i] = sum / static_cast<double>(count);
+  pc_[i] = std::clamp(p_[i], 1e-15, 1 - 1e-15);
+  omp_[i] = 1 - pc_[i];
+  entropy_[i] = pc_[i] * std::log(pc_[i]) + omp_[i] * std::log(omp_[i]);
+  q_ref_[i] = known_lo_[i] = p_[i];
+  kl_ref_[i] = slope_inv_[i] = 0.0;
+  saturated_[i] = 0;
+}
+
+void KlUcbArgmax::set_reference(std::size_t i, double q, double kl_q) {
+  const double p = p_[i];
+  const bool had_one = saturated_[i] || q_ref_[i] > p;
+  if (q >= 1.0) {
+    saturated_[i] = 1;  // kl(p, 1 − 1e-15) ≤ level: so at every higher level
+    q_ref_[i] = 1.0;
+    kl_ref_[i] = -1e300;
+    slope_inv_[i] = 0.0;
+  } else if (q - p > 1e-6 * q * (1 - q)) {
+    // (closer to p, the tangent step would amplify kl's round-off past the 1e-9 margin)
+    q_ref_[i] = q;
+    kl_ref_[i] = kl_q;
+    slope_inv_[i] = q * (1 - q) / (q - p);
+  } else {
+    return;
+  }
+  if (!had_one) no_ref_.erase(std::find(no_ref_.begin(), no_ref_.end(), i));
+}
+
+void KlUcbArgmax::solve(std::size_t i) {
+  solved_[i] = 1;
+  if (saturated_[i]) {
+    q_[i] = 1.0;
+    return;
+  }
+  const KlRoot r = kl_root([&](double q) { return kl(i, q); }, p_[i], level_[i], lo_[i], hi_[i]);
+  q_[i] = r.q;
+  if (r.q >= 1.0 || r.has_kl) set_reference(i, r.q, r.kl);
+}
+
+Eigen::Index KlUcbArgmax::select(const std::vector<std::int64_t>& counts,
+                                 const Eigen::VectorXd& sums, double bound) {
+  const std::size_t K = counts.size();
+  if (count_.size() != K) {
+    count_.assign(K, 0);
+    for (auto* v : {&inv_n_, &p_, &pc_, &omp_, &entropy_, &q_ref_, &kl_ref_, &slope_inv_,
+                    &known_lo_, &level_, &lo_, &hi_, &q_})
+      v->assign(K, 0.0);
+    hint_.assign(K, -1.0);
+    saturated_.assign(K, 0);
+    solved_.assign(K, 0);
+    no_ref_.clear();
+    for (std::size_t i = 0; i < K; ++i) no_ref_.push_back(i);
+  }
+  if (bound < last_bound_) {
+    // Lower bounds and saturation hold for growing bounds only (kl-ucb's log t grows).
+    for (std::size_t i = 0; i < K; ++i) {
+      known_lo_[i] = p_[i];
+      if (saturated_[i]) {
+        saturated_[i] = 0;
+        q_ref_[i] = p_[i];
+        kl_ref_[i] = slope_inv_[i] = 0.0;
+        no_ref_.push_back(i);
+      }
+    }
+  }
+  last_bound_ = bound;
+  for (std::size_t i = 0; i < K; ++i)
+    if (count_[i] != counts[i]) refresh(i, counts[i], sums[static_cast<Eigen::Index>(i)]);
+  // Every arm's bracket from its reference point (one Newton step: an upper bound either side).
+  tangent_brackets(K, bound, q_ref_.data(), kl_ref_.data(), slope_inv_.data(), inv_n_.data(),
+                   known_lo_.data(), level_.data(), lo_.data(), hi_.data());
+  double* level = level_.data();
+  double* lo = lo_.data();
+  double* hi = hi_.data();
+  double* known_lo = known_lo_.data();
+  for (const std::size_t i : no_ref_) hi[i] = kl_cap(p_[i], level[i]);
+  // Only arms whose cap reaches the highest lower bound can be the argmax.
+  const auto index_k = static_cast<Eigen::Index>(K);
+  const double floor = Eigen::Map<const Eigen::ArrayXd>(lo, index_k).maxCoeff() - kKlMargin;
+  candidates_.resize(K);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < K; ++i) {  // branch-free: which arms pass is unpredictable
+    candidates_[n] = i;
+    n += hi[i] >= floor ? 1 : 0;
+  }
+  candidates_.resize(n);
+  for (const std::size_t i : candidates_) solved_[i] = 0;
+  // Branch and bound on their brackets.
+  Eigen::Index best = -1;
+  double best_q = -std::numeric_limits<double>::infinity();
+  for (;;) {
+    // the unsolved candidate with the highest cap (first on ties), and the others' highest cap
+    std::size_t top = K;
+    double others = -std::numeric_limits<double>::infinity();
+    for (const std::size_t i : candidates_) {
+      if (solved_[i]) continue;
+      if (top == K || hi[i] > hi[top]) {
+        if (top != K) others = std::max(others, hi[top]);
+        top = i;
+      } else {
+        others = std::max(others, hi[i]);
+      }
+    }
+    if (top == K) break;
+    if (best >= 0 && hi[top] < best_q - kKlMargin) break;  // no unsolved arm can reach the best
+    if (lo[top] - kKlMargin > std::max(others, best_q)) return static_cast<Eigen::Index>(top);
+    const double h = hint_[top];
+    hint_[top] = -1.0;
+    if (h > p_[top] && h < 1 - 1e-15 && q_ref_[top] <= p_[top]) {
+      // Warm start of an arm whose counts changed: one evaluation at its old point.
+      set_reference(top, h, kl(top, h));
+      if (q_ref_[top] > p_[top]) {
+        const double g = kl_ref_[top] - level[top];
+        if (g <= 0) known_lo[top] = std::max(known_lo[top], q_ref_[top]);
+        lo[top] = known_lo[top];
+        hi[top] = std::min(hi[top], q_ref_[top] - g * slope_inv_[top]);
+      }
+      continue;
+    }
+    solve(top);
+    if (q_[top] > best_q || (q_[top] == best_q && static_cast<Eigen::Index>(top) < best)) {
+      best_q = q_[top];
+      best = static_cast<Eigen::Index>(top);
+    }
+  }
+  return best;
+}
+
+double KlUcbArgmax::index(Eigen::Index arm) const {
+  const auto i = static_cast<std::size_t>(arm);
+  if (solved_[i] && std::find(candidates_.begin(), candidates_.end(), i) != candidates_.end())
+    return q_[i];
+  if (saturated_[i]) return 1.0;
+  return kl_root([&](double q) { return kl(i, q); }, p_[i], level_[i], lo_[i], hi_[i]).q;
+}
+
+Eigen::Index KlUcbArgmax::best_mean() const {
+  // the largest mean by a vectorised reduction, then its first arm
+  const double top =
+      Eigen::Map<const Eigen::ArrayXd>(p_.data(), static_cast<Eigen::Index>(p_.size())).maxCoeff();
+  return static_cast<Eigen::Index>(std::find(p_.begin(), p_.end(), top) - p_.begin());
 }
 
 Eigen::Index sample_softmax(const Eigen::VectorXd& logits, Eigen::VectorXd& prob, core::Rng& rng) {
@@ -690,13 +902,15 @@ class KlUcb final : public IndexPolicy {
   KlUcb(std::unique_ptr<ArmBelief> b, double c) : IndexPolicy(std::move(b)), c_(c) {}
   Eigen::Index select(std::int64_t t, std::int64_t, core::Rng&) override {
     info_ = {};
-    if (const Eigen::Index u = unpulled(); u >= 0) {
-      info_.explored = true;
-      return u;
+    if (!all_pulled_) {  // counts only grow: once every arm is pulled, they stay so
+      if (const Eigen::Index u = unpulled(); u >= 0) {
+        info_.explored = true;
+        return u;
+      }
+      all_pulled_ = true;
     }
     const double lt = std::log(static_cast<double>(t));
     const double bound = lt + (c_ > 0 && lt > 1 ? c_ * std::log(lt) : 0.0);
-    const Eigen::Index K = belief_->num_arms();
     Eigen::Index best = 0;
     if (arms().noise() == RewardNoise::gaussian) {
       // Gaussian KL gives the closed form mean + σ sqrt(2 bound / N).
@@ -704,60 +918,18 @@ class KlUcb final : public IndexPolicy {
       best = best_by([&](Eigen::Index k, double n) {
         return empirical_mean(k) + sd * std::sqrt(2.0 * bound / n);
       });
+      info_.explored = best != empirical_best();
     } else {
-      // Lazy and incremental: an arm whose counts did not change since its last exact index q₀
-      // (at level ℓ₀) has its new index in [q₀, q₀ + (ℓ − ℓ₀)/kl'(p, q₀)] (kl(p, ·) is increasing
-      // and convex, so its tangent at q₀ overshoots the root); other arms use the Pinsker cap.
-      // Exact Newton solves are needed only where a cap beats the best exact index so far.
-      cache_.resize(static_cast<std::size_t>(K));
-      double best_index = -1.0;
-      auto exact = [&](Eigen::Index i) {
-        Cached& c = cache_[static_cast<std::size_t>(i)];
-        c.q = bernoulli_kl_ucb_solve(c.p, c.level, c.lower, c.cap);
-        c.exact_level = c.level;
-        c.count = belief_->counts()[static_cast<std::size_t>(i)];
-        c.fresh = true;
-        if (c.q > best_index) {
-          best_index = c.q;
-          best = i;
-        }
-      };
-      Eigen::Index lead = 0;
-      for (Eigen::Index i = 0; i < K; ++i) {
-        Cached& c = cache_[static_cast<std::size_t>(i)];
-        const std::int64_t count = belief_->counts()[static_cast<std::size_t>(i)];
-        const double n = static_cast<double>(count);
-        c.p = empirical_mean(i);
-        c.level = bound / n;
-        c.fresh = false;
-        if (c.count == count && c.q < 1.0 && c.q > c.p) {
-          c.lower = c.q;
-          c.cap = std::min(1.0, c.q + (c.level - c.exact_level) * c.q * (1 - c.q) / (c.q - c.p));
-        } else {
-          c.lower = c.p;
-          c.cap = std::min(1.0, c.p + std::sqrt(c.level / 2.0));
-          c.count = -1;
-        }
-        if (c.lower > cache_[static_cast<std::size_t>(lead)].lower) lead = i;
-      }
-      exact(lead);
-      for (Eigen::Index i = 0; i < K; ++i)
-        if (!cache_[static_cast<std::size_t>(i)].fresh &&
-            cache_[static_cast<std::size_t>(i)].cap > best_index)
-          exact(i);
+      best = indices_.select(belief_->counts(), arms().sums(), bound);
+      info_.explored = best != indices_.best_mean();
     }
-    info_.explored = best != empirical_best();
     return best;
   }
 
  private:
-  struct Cached {
-    double p = 0, level = 0, lower = 0, cap = 1, q = 0, exact_level = 0;
-    std::int64_t count = -1;  // the arm's count when q was computed (-1: none)
-    bool fresh = false;       // q computed at this step
-  };
   double c_;
-  std::vector<Cached> cache_;
+  bool all_pulled_ = false;
+  KlUcbArgmax indices_;
 };
 
 class BoltzmannGumbel final : public IndexPolicy {

@@ -110,4 +110,55 @@ std::pair<double, double> ids_mixture(double gap_a, double gain_a, double gap_b,
 /// kl(p, q) between Bernoulli(p) and Bernoulli(q).
 double bernoulli_kl(double p, double q);
 
+/// kl-ucb's arm on Bernoulli arms: argmax_i of q_i = max{q ≥ p_i : n_i kl(p_i, q) ≤ bound}
+/// (p_i = sums_i / n_i, every n_i ≥ 1), first arm on ties, incremental across calls. Each arm
+/// keeps one point q_ref where kl(p_i, ·) was evaluated; kl(p_i, ·) is convex and increasing on
+/// [p_i, 1), so its tangent there brackets the root at any level ℓ: q_ref ≤ q_i when
+/// kl(q_ref) ≤ ℓ, and q_i ≤ q_ref − (kl(q_ref) − ℓ)/kl'(q_ref) either way (one Newton step). An
+/// arm whose counts changed gets log-free caps (Pinsker; kl ≥ (q − p)²/(2 max x(1 − x)) on
+/// [p, q]), and its old q_ref as a warm start (one evaluation gives a tight bracket). Branch and
+/// bound: the arm with the highest cap is refined or solved (bernoulli_kl_ucb_solve's Newton and
+/// tolerance, from its bracket) until the best solved index, or one arm's lower bound, beats
+/// every other cap by 1e-9, so most steps need one or two kl evaluations instead of K solves.
+class KlUcbArgmax {
+ public:
+  /// The arm; counts and sums are the arms' pull counts and reward sums, bound e.g. log t
+  /// (bounds that grow from call to call keep the brackets valid; a smaller one resets them).
+  Eigen::Index select(const std::vector<std::int64_t>& counts, const Eigen::VectorXd& sums,
+                      double bound);
+  /// The index q_i at the last select's bound, to bernoulli_kl_ucb_solve's tolerance: the
+  /// value solved then, or a solve now from the arm's bracket (not stored).
+  double index(Eigen::Index arm) const;
+  /// The first arm with the largest empirical mean p_i at the last select.
+  Eigen::Index best_mean() const;
+  /// kl(p, ·) evaluations so far (solves and warm starts), for tests and benchmarks.
+  std::int64_t kl_evaluations() const { return evaluations_; }
+
+ private:
+  double kl(std::size_t i, double q) const;
+  void refresh(std::size_t i, std::int64_t count, double sum);
+  void set_reference(std::size_t i, double q, double kl_q);
+  void solve(std::size_t i);
+
+  // Per arm, one array per field (the per-step pass over every arm is vectorised):
+  std::vector<std::int64_t> count_;         // n_i at which the fields below were set (0: never)
+  std::vector<double> inv_n_, p_;           // 1 / n_i and p_i = sums_i / n_i
+  std::vector<double> pc_, omp_, entropy_;  // p clamped to [1e-15, 1 − 1e-15], 1 − pc, and
+                                            // pc log pc + omp log omp (kl(p, q)'s q-free part)
+  // The reference point: kl(p_i, q_ref) = kl_ref, slope_inv = 1 / kl'(p_i, q_ref). Without one,
+  // q_ref = p, kl_ref = slope_inv = 0 (the arm is in no_ref_); a saturated arm (index 1 at
+  // every higher bound) has q_ref = 1, kl_ref = −1e300, slope_inv = 0, so its bracket is [1, 1].
+  std::vector<double> q_ref_, kl_ref_, slope_inv_;
+  std::vector<double> known_lo_;  // a lower bound of the index at this count and every higher bound
+  std::vector<double> hint_;      // an earlier count's q_ref: a warm start (−1: none)
+  std::vector<char> saturated_;
+  std::vector<std::size_t> no_ref_;  // the arms without a reference point
+  // At the last select: the level bound · (1/n_i), the bracket [lo, hi], and q_i where solved.
+  std::vector<double> level_, lo_, hi_, q_;
+  std::vector<char> solved_;
+  std::vector<std::size_t> candidates_;  // arms whose cap reaches the highest lower bound
+  double last_bound_ = 0;
+  mutable std::int64_t evaluations_ = 0;
+};
+
 }  // namespace maxinfo::bandits

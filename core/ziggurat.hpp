@@ -3,6 +3,9 @@
 // Standard normals by the ziggurat method, and the gamma and beta draws built on them, for loops
 // that draw many (Thompson sampling's per-arm posteriors draw two gammas per arm per step).
 
+#include <cstddef>
+#include <span>
+
 #include "core/rng.hpp"
 
 namespace maxinfo::core {
@@ -12,10 +15,38 @@ namespace maxinfo::core {
 // log, a sqrt and a division per value).
 double ziggurat_normal(Rng& rng);
 
+// out[i] = ziggurat_normal(rng) for i = 0, 1, ... in order (the same draws), in one inlined loop.
+void ziggurat_normals(Rng& rng, std::span<double> out);
+
 // Gamma(shape, 1) as standard_gamma, with ziggurat normals; shape > 0.
 double standard_gamma_ziggurat(Rng& rng, double shape);
 
 // Beta(a, b) as G_a / (G_a + G_b) from standard_gamma_ziggurat; a, b > 0.
 double beta_variate_ziggurat(Rng& rng, double a, double b);
+
+// The constants of Marsaglia and Tsang's squeeze for one gamma shape, computed once (a sqrt and a
+// division) for loops that draw the same shape many times: d = s − 1/3 and c = 1/sqrt(9d) for
+// s = shape, or s = shape + 1 with boost = 1/shape when shape < 1 (Gamma(a) = Gamma(a + 1) ·
+// U^(1/a)); boost = 0 otherwise.
+struct GammaShape {
+  double d = 0.0, c = 0.0, boost = 0.0;  // built by gamma_shape()
+};
+
+// The constants of Gamma(shape, 1); shape > 0 and finite (else throws core::Error).
+GammaShape gamma_shape(double shape);
+
+// Gamma(shape, 1) from its constants: the same draws, consumed in the same order, as
+// standard_gamma_ziggurat(rng, shape).
+double standard_gamma_ziggurat(Rng& rng, const GammaShape& shape);
+
+// The constants of Beta(a, b) = G_a / (G_a + G_b).
+struct BetaShape {
+  GammaShape a, b;
+};
+BetaShape beta_shape(double a, double b);
+
+// out[i] = beta_variate_ziggurat(rng, a_i, b_i) for the shapes' (a_i, b_i), i = 0, 1, ... in
+// order (the same draws), in one inlined loop; out.size() == shapes.size().
+void beta_variates_ziggurat(Rng& rng, std::span<const BetaShape> shapes, std::span<double> out);
 
 }  // namespace maxinfo::core

@@ -4,6 +4,7 @@
 
 #include "bandits/belief.hpp"
 #include "core/rng.hpp"
+#include "core/ziggurat.hpp"
 #include "gp/gaussian_process.hpp"
 #include "test_helpers.hpp"
 
@@ -167,6 +168,60 @@ TEST(GpBeliefs, RepresentationChoiceFollowsTheCostModel) {
   EXPECT_FALSE(use_arm_space(8000, 100000, "auto"));  // K × K too large to hold
   EXPECT_TRUE(use_arm_space(5000, 200, "arms"));
   EXPECT_FALSE(use_arm_space(10, 2000, "data"));
+}
+
+// Independent beliefs keep each arm's sampling constants (gamma shapes, sd) and gains up to date
+// lazily: after any run of observations, sample() must draw exactly the per-arm posterior draws
+// (Beta(1 + S, 1 + N − S) by beta_variate_ziggurat, or m + sd · ziggurat_normal, in arm order,
+// from the same stream), and the gains must be the closed form, however seldom they are read.
+TEST(IndependentBeliefs, LazySamplingConstantsAndGainsFollowEveryObservation) {
+  ModelSettings m;
+  m.arm_prior_mean = 0.3;
+  m.arm_prior_count = 1.5;
+  m.arm_noise_sd = 0.4;
+  for (const RewardNoise noise : {RewardNoise::bernoulli, RewardNoise::gaussian}) {
+    const Eigen::Index K = 6;
+    IndependentBelief b(K, noise, m);
+    core::Rng data = core::make_rng(21, {1});
+    core::Rng rng = core::make_rng(21, {2});
+    Eigen::VectorXd draw;
+    int differ = 0, checks = 0;
+    for (int step = 0; step < 3000; ++step) {
+      // bursts of observations between samples, with repeated arms
+      const int burst = static_cast<int>(core::uniform_index(data, 4));
+      for (int j = 0; j < burst; ++j) {
+        const auto arm = static_cast<Eigen::Index>(core::uniform_index(data, K));
+        const double u = core::uniform01(data);
+        b.observe(arm, noise == RewardNoise::bernoulli ? (u < 0.2 + 0.1 * arm ? 1.0 : 0.0) : u);
+      }
+      core::Rng reference = rng;
+      b.sample(rng, draw);
+      ASSERT_EQ(draw.size(), K);
+      for (Eigen::Index i = 0; i < K; ++i) {
+        const double N = static_cast<double>(b.counts()[static_cast<std::size_t>(i)]);
+        const double S = b.sums()[i];
+        if (noise == RewardNoise::bernoulli) {
+          differ += draw[i] != core::beta_variate_ziggurat(reference, 1 + S, 1 + N - S) ? 1 : 0;
+        } else {
+          const double expected =
+              b.mean()[i] + std::sqrt(b.variance()[i]) * core::ziggurat_normal(reference);
+          differ += std::abs(draw[i] - expected) > 1e-15 * (1 + std::abs(expected)) ? 1 : 0;
+        }
+      }
+      EXPECT_TRUE(reference == rng);
+      if (step % 7 == 0) {
+        for (Eigen::Index i = 0; i < K; ++i) {
+          const double N = static_cast<double>(b.counts()[static_cast<std::size_t>(i)]);
+          const double kappa = noise == RewardNoise::bernoulli ? 2.0 : 1.5;
+          ASSERT_DOUBLE_EQ(b.information_gain()[i], 0.5 * std::log1p(1.0 / (kappa + N)));
+        }
+        ++checks;
+      }
+    }
+    EXPECT_EQ(differ, 0);
+    EXPECT_GT(checks, 400);
+    EXPECT_GT(b.observations(), 3000);
+  }
 }
 
 }  // namespace

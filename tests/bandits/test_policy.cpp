@@ -204,6 +204,86 @@ TEST(BanditPolicies, LazyKlUcbPicksTheExactArgmaxEveryStep) {
 
 namespace {
 
+// The incremental KL-UCB argmax against cold solves over long random update sequences: the arm
+// played is half the time KlUcbArgmax's choice (kl-ucb's own trajectory) and half a uniform arm
+// (so stale brackets, warm starts from far-off points and every arm's state get exercised);
+// arms include p = 0 and p = 1 (index 1: saturated). After every select, the chosen arm must be
+// the cold argmax (first arm on ties; only a numerical tie within 1e-9 may differ), every arm's
+// warm-started index() must equal the cold bernoulli_kl_ucb_index within 1e-9, and the best mean
+// must be the first argmax of sums / counts. One run has a bound that also shrinks at times
+// (brackets reset), one the c log log t term. On kl-ucb's own trajectory the warm starts must keep
+// the cost near one kl evaluation per step (cold solves would take about K × 4).
+TEST(BanditFormulas, KlUcbArgmaxMatchesColdSolvesOverLongRandomUpdates) {
+  struct Case {
+    std::vector<double> means;
+    double c;          // bound = log t + c log log t
+    bool wobble;       // bound · (1 + 0.3 sin(t / 50)): not monotone
+    double own_share;  // fraction of steps that play KlUcbArgmax's choice
+    double max_evals;  // kl evaluations per select allowed
+  };
+  std::vector<double> many(40);
+  core::Rng means_rng = core::make_rng(31, {1});
+  for (double& v : many) v = core::uniform01(means_rng);
+  const std::vector<Case> cases = {
+      {{0.0, 0.02, 0.3, 0.5, 0.7, 0.97, 1.0}, 0.0, false, 0.5, 1e9},
+      {many, 0.5, false, 0.5, 1e9},
+      {{0.1, 0.5, 0.52, 0.9, 0.9}, 0.0, true, 0.5, 1e9},
+      {{0.9, 0.85, 0.8, 0.5, 0.2, 0.05, 0.6, 0.7, 0.88}, 0.0, false, 1.0, 2.0},
+  };
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const Case& cs = cases[c];
+    const auto K = static_cast<Eigen::Index>(cs.means.size());
+    core::Rng rng = core::make_rng(32, {c});
+    std::vector<std::int64_t> counts(static_cast<std::size_t>(K), 0);
+    Eigen::VectorXd sums = Eigen::VectorXd::Zero(K);
+    const auto pull = [&](Eigen::Index a) {
+      ++counts[static_cast<std::size_t>(a)];
+      sums[a] += core::uniform01(rng) < cs.means[static_cast<std::size_t>(a)] ? 1.0 : 0.0;
+    };
+    for (Eigen::Index a = 0; a < K; ++a) pull(a);
+    KlUcbArgmax km;
+    const int steps = K > 20 ? 4000 : 15000;
+    int mismatches = 0, index_errors = 0, ties = 0;
+    std::int64_t select_evaluations = 0;
+    for (int step = 1; step <= steps; ++step) {
+      const double t = static_cast<double>(K + step);
+      const double lt = std::log(t);
+      double bound = lt + (cs.c > 0 && lt > 1 ? cs.c * std::log(lt) : 0.0);
+      if (cs.wobble) bound *= 1 + 0.3 * std::sin(t / 50);
+      const std::int64_t before = km.kl_evaluations();  // (index() below evaluates too)
+      const Eigen::Index a = km.select(counts, sums, bound);
+      select_evaluations += km.kl_evaluations() - before;
+      Eigen::Index best = 0, best_mean = 0;
+      std::vector<double> cold(static_cast<std::size_t>(K));
+      for (Eigen::Index i = 0; i < K; ++i) {
+        const double n = static_cast<double>(counts[static_cast<std::size_t>(i)]);
+        cold[static_cast<std::size_t>(i)] = bernoulli_kl_ucb_index(sums[i] / n, n, bound);
+        if (cold[static_cast<std::size_t>(i)] > cold[static_cast<std::size_t>(best)]) best = i;
+        const double best_n = static_cast<double>(counts[static_cast<std::size_t>(best_mean)]);
+        if (sums[i] / n > sums[best_mean] / best_n) best_mean = i;
+      }
+      for (Eigen::Index i = 0; i < K; ++i)
+        index_errors += std::abs(km.index(i) - cold[static_cast<std::size_t>(i)]) > 1e-9 ? 1 : 0;
+      if (a != best) {
+        ++ties;
+        mismatches += std::abs(cold[static_cast<std::size_t>(a)] -
+                               cold[static_cast<std::size_t>(best)]) > 1e-9
+                          ? 1
+                          : 0;
+      }
+      ASSERT_EQ(km.best_mean(), best_mean) << c << " " << step;
+      pull(core::uniform01(rng) < cs.own_share
+               ? a
+               : static_cast<Eigen::Index>(core::uniform_index(rng, static_cast<std::size_t>(K))));
+    }
+    EXPECT_EQ(mismatches, 0) << c;
+    EXPECT_EQ(index_errors, 0) << c;
+    EXPECT_LT(ties, steps / 100) << c;
+    const double evals = static_cast<double>(select_evaluations) / steps;
+    EXPECT_LT(evals, cs.max_evals) << c;  // measured: 0.06, 1.08, 1.62 and 1.16
+  }
+}
+
 TEST(BanditFormulas, IdsMixtureMinimisesTheInformationRatio) {
   // Against a fine grid over p for a few gap/gain pairs, including the interior optimum case.
   const double cases[][4] = {{0.0, 0.01, 1.0, 0.5},

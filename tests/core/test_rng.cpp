@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -228,4 +230,124 @@ TEST(Rng, GammaAndBetaMomentsMatchClosedForms) {
     EXPECT_NEAR(m, a / (a + b), 0.003) << ziggurat;
     EXPECT_NEAR(var, 10.0 / 392.0, 1e-3) << ziggurat;
   }
+}
+
+namespace {
+
+using maxinfo::core::BetaShape;
+using maxinfo::core::GammaShape;
+
+// Kolmogorov–Smirnov distance of draws to a CDF.
+template <class Cdf>
+double ks_distance(std::vector<double> x, Cdf&& cdf) {
+  std::sort(x.begin(), x.end());
+  const double n = static_cast<double>(x.size());
+  double ks = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double f = cdf(x[i]);
+    ks = std::max({ks, std::abs(f - static_cast<double>(i) / n),
+                   std::abs(f - static_cast<double>(i + 1) / n)});
+  }
+  return ks;
+}
+
+// P(Poisson(x) >= n) = Gamma(n, 1)'s CDF at x, for integer n >= 1.
+double erlang_cdf(int n, double x) {
+  if (x <= 0) return 0.0;
+  double below = 0.0;  // P(Poisson(x) < n)
+  for (int k = 0; k < n; ++k) below += std::exp(-x + k * std::log(x) - std::lgamma(k + 1.0));
+  return 1.0 - below;
+}
+
+// Beta(a, b)'s CDF for integers a, b >= 1: P(Binomial(a + b − 1, x) >= a).
+double beta_cdf(int a, int b, double x) {
+  if (x <= 0) return 0.0;
+  if (x >= 1) return 1.0;
+  const int n = a + b - 1;
+  double s = 0.0;
+  for (int j = a; j <= n; ++j) {
+    s += std::exp(std::lgamma(n + 1.0) - std::lgamma(j + 1.0) - std::lgamma(n - j + 1.0) +
+                  j * std::log(x) + (n - j) * std::log1p(-x));
+  }
+  return s;
+}
+
+}  // namespace
+
+// The cached-constant path (gamma_shape + standard_gamma_ziggurat, beta_variates_ziggurat, its
+// tighter squeeze) must consume the stream exactly as the per-call functions do and return the
+// same values, for boosted (< 1), small and huge shapes alike.
+TEST(Rng, CachedGammaShapesDrawWhatThePerCallFunctionsDraw) {
+  using namespace maxinfo::core;
+  for (const double shape : {0.3, 0.5, 1.0, 1.7, 3.5, 20.0, 1e3, 1e6}) {
+    Rng a = make_rng(11, {static_cast<std::uint64_t>(shape * 10)});
+    Rng b = a;
+    const GammaShape s = gamma_shape(shape);
+    int differ = 0;
+    for (int i = 0; i < 200'000; ++i)
+      differ += standard_gamma_ziggurat(a, shape) != standard_gamma_ziggurat(b, s) ? 1 : 0;
+    EXPECT_EQ(differ, 0) << shape;
+    EXPECT_TRUE(a == b) << shape;  // the same number of engine draws
+  }
+  const std::vector<std::pair<double, double>> ab = {{1, 1},   {0.5, 2}, {3, 0.7},   {40, 4},
+                                                     {1e4, 2}, {2, 1e4}, {1.5, 1.5}, {300, 700}};
+  std::vector<BetaShape> shapes;
+  for (const auto& [x, y] : ab) shapes.push_back(beta_shape(x, y));
+  Rng a = make_rng(12, {1});
+  Rng b = a;
+  std::vector<double> batch(ab.size());
+  int differ = 0;
+  for (int k = 0; k < 20'000; ++k) {
+    beta_variates_ziggurat(a, shapes, batch);
+    for (std::size_t i = 0; i < ab.size(); ++i)
+      differ += batch[i] != beta_variate_ziggurat(b, ab[i].first, ab[i].second) ? 1 : 0;
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_TRUE(a == b);
+  std::vector<double> z(1000);
+  ziggurat_normals(a, z);
+  for (double v : z) differ += v != ziggurat_normal(b) ? 1 : 0;
+  EXPECT_EQ(differ, 0);
+  EXPECT_TRUE(a == b);
+  EXPECT_THROW(gamma_shape(0.0), maxinfo::Error);
+  EXPECT_THROW(gamma_shape(std::nan("")), maxinfo::Error);
+  EXPECT_THROW(beta_variates_ziggurat(a, shapes, std::span<double>(batch.data(), 2)),
+               maxinfo::Error);
+}
+
+// The cached-constant draws against closed-form CDFs: KS over 200k draws at the 1% critical value
+// 1.63/sqrt(n) = 0.0036, for Gamma(1/2) (CDF erf(sqrt(x)), the U^(1/a) boost), Gamma(1), Gamma(3),
+// Gamma(40), Beta(2, 5) and Beta(30, 4) (binomial tail sums), and the moments of Gamma(1e4).
+TEST(Rng, CachedGammaShapesMatchTheirDistributions) {
+  using namespace maxinfo::core;
+  const int n = 200'000;
+  const double critical = 1.63 / std::sqrt(static_cast<double>(n));
+  Rng rng = make_rng(13, {1});
+  const auto gammas = [&](double shape) {
+    const GammaShape s = gamma_shape(shape);
+    std::vector<double> x(n);
+    for (double& v : x) v = standard_gamma_ziggurat(rng, s);
+    return x;
+  };
+  EXPECT_LT(ks_distance(gammas(0.5), [](double x) { return std::erf(std::sqrt(x)); }), critical);
+  for (const int shape : {1, 3, 40}) {
+    EXPECT_LT(ks_distance(gammas(shape), [&](double x) { return erlang_cdf(shape, x); }), critical)
+        << shape;
+  }
+  const std::vector<double> big = gammas(1e4);
+  double mean = 0, var = 0;
+  for (double v : big) mean += v / n;
+  for (double v : big) var += (v - mean) * (v - mean) / n;
+  EXPECT_NEAR(mean, 1e4, 5 * std::sqrt(1e4 / n));  // mean = var = shape
+  EXPECT_NEAR(var, 1e4, 0.03 * 1e4);
+  // Two arms per batch, as Thompson sampling draws them.
+  const std::vector<BetaShape> shapes = {beta_shape(2, 5), beta_shape(30, 4)};
+  std::vector<double> first(n), second(n), pair(2);
+  for (int k = 0; k < n; ++k) {
+    beta_variates_ziggurat(rng, shapes, pair);
+    first[static_cast<std::size_t>(k)] = pair[0];
+    second[static_cast<std::size_t>(k)] = pair[1];
+  }
+  EXPECT_LT(ks_distance(first, [](double x) { return beta_cdf(2, 5, x); }), critical);
+  EXPECT_LT(ks_distance(second, [](double x) { return beta_cdf(30, 4, x); }), critical);
 }
