@@ -12,10 +12,14 @@
 // Counters (all computed from this program's own steady-clock timing of the timed loop):
 //   matmul:  GFLOP/s at 2·256³ flops per product;
 //   update:  updates_per_s, GFLOP_per_update (the analytic count below), GFLOP/s, vs_matmul (the
-//            achieved rate over the matmul rate at the same thread count, measured first in the
-//            same process), and for the agents with an ensemble vs_sac_flop_scaled =
+//            achieved rate over the torch::mm rate at the same thread count, measured first in the
+//            same process), vs_dnnl (the same over the dnnl_sgemm rate: the products the agents
+//            actually call), and for the agents with an ensemble vs_sac_flop_scaled =
 //            time / (sac_time · flops / flops_sac): 1 means the extra work runs at SAC's rate;
 //   env:     steps_per_s and physics_steps_per_s.
+// Environment: MAXINFO_SGEMM=torch sends the agents' products to torch::mm/bmm (OpenBLAS) instead
+// of oneDNN; MAXINFO_PROFILE_DIR=DIR writes a libtorch profiler trace of 20 updates per agent
+// (DIR/AGENT.json, chrome://tracing format) after its timing.
 #include <benchmark/benchmark.h>
 #include <dlfcn.h>
 #include <torch/torch.h>
@@ -150,6 +154,10 @@ std::map<int, double>& matmul_gflops() {
   static std::map<int, double> m;
   return m;
 }
+double& dnnl_gflops() {
+  static double g = 0;
+  return g;
+}
 std::map<std::pair<std::string, int>, double>& update_seconds() {
   static std::map<std::pair<std::string, int>, double> m;
   return m;
@@ -180,8 +188,8 @@ BENCHMARK(BM_Matmul)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(
     benchmark::kMicrosecond);
 
 // The same product through oneDNN's dnnl_sgemm (row-major), which Debian's libtorch loads with
-// libdnnl.so.2: found at run time, skipped when absent. Not used by the agents; it prices what
-// moving their products onto it would gain (docs/performance.md, Deep, session 4).
+// libdnnl.so.2: found at run time, skipped when absent. The agents' products go there too
+// (deep/nets/gemm.hpp), so this is the rate their vs_dnnl counters divide by.
 void BM_MatmulDnnl(benchmark::State& state) {
   using Sgemm = int (*)(char, char, std::int64_t, std::int64_t, std::int64_t, float, const float*,
                         std::int64_t, const float*, std::int64_t, float, float*, std::int64_t);
@@ -207,7 +215,8 @@ void BM_MatmulDnnl(benchmark::State& state) {
     benchmark::DoNotOptimize(c.data_ptr());
   }
   const double s = seconds_since(start);
-  state.counters["GFLOP/s"] = 2.0 * n * n * n * static_cast<double>(state.iterations()) / s / 1e9;
+  dnnl_gflops() = 2.0 * n * n * n * static_cast<double>(state.iterations()) / s / 1e9;
+  state.counters["GFLOP/s"] = dnnl_gflops();
   state.counters["max_abs_diff_vs_torch_mm"] = (torch::mm(a, b) - c).abs().max().item<double>();
 }
 BENCHMARK(BM_MatmulDnnl)->UseRealTime()->Unit(benchmark::kMicrosecond);
@@ -268,6 +277,7 @@ void BM_Update(benchmark::State& state, const std::string& name) {
   if (auto it = matmul_gflops().find(threads); it != matmul_gflops().end()) {
     state.counters["vs_matmul"] = gflops / it->second;
   }
+  if (dnnl_gflops() > 0) state.counters["vs_dnnl"] = gflops / dnnl_gflops();
   if (name != "sac") {
     if (auto it = update_seconds().find({"sac", threads * 10 + task_threads});
         it != update_seconds().end()) {

@@ -50,6 +50,10 @@ run_bench ob1 "$updates" 1 OPENBLAS_NUM_THREADS=1
 run_bench ob2 '.*' 1 OPENBLAS_NUM_THREADS=2  # environments and replay sampling once: no BLAS there
 # What maxinfo deep train runs: three repetitions, medians reported (the machine is shared).
 run_bench ob1-malloc "$updates" 3 OPENBLAS_NUM_THREADS=1 "${malloc_env[@]}"
+# The same with the agents' products on torch::mm/bmm (OpenBLAS) instead of oneDNN: what the
+# oneDNN path (deep/nets/gemm.hpp) gains, measured in this run.
+run_bench torchmm 'BM_Matmul|BM_Update/(sac|maxinfosac)/torch:1/task:1' 3 \
+  OPENBLAS_NUM_THREADS=1 MAXINFO_SGEMM=torch "${malloc_env[@]}"
 
 py_ok=0
 if "$python" -c 'import torch' 2>/dev/null; then
@@ -69,7 +73,8 @@ echo "load after: $(uptime)"
 import json, re, sys
 out, py_ok = sys.argv[1], sys.argv[2] == "1"
 tags = {"ob1": "OPENBLAS_NUM_THREADS=1", "ob2": "OPENBLAS_NUM_THREADS=2",
-        "ob1-malloc": "OPENBLAS_NUM_THREADS=1 + glibc malloc tuned (no trim/mmap)"}
+        "ob1-malloc": "OPENBLAS_NUM_THREADS=1 + glibc malloc tuned (no trim/mmap)",
+        "torchmm": "as ob1-malloc, agents' products on torch::mm/bmm (MAXINFO_SGEMM=torch)"}
 default_tags = ["ob1", "ob2"]  # default malloc: the configurations the other programs run in
 
 def load(tag):
@@ -93,7 +98,7 @@ for tag, what in tags.items():
             print(f"   matmul 256^3, torch threads={t}: {m['GFLOP/s']:.1f} GFLOP/s")
     d = r.get("BM_MatmulDnnl/real_time")
     if d and "GFLOP/s" in d:
-        print(f"   matmul 256^3 via dnnl_sgemm (not used by the agents): {d['GFLOP/s']:.1f} GFLOP/s")
+        print(f"   matmul 256^3 via dnnl_sgemm (the agents' products): {d['GFLOP/s']:.1f} GFLOP/s")
     for a in agents:
         for t, k in ((1, 1), (1, 2), (2, 1)):
             b = r.get(f"BM_Update/{a}/torch:{t}/task:{k}/real_time")
@@ -103,7 +108,8 @@ for tag, what in tags.items():
                      if "vs_sac_flop_scaled" in b else "")
             print(f"   {a:15s} torch={t} task={k}: {b['updates_per_s']:7.1f} updates/s, "
                   f"{b['GFLOP_per_update']:.3f} GFLOP/update, {b['GFLOP/s']:5.1f} GFLOP/s, "
-                  f"achieved/matmul {b.get('vs_matmul', float('nan')):.2f}{extra}")
+                  f"achieved/torch::mm {b.get('vs_matmul', float('nan')):.2f}, "
+                  f"achieved/dnnl {b.get('vs_dnnl', float('nan')):.2f}{extra}")
     hows = {1: "2B forward, B backward (as maxinfosac)", 2: "2B forward, autograd 2B backward",
             0: "B with grad + B no-grad"}
     for c, how in hows.items():
@@ -122,6 +128,13 @@ for a in agents:
     um, tm, _ = best(a, ["ob1-malloc"])
     print(f"   {a:15s}: {u:7.1f} updates/s ({t}, {tags[tag]});  "
           f"malloc tuned: {um:7.1f} ({tm}), x{um / u:.2f}")
+
+print("-- oneDNN products vs torch::mm/bmm products (torch 1, task 1, malloc tuned, medians)")
+for a in ("sac", "maxinfosac"):
+    k = f"BM_Update/{a}/torch:1/task:1/real_time"
+    if k in runs["ob1-malloc"] and k in runs["torchmm"]:
+        d, t = runs["ob1-malloc"][k]["updates_per_s"], runs["torchmm"][k]["updates_per_s"]
+        print(f"   {a:15s}: {d:7.1f} vs {t:7.1f} updates/s, x{d / t:.2f}")
 
 if py_ok:
     py_best = None
