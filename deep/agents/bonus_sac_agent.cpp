@@ -1,13 +1,32 @@
 #include "deep/agents/bonus_sac_agent.hpp"
 
+#include "deep/agents/side_by_side.hpp"
+
 namespace maxinfo::deep {
 
 BonusSacAgent::BonusSacAgent(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
                              c10::Device device, std::uint64_t seed,
-                             std::optional<core::DualTemperatureOptions> tuning, double weight)
+                             std::optional<core::DualTemperatureOptions> tuning, double weight,
+                             int threads)
     : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed),
       bonus_(parse_ensemble_options(agent, obs_dim, act_dim), device, core::splitmix64(seed + 1),
-             tuning, weight, learner_.actor(), learner_.settings().tau, learner_.generator()) {}
+             tuning, weight, learner_.actor(), learner_.settings().tau, learner_.generator()),
+      parallel_(threads >= 2 && device.is_cpu()) {}
+
+SacStepStats BonusSacAgent::update_learner_and_ensemble(const TransitionBatch& batch,
+                                                        torch::Tensor& ensemble_loss) {
+  SacStepStats stats;
+  EnsembleImpl::PendingStep pending;
+  side_by_side(
+      parallel_,
+      [&] {
+        stats = learner_.update(batch, &bonus_);
+        bonus_.after_actor_step(learner_.actor());
+      },
+      [&] { pending = bonus_.ensemble_gradient(batch); });
+  ensemble_loss = bonus_.apply_ensemble_step(pending);
+  return stats;
+}
 
 Eigen::VectorXd BonusSacAgent::act(const Eigen::VectorXd& obs, std::int64_t, std::int64_t) {
   return to_vector(learner_.sample_action(to_batch_tensor(obs, learner_.device())));

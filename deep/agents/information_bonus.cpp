@@ -75,8 +75,12 @@ void InformationBonus::after_actor_step(const TanhGaussianActor& actor) {
   polyak_update(*target_actor_, *actor, tau_);
 }
 
-torch::Tensor InformationBonus::train_ensemble(const TransitionBatch& batch) {
-  return ensemble_->train_step(batch.obs, batch.action, batch.next_obs, batch.reward);
+EnsembleImpl::PendingStep InformationBonus::ensemble_gradient(const TransitionBatch& batch) {
+  return ensemble_->train_gradient(batch.obs, batch.action, batch.next_obs, batch.reward);
+}
+
+torch::Tensor InformationBonus::apply_ensemble_step(const EnsembleImpl::PendingStep& pending) {
+  return ensemble_->apply_train_step(pending);
 }
 
 void InformationBonus::save(torch::serialize::OutputArchive& archive,

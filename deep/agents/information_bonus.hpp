@@ -43,8 +43,11 @@ class InformationBonus : public ExplorationBonus {
   // After the actor step: β's dual step from the last actor_bonus() and the target actor's
   // Polyak update toward actor.
   void after_actor_step(const TanhGaussianActor& actor);
-  // One ensemble step on the batch's (s, a) -> (s' - s, r); returns the MSE before the step.
-  torch::Tensor train_ensemble(const TransitionBatch& batch);
+  // The first half of one ensemble step on the batch's (s, a) -> (s' - s, r): the gradient, which
+  // only reads the ensemble (Ensemble::train_gradient), so it may run beside the bonus's passes.
+  EnsembleImpl::PendingStep ensemble_gradient(const TransitionBatch& batch);
+  // The second half: the normalisers and the Adam step; returns the MSE before the step.
+  torch::Tensor apply_ensemble_step(const EnsembleImpl::PendingStep& pending);
 
   // The current β.
   double beta() const { return tuning_ ? beta_->value() : weight_; }

@@ -17,17 +17,16 @@ namespace {
 class MaxInfoSac : public BonusSacAgent {
  public:
   MaxInfoSac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
-             c10::Device device, std::uint64_t seed)
+             c10::Device device, std::uint64_t seed, int threads)
       : BonusSacAgent(agent, obs_dim, act_dim, device, seed, beta_tuning(agent),
-                      read_positive(agent["beta"], "initial", "agent.beta.initial")) {}
+                      read_positive(agent["beta"], "initial", "agent.beta.initial"), threads) {}
 
   std::string name() const override { return "maxinfosac"; }
 
   std::vector<double> update(const TransitionBatch& batch, bool want_metrics) override {
     const double beta = bonus_.beta();
-    const SacStepStats s = learner_.update(batch, &bonus_);
-    bonus_.after_actor_step(learner_.actor());
-    const torch::Tensor ensemble_loss = bonus_.train_ensemble(batch);
+    torch::Tensor ensemble_loss;
+    const SacStepStats s = update_learner_and_ensemble(batch, ensemble_loss);
     if (!want_metrics) return {};
     return {scalar(s.critic_loss),
             scalar(s.actor_loss),
@@ -60,8 +59,8 @@ class MaxInfoSac : public BonusSacAgent {
 
 std::unique_ptr<Agent> make_maxinfosac(const YAML::Node& agent, std::int64_t obs_dim,
                                        std::int64_t act_dim, c10::Device device, std::uint64_t seed,
-                                       int /*threads: one learner*/) {
-  return std::make_unique<MaxInfoSac>(agent, obs_dim, act_dim, device, seed);
+                                       int threads) {
+  return std::make_unique<MaxInfoSac>(agent, obs_dim, act_dim, device, seed, threads);
 }
 
 }  // namespace maxinfo::deep

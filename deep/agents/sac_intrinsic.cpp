@@ -14,17 +14,18 @@ namespace {
 class SacIntrinsic : public BonusSacAgent {
  public:
   SacIntrinsic(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
-               c10::Device device, std::uint64_t seed)
-      : BonusSacAgent(agent, obs_dim, act_dim, device, seed, std::nullopt,
-                      read_number(
-                          agent, "lambda", "agent.lambda", [](double x) { return x >= 0; },
-                          "a number >= 0")) {}
+               c10::Device device, std::uint64_t seed, int threads)
+      : BonusSacAgent(
+            agent, obs_dim, act_dim, device, seed, std::nullopt,
+            read_number(
+                agent, "lambda", "agent.lambda", [](double x) { return x >= 0; }, "a number >= 0"),
+            threads) {}
 
   std::string name() const override { return "sac-intrinsic"; }
 
   std::vector<double> update(const TransitionBatch& batch, bool want_metrics) override {
-    const SacStepStats s = learner_.update(batch, &bonus_);
-    const torch::Tensor ensemble_loss = bonus_.train_ensemble(batch);
+    torch::Tensor ensemble_loss;
+    const SacStepStats s = update_learner_and_ensemble(batch, ensemble_loss);
     if (!want_metrics) return {};
     return {scalar(s.critic_loss),
             scalar(s.actor_loss),
@@ -48,8 +49,8 @@ class SacIntrinsic : public BonusSacAgent {
 
 std::unique_ptr<Agent> make_sac_intrinsic(const YAML::Node& agent, std::int64_t obs_dim,
                                           std::int64_t act_dim, c10::Device device,
-                                          std::uint64_t seed, int /*threads: one learner*/) {
-  return std::make_unique<SacIntrinsic>(agent, obs_dim, act_dim, device, seed);
+                                          std::uint64_t seed, int threads) {
+  return std::make_unique<SacIntrinsic>(agent, obs_dim, act_dim, device, seed, threads);
 }
 
 }  // namespace maxinfo::deep

@@ -252,17 +252,31 @@ torch::Tensor EnsembleImpl::information_gain(const torch::Tensor& obs,
 
 torch::Tensor EnsembleImpl::train_step(const torch::Tensor& obs, const torch::Tensor& action,
                                        const torch::Tensor& next_obs, const torch::Tensor& reward) {
+  return apply_train_step(train_gradient(obs, action, next_obs, reward));
+}
+
+EnsembleImpl::PendingStep EnsembleImpl::train_gradient(const torch::Tensor& obs,
+                                                       const torch::Tensor& action,
+                                                       const torch::Tensor& next_obs,
+                                                       const torch::Tensor& reward) {
   const torch::Tensor input = torch::cat({obs, action}, -1).detach();
   const torch::Tensor reward_col = reward.dim() == 1 ? reward.unsqueeze(-1) : reward;
   const torch::Tensor target = torch::cat({next_obs - obs, reward_col}, -1).detach();
-  input_norm_->update(input);
-  output_norm_->update(target);
-  const torch::Tensor pred = forward_normalized(input_norm_->normalize(input));
-  const torch::Tensor loss = (pred - output_norm_->normalize(target).unsqueeze(0)).square().mean();
+  PendingStep p{input_norm_->merged(input), output_norm_->merged(target), {}};
+  const torch::Tensor pred = forward_normalized(input_norm_->normalize(input, p.input));
+  const torch::Tensor loss =
+      (pred - output_norm_->normalize(target, p.output).unsqueeze(0)).square().mean();
   optimizer_->zero_grad();
   loss.backward();
+  p.loss = loss.detach();
+  return p;
+}
+
+torch::Tensor EnsembleImpl::apply_train_step(const PendingStep& pending) {
+  input_norm_->assign(pending.input);
+  output_norm_->assign(pending.output);
   optimizer_->step();
-  return loss.detach();
+  return pending.loss;
 }
 
 }  // namespace maxinfo::deep

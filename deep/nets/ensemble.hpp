@@ -69,6 +69,19 @@ class EnsembleImpl : public torch::nn::Module {
   torch::Tensor train_step(const torch::Tensor& obs, const torch::Tensor& action,
                            const torch::Tensor& next_obs, const torch::Tensor& reward);
 
+  // train_step's first half, which only reads the ensemble (so others may use it meanwhile):
+  // the batch merged into copies of the normalisers, the loss at those and its gradients in the
+  // parameters' grad fields.
+  struct PendingStep {
+    NormalizerStats input, output;
+    torch::Tensor loss;
+  };
+  PendingStep train_gradient(const torch::Tensor& obs, const torch::Tensor& action,
+                             const torch::Tensor& next_obs, const torch::Tensor& reward);
+  // train_step's second half: adopts the merged normalisers and takes the Adam step; returns the
+  // loss before the step. train_step(…) = apply_train_step(train_gradient(…)), bit for bit.
+  torch::Tensor apply_train_step(const PendingStep& pending);
+
   // Layer l's weights, [E, in_l, out_l].
   const std::vector<torch::Tensor>& weights() const { return weights_; }
   // Layer l's biases, [E, 1, out_l].

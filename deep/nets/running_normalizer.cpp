@@ -21,12 +21,23 @@ RunningNormalizerImpl::RunningNormalizerImpl(std::int64_t dim, double std_floor,
 }
 
 void RunningNormalizerImpl::update(const torch::Tensor& batch) {
+  assign(merged(batch));
+}
+
+void RunningNormalizerImpl::assign(const NormalizerStats& stats) {
+  torch::NoGradGuard no_grad;
+  var_.copy_(stats.var);
+  mean_.copy_(stats.mean);
+  count_.copy_(stats.count);
+}
+
+NormalizerStats RunningNormalizerImpl::merged(const torch::Tensor& batch) const {
   if (batch.dim() != 2 || batch.size(1) != dim_) {
     fail("RunningNormalizer::update: expected a [N, " + std::to_string(dim_) + "] batch");
   }
   const std::int64_t n = batch.size(0);
-  if (n == 0) return;
   torch::NoGradGuard no_grad;
+  if (n == 0) return {mean_.clone(), var_.clone(), count_.clone()};
   const torch::Tensor x = batch.detach().to(torch::kFloat64);
   const torch::Tensor batch_mean = x.mean(0);
   const torch::Tensor batch_var = x.var(0, /*unbiased=*/false);
@@ -39,9 +50,7 @@ void RunningNormalizerImpl::update(const torch::Tensor& batch) {
   const torch::Tensor m2 = var_ * n_a + batch_var * n_b + delta * delta * (n_a * n_b / total);
   // Before the first batch var_ holds 1 with weight n_a = 0, so that initial value drops out of the
   // pooled merge.
-  var_.copy_(m2 / total);
-  mean_.copy_(new_mean);
-  count_.copy_(torch::clamp_max(total, max_count_));
+  return {new_mean, m2 / total, torch::clamp_max(total, max_count_)};
 }
 
 torch::Tensor RunningNormalizerImpl::stddev() const {
@@ -50,6 +59,12 @@ torch::Tensor RunningNormalizerImpl::stddev() const {
 
 torch::Tensor RunningNormalizerImpl::normalize(const torch::Tensor& x) const {
   return (x - mean_.to(x.scalar_type())) / stddev().to(x.scalar_type());
+}
+
+torch::Tensor RunningNormalizerImpl::normalize(const torch::Tensor& x,
+                                               const NormalizerStats& stats) const {
+  const torch::Tensor sd = torch::clamp_min(torch::sqrt(stats.var), std_floor_);
+  return (x - stats.mean.to(x.scalar_type())) / sd.to(x.scalar_type());
 }
 
 torch::Tensor RunningNormalizerImpl::denormalize(const torch::Tensor& x) const {

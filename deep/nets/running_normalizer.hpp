@@ -11,6 +11,11 @@
 
 namespace maxinfo::deep {
 
+// A normaliser's statistics (float64): what merging a batch yields, before it is adopted.
+struct NormalizerStats {
+  torch::Tensor mean, var, count;
+};
+
 // Running mean / std of vectors of one width.
 class RunningNormalizerImpl : public torch::nn::Module {
  public:
@@ -19,8 +24,14 @@ class RunningNormalizerImpl : public torch::nn::Module {
                                  c10::Device device = c10::Device(c10::kCPU));
   // Merges the rows of batch [N, dim] into the statistics (no gradient flows back).
   void update(const torch::Tensor& batch);
+  // The statistics update(batch) would store, leaving this normaliser unchanged.
+  NormalizerStats merged(const torch::Tensor& batch) const;
+  // Adopts stats (from merged) as the statistics.
+  void assign(const NormalizerStats& stats);
   // (x - mean) / std over the last dimension, in x's dtype.
   torch::Tensor normalize(const torch::Tensor& x) const;
+  // normalize(x) under stats instead of the stored statistics.
+  torch::Tensor normalize(const torch::Tensor& x, const NormalizerStats& stats) const;
   // x * std + mean over the last dimension, in x's dtype.
   torch::Tensor denormalize(const torch::Tensor& x) const;
   // Running mean, float64 [dim].

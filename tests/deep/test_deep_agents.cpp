@@ -261,13 +261,13 @@ INSTANTIATE_TEST_SUITE_P(Agents, ResumeTest,
                          });
 
 TEST(Trainer, ResultsDoNotDependOnTheThreadCount) {
-  for (const std::string agent : {"maxinfosac", "eps-maxinfosac"}) {
+  for (const std::string agent : {"maxinfosac", "eps-maxinfosac", "sac-intrinsic"}) {
     const core::Config cfg = small_run(agent, 500);
     Scratch one("threads-1-" + agent), two("threads-2-" + agent);
     TrainHooks quiet;
     quiet.quiet = true;
-    // One thread everywhere, against two libtorch threads and the agent's independent networks
-    // (ε-MaxInfoSAC's two learners) on two threads.
+    // One thread everywhere, against two libtorch threads and the agent's independent work on two
+    // threads (ε-MaxInfoSAC's two learners; the ensemble's gradient beside the SAC step).
     torch::set_num_threads(1);
     train(cfg, one.path, false, quiet);
     torch::set_num_threads(2);

@@ -210,6 +210,35 @@ TEST_F(DeepNetsEnsemble, InformationGainPairMatchesAutogradOnSeparatePasses) {
   }
 }
 
+TEST_F(DeepNetsEnsemble, SplitTrainStepOnlyReadsUntilAppliedAndEqualsTheWholeStep) {
+  // train_gradient must leave everything the bonus reads (weights, normalisers) untouched, so it
+  // can run beside the SAC step; applying it afterwards must equal train_step bit for bit.
+  const EnsembleOptions o{.obs_dim = 3, .act_dim = 1, .members = 4, .hidden = {16}};
+  torch::manual_seed(5);
+  Ensemble whole(o);
+  torch::manual_seed(5);
+  Ensemble split(o);
+  for (int step = 0; step < 3; ++step) {
+    const Data d = make_data(32);
+    const torch::Tensor loss_whole = whole->train_step(d.obs, d.act, d.next_obs, d.reward);
+    std::vector<torch::Tensor> before;
+    for (const auto& p : split->parameters()) before.push_back(p.detach().clone());
+    for (const auto& b : split->buffers()) before.push_back(b.detach().clone());
+    const auto pending = split->train_gradient(d.obs, d.act, d.next_obs, d.reward);
+    std::size_t i = 0;
+    for (const auto& p : split->parameters()) EXPECT_TRUE(torch::equal(p, before[i++]));
+    for (const auto& b : split->buffers()) EXPECT_TRUE(torch::equal(b, before[i++]));
+    const torch::Tensor loss_split = split->apply_train_step(pending);
+    EXPECT_TRUE(torch::equal(loss_whole, loss_split));
+    const auto pw = whole->parameters(), ps = split->parameters();
+    for (std::size_t k = 0; k < pw.size(); ++k) EXPECT_TRUE(torch::equal(pw[k], ps[k])) << k;
+    const auto bw = whole->buffers(), bs = split->buffers();
+    for (std::size_t k = 0; k < bw.size(); ++k) EXPECT_TRUE(torch::equal(bw[k], bs[k])) << k;
+    // the step moved the weights, so equality above is not vacuous
+    EXPECT_FALSE(torch::equal(pw.front(), before.front()));
+  }
+}
+
 TEST_F(DeepNetsEnsemble, StateWithNormalisersRoundTripsAndPredictIsInRawUnits) {
   Ensemble ens(EnsembleOptions{.obs_dim = 3, .act_dim = 1, .hidden = {16}});
   const Data d = make_data(64);
