@@ -156,7 +156,9 @@ TEST_F(DeepNetsGemm, BatchedLinearMatchesBaddbmmForSharedAndPerMemberInputs) {
       torch::Tensor z;
       EXPECT_LE(max_abs(batched_linear_forward(x0, w0, b0, act, &z) - y.detach()), 0.0);
       // ReLU's pre-activation may be its output (the fast path works in place): same signs.
-      if (act != Nonlinearity::relu) EXPECT_LE(max_abs(z.to(torch::kFloat64) - zr), 1e-5);
+      if (act != Nonlinearity::relu) {
+        EXPECT_LE(max_abs(z.to(torch::kFloat64) - zr), 1e-5);
+      }
       const torch::Tensor up = torch::randn({e, rows, out});
       (y * up).sum().backward();
       (yr * up.to(torch::kFloat64)).sum().backward({}, /*retain_graph=*/true);
