@@ -28,6 +28,13 @@ struct ActorSample {
   torch::Tensor log_prob;  // log π(action | s), [B]
 };
 
+// The reparameterised draw behind sample(): tanh(u) and log π for u = mean + exp(ls)·eps,
+// ls = raw_log_std clipped to [kLogStdMin, kLogStdMax], all [B, A]. One fused autograd node on
+// CPU float32 (values and gradients of tanh_gaussian_log_prob's expression); torch's ops
+// elsewhere.
+ActorSample tanh_gaussian_draw(const torch::Tensor& mean, const torch::Tensor& raw_log_std,
+                               const torch::Tensor& eps);
+
 // Shape of a TanhGaussianActor.
 struct ActorOptions {
   std::int64_t obs_dim = 0;                    // observation width

@@ -74,6 +74,43 @@ TEST_F(DeepNets, TanhGaussianLogProbStaysFiniteWhereTanhSaturates) {
   EXPECT_NEAR(got.item<double>(), log_normal(u, mu, sigma) - log_det, 1e-4);
 }
 
+TEST_F(DeepNets, FusedDrawMatchesTheTorchExpressionInValueAndGradient) {
+  // Float32 CPU takes the fused node; float64 takes torch's expression (clamp, exp, tanh,
+  // tanh_gaussian_log_prob) under autograd: the reference. Some raw log-stds lie outside the clip
+  // range [-10, 2], where their gradient must vanish.
+  const torch::Tensor mean0 = torch::randn({7, 3});
+  torch::Tensor raw0 = torch::randn({7, 3});
+  raw0[0][0] = -12.0;
+  raw0[1][2] = 3.5;
+  const torch::Tensor eps0 = torch::randn({7, 3});
+  const torch::Tensor ga = torch::randn({7, 3}), gl = torch::randn({7});
+  auto leaf = [](const torch::Tensor& t, bool f64) {
+    return (f64 ? t.to(torch::kFloat64) : t.clone()).requires_grad_(true);
+  };
+  const torch::Tensor m = leaf(mean0, false), r = leaf(raw0, false);
+  const torch::Tensor mr = leaf(mean0, true), rr = leaf(raw0, true);
+  const ActorSample got = tanh_gaussian_draw(m, r, eps0);
+  const ActorSample ref = tanh_gaussian_draw(mr, rr, eps0.to(torch::kFloat64));
+  EXPECT_LE((got.action.to(torch::kFloat64) - ref.action).abs().max().item<double>(), 1e-6);
+  EXPECT_LE((got.log_prob.to(torch::kFloat64) - ref.log_prob).abs().max().item<double>(), 1e-4);
+  ((got.action * ga).sum() + (got.log_prob * gl).sum()).backward();
+  ((ref.action * ga.to(torch::kFloat64)).sum() + (ref.log_prob * gl.to(torch::kFloat64)).sum())
+      .backward();
+  EXPECT_LE((m.grad().to(torch::kFloat64) - mr.grad()).abs().max().item<double>(), 1e-4);
+  EXPECT_LE((r.grad().to(torch::kFloat64) - rr.grad()).abs().max().item<double>(), 1e-4);
+  EXPECT_EQ(r.grad()[0][0].item<double>(), 0.0);
+  EXPECT_EQ(r.grad()[1][2].item<double>(), 0.0);
+  EXPECT_GT(r.grad().abs().max().item<double>(), 1e-2);
+  // Only the log-prob used: the action's gradient arrives as zeros and the result still matches.
+  const torch::Tensor m2 = leaf(mean0, false), mr2 = leaf(mean0, true);
+  const torch::Tensor g2 =
+      torch::autograd::grad({tanh_gaussian_draw(m2, raw0, eps0).log_prob.sum()}, {m2})[0];
+  const torch::Tensor gr2 = torch::autograd::grad(
+      {tanh_gaussian_draw(mr2, raw0.to(torch::kFloat64), eps0.to(torch::kFloat64)).log_prob.sum()},
+      {mr2})[0];
+  EXPECT_LE((g2.to(torch::kFloat64) - gr2).abs().max().item<double>(), 1e-4);
+}
+
 TEST_F(DeepNets, ActorSamplesAreSquashedReparameterisedAndSeedDeterministic) {
   TanhGaussianActor actor(ActorOptions{.obs_dim = 3, .act_dim = 2, .hidden = {16, 16}});
   const torch::Tensor obs = torch::randn({64, 3});
