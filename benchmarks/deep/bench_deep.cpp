@@ -22,8 +22,8 @@
 // (DIR/AGENT.json, chrome://tracing format) after its timing.
 #include <benchmark/benchmark.h>
 #include <dlfcn.h>
-#include <torch/torch.h>
 #include <torch/csrc/autograd/profiler_legacy.h>
+#include <torch/torch.h>
 #include <algorithm>
 
 #include <Eigen/Core>

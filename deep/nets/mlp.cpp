@@ -10,16 +10,6 @@
 
 namespace maxinfo::deep {
 
-torch::Tensor activate(const torch::Tensor& x, Activation activation) {
-  switch (activation) {
-    case Activation::relu:
-      return torch::relu(x);
-    case Activation::silu:
-      return torch::silu(x);
-  }
-  fail("activate: unknown activation");
-}
-
 Nonlinearity nonlinearity(Activation activation) {
   return activation == Activation::relu ? Nonlinearity::relu : Nonlinearity::silu;
 }

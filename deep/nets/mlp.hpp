@@ -17,9 +17,6 @@ namespace maxinfo::deep {
 // Hidden-layer nonlinearity: ReLU for SAC's actor and critic, SiLU for the dynamics ensemble.
 enum class Activation { relu, silu };
 
-// Applies activation elementwise.
-torch::Tensor activate(const torch::Tensor& x, Activation activation);
-
 // The fused-layer form of activation (deep/nets/gemm.hpp).
 Nonlinearity nonlinearity(Activation activation);
 
