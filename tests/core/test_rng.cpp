@@ -16,6 +16,18 @@
 
 namespace {
 
+// Mean and variance of n draws.
+template <class Draw>
+std::pair<double, double> moments(int n, Draw&& draw) {
+  double s = 0, ss = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = draw();
+    s += x;
+    ss += x * x;
+  }
+  return {s / n, ss / n - (s / n) * (s / n)};
+}
+
 using maxinfo::core::derive_seed;
 using maxinfo::core::make_rng;
 using maxinfo::core::Rng;
@@ -48,16 +60,13 @@ TEST(Rng, DeriveSeedDistinctAcrossTenThousandCombos) {
 
 TEST(Rng, Uniform01MeanAndVariance) {
   Rng rng = make_rng(1, {maxinfo::core::stream_id(maxinfo::core::StreamPurpose::noise)});
-  const int n = 1'000'000;
-  double sum = 0, sum2 = 0, lo = 1, hi = 0;
-  for (int i = 0; i < n; ++i) {
+  double lo = 1, hi = 0;
+  const auto [mean, var] = moments(1'000'000, [&] {
     const double u = maxinfo::core::uniform01(rng);
-    sum += u;
-    sum2 += u * u;
     lo = std::min(lo, u);
     hi = std::max(hi, u);
-  }
-  const double mean = sum / n, var = sum2 / n - mean * mean;
+    return u;
+  });
   // Standard error of the mean is sqrt(1/12/n) ~ 2.9e-4; 5 sigma.
   EXPECT_NEAR(mean, 0.5, 1.5e-3);
   EXPECT_NEAR(var, 1.0 / 12.0, 1e-3);
@@ -68,18 +77,15 @@ TEST(Rng, Uniform01MeanAndVariance) {
 // open_uniform01 never returns 0 (so its log is finite) and is uniform: mean 1/2, variance 1/12.
 TEST(Rng, OpenUniformStaysInsideTheIntervalWithUniformMoments) {
   Rng rng = make_rng(3, {5});
-  const int n = 1'000'000;
-  double sum = 0, sum2 = 0, lo = 1, hi = 0;
-  for (int i = 0; i < n; ++i) {
+  double lo = 1, hi = 0;
+  const auto [mean, var] = moments(1'000'000, [&] {
     const double u = maxinfo::core::open_uniform01(rng);
-    sum += u;
-    sum2 += u * u;
     lo = std::min(lo, u);
     hi = std::max(hi, u);
-  }
-  const double mean = sum / n;
+    return u;
+  });
   EXPECT_NEAR(mean, 0.5, 1.5e-3);
-  EXPECT_NEAR(sum2 / n - mean * mean, 1.0 / 12.0, 1e-3);
+  EXPECT_NEAR(var, 1.0 / 12.0, 1e-3);
   EXPECT_GT(lo, 0.0);
   EXPECT_LT(hi, 1.0);
 }
@@ -191,22 +197,6 @@ TEST(Rng, ZigguratNormalMatchesTheNormalDistribution) {
   }
   EXPECT_LT(ks, 1.63 / std::sqrt(static_cast<double>(n)));  // the KS test's 1% critical value
 }
-
-namespace {
-
-// Mean and variance of n draws.
-template <class Draw>
-std::pair<double, double> moments(int n, Draw&& draw) {
-  double s = 0, ss = 0;
-  for (int i = 0; i < n; ++i) {
-    const double x = draw();
-    s += x;
-    ss += x * x;
-  }
-  return {s / n, ss / n - (s / n) * (s / n)};
-}
-
-}  // namespace
 
 // Gamma(shape) has mean = var = shape, Beta(2, 5) mean 2/7 and variance ab/((a+b)²(a+b+1)) =
 // 10/392; both for the polar-normal draws and for the ziggurat-normal ones.
