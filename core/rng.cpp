@@ -1,6 +1,5 @@
 #include "core/rng.hpp"
 
-#include "core/ziggurat.hpp"
 
 #include <cmath>
 
@@ -92,19 +91,9 @@ double standard_gamma(Rng& rng, double shape) {
   return gamma_by_squeeze(rng, shape, [&] { return standard_normal(rng); });
 }
 
-double standard_gamma_ziggurat(Rng& rng, double shape) {
-  return gamma_by_squeeze(rng, shape, [&] { return ziggurat_normal(rng); });
-}
-
 double beta_variate(Rng& rng, double a, double b) {
   const double x = standard_gamma(rng, a);
   const double y = standard_gamma(rng, b);
-  return x / (x + y);
-}
-
-double beta_variate_ziggurat(Rng& rng, double a, double b) {
-  const double x = standard_gamma_ziggurat(rng, a);
-  const double y = standard_gamma_ziggurat(rng, b);
   return x / (x + y);
 }
 

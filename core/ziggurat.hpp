@@ -18,7 +18,10 @@ double ziggurat_normal(Rng& rng);
 // out[i] = ziggurat_normal(rng) for i = 0, 1, ... in order (the same draws), in one inlined loop.
 void ziggurat_normals(Rng& rng, std::span<double> out);
 
-// Gamma(shape, 1) as standard_gamma, with ziggurat normals; shape > 0.
+// Gamma(shape, 1) by Marsaglia and Tsang's squeeze (as standard_gamma) with one 64-bit draw per
+// candidate: its bits 0–7 and 16–63 are a ziggurat normal (layer, and u with 48 bits), bits 8–15
+// the squeeze uniform's leading byte, whose other 45 bits are drawn only when that byte alone
+// cannot decide (about 1% of candidates for large shapes); shape > 0 (else throws core::Error).
 double standard_gamma_ziggurat(Rng& rng, double shape);
 
 // Beta(a, b) as G_a / (G_a + G_b) from standard_gamma_ziggurat; a, b > 0.

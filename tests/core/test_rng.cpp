@@ -305,6 +305,29 @@ TEST(Rng, CachedGammaShapesDrawWhatThePerCallFunctionsDraw) {
                maxinfo::Error);
 }
 
+// One engine draw per candidate: the squeeze uniform's leading byte rides on the normal's word,
+// and its other bits are drawn only when that byte cannot decide. So a large shape (acceptance
+// about 99.9%) costs about 1.01 draws per gamma, a small one a little more; the two-word scheme
+// (a normal, then a uniform) costs at least 2.
+TEST(Rng, GammaDrawsUseAboutOneEngineDrawPerCandidate) {
+  using namespace maxinfo::core;
+  for (const auto& [shape, most] :
+       {std::pair{1e4, 1.04}, std::pair{40.0, 1.05}, std::pair{3.0, 1.3}, std::pair{1.0, 1.5}}) {
+    Rng a = make_rng(14, {static_cast<std::uint64_t>(shape)});
+    Rng b = a;
+    const int n = 20'000;
+    for (int i = 0; i < n; ++i) standard_gamma_ziggurat(a, shape);
+    long draws = 0;
+    while (!(a == b) && draws < 4L * n) {
+      b();
+      ++draws;
+    }
+    EXPECT_TRUE(a == b) << shape;
+    EXPECT_LT(static_cast<double>(draws) / n, most) << shape;
+    EXPECT_GE(draws, n) << shape;
+  }
+}
+
 // The cached-constant draws against closed-form CDFs: KS over 200k draws at the 1% critical value
 // 1.63/sqrt(n) = 0.0036, for Gamma(1/2) (CDF erf(sqrt(x)), the U^(1/a) boost), Gamma(1), Gamma(3),
 // Gamma(40), Beta(2, 5) and Beta(30, 4) (binomial tail sums), and the moments of Gamma(1e4).
