@@ -1,9 +1,20 @@
+# Everything but the deep commands: no libtorch, so `maxinfo` starts in milliseconds.
 add_library(maxinfo_experiments STATIC common.cpp plot.cpp cmd_gp.cpp cmd_list.cpp
   bandit_report.cpp cmd_bandit.cpp cmd_compare.cpp cmd_plot.cpp
-  cmd_tabular.cpp cmd_deep.cpp deep_report.cpp)
+  cmd_tabular.cpp deep_report.cpp deep_handoff.cpp)
 target_include_directories(maxinfo_experiments PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(maxinfo_experiments PUBLIC maxinfo::core maxinfo::gp maxinfo::bandits maxinfo::tabular maxinfo::deep_train CLI11::CLI11)
+target_link_libraries(maxinfo_experiments PUBLIC maxinfo::core maxinfo::gp maxinfo::bandits maxinfo::tabular CLI11::CLI11)
 
+add_library(maxinfo_experiments_deep STATIC cmd_deep.cpp)
+target_link_libraries(maxinfo_experiments_deep PUBLIC maxinfo_experiments maxinfo::deep_train)
+
+# maxinfo-deep: the whole CLI. maxinfo: the same without libtorch (0.8 s and 166 MB to load);
+# `maxinfo deep ...`, `maxinfo list envs|agents` and deep compares exec maxinfo-deep beside it.
+add_executable(maxinfo-deep main.cpp)
+target_compile_definitions(maxinfo-deep PRIVATE MAXINFO_WITH_DEEP=1)
+target_link_libraries(maxinfo-deep PRIVATE maxinfo_experiments_deep)
 add_executable(maxinfo main.cpp)
+target_compile_definitions(maxinfo PRIVATE MAXINFO_WITH_DEEP=0)
 target_link_libraries(maxinfo PRIVATE maxinfo_experiments)
-set_target_properties(maxinfo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+add_dependencies(maxinfo maxinfo-deep)  # whoever builds or tests maxinfo gets both
+set_target_properties(maxinfo maxinfo-deep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

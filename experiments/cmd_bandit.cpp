@@ -66,10 +66,13 @@ int run_bandit_command(const CommonOptions& opts, const YAML::Node& flags) {
 }  // namespace
 
 Experiment bandit_experiment() {
-  return {"bandit", "GP / independent-arm bandits (maxinfo bandit)", bandits::bandit_defaults,
+  return {"bandit",
+          "GP / independent-arm bandits (maxinfo bandit)",
+          bandits::bandit_defaults,
           [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
             return run_bandit_experiment(cfg, folder, ctx);
-          }};
+          },
+          {}};
 }
 
 void add_bandit_command(CLI::App& app, CommandRunner& runner,

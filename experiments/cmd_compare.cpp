@@ -106,6 +106,7 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
   }
   if (name.empty()) name = "bandit";
   const Experiment& experiment = find_experiment(registry, name);
+  if (experiment.handoff) experiment.handoff();
 
   std::vector<Variation> vars;
   for (const auto& v : o.vary) vars.push_back(parse_vary(v));

@@ -245,14 +245,45 @@ std::string agent_list() {
 
 }  // namespace
 
+namespace {
+
+int list_envs() {
+  for (const std::string& name : deep::environment_names()) {
+    const auto env = deep::make_environment(name);
+    std::cout << name << "    obs " << env->observation_spec().size() << ", act "
+              << env->action_spec().size() << ", physics steps per step "
+              << env->physics_steps_per_step() << "\n";
+  }
+  std::cout << "  (maxinfo deep train adds action repeat 2 on the MuJoCo tasks; docs/deep.md)\n";
+  return 0;
+}
+
+int list_agents() {
+  for (const deep::AgentInfo& a : deep::agent_infos()) {
+    std::cout << a.name << "\n    " << a.description << "\n    keys:";
+    for (const std::string& k : a.keys) std::cout << " agent." << k;
+    std::cout << "\n";
+  }
+  std::cout << "defaults:\n" << YAML::Dump(deep::agent_defaults()) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int list_deep_topic(const std::string& what) {
+  return what == "agents" ? list_agents() : list_envs();
+}
+
 Experiment deep_experiment() {
-  return {"deep", "deep RL training (maxinfo deep train): evaluation return per agent",
+  return {"deep",
+          "deep RL training (maxinfo deep train): evaluation return per agent",
           deep_config_defaults,
           [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
             validate(cfg);
             folder.write_text("config.yaml", cfg.to_yaml_string());
             return train_all(cfg, folder, false, ctx, {});
-          }};
+          },
+          {}};
 }
 
 void add_deep_command(CLI::App& app, CommandRunner& runner,

@@ -5,8 +5,6 @@
 #include "bandits/problem.hpp"
 #include "core/error.hpp"
 #include "core/schedule.hpp"
-#include "deep/agents/registry.hpp"
-#include "deep/envs/registry.hpp"
 #include "experiments/commands.hpp"
 #include "gp/kernel.hpp"
 
@@ -58,30 +56,9 @@ int list_problems() {
   return 0;
 }
 
-int list_envs() {
-  for (const std::string& name : deep::environment_names()) {
-    const auto env = deep::make_environment(name);
-    std::cout << name << "    obs " << env->observation_spec().size() << ", act "
-              << env->action_spec().size() << ", physics steps per step "
-              << env->physics_steps_per_step() << "\n";
-  }
-  std::cout << "  (maxinfo deep train adds action repeat 2 on the MuJoCo tasks; docs/deep.md)\n";
-  return 0;
-}
-
-int list_agents() {
-  for (const deep::AgentInfo& a : deep::agent_infos()) {
-    std::cout << a.name << "\n    " << a.description << "\n    keys:";
-    for (const std::string& k : a.keys) std::cout << " agent." << k;
-    std::cout << "\n";
-  }
-  std::cout << "defaults:\n" << YAML::Dump(deep::agent_defaults()) << "\n";
-  return 0;
-}
-
 }  // namespace
 
-void add_list_command(CLI::App& app, CommandRunner& runner) {
+void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list_deep) {
   auto* cmd = app.add_subcommand(
       "list",
       "List what the registries hold: kernels, schedules, policies, problems, envs, agents");
@@ -89,13 +66,12 @@ void add_list_command(CLI::App& app, CommandRunner& runner) {
   cmd->add_option("what", *what, "kernels, schedules, policies, problems, envs or agents")
       ->required()
       ->check(CLI::IsMember({"kernels", "schedules", "policies", "problems", "envs", "agents"}));
-  cmd->callback([what, &runner] {
-    runner = [what] {
+  cmd->callback([what, list_deep, &runner] {
+    runner = [what, list_deep] {
       if (*what == "kernels") return list_kernels();
       if (*what == "policies") return list_policies();
       if (*what == "problems") return list_problems();
-      if (*what == "envs") return list_envs();
-      if (*what == "agents") return list_agents();
+      if (*what == "envs" || *what == "agents") return list_deep(*what);
       return list_schedules();
     };
   });

@@ -533,7 +533,9 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
 Experiment tabular_experiment() {
   return {"tabular",
           "episodic tabular exploration (maxinfo tabular run): cumulative regret per agent",
-          run_defaults, run_tabular};
+          run_defaults,
+          run_tabular,
+          {}};
 }
 
 void add_tabular_command(CLI::App& app, CommandRunner& runner,

@@ -17,8 +17,12 @@ using CommandRunner = std::function<int()>;
 /// command_line (the process's arguments) goes into the run's meta.json.
 void add_gp_command(CLI::App& app, CommandRunner& runner,
                     const std::vector<std::string>& command_line);
-/// `maxinfo list`: what the registries hold (kernels, schedules, policies, problems).
-void add_list_command(CLI::App& app, CommandRunner& runner);
+/// Prints `maxinfo list envs` or `maxinfo list agents` (the deep registries); returns the exit
+/// code.
+using DeepTopicLister = std::function<int(const std::string& what)>;
+/// `maxinfo list`: what the registries hold (kernels, schedules, policies, problems, and through
+/// list_deep envs and agents).
+void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list_deep);
 /// `maxinfo bandit`: replicated bandit experiments with regret CSVs, a summary and plots.
 void add_bandit_command(CLI::App& app, CommandRunner& runner,
                         const std::vector<std::string>& command_line);
@@ -37,6 +41,21 @@ void add_deep_command(CLI::App& app, CommandRunner& runner,
                       const std::vector<std::string>& command_line);
 /// The deep training run as `maxinfo compare` runs it.
 Experiment deep_experiment();
+/// `maxinfo list envs|agents` from the deep registries.
+int list_deep_topic(const std::string& what);
+
+// The `maxinfo` binary is built without libtorch, which costs about 0.8 s and 166 MB to load:
+// whatever needs the deep module re-runs the same command line in maxinfo-deep (the full CLI,
+// installed beside it) by exec, so the process, its pid and its exit code stay the same.
+
+/// Replaces this process by maxinfo-deep (the directory of /proc/self/exe) with command_line;
+/// throws core::Error if it is missing or cannot be started.
+[[noreturn]] void run_in_deep_binary(const std::vector<std::string>& command_line);
+/// `maxinfo deep ...` in the binary without libtorch: hands the command line to maxinfo-deep.
+void add_deep_handoff_command(CLI::App& app, CommandRunner& runner,
+                              const std::vector<std::string>& command_line);
+/// The deep experiment's entry for compare in the binary without libtorch: its handoff execs.
+Experiment deep_handoff_experiment(const std::vector<std::string>& command_line);
 /// `maxinfo plot DIR`: redraws a run folder's plots from its CSVs.
 void add_plot_command(CLI::App& app, CommandRunner& runner);
 

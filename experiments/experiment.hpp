@@ -52,6 +52,9 @@ struct Experiment {
   /// Runs the resolved config into an existing, empty folder (writes config.yaml, CSVs, plots).
   std::function<ExperimentOutput(const core::Config&, const core::RunFolder&, const RunContext&)>
       run;
+  /// If set, compare calls it as soon as it picks this experiment, before it writes anything:
+  /// the `maxinfo` binary, built without libtorch, re-runs the command in maxinfo-deep there.
+  std::function<void()> handoff;
 };
 
 /// The experiments compare knows, passed from main (no global registry).

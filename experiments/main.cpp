@@ -1,4 +1,6 @@
 // The `maxinfo` command line: subcommands, and the exit codes (2 bad usage, 1 runtime failure).
+// Built twice: maxinfo-deep (MAXINFO_WITH_DEEP=1, the whole CLI, linked with libtorch) and
+// maxinfo (without libtorch; whatever needs the deep module re-runs in maxinfo-deep).
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>
@@ -20,13 +22,22 @@ int main(int argc, char** argv) {
   experiments::CommandRunner runner;
   experiments::add_gp_command(app, runner, command_line);
   experiments::add_tabular_command(app, runner, command_line);
-  experiments::add_list_command(app, runner);
+#if MAXINFO_WITH_DEEP
+  experiments::add_list_command(app, runner, experiments::list_deep_topic);
   experiments::add_bandit_command(app, runner, command_line);
   experiments::add_deep_command(app, runner, command_line);
+  experiments::Experiment deep = experiments::deep_experiment();
+#else
+  experiments::add_list_command(app, runner, [&command_line](const std::string&) -> int {
+    experiments::run_in_deep_binary(command_line);
+  });
+  experiments::add_bandit_command(app, runner, command_line);
+  experiments::add_deep_handoff_command(app, runner, command_line);
+  experiments::Experiment deep = experiments::deep_handoff_experiment(command_line);
+#endif
   experiments::add_plot_command(app, runner);
-  const experiments::ExperimentRegistry registry = {experiments::bandit_experiment(),
-                                                    experiments::tabular_experiment(),
-                                                    experiments::deep_experiment()};
+  const experiments::ExperimentRegistry registry = {
+      experiments::bandit_experiment(), experiments::tabular_experiment(), std::move(deep)};
   experiments::add_compare_command(app, runner, registry, command_line);
   try {
     app.parse(argc, argv);

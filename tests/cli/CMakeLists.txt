@@ -9,5 +9,6 @@ maxinfo_add_test(test_cli_deep LABEL deep
   SOURCES test_cli_deep.cpp
   LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(test_cli_deep PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
+                                                MAXINFO_DEEP_BINARY="$<TARGET_FILE:maxinfo-deep>"
                                                 MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli_deep maxinfo)

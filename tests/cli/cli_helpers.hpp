@@ -16,10 +16,9 @@ struct CommandOutput {
   std::string output;  // stdout and stderr together
 };
 
-/// Runs `ENV maxinfo ARGS` through the shell (ENV: e.g. "PATH=/x", may be empty) and captures
-/// its output and exit code.
-inline CommandOutput run_maxinfo_env(const std::string& env, const std::string& args) {
-  const std::string cmd = env + " " + std::string(MAXINFO_BINARY) + " " + args + " 2>&1";
+/// Runs a shell command line and captures its output (stdout and stderr) and exit code.
+inline CommandOutput run_shell(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   CommandOutput out;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return out;
@@ -29,6 +28,12 @@ inline CommandOutput run_maxinfo_env(const std::string& env, const std::string& 
   const int status = pclose(pipe);
   out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return out;
+}
+
+/// Runs `ENV maxinfo ARGS` through the shell (ENV: e.g. "PATH=/x", may be empty) and captures
+/// its output and exit code.
+inline CommandOutput run_maxinfo_env(const std::string& env, const std::string& args) {
+  return run_shell(env + " " + std::string(MAXINFO_BINARY) + " " + args);
 }
 
 /// Runs `maxinfo ARGS` through the shell and captures its output and exit code.

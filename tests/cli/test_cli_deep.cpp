@@ -158,6 +158,35 @@ TEST(CliDeep, ListShowsEnvironmentsAndAgents) {
     EXPECT_THAT(agents.output, HasSubstr(a));
 }
 
+// `maxinfo` is built without libtorch (0.8 s and 166 MB to load) and hands whatever needs the
+// deep module to maxinfo-deep beside it: the same output and exit codes, and a clear error
+// naming the missing binary when it is not there.
+TEST(CliDeep, TheBinaryWithoutLibtorchHandsDeepCommandsToMaxinfoDeep) {
+  const CommandOutput needed = run_shell("ldd " + std::string(MAXINFO_BINARY));
+  ASSERT_EQ(needed.exit_code, 0) << needed.output;
+  EXPECT_THAT(needed.output, HasSubstr("libyaml-cpp"));  // ldd did list the libraries
+  EXPECT_THAT(needed.output, ::testing::Not(HasSubstr("libtorch")));
+  const std::string deep_binary = MAXINFO_DEEP_BINARY;
+  for (const std::string args : {"list agents", "deep --help", "deep train --help"}) {
+    const CommandOutput light = run_maxinfo(args), full = run_shell(deep_binary + " " + args);
+    EXPECT_EQ(light.exit_code, 0) << args << "\n" << light.output;
+    EXPECT_EQ(light.output, full.output) << args;
+  }
+  EXPECT_THAT(run_maxinfo("deep train --help").output, HasSubstr("Usage: maxinfo deep train"));
+  TempDir dir("deep-handoff");
+  const CommandOutput bad = run_maxinfo("deep train --quiet --agent nope --out " + dir.str("r"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;  // maxinfo-deep's usage error, passed through
+  EXPECT_THAT(bad.output, HasSubstr("nope"));
+  // Alone in a folder, the light binary still runs everything else and names what is missing.
+  fs::copy_file(MAXINFO_BINARY, dir.path() / "maxinfo");
+  const std::string alone = (dir.path() / "maxinfo").string();
+  EXPECT_EQ(run_shell(alone + " list policies").exit_code, 0);
+  const CommandOutput missing = run_shell(alone + " deep --help");
+  EXPECT_EQ(missing.exit_code, 1) << missing.output;
+  EXPECT_THAT(missing.output, HasSubstr((dir.path() / "maxinfo-deep").string()));
+  EXPECT_EQ(run_shell(alone + " list envs").exit_code, 1);
+}
+
 TEST(CliDeep, ShippedConfigsRun) {
   TempDir dir("deep-configs");
   for (const char* name :
