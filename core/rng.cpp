@@ -1,6 +1,5 @@
 #include "core/rng.hpp"
 
-
 #include <cmath>
 
 #include "core/error.hpp"
@@ -59,23 +58,20 @@ double standard_gumbel(Rng& rng) {
   return -std::log(-std::log(u));
 }
 
-namespace {
-
-template <class Normal>
-double gamma_by_squeeze(Rng& rng, double shape, Normal&& normal) {
+double standard_gamma(Rng& rng, double shape) {
   if (!(shape > 0.0) || !std::isfinite(shape)) {
     throw Error("standard_gamma: shape must be positive and finite");
   }
   if (shape < 1.0) {
     // Gamma(a) = Gamma(a + 1) · U^(1/a): keeps the squeeze method's a >= 1 requirement.
     const double u = open_uniform01(rng);
-    return gamma_by_squeeze(rng, shape + 1.0, normal) * std::pow(u, 1.0 / shape);
+    return standard_gamma(rng, shape + 1.0) * std::pow(u, 1.0 / shape);
   }
   const double d = shape - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);
   for (;;) {
     double x, v;
     do {
-      x = normal();
+      x = standard_normal(rng);
       v = 1.0 + c * x;
     } while (v <= 0.0);
     v = v * v * v;
@@ -83,12 +79,6 @@ double gamma_by_squeeze(Rng& rng, double shape, Normal&& normal) {
     if (u < 1.0 - 0.0331 * x * x * x * x) return d * v;
     if (u > 0.0 && std::log(u) < 0.5 * x * x + d * (1.0 - v + std::log(v))) return d * v;
   }
-}
-
-}  // namespace
-
-double standard_gamma(Rng& rng, double shape) {
-  return gamma_by_squeeze(rng, shape, [&] { return standard_normal(rng); });
 }
 
 double beta_variate(Rng& rng, double a, double b) {

@@ -243,10 +243,6 @@ std::string agent_list() {
   return s;
 }
 
-}  // namespace
-
-namespace {
-
 int list_envs() {
   for (const std::string& name : deep::environment_names()) {
     const auto env = deep::make_environment(name);
@@ -276,7 +272,7 @@ int list_deep_topic(const std::string& what) {
 
 Experiment deep_experiment() {
   return {"deep",
-          "deep RL training (maxinfo deep train): evaluation return per agent",
+          kDeepExperimentDescription,
           deep_config_defaults,
           [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
             validate(cfg);
@@ -288,8 +284,7 @@ Experiment deep_experiment() {
 
 void add_deep_command(CLI::App& app, CommandRunner& runner,
                       const std::vector<std::string>& command_line) {
-  auto* deep_cmd = app.add_subcommand(
-      "deep", "Deep RL on MuJoCo and classic control: sac, maxinfosac, eps-maxinfosac, ...");
+  auto* deep_cmd = app.add_subcommand("deep", kDeepCommandDescription);
   deep_cmd->require_subcommand(1);
   deep_cmd->footer("Environments: " + env_list() + "\nAgents:\n" + agent_list() +
                    "Docs: docs/deep.md");

@@ -36,6 +36,11 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
                          const std::vector<std::string>& command_line);
 /// The tabular exploration run as `maxinfo compare` runs it.
 Experiment tabular_experiment();
+/// The `deep` subcommand's and the deep experiment's one-line descriptions (both binaries).
+inline constexpr const char* kDeepCommandDescription =
+    "Deep RL on MuJoCo and classic control: sac, maxinfosac, eps-maxinfosac, ...";
+inline constexpr const char* kDeepExperimentDescription =
+    "deep RL training (maxinfo deep train): evaluation return per agent";
 /// `maxinfo deep train|eval`: SAC-family agents with evaluation, checkpoints and resume.
 void add_deep_command(CLI::App& app, CommandRunner& runner,
                       const std::vector<std::string>& command_line);

@@ -34,8 +34,7 @@ void run_in_deep_binary(const std::vector<std::string>& command_line) {
 
 void add_deep_handoff_command(CLI::App& app, CommandRunner& runner,
                               const std::vector<std::string>& command_line) {
-  auto* cmd = app.add_subcommand(
-      "deep", "Deep RL on MuJoCo and classic control: sac, maxinfosac, eps-maxinfosac, ...");
+  auto* cmd = app.add_subcommand("deep", kDeepCommandDescription);
   // Everything after `deep`, --help included, is maxinfo-deep's to parse.
   cmd->prefix_command();
   cmd->set_help_flag();
@@ -48,7 +47,7 @@ void add_deep_handoff_command(CLI::App& app, CommandRunner& runner,
 Experiment deep_handoff_experiment(const std::vector<std::string>& command_line) {
   Experiment e;
   e.name = "deep";
-  e.description = "deep RL training (maxinfo deep train): evaluation return per agent";
+  e.description = kDeepExperimentDescription;
   e.handoff = [command_line] { run_in_deep_binary(command_line); };
   return e;
 }
