@@ -28,6 +28,22 @@ std::pair<double, double> moments(int n, Draw&& draw) {
   return {s / n, ss / n - (s / n) * (s / n)};
 }
 
+// Mean, variance and range of n uniform draws.
+struct UniformSample {
+  double mean, var, lo, hi;
+};
+template <class Draw>
+UniformSample uniform_sample(int n, Draw&& draw) {
+  double lo = 1, hi = 0;
+  const auto [mean, var] = moments(n, [&] {
+    const double u = draw();
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+    return u;
+  });
+  return {mean, var, lo, hi};
+}
+
 using maxinfo::core::derive_seed;
 using maxinfo::core::make_rng;
 using maxinfo::core::Rng;
@@ -58,36 +74,25 @@ TEST(Rng, DeriveSeedDistinctAcrossTenThousandCombos) {
   EXPECT_EQ(seeds.size(), 10000u);
 }
 
+// Standard error of the mean is sqrt(1/12/n) ~ 2.9e-4 at n = 1e6, so the margins are 5 sigma.
 TEST(Rng, Uniform01MeanAndVariance) {
   Rng rng = make_rng(1, {maxinfo::core::stream_id(maxinfo::core::StreamPurpose::noise)});
-  double lo = 1, hi = 0;
-  const auto [mean, var] = moments(1'000'000, [&] {
-    const double u = maxinfo::core::uniform01(rng);
-    lo = std::min(lo, u);
-    hi = std::max(hi, u);
-    return u;
-  });
-  // Standard error of the mean is sqrt(1/12/n) ~ 2.9e-4; 5 sigma.
-  EXPECT_NEAR(mean, 0.5, 1.5e-3);
-  EXPECT_NEAR(var, 1.0 / 12.0, 1e-3);
-  EXPECT_GE(lo, 0.0);
-  EXPECT_LT(hi, 1.0);
+  const UniformSample u = uniform_sample(1'000'000, [&] { return maxinfo::core::uniform01(rng); });
+  EXPECT_NEAR(u.mean, 0.5, 1.5e-3);
+  EXPECT_NEAR(u.var, 1.0 / 12.0, 1e-3);
+  EXPECT_GE(u.lo, 0.0);
+  EXPECT_LT(u.hi, 1.0);
 }
 
 // open_uniform01 never returns 0 (so its log is finite) and is uniform: mean 1/2, variance 1/12.
 TEST(Rng, OpenUniformStaysInsideTheIntervalWithUniformMoments) {
   Rng rng = make_rng(3, {5});
-  double lo = 1, hi = 0;
-  const auto [mean, var] = moments(1'000'000, [&] {
-    const double u = maxinfo::core::open_uniform01(rng);
-    lo = std::min(lo, u);
-    hi = std::max(hi, u);
-    return u;
-  });
-  EXPECT_NEAR(mean, 0.5, 1.5e-3);
-  EXPECT_NEAR(var, 1.0 / 12.0, 1e-3);
-  EXPECT_GT(lo, 0.0);
-  EXPECT_LT(hi, 1.0);
+  const UniformSample u =
+      uniform_sample(1'000'000, [&] { return maxinfo::core::open_uniform01(rng); });
+  EXPECT_NEAR(u.mean, 0.5, 1.5e-3);
+  EXPECT_NEAR(u.var, 1.0 / 12.0, 1e-3);
+  EXPECT_GT(u.lo, 0.0);
+  EXPECT_LT(u.hi, 1.0);
 }
 
 TEST(Rng, StandardNormalMoments) {
