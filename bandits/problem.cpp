@@ -169,12 +169,16 @@ ProblemSettings parse_problem(const core::Config& cfg) {
     }
     for (std::size_t i = 0; i < s.arm_means.size(); ++i) {
       const double m = s.arm_means[i];
-      const bool ok =
-          std::isfinite(m) && (s.noise() == RewardNoise::gaussian || (m >= 0 && m <= 1));
+      // Rewards, their squares and T-step regret sums must stay finite and exact enough:
+      // |mean| <= 1e12 keeps squared sums over any feasible horizon far below overflow.
+      constexpr double kMaxMean = 1e12;
+      const bool ok = std::isfinite(m) && std::abs(m) <= kMaxMean &&
+                      (s.noise() == RewardNoise::gaussian || (m >= 0 && m <= 1));
       if (!ok) {
         usage_fail(where("problem.means[" + std::to_string(i) + "]", format_double(m)) +
-                   (s.noise() == RewardNoise::bernoulli ? "Bernoulli means must lie in [0, 1]"
-                                                        : "means must be finite"));
+                   (s.noise() == RewardNoise::bernoulli
+                        ? "Bernoulli means must lie in [0, 1]"
+                        : "Gaussian means must be finite with |mean| <= 1e12"));
       }
     }
     const std::int64_t K = s.arm_means.empty() ? s.arm_count : std::int64_t(s.arm_means.size());

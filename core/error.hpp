@@ -17,6 +17,19 @@ class UsageError : public Error {
   using Error::Error;
 };
 
+// A signal stopped the command (Ctrl-C, SIGTERM, SIGUSR1); the CLI prints it and exits
+// 128 + the signal's number, as a shell reports a process the signal ended.
+class Interrupted : public Error {
+ public:
+  explicit Interrupted(const std::string& msg, int signal_number = 2)
+      : Error(msg), signal_number_(signal_number) {}
+  // The signal's number (SIGINT = 2 unless told otherwise).
+  int signal_number() const { return signal_number_; }
+
+ private:
+  int signal_number_;
+};
+
 // Throws Error(msg); a one-liner for checks that cannot continue.
 [[noreturn]] void fail(const std::string& msg);
 

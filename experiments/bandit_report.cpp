@@ -180,6 +180,15 @@ BanditReport make_report(const bandits::BanditSettings& settings,
   }
   r.curves = policy_curves(results);
   r.summary = bandits::summarize(results, settings.seed);
+  // A non-finite regret must not reach a plot or the summary table silently.
+  for (const bandits::PolicySummary& p : r.summary) {
+    for (const auto& [name, v] : {std::pair<const char*, double>{"R_T", p.final_regret_mean},
+                                  {"simple regret", p.simple_regret_mean}}) {
+      if (!std::isfinite(v))
+        fail("policy " + p.label + ": " + name + " is not finite (" + core::format_double(v) +
+             "); the rewards overflowed, so steps.csv is kept but no summary or plot is drawn");
+    }
+  }
 
   const std::int64_t T = results.horizon;
   for (const auto& spec : settings.policies) {

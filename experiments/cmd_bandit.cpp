@@ -36,6 +36,7 @@ ExperimentOutput run_bandit_experiment(const core::Config& cfg, const core::RunF
   write_report_csvs(folder, report);
   render_bandit_plots(folder, report);
   folder.write_meta({{"command", "bandit"},
+                     {"complete", true},
                      {"seeds", {{"master", settings.seed}}},
                      {"threads", ctx.threads == 0 ? core::default_threads() : ctx.threads},
                      {"run_seconds", seconds}});
@@ -49,12 +50,9 @@ int run_bandit_command(const CommonOptions& opts, const YAML::Node& flags) {
   bandits::parse_bandit_settings(cfg);  // bad input fails before a folder exists
   core::RunFolder folder = create_run_folder(opts, "bandit");
   BanditReport report;
-  try {
+  run_in_folder(folder, [&] {
     run_bandit_experiment(cfg, folder, {opts.threads, opts.quiet, "bandit"}, &report);
-  } catch (...) {
-    std::filesystem::remove_all(folder.path());  // no half-written run folder
-    throw;
-  }
+  });
   std::cout << report.title << "\n";
   print_summary_table(std::cout, report.summary);
   std::cout

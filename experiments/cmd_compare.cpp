@@ -142,7 +142,7 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
   }
 
   core::RunFolder top = create_run_folder(o.common, "compare");
-  try {
+  run_in_folder(top, [&] {
     struct Row {
       std::string variant, method;
       MethodScore score;
@@ -219,6 +219,7 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
     render_plot(top, "comparison", body.str(), 1300, 650);
     top.write_meta(
         {{"command", "compare"},
+         {"complete", true},
          {"experiment", experiment.name},
          {"base", o.base},
          {"vary", o.vary},
@@ -245,12 +246,9 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
                 << std::setw(24)
                 << ("[" + fixed(r.score.lower, 2) + ", " + fixed(r.score.upper, 2) + "]") << "\n";
     }
-    std::cout << "results: " << top.path().string()
+    std::cout << "results: " << top.target().string()
               << " (compare.csv, comparison.png/svg, variant-*/)\n";
-  } catch (...) {
-    std::filesystem::remove_all(top.path());
-    throw;
-  }
+  });
   return 0;
 }
 

@@ -49,35 +49,52 @@ fs::path seed_folder(const fs::path& top, std::int64_t replicates, std::uint64_t
   return replicates == 1 ? top : top / ("seed-" + std::to_string(seed));
 }
 
+nlohmann::json read_meta(const fs::path& dir) {
+  std::ifstream in(dir / "meta.json");
+  if (!in) return nlohmann::json::object();
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+    return nlohmann::json::object();
+  }
+}
+
+bool seed_complete(const fs::path& dir) {
+  return read_meta(dir).value("complete", false);
+}
+
 // Trains one seed into dir (fresh, or resumed from its checkpoint), then writes its meta.json
-// and plots.
+// and plots. The seed is marked complete only once its last file (a plot) is in place; a seed
+// whose training finished but whose plots did not (a kill, a gnuplot failure) only redraws.
 deep::TrainSummary train_seed(const core::Config& cfg, const fs::path& dir, bool resume,
                               const RunContext& ctx, const std::vector<std::string>& command_line) {
   core::RunFolder folder = core::RunFolder::open_existing(dir);
   folder.set_command_line(command_line);
-  if (!resume) folder.write_text("config.yaml", cfg.to_yaml_string());
-  deep::TrainHooks hooks;
-  hooks.quiet = ctx.quiet;
-  hooks.threads = set_compute_threads(ctx.threads);
-  const deep::TrainSummary s = deep::train(cfg, dir, resume, hooks);
-  folder.write_meta({{"command", "deep train"},
-                     {"complete", true},
-                     {"steps", s.steps_done},
-                     {"steps_per_second_last_session", s.steps_per_second},
-                     {"compute_threads", hooks.threads},
-                     {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}}});
-  render_deep_plots(folder, {read_deep_run(dir)});
-  return s;
-}
-
-bool seed_complete(const fs::path& dir) {
-  std::ifstream in(dir / "meta.json");
-  if (!in) return false;
-  try {
-    return nlohmann::json::parse(in).value("complete", false);
-  } catch (const nlohmann::json::exception&) {
-    return false;
+  nlohmann::json meta = {{"command", "deep train"},
+                         {"complete", false},
+                         {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}}};
+  deep::TrainSummary s;
+  const nlohmann::json old = read_meta(dir);
+  if (resume && old.value("training_complete", false) &&
+      old.value("steps", std::int64_t{-1}) == cfg.get<std::int64_t>("steps")) {
+    meta = old;
+    s.steps_done = old.value("steps", std::int64_t{0});
+  } else {
+    if (!resume) folder.write_text("config.yaml", cfg.to_yaml_string());
+    deep::TrainHooks hooks;
+    hooks.quiet = ctx.quiet;
+    hooks.threads = set_compute_threads(ctx.threads);
+    s = deep::train(cfg, dir, resume, hooks);
+    meta.update({{"training_complete", true},
+                 {"steps", s.steps_done},
+                 {"steps_per_second_last_session", s.steps_per_second},
+                 {"compute_threads", hooks.threads}});
+    folder.write_meta(meta);
   }
+  render_deep_plots(folder, {read_deep_run(dir)});
+  meta["complete"] = true;
+  folder.write_meta(meta);
+  return s;
 }
 
 // Trains every replicate of cfg under top; resume continues unfinished seeds and skips done ones.
@@ -93,6 +110,8 @@ ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top,
     cfg.set("replicates=1");
     const fs::path dir = seed_folder(top.path(), replicates, seed);
     if (replicates > 1) fs::create_directories(dir);
+    // The top folder's config.yaml is what --resume reads: in place before the first seed.
+    if (r == 0 && replicates > 1 && !resume) top.write_text("config.yaml", base.to_yaml_string());
     if (resume && seed_complete(dir)) {
       if (!ctx.quiet) std::cerr << "seed " << seed << ": complete, skipped\n";
     } else {
@@ -106,7 +125,6 @@ ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top,
     runs.push_back(read_deep_run(dir));
   }
   if (replicates > 1) {
-    top.write_text("config.yaml", base.to_yaml_string());
     render_deep_plots(top, runs);
     top.write_meta({{"command", "deep train"}, {"complete", true}, {"replicates", replicates}});
   }
@@ -149,6 +167,7 @@ void validate(const core::Config& cfg) {
                "`, not `maxinfo deep train`");
   }
   replicates_of(cfg);
+  deep::check_run_settings(cfg);
   auto env =
       deep::make_environment(cfg.get<std::string>("env.name"), cfg.get<std::string>("env.model"));
   deep::choose_device(cfg.get<std::string>("device"));
@@ -190,22 +209,29 @@ int train_command(const CommonOptions& opts, const YAML::Node& flags, const std:
   validate(cfg);
   core::RunFolder top = create_run_folder(
       opts, "deep-" + cfg.get<std::string>("agent.name") + "-" + cfg.get<std::string>("env.name"));
-  // A fresh run removes its folder when it fails before its first checkpoint; after one, the
-  // folder stays so that --resume can continue it.
+  // A fresh run removes its folder when it fails before its first checkpoint (or a finished
+  // CSV); after one, the folder stays so that --resume can continue it.
   try {
     const ExperimentOutput out =
         train_all(cfg, top, false, {opts.threads, opts.quiet, ""}, opts.command_line);
+    top.commit();
     print_final(out, top.path());
   } catch (...) {
     bool any_checkpoint = false;
-    for (const auto& e : fs::recursive_directory_iterator(top.path()))
-      if (e.path().filename() == "checkpoint.pt") any_checkpoint = true;
+    std::error_code ec;
+    for (auto it = fs::recursive_directory_iterator(top.path(), ec); !ec && it != fs::end(it);
+         it.increment(ec))
+      if (it->path().filename() == "checkpoint.pt") any_checkpoint = true;
     if (!any_checkpoint) {
-      fs::remove_all(top.path());
+      keep_or_discard_failed_run(top);
     } else {
       std::cerr << "the run stopped; its last checkpoint is kept: continue with maxinfo deep train "
                    "--resume "
-                << top.path().string() << "\n";
+                << top.path().string();
+      if (top.staged())
+        std::cerr << " (a --force run: the results it was to replace, in " << top.target().string()
+                  << ", are untouched)";
+      std::cerr << "\n";
     }
     throw;
   }

@@ -265,6 +265,7 @@ void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, cons
   if (data.X.cols() == 2)
     render_plot(folder, "posterior", posterior_map_body(data, k.describe()), 1200, 540);
   folder.write_meta({{"command", "gp"},
+                     {"complete", true},
                      {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}},
                      {"threads", opts.threads == 0 ? core::default_threads() : opts.threads}});
 
@@ -275,7 +276,7 @@ void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, cons
             << "  log marginal likelihood  " << fit.log_likelihood << "\n"
             << "  L-BFGS starts            " << fit.starts.size() << " (best: " << fit.best_start
             << ", status '" << fit.starts[static_cast<std::size_t>(fit.best_start)].status << "')\n"
-            << "  results                  " << folder.path().string() << "\n";
+            << "  results                  " << folder.target().string() << "\n";
 }
 
 int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
@@ -299,12 +300,7 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
   const Eigen::MatrixXd grid = prediction_grid(data.X, cfg.get<std::int64_t>("grid_points"));
 
   core::RunFolder folder = create_run_folder(opts, "gp");
-  try {
-    write_gp_run(folder, opts, cfg, data, grid, type, builtin);
-  } catch (...) {
-    std::filesystem::remove_all(folder.path());  // a failed run leaves no half-finished folder
-    throw;
-  }
+  run_in_folder(folder, [&] { write_gp_run(folder, opts, cfg, data, grid, type, builtin); });
   return 0;
 }
 

@@ -11,6 +11,7 @@
 #include "experiments/bandit_report.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/deep_report.hpp"
+#include "experiments/plot.hpp"
 
 namespace maxinfo::experiments {
 namespace {
@@ -94,8 +95,18 @@ int run_plot(const std::vector<std::string>& dirs, const std::string& out) {
     std::cout << "redrew regret, regret_loglog, simple_regret, exploration in " << dir << "\n";
     return 0;
   }
-  usage_fail("plot: '" + dir + "' is not a run folder plot knows (meta.json command '" + command +
-             "'; known: bandit, deep train)");
+  // Any other run folder (tabular, gp, compare): its kept gnuplot scripts over its data files.
+  if (core::is_run_folder(dir)) {
+    const core::RunFolder folder = core::RunFolder::open_existing(dir);
+    const std::vector<std::string> stems = redraw_plot_scripts(folder);
+    if (stems.empty())
+      usage_fail("plot: '" + dir + "' (" + command + ") has no plot scripts (*.gp)");
+    std::string list;
+    for (const std::string& s : stems) list += (list.empty() ? "" : ", ") + s;
+    std::cout << "redrew " << list << " in " << dir << "\n";
+    return 0;
+  }
+  usage_fail("plot: '" + dir + "' is not a maxinfo run folder (no meta.json naming its command)");
 }
 
 }  // namespace

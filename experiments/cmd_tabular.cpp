@@ -293,6 +293,7 @@ ExperimentOutput run_tabular(const core::Config& cfg, const core::RunFolder& fol
                          env.description, false));
   folder.write_meta(
       {{"command", "tabular run"},
+       {"complete", true},
        {"seeds",
         {{"master", seed}, {"streams", "derive_seed(master, {replicate, agent index, purpose})"}}},
        {"environment", env.description},
@@ -311,7 +312,7 @@ int run_command(const CommonOptions& opts, const YAML::Node& flags) {
   positive(cfg, "replicates");
   for (const std::string& a : agents) tab::make_agent(a, cfg.root()["agent"][a], actx);
   core::RunFolder folder = create_run_folder(opts, "tabular-run");
-  try {
+  run_in_folder(folder, [&] {
     const ExperimentOutput out = run_tabular(cfg, folder, {opts.threads, opts.quiet, ""});
     std::cout << env.description << ", " << cfg.get<std::int64_t>("episodes") << " episodes x "
               << cfg.get<std::int64_t>("replicates") << " replicates (optimal return per episode "
@@ -321,11 +322,8 @@ int run_command(const CommonOptions& opts, const YAML::Node& flags) {
     for (const MethodScore& s : out.scores)
       std::cout << "  " << std::setw(14) << s.method << s.mean << "  [" << s.lower << ", "
                 << s.upper << "]\n";
-    std::cout << "  results       " << folder.path().string() << "\n";
-  } catch (...) {
-    std::filesystem::remove_all(folder.path());
-    throw;
-  }
+    std::cout << "  results       " << folder.target().string() << "\n";
+  });
   return 0;
 }
 
@@ -356,7 +354,7 @@ int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
     for (const std::string& a : agents) tab::make_agent(a, cfg.root()["agent"][a], actx);
   }
   core::RunFolder folder = create_run_folder(opts, "tabular-sweep");
-  try {
+  run_in_folder(folder, [&] {
     folder.write_text("config.yaml", resolved_yaml(cfg, agents));
     const std::size_t per_size = agents.size() * static_cast<std::size_t>(replicates);
     const std::size_t n_tasks = per_size * sizes.size();
@@ -432,15 +430,13 @@ int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
     plot << "\n";
     render_plot(folder, "sweep", plot.str());
     folder.write_meta({{"command", "tabular sweep"},
+                       {"complete", true},
                        {"seeds",
                         {{"master", seed},
                          {"streams", "derive_seed(master, {N, replicate, agent index, purpose})"}}},
                        {"threads", opts.threads == 0 ? core::default_threads() : opts.threads}});
-    std::cout << "  results       " << folder.path().string() << "\n";
-  } catch (...) {
-    std::filesystem::remove_all(folder.path());
-    throw;
-  }
+    std::cout << "  results       " << folder.target().string() << "\n";
+  });
   return 0;
 }
 
@@ -481,7 +477,7 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
     throw UsageError("config key 'pairs': must be >= 1, got " + std::to_string(o.pairs));
   o.seed = cfg.get<std::uint64_t>("seed");
   core::RunFolder folder = create_run_folder(opts, "tabular-check");
-  try {
+  return run_in_folder(folder, [&] {
     folder.write_text("config.yaml", cfg.to_yaml_string());
     const tab::CheckReport rep = tab::run_theory_checks(mdp, o);
     std::cout << "Theorem 3.1 checks on " << what << ", alpha=" << o.params.alpha
@@ -517,15 +513,13 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
          << "     '' skip 1 using 1:3 with lines dashtype 2 linewidth 2 title 'e_0 gamma^k'\n";
     render_plot(folder, "convergence", plot.str());
     folder.write_meta({{"command", "tabular check"},
+                       {"complete", true},
                        {"seeds", {{"master", o.seed}}},
                        {"all_pass", rep.all_pass}});
     std::cout << (rep.all_pass ? "All checks PASS" : "Some checks FAIL") << "; results "
-              << folder.path().string() << "\n";
+              << folder.target().string() << "\n";
     return rep.all_pass ? 0 : 1;
-  } catch (...) {
-    std::filesystem::remove_all(folder.path());
-    throw;
-  }
+  });
 }
 
 }  // namespace

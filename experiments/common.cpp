@@ -2,9 +2,22 @@
 
 #include <chrono>
 #include <ctime>
+#include <iostream>
 
 namespace maxinfo::experiments {
 namespace {
+
+// The command a run folder records before its run writes the final meta.json: the
+// subcommand words of the command line ("bandit", "tabular check"), or "maxinfo".
+std::string name_of_command(const std::vector<std::string>& command_line) {
+  std::string name;
+  for (std::size_t i = 1; i < command_line.size() && i < 3; ++i) {
+    const std::string& a = command_line[i];
+    if (a.empty() || a[0] == '-') break;
+    name += (name.empty() ? "" : " ") + a;
+  }
+  return name.empty() ? "maxinfo" : name;
+}
 
 std::string compact_timestamp() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -47,7 +60,22 @@ core::RunFolder create_run_folder(const CommonOptions& options, const std::strin
                           : std::filesystem::path(options.out);
   core::RunFolder folder = core::RunFolder::create(dir, options.force);
   folder.set_command_line(options.command_line);
+  folder.write_meta({{"command", name_of_command(options.command_line)}, {"complete", false}});
   return folder;
+}
+
+void keep_or_discard_failed_run(const core::RunFolder& folder) {
+  std::error_code ec;
+  if (!core::has_finished_csv(folder.path())) {
+    std::filesystem::remove_all(folder.path(), ec);
+    return;
+  }
+  std::cerr << "the run failed; the CSVs it finished are kept in " << folder.path().string()
+            << " (its meta.json says complete: false)";
+  if (folder.staged())
+    std::cerr << "; the results it was to replace, in " << folder.target().string()
+              << ", are untouched";
+  std::cerr << "\n";
 }
 
 }  // namespace maxinfo::experiments

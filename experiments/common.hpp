@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/config.hpp"
@@ -32,7 +33,32 @@ void add_common_options(CLI::App& app, CommonOptions& options);
 core::Config load_config(YAML::Node defaults, const CommonOptions& options,
                          const YAML::Node& flags = YAML::Node());
 
-/// The run folder: --out, or results/<name>-<UTC timestamp> when none was given.
+/// The run folder: --out, or results/<name>-<UTC timestamp> when none was given. Its meta.json
+/// is written at once (`complete: false`, the command), marking it as a maxinfo run folder.
 core::RunFolder create_run_folder(const CommonOptions& options, const std::string& name);
+
+/// After a run failed: a folder holding no finished CSV is removed (only the run wrote to it);
+/// one that holds finished CSVs is kept, and stderr says where and how to continue. A staged
+/// (--force) run's old results are untouched either way.
+void keep_or_discard_failed_run(const core::RunFolder& folder);
+
+/// Runs body on a fresh folder; on success commits it (see RunFolder::commit), on failure
+/// calls keep_or_discard_failed_run and rethrows.
+template <class Body>
+auto run_in_folder(core::RunFolder& folder, Body&& body) {
+  try {
+    if constexpr (std::is_void_v<decltype(body())>) {
+      body();
+      folder.commit();
+    } else {
+      auto result = body();
+      folder.commit();
+      return result;
+    }
+  } catch (...) {
+    keep_or_discard_failed_run(folder);
+    throw;
+  }
+}
 
 }  // namespace maxinfo::experiments

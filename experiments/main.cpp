@@ -8,10 +8,12 @@
 
 #include "core/error.hpp"
 #include "core/run_folder.hpp"
+#include "core/signals.hpp"
 #include "experiments/commands.hpp"
 
 int main(int argc, char** argv) {
   using namespace maxinfo;
+  core::install_signal_handlers();  // a signal removes open temporaries before it ends us
   const std::vector<std::string> command_line(argv, argv + argc);
   CLI::App app{"maxinfo: exploration by information-gain maximisation (MaxInfoRL, ICLR 2025)",
                "maxinfo"};
@@ -56,6 +58,9 @@ int main(int argc, char** argv) {
   }
   try {
     return runner ? runner() : 2;
+  } catch (const Interrupted& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 128 + e.signal_number();
   } catch (const UsageError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

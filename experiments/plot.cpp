@@ -1,5 +1,9 @@
 #include "experiments/plot.hpp"
 
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 
@@ -32,10 +36,6 @@ std::string gnuplot_quote(const std::string& s) {
 
 void render_plot(const core::RunFolder& folder, const std::string& stem, const std::string& body,
                  int width, int height) {
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
-    throw Error(
-        "gnuplot not found: install the Debian package gnuplot-nox (sudo bash scripts/setup.sh)");
-  }
   // One script, two terminals: `term` picks the output; `outfile` lets us write to a temporary
   // name and rename, so an interrupted run never leaves a half-written picture.
   const std::string script = stem + ".gp";
@@ -55,6 +55,15 @@ void render_plot(const core::RunFolder& folder, const std::string& stem, const s
                            "set output outfile\n" +
                            body;
   folder.write_text(script, text);
+  run_plot_script(folder, stem);
+}
+
+void run_plot_script(const core::RunFolder& folder, const std::string& stem) {
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
+    throw Error(
+        "gnuplot not found: install the Debian package gnuplot-nox (sudo bash scripts/setup.sh)");
+  }
+  const std::string script = stem + ".gp";
   const std::filesystem::path log = folder.path() / (stem + ".gnuplot.log");
   for (const std::string term : {"png", "svg"}) {
     const std::string final_name = stem + "." + term;
@@ -64,13 +73,30 @@ void render_plot(const core::RunFolder& folder, const std::string& stem, const s
                             shell_quote(script) + " 2> " + shell_quote(log.filename().string());
     const int rc = std::system(cmd.c_str());
     if (rc != 0) {
-      std::filesystem::remove(folder.path() / tmp_name);
+      std::error_code ec;
+      std::filesystem::remove(folder.path() / tmp_name, ec);
+      // std::system ignores SIGINT while gnuplot runs, so a Ctrl-C to the process group shows
+      // up here as gnuplot's (or its shell's) death by SIGINT: stop the command as interrupted.
+      const bool interrupted = (WIFSIGNALED(rc) && WTERMSIG(rc) == SIGINT) ||
+                               (WIFEXITED(rc) && WEXITSTATUS(rc) == 128 + SIGINT);
+      const std::string redraw =
+          "; the data files are kept: redraw with 'maxinfo plot " + folder.target().string() + "'";
+      if (interrupted) throw Interrupted("interrupted while drawing " + final_name + redraw);
       throw Error("gnuplot failed on " + (folder.path() / script).string() + " (exit status " +
-                  std::to_string(rc) + "); see " + log.string());
+                  std::to_string(rc) + "); see " + log.string() + redraw);
     }
     std::filesystem::rename(folder.path() / tmp_name, folder.path() / final_name);
   }
   std::filesystem::remove(folder.path() / (stem + ".gnuplot.log"));
+}
+
+std::vector<std::string> redraw_plot_scripts(const core::RunFolder& folder) {
+  std::vector<std::string> stems;
+  for (const auto& e : std::filesystem::directory_iterator(folder.path()))
+    if (e.path().extension() == ".gp") stems.push_back(e.path().stem().string());
+  std::sort(stems.begin(), stems.end());
+  for (const std::string& stem : stems) run_plot_script(folder, stem);
+  return stems;
 }
 
 }  // namespace maxinfo::experiments

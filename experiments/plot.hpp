@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/run_folder.hpp"
 
@@ -13,6 +14,13 @@ namespace maxinfo::experiments {
 /// the user to install gnuplot-nox if it is missing.
 void render_plot(const core::RunFolder& folder, const std::string& stem, const std::string& body,
                  int width = 900, int height = 600);
+
+/// Runs the folder's stem.gp for PNG and SVG (as render_plot does after writing it). A failure
+/// keeps the data and stem.gnuplot.log and says how to redraw; a Ctrl-C throws Interrupted.
+void run_plot_script(const core::RunFolder& folder, const std::string& stem);
+
+/// Redraws every *.gp script in the folder (sorted by name); returns their stems.
+std::vector<std::string> redraw_plot_scripts(const core::RunFolder& folder);
 
 /// Quotes a string for a gnuplot script.
 std::string gnuplot_quote(const std::string& s);

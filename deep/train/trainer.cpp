@@ -1,19 +1,26 @@
 #include "deep/train/trainer.hpp"
 
 #include <torch/torch.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <numbers>
 #include <sstream>
 
+#include "core/checksum.hpp"
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/numeric_text.hpp"
 #include "core/progress.hpp"
 #include "core/rng.hpp"
 #include "core/run_folder.hpp"
+#include "core/signals.hpp"
 #include "core/statistics.hpp"
 #include "deep/agents/archive.hpp"
 #include "deep/agents/registry.hpp"
@@ -91,6 +98,27 @@ RunSettings read_settings(const core::Config& cfg) {
   s.log_every = read_integer(r, "log_every", "log_every", 1);
   s.checkpoint_every = read_integer(r, "checkpoint_every", "checkpoint_every", 1);
   s.agent = cfg.node("agent");
+  // One update holds about (critics + actor + targets + ensemble members) × batch × width
+  // activations and as many gradients; refuse a batch whose estimate exceeds this machine's
+  // memory up front, instead of dying in the allocator mid-run.
+  const YAML::Node& agent = s.agent;  // const: lookups must not add keys
+  double widest = 1.0, members = 0.0;
+  for (const YAML::Node& h : {agent["hidden"], agent["ensemble"]["hidden"]})
+    if (h && h.IsSequence())
+      for (const auto& w : h) widest = std::max(widest, w.as<double>(1.0));
+  if (agent["ensemble"]["members"]) members = agent["ensemble"]["members"].as<double>(0.0);
+  const double bytes = static_cast<double>(s.batch_size) * widest * (6.0 + 2.0 * members) * 4.0 *
+                       2.0 * 3.0;  // float32; values and gradients; ~3 layers
+  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+                        static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  if (memory > 0 && bytes > 0.5 * memory) {
+    usage_fail("batch_size = " + std::to_string(s.batch_size) + ": one update would need about " +
+               std::to_string(static_cast<std::int64_t>(bytes / 1e9)) +
+               " GB, over half of this "
+               "machine's " +
+               std::to_string(static_cast<std::int64_t>(memory / 1e9)) +
+               " GB (the official code uses 256)");
+  }
   return s;
 }
 
@@ -131,41 +159,90 @@ std::vector<double> run_evaluation(Agent& agent, Environment& env, std::int64_t 
 }
 
 // A CSV log appended as the run goes; on resume it is cut back to the rows at or before the
-// checkpoint's step (the rows a killed run wrote after its last checkpoint are replayed).
+// checkpoint's step (the rows a killed run wrote after its last checkpoint are replayed), and
+// the rows left must be the ones the checkpoint counted: a missing file or missing rows are
+// refused rather than continued with a gap.
 class Log {
  public:
-  Log(const fs::path& path, std::vector<std::string> header, bool resume, std::int64_t keep_step)
+  Log(const fs::path& path, std::vector<std::string> header, bool resume, std::int64_t keep_step,
+      std::int64_t expected_rows)
       : path_(path) {
-    if (resume && fs::exists(path)) {
-      std::ifstream in(path);
-      std::string line, kept;
-      std::getline(in, line);
-      kept = line + "\n";
-      while (std::getline(in, line)) {
-        if (line.empty()) continue;
-        const std::int64_t step = std::stoll(line.substr(0, line.find(',')));
-        if (step <= keep_step) kept += line + "\n";
+    if (resume) {
+      std::string kept;
+      if (fs::exists(path)) {
+        std::ifstream in(path);
+        std::string line;
+        std::getline(in, line);
+        kept = line + "\n";
+        std::int64_t line_no = 1;
+        while (std::getline(in, line)) {
+          ++line_no;
+          if (line.empty()) continue;
+          const auto step = core::parse_int64(line.substr(0, line.find(',')));
+          if (!step) {
+            usage_fail("--resume: " + path.string() + " line " + std::to_string(line_no) +
+                       " does not start with a step number: '" + line.substr(0, 40) + "'");
+          }
+          if (*step <= keep_step) {
+            kept += line + "\n";
+            ++rows_;
+          }
+        }
       }
-      {
+      if (expected_rows >= 0 && rows_ != expected_rows) {
+        usage_fail("--resume: " + path.string() +
+                   (fs::exists(path) ? " holds " + std::to_string(rows_) + " rows"
+                                     : std::string(" is missing")) +
+                   " up to step " + std::to_string(keep_step) + ", but the checkpoint counted " +
+                   std::to_string(expected_rows) +
+                   "; the run's logs were changed after it was written, so it cannot continue "
+                   "them (start a fresh run, or restore the file)");
+      }
+      if (fs::exists(path)) {
         core::AtomicFile f(path);
         f.stream() << kept;
         f.commit();
+        out_.open(path, std::ios::app);
+        writer_ =
+            std::make_unique<core::CsvWriter>(out_, std::move(header), /*write_header=*/false);
       }
-      out_.open(path, std::ios::app);
-      writer_ = std::make_unique<core::CsvWriter>(out_, std::move(header), /*write_header=*/false);
-    } else {
+    }
+    if (!writer_) {
       out_.open(path, std::ios::trunc);
       writer_ = std::make_unique<core::CsvWriter>(out_, std::move(header));
     }
-    if (!out_) fail("cannot write " + path.string());
+    if (!out_) fail("cannot write " + path.string() + ": " + core::write_error_reason(path, errno));
   }
-  core::CsvWriter& csv() { return *writer_; }
-  void flush() { out_.flush(); }
+  // Writes one row from values.
+  template <class... T>
+  void write(const T&... fields) {
+    writer_->write(fields...);
+    ++rows_;
+  }
+  // Writes one row of formatted fields.
+  void row(const std::vector<std::string>& fields) {
+    writer_->row(fields);
+    ++rows_;
+  }
+  // Flushes; a failed write (a full disk) throws Error naming the file.
+  void flush() {
+    errno = 0;
+    out_.flush();
+    if (!out_) {
+      fail("cannot write " + path_.string() + ": " + core::write_error_reason(path_, errno) +
+           "; the run stops here and the last checkpoint is left as it was");
+    }
+  }
+  // The data rows in the file (kept and written).
+  std::int64_t rows() const { return rows_; }
+  // The file's name, the key of its row count in a checkpoint.
+  std::string name() const { return path_.filename().string(); }
 
  private:
   fs::path path_;
   std::ofstream out_;
   std::unique_ptr<core::CsvWriter> writer_;
+  std::int64_t rows_ = 0;
 };
 
 std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -179,9 +256,65 @@ struct LoopState {
   std::int64_t episode = 0;  // training episodes started
   std::int64_t evals = 0;    // evaluations done
   std::int64_t next_checkpoint = 0;
-  double last_return = NAN;  // the last finished training episode's return
-  core::Rng rng;             // replay sampling and random actions
+  double last_return = NAN;                      // the last finished training episode's return
+  core::Rng rng;                                 // replay sampling and random actions
+  std::map<std::string, std::int64_t> log_rows;  // each log's rows at the checkpoint
+  std::string config;                            // the run's config (config_identity)
 };
+
+// A config as "key: value" lines, one per leaf, the step budget left out: what a resumed
+// run must share with its checkpoint (it may only extend or shorten the run).
+std::string config_identity(const YAML::Node& node, const std::string& prefix = "") {
+  std::string out;
+  if (node.IsMap()) {
+    // Sort the keys, not the nodes: assigning a YAML::Node (as a sort would) rebinds the tree.
+    std::vector<std::string> keys;
+    for (const auto& kv : node) keys.push_back(kv.first.Scalar());
+    std::sort(keys.begin(), keys.end());
+    for (const std::string& k : keys) {
+      const std::string key = prefix.empty() ? k : prefix + "." + k;
+      if (key != "steps") out += config_identity(node[k], key);
+    }
+    return out;
+  }
+  YAML::Emitter e;
+  e << YAML::Flow << node;
+  return prefix + ": " + e.c_str() + "\n";
+}
+
+// The keys whose lines differ between two config_identity texts, with both values.
+std::string config_differences(const std::string& saved, const std::string& now) {
+  auto parse = [](const std::string& text) {
+    std::map<std::string, std::string> m;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+      const auto colon = line.find(": ");
+      if (colon != std::string::npos) m[line.substr(0, colon)] = line.substr(colon + 2);
+    }
+    return m;
+  };
+  const auto a = parse(saved), b = parse(now);
+  std::string diff;
+  auto add = [&](const std::string& key, const std::string& was, const std::string& is) {
+    if (diff.size() < 600)
+      diff += (diff.empty() ? "" : "; ") + key + ": checkpoint " + was + ", config.yaml " + is;
+  };
+  for (const auto& [k, v] : a) {
+    const auto it = b.find(k);
+    if (it == b.end())
+      add(k, v, "(absent)");
+    else if (it->second != v)
+      add(k, v, it->second);
+  }
+  for (const auto& [k, v] : b)
+    if (!a.count(k)) add(k, "(absent)", v);
+  return diff;
+}
+
+// The checksum file beside a checkpoint: "fnv1a64 HEX BYTES" lines, the newest first. It is
+// written before the checkpoint is renamed into place and keeps the previous line, so a kill
+// between the two renames leaves a pair that still verifies.
+constexpr const char* kChecksum = "checkpoint.pt.fnv1a64";
 
 void save_checkpoint(const fs::path& folder, const Agent& agent, const ReplayBuffer& buffer,
                      const LoopState& st) {
@@ -195,32 +328,100 @@ void save_checkpoint(const fs::path& folder, const Agent& agent, const ReplayBuf
   write_double(archive, "loop/last_return", st.last_return);
   write_rng(archive, "loop/rng", st.rng);
   write_text(archive, "loop/agent", agent.name());
-  const fs::path tmp = folder / (std::string(kCheckpoint) + ".tmp");
-  archive.save_to(tmp.string());
-  fs::rename(tmp, folder / kCheckpoint);  // atomic: a kill leaves the old or the new one
+  write_text(archive, "loop/config", st.config);
+  for (const auto& [name, rows] : st.log_rows) write_int(archive, "loop/rows/" + name, rows);
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  const std::string data = bytes.str();
+  std::string sums =
+      "fnv1a64 " + core::fnv1a64_hex(data) + " " + std::to_string(data.size()) + "\n";
+  {
+    std::ifstream old(folder / kChecksum);
+    std::string first;
+    if (std::getline(old, first) && !first.empty()) sums += first + "\n";
+  }
+  {
+    core::AtomicFile f(folder / kChecksum);
+    f.stream() << sums;
+    f.commit();
+  }
+  core::AtomicFile f(folder / kCheckpoint);  // a failure (a full disk) leaves the old one
+  f.stream().write(data.data(), static_cast<std::streamsize>(data.size()));
+  f.commit();
 }
 
-void load_checkpoint(const fs::path& folder, Agent& agent, ReplayBuffer& buffer, LoopState& st) {
+// The checkpoint's bytes, verified against the checksum file beside it.
+std::string read_verified_checkpoint(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail("cannot read checkpoint " + file.string());
+  std::ostringstream s;
+  s << in.rdbuf();
+  const std::string data = s.str();
+  const fs::path sum_file = file.parent_path() / kChecksum;
+  std::ifstream sums(sum_file);
+  if (!sums) {
+    fail("checkpoint " + file.string() + " has no checksum file " + sum_file.filename().string() +
+         " beside it, so it cannot be verified (written by an older maxinfo, or the file was "
+         "removed); start a fresh run");
+  }
+  const std::string want = core::fnv1a64_hex(data) + " " + std::to_string(data.size());
+  for (std::string line; std::getline(sums, line);) {
+    if (line == "fnv1a64 " + want) return data;
+  }
+  fail("checkpoint " + file.string() + " is corrupted: its checksum (fnv1a64 " + want +
+       ") does not match " + sum_file.string() + "; it is not loaded");
+}
+
+void load_checkpoint(const fs::path& folder, Agent& agent, ReplayBuffer& buffer, LoopState& st,
+                     const std::string& expected_config) {
   const fs::path file = folder / kCheckpoint;
   if (!fs::exists(file)) {
     usage_fail("--resume " + folder.string() + ": no " + kCheckpoint +
                " in it (a run writes its first checkpoint after checkpoint_every steps)");
   }
-  torch::serialize::InputArchive archive;
-  archive.load_from(file.string());
-  const std::string saved = read_text(archive, "loop/agent");
-  if (saved != agent.name()) {
-    fail("checkpoint " + file.string() + " is of agent " + saved + ", the config says " +
-         agent.name());
+  std::istringstream bytes(read_verified_checkpoint(file));
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(bytes);
+    const std::string saved = read_text(archive, "loop/agent");
+    if (saved != agent.name()) {
+      usage_fail("checkpoint " + file.string() + " is of agent " + saved + ", the config says " +
+                 agent.name());
+    }
+    st.config = read_text(archive, "loop/config");
+    if (!expected_config.empty() && st.config != expected_config) {
+      usage_fail("--resume " + folder.string() +
+                 ": config.yaml differs from the checkpoint's "
+                 "config in more than the step budget (" +
+                 config_differences(st.config, expected_config) +
+                 "); a resumed run must be the run that was stopped");
+    }
+    agent.load(archive);
+    try {
+      buffer.load(archive);
+    } catch (const UsageError&) {
+      throw;
+    } catch (const Error& e) {
+      usage_fail("--resume " + folder.string() + ": " + e.what() +
+                 " (the replay buffer holds min(buffer_size, steps) transitions, so a new step "
+                 "budget must keep that number: give buffer_size a value below both budgets)");
+    }
+    st.step = read_int(archive, "loop/step");
+    st.episode = read_int(archive, "loop/episode");
+    st.evals = read_int(archive, "loop/evals");
+    st.next_checkpoint = read_int(archive, "loop/next_checkpoint");
+    st.last_return = read_double(archive, "loop/last_return");
+    read_rng(archive, "loop/rng", st.rng);
+    for (const char* name : {"train.csv", "eval.csv", "episodes.csv", "states.csv"}) {
+      torch::Tensor rows;
+      if (archive.try_read(std::string("loop/rows/") + name, rows, /*is_buffer=*/true))
+        st.log_rows[name] = rows.item<std::int64_t>();
+    }
+  } catch (const c10::Error& e) {
+    const std::string what = e.what_without_backtrace();
+    fail("checkpoint " + file.string() + " cannot be loaded into this run (" +
+         what.substr(0, what.find('\n')) + ")");
   }
-  agent.load(archive);
-  buffer.load(archive);
-  st.step = read_int(archive, "loop/step");
-  st.episode = read_int(archive, "loop/episode");
-  st.evals = read_int(archive, "loop/evals");
-  st.next_checkpoint = read_int(archive, "loop/next_checkpoint");
-  st.last_return = read_double(archive, "loop/last_return");
-  read_rng(archive, "loop/rng", st.rng);
 }
 
 std::string eval_status(const std::vector<double>& returns) {
@@ -230,6 +431,10 @@ std::string eval_status(const std::vector<double>& returns) {
 }
 
 }  // namespace
+
+void check_run_settings(const core::Config& cfg) {
+  read_settings(cfg);
+}
 
 TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
                    const TrainHooks& hooks) {
@@ -247,24 +452,33 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
   LoopState st;
   st.rng = core::make_rng(s.seed, {core::stream_id(core::StreamPurpose::policy)});
   st.next_checkpoint = s.checkpoint_every;
-  if (resume) load_checkpoint(folder, *agent, buffer, st);
+  const std::string identity = config_identity(cfg.root());
+  st.config = identity;
+  if (resume) load_checkpoint(folder, *agent, buffer, st, identity);
+  // The rows each log must hold up to the checkpoint's step (-1: not recorded, not checked).
+  auto expected = [&](const char* name) {
+    const auto it = st.log_rows.find(name);
+    return resume && it != st.log_rows.end() ? it->second : std::int64_t{-1};
+  };
 
   const bool states = logs_pendulum_states(s.env_name);
   Log train_log(
       folder / "train.csv",
       concat({"step", "episode", "episode_return", "steps_per_second"}, agent->metric_names()),
-      resume, st.step);
-  Log eval_log(folder / "eval.csv", {"step", "episode", "return"}, resume, st.step);
-  Log episode_log(folder / "episodes.csv", {"step", "episode", "return", "length"}, resume,
-                  st.step);
+      resume, st.step, expected("train.csv"));
+  Log eval_log(folder / "eval.csv", {"step", "episode", "return"}, resume, st.step,
+               expected("eval.csv"));
+  Log episode_log(folder / "episodes.csv", {"step", "episode", "return", "length"}, resume, st.step,
+                  expected("episodes.csv"));
   std::unique_ptr<Log> state_log;
   if (states) {
     state_log = std::make_unique<Log>(folder / "states.csv",
                                       std::vector<std::string>{"step", "theta", "theta_dot"},
-                                      resume, st.step);
+                                      resume, st.step, expected("states.csv"));
   }
 
   TrainSummary summary;
+  const core::GracefulStop graceful;  // a signal now stops the loop at the next episode end
   core::Progress progress("deep train " + agent->name() + " " + s.env_name, s.steps, hooks.quiet);
   progress.advance(st.step);
   const auto start = std::chrono::steady_clock::now();
@@ -283,7 +497,7 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
     EvalResult r{st.step, run_evaluation(*agent, *eval_env, s.eval_episodes, s.seed,
                                          static_cast<std::uint64_t>(st.evals))};
     for (std::size_t e = 0; e < r.returns.size(); ++e) {
-      eval_log.csv().write(st.step, static_cast<std::int64_t>(e), r.returns[e]);
+      eval_log.write(st.step, static_cast<std::int64_t>(e), r.returns[e]);
     }
     eval_log.flush();
     progress.set_status(eval_status(r.returns));
@@ -316,7 +530,7 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
                std::span<const double>(action.data(), action.size()), r.reward,
                std::span<const double>(r.observation.data(), r.observation.size()), r.terminated);
     if (state_log) {
-      state_log->csv().write(t, std::atan2(obs[1], obs[0]), obs[2]);
+      state_log->write(t, std::atan2(obs[1], obs[0]), obs[2]);
     }
     obs = r.observation;
     episode_return += r.reward;
@@ -325,7 +539,10 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
 
     const bool log_now = t % s.log_every == 0;
     const bool episode_end = r.terminated || r.truncated;
-    const bool checkpoint_now = episode_end && (t >= st.next_checkpoint || t == s.steps);
+    // A stop signal (SIGTERM, SIGUSR1 from Slurm, Ctrl-C) checkpoints at this episode end.
+    const bool stopping = core::stop_signal() != 0;
+    const bool checkpoint_now =
+        episode_end && (t >= st.next_checkpoint || t == s.steps || stopping);
     // Metrics cost device-to-host copies, so they are read only when logged or before a
     // checkpoint: a checkpoint is written only after an update whose losses were all finite.
     const std::vector<double> metrics =
@@ -345,25 +562,36 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
           window_steps / std::max(1e-9, std::chrono::duration<double>(now - window_start).count());
       window_start = now;
       window_steps = 0;
+      // episode_return is empty until the first training episode has ended.
       std::vector<std::string> row{
           core::CsvWriter::to_field(t), core::CsvWriter::to_field(st.episode),
-          core::CsvWriter::to_field(st.last_return), core::CsvWriter::to_field(sps)};
+          std::isnan(st.last_return) ? std::string() : core::CsvWriter::to_field(st.last_return),
+          core::CsvWriter::to_field(sps)};
       for (double m : metrics) row.push_back(core::CsvWriter::to_field(m));
-      train_log.csv().row(row);
+      train_log.row(row);
       train_log.flush();
     }
     if (t % s.eval_every == 0 || t == s.steps) evaluate_now();
 
     if (episode_end) {
       st.last_return = episode_return;
-      episode_log.csv().write(t, st.episode - 1, episode_return, episode_length);
+      episode_log.write(t, st.episode - 1, episode_return, episode_length);
       need_reset = true;
       if (checkpoint_now) {
         while (st.next_checkpoint <= t) st.next_checkpoint += s.checkpoint_every;
         episode_log.flush();
         if (state_log) state_log->flush();
+        st.log_rows.clear();
+        for (const Log* log : {&train_log, &eval_log, &episode_log, state_log.get()})
+          if (log != nullptr) st.log_rows[log->name()] = log->rows();
         save_checkpoint(folder, *agent, buffer, st);
         summary.last_checkpoint = (folder / kCheckpoint).string();
+        if (stopping && t < s.steps) {
+          throw Interrupted("signal " + std::to_string(core::stop_signal()) +
+                                " received: stopped at step " + std::to_string(t) +
+                                " after writing its checkpoint",
+                            core::stop_signal());
+        }
       }
     }
     if (stop || (hooks.keep_going && !hooks.keep_going(t))) break;
@@ -389,7 +617,7 @@ EvalResult evaluate_checkpoint(const fs::path& folder, std::int64_t episodes, st
   std::unique_ptr<Agent> agent = make_agent(s.agent, obs_dim, act_dim, device, 0);
   ReplayBuffer buffer(s.buffer_size, obs_dim, act_dim, device);
   LoopState st;
-  load_checkpoint(folder, *agent, buffer, st);
+  load_checkpoint(folder, *agent, buffer, st, config_identity(cfg.root()));
   return {st.step, run_evaluation(*agent, *env, episodes, seed, 0)};
 }
 

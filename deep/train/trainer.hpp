@@ -53,6 +53,10 @@ struct TrainHooks {
   int threads = 1;  // compute threads for the agent's independent learners (results do not change)
 };
 
+// Reads and checks the loop's settings of cfg (ranges, the memory one update would need);
+// bad values throw UsageError, so the CLI can refuse them before a run folder exists.
+void check_run_settings(const core::Config& cfg);
+
 // Trains the agent of cfg into folder (a fresh run folder holding config.yaml). With resume, the
 // folder's checkpoint is loaded and the logs are cut back to its step first.
 TrainSummary train(const core::Config& cfg, const std::filesystem::path& folder, bool resume,

@@ -1,5 +1,5 @@
 maxinfo_add_test(test_cli LABEL unit
-  SOURCES test_cli_gp.cpp test_cli_bandit.cpp
+  SOURCES test_cli_gp.cpp test_cli_bandit.cpp test_cli_reliability.cpp
   LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(test_cli PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
                                            MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -12,3 +12,10 @@ target_compile_definitions(test_cli_deep PRIVATE MAXINFO_BINARY="$<TARGET_FILE:m
                                                 MAXINFO_DEEP_BINARY="$<TARGET_FILE:maxinfo-deep>"
                                                 MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli_deep maxinfo)
+# test_cli_deep_reliability (label deep): resume checks, a full disk, kills during plots.
+maxinfo_add_test(test_cli_deep_reliability LABEL deep
+  SOURCES test_cli_deep_reliability.cpp
+  LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
+target_compile_definitions(test_cli_deep_reliability PRIVATE
+  MAXINFO_BINARY="$<TARGET_FILE:maxinfo>" MAXINFO_DEEP_BINARY="$<TARGET_FILE:maxinfo-deep>")
+add_dependencies(test_cli_deep_reliability maxinfo maxinfo-deep)

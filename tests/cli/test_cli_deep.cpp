@@ -85,7 +85,8 @@ TEST(CliDeep, AKilledRunResumesToTheSameEvaluationReturns) {
   ASSERT_GT(pid, 0);
   ::kill(pid, SIGKILL);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_FALSE(fs::exists(killed / "meta.json")) << "the run finished before it was killed";
+  ASSERT_THAT(read_file(killed / "meta.json"), HasSubstr("\"complete\": false"))
+      << "the run finished before it was killed";
 
   const CommandOutput r = run_maxinfo("deep train --quiet --resume " + killed.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;

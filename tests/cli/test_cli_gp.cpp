@@ -166,14 +166,17 @@ TEST(CliGp, RefusesANonEmptyFolderWithoutForce) {
   EXPECT_NE(read_file(dir.path() / "run/summary.json"), before);
 }
 
-TEST(CliGp, ARuntimeFailureExitsOneAndLeavesNoFolder) {
+TEST(CliGp, APlotFailureExitsOneAndKeepsTheFinishedCsvs) {
   TempDir dir("gp-fail");
-  // Without gnuplot on the PATH the plot step fails after the fit: exit 1, nothing left behind.
+  // Without gnuplot on the PATH the plot step fails after the fit: exit 1, and the CSVs the
+  // fit finished stay (issue 14: a later failure never deletes a complete CSV).
   const CommandOutput r =
       run_maxinfo_env("PATH=/nonexistent", "gp --quiet --out " + dir.str("run"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.output, HasSubstr("gnuplot not found: install the Debian package gnuplot-nox"));
-  EXPECT_FALSE(fs::exists(dir.path() / "run"));
+  EXPECT_THAT(r.output, HasSubstr("the CSVs it finished are kept in " + dir.str("run")));
+  EXPECT_TRUE(fs::exists(dir.path() / "run" / "summary.json"));
+  EXPECT_THAT(read_file(dir.path() / "run" / "meta.json"), HasSubstr("\"complete\": false"));
 }
 
 TEST(CliGp, HelpExplainsAndListWorks) {

@@ -49,13 +49,47 @@ TEST_F(RunFolderTest, CreatesAndRefusesNonEmptyWithoutForce) {
   EXPECT_TRUE(fs::exists(dir_ / "nested" / "a.txt"));
 }
 
-TEST_F(RunFolderTest, ForceClearsContents) {
+TEST_F(RunFolderTest, ForceRefusesAFolderThatIsNotARunFolder) {
   fs::create_directories(dir_ / "sub");
   std::ofstream(dir_ / "old.csv") << "1";
   std::ofstream(dir_ / "sub" / "x") << "1";
-  const RunFolder f = RunFolder::create(dir_, true);
-  EXPECT_TRUE(fs::is_directory(dir_));
-  EXPECT_TRUE(fs::is_empty(dir_));
+  try {
+    RunFolder::create(dir_, true);
+    FAIL() << "a folder without meta.json was accepted for --force";
+  } catch (const maxinfo::UsageError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("is not a maxinfo run folder"));
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "old.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "sub" / "x"));
+}
+
+TEST_F(RunFolderTest, ForceStagesTheNewRunAndCommitReplacesOnlyTheOldRunsFiles) {
+  {
+    RunFolder old = RunFolder::create(dir_, false);
+    old.write_text("steps.csv", "old\n");
+    old.write_text("only_old.csv", "old\n");
+    old.write_meta({{"command", "bandit"}, {"complete", true}});
+  }
+  std::ofstream(dir_ / "notes.txt") << "mine";  // not a file of the run
+  RunFolder f = RunFolder::create(dir_, true);
+  ASSERT_TRUE(f.staged());
+  EXPECT_NE(f.path(), dir_);
+  EXPECT_EQ(f.target(), dir_);
+  f.write_text("steps.csv", "new\n");
+  f.write_meta({{"command", "bandit"}, {"complete", true}});
+  // Until commit, the old results are as they were.
+  EXPECT_EQ(read(dir_ / "steps.csv"), "old\n");
+  const fs::path stage = f.path();
+  f.commit();
+  EXPECT_EQ(f.path(), dir_);
+  EXPECT_FALSE(f.staged());
+  EXPECT_FALSE(fs::exists(stage));
+  EXPECT_EQ(read(dir_ / "steps.csv"), "new\n");
+  EXPECT_FALSE(fs::exists(dir_ / "only_old.csv"));  // the old run's, not the new run's
+  EXPECT_EQ(read(dir_ / "notes.txt"), "mine");
+  EXPECT_THAT(read(dir_ / "meta.json"), ::testing::HasSubstr("\"complete\": true"));
+  EXPECT_TRUE(maxinfo::core::is_run_folder(dir_));
+  EXPECT_EQ(maxinfo::core::run_folder_files(dir_), std::vector<std::string>{"steps.csv"});
 }
 
 TEST_F(RunFolderTest, WriteTextIsAtomicAndLeavesNoTmp) {
