@@ -13,6 +13,7 @@ option(MAXINFO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MAXINFO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MAXINFO_WERROR "Treat warnings as errors" OFF)
 option(MAXINFO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MAXINFO_FUZZ "Build the libFuzzer targets of fuzz/ (clang; ASan + UBSan)" OFF)
 
 include(cmake/Dependencies.cmake)
 
@@ -25,7 +26,19 @@ if(MAXINFO_WERROR)
   add_compile_options(-Werror)
 endif()
 if(MAXINFO_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  # -fno-sanitize-recover: a UBSan finding aborts the test (and fails CI) instead of printing on.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(MAXINFO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "MAXINFO_FUZZ needs clang's libFuzzer: configure with the 'fuzz' preset "
+                        "(CMAKE_CXX_COMPILER=clang++; Debian packages clang, libclang-rt-14-dev)")
+  endif()
+  # Every module is coverage-instrumented; fuzz/ links libFuzzer's main (-fsanitize=fuzzer).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -60,4 +73,7 @@ if(MAXINFO_BUILD_TESTS)
 endif()
 if(MAXINFO_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(MAXINFO_FUZZ)
+  add_subdirectory(fuzz)
 endif()

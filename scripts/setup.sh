@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package the whole toolkit needs (idempotent; as root, no prompts);
-# --bench also installs the benchmarks' comparison packages.
+# clang and libclang-rt-14-dev are for the fuzz preset (libFuzzer, LeakSanitizer); --bench also
+# installs the benchmarks' comparison packages.
 set -euo pipefail
 
 packages=(
@@ -11,6 +12,7 @@ packages=(
   libmujoco-dev libqhull-dev
   libtorch-dev libopenblas0-pthread
   gnuplot-nox
+  clang libclang-rt-14-dev
 )
 # `scripts/setup.sh --bench` adds what benchmarks/deep/run.sh compares against (PyTorch-Python).
 if [ "${1:-}" = "--bench" ]; then packages+=(python3-torch); fi

@@ -1,0 +1,6 @@
+seed: 3
+horizon: 100
+replicates: 2
+problem:
+  name: gp-sample
+  dim: 1

@@ -1,0 +1,2 @@
+horizon: 100
+horizon: 200

@@ -1,0 +1,2 @@
+#--set
+problem={name: branin, name: ackley}
