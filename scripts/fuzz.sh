@@ -25,10 +25,12 @@ for t in "${targets[@]}"; do
   echo "fuzz: $t for ${seconds} s"
   # Each target's scratch files go to its own TMPDIR, removed with $work.
   mkdir -p "$work/tmp-$t"
+  dict=()
+  if [ -f "fuzz/dict/$t.dict" ]; then dict=(-dict="fuzz/dict/$t.dict"); fi
   if TMPDIR="$work/tmp-$t" ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=0" \
      UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
      "build/fuzz/bin/$t" -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 \
-       -print_final_stats=1 -artifact_prefix="$findings/$t/" "$work/$t" > "$work/$t.log" 2>&1; then
+       -print_final_stats=1 -artifact_prefix="$findings/$t/" "${dict[@]}" "$work/$t" > "$work/$t.log" 2>&1; then
     grep -E '^stat::number_of_executed_runs|^#[0-9]+ *DONE' "$work/$t.log" | tr '\n' ' ' || true
     echo
   else

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -210,7 +211,11 @@ SparseMdp load_mdp_file(const std::filesystem::path& path) {
   static const char* const kAllowed[] = {"states",  "actions",     "gamma",          "initial",
                                          "rewards", "transitions", "transitions_csv"};
   for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
+    // A complex key (`? [a]`) is no name; as<std::string>() would throw a bare YAML exception.
+    if (!kv.first.IsScalar())
+      usage_fail(at(file, kv.first) + ": a key must be a name, got " +
+                 core::describe_yaml(kv.first));
+    const std::string k = kv.first.Scalar();
     if (std::find(std::begin(kAllowed), std::end(kAllowed), k) == std::end(kAllowed))
       usage_fail(
           at(file, kv.first) + ": unknown key '" + k +
@@ -260,7 +265,9 @@ SparseMdp load_mdp_file(const std::filesystem::path& path) {
     b.set_initial(rho);
   }
   auto integer_in = [&](double v, const std::string& where, const std::string& key) {
-    if (v != std::floor(v) || !std::isfinite(v))
+    // Out of Index's range the cast below would be undefined; add_transition checks the range.
+    if (!std::isfinite(v) || v != std::floor(v) || v < std::numeric_limits<Index>::min() ||
+        v > std::numeric_limits<Index>::max())
       usage_fail(where + ": '" + key + "' must be an integer index, got " + num(v));
     return static_cast<Index>(v);
   };

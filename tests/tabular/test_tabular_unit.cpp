@@ -130,6 +130,13 @@ TEST(Mdp, BadFilesGetClearErrors) {
               HasSubstr("key 'rewards' must be a list of 2 rows"));
   EXPECT_THAT(err(head + "transitions_csv: missing.csv\n"), HasSubstr("does not exist"));
   EXPECT_THAT(error_of([] { load_mdp_file("/nonexistent/x.yaml"); }), HasSubstr("does not exist"));
+  // Reproduced with fuzz/fuzz_mdp: a complex key threw a bare YAML exception, and an index beyond
+  // int's range was cast to Index (undefined behaviour) before the range check.
+  EXPECT_THAT(err("? [a]\n: 1\n" + head), HasSubstr("a key must be a name, got a list"));
+  EXPECT_THAT(err(head + "transitions: [[1e10, 0, 0, 1], [1, 0, 1, 1]]\n"),
+              HasSubstr("transitions[0][0] (state)' must be an integer index, got 1e+10"));
+  EXPECT_THAT(err(head + "transitions: [[0, 0, -3e9, 1], [1, 0, 1, 1]]\n"),
+              HasSubstr("must be an integer index, got -3e+09"));
 }
 
 TEST(SoftBellman, LogSumExpIsStableAtTinyAndZeroAlpha) {
