@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "bandits/problem.hpp"
 #include "bandits/runner.hpp"
@@ -14,15 +15,22 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fz = maxinfo::fuzz;
-  static const YAML::Node defaults = maxinfo::bandits::bandit_defaults();
   const std::string_view input(reinterpret_cast<const char*>(data), size);
   const std::string path = fz::write_scratch("arms.csv", input).string();
-  for (const char* problem : {"gp-sample", "branin"}) {
+  // The configs name the same path on every input, so they are resolved once: parse_problem only
+  // reads them, and it reads the file afresh each time.
+  static const auto configs = [&] {
+    std::vector<maxinfo::core::Config> c;
+    for (const char* problem : {"gp-sample", "branin"}) {
+      c.emplace_back(maxinfo::bandits::bandit_defaults());
+      c.back().set("arms.type=file");
+      c.back().set("arms.file=" + path);
+      c.back().set(std::string("problem.name=") + problem);
+    }
+    return c;
+  }();
+  for (const maxinfo::core::Config& cfg : configs) {
     try {
-      maxinfo::core::Config cfg(defaults);
-      cfg.set("arms.type=file");
-      cfg.set("arms.file=" + path);
-      cfg.set(std::string("problem.name=") + problem);
       (void)maxinfo::bandits::parse_problem(cfg);
     } catch (const maxinfo::Error&) {
       // UsageError and Error are the documented outcomes of bad input.

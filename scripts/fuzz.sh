@@ -31,7 +31,8 @@ for t in "${targets[@]}"; do
      UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
      "build/fuzz/bin/$t" -max_total_time="$seconds" -timeout=1 -rss_limit_mb=2048 \
        -print_final_stats=1 -artifact_prefix="$findings/$t/" "${dict[@]}" "$work/$t" > "$work/$t.log" 2>&1; then
-    grep -E '^stat::number_of_executed_runs|^#[0-9]+ *DONE' "$work/$t.log" | tr '\n' ' ' || true
+    grep -E '^stat::(number_of_executed_units|average_exec_per_sec|slowest_unit_time_sec)' \
+      "$work/$t.log" | tr -s ' \n' ' ' || true
     echo
   else
     echo "fuzz: $t FAILED; the last lines of its log (whole log: $findings/$t.log):"
