@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command (what CI runs): set up, then
 #   1. ci preset (optimised, warnings as errors): build, run the unit, theory and deep labels;
-#   2. sanitize preset (ASan + UBSan, fail hard): build the tests that do not link libtorch and
-#      run them (the unit and theory labels, and test_deep: environments on MuJoCo);
+#   2. sanitize preset (ASan + UBSan, fail hard): build the test binaries that do not link
+#      libtorch and run each once (the unit and theory labels, and test_deep: MuJoCo envs);
 #   3. scripts/fuzz.sh: every libFuzzer target of fuzz/ for MAXINFO_FUZZ_SECONDS (default 30) s.
 # A failing phase fails the script; the phases after it still run (a test phase is skipped when
 # its build failed), and a breakdown of each phase's seconds is printed at the end.
@@ -27,23 +27,35 @@ phase() {
 }
 skip() { names+=("$1") secs+=(0) results+=("skipped: its build failed"); }
 
-# The test binaries without libtorch (tests/*/CMakeLists.txt); test_cli and test_tabular also
-# build the maxinfo binaries they run.
-sanitize_targets=(test_core test_gp test_bandits test_bandits_theory test_tabular
-                  test_tabular_theory test_cli test_deep)
+# The test binaries without libtorch (tests/*/CMakeLists.txt): the unit and theory labels, and
+# test_deep (label deep: environments on MuJoCo). test_cli and test_tabular also build the maxinfo
+# binaries they run.
+sanitize_tests=(core/test_core gp/test_gp bandits/test_bandits cli/test_cli tabular/test_tabular
+                bandits/test_bandits_theory tabular/test_tabular_theory deep/test_deep)
 build_ci() { cmake --preset ci > /dev/null && cmake --build --preset ci; }
 test_ci() { ctest --test-dir build/ci -L 'unit|theory|deep' --output-on-failure --timeout 900 "$@"; }
 build_sanitize() {
   cmake --preset sanitize > /dev/null &&
-    cmake --build --preset sanitize --target "${sanitize_targets[@]}"
+    cmake --build --preset sanitize --target "${sanitize_tests[@]##*/}"
 }
-# -L deep with -E _NOT_BUILT: the deep tests that were built here (test_deep), not the libtorch
-# ones (gtest_discover_tests' placeholders for unbuilt binaries).
+# Each binary runs once, from its build folder as ctest would, rather than one process per test
+# through ctest: a suite's shared setup (GpSampleTheory runs two whole bandit experiments) then
+# runs once instead of once per test (through ctest, each of its 10 tests took over 8 minutes here).
 test_sanitize() {
-  ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1" \
-    UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
-    ctest --test-dir build/sanitize -L 'unit|theory|deep' -E '_NOT_BUILT$' \
-    --output-on-failure --timeout 1800
+  local t rc=0 start
+  for t in "${sanitize_tests[@]}"; do
+    start=$(date +%s)
+    if (cd "build/sanitize/tests/$(dirname "$t")" &&
+        ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1" \
+        UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
+        timeout 1800 "./$(basename "$t")" --gtest_brief=1); then
+      echo "-- $t: passed ($(($(date +%s) - start)) s)"
+    else
+      echo "-- $t: FAILED ($(($(date +%s) - start)) s)"
+      rc=1
+    fi
+  done
+  return $rc
 }
 
 if phase "ci build" build_ci; then phase "ci tests" test_ci "$@"; else skip "ci tests"; fi
