@@ -1,8 +1,77 @@
 #!/usr/bin/env bash
-# The README's test command: set up, build (ci preset: warnings as errors) and run every CI test label.
-set -euo pipefail
+# The README's test command (what CI runs): set up, then
+#   1. ci preset (optimised, warnings as errors): build, run the unit, theory and deep labels;
+#   2. sanitize preset (ASan + UBSan, fail hard): build the test binaries that do not link
+#      libtorch and run each once (the unit and theory labels, and test_deep: MuJoCo envs);
+#   3. scripts/fuzz.sh: every libFuzzer target of fuzz/ for MAXINFO_FUZZ_SECONDS (default 30) s.
+# A failing phase fails the script; the phases after it still run (a test phase is skipped when
+# its build failed), and a breakdown of each phase's seconds is printed at the end.
+# Extra arguments go to the ci phase's ctest.
+set -uo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
-cmake --preset ci > /dev/null
-cmake --build --preset ci
-ctest --test-dir build/ci -L 'unit|theory|deep' --output-on-failure --timeout 900 "$@"
+bash scripts/setup.sh || exit 1
+
+names=() secs=() results=()
+failed=0
+# phase NAME COMMAND...: runs COMMAND, records its seconds and whether it passed.
+phase() {
+  local name="$1" start rc
+  shift
+  echo "== test.sh: $name"
+  start=$(date +%s)
+  "$@"
+  rc=$?
+  names+=("$name") secs+=($(($(date +%s) - start)))
+  if [ $rc -eq 0 ]; then results+=(ok); else results+=("FAILED (exit $rc)") failed=1; fi
+  return $rc
+}
+skip() { names+=("$1") secs+=(0) results+=("skipped: its build failed"); }
+
+# The test binaries without libtorch (tests/*/CMakeLists.txt): the unit and theory labels, and
+# test_deep (label deep: environments on MuJoCo). test_cli and test_tabular also build the maxinfo
+# binaries they run.
+sanitize_tests=(core/test_core gp/test_gp bandits/test_bandits cli/test_cli tabular/test_tabular
+                bandits/test_bandits_theory tabular/test_tabular_theory deep/test_deep)
+build_ci() { cmake --preset ci > /dev/null && cmake --build --preset ci; }
+test_ci() { ctest --test-dir build/ci -L 'unit|theory|deep' --output-on-failure --timeout 900 "$@"; }
+build_sanitize() {
+  cmake --preset sanitize > /dev/null &&
+    cmake --build --preset sanitize --target "${sanitize_tests[@]##*/}"
+}
+# Each binary runs once, from its build folder as ctest would, rather than one process per test
+# through ctest: a suite's shared setup (GpSampleTheory runs two whole bandit experiments) then
+# runs once instead of once per test (through ctest, each of its 10 tests took over 8 minutes here).
+test_sanitize() {
+  local t rc=0 start
+  for t in "${sanitize_tests[@]}"; do
+    start=$(date +%s)
+    if (cd "build/sanitize/tests/$(dirname "$t")" &&
+        ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1" \
+        UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
+        timeout 1800 "./$(basename "$t")" --gtest_brief=1); then
+      echo "-- $t: passed ($(($(date +%s) - start)) s)"
+    else
+      echo "-- $t: FAILED ($(($(date +%s) - start)) s)"
+      rc=1
+    fi
+  done
+  return $rc
+}
+
+if phase "ci build" build_ci; then phase "ci tests" test_ci "$@"; else skip "ci tests"; fi
+if phase "sanitize build" build_sanitize; then phase "sanitize tests" test_sanitize; else skip "sanitize tests"; fi
+build_fuzz() { cmake --preset fuzz > /dev/null && cmake --build --preset fuzz --target fuzzers; }
+if phase "fuzz build" build_fuzz; then
+  phase "fuzz run" bash scripts/fuzz.sh "${MAXINFO_FUZZ_SECONDS:-30}"
+else
+  skip "fuzz run"
+fi
+
+echo "== test.sh: time per phase"
+total=0
+for i in "${!names[@]}"; do
+  printf '  %-20s %6d s  %s\n' "${names[$i]}" "${secs[$i]}" "${results[$i]}"
+  total=$((total + secs[i]))
+done
+printf '  %-20s %6d s\n' "total" "$total"
+exit $failed
