@@ -16,5 +16,9 @@ target_link_libraries(maxinfo-deep PRIVATE maxinfo_experiments_deep)
 add_executable(maxinfo main.cpp)
 target_compile_definitions(maxinfo PRIVATE MAXINFO_WITH_DEEP=0)
 target_link_libraries(maxinfo PRIVATE maxinfo_experiments)
-add_dependencies(maxinfo maxinfo-deep)  # whoever builds or tests maxinfo gets both
+# Whoever builds or tests maxinfo gets both; the sanitizer build (no libtorch under ASan) runs
+# only the commands without it.
+if(NOT MAXINFO_SANITIZE)
+  add_dependencies(maxinfo maxinfo-deep)
+endif()
 set_target_properties(maxinfo maxinfo-deep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -4,6 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -160,6 +163,36 @@ TEST(CliReliability, AFreshRunFolderIsMarkedAsARunFromItsStart) {
   const CommandOutput r = run_maxinfo(kTiny + "--force --out " + run.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(meta_of(run).value("complete", false));
+}
+
+TEST(CliReliability, SigtermWhileACsvIsWrittenLeavesNoTemporaryFile) {
+  TempDir dir("rel-sigterm-tmp");
+  const fs::path run = dir.path() / "run", pid_file = dir.path() / "pid";
+  // A run whose steps.csv (1.2M rows) takes long enough to write that we catch it mid-write.
+  const std::string cmd = std::string(MAXINFO_BINARY) +
+                          " bandit --quiet --problem gaussian-arms --set 'problem.means=[0.1, "
+                          "0.9]' --policies greedy -T 20000 -R 60 --threads 1 --out " +
+                          run.string() + " > /dev/null 2>&1 & echo $! > " + pid_file.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  pid_t pid = 0;
+  for (int i = 0; i < 200 && pid == 0; ++i) {
+    std::ifstream(pid_file) >> pid;
+    if (pid == 0) ::usleep(10000);
+  }
+  ASSERT_GT(pid, 0);
+  bool caught = false;
+  for (int i = 0; i < 200000 && !caught; ++i) {
+    if (fs::exists(run / "steps.csv.tmp")) {
+      ::kill(pid, SIGTERM);
+      caught = true;
+    } else {
+      ::usleep(100);
+    }
+  }
+  ASSERT_TRUE(caught) << "steps.csv.tmp never appeared";
+  for (int i = 0; i < 500 && ::kill(pid, 0) == 0; ++i) ::usleep(10000);
+  EXPECT_FALSE(fs::exists(run / "steps.csv.tmp"));
+  EXPECT_FALSE(fs::exists(run / "steps.csv"));  // it was never finished
 }
 
 }  // namespace
