@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "core/numeric_text.hpp"
 
 namespace maxinfo::core {
@@ -61,8 +62,11 @@ T convert(const YAML::Node& n, const std::string& key) {
     if (!v) type_error(key, "a number", n);
     return *v;
   } else if constexpr (std::is_integral_v<T> && std::is_signed_v<T>) {
+    // Not a number at all: say so, not the C++ type's range (keys with a range of their own are
+    // read with get_integer, which names it).
     const auto v = n.IsScalar() ? parse_int64(n.Scalar()) : std::nullopt;
-    if (!v || *v < std::numeric_limits<T>::min() || *v > std::numeric_limits<T>::max()) {
+    if (!v) type_error(key, "an integer", n);
+    if (*v < std::numeric_limits<T>::min() || *v > std::numeric_limits<T>::max()) {
       type_error(key,
                  "an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
                      std::to_string(std::numeric_limits<T>::max()) + "]",
@@ -71,7 +75,10 @@ T convert(const YAML::Node& n, const std::string& key) {
     return static_cast<T>(*v);
   } else if constexpr (std::is_integral_v<T> && std::is_unsigned_v<T>) {
     const auto v = n.IsScalar() ? parse_uint64(n.Scalar()) : std::nullopt;
-    if (!v || *v > std::numeric_limits<T>::max()) type_error(key, "a non-negative integer", n);
+    if (!v || *v > std::numeric_limits<T>::max()) {
+      type_error(key, "an integer in [0, " + std::to_string(std::numeric_limits<T>::max()) + "]",
+                 n);
+    }
     return static_cast<T>(*v);
   } else if constexpr (std::is_same_v<T, std::string>) {
     if (!n.IsScalar()) type_error(key, "a string", n);
@@ -91,6 +98,36 @@ T convert(const YAML::Node& n, const std::string& key) {
       out.push_back(convert<std::string>(n[i], key + "[" + std::to_string(i) + "]"));
     }
     return out;
+  }
+}
+
+std::string at_line(const std::string& where, const YAML::Mark& mark) {
+  const std::string line = std::to_string(mark.line + 1);
+  return where.empty() ? "line " + line : where + ":" + line;
+}
+
+void check_unique(const YAML::Node& n, const std::string& prefix, const std::string& origin,
+                  const std::string& where) {
+  if (n.IsMap()) {
+    std::vector<std::pair<std::string, YAML::Mark>> seen;
+    for (const auto& kv : n) {
+      const bool scalar = kv.first.IsScalar();
+      const std::string key = scalar ? kv.first.Scalar() : describe_yaml(kv.first);
+      const std::string dotted = join_key(prefix, key);
+      if (scalar) {
+        for (const auto& [k, mark] : seen) {
+          if (k != key) continue;
+          throw UsageError(origin + ": duplicate key '" + dotted + "' at " +
+                           at_line(where, kv.first.Mark()) + " (first given at " +
+                           at_line(where, mark) + "); give each key once");
+        }
+        seen.emplace_back(key, kv.first.Mark());
+      }
+      check_unique(kv.second, dotted, origin, where);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      check_unique(n[i], prefix + "[" + std::to_string(i) + "]", origin, where);
   }
 }
 
@@ -142,17 +179,33 @@ Config::Config(YAML::Node defaults) : defaults_(YAML::Clone(defaults)) {
   open_tagged(defaults_, root_);
 }
 
-void Config::merge_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw UsageError("cannot read config file '" + path + "'");
-  YAML::Node node;
-  try {
-    node = YAML::Load(in);
-  } catch (const YAML::Exception& e) {
-    throw UsageError("config file '" + path + "' line " + std::to_string(e.mark.line + 1) +
-                     ", column " + std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg);
+Config::Config(const Config& other)
+    : defaults_(YAML::Clone(other.defaults_)), root_(YAML::Clone(other.root_)) {}
+
+Config& Config::operator=(const Config& other) {
+  if (this != &other) {
+    // reset() repoints the handles; plain Node assignment would write into the shared tree
+    defaults_.reset(YAML::Clone(other.defaults_));
+    root_.reset(YAML::Clone(other.root_));
   }
-  merge_node(node, "file '" + path + "'");
+  return *this;
+}
+
+Config::Config(Config&& other) noexcept {
+  defaults_.reset(other.defaults_);
+  root_.reset(other.root_);
+}
+
+Config& Config::operator=(Config&& other) noexcept {
+  if (this != &other) {
+    defaults_.reset(other.defaults_);
+    root_.reset(other.root_);
+  }
+  return *this;
+}
+
+void Config::merge_file(const std::string& path) {
+  merge_node(load_yaml_file(path, "config file"), "file '" + path + "'");
 }
 
 void Config::merge_node(const YAML::Node& node, const std::string& origin) {
@@ -202,21 +255,22 @@ void Config::merge_value(const YAML::Node& def, YAML::Node parent, const std::st
   }
 }
 
-void Config::set(const std::string& assignment) {
+void Config::set(const std::string& assignment, const std::string& flag) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos) {
-    throw UsageError("--set '" + assignment + "': expected KEY=VALUE (for example gp.noise=0.1)");
+    throw UsageError(flag + " '" + assignment + "': expected KEY=VALUE (for example gp.noise=0.1)");
   }
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
-  const std::string origin = "--set " + assignment;
-  if (key.empty()) throw UsageError("--set '" + assignment + "': the key is empty");
+  const std::string origin = flag + " " + assignment;
+  if (key.empty()) throw UsageError(flag + " '" + assignment + "': the key is empty");
   YAML::Node value;
   try {
     value = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw UsageError("--set '" + assignment + "': invalid YAML value: " + e.msg);
+    throw UsageError(flag + " '" + assignment + "': invalid YAML value: " + e.msg);
   }
+  check_unique_keys(value, origin, "");
   const std::vector<std::string> parts = split_key(key);
 
   YAML::Node def;
@@ -301,6 +355,22 @@ T Config::get(const std::string& dotted_key) const {
   return convert<T>(lookup(dotted_key), dotted_key);
 }
 
+std::int64_t Config::get_integer(const std::string& dotted_key, std::int64_t lo,
+                                 std::int64_t hi) const {
+  const YAML::Node n = lookup(dotted_key);
+  const auto v = n.IsScalar() ? parse_int64(n.Scalar()) : std::nullopt;
+  if (!v || *v < lo || *v > hi) {
+    constexpr std::int64_t max = std::numeric_limits<std::int64_t>::max();
+    const std::string range =
+        hi == max && lo == 1   ? "a positive integer"
+        : hi == max && lo == 0 ? "a non-negative integer"
+        : hi == max            ? "an integer >= " + std::to_string(lo)
+                    : "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    type_error(dotted_key, range, n);
+  }
+  return *v;
+}
+
 std::string Config::to_yaml_string() const {
   YAML::Node copy = YAML::Clone(root_);
   restyle(copy);
@@ -319,6 +389,38 @@ template bool Config::get<bool>(const std::string&) const;
 template std::string Config::get<std::string>(const std::string&) const;
 template std::vector<double> Config::get<std::vector<double>>(const std::string&) const;
 template std::vector<std::string> Config::get<std::vector<std::string>>(const std::string&) const;
+
+YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
+  require_regular_file(path, what);
+  std::ifstream in(path);
+  if (!in) throw UsageError("cannot read " + what + " '" + path + "'");
+  YAML::Node node;
+  try {
+    node = YAML::Load(in);
+  } catch (const YAML::Exception& e) {
+    throw UsageError(what + " '" + path + "' line " + std::to_string(e.mark.line + 1) +
+                     ", column " + std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg);
+  }
+  check_unique_keys(node, what + " '" + path + "'", path);
+  return node;
+}
+
+YAML::Node load_yaml_text(const std::string& text, const std::string& origin) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw UsageError(origin + ": invalid YAML at line " + std::to_string(e.mark.line + 1) +
+                     ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  check_unique_keys(node, origin, "");
+  return node;
+}
+
+void check_unique_keys(const YAML::Node& node, const std::string& origin,
+                       const std::string& where) {
+  check_unique(node, "", origin, where);
+}
 
 std::string describe_yaml(const YAML::Node& n) {
   if (!n.IsDefined() || n.IsNull()) return "null";

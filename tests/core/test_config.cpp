@@ -3,11 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 
 #include "core/error.hpp"
 
@@ -76,6 +78,33 @@ TEST(Config, DefaultsAreNotAliased) {
   YAML::Node copy = c.node("gp");
   copy["noise"] = 7;
   EXPECT_DOUBLE_EQ(c.get<double>("gp.noise"), 0.5);
+}
+
+TEST(Config, CopiesAreIndependentInBothDirections) {
+  Config base(defaults());
+  base.set("gp.kernel.lengthscale=0.3");
+  Config copy = base;  // copy constructor
+  copy.set("gp.noise=0.5");
+  copy.set("policy.schedule={type: power, alpha: 0.5}");
+  EXPECT_DOUBLE_EQ(base.get<double>("gp.noise"), 0.1);
+  EXPECT_TRUE(base.node("policy.schedule").IsNull());
+  base.set("gp.kernel.lengthscale=0.9");
+  EXPECT_DOUBLE_EQ(copy.get<double>("gp.kernel.lengthscale"), 0.3);
+  EXPECT_DOUBLE_EQ(copy.get<double>("gp.noise"), 0.5);
+
+  Config assigned(YAML::Load("other: 1"));
+  assigned = base;  // copy assignment
+  assigned.set("seed=7");
+  EXPECT_EQ(base.get<int>("seed"), 1);
+  base.set("horizon=5");
+  EXPECT_EQ(assigned.get<int>("horizon"), 1000);
+  EXPECT_DOUBLE_EQ(assigned.get<double>("gp.kernel.lengthscale"), 0.9);
+  EXPECT_THROW(assigned.set("other=2"), UsageError);  // the defaults were copied too
+
+  Config moved = std::move(assigned);  // moves keep the values
+  EXPECT_EQ(moved.get<int>("seed"), 7);
+  moved.set("seed=8");
+  EXPECT_EQ(base.get<int>("seed"), 1);
 }
 
 TEST(Config, MergeFileOverridesNestedKeysOnly) {
@@ -152,6 +181,124 @@ TEST(Config, WrongTypesNameKeyAndValue) {
   c.set("arms=[1, x]");
   EXPECT_THAT(usage_error([&] { c.get<std::vector<double>>("arms"); }), HasSubstr("arms[1]"));
   EXPECT_THAT(usage_error([&] { c.get<std::string>("gp"); }), HasSubstr("got a map"));
+}
+
+TEST(Config, UnsignedKeysNameTheirRange) {
+  Config c(defaults());
+  for (const char* v : {"-1", "18446744073709551616", "abc"}) {
+    c.set(std::string("seed=") + v);
+    const std::string msg = usage_error([&] { c.get<std::uint64_t>("seed"); });
+    EXPECT_THAT(msg, HasSubstr("config key 'seed'")) << v;
+    EXPECT_THAT(msg, HasSubstr("an integer in [0, 18446744073709551615]")) << v;
+    EXPECT_THAT(msg, HasSubstr(std::string("got '") + v + "'")) << v;
+  }
+  c.set("seed=18446744073709551615");
+  EXPECT_EQ(c.get<std::uint64_t>("seed"), 18446744073709551615u);
+}
+
+TEST(Config, GetIntegerNamesTheKeysOwnRange) {
+  Config c(defaults());
+  c.set("horizon=twenty");
+  const std::string positive =
+      usage_error([&] { c.get_integer("horizon", 1, std::numeric_limits<std::int64_t>::max()); });
+  EXPECT_THAT(positive,
+              HasSubstr("config key 'horizon': expected a positive integer, got 'twenty'"));
+  EXPECT_THAT(positive, ::testing::Not(HasSubstr("9223372036854775808")));
+  EXPECT_THAT(usage_error([&] { c.get_integer("horizon", 1, 1000000); }),
+              HasSubstr("config key 'horizon': expected an integer in [1, 1000000], got 'twenty'"));
+  c.set("horizon=0");
+  EXPECT_THAT(usage_error([&] { c.get_integer("horizon", 1, 1000000); }),
+              HasSubstr("config key 'horizon': expected an integer in [1, 1000000], got '0'"));
+  c.set("horizon=-3");
+  EXPECT_THAT(
+      usage_error([&] { c.get_integer("horizon", 0, std::numeric_limits<std::int64_t>::max()); }),
+      HasSubstr("config key 'horizon': expected a non-negative integer, got '-3'"));
+  c.set("horizon=250");
+  EXPECT_EQ(c.get_integer("horizon", 1, 1000000), 250);
+  // plain get<> of text names no C++ type range
+  c.set("horizon=twenty");
+  const std::string plain = usage_error([&] { c.get<std::int64_t>("horizon"); });
+  EXPECT_THAT(plain, HasSubstr("config key 'horizon': expected an integer, got 'twenty'"));
+  EXPECT_THAT(plain, ::testing::Not(HasSubstr("9223372036854775808")));
+}
+
+TEST(Config, DuplicateKeysInAFileAreRefusedWithFileAndLine) {
+  Config c(defaults());
+  const auto top = write_file("dup-top.yaml", "seed: 2\nhorizon: 20\nhorizon: 30\n");
+  const std::string a = usage_error([&] { c.merge_file(top.string()); });
+  EXPECT_THAT(a, HasSubstr("duplicate key 'horizon'"));
+  EXPECT_THAT(a, HasSubstr(top.string() + ":3"));
+  EXPECT_THAT(a, HasSubstr(top.string() + ":2"));  // where it was first given
+  const auto nested =
+      write_file("dup-nested.yaml", "gp:\n  kernel:\n    type: rbf\n    type: matern52\n");
+  const std::string b = usage_error([&] { c.merge_file(nested.string()); });
+  EXPECT_THAT(b, HasSubstr("duplicate key 'gp.kernel.type'"));
+  EXPECT_THAT(b, HasSubstr(nested.string() + ":4"));
+  // inside an open node and inside a list of maps too
+  const auto open = write_file("dup-open.yaml", "policy:\n  schedule: {type: power, c: 1, c: 2}\n");
+  EXPECT_THAT(usage_error([&] { c.merge_file(open.string()); }),
+              HasSubstr("duplicate key 'policy.schedule.c'"));
+  const auto list = write_file("dup-list.yaml", "policies:\n  - {name: a, name: b}\n");
+  EXPECT_THAT(usage_error([&] { c.merge_file(list.string()); }),
+              HasSubstr("duplicate key 'policies[0].name'"));
+  for (const auto& p : {top, nested, open, list}) std::filesystem::remove(p);
+  EXPECT_EQ(c.get<int>("horizon"), 1000);  // nothing was merged
+}
+
+TEST(Config, DuplicateKeysInASetFlowMapAreRefused) {
+  Config c(defaults());
+  const std::string msg = usage_error([&] { c.set("gp={noise: 1, noise: 2}"); });
+  EXPECT_THAT(msg, HasSubstr("duplicate key 'noise'"));
+  EXPECT_THAT(msg, HasSubstr("--set gp={noise: 1, noise: 2}"));
+  EXPECT_THAT(usage_error([&] { c.set("policy.schedule={type: power, alpha: 1, alpha: 2}"); }),
+              HasSubstr("duplicate key 'alpha'"));
+  EXPECT_DOUBLE_EQ(c.get<double>("gp.noise"), 0.1);
+}
+
+TEST(Config, SetNamesTheFlagItCameFrom) {
+  Config c(defaults());
+  const std::string unknown = usage_error([&] { c.set("gp.nosie=1", "--vary"); });
+  EXPECT_THAT(unknown, HasSubstr("(from --vary gp.nosie=1)"));
+  EXPECT_THAT(unknown, ::testing::Not(HasSubstr("--set")));
+  EXPECT_THAT(usage_error([&] { c.set("gp.noise", "--vary"); }),
+              HasSubstr("--vary 'gp.noise': expected KEY=VALUE"));
+  EXPECT_THAT(usage_error([&] { c.set("gp.noise=[1", "--vary"); }),
+              HasSubstr("--vary 'gp.noise=[1': invalid YAML value"));
+  EXPECT_THAT(usage_error([&] { c.set("gp.nosie=1"); }), HasSubstr("(from --set gp.nosie=1)"));
+}
+
+TEST(Config, LoadYamlFileRefusesDuplicatesAndNonFiles) {
+  const auto good = write_file("load-ok.yaml", "a: 1\nb: {c: 2}\n");
+  EXPECT_EQ(maxinfo::core::load_yaml_file(good.string(), "MDP file")["b"]["c"].as<int>(), 2);
+  const auto dup = write_file("load-dup.yaml", "a: 1\nb:\n  c: 2\n  c: 3\n");
+  const std::string msg =
+      usage_error([&] { maxinfo::core::load_yaml_file(dup.string(), "MDP file"); });
+  EXPECT_THAT(msg, HasSubstr("MDP file"));
+  EXPECT_THAT(msg, HasSubstr("duplicate key 'b.c'"));
+  EXPECT_THAT(msg, HasSubstr(dup.string() + ":4"));
+  std::filesystem::remove(good);
+  std::filesystem::remove(dup);
+}
+
+TEST(Config, MergeFileSaysWhatIsWrongWithAPathThatIsNotAFile) {
+  Config c(defaults());
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("maxinfo_test_config_dir_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  EXPECT_THAT(usage_error([&] { c.merge_file(dir.string()); }), HasSubstr("is a directory"));
+  const auto fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string f = usage_error([&] { c.merge_file(fifo.string()); });
+  EXPECT_THAT(f, HasSubstr("is not a regular file"));
+  EXPECT_THAT(f, HasSubstr(fifo.string()));
+  const auto loop = dir / "loop";
+  std::filesystem::create_symlink(loop, loop);
+  const std::string l = usage_error([&] { c.merge_file(loop.string()); });
+  EXPECT_THAT(l, HasSubstr("symbolic link"));
+  EXPECT_THAT(l, HasSubstr(loop.string()));
+  EXPECT_THAT(usage_error([&] { c.merge_file((dir / "missing.yaml").string()); }),
+              HasSubstr("does not exist"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Config, ResolvedYamlRoundTrips) {
