@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
 
 namespace maxinfo::core {
 
@@ -59,6 +60,7 @@ std::size_t CsvTable::column(const std::string& name) const {
 }
 
 CsvTable read_csv(const std::filesystem::path& path) {
+  require_regular_file(path, "CSV file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UsageError("cannot read CSV file '" + path.string() + "'");
   std::ostringstream buf;
@@ -142,6 +144,15 @@ CsvTable read_csv(const std::filesystem::path& path) {
   if (records.empty()) throw UsageError(file + ": empty CSV file (no header line)");
   table.header = records.front();
   const std::size_t n = table.header.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (table.header[i] == table.header[j]) {
+        throw UsageError(file + ":" + std::to_string(starts[0]) + ": duplicate column name '" +
+                         table.header[i] + "' (columns " + std::to_string(j + 1) + " and " +
+                         std::to_string(i + 1) + "); every column needs its own name");
+      }
+    }
+  }
   for (std::size_t r = 1; r < records.size(); ++r) {
     if (records[r].size() != n) {
       throw UsageError(file + ":" + std::to_string(starts[r]) + ": expected " + std::to_string(n) +

@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -78,6 +79,26 @@ TEST_F(CsvTest, WrongFieldCountNamesFileAndLine) {
   EXPECT_THAT(error_reading(), HasSubstr("unterminated"));
   write("");
   EXPECT_THAT(error_reading(), HasSubstr("empty"));
+}
+
+TEST_F(CsvTest, DuplicateColumnNamesAreRefusedNamingTheColumn) {
+  write("x,x,y\n1,2,3\n");
+  const std::string msg = error_reading();
+  EXPECT_THAT(msg, HasSubstr(path_.string() + ":1: duplicate column name 'x'"));
+  EXPECT_THAT(msg, HasSubstr("columns 1 and 2"));
+  write("a,b,c,b\n1,2,3,4\n");
+  EXPECT_THAT(error_reading(), HasSubstr("duplicate column name 'b' (columns 2 and 4)"));
+}
+
+TEST_F(CsvTest, ADirectoryOrFifoIsNamedForWhatItIs) {
+  try {
+    read_csv(fs::temp_directory_path());
+    FAIL();
+  } catch (const maxinfo::UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("is a directory, not a file"));
+  }
+  ASSERT_EQ(::mkfifo(path_.c_str(), 0600), 0);
+  EXPECT_THAT(error_reading(), HasSubstr("is not a regular file (it is a FIFO)"));
 }
 
 TEST_F(CsvTest, NonNumericAndNonFiniteFields) {
