@@ -53,7 +53,10 @@ RunTrace run_continuous_policy(const BanditSettings& s, const PolicySpec& spec,
   acq.global_evaluations = s.continuous_evaluations;
   acq.local_evaluations = 100;
   acq.relative_tolerance = 1e-8;
-  const auto epsilon = schedule_or_null(spec, "epsilon");
+  const auto epsilon =
+      spec.params["epsilon"]
+          ? core::make_probability_schedule(spec.params["epsilon"], "policy." + name + ".epsilon")
+          : nullptr;
   const auto tau = schedule_or_null(spec, "tau");
   const auto lambda = schedule_or_null(spec, "lambda");
   const double delta = spec.params["delta"] ? spec.params["delta"].as<double>() : 0.1;

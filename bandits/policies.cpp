@@ -197,14 +197,7 @@ void validate_params(const PolicySpec& spec) {
   const ParamReader r{spec.params, "policy." + spec.name};
   const std::string& n = spec.name;
   if (n == "eps-greedy" || n == "eps-maxinfo") {
-    const auto s = r.schedule("epsilon");
-    for (std::int64_t t : {1, 2, 10, 1000}) {
-      const double e = s->value(t, 1000);
-      if (!(e >= 0 && e <= 1)) {
-        usage_fail(r.key("epsilon") + ": eps_t must lie in [0, 1], but the schedule gives " +
-                   core::format_double(e) + " at t = " + std::to_string(t));
-      }
-    }
+    core::make_probability_schedule(spec.params["epsilon"], r.where + ".epsilon");
   } else if (n == "boltzmann" || n == "boltzmann-maxinfo") {
     if (!r.is("tau", "auto")) r.schedule("tau");
     r.schedule("entropy_target");
@@ -968,8 +961,10 @@ std::unique_ptr<Policy> make_policy(const PolicySpec& spec, std::unique_ptr<ArmB
   const double noise_sd = instance.noise == RewardNoise::bernoulli ? 0.5 : instance.noise_sd;
   if (n == "greedy") return std::make_unique<Greedy>(std::move(belief));
   if (n == "eps-greedy" || n == "eps-maxinfo") {
-    return std::make_unique<EpsilonPolicy>(std::move(belief), r.schedule("epsilon"),
-                                           n == "eps-maxinfo");
+    return std::make_unique<EpsilonPolicy>(
+        std::move(belief),
+        core::make_probability_schedule(spec.params["epsilon"], r.where + ".epsilon"),
+        n == "eps-maxinfo");
   }
   if (n == "boltzmann" || n == "boltzmann-maxinfo") {
     return std::make_unique<BoltzmannPolicy>(std::move(belief), spec.params,

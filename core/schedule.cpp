@@ -110,6 +110,7 @@ class Constant final : public Schedule {
     n["value"] = yaml_number(v_);
     return n;
   }
+  double supremum() const override { return v_; }
 
  private:
   double v_;
@@ -131,6 +132,8 @@ class Power final : public Schedule {
     n["cap"] = yaml_number(cap_);
     return n;
   }
+  // t^-alpha <= 1 for alpha >= 0, so the largest value is the one at t = 1
+  double supremum() const override { return std::min(cap_, c_); }
 
  private:
   double c_, alpha_, cap_;
@@ -150,6 +153,8 @@ class InverseLog final : public Schedule {
     n["c"] = yaml_number(c_);
     return n;
   }
+  // decreasing in t: the largest value is c / log(1 + e) at t = 1
+  double supremum() const override { return c_ / std::log(1.0 + std::numbers::e); }
 
  private:
   double c_;
@@ -175,6 +180,8 @@ class Linear final : public Schedule {
     n["fraction"] = yaml_number(frac_);
     return n;
   }
+  // a straight line from start to end, then end: the larger endpoint
+  double supremum() const override { return std::max(start_, end_); }
 
  private:
   double start_, end_, frac_;
@@ -194,6 +201,7 @@ class ExploreFirst final : public Schedule {
     n["steps"] = steps_;
     return n;
   }
+  double supremum() const override { return steps_ > 0 ? 1.0 : 0.0; }
 
  private:
   std::int64_t steps_;
@@ -289,6 +297,28 @@ std::unique_ptr<Schedule> make_schedule(const YAML::Node& node) {
     if (e.info.name == type.Scalar()) return e.make(Params(node, e.info.name, param_names(e.info)));
   }
   throw UsageError("schedule: unknown type '" + type.Scalar() + "'; valid types: " + valid_types());
+}
+
+std::unique_ptr<Schedule> make_probability_schedule(const YAML::Node& node,
+                                                    const std::string& key) {
+  std::unique_ptr<Schedule> s;
+  try {
+    s = make_schedule(node);
+  } catch (const UsageError& e) {
+    throw UsageError("config key '" + key + "': " + e.what());
+  }
+  const double top = s->supremum();
+  if (!(top <= 1.0)) {
+    std::string params;
+    for (const auto& kv : s->to_yaml()) {
+      if (kv.first.Scalar() == "type") continue;
+      params += (params.empty() ? "" : ", ") + kv.first.Scalar() + " = " + kv.second.Scalar();
+    }
+    throw UsageError("config key '" + key + "': schedule '" + s->name() + "' (" + params +
+                     ") reaches " + format_double(top) +
+                     "; an exploration probability must lie in [0, 1] at every step");
+  }
+  return s;
 }
 
 std::vector<ScheduleInfo> list_schedules() {

@@ -22,11 +22,19 @@ class Schedule {
   virtual std::string name() const = 0;
   // {type: NAME, params...}; make_schedule(to_yaml()) rebuilds an equal schedule.
   virtual YAML::Node to_yaml() const = 0;
+  // The largest value over every step t >= 1 and every horizon (every value is >= 0).
+  virtual double supremum() const = 0;
 };
 
 // Builds a schedule from {type: NAME, params...} or a bare number (a constant); bad input
 // throws UsageError naming the key, the value and what is allowed.
 std::unique_ptr<Schedule> make_schedule(const YAML::Node& node);
+
+// Builds a schedule of probabilities (an exploration rate epsilon): make_schedule's checks, and
+// every value it can produce, at any step and horizon, must lie in [0, 1]. Every error, at parse
+// time, is a UsageError naming the config key `key` (e.g. "policy.eps-greedy.epsilon"), the
+// schedule's parameters and the value it would reach. Bandits, tabular and deep agents all use it.
+std::unique_ptr<Schedule> make_probability_schedule(const YAML::Node& node, const std::string& key);
 
 // One registry entry, for `maxinfo list schedules`.
 struct ScheduleInfo {

@@ -42,6 +42,13 @@ struct ParamReader {
       usage_fail(key(k) + ": must be true or false, got " + core::describe_yaml(n));
     }
   }
+  // An exploration-probability schedule: every value it can give must lie in [0, 1].
+  std::unique_ptr<core::Schedule> probability_schedule(const std::string& k,
+                                                       const char* fallback) const {
+    const YAML::Node n = node[k];
+    const YAML::Node use = (!n.IsDefined() || n.IsNull()) ? YAML::Load(fallback) : n;
+    return core::make_probability_schedule(use, "agent." + agent + "." + k);
+  }
   std::unique_ptr<core::Schedule> schedule(const std::string& k, const char* fallback) const {
     const YAML::Node n = node[k];
     const YAML::Node use = (!n.IsDefined() || n.IsNull()) ? YAML::Load(fallback) : n;
@@ -91,7 +98,7 @@ class QLearning final : public Agent {
  public:
   QLearning(const ParamReader& r, const AgentContext& c)
       : c_(c),
-        epsilon_(r.schedule("epsilon", kQLearningEpsilon)),
+        epsilon_(r.probability_schedule("epsilon", kQLearningEpsilon)),
         lr_(r.number("learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1")),
         q_(QTable::Constant(c.num_states, c.num_actions,
                             r.number("initial_q", -1e12, 1e12, false, "a finite number"))) {}
@@ -367,7 +374,7 @@ class EpsMaxInfo final : public Agent {
         post_(r, c),
         plan_(r),
         alpha_(r.number("alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)")),
-        explore_(r.schedule("epsilon", kEpsMaxInfoEpsilon),
+        explore_(r.probability_schedule("epsilon", kEpsMaxInfoEpsilon),
                  static_cast<std::int64_t>(r.number(
                      "hold", 1.0, 1e12, false, "hold >= 1 (steps an explore decision is kept)"))) {}
   void begin_episode(std::int64_t, core::Rng&) override {

@@ -24,7 +24,7 @@ class EpsMaxInfoSac : public Agent {
       : extrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, seed),
         intrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, core::splitmix64(seed + 2)),
         parallel_(threads >= 2 && device.is_cpu()),
-        decision_(core::make_schedule(agent["epsilon"]),
+        decision_(core::make_probability_schedule(agent["epsilon"], "agent.epsilon"),
                   read_integer(agent, "hold_steps", "agent.hold_steps", 1)),
         rng_(core::make_rng(seed, {core::stream_id(core::StreamPurpose::policy)})) {
     torch::manual_seed(core::splitmix64(seed + 1));

@@ -146,7 +146,8 @@ TEST(BanditPolicies, RegistryErrorsListWhatIsValid) {
               HasSubstr("eps-maxinfo has no parameter 'alfa'; valid: name, label, epsilon"));
   EXPECT_THAT(usage_message({"policies=[greedy, greedy]"}), HasSubstr("appears twice"));
   EXPECT_THAT(usage_message({"policy.eps-greedy.epsilon=1.5", "policies=[eps-greedy]"}),
-              HasSubstr("eps_t must lie in [0, 1]"));
+              HasSubstr("config key 'policy.eps-greedy.epsilon': schedule 'constant' (value = "
+                        "1.5) reaches 1.5; an exploration probability must lie in [0, 1]"));
   EXPECT_THAT(usage_message({"policy.eps-maxinfo.epsilon.alpha=-1"}),
               HasSubstr("policy.eps-maxinfo.epsilon"));
   EXPECT_THAT(usage_message({"policy.gp-ucb.delta=2"}), HasSubstr("'policy.gp-ucb.delta'"));

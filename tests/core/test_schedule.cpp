@@ -122,6 +122,55 @@ TEST(Schedule, BadInputsNameKeyAndValue) {
   }
 }
 
+// The UsageError message from building a probability schedule for key "agent.x.epsilon".
+std::string probability_error(const std::string& yaml) {
+  try {
+    maxinfo::core::make_probability_schedule(YAML::Load(yaml), "agent.x.epsilon");
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Schedule, ProbabilitySchedulesRefuseAnyValueAboveOneAtParseTime) {
+  // every schedule type, with parameters whose values exceed 1 somewhere
+  EXPECT_THAT(probability_error("2"),
+              HasSubstr("config key 'agent.x.epsilon': schedule 'constant' (value = 2) reaches 2"));
+  EXPECT_THAT(probability_error("{type: constant, value: 1.5}"), HasSubstr("[0, 1]"));
+  EXPECT_THAT(probability_error("{type: power, c: 3, cap: 2}"),
+              HasSubstr("schedule 'power' (c = 3, alpha = 0.3333333333333333, cap = 2) reaches 2"));
+  EXPECT_THAT(probability_error("{type: power, c: 2, cap: .inf}"), HasSubstr("reaches 2"));
+  // inverse-log: c / log(1 + e) at t = 1 is above 1 once c > log(1 + e) = 1.3133
+  EXPECT_THAT(probability_error("{type: inverse-log, c: 1.4}"), HasSubstr("'inverse-log'"));
+  EXPECT_THAT(probability_error("{type: linear, start: 2, end: 0.1}"),
+              HasSubstr("schedule 'linear' (start = 2, end = 0.1, fraction = 0.75) reaches 2"));
+  EXPECT_THAT(probability_error("{type: linear, start: 0.5, end: 1.2}"), HasSubstr("reaches 1.2"));
+  // make_schedule's own errors get the key too
+  EXPECT_THAT(probability_error("{type: power, c: 0}"),
+              HasSubstr("config key 'agent.x.epsilon': schedule 'power': c = 0"));
+  // probabilities at the edges, and schedules capped to 1, pass
+  for (const char* ok :
+       {"0", "1", "{type: power, c: 5}", "{type: power, c: 0.5, alpha: 0}",
+        "{type: inverse-log, c: 1.3}", "{type: linear}", "{type: explore-first, steps: 10}"}) {
+    EXPECT_EQ(probability_error(ok), "") << ok;
+  }
+  const auto s = maxinfo::core::make_probability_schedule(YAML::Load("{type: power, c: 5}"),
+                                                          "agent.x.epsilon");
+  EXPECT_DOUBLE_EQ(s->value(1, 10), 1.0);
+  EXPECT_DOUBLE_EQ(s->supremum(), 1.0);
+}
+
+TEST(Schedule, SupremumIsTheLargestValueOverSteps) {
+  for (const char* yaml : {"0.3", "{type: power, c: 0.8, alpha: 0.5}", "{type: inverse-log, c: 1}",
+                           "{type: linear, start: 0.2, end: 0.9, fraction: 0.5}",
+                           "{type: explore-first, steps: 3}", "{type: explore-first, steps: 0}"}) {
+    const auto s = from(yaml);
+    double top = 0.0;
+    for (std::int64_t t = 1; t <= 200; ++t) top = std::max(top, s->value(t, 100));
+    EXPECT_DOUBLE_EQ(s->supremum(), top) << yaml;
+  }
+}
+
 TEST(Schedule, ExploreDecisionHoldsWithinBlocks) {
   const std::int64_t k = 32;
   ExploreDecision d(from("0.3"), k);
