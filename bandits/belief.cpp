@@ -16,7 +16,7 @@ YAML::Node model_defaults() {
 model:
   kernel: problem     # problem = gp-sample's / rkhs's generating kernel (the theory's setting; rbf
                       # with the lengthscale below for other problems) | rbf | matern12 | matern32 | matern52
-  lengthscale: 0.2    # the model's lengthscale (a number or a list of d) unless kernel is 'problem'
+  lengthscale: !open 0.2   # the model's lengthscale (a number or a list of d) unless kernel is 'problem'
   outputscale: 1.0
   noise_sd: problem   # problem = problem.noise_sd, or a positive number
   prior_mean: 0.0     # the GP's constant prior mean

@@ -100,7 +100,7 @@ problem:
   dim: auto           # auto = 2 for gp-sample, rkhs and ackley, the function's own otherwise
   noise_sd: 0.1       # observation noise sigma_n (gaussian problems), >= 0
   kernel: rbf         # the generating kernel of gp-sample and rkhs: rbf | matern12 | matern32 | matern52
-  lengthscale: 0.2    # a number, or a list of d numbers (ARD)
+  lengthscale: !open 0.2   # a number, or a list of d numbers (ARD)
   outputscale: 1.0
   rkhs_norm: 1.0      # rkhs: the RKHS norm of f
   rkhs_centers: 20    # rkhs: number of kernel centres

@@ -94,6 +94,40 @@ TEST(BanditProblem, GridFileAndTestFunctionArms) {
   std::filesystem::remove_all(dir);
 }
 
+// k(x, y) of the RBF kernel with lengthscales (l1, l2) and outputscale 1, in closed form.
+double rbf_ard(const Eigen::Vector2d& x, const Eigen::Vector2d& y, double l1, double l2) {
+  const double a = (x[0] - y[0]) / l1, b = (x[1] - y[1]) / l2;
+  return std::exp(-0.5 * (a * a + b * b));
+}
+
+TEST(BanditProblem, ArdLengthscaleListsAsDocumentedAtDimensionTwo) {
+  const Eigen::Vector2d x(0.3, 0.4), y(0.45, 0.1);
+  // problem.lengthscale (the generating kernel of gp-sample)
+  const BanditSettings p = settings_with({"problem.dim=2", "problem.lengthscale=[0.1,0.2]"});
+  ASSERT_EQ(p.problem.kernel.dim(), 2);
+  EXPECT_DOUBLE_EQ(p.problem.kernel.lengthscales()[0], 0.1);
+  EXPECT_DOUBLE_EQ(p.problem.kernel.lengthscales()[1], 0.2);
+  EXPECT_NEAR(p.problem.kernel(x, y), rbf_ard(x, y, 0.1, 0.2), 1e-12);
+  EXPECT_GT(std::abs(p.problem.kernel(x, y) - rbf_ard(x, y, 0.1, 0.1)), 1e-3);  // not isotropic
+  EXPECT_GT(std::abs(p.problem.kernel(x, y) - rbf_ard(x, y, 0.2, 0.2)), 1e-3);
+  // model.lengthscale (the learner's kernel, with model.kernel rbf)
+  const BanditSettings m =
+      settings_with({"problem.dim=2", "model.kernel=rbf", "model.lengthscale=[0.3, 0.05]"});
+  ASSERT_EQ(m.model.gp.kernel.dim(), 2);
+  EXPECT_NEAR(m.model.gp.kernel(x, y), rbf_ard(x, y, 0.3, 0.05), 1e-12);
+  EXPECT_GT(std::abs(m.model.gp.kernel(x, y) - rbf_ard(x, y, 0.3, 0.3)), 1e-3);
+  // a single number still means the same lengthscale on every axis
+  const BanditSettings iso = settings_with({"problem.dim=2", "problem.lengthscale=0.15"});
+  EXPECT_NEAR(iso.problem.kernel(x, y), rbf_ard(x, y, 0.15, 0.15), 1e-12);
+  // a list of the wrong length, or a bad entry, names the key
+  EXPECT_THAT(usage_message({"problem.dim=2", "problem.lengthscale=[0.1,0.2,0.3]"}),
+              HasSubstr("problem.lengthscale"));
+  EXPECT_THAT(usage_message({"problem.dim=2", "model.kernel=rbf", "model.lengthscale=[0.1]"}),
+              HasSubstr("model.lengthscale"));
+  EXPECT_THAT(usage_message({"problem.dim=2", "problem.lengthscale=[0.1,-1]"}),
+              HasSubstr("problem.lengthscale"));
+}
+
 TEST(BanditProblem, BadInputNamesKeyValueAndRange) {
   EXPECT_THAT(usage_message({"problem.name=banana"}),
               HasSubstr("unknown problem; valid: gp-sample, rkhs, branin"));
