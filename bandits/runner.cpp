@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "bandits/continuous.hpp"
 #include "core/error.hpp"
@@ -51,29 +52,15 @@ BanditSettings parse_bandit_settings(const core::Config& cfg) {
                "`, not `maxinfo bandit`");
   }
   s.seed = cfg.get<std::uint64_t>("seed");
-  s.horizon = cfg.get<std::int64_t>("horizon");
-  if (s.horizon < 1 || s.horizon > 1000000) {
-    usage_fail("config key 'horizon' = " + std::to_string(s.horizon) +
-               ": T must be in [1, 1000000]");
-  }
-  s.replicates = cfg.get<std::int64_t>("replicates");
-  if (s.replicates < 1 || s.replicates > 100000) {
-    usage_fail("config key 'replicates' = " + std::to_string(s.replicates) +
-               ": must be in [1, 100000]");
-  }
+  s.horizon = cfg.get_integer("horizon", 1, 1000000);  // T
+  s.replicates = cfg.get_integer("replicates", 1, 100000);
   s.problem = parse_problem(cfg);
   s.model = parse_model(cfg, s.problem);
   s.policies = parse_policies(cfg, s.problem.kind());
-  s.continuous_candidates = cfg.get<std::int64_t>("continuous.candidates");
-  if (s.continuous_candidates < 2) {
-    usage_fail("config key 'continuous.candidates' = " + std::to_string(s.continuous_candidates) +
-               ": must be >= 2");
-  }
-  s.continuous_evaluations = cfg.get<int>("continuous.evaluations");
-  if (s.continuous_evaluations < 10) {
-    usage_fail("config key 'continuous.evaluations' = " + std::to_string(s.continuous_evaluations) +
-               ": must be >= 10");
-  }
+  s.continuous_candidates =
+      cfg.get_integer("continuous.candidates", 2, std::numeric_limits<std::int64_t>::max());
+  s.continuous_evaluations = static_cast<int>(
+      cfg.get_integer("continuous.evaluations", 10, std::numeric_limits<int>::max()));
   if (s.problem.continuous()) {
     for (const PolicySpec& p : s.policies) {
       if (p.name == "ucb1" || p.name == "kl-ucb" || p.name == "ts" || p.name == "boltzmann-gumbel")

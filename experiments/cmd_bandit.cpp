@@ -97,20 +97,23 @@ void add_bandit_command(CLI::App& app, CommandRunner& runner,
   common->command_line = command_line;
   auto policies = std::make_shared<std::vector<std::string>>();
   auto problem = std::make_shared<std::string>();
-  constexpr std::int64_t unset = std::numeric_limits<std::int64_t>::min();
-  auto horizon = std::make_shared<std::int64_t>(unset);
-  auto replicates = std::make_shared<std::int64_t>(unset);
+  // -T and -R are kept as text and checked with their config keys (horizon, replicates), so every
+  // value is validated against the key's range and none is a hidden "not given" sentinel.
+  auto horizon = std::make_shared<std::string>();
+  auto replicates = std::make_shared<std::string>();
   cmd->add_option("--policies", *policies, "Policies to run, comma-separated")->delimiter(',');
   cmd->add_option("--problem", *problem, "Problem name (default: gp-sample)");
-  cmd->add_option("--horizon,-T", *horizon, "Steps per run T (default: 2000)");
-  cmd->add_option("--replicates,-R", *replicates, "Replicates (default: 20)");
+  CLI::Option* horizon_opt =
+      cmd->add_option("--horizon,-T", *horizon, "Steps per run T (default: 2000)");
+  CLI::Option* replicates_opt =
+      cmd->add_option("--replicates,-R", *replicates, "Replicates (default: 20)");
   add_common_options(*cmd, *common);
   cmd->callback([=, &runner] {
     YAML::Node flags(YAML::NodeType::Map);
     if (!policies->empty()) flags["policies"] = *policies;
     if (!problem->empty()) flags["problem"]["name"] = *problem;
-    if (*horizon != unset) flags["horizon"] = *horizon;
-    if (*replicates != unset) flags["replicates"] = *replicates;
+    if (horizon_opt->count() > 0) flags["horizon"] = *horizon;
+    if (replicates_opt->count() > 0) flags["replicates"] = *replicates;
     runner = [common, flags] { return run_bandit_command(*common, flags); };
   });
 }

@@ -86,12 +86,7 @@ std::string fixed(double v, int p) {
 
 int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
   // The base config, and which experiment it is for.
-  YAML::Node base;
-  try {
-    base = YAML::LoadFile(o.base);
-  } catch (const YAML::Exception& e) {
-    usage_fail("--base '" + o.base + "': cannot read it as YAML: " + e.msg);
-  }
+  YAML::Node base = core::load_yaml_file(o.base, "--base file");
   if (!base.IsDefined() || base.IsNull()) base = YAML::Node(YAML::NodeType::Map);
   if (!base.IsMap()) usage_fail("--base '" + o.base + "': expected a YAML map of config keys");
   std::string name = o.experiment;
@@ -136,7 +131,7 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
     core::Config cfg(experiment.defaults());
     cfg.merge_node(base, "file '" + o.base + "'");
     for (const auto& s : o.common.sets) cfg.set(s);
-    for (const auto& s : sets) cfg.set(s);
+    for (const auto& s : sets) cfg.set(s, "--vary");
     if (o.common.seed_given) cfg.set("seed=" + std::to_string(o.common.seed));
     variants.push_back({label, sets, std::move(cfg)});
   }
@@ -277,7 +272,9 @@ void add_compare_command(CLI::App& app, CommandRunner& runner, const ExperimentR
       "c: 1, alpha: 0.5}'");
   auto o = std::make_shared<CompareOptions>();
   o->common.command_line = command_line;
-  cmd->add_option("--base", o->base, "Base config (YAML)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--base", o->base, "Base config (YAML)")
+      ->required()
+      ->check(regular_file_validator("--base file"));
   cmd->add_option("--experiment", o->experiment,
                   "Experiment kind (default: the base config's 'experiment' key, else bandit)");
   cmd->add_option("--vary", o->vary, "KEY=V1,V2,... (repeatable; values parsed as YAML)")
@@ -285,9 +282,8 @@ void add_compare_command(CLI::App& app, CommandRunner& runner, const ExperimentR
   // --config is the base here; the other shared flags apply to every variant.
   cmd->add_option("--set", o->common.sets, "Override a config key in every variant (repeatable)");
   cmd->add_option("--out", o->common.out, "Output folder (default: results/compare-<UTC time>)");
-  cmd->add_option("--seed", o->common.seed, "Master seed for every variant")
-      ->each([o](const std::string&) { o->common.seed_given = true; });
-  cmd->add_option("--threads", o->common.threads, "Worker threads (0 = all cores)");
+  add_seed_option(*cmd, o->common.seed, "Master seed for every variant", &o->common.seed_given);
+  add_threads_option(*cmd, o->common.threads, "Worker threads (0 = all cores)");
   cmd->add_flag("--force", o->common.force, "Overwrite a non-empty output folder");
   cmd->add_flag("--quiet", o->common.quiet, "No progress output");
   cmd->callback(

@@ -2,6 +2,11 @@
 
 #include <chrono>
 #include <ctime>
+#include <limits>
+
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/numeric_text.hpp"
 
 namespace maxinfo::experiments {
 namespace {
@@ -15,18 +20,66 @@ std::string compact_timestamp() {
   return buf;
 }
 
+// A validator accepting the integers in [0, max], described as `range` in its message.
+CLI::Validator unsigned_validator(std::uint64_t max, const std::string& range,
+                                  const std::string& name) {
+  return CLI::Validator(
+      [max, range](std::string& text) -> std::string {
+        const auto v = core::parse_uint64(text);
+        if (v && *v <= max) return "";
+        return "'" + text + "' is not allowed; expected " + range;
+      },
+      "UINT", name);
+}
+
 }  // namespace
+
+CLI::Validator seed_validator() {
+  const auto max = std::numeric_limits<std::uint64_t>::max();
+  return unsigned_validator(max, "an integer in [0, " + std::to_string(max) + "]", "SEED");
+}
+
+CLI::Validator threads_validator() {
+  return unsigned_validator(
+      kMaxThreads, "an integer in [0, " + std::to_string(kMaxThreads) + "] (0 = all cores)",
+      "THREADS");
+}
+
+CLI::Validator regular_file_validator(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& path) -> std::string {
+        try {
+          core::require_regular_file(path, what);
+        } catch (const UsageError& e) {
+          return e.what();
+        }
+        return "";
+      },
+      "FILE", "FILE");
+}
+
+CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed, const std::string& description,
+                             bool* given) {
+  CLI::Option* opt = app.add_option("--seed", seed, description)->check(seed_validator());
+  if (given != nullptr) opt->each([given](const std::string&) { *given = true; });
+  return opt;
+}
+
+CLI::Option* add_threads_option(CLI::App& app, std::size_t& threads,
+                                const std::string& description) {
+  return app.add_option("--threads", threads, description)->check(threads_validator());
+}
 
 void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_option("--config", options.config_file,
                  "YAML config file; keys override the built-in defaults")
-      ->check(CLI::ExistingFile);
+      ->check(regular_file_validator("config file"));
   app.add_option("--set", options.sets, "Override one config key, e.g. --set seed=3 (repeatable)");
   app.add_option("--out", options.out, "Output folder (default: results/<command>-<UTC time>)");
-  app.add_option("--seed", options.seed, "Master seed; every random stream is derived from it")
-      ->each([&options](const std::string&) { options.seed_given = true; });
-  app.add_option("--threads", options.threads,
-                 "Worker threads (0 = all cores); results do not depend on it");
+  add_seed_option(app, options.seed, "Master seed; every random stream is derived from it",
+                  &options.seed_given);
+  add_threads_option(app, options.threads,
+                     "Worker threads (0 = all cores); results do not depend on it");
   app.add_flag("--force", options.force, "Overwrite a non-empty output folder");
   app.add_flag("--quiet", options.quiet, "No progress output");
 }
@@ -42,9 +95,27 @@ core::Config load_config(YAML::Node defaults, const CommonOptions& options,
 }
 
 core::RunFolder create_run_folder(const CommonOptions& options, const std::string& name) {
-  const std::filesystem::path dir =
-      options.out.empty() ? std::filesystem::path("results") / (name + "-" + compact_timestamp())
-                          : std::filesystem::path(options.out);
+  namespace fs = std::filesystem;
+  fs::path dir = options.out;
+  if (options.out.empty()) {
+    const fs::path results = "results";
+    core::require_resolvable_path(results, "output folder");
+    std::error_code ec;
+    fs::create_directories(results, ec);
+    if (ec) {
+      throw UsageError("cannot create output folder '" + results.string() + "': " + ec.message());
+    }
+    const std::string stem = name + "-" + compact_timestamp();
+    for (int k = 1;; ++k) {
+      dir = results / (k == 1 ? stem : stem + "-" + std::to_string(k));
+      // create_directory is atomic: false means another run holds the name, so try the next
+      if (fs::create_directory(dir, ec)) break;
+      if (ec)
+        throw UsageError("cannot create output folder '" + dir.string() + "': " + ec.message());
+    }
+  } else {
+    core::require_resolvable_path(dir, "output folder");
+  }
   core::RunFolder folder = core::RunFolder::create(dir, options.force);
   folder.set_command_line(options.command_line);
   return folder;

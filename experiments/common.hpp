@@ -25,6 +25,26 @@ struct CommonOptions {
   std::vector<std::string> command_line;  // the process's arguments, recorded in meta.json
 };
 
+/// The largest --threads value accepted (0 = all cores).
+inline constexpr std::size_t kMaxThreads = 4096;
+
+/// Accepts an integer in [0, 2^64 - 1] (a seed); -1, 2^64, 1.5 or text are refused with the
+/// value and that range, so a seed never wraps round.
+CLI::Validator seed_validator();
+/// Accepts an integer in [0, kMaxThreads] (0 = all cores); -1 and the like are refused.
+CLI::Validator threads_validator();
+/// Accepts the path of an existing regular file (or a symlink to one); a missing path, a
+/// directory, a FIFO or a symlink loop is refused saying which. `what` names it ("config file").
+CLI::Validator regular_file_validator(const std::string& what);
+
+/// Adds a validated --seed option writing `seed` (see seed_validator); exit 2 on a bad value.
+/// `given`, if not null, is set when the option appears.
+CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed, const std::string& description,
+                             bool* given = nullptr);
+/// Adds a validated --threads option writing `threads` (see threads_validator).
+CLI::Option* add_threads_option(CLI::App& app, std::size_t& threads,
+                                const std::string& description);
+
 /// Adds --config, --set, --out, --seed, --threads, --force and --quiet to a subcommand.
 void add_common_options(CLI::App& app, CommonOptions& options);
 
@@ -32,7 +52,9 @@ void add_common_options(CLI::App& app, CommonOptions& options);
 core::Config load_config(YAML::Node defaults, const CommonOptions& options,
                          const YAML::Node& flags = YAML::Node());
 
-/// The run folder: --out, or results/<name>-<UTC timestamp> when none was given.
+/// The run folder: --out, or results/<name>-<UTC timestamp> when none was given; when that name
+/// is taken (another run started in the same second) the first free one of <name>-<time>-2,
+/// -3, ... is claimed (by an atomic mkdir, so two processes never get the same folder).
 core::RunFolder create_run_folder(const CommonOptions& options, const std::string& name);
 
 }  // namespace maxinfo::experiments

@@ -39,6 +39,21 @@ int main(int argc, char** argv) {
   const experiments::ExperimentRegistry registry = {
       experiments::bandit_experiment(), experiments::tabular_experiment(), std::move(deep)};
   experiments::add_compare_command(app, runner, registry, command_line);
+  // CLI11 answers an unknown first word with "A subcommand is required"; say what is wrong.
+  if (argc >= 2 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known = known || sub->check_name(word);
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "error: unknown command '" << word << "'; commands: " << names
+                << "\nRun 'maxinfo --help' for what each does.\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -135,7 +135,12 @@ TEST(BanditProblem, BadInputNamesKeyValueAndRange) {
               HasSubstr("'arms.count' = 1: a bandit needs K >= 2"));
   EXPECT_THAT(usage_message({"problem.noise_sd=-0.1"}),
               HasSubstr("'problem.noise_sd' = -0.1: must be >= 0"));
-  EXPECT_THAT(usage_message({"horizon=0"}), HasSubstr("'horizon' = 0: T must be in [1, 1000000]"));
+  EXPECT_THAT(usage_message({"horizon=0"}),
+              HasSubstr("config key 'horizon': expected an integer in [1, 1000000], got '0'"));
+  EXPECT_THAT(usage_message({"horizon=twenty"}),
+              HasSubstr("config key 'horizon': expected an integer in [1, 1000000], got 'twenty'"));
+  EXPECT_THAT(usage_message({"replicates=-2"}),
+              HasSubstr("config key 'replicates': expected an integer in [1, 100000], got '-2'"));
   EXPECT_THAT(usage_message({"problem.name=hartmann6", "problem.dim=2"}),
               HasSubstr("hartmann6 is 6-dimensional"));
   EXPECT_THAT(usage_message({"problem.name=bernoulli-arms", "problem.means=[0.5, 1.5]"}),
