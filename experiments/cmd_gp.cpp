@@ -48,9 +48,8 @@ struct Dataset {
 
 // f(x) = sin(3x) + 0.3x on [0, 4] with Gaussian noise: smooth, not periodic, easy to eyeball.
 Dataset synthetic_data(const core::Config& cfg) {
-  const auto n = cfg.get<std::int64_t>("synthetic.n");
+  const auto n = cfg.get_integer("synthetic.n", 2, 1000000);
   const double sd = cfg.get<double>("synthetic.noise_sd");
-  if (n < 2) throw UsageError("config key 'synthetic.n': must be >= 2, got " + std::to_string(n));
   if (!(sd >= 0.0) || !std::isfinite(sd)) {
     throw UsageError("config key 'synthetic.noise_sd': must be >= 0 and finite, got " +
                      core::format_double(sd));
@@ -80,9 +79,16 @@ Dataset csv_data(const core::Config& cfg) {
   if (d.x_names.empty())
     throw UsageError("'" + file + "' has no input column besides '" + d.y_name + "'");
   std::vector<std::size_t> xcols;
-  for (const std::string& name : d.x_names) {
+  for (std::size_t i = 0; i < d.x_names.size(); ++i) {
+    const std::string& name = d.x_names[i];
     if (name == d.y_name)
       throw UsageError("column '" + name + "' is both an input (--x) and the target (--y)");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (d.x_names[j] == name) {
+        throw UsageError("config key 'x': column '" + name +
+                         "' is listed twice; give each input column once");
+      }
+    }
     xcols.push_back(table.column(name));
   }
   const auto n = static_cast<Eigen::Index>(table.rows.size());
@@ -284,14 +290,9 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
   const bool builtin = cfg.get<std::string>("data").empty();
   const Dataset data = builtin ? synthetic_data(cfg) : csv_data(cfg);
   const gp::KernelType type = gp::parse_kernel_type(cfg.get<std::string>("kernel"));
-  const auto restarts = cfg.get<int>("restarts");
-  const auto max_evals = cfg.get<int>("max_evaluations");
+  cfg.get_integer("restarts", 0, 1000);  // each start is one L-BFGS run
+  cfg.get_integer("max_evaluations", 1, 1000000);
   const double noise_init = cfg.get<double>("noise_init");
-  if (restarts < 0)
-    throw UsageError("config key 'restarts': must be >= 0, got " + std::to_string(restarts));
-  if (max_evals < 1)
-    throw UsageError("config key 'max_evaluations': must be >= 1, got " +
-                     std::to_string(max_evals));
   if (!(noise_init > 0.0) || !std::isfinite(noise_init)) {
     throw UsageError("config key 'noise_init': must be positive, got " +
                      core::format_double(noise_init));
@@ -329,14 +330,16 @@ void add_gp_command(CLI::App& app, CommandRunner& runner,
   auto x = std::make_shared<std::vector<std::string>>();
   auto y = std::make_shared<std::string>();
   auto kernel = std::make_shared<std::string>();
-  auto restarts = std::make_shared<int>(-1);
+  auto restarts = std::make_shared<std::string>();
   cmd->add_option("--data", *data, "CSV file with a header row (default: built-in synthetic data)")
-      ->check(CLI::ExistingFile);
+      ->check(regular_file_validator("data file"));
   cmd->add_option("--x", *x, "Input columns, comma-separated (default: all but --y)")
       ->delimiter(',');
   cmd->add_option("--y", *y, "Target column (default: y)");
   cmd->add_option("--kernel", *kernel, "rbf, matern12, matern32 or matern52 (default: matern52)");
-  cmd->add_option("--restarts", *restarts, "Random L-BFGS restarts (default: 5)");
+  // Kept as text and checked with the config key, so every value (-1 included) is validated.
+  CLI::Option* restarts_opt =
+      cmd->add_option("--restarts", *restarts, "Random L-BFGS restarts (default: 5)");
   add_common_options(*cmd, *common);
   cmd->callback([=, &runner] {
     YAML::Node flags(YAML::NodeType::Map);
@@ -344,7 +347,7 @@ void add_gp_command(CLI::App& app, CommandRunner& runner,
     if (!x->empty()) flags["x"] = *x;
     if (!y->empty()) flags["y"] = *y;
     if (!kernel->empty()) flags["kernel"] = *kernel;
-    if (*restarts != -1) flags["restarts"] = *restarts;
+    if (restarts_opt->count() > 0) flags["restarts"] = *restarts;
     runner = [common, flags] { return run_gp(*common, flags); };
   });
 }

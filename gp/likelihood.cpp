@@ -179,9 +179,21 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
   }
   if (result.best_start < 0) {
     std::ostringstream msg;
-    msg << "hyperparameter fit failed: no L-BFGS start succeeded (";
-    for (std::size_t i = 0; i < result.starts.size(); ++i)
-      msg << (i ? "; " : "") << "start " << i << ": " << result.starts[i].status;
+    // A start fails when NLopt reports an error, or when it stops normally ("success": the
+    // objective's sentinel has a zero gradient) at a point whose log marginal likelihood is not
+    // finite; say which, so "success" is never the reason given for a failure.
+    msg << "hyperparameter fit failed: no L-BFGS start reached a finite log marginal likelihood (";
+    for (std::size_t i = 0; i < result.starts.size(); ++i) {
+      const FitStart& s = result.starts[i];
+      msg << (i ? "; " : "") << "start " << i << ": ";
+      if (!std::isfinite(s.log_likelihood)) {
+        msg << "the log marginal likelihood is not finite where it stopped (K + noise I is not "
+               "positive definite, or the data's scale overflows)";
+      } else {
+        msg << "the optimizer failed";
+      }
+      msg << ", NLopt status '" << s.status << "' after " << s.evaluations << " evaluations";
+    }
     msg << ")";
     throw Error(msg.str());
   }

@@ -154,6 +154,48 @@ TEST(CliGp, BadInputExitsTwoWithAClearMessage) {
   EXPECT_THAT(r.output, HasSubstr("no column 'nope'"));
 }
 
+TEST(CliGp, DuplicateColumnsInTheHeaderOrInXAreRefusedNamingTheColumn) {
+  TempDir dir("gp-dup");
+  std::ofstream(dir.path() / "dup.csv") << "x,x,y\n0.1,0.5,1\n0.2,0.7,2\n0.3,0.1,3\n";
+  CommandOutput r =
+      run_maxinfo("gp --quiet --data " + dir.str("dup.csv") + " --out " + dir.str("o1"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("dup.csv:1: duplicate column name 'x' (columns 1 and 2)"));
+  std::ofstream(dir.path() / "ok.csv") << "a,b,y\n0.1,0.5,1\n0.2,0.7,2\n0.3,0.1,3\n";
+  r = run_maxinfo("gp --quiet --data " + dir.str("ok.csv") + " --x a,a --out " + dir.str("o1"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("config key 'x': column 'a' is listed twice"));
+  EXPECT_FALSE(fs::exists(dir.path() / "o1"));
+}
+
+TEST(CliGp, NegativeRestartsAreRefusedNotTakenAsTheDefault) {
+  TempDir dir("gp-restarts");
+  const CommandOutput r = run_maxinfo("gp --quiet --restarts -1 --out " + dir.str("o"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output,
+              HasSubstr("config key 'restarts': expected an integer in [0, 1000], got '-1'"));
+  EXPECT_FALSE(fs::exists(dir.path() / "o"));
+  const CommandOutput text = run_maxinfo("gp --quiet --restarts many --out " + dir.str("o"));
+  EXPECT_EQ(text.exit_code, 2) << text.output;
+  EXPECT_THAT(text.output, HasSubstr("config key 'restarts'"));
+  EXPECT_THAT(text.output, HasSubstr("'many'"));
+  const CommandOutput zero = run_maxinfo("gp --quiet --restarts 0 --out " + dir.str("z"));
+  ASSERT_EQ(zero.exit_code, 0) << zero.output;
+  EXPECT_EQ(read_json(dir.path() / "z/summary.json")["fit"]["starts"].size(), 1u);
+}
+
+TEST(CliGp, ADirectoryOrFifoAsDataIsNamedForWhatItIs) {
+  TempDir dir("gp-notfile");
+  CommandOutput r = run_maxinfo("gp --quiet --data " + dir.str() + " --out " + dir.str("o"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("is a directory, not a file"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("does not exist")));
+  ASSERT_EQ(run_shell("mkfifo " + dir.str("fifo")).exit_code, 0);
+  r = run_maxinfo("gp --quiet --data " + dir.str("fifo") + " --out " + dir.str("o"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("is not a regular file (it is a FIFO)"));
+}
+
 TEST(CliGp, RefusesANonEmptyFolderWithoutForce) {
   TempDir dir("gp-force");
   ASSERT_EQ(run_maxinfo("gp --quiet --out " + dir.str("run")).exit_code, 0);

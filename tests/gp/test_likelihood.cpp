@@ -147,5 +147,29 @@ TEST(Likelihood, FitFailuresAreReportedNotSwallowed) {
               ::testing::ThrowsMessage<UsageError>(HasSubstr("NaN or Inf")));
 }
 
+TEST(Likelihood, AFailedFitSaysWhatFailedNotSuccess) {
+  // finite data whose quadratic form overflows: -log p is +inf at every point, so each start
+  // stops at once (the sentinel's gradient is zero) with NLopt's own status "success"
+  Eigen::MatrixXd X(5, 1);
+  X << 0.0, 0.25, 0.5, 0.75, 1.0;
+  Eigen::VectorXd y(5);
+  y << 1e170, -1e170, 1e170, -1e170, 1e170;
+  const Hyperparameters hp{Kernel::isotropic(KernelType::rbf, 1, 0.3, 1.0), 0.1, 0.0};
+  FitOptions o;
+  o.restarts = 0;  // the initial guess alone (random restarts scale with var(y), which overflows)
+  try {
+    fit_hyperparameters(hp, X, y, o);
+    FAIL() << "the fit succeeded";
+  } catch (const UsageError& e) {
+    FAIL() << "a numerical failure is a runtime Error, not bad usage: " << e.what();
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_THAT(msg, ::testing::Not(HasSubstr("succeeded")));
+    EXPECT_THAT(msg, ::testing::Not(HasSubstr("start 0: success")));
+    EXPECT_THAT(msg, HasSubstr("start 0: the log marginal likelihood is not finite"));
+    EXPECT_THAT(msg, HasSubstr("NLopt status"));
+  }
+}
+
 }  // namespace
 }  // namespace maxinfo::gp
