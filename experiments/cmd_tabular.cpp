@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -30,15 +31,15 @@ namespace tab = maxinfo::tabular;
 constexpr const char* kEnvDefaults = R"(
 env:
   name: deepsea        # riverswim | riverswim-sl | deepsea | chain | garnet | gridworld
-  size: 0              # 0 = the env's default (riverswim 6, deepsea 10, chain 5, garnet 50, gridworld 6)
-  actions: 0           # garnet: actions (0 = 4)
-  branching: 0         # garnet: successors per (s, a) (0 = 3)
+  size: ~              # ~ = the env's default (riverswim 6, deepsea 10, chain 5, garnet 50, gridworld 6)
+  actions: ~           # garnet: actions (~ = 4)
+  branching: ~         # garnet: successors per (s, a) (~ = 3)
   fail_prob: 0.1       # chain: the move goes the other way with this probability
   slip: 0              # gridworld: a uniformly random move with this probability
   mapping_seed: 42     # deepsea: bsuite's action-mapping seed (its sweep uses 42)
   randomize_actions: true  # deepsea: false = action 1 is right everywhere (debug)
   seed: 0              # garnet: the draw
-  horizon: 0           # episode length; 0 = the env's default
+  horizon: ~           # episode length; ~ = the env's default
 )";
 
 // Every key `maxinfo tabular run` (and compare's "tabular") accepts, with its default.
@@ -71,23 +72,33 @@ pairs: 50             # random Q pairs for the contraction check
 )") + kEnvDefaults);
 }
 
+// An env key that is ~ (the env's own default, which EnvParams spells 0) or a positive integer;
+// 0 is no hidden "default" here, it is refused like any other value out of range.
+std::int64_t positive_or_default(const core::Config& cfg, const std::string& key) {
+  const YAML::Node n = cfg.node(key);
+  if (n.IsNull()) return 0;
+  const auto v = n.IsScalar() ? core::parse_int64(n.Scalar()) : std::nullopt;
+  if (!v || *v < 1) {
+    throw UsageError("config key '" + key +
+                     "': expected a positive integer (or ~ for the env's default), got " +
+                     core::describe_yaml(n));
+  }
+  return *v;
+}
+
 tab::EnvParams env_params(const core::Config& cfg) {
   tab::EnvParams p;
   p.name = cfg.get<std::string>("env.name");
-  p.size = cfg.get<std::int64_t>("env.size");
-  p.actions = cfg.get<std::int64_t>("env.actions");
-  p.branching = cfg.get<std::int64_t>("env.branching");
+  p.size = positive_or_default(cfg, "env.size");
+  p.actions = positive_or_default(cfg, "env.actions");
+  p.branching = positive_or_default(cfg, "env.branching");
   p.fail_prob = cfg.get<double>("env.fail_prob");
   p.slip = cfg.get<double>("env.slip");
   p.mapping_seed = cfg.get<std::uint64_t>("env.mapping_seed");
   p.randomize_actions = cfg.get<bool>("env.randomize_actions");
   p.seed = cfg.get<std::uint64_t>("env.seed");
-  p.horizon = cfg.get<std::int64_t>("env.horizon");
+  p.horizon = positive_or_default(cfg, "env.horizon");
   p.gamma = cfg.get<double>("gamma");
-  for (const char* k : {"size", "actions", "branching", "horizon"})
-    if (cfg.get<std::int64_t>(std::string("env.") + k) < 0)
-      throw UsageError(std::string("config key 'env.") + k + "': must be >= 0 (0 = default), got " +
-                       std::to_string(cfg.get<std::int64_t>(std::string("env.") + k)));
   if (!(p.fail_prob >= 0.0))
     throw UsageError("config key 'env.fail_prob': must lie in [0, 1], got " +
                      core::format_double(p.fail_prob));
@@ -111,9 +122,7 @@ std::vector<std::string> agent_names(const core::Config& cfg) {
 }
 
 std::int64_t positive(const core::Config& cfg, const std::string& key) {
-  const auto v = cfg.get<std::int64_t>(key);
-  if (v < 1) throw UsageError("config key '" + key + "': must be >= 1, got " + std::to_string(v));
-  return v;
+  return cfg.get_integer(key, 1, std::numeric_limits<std::int64_t>::max());
 }
 
 // The resolved config with every ~ schedule replaced by the one that ran.
@@ -553,13 +562,16 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
     common->command_line = command_line;
     auto env = std::make_shared<std::string>();
     auto mdp = std::make_shared<std::string>();
-    auto alpha = std::make_shared<double>(std::nan(""));
-    auto beta = std::make_shared<double>(std::nan(""));
+    auto alpha = std::make_shared<std::string>();
+    auto beta = std::make_shared<std::string>();
     cmd->add_option("--env", *env, "Built-in environment (default: deepsea)");
     cmd->add_option("--mdp", *mdp, "MDP file in the YAML format of docs/tabular.md")
-        ->check(CLI::ExistingFile);
-    cmd->add_option("--alpha", *alpha, "Entropy temperature alpha > 0 (default 0.1)");
-    cmd->add_option("--beta", *beta, "Information weight beta >= 0 (default 0.5)");
+        ->check(regular_file_validator("MDP file"));
+    // Kept as text and checked with their config keys, so no value is a "not given" sentinel.
+    CLI::Option* alpha_opt =
+        cmd->add_option("--alpha", *alpha, "Entropy temperature alpha > 0 (default 0.1)");
+    CLI::Option* beta_opt =
+        cmd->add_option("--beta", *beta, "Information weight beta >= 0 (default 0.5)");
     add_common_options(*cmd, *common);
     cmd->footer(
         "Prints each check, its measured value and bound, PASS or FAIL; exits 1 on any FAIL.\n"
@@ -575,8 +587,8 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
       YAML::Node flags(YAML::NodeType::Map);
       if (!env->empty()) flags["env"]["name"] = *env;
       if (!mdp->empty()) flags["mdp"] = *mdp;
-      if (!std::isnan(*alpha)) flags["alpha"] = *alpha;
-      if (!std::isnan(*beta)) flags["beta"] = *beta;
+      if (alpha_opt->count() > 0) flags["alpha"] = *alpha;
+      if (beta_opt->count() > 0) flags["beta"] = *beta;
       runner = [common, flags] { return check_command(*common, flags); };
     });
   }
@@ -591,16 +603,19 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
     auto env = std::make_shared<std::string>();
     auto agents = std::make_shared<std::vector<std::string>>();
     auto sizes = std::make_shared<std::vector<std::int64_t>>();
-    auto episodes = std::make_shared<std::int64_t>(-1);
-    auto replicates = std::make_shared<std::int64_t>(-1);
+    auto episodes = std::make_shared<std::string>();
+    auto replicates = std::make_shared<std::string>();
     if (!sweep) cmd->add_option("--env", *env, "Built-in environment (default: deepsea)");
     if (sweep)
       cmd->add_option("--sizes", *sizes, "DeepSea sizes N, comma-separated (default 4,6,8,10,12)")
           ->delimiter(',');
     cmd->add_option("--agents", *agents, "Agents, comma-separated (default: all six)")
         ->delimiter(',');
-    cmd->add_option("--episodes", *episodes, "Episodes per run (default 500)");
-    cmd->add_option("--replicates", *replicates, "Independent replicates per agent (default 5)");
+    // Kept as text and checked with their config keys, so -1 is refused like any bad value.
+    CLI::Option* episodes_opt =
+        cmd->add_option("--episodes", *episodes, "Episodes per run (default 500)");
+    CLI::Option* replicates_opt = cmd->add_option("--replicates", *replicates,
+                                                  "Independent replicates per agent (default 5)");
     add_common_options(*cmd, *common);
     cmd->footer(
         sweep
@@ -620,8 +635,8 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
       if (!env->empty()) flags["env"]["name"] = *env;
       if (!agents->empty()) flags["agents"] = *agents;
       if (!sizes->empty()) flags["sweep"]["sizes"] = *sizes;
-      if (*episodes != -1) flags["episodes"] = *episodes;
-      if (*replicates != -1) flags["replicates"] = *replicates;
+      if (episodes_opt->count() > 0) flags["episodes"] = *episodes;
+      if (replicates_opt->count() > 0) flags["replicates"] = *replicates;
       runner = [common, flags, sweep] {
         return sweep ? sweep_command(*common, flags) : run_command(*common, flags);
       };

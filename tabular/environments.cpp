@@ -24,6 +24,21 @@ void require_size(std::int64_t n, std::int64_t lo, std::int64_t hi, const std::s
        env + " needs " + std::to_string(lo) + " <= size <= " + std::to_string(hi));
 }
 
+// Refuses an env too large to plan for, with the estimate and the limit (before any allocation).
+void require_memory(const std::string& env, std::int64_t S, std::int64_t A, double transitions,
+                    const std::string& key) {
+  const double bytes =
+      estimated_run_bytes(static_cast<double>(S), static_cast<double>(A), transitions);
+  if (bytes <= kMaxRunBytes) return;
+  const auto gib = [](double b) {
+    return core::format_double(std::round(b / (1 << 30) * 10) / 10);
+  };
+  usage_fail("config key 'env." + key + "': " + env + " with " + std::to_string(S) +
+             " states and " + std::to_string(A) + " actions would need about " + gib(bytes) +
+             " GiB of memory; the limit is " + gib(kMaxRunBytes) + " GiB; choose a smaller env." +
+             key);
+}
+
 // RiverSwim: action 0 swims left (deterministic), action 1 right against the current.
 struct RiverSwimNumbers {
   double right_start_stay, right_start_move;     // s0
@@ -113,6 +128,10 @@ SparseMdp two_state_example(double gamma) {
   return b.build();
 }
 
+double estimated_run_bytes(double S, double A, double transitions) {
+  return S * A * (8.0 + 8.0 + 8.0 * 8.0) + transitions * 2.0 * (sizeof(Index) + sizeof(double));
+}
+
 Environment make_environment(const EnvParams& p) {
   need(p.gamma >= 0.0 && p.gamma < 1.0, "gamma", core::format_double(p.gamma),
        "gamma must lie in [0, 1)");
@@ -122,6 +141,7 @@ Environment make_environment(const EnvParams& p) {
   if (p.name == "riverswim" || p.name == "riverswim-sl") {
     const std::int64_t n = pick(p.size, 6);
     require_size(n, 2, 1'000'000, p.name);
+    require_memory(p.name, n, 2, 3 * 2 * n, "size");
     e.horizon = pick(p.horizon, 20);
     const RiverSwimNumbers osband{0.4, 0.6, 0.05, 0.6, 0.35, 0.4, 0.6, 0.005, 1.0};
     // Strehl & Littman pay 10000 only when right at the end stays there (p = 0.3): expected 3000
@@ -131,6 +151,7 @@ Environment make_environment(const EnvParams& p) {
   } else if (p.name == "deepsea") {
     const std::int64_t n = pick(p.size, 10);
     require_size(n, 1, 2000, "deepsea");
+    require_memory("deepsea", n * (n + 1) / 2 + 1, 2, 2 * (n * (n + 1) / 2 + 1), "size");
     e.horizon = pick(p.horizon, n);
     const std::vector<std::uint8_t> map =
         p.randomize_actions ? deepsea_action_mapping(n, p.mapping_seed)
@@ -164,6 +185,7 @@ Environment make_environment(const EnvParams& p) {
   } else if (p.name == "chain") {
     const std::int64_t n = pick(p.size, 5);
     require_size(n, 2, 1'000'000, "chain");
+    require_memory("chain", n, 2, 2 * 2 * n, "size");
     const double fail = p.fail_prob < 0 ? 0.1 : p.fail_prob;
     need(fail <= 1.0, "fail_prob", core::format_double(fail), "0 <= fail_prob <= 1");
     e.horizon = pick(p.horizon, 20);
@@ -187,6 +209,9 @@ Environment make_environment(const EnvParams& p) {
     need(A >= 1 && A <= 1'000'000, "actions", std::to_string(A),
          "garnet needs 1 <= actions <= 1e6");
     need(B >= 1 && B <= S, "branching", std::to_string(B), "garnet needs 1 <= branching <= size");
+    require_memory("garnet", S, A,
+                   static_cast<double>(S) * static_cast<double>(A) * static_cast<double>(B),
+                   p.size != 0 ? "size" : "actions");
     e.horizon = pick(p.horizon, 20);
     core::Rng rng = core::make_rng(p.seed, {core::stream_id(core::StreamPurpose::problem)});
     SparseMdp m;
@@ -231,6 +256,7 @@ Environment make_environment(const EnvParams& p) {
   } else if (p.name == "gridworld") {
     const std::int64_t n = pick(p.size, 6);
     require_size(n, 2, 3000, "gridworld");
+    require_memory("gridworld", n * n, 4, n * n * 4 * 5, "size");
     const double slip = p.slip < 0 ? 0.0 : p.slip;
     need(slip <= 1.0, "slip", core::format_double(slip), "0 <= slip <= 1");
     e.horizon = pick(p.horizon, 3 * n);

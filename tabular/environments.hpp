@@ -26,6 +26,16 @@ struct EnvParams {
   double gamma = 0.99;              // the MDP's discount, for planning and the checks
 };
 
+/// The memory a tabular run may plan for (8 GiB): make_environment refuses an env whose
+/// estimated_run_bytes exceed it before allocating anything.
+inline constexpr double kMaxRunBytes = 8.0 * 1024 * 1024 * 1024;
+
+/// An estimate of the bytes a run on an MDP with S states, A actions and `transitions` stored
+/// (s, a, s') entries needs: per (s, a) the MDP's row offset and reward and about eight tables of
+/// doubles (Q, V, policies, counts of the solvers and agents); per transition an index and a
+/// probability, twice (the builder's copy and the MDP's).
+double estimated_run_bytes(double S, double A, double transitions);
+
 /// An environment: the true MDP, its episode length and what the experiment reports need.
 struct Environment {
   std::string name;         // registry name

@@ -199,13 +199,8 @@ double number(const YAML::Node& n, const std::string& file, const std::string& k
 
 SparseMdp load_mdp_file(const std::filesystem::path& path) {
   const std::string file = path.string();
-  if (!std::filesystem::is_regular_file(path)) usage_fail("MDP file '" + file + "' does not exist");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::Exception& e) {
-    usage_fail("MDP file '" + file + "' is not valid YAML: " + e.what());
-  }
+  // missing, not a regular file, invalid YAML or a key given twice: UsageError naming file:line
+  const YAML::Node root = core::load_yaml_file(file, "MDP file");
   if (!root.IsMap()) usage_fail("MDP file '" + file + "' must hold a YAML map (docs/tabular.md)");
   static const char* const kAllowed[] = {"states",  "actions",     "gamma",          "initial",
                                          "rewards", "transitions", "transitions_csv"};

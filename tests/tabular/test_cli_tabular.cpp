@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -91,6 +92,141 @@ TEST(CliTabular, BadConfigIsNamedAndHelpListsEnvsAndAgents) {
   for (const char* n : {"riverswim", "deepsea", "garnet", "gridworld", "maxinfo-soft", "psrl",
                         "ucbvi", "eps-maxinfo"})
     EXPECT_THAT(h.output, HasSubstr(n));
+}
+
+TEST(CliTabular, ZeroSizeOrHorizonIsRefusedNotTakenAsTheDefault) {
+  TempDir dir("tab-zero");
+  for (const char* key : {"env.size", "env.horizon"}) {
+    const CommandOutput r = run_maxinfo(
+        "tabular run --env chain --agents q-learning --episodes 5 "
+        "--replicates 1 --quiet --set " +
+        std::string(key) + "=0 --out " + dir.str("x"));
+    EXPECT_EQ(r.exit_code, 2) << key << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(std::string("config key '") + key +
+                                    "': expected a positive integer (or ~ for the env's "
+                                    "default), got '0'"));
+  }
+  const CommandOutput check =
+      run_maxinfo("tabular check --env riverswim --set env.size=0 --out " + dir.str("x"));
+  EXPECT_EQ(check.exit_code, 2) << check.output;
+  EXPECT_THAT(check.output, HasSubstr("config key 'env.size'"));
+  const CommandOutput episodes =
+      run_maxinfo("tabular run --env chain --episodes -1 --out " + dir.str("x"));
+  EXPECT_EQ(episodes.exit_code, 2) << episodes.output;
+  EXPECT_THAT(episodes.output,
+              HasSubstr("config key 'episodes': expected a positive integer, got '-1'"));
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
+  const CommandOutput alpha =
+      run_maxinfo("tabular check --env chain --alpha nan --out " + dir.str("a"));
+  EXPECT_EQ(alpha.exit_code, 2) << alpha.output;  // nan is not a hidden "not given"
+  EXPECT_THAT(alpha.output, HasSubstr("alpha > 0"));
+  // ~ (the default) still means the env's own default
+  const CommandOutput ok = run_maxinfo(
+      "tabular run --env chain --agents q-learning --episodes 5 "
+      "--replicates 1 --quiet --set env.size=~ --out " +
+      dir.str("ok"));
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+}
+
+TEST(CliTabular, EpsilonAboveOneIsRefusedForEveryEpsilonAgent) {
+  TempDir dir("tab-eps");
+  const CommandOutput q = run_maxinfo(
+      "tabular run --env chain --agents q-learning --set agent.q-learning.epsilon=2 "
+      "--out " +
+      dir.str("x"));
+  EXPECT_EQ(q.exit_code, 2) << q.output;
+  EXPECT_THAT(q.output, HasSubstr("config key 'agent.q-learning.epsilon': schedule 'constant' "
+                                  "(value = 2) reaches 2"));
+  EXPECT_THAT(q.output, HasSubstr("[0, 1]"));
+  const CommandOutput e = run_maxinfo(
+      "tabular run --env chain --agents eps-maxinfo "
+      "--set 'agent.eps-maxinfo.epsilon={type: linear, start: 1.5, end: 0.1}' --out " +
+      dir.str("x"));
+  EXPECT_EQ(e.exit_code, 2) << e.output;
+  EXPECT_THAT(e.output, HasSubstr("config key 'agent.eps-maxinfo.epsilon': schedule 'linear'"));
+  EXPECT_THAT(e.output, HasSubstr("reaches 1.5"));
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
+  // the bandit's eps policies give the same message through the same check
+  const CommandOutput b = run_maxinfo(
+      "bandit --policies eps-greedy --set policy.eps-greedy.epsilon=2 --out " + dir.str("x"));
+  EXPECT_EQ(b.exit_code, 2) << b.output;
+  EXPECT_THAT(b.output, HasSubstr("config key 'policy.eps-greedy.epsilon': schedule 'constant' "
+                                  "(value = 2) reaches 2"));
+}
+
+TEST(CliTabular, AHugeStateSpaceIsRefusedWithTheEstimateNotBadAlloc) {
+  TempDir dir("tab-huge");
+  const CommandOutput r =
+      run_maxinfo("tabular run --env garnet --set env.size=100000000 --out " + dir.str("x"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("config key 'env.size': garnet with 100000000 states and 4 "
+                                  "actions would need about"));
+  EXPECT_THAT(r.output, HasSubstr("GiB of memory; the limit is 8 GiB"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("bad_alloc")));
+  const CommandOutput c =
+      run_maxinfo("tabular check --env garnet --set env.size=100000000 --out " + dir.str("x"));
+  EXPECT_EQ(c.exit_code, 2) << c.output;
+  EXPECT_THAT(c.output, HasSubstr("the limit is 8 GiB"));
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
+}
+
+TEST(CliTabular, AnMdpFileWithADuplicateKeyIsRefusedWithFileAndLine) {
+  TempDir dir("tab-mdp-dup");
+  std::ofstream(dir.path() / "dup.yaml")
+      << "states: 2\nactions: 1\ngamma: 0.9\ngamma: 0.5\nrewards: [[0], [1]]\n"
+         "transitions: [[0,0,1,1],[1,0,1,1]]\n";
+  const CommandOutput r =
+      run_maxinfo("tabular check --mdp " + dir.str("dup.yaml") + " --out " + dir.str("x"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("MDP file '" + dir.str("dup.yaml") +
+                                  "': duplicate key 'gamma' at " + dir.str("dup.yaml") + ":4"));
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
+}
+
+// The UTC timestamp create_run_folder puts in default folder names, `offset` seconds from now.
+std::string timestamp_in(int offset) {
+  const std::time_t t = std::time(nullptr) + offset;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+
+TEST(CliTabular, DefaultFoldersOfRunsInTheSameSecondDoNotCollide) {
+  TempDir dir("tab-default-out");
+  const std::string cd = "cd " + dir.str() + " && " + std::string(MAXINFO_BINARY) + " ";
+  // the names of the next seconds are taken (non-empty): the run must take a -2 name, not fail
+  for (int s = -1; s <= 20; ++s) {
+    const fs::path taken = dir.path() / "results" / ("tabular-check-" + timestamp_in(s));
+    fs::create_directories(taken);
+    std::ofstream(taken / "other-run.txt") << "x";
+  }
+  const CommandOutput r = run_shell(cd + "tabular check --env chain --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  int suffixed = 0;
+  for (const auto& e : fs::directory_iterator(dir.path() / "results")) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 2 && name.substr(name.size() - 2) == "-2") {
+      ++suffixed;
+      EXPECT_TRUE(fs::exists(e.path() / "checks.csv")) << name;
+    } else {
+      EXPECT_FALSE(fs::exists(e.path() / "checks.csv")) << name;  // others' folders untouched
+      EXPECT_TRUE(fs::exists(e.path() / "other-run.txt")) << name;
+    }
+  }
+  EXPECT_EQ(suffixed, 1);
+  // and two runs started together both succeed, each in its own folder
+  fs::remove_all(dir.path() / "results");
+  const CommandOutput both =
+      run_shell("(" + cd + "tabular check --env riverswim --quiet; echo \"a=$?\") & (" + cd +
+                "tabular check --env chain --quiet; echo \"b=$?\") & wait");
+  EXPECT_THAT(both.output, HasSubstr("a=0")) << both.output;
+  EXPECT_THAT(both.output, HasSubstr("b=0")) << both.output;
+  int runs = 0;
+  for (const auto& e : fs::directory_iterator(dir.path() / "results"))
+    runs += fs::exists(e.path() / "checks.csv") ? 1 : 0;
+  EXPECT_EQ(runs, 2);
 }
 
 TEST(CliTabular, SweepReportsTheLargestSolvedSize) {

@@ -311,6 +311,26 @@ TEST(Dirichlet, InformationGainClosedForms) {
   EXPECT_NEAR(gaussian_reward_information_gain(1.0, 0.0), 0.5 * std::log(2.0), 1e-15);
 }
 
+TEST(Environments, TooLargeStateSpacesAreRefusedBeforeAllocating) {
+  // garnet S = 10^8, A = 4, branching 3: 4e8 rows x 80 B + 1.2e9 transitions x 24 B
+  EXPECT_NEAR(estimated_run_bytes(1e8, 4, 1.2e9), 4e8 * 80 + 1.2e9 * 24, 1.0);
+  EnvParams p;
+  p.name = "garnet";
+  p.size = 100'000'000;
+  try {
+    make_environment(p);
+    FAIL() << "garnet with 10^8 states was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("config key 'env.size': garnet with 100000000 states and 4 "
+                                    "actions would need about 56.6 GiB of memory; the limit is 8 "
+                                    "GiB"));
+  }
+  // the largest sizes that fit still build (checked without building them: the estimate only)
+  EXPECT_LT(estimated_run_bytes(1e6 * 1.0, 2, 6e6), kMaxRunBytes);  // riverswim at its maximum
+  p.size = 200;
+  EXPECT_EQ(make_environment(p).mdp.num_states, 200);
+}
+
 TEST(Environments, DeepSeaMatchesBsuite) {
   EnvParams p;
   p.name = "deepsea";
