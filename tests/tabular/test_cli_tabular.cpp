@@ -119,7 +119,7 @@ TEST(CliTabular, ZeroSizeOrHorizonIsRefusedNotTakenAsTheDefault) {
   const CommandOutput alpha =
       run_maxinfo("tabular check --env chain --alpha nan --out " + dir.str("a"));
   EXPECT_EQ(alpha.exit_code, 2) << alpha.output;  // nan is not a hidden "not given"
-  EXPECT_THAT(alpha.output, HasSubstr("alpha > 0"));
+  EXPECT_THAT(alpha.output, HasSubstr("config key 'alpha': must be > 0 and finite, got nan"));
   // ~ (the default) still means the env's own default
   const CommandOutput ok = run_maxinfo(
       "tabular run --env chain --agents q-learning --episodes 5 "
