@@ -364,8 +364,8 @@ void add_deep_command(CLI::App& app, CommandRunner& runner,
     auto threads = std::make_shared<std::size_t>(0);
     cmd->add_option("--run", *run, "A deep train run folder")->required();
     cmd->add_option("--episodes", *episodes, "Episodes (default 10)");
-    cmd->add_option("--seed", *seed, "Seed of the evaluation episodes (default 12345)");
-    cmd->add_option("--threads", *threads, "Compute threads (default: all cores)");
+    add_seed_option(*cmd, *seed, "Seed of the evaluation episodes (default 12345)");
+    add_threads_option(*cmd, *threads, "Compute threads (default: all cores)");
     cmd->callback(
         [=, &runner] { runner = [=] { return eval_command(*run, *episodes, *seed, *threads); }; });
   }

@@ -47,8 +47,12 @@ struct Dataset {
 };
 
 // f(x) = sin(3x) + 0.3x on [0, 4] with Gaussian noise: smooth, not periodic, easy to eyeball.
+// The most points a fit takes: its n x n kernel matrix and Cholesky factor, 16 n² bytes.
+constexpr std::int64_t kMaxGpPoints = 20000;
+
 Dataset synthetic_data(const core::Config& cfg) {
-  const auto n = cfg.get_integer("synthetic.n", 2, 1000000);
+  // An exact GP holds n x n kernel matrices: 20000 points already take about 6 GB.
+  const auto n = cfg.get_integer("synthetic.n", 2, kMaxGpPoints);
   const double sd = cfg.get<double>("synthetic.noise_sd");
   if (!(sd >= 0.0) || !std::isfinite(sd)) {
     throw UsageError("config key 'synthetic.noise_sd': must be >= 0 and finite, got " +
@@ -290,6 +294,14 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
 
   const bool builtin = cfg.get<std::string>("data").empty();
   const Dataset data = builtin ? synthetic_data(cfg) : csv_data(cfg);
+  if (data.y.size() > kMaxGpPoints) {
+    throw UsageError("config key 'data': " + std::to_string(data.y.size()) +
+                     " points; an exact GP needs about " +
+                     core::format_double(std::round(16.0 * static_cast<double>(data.y.size()) *
+                                                    static_cast<double>(data.y.size()) / 1e9)) +
+                     " GB for its n x n matrices, and the limit is " +
+                     std::to_string(kMaxGpPoints) + " points (subsample the data)");
+  }
   const gp::KernelType type = gp::parse_kernel_type(cfg.get<std::string>("kernel"));
   cfg.get_integer("restarts", 0, 1000);  // each start is one L-BFGS run
   cfg.get_integer("max_evaluations", 1, 1000000);

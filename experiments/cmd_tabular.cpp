@@ -485,6 +485,14 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
   if (o.pairs < 1)
     throw UsageError("config key 'pairs': must be >= 1, got " + std::to_string(o.pairs));
   o.seed = cfg.get<std::uint64_t>("seed");
+  // The convergence trace runs value iteration to 1e-10 (at most 1e7 steps): say up front when
+  // γ makes that long, rather than leave the user waiting without a figure.
+  if (const double iters = std::log(1e-10) / std::log(std::max(mdp.gamma, 1e-300));
+      iters > 1e6 && !opts.quiet) {
+    std::cerr << "note: gamma = " << core::format_double(mdp.gamma) << " makes value iteration "
+              << "take about " << core::format_double(std::round(std::min(iters, 1e7)))
+              << " iterations of S x A work (at most 1e7 are run); convergence.csv is thinned\n";
+  }
   core::RunFolder folder = create_run_folder(opts, "tabular-check");
   return run_in_folder(folder, [&] {
     folder.write_text("config.yaml", cfg.to_yaml_string());
@@ -508,9 +516,20 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
     f.commit();
     core::AtomicFile ef(folder.path() / "convergence.csv");
     core::CsvWriter ecsv(ef.stream(), {"k", "error", "gamma_k_reference"});
-    for (std::size_t k = 0; k < rep.vi_errors.size(); ++k)
+    // Thinned, not truncated: at most ~kMaxConvergenceRows rows at evenly spaced k, the first
+    // and the last iteration always among them (γ near 1 takes millions of iterations).
+    constexpr std::size_t kMaxConvergenceRows = 5000;
+    const std::size_t n_errors = rep.vi_errors.size();
+    const std::size_t stride =
+        std::max<std::size_t>(1, (n_errors + kMaxConvergenceRows - 1) / kMaxConvergenceRows);
+    for (std::size_t k = 0; k < n_errors; ++k) {
+      if (k % stride != 0 && k + 1 != n_errors) continue;
       ecsv.write(static_cast<std::int64_t>(k), rep.vi_errors[k],
                  rep.vi_errors.front() * std::pow(mdp.gamma, static_cast<double>(k)));
+    }
+    if (stride > 1 && !opts.quiet)
+      std::cerr << "convergence.csv: every " << stride << "th of " << n_errors
+                << " iterations (thinned to stay plottable)\n";
     ef.commit();
     std::ostringstream plot;
     plot << "set datafile separator ','\nset key top right box opaque\nset grid\nset logscale "

@@ -18,6 +18,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view input(reinterpret_cast<const char*>(data), size);
   const auto [yaml_text, csv_text] = fz::split_at_line(input, "#--csv");
   try {
+    // An MDP the reader accepts by design but whose tables outgrow the fuzzer's 2 GiB budget is
+    // skipped; above the reader's own limit it must be refused, so those inputs go through.
+    try {
+      const YAML::Node n = YAML::Load(std::string(yaml_text));
+      if (n.IsMap() && n["states"] && n["actions"] && n["states"].IsScalar() &&
+          n["actions"].IsScalar()) {
+        const double bytes =
+            tb::mdp_table_bytes(n["states"].as<double>(), n["actions"].as<double>());
+        if (bytes > 256.0 * 1024 * 1024 && bytes <= tb::kMaxMdpTableBytes) return 0;
+      }
+    } catch (const YAML::Exception&) {
+    }
     fz::write_scratch("t.csv", csv_text);
     const tb::SparseMdp m = tb::load_mdp_file(fz::write_scratch("mdp.yaml", yaml_text));
     fz::require_no_duplicate_key(yaml_text, "load_mdp_file");

@@ -100,6 +100,14 @@ MdpBuilder::MdpBuilder(Index num_states, Index num_actions, double gamma, std::s
     usage_fail(source_ + ": 'actions' must be >= 1, got " + std::to_string(num_actions));
   if (!(gamma >= 0.0 && gamma < 1.0))
     usage_fail(source_ + ": 'gamma' must lie in [0, 1), got " + num(gamma));
+  const double bytes =
+      mdp_table_bytes(static_cast<double>(num_states), static_cast<double>(num_actions));
+  if (bytes > kMaxMdpTableBytes) {
+    usage_fail(source_ + ": " + std::to_string(num_states) + " states x " +
+               std::to_string(num_actions) + " actions would need about " +
+               num(std::round(bytes / (1 << 30))) + " GiB for the MDP's tables; the limit is " +
+               num(kMaxMdpTableBytes / (1 << 30)) + " GiB");
+  }
   reward_ = QTable::Zero(num_states, num_actions);
   initial_ = Eigen::VectorXd::Zero(num_states);
   initial_[0] = 1.0;

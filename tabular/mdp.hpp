@@ -43,10 +43,20 @@ struct SparseMdp {
 /// reward or an initial distribution that is not one.
 void validate(const SparseMdp& mdp, const std::string& source = "MDP");
 
+/// The most memory an MDP's per-(state, action) tables may take before it is refused.
+inline constexpr double kMaxMdpTableBytes = 8.0 * 1024 * 1024 * 1024;
+
+/// The bytes the per-(s, a) tables of an S × A MDP and its solvers take (rewards, Q, V, π
+/// and their work copies: about ten doubles per pair).
+inline double mdp_table_bytes(double S, double A) {
+  return S * A * 80.0 + S * 16.0;
+}
+
 /// Collects transitions (duplicates of one (s, a, s') add up) and builds a validated SparseMdp.
 class MdpBuilder {
  public:
-  /// S ≥ 1, A ≥ 1 and γ ∈ [0, 1), else UsageError; rewards start at 0, ρ0 at state 0.
+  /// S ≥ 1, A ≥ 1, γ ∈ [0, 1) and mdp_table_bytes(S, A) ≤ kMaxMdpTableBytes, else UsageError;
+  /// rewards start at 0, ρ0 at state 0.
   MdpBuilder(Index num_states, Index num_actions, double gamma, std::string source = "MDP");
   /// Adds probability p to the transition (s, a) → s'; indices are checked here.
   void add_transition(Index s, Index a, Index next, double p);
