@@ -158,6 +158,13 @@ void RunFolder::commit() {
     fs::remove_all(target_ / name, ec);
     if (ec) fail("cannot remove '" + (target_ / name).string() + "': " + ec.message());
   }
+  // Temporaries a killed earlier run left under the name of one of the runs' files go too.
+  for (const auto& e : fs::directory_iterator(target_, ec)) {
+    if (e.path().extension() != ".tmp") continue;
+    const std::string stem = e.path().stem().string();
+    if (std::find(both.begin(), both.end(), stem) != both.end() || stem == "meta.json")
+      fs::remove(e.path(), ec);
+  }
   for (const std::string& name : fresh) {
     const fs::path to = target_ / name;
     if (fs::is_directory(fs::symlink_status(to, ec))) fs::remove_all(to, ec);

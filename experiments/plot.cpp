@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/signals.hpp"
 
 namespace maxinfo::experiments {
 namespace {
@@ -65,6 +66,9 @@ void run_plot_script(const core::RunFolder& folder, const std::string& stem) {
   }
   const std::string script = stem + ".gp";
   const std::filesystem::path log = folder.path() / (stem + ".gnuplot.log");
+  // A signal while gnuplot runs is only recorded: gnuplot finishes its picture, its temporary
+  // is removed, and the command stops as interrupted (a kill would leave gnuplot's .tmp).
+  const core::GracefulStop graceful;
   for (const std::string term : {"png", "svg"}) {
     const std::string final_name = stem + "." + term;
     const std::string tmp_name = final_name + ".tmp";
@@ -72,6 +76,14 @@ void run_plot_script(const core::RunFolder& folder, const std::string& stem) {
                             " && gnuplot -e \"term='" + term + "'; outfile='" + tmp_name + "'\" " +
                             shell_quote(script) + " 2> " + shell_quote(log.filename().string());
     const int rc = std::system(cmd.c_str());
+    if (const int sig = core::stop_signal(); sig != 0) {
+      std::error_code ec;
+      std::filesystem::remove(folder.path() / tmp_name, ec);
+      throw Interrupted("signal " + std::to_string(sig) + " received while drawing " + final_name +
+                            "; the data files are kept: redraw with 'maxinfo plot " +
+                            folder.target().string() + "'",
+                        sig);
+    }
     if (rc != 0) {
       std::error_code ec;
       std::filesystem::remove(folder.path() / tmp_name, ec);

@@ -2,12 +2,15 @@
 #pragma once
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace maxinfo::testing {
 
@@ -66,6 +69,23 @@ inline std::string read_file(const std::filesystem::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// The pid a background command wrote to pid_file (`... & echo $! > FILE`), waiting up to 2 s
+/// for it; 0 if none came.
+inline pid_t read_pid(const std::filesystem::path& pid_file) {
+  pid_t pid = 0;
+  for (int i = 0; i < 200 && pid == 0; ++i) {
+    std::ifstream(pid_file) >> pid;
+    if (pid == 0) ::usleep(10000);
+  }
+  return pid;
+}
+
+/// A run folder's meta.json, or an empty object when it has none.
+inline nlohmann::json meta_of(const std::filesystem::path& dir) {
+  std::ifstream in(dir / "meta.json");
+  return in ? nlohmann::json::parse(in) : nlohmann::json::object();
 }
 
 }  // namespace maxinfo::testing

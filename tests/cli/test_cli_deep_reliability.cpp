@@ -24,22 +24,12 @@ const std::string kSmall =
     "--set 'agent.hidden=[32,32]' --set eval.every=200 --set eval.episodes=1 "
     "--set checkpoint_every=200 --set log_every=100 ";
 
-nlohmann::json meta_of(const fs::path& dir) {
-  std::ifstream in(dir / "meta.json");
-  return in ? nlohmann::json::parse(in) : nlohmann::json::object();
-}
-
 // Starts `maxinfo ARGS` in the background; returns its pid.
 pid_t start_background(const std::string& args, const fs::path& pid_file) {
   const std::string cmd = std::string(MAXINFO_DEEP_BINARY) + " " + args +
                           " > /dev/null 2>&1 & echo $! > " + pid_file.string();
   if (std::system(cmd.c_str()) != 0) return 0;
-  pid_t pid = 0;
-  for (int i = 0; i < 100 && pid == 0; ++i) {
-    std::ifstream(pid_file) >> pid;
-    if (pid == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return pid;
+  return read_pid(pid_file);
 }
 
 bool wait_for(const std::function<bool()>& cond, int seconds = 120) {
@@ -228,9 +218,7 @@ TEST(CliDeepReliability, ARunKilledWhilePlottingIsNotCompleteAndResumeDrawsItsPl
                           (dir.path() / "pid").string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   ASSERT_TRUE(wait_for([&] { return fs::exists(run / "learning_curve.gp"); }));
-  pid_t pid = 0;
-  std::ifstream(dir.path() / "pid") >> pid;
-  ::kill(pid, SIGKILL);
+  ::kill(read_pid(dir.path() / "pid"), SIGKILL);
   std::system("pkill -f 'sleep 600' > /dev/null 2>&1");
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   EXPECT_TRUE(meta_of(run).value("training_complete", false));
@@ -258,8 +246,7 @@ TEST(CliDeepReliability, SigtermOrSigusr1CheckpointsAtTheNextEpisodeEndAndResume
     // No checkpoint is due before the end (checkpoint_every is huge): only the signal makes one.
     ASSERT_TRUE(
         wait_for([&] { return read_file(run / "train.csv").find("\n300,") != std::string::npos; }));
-    pid_t pid = 0;
-    std::ifstream(pid_file) >> pid;
+    const pid_t pid = read_pid(pid_file);
     ASSERT_GT(pid, 0);
     ::kill(pid, sig);
     ASSERT_TRUE(wait_for([&] { return !read_file(rc_file).empty(); }));

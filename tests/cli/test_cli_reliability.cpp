@@ -32,11 +32,6 @@ std::string fake_gnuplot(const TempDir& dir, const std::string& body) {
   return "PATH=" + bin.string() + ":$PATH";
 }
 
-nlohmann::json meta_of(const fs::path& dir) {
-  std::ifstream in(dir / "meta.json");
-  return in ? nlohmann::json::parse(in) : nlohmann::json::object();
-}
-
 bool has_staging_leftovers(const fs::path& parent) {
   for (const auto& e : fs::directory_iterator(parent))
     if (e.path().filename().string().find(".maxinfo-new-") != std::string::npos) return true;
@@ -174,11 +169,7 @@ TEST(CliReliability, SigtermWhileACsvIsWrittenLeavesNoTemporaryFile) {
                           "0.9]' --policies greedy -T 20000 -R 60 --threads 1 --out " +
                           run.string() + " > /dev/null 2>&1 & echo $! > " + pid_file.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  pid_t pid = 0;
-  for (int i = 0; i < 200 && pid == 0; ++i) {
-    std::ifstream(pid_file) >> pid;
-    if (pid == 0) ::usleep(10000);
-  }
+  const pid_t pid = read_pid(pid_file);
   ASSERT_GT(pid, 0);
   bool caught = false;
   for (int i = 0; i < 200000 && !caught; ++i) {

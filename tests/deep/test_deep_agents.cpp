@@ -236,15 +236,17 @@ TEST(Trainer, NonFiniteLossesStopTheRunAndLeaveTheLastCheckpointIntact) {
   train(cfg, dir.path, false, kill);
   const std::string before = slurp(dir.path / "checkpoint.pt");
   ASSERT_FALSE(before.empty());
-  // Resumed with an action cost of 1e30 per unit action: rewards stay finite in float32, the
-  // squared TD errors overflow, so the run must stop before it writes another checkpoint.
+  // The same folder trained afresh with an action cost of 1e30 per unit action (a resume must
+  // keep the config, so the poison comes with a fresh start over the old checkpoint): rewards
+  // stay finite in float32, the squared TD errors overflow, so the run must stop before it
+  // replaces the checkpoint.
   core::Config poisoned = cfg;
   poisoned.set("env.action_cost=1e30");
   poisoned.set("log_every=100000");  // only the pre-checkpoint check can catch it in time
   TrainHooks quiet;
   quiet.quiet = true;
   try {
-    train(poisoned, dir.path, true, quiet);
+    train(poisoned, dir.path, false, quiet);
     FAIL() << "a run with non-finite losses finished";
   } catch (const Error& e) {
     EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("not finite"));
