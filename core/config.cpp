@@ -1,5 +1,6 @@
 #include "core/config.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <type_traits>
@@ -11,6 +12,10 @@
 namespace maxinfo::core {
 
 namespace {
+
+// The largest config file or --set value read (bytes): configs are small, and YAML of tens of
+// MB takes seconds and GBs to parse before its keys can be checked.
+constexpr std::uintmax_t kMaxConfigBytes = 1 << 20;
 
 std::vector<std::string> split_key(const std::string& dotted) {
   std::vector<std::string> parts;
@@ -205,6 +210,14 @@ Config& Config::operator=(Config&& other) noexcept {
 }
 
 void Config::merge_file(const std::string& path) {
+  // A config is a few kB; parsing a 20 MB one takes seconds and GBs before a key is checked.
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxConfigBytes) {
+    throw UsageError("config file '" + path + "' is " + std::to_string(bytes) +
+                     " bytes; the limit is " + std::to_string(kMaxConfigBytes) +
+                     " (large data belongs in a CSV or MDP file that a key names)");
+  }
   merge_node(load_yaml_file(path, "config file"), "file '" + path + "'");
 }
 
@@ -264,6 +277,10 @@ void Config::set(const std::string& assignment, const std::string& flag) {
   const std::string text = assignment.substr(eq + 1);
   const std::string origin = flag + " " + assignment;
   if (key.empty()) throw UsageError(flag + " '" + assignment + "': the key is empty");
+  if (text.size() > kMaxConfigBytes) {
+    throw UsageError(flag + " " + key + "=...: the value is " + std::to_string(text.size()) +
+                     " bytes; the limit is " + std::to_string(kMaxConfigBytes));
+  }
   YAML::Node value;
   try {
     value = YAML::Load(text);

@@ -333,3 +333,28 @@ TEST(Config, OpenTaggedDefaultsStartWithTheirValueAndAcceptAnyShape) {
   EXPECT_THROW(b.set("policy.typo=1"), UsageError);  // the closed part stays closed
   EXPECT_EQ(b.to_yaml_string().find("!open"), std::string::npos);
 }
+
+namespace {
+
+TEST(Config, AHugeFileOrSetValueIsRefusedBeforeItIsParsed) {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("maxinfo_huge_config_" + std::to_string(::getpid()) + ".yaml");
+  {
+    std::ofstream out(path);
+    out << "unknown_key: [";
+    for (int i = 0; i < 400000; ++i) out << i << ", ";
+    out << "0]\n";
+  }
+  maxinfo::core::Config c(YAML::Load("a: 1"));
+  try {
+    c.merge_file(path.string());
+    FAIL() << "a 2.6 MB config was parsed";
+  } catch (const maxinfo::UsageError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("the limit is 1048576"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr(path.string()));
+  }
+  std::filesystem::remove(path);
+  EXPECT_THROW(c.set("a=[" + std::string(2 << 20, '1') + "]"), maxinfo::UsageError);
+}
+
+}  // namespace
