@@ -224,9 +224,13 @@ void RunFolder::write_meta(const nlohmann::json& extra) const {
 
 AtomicFile::AtomicFile(fs::path final_path)
     : final_path_(std::move(final_path)), tmp_path_(tmp_name(final_path_)) {
-  out_.open(tmp_path_, std::ios::out | std::ios::trunc | std::ios::binary);
-  if (!out_) fail("cannot write '" + tmp_path_.string() + "': " + std::strerror(errno));
+  // Registered before it exists, so a signal between open and registration cannot miss it.
   signal_slot_ = register_temporary(tmp_path_);
+  out_.open(tmp_path_, std::ios::out | std::ios::trunc | std::ios::binary);
+  if (!out_) {
+    unregister_temporary(signal_slot_);
+    fail("cannot write '" + tmp_path_.string() + "': " + std::strerror(errno));
+  }
 }
 
 AtomicFile::~AtomicFile() {

@@ -173,7 +173,8 @@ TEST(CliReliability, SigtermWhileACsvIsWrittenLeavesNoTemporaryFile) {
   ASSERT_GT(pid, 0);
   bool caught = false;
   for (int i = 0; i < 200000 && !caught; ++i) {
-    if (fs::exists(run / "steps.csv.tmp")) {
+    std::error_code ec;
+    if (fs::file_size(run / "steps.csv.tmp", ec) > 0 && !ec) {
       ::kill(pid, SIGTERM);
       caught = true;
     } else {
