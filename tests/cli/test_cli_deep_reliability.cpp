@@ -261,5 +261,16 @@ TEST(CliDeepReliability, SigtermOrSigusr1CheckpointsAtTheNextEpisodeEndAndResume
   }
 }
 
+TEST(CliDeepReliability, ARunOnAReadOnlyFilesystemExitsTwoNamingIt) {
+  TempDir dir("deep-ro");
+  const fs::path mnt = dir.path() / "ro";
+  fs::create_directories(mnt);
+  ASSERT_EQ(::mount("tmpfs", mnt.c_str(), "tmpfs", MS_RDONLY, "size=1m"), 0) << "needs root";
+  const CommandOutput r = run_maxinfo(kSmall + "--steps 400 --out " + (mnt / "run").string());
+  ::umount(mnt.c_str());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("Read-only file system"));
+}
+
 }  // namespace
 }  // namespace maxinfo::testing
