@@ -66,6 +66,7 @@ void run_plot_script(const core::RunFolder& folder, const std::string& stem) {
   }
   const std::string script = stem + ".gp";
   const std::filesystem::path log = folder.path() / (stem + ".gnuplot.log");
+  // The redraw hint names path(): for a failed --force run the data is in its staging folder.
   // A signal while gnuplot runs is only recorded: gnuplot finishes its picture, its temporary
   // is removed, and the command stops as interrupted (a kill would leave gnuplot's .tmp).
   const core::GracefulStop graceful;
@@ -81,7 +82,7 @@ void run_plot_script(const core::RunFolder& folder, const std::string& stem) {
       std::filesystem::remove(folder.path() / tmp_name, ec);
       throw Interrupted("signal " + std::to_string(sig) + " received while drawing " + final_name +
                             "; the data files are kept: redraw with 'maxinfo plot " +
-                            folder.target().string() + "'",
+                            folder.path().string() + "'",
                         sig);
     }
     if (rc != 0) {
@@ -92,7 +93,7 @@ void run_plot_script(const core::RunFolder& folder, const std::string& stem) {
       const bool interrupted = (WIFSIGNALED(rc) && WTERMSIG(rc) == SIGINT) ||
                                (WIFEXITED(rc) && WEXITSTATUS(rc) == 128 + SIGINT);
       const std::string redraw =
-          "; the data files are kept: redraw with 'maxinfo plot " + folder.target().string() + "'";
+          "; the data files are kept: redraw with 'maxinfo plot " + folder.path().string() + "'";
       if (interrupted) throw Interrupted("interrupted while drawing " + final_name + redraw);
       throw Error("gnuplot failed on " + (folder.path() / script).string() + " (exit status " +
                   std::to_string(rc) + "); see " + log.string() + redraw);
