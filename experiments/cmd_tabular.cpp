@@ -485,13 +485,17 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
   if (o.pairs < 1)
     throw UsageError("config key 'pairs': must be >= 1, got " + std::to_string(o.pairs));
   o.seed = cfg.get<std::uint64_t>("seed");
-  // The convergence trace runs value iteration to 1e-10 (at most 1e7 steps): say up front when
-  // γ makes that long, rather than leave the user waiting without a figure.
+  // The convergence trace runs value iteration to 1e-10 (at most kMaxTraceIterations steps):
+  // say up front when γ makes that long, with the work it asks for, rather than leave the user
+  // waiting without a figure.
   if (const double iters = std::log(1e-10) / std::log(std::max(mdp.gamma, 1e-300));
       iters > 1e6 && !opts.quiet) {
+    const double steps = std::min(iters, static_cast<double>(tab::kMaxTraceIterations));
     std::cerr << "note: gamma = " << core::format_double(mdp.gamma) << " makes value iteration "
-              << "take about " << core::format_double(std::round(std::min(iters, 1e7)))
-              << " iterations of S x A work (at most 1e7 are run); convergence.csv is thinned\n";
+              << "take about " << core::format_double(std::round(steps)) << " iterations (at most "
+              << tab::kMaxTraceIterations << " are run), about "
+              << core::format_double(steps * static_cast<double>(mdp.num_transitions()))
+              << " transition updates; convergence.csv is thinned\n";
   }
   core::RunFolder folder = create_run_folder(opts, "tabular-check");
   return run_in_folder(folder, [&] {

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 
 #include "core/error.hpp"
 #include "tabular/dirichlet.hpp"
@@ -169,20 +171,33 @@ CheckReport run_theory_checks(const SparseMdp& mdp, const CheckOptions& o) {
                          1e-9 * vmax));
   {
     QTable q = QTable::Zero(S, A);
+    // Q_PI stands in for Q*; it is off by at most ref_err = ‖T*Q_PI − Q_PI‖ / (1 − γ).
+    const double ref_err =
+        sup_distance(apply_soft_optimality(mdp, pir.q, bonus, p), pir.q) / (1.0 - g);
+    // 1e-10, unless doubles cannot resolve it at this value scale (α = 1e300 puts Q near 1e301)
+    // or the reference is coarser: then the trace stops where rounding does, not at the cap.
+    rep.vi_tolerance = std::max(
+        {1e-10, 64.0 * std::numeric_limits<double>::epsilon() * vmax, 2.0 * ref_err});
     rep.vi_errors.push_back(sup_distance(q, pir.q));
     std::int64_t k = 0;
-    while (rep.vi_errors.back() > 1e-10 && k < 10'000'000) {
+    while (rep.vi_errors.back() > rep.vi_tolerance && k < kMaxTraceIterations) {
       q = apply_soft_optimality(mdp, q, bonus, p);
       ++k;
       rep.vi_errors.push_back(sup_distance(q, pir.q));
     }
     rep.vi_iterations = k;
-    // a γ-contraction from Q0 = 0 needs at most log(1e-10 / e0) / log γ steps
+    // ‖Q_k − Q_PI‖ ≤ γ^k ‖Q0 − Q*‖ + ref_err with ‖Q0 − Q*‖ ≤ e0 + ref_err, so at most
+    // log((tol − ref_err) / (e0 + ref_err)) / log γ steps
     const double e0 = rep.vi_errors.front();
-    const double bound = e0 <= 1e-10 ? 0.0 : std::ceil(std::log(1e-10 / e0) / std::log(g)) + 1.0;
-    rep.rows.push_back(row("4 VI iterations to 1e-10",
-                           "k with ||Q_k - Q*|| <= 1e-10 (<= log(1e-10/e0)/log gamma)",
-                           static_cast<double>(k), bound));
+    const double vt = rep.vi_tolerance;
+    const double bound =
+        e0 <= vt ? 0.0
+                 : std::ceil(std::log((vt - ref_err) / (e0 + ref_err)) / std::log(g)) + 1.0;
+    std::ostringstream tol_note;
+    tol_note << "tol " << std::setprecision(3) << vt;
+    rep.rows.push_back(row("4 VI iterations to tol",
+                           "k with ||Q_k - Q_PI|| <= tol (<= log((tol-ref)/(e0+ref))/log gamma)",
+                           static_cast<double>(k), bound, tol_note.str()));
     const RateFit fit = fit_geometric_rate(rep.vi_errors, 1e-8 * vmax);
     rep.rows.push_back(row("4 fitted rate", "(e_K/e_0)^(1/K) against gamma", fit.fitted_rate,
                            g + 1e-6, "worst step ratio " + std::to_string(fit.worst_ratio)));

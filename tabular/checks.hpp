@@ -69,11 +69,15 @@ struct CheckOptions {
   std::uint64_t seed = 0;
 };
 
+/// The most value-iteration steps the convergence trace takes (γ near 1 would take more).
+inline constexpr std::int64_t kMaxTraceIterations = 10'000'000;
+
 /// Everything `maxinfo tabular check` reports, plus ‖Q_k − Q*‖∞ of soft value iteration.
 struct CheckReport {
   std::vector<CheckRow> rows;
   std::vector<double> vi_errors;   // ‖Q_k − Q*‖∞, k = 0, 1, ...
-  std::int64_t vi_iterations = 0;  // to 1e-10
+  std::int64_t vi_iterations = 0;  // to vi_tolerance, at most kMaxTraceIterations
+  double vi_tolerance = 1e-10;     // max(1e-10, 64 ulps of the value scale)
   bool all_pass = false;
 };
 CheckReport run_theory_checks(const SparseMdp& mdp, const CheckOptions& options);

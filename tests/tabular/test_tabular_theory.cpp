@@ -271,6 +271,42 @@ TEST(TheoryChecks, TheReportPassesOnEveryBuiltInEnvironment) {
   }
 }
 
+// Check 4's trace stops at what doubles and the reference Q_PI can resolve: α = 1e300 (Q near
+// 1e301) once took all 1e7 steps and failed; riverswim at γ = 0.999 failed by 11 steps because
+// Q_PI itself is off by ~1e-11. Both now pass, and the bound still catches a slower operator.
+TEST(TheoryChecks, Check4StopsAtTheResolvableToleranceAtExtremeScales) {
+  auto vi_row = [](const CheckReport& r) {
+    for (const CheckRow& row : r.rows)
+      if (row.check == "4 VI iterations to tol") return row;
+    ADD_FAILURE() << "no check-4 iteration row";
+    return CheckRow{};
+  };
+  EnvParams p;
+  p.name = "riverswim";
+  p.gamma = 0.9;
+  const Environment river = make_environment(p);
+  CheckOptions huge;
+  huge.params = {1e300, 0.5};
+  huge.pairs = 5;
+  const CheckReport rh = run_theory_checks(river.mdp, huge);
+  EXPECT_TRUE(vi_row(rh).pass) << vi_row(rh).measured << " > " << vi_row(rh).bound;
+  EXPECT_LT(rh.vi_iterations, 1000);  // log(64 eps) / log 0.9 ≈ 303, not the 1e7 cap
+  EXPECT_GT(rh.vi_tolerance, 1e280);
+  EXPECT_TRUE(rh.all_pass);
+
+  p.gamma = 0.999;
+  const Environment slow = make_environment(p);
+  CheckOptions o;
+  o.pairs = 5;
+  const CheckReport rs = run_theory_checks(slow.mdp, o);
+  const CheckRow r4 = vi_row(rs);
+  EXPECT_TRUE(r4.pass) << r4.measured << " > " << r4.bound;
+  // tight: within 3 % of the measured count, so a rate of 0.9991 instead of 0.999 would fail
+  EXPECT_LT(r4.bound, 1.03 * r4.measured);
+  EXPECT_GE(rs.vi_tolerance, 1e-10);
+  EXPECT_LT(rs.vi_tolerance, 1e-9);
+}
+
 // DeepSea N = 10 (bsuite): deep exploration finds the treasure in a few hundred episodes,
 // dithering (ε-greedy Q-learning) needs ~2^N and does not within 2000.
 TEST(DeepSeaExploration, MaxInfoAndPsrlSolveEpsGreedyDoesNot) {
