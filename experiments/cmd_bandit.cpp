@@ -1,5 +1,6 @@
 // `maxinfo bandit`: GP and independent-arm bandit experiments (replicates × policies), the tidy
 // step CSV, the summary table and the regret plots; also the "bandit" experiment of compare.
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -70,7 +71,16 @@ Experiment bandit_experiment() {
           [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
             return run_bandit_experiment(cfg, folder, ctx);
           },
-          {}};
+          {},
+          {},
+          [](const core::Config& cfg) {
+            // 65 µs per policy-step of the default run (18 CPU-s for 7 policies x 20 replicates
+            // x 2000 steps on K = 500 arms, docs/performance.md), scaled by the arm count.
+            const bandits::BanditSettings s = bandits::parse_bandit_settings(cfg);
+            const double arms = cfg.has("arms.count") ? cfg.get<double>("arms.count") : 500.0;
+            return 65e-6 * std::max(1.0, arms / 500.0) * static_cast<double>(s.policies.size()) *
+                   static_cast<double>(s.replicates) * static_cast<double>(s.horizon);
+          }};
 }
 
 void add_bandit_command(CLI::App& app, CommandRunner& runner,

@@ -297,15 +297,29 @@ int list_deep_topic(const std::string& what) {
 }
 
 Experiment deep_experiment() {
-  return {"deep",
-          kDeepExperimentDescription,
-          deep_config_defaults,
-          [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
-            validate(cfg);
-            folder.write_text("config.yaml", cfg.to_yaml_string());
-            return train_all(cfg, folder, false, ctx, {});
-          },
-          {}};
+  Experiment e{"deep",
+               kDeepExperimentDescription,
+               deep_config_defaults,
+               [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
+                 validate(cfg);
+                 folder.write_text("config.yaml", cfg.to_yaml_string());
+                 return train_all(cfg, folder, false, ctx, {});
+               },
+               {},
+               {},
+               {}};
+  e.resume = [](const fs::path& dir, const RunContext& ctx) {
+    core::Config cfg(deep_config_defaults());
+    cfg.merge_file((dir / "config.yaml").string());
+    return train_all(cfg, core::RunFolder::open_existing(dir), true, ctx, {});
+  };
+  e.estimate_cpu_seconds = [](const core::Config& cfg) {
+    // agent steps/s on one core (docs/deep.md): sac about 90, the ensemble agents about 28
+    const double rate = cfg.get<std::string>("agent.name") == "sac" ? 90.0 : 28.0;
+    return static_cast<double>(cfg.get<std::int64_t>("steps")) *
+           static_cast<double>(replicates_of(cfg)) / rate;
+  };
+  return e;
 }
 
 void add_deep_command(CLI::App& app, CommandRunner& runner,

@@ -31,6 +31,9 @@ Experiment bandit_experiment();
 /// `maxinfo compare`: variants of a base config run into one folder, plotted and ranked.
 void add_compare_command(CLI::App& app, CommandRunner& runner, const ExperimentRegistry& registry,
                          const std::vector<std::string>& command_line);
+/// `maxinfo sweep plan|run|cell|submit|status|resubmit|collect`: grids of cells, here or on Slurm.
+void add_sweep_command(CLI::App& app, CommandRunner& runner, const ExperimentRegistry& registry,
+                       const std::vector<std::string>& command_line);
 /// `maxinfo tabular check|run|sweep`: Theorem 3.1 checks, exploration runs, the DeepSea sweep.
 void add_tabular_command(CLI::App& app, CommandRunner& runner,
                          const std::vector<std::string>& command_line);

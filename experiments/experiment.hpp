@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -55,6 +56,12 @@ struct Experiment {
   /// If set, compare calls it as soon as it picks this experiment, before it writes anything:
   /// the `maxinfo` binary, built without libtorch, re-runs the command in maxinfo-deep there.
   std::function<void()> handoff;
+  /// If set, continues an interrupted run in dir from its checkpoint (deep training); a sweep
+  /// cell without one reruns from the start.
+  std::function<ExperimentOutput(const std::filesystem::path& dir, const RunContext&)> resume;
+  /// If set, the CPU seconds one run of cfg is estimated to take (rates measured on the
+  /// reference machine, docs/performance.md); sweep plan sums them.
+  std::function<double(const core::Config&)> estimate_cpu_seconds;
 };
 
 /// The experiments compare knows, passed from main (no global registry).

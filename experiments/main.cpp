@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   const experiments::ExperimentRegistry registry = {
       experiments::bandit_experiment(), experiments::tabular_experiment(), std::move(deep)};
   experiments::add_compare_command(app, runner, registry, command_line);
+  experiments::add_sweep_command(app, runner, registry, command_line);
   // CLI11 answers an unknown first word with "A subcommand is required"; say what is wrong.
   if (argc >= 2 && argv[1][0] != '-') {
     const std::string word = argv[1];

@@ -1,0 +1,692 @@
+// `maxinfo sweep plan|run|cell|submit|status|resubmit|collect`: a grid of variants x seeds run
+// as one run folder per cell, locally (child processes) or as a Slurm job array, and collected
+// into compare's report (docs/sweeps.md).
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.hpp"
+#include "core/numeric_text.hpp"
+#include "core/parallel.hpp"
+#include "core/progress.hpp"
+#include "core/signals.hpp"
+#include "experiments/commands.hpp"
+#include "experiments/common.hpp"
+#include "experiments/slurm.hpp"
+#include "experiments/sweep.hpp"
+
+namespace maxinfo::experiments {
+namespace fs = std::filesystem;
+namespace {
+
+const Experiment& experiment_named(const ExperimentRegistry& registry, const std::string& name) {
+  for (const Experiment& e : registry)
+    if (e.name == name) return e;
+  usage_fail("unknown experiment '" + name + "'");
+}
+
+// The experiment a command must run in this process: in the binary without libtorch a deep
+// sweep's plan and cells continue in maxinfo-deep (handoff execs, keeping the command line).
+const Experiment& runnable(const ExperimentRegistry& registry, const std::string& name) {
+  const Experiment& e = experiment_named(registry, name);
+  if (e.handoff) e.handoff();
+  return e;
+}
+
+fs::path self_binary() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw Error("cannot locate the maxinfo binary (/proc/self/exe): " + ec.message());
+  // maxinfo-deep runs sweeps too, but cells start fastest from maxinfo (no libtorch to load);
+  // a deep cell hands itself over.
+  const fs::path light = self.parent_path() / "maxinfo";
+  return fs::exists(light) ? light : self;
+}
+
+std::size_t parse_cell_id(const SweepPlan& plan, const std::string& text) {
+  const bool digits = !text.empty() && text.size() <= 9 &&
+                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const std::size_t id = digits ? std::stoul(text) : plan.cells.size();
+  if (id >= plan.cells.size())
+    usage_fail("cell '" + text + "': expected an id in [0, " +
+               std::to_string(plan.cells.size() - 1) + "] (the sweep has " +
+               std::to_string(plan.cells.size()) + " cells)");
+  return id;
+}
+
+// state/ID.lock, held (flock) while a process runs the cell: a second runner of the same cell is
+// refused, and status sees a live runner on this host.
+class CellLock {
+ public:
+  CellLock(const fs::path& dir, std::size_t id) {
+    fs::create_directories(dir / "state");
+    path_ = dir / "state" / (std::to_string(id) + ".lock");
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw Error("cannot open " + path_.string() + ": " + std::strerror(errno));
+    held_ = ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
+  }
+  CellLock(const CellLock&) = delete;
+  CellLock& operator=(const CellLock&) = delete;
+  ~CellLock() {
+    if (fd_ >= 0) ::close(fd_);  // releases the lock
+  }
+  bool held() const { return held_; }
+
+ private:
+  fs::path path_;
+  int fd_ = -1;
+  bool held_ = false;
+};
+
+bool cell_locked_elsewhere(const fs::path& dir, std::size_t id) {
+  const fs::path p = dir / "state" / (std::to_string(id) + ".lock");
+  if (!fs::exists(p)) return false;
+  const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool busy = ::flock(fd, LOCK_SH | LOCK_NB) != 0;
+  ::close(fd);
+  return busy;
+}
+
+fs::path failure_file(const fs::path& dir, std::size_t id) {
+  return dir / "state" / (std::to_string(id) + ".failed");
+}
+
+std::string first_line(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+// ---- plan ----------------------------------------------------------------------------------
+
+struct PlanOptions {
+  std::string file, out;
+  bool force = false, quiet = false;
+  std::vector<std::string> command_line;
+};
+
+std::string format_hours(double seconds) {
+  std::ostringstream s;
+  const double h = seconds / 3600.0;
+  s << std::setprecision(h < 10 ? 2 : 3) << h;
+  return s.str();
+}
+
+int run_plan(const PlanOptions& o, const ExperimentRegistry& registry) {
+  SweepSpec spec = read_sweep_file(o.file);
+  const Experiment& experiment = runnable(registry, spec.experiment);
+  const SweepPlan plan = expand_sweep(std::move(spec), experiment.defaults());
+  const std::string text = YAML::Dump(plan_to_yaml(plan)) + "\n";
+  const fs::path dir = o.out;
+  if (fs::exists(dir / "sweep.yaml") && !o.force) {
+    std::ifstream in(dir / "sweep.yaml");
+    const std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (old != text) {
+      usage_fail("--out " + dir.string() + " holds another sweep (" +
+                 read_plan(dir).spec.origin +
+                 "); give another --out, or --force to replace it and delete its cells");
+    }
+    std::size_t done = 0;
+    for (const SweepCell& c : plan.cells)
+      done += cell_folder_state(dir, c) == CellFolderState::done ? 1 : 0;
+    std::cout << "already planned: " << plan.cells.size() << " cells, " << done
+              << " done; nothing changed (" << dir.string() << ")\n";
+    return 0;
+  }
+  double cpu_seconds = 0.0;
+  bool estimated = static_cast<bool>(experiment.estimate_cpu_seconds);
+  if (estimated)
+    for (const SweepCell& c : plan.cells)
+      cpu_seconds += experiment.estimate_cpu_seconds(cell_config(plan, c, experiment.defaults()));
+  core::RunFolder folder = core::RunFolder::create(dir, o.force);
+  folder.set_command_line(o.command_line);
+  run_in_folder(folder, [&] {
+    for (const SweepCell& c : plan.cells) fs::create_directories(folder.path() / c.folder);
+    folder.write_text("sweep.yaml", text);
+    folder.write_meta({{"command", "sweep plan"},
+                       {"complete", true},
+                       {"sweep_file", fs::absolute(o.file).string()},
+                       {"cells", plan.cells.size()},
+                       {"estimated_cpu_hours", estimated ? cpu_seconds / 3600.0 : -1.0}});
+  });
+  std::cout << plan.cells.size() << " cells (" << plan.variants.size() << " variants x "
+            << plan.spec.seeds.size() << " seeds) of `maxinfo " << plan.spec.command << "` in "
+            << folder.target().string() << "\n";
+  if (estimated) {
+    std::cout << "estimated CPU time: " << format_hours(cpu_seconds)
+              << " CPU-hours (an estimate from rates measured on the 2-core reference machine, "
+                 "docs/performance.md; yours may differ)\n";
+  }
+  if (!o.quiet)
+    std::cout << "next: maxinfo sweep run " << folder.target().string()
+              << " (here), or maxinfo sweep submit " << folder.target().string() << " (Slurm)\n";
+  return 0;
+}
+
+// ---- cell ----------------------------------------------------------------------------------
+
+struct CellOptions {
+  std::string dir, id;
+  std::size_t threads = 0;
+  bool threads_given = false, quiet = false;
+};
+
+int run_cell(const CellOptions& o, const ExperimentRegistry& registry) {
+  const SweepPlan plan = read_plan(o.dir);
+  const SweepCell& cell = plan.cells[parse_cell_id(plan, o.id)];
+  const fs::path dir = o.dir;
+  if (cell_folder_state(dir, cell) == CellFolderState::done) {
+    std::cout << "cell " << cell.id << ": complete (" << (dir / cell.folder).string() << ")\n";
+    return 0;
+  }
+  const Experiment& experiment = runnable(registry, plan.spec.experiment);
+  CellLock lock(dir, cell.id);
+  if (!lock.held())
+    throw Error("cell " + std::to_string(cell.id) + " is being run by another process (" +
+                (dir / "state" / (std::to_string(cell.id) + ".lock")).string() + " is locked)");
+  const std::size_t threads =
+      o.threads_given ? o.threads : static_cast<std::size_t>(plan.spec.resources.cpus);
+  const std::string label = "cell " + std::to_string(cell.id) + "/" +
+                            std::to_string(plan.cells.size()) + " (" +
+                            plan.variants[cell.variant].label + ", seed " +
+                            std::to_string(cell.seed) + ")";
+  try {
+    run_cell_here(dir, plan, cell, experiment, {threads, o.quiet, label});
+  } catch (const std::exception& e) {
+    std::ofstream(failure_file(dir, cell.id)) << e.what() << "\n" << core::iso8601_utc_now() << "\n";
+    throw;
+  }
+  std::error_code ec;
+  fs::remove(failure_file(dir, cell.id), ec);
+  std::cout << "cell " << cell.id << ": done (" << (dir / cell.folder).string() << ")\n";
+  return 0;
+}
+
+// ---- status --------------------------------------------------------------------------------
+
+enum class CellState { pending, running, done, failed, missing };
+const char* state_name(CellState s) {
+  switch (s) {
+    case CellState::pending: return "pending";
+    case CellState::running: return "running";
+    case CellState::done: return "done";
+    case CellState::failed: return "failed";
+    case CellState::missing: return "missing";
+  }
+  return "?";
+}
+
+nlohmann::json read_jobs(const fs::path& dir) {
+  std::ifstream in(dir / "slurm" / "jobs.json");
+  if (!in) return nlohmann::json::array();
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error((dir / "slurm" / "jobs.json").string() + ": damaged (" + e.what() + ")");
+  }
+}
+
+struct CellStatus {
+  CellState state = CellState::missing;
+  std::string job;     // the Slurm job (array) that last held the cell, "" if none
+  std::string detail;  // why it failed, where known
+};
+
+std::vector<CellStatus> cell_states(const fs::path& dir, const SweepPlan& plan,
+                                    std::string* note) {
+  std::vector<CellStatus> out(plan.cells.size());
+  const nlohmann::json jobs = read_jobs(dir);
+  std::map<std::size_t, std::string> queue;  // cell -> Slurm state
+  const bool have_squeue = !find_on_path("squeue").empty();
+  if (!jobs.empty() && !have_squeue && note)
+    *note = "squeue is not on PATH: Slurm's pending and running states are unknown here";
+  for (const auto& job : jobs) {  // later submissions override earlier ones
+    const std::string id = job.at("job_id").get<std::string>();
+    for (std::size_t c : job.at("cells").get<std::vector<std::size_t>>())
+      if (c < out.size()) out[c].job = id;
+    if (!have_squeue) continue;
+    for (const auto& [task, state] : squeue_array_states(id)) queue[task] = state;
+  }
+  for (const SweepCell& c : plan.cells) {
+    CellStatus& s = out[c.id];
+    const CellFolderState f = cell_folder_state(dir, c);
+    if (f == CellFolderState::done) {
+      s.state = CellState::done;
+    } else if (auto q = queue.find(c.id); q != queue.end()) {
+      const std::string& st = q->second;
+      s.state = st == "RUNNING" || st == "COMPLETING" || st == "CONFIGURING" ? CellState::running
+                                                                               : CellState::pending;
+      if (s.state == CellState::pending && st != "PENDING") s.detail = st;
+    } else if (cell_locked_elsewhere(dir, c.id)) {
+      s.state = CellState::running;
+    } else if (f == CellFolderState::started || fs::exists(failure_file(dir, c.id))) {
+      s.state = CellState::failed;
+      if (fs::exists(failure_file(dir, c.id))) s.detail = first_line(failure_file(dir, c.id));
+      if (s.detail.empty() && !s.job.empty() && have_squeue) {
+        const std::string st = scontrol_task_state(s.job, c.id);
+        s.detail = st.empty() ? "stopped without finishing" : "Slurm: " + st;
+      }
+      if (s.detail.empty()) s.detail = "stopped without finishing";
+    } else {
+      s.state = CellState::missing;
+    }
+  }
+  return out;
+}
+
+int run_status(const std::string& dir_text, bool all) {
+  const fs::path dir = dir_text;
+  const SweepPlan plan = read_plan(dir);
+  std::string note;
+  const std::vector<CellStatus> st = cell_states(dir, plan, &note);
+  std::map<CellState, std::size_t> counts;
+  for (const CellStatus& s : st) ++counts[s.state];
+  std::size_t wv = 7;
+  for (const SweepVariant& v : plan.variants) wv = std::max(wv, v.label.size());
+  std::cout << "sweep " << dir.string() << ": `maxinfo " << plan.spec.command << "`, "
+            << plan.cells.size() << " cells\n";
+  std::cout << std::left << std::setw(6) << "cell" << std::setw(9) << "state"
+            << std::setw(static_cast<int>(wv) + 2) << "variant" << std::setw(22) << "seed"
+            << "slurm job / detail\n";
+  std::size_t shown = 0;
+  for (const SweepCell& c : plan.cells) {
+    const CellStatus& s = st[c.id];
+    if (!all && s.state == CellState::done && plan.cells.size() > 20) continue;
+    ++shown;
+    std::string extra = s.job.empty() ? "" : s.job + "_" + std::to_string(c.id);
+    if (!s.detail.empty()) extra += (extra.empty() ? "" : ": ") + s.detail;
+    std::cout << std::left << std::setw(6) << c.id << std::setw(9) << state_name(s.state)
+              << std::setw(static_cast<int>(wv) + 2) << plan.variants[c.variant].label
+              << std::setw(22) << c.seed << extra << "\n";
+  }
+  if (shown < plan.cells.size())
+    std::cout << "(" << plan.cells.size() - shown << " done cells not listed; --all lists them)\n";
+  std::cout << "counts:";
+  for (CellState s : {CellState::done, CellState::running, CellState::pending, CellState::failed,
+                      CellState::missing})
+    std::cout << " " << state_name(s) << " " << counts[s];
+  std::cout << "\n";
+  if (!note.empty()) std::cout << "note: " << note << "\n";
+  if (counts[CellState::failed] + counts[CellState::missing] > 0)
+    std::cout << "continue: maxinfo sweep resubmit " << dir.string()
+              << " (Slurm) or maxinfo sweep run " << dir.string() << " (here)\n";
+  return 0;
+}
+
+// ---- run (local backend) -------------------------------------------------------------------
+
+struct RunOptions {
+  std::string dir;
+  std::size_t jobs = 0;
+  bool quiet = false;
+};
+
+int run_local(const RunOptions& o) {
+  const fs::path dir = fs::absolute(o.dir);
+  const SweepPlan plan = read_plan(dir);
+  std::vector<std::size_t> todo;
+  for (const SweepCell& c : plan.cells)
+    if (cell_folder_state(dir, c) != CellFolderState::done) todo.push_back(c.id);
+  const std::size_t cpus = static_cast<std::size_t>(plan.spec.resources.cpus);
+  const std::size_t jobs =
+      o.jobs > 0 ? o.jobs : std::max<std::size_t>(1, core::default_threads() / cpus);
+  if (!o.quiet)
+    std::cerr << plan.cells.size() << " cells, " << plan.cells.size() - todo.size()
+              << " already done; running " << todo.size() << " with " << jobs << " at a time ("
+              << cpus << " thread" << (cpus == 1 ? "" : "s") << " each; logs in "
+              << (dir / "logs").string() << ")\n";
+  fs::create_directories(dir / "logs");
+  const std::string binary = self_binary().string();
+  core::Progress progress("sweep run", static_cast<std::int64_t>(todo.size()), o.quiet);
+  std::map<int, std::size_t> children;  // pid -> cell
+  std::vector<std::size_t> failed;
+  std::size_t next = 0;
+  int stop = 0;
+  {
+    // A signal to this process is passed on to every running cell (a deep cell checkpoints),
+    // and the run stops once they have.
+    core::GracefulStop graceful;
+    while (next < todo.size() || !children.empty()) {
+      if (stop == 0 && core::stop_signal() != 0) {
+        stop = core::stop_signal();
+        for (const auto& [pid, cell] : children) ::kill(pid, stop);
+      }
+      while (stop == 0 && next < todo.size() && children.size() < jobs) {
+        const std::size_t id = todo[next++];
+        const fs::path log = dir / "logs" / ("cell-" + std::to_string(id) + ".log");
+        const int pid = spawn_logged({binary, "sweep", "cell", dir.string(), std::to_string(id),
+                                      "--threads", std::to_string(cpus), "--quiet"},
+                                     log);
+        children[pid] = id;
+      }
+      if (children.empty()) break;
+      int status = 0;
+      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      if (pid <= 0) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        continue;
+      }
+      const auto it = children.find(pid);
+      if (it == children.end()) continue;
+      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      if (!ok && stop == 0) failed.push_back(it->second);
+      children.erase(it);
+      progress.advance();
+    }
+  }
+  progress.finish();
+  if (stop != 0)
+    throw Interrupted("sweep run stopped by signal " + std::to_string(stop) +
+                          "; the running cells were passed it. Continue with maxinfo sweep run " +
+                          dir.string(),
+                      stop);
+  if (!failed.empty()) {
+    std::sort(failed.begin(), failed.end());
+    std::string list;
+    for (std::size_t id : failed) list += (list.empty() ? "" : ", ") + std::to_string(id);
+    throw Error(std::to_string(failed.size()) + " of " + std::to_string(todo.size()) +
+                " cells failed (" + list + "); their logs: " + (dir / "logs").string() +
+                "/cell-ID.log. Rerun them with maxinfo sweep run " + dir.string());
+  }
+  if (!o.quiet)
+    std::cout << "all " << plan.cells.size() << " cells done; collect with maxinfo sweep collect "
+              << dir.string() << "\n";
+  return 0;
+}
+
+// ---- submit and resubmit (Slurm) -----------------------------------------------------------
+
+struct SubmitOptions {
+  std::string dir, partition, account, time, mem;
+  std::int64_t cpus = 0;  // 0: the sweep's resources.cpus
+  std::string cpus_text;
+  std::int64_t max_running = 0;
+  std::string max_running_text;
+  std::vector<std::string> sbatch_args;
+  bool dry_run = false, force = false;
+  bool failed = false, missing = false;  // resubmit
+};
+
+std::string need_sbatch() {
+  const std::string sbatch = find_on_path("sbatch");
+  if (sbatch.empty())
+    usage_fail(
+        "sbatch is not on PATH: submit from a Slurm login node (Debian: apt-get install "
+        "slurm-wlm for the client commands), or run the cells here with maxinfo sweep run DIR");
+  return sbatch;
+}
+
+// Submits script for cells; records the job in slurm/jobs.json only once sbatch accepted it.
+std::string submit_cells(const fs::path& dir, const std::vector<std::size_t>& cells,
+                         std::int64_t max_running) {
+  const std::string sbatch = need_sbatch();
+  std::string array = array_ranges(cells);
+  if (max_running > 0) array += "%" + std::to_string(max_running);
+  const ProcessResult r = run_capture(
+      {sbatch, "--parsable", "--array=" + array, (dir / "slurm" / "sweep.sbatch").string()});
+  if (r.exit_code != 0) {
+    std::cerr << r.err;
+    throw Error("sbatch refused the job array (exit " + std::to_string(r.exit_code) +
+                "); nothing was recorded as submitted");
+  }
+  std::string job = r.out.substr(0, r.out.find_first_of(";\n"));
+  if (job.empty() || !std::all_of(job.begin(), job.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    throw Error("sbatch printed no job id (stdout '" + r.out + "'); nothing was recorded");
+  nlohmann::json jobs = read_jobs(dir);
+  jobs.push_back({{"job_id", job},
+                  {"cells", cells},
+                  {"array", array},
+                  {"max_running", max_running},
+                  {"submitted", core::iso8601_utc_now()}});
+  core::AtomicFile f(dir / "slurm" / "jobs.json");
+  f.stream() << jobs.dump(2) << "\n";
+  f.commit();
+  return job;
+}
+
+int run_submit(const SubmitOptions& o) {
+  const fs::path dir = fs::absolute(o.dir);
+  const SweepPlan plan = read_plan(dir);
+  if (!o.dry_run) need_sbatch();
+  if (!read_jobs(dir).empty() && !o.force && !o.dry_run)
+    usage_fail("sweep " + dir.string() + " was submitted already (slurm/jobs.json); use "
+               "maxinfo sweep resubmit for failed or missing cells, or --force to submit again");
+  SbatchOptions s;
+  s.job_name = "maxinfo-" + dir.filename().string();
+  s.cells = plan.cells.size();
+  s.max_running = o.max_running;
+  s.cpus = o.cpus > 0 ? o.cpus : plan.spec.resources.cpus;
+  s.mem = o.mem.empty() ? plan.spec.resources.mem : o.mem;
+  s.time = o.time.empty() ? plan.spec.resources.time : o.time;
+  s.partition = o.partition;
+  s.account = o.account;
+  s.extra = o.sbatch_args;
+  fs::create_directories(dir / "slurm" / "logs");
+  {
+    core::AtomicFile f(dir / "slurm" / "sweep.sbatch");
+    f.stream() << sbatch_script(s, self_binary(), dir);
+    f.commit();
+  }
+  fs::permissions(dir / "slurm" / "sweep.sbatch", fs::perms::owner_exec | fs::perms::group_exec,
+                  fs::perm_options::add);
+  std::vector<std::size_t> todo;
+  for (const SweepCell& c : plan.cells)
+    if (cell_folder_state(dir, c) != CellFolderState::done) todo.push_back(c.id);
+  if (o.dry_run) {
+    std::cout << "wrote " << (dir / "slurm" / "sweep.sbatch").string() << " (not submitted: "
+              << "--dry-run); submit with\n  sbatch --array=" << array_ranges(todo)
+              << (o.max_running > 0 ? "%" + std::to_string(o.max_running) : "") << " "
+              << (dir / "slurm" / "sweep.sbatch").string() << "\n";
+    return 0;
+  }
+  if (todo.empty()) {
+    std::cout << "every cell is done; nothing to submit\n";
+    return 0;
+  }
+  const std::string job = submit_cells(dir, todo, o.max_running);
+  std::cout << "submitted job array " << job << ": " << todo.size() << " cells ("
+            << array_ranges(todo) << "); watch with maxinfo sweep status " << dir.string()
+            << "\n";
+  return 0;
+}
+
+int run_resubmit(const SubmitOptions& o) {
+  const fs::path dir = fs::absolute(o.dir);
+  const SweepPlan plan = read_plan(dir);
+  if (!fs::exists(dir / "slurm" / "sweep.sbatch"))
+    usage_fail("sweep " + dir.string() + " has no slurm/sweep.sbatch: submit it first with "
+               "maxinfo sweep submit " + dir.string());
+  if (!o.dry_run) need_sbatch();
+  const bool failed = o.failed || !o.missing, missing = o.missing || !o.failed;
+  const std::vector<CellStatus> st = cell_states(dir, plan, nullptr);
+  std::vector<std::size_t> cells;
+  for (const SweepCell& c : plan.cells)
+    if ((failed && st[c.id].state == CellState::failed) ||
+        (missing && st[c.id].state == CellState::missing))
+      cells.push_back(c.id);
+  if (cells.empty()) {
+    std::cout << "no " << (failed && missing ? "failed or missing" : failed ? "failed" : "missing")
+              << " cells; nothing to resubmit\n";
+    return 0;
+  }
+  std::int64_t max_running = o.max_running;
+  if (max_running == 0) {
+    const nlohmann::json jobs = read_jobs(dir);
+    if (!jobs.empty()) max_running = jobs.back().value("max_running", std::int64_t{0});
+  }
+  if (o.dry_run) {
+    std::cout << "would resubmit " << cells.size() << " cells: sbatch --array="
+              << array_ranges(cells) << " " << (dir / "slurm" / "sweep.sbatch").string() << "\n";
+    return 0;
+  }
+  const std::string job = submit_cells(dir, cells, max_running);
+  std::cout << "resubmitted " << cells.size() << " cells (" << array_ranges(cells)
+            << ") as job array " << job << "\n";
+  return 0;
+}
+
+// ---- collect -------------------------------------------------------------------------------
+
+struct CollectOptions {
+  std::string dir, out;
+  bool force = false, quiet = false;
+  std::vector<std::string> command_line;
+};
+
+int run_collect(const CollectOptions& o) {
+  const fs::path dir = o.dir;
+  const SweepPlan plan = read_plan(dir);
+  const fs::path out = o.out.empty() ? dir / "report" : fs::path(o.out);
+  // A report collect wrote earlier is derived data: collecting again replaces it.
+  bool force = o.force;
+  if (fs::exists(out / "meta.json")) {
+    std::ifstream in(out / "meta.json");
+    try {
+      force = force || nlohmann::json::parse(in).value("command", "") == "sweep collect";
+    } catch (const nlohmann::json::exception&) {
+    }
+  }
+  core::RunFolder report = core::RunFolder::create(out, force);
+  report.set_command_line(o.command_line);
+  CollectSummary sum;
+  run_in_folder(report, [&] {
+    sum = collect_sweep(dir, plan, report, o.quiet);
+    report.write_meta({{"command", "sweep collect"},
+                       {"complete", true},
+                       {"sweep", fs::absolute(dir).string()},
+                       {"cells_done", sum.cells_done},
+                       {"cells_planned", sum.cells_planned}});
+  });
+  std::cout << "report: " << report.target().string()
+            << " (compare.csv, curves.csv, cells.csv, comparison.png/svg)\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app, CommandRunner& runner, const ExperimentRegistry& registry,
+                       const std::vector<std::string>& command_line) {
+  auto* sweep = app.add_subcommand(
+      "sweep", "Grids of variants x seeds as one run folder per cell, here or on Slurm");
+  sweep->require_subcommand(1);
+  sweep->footer(
+      "A sweep file names the experiment (command: bandit | tabular run | deep train), its base\n"
+      "config (config: FILE and/or base: {...}), the grid (vary: {KEY: [V1, V2]}, zip: for paired\n"
+      "lists), the seeds (seeds: [0, 1, 2] or replicates: N) and per-cell resources ({cpus, mem,\n"
+      "time}). Each (variant, seed) cell is an ordinary run folder, equal to the direct run.\n"
+      "Ready files: experiments/sweeps/. Docs: docs/sweeps.md\n"
+      "  maxinfo sweep plan experiments/sweeps/smoke.yaml --out runs/smoke\n"
+      "  maxinfo sweep run runs/smoke            # here, --jobs N at a time\n"
+      "  maxinfo sweep submit runs/smoke --partition gpu --time 02:00:00   # Slurm job array\n"
+      "  maxinfo sweep status runs/smoke; maxinfo sweep collect runs/smoke");
+  {
+    auto o = std::make_shared<PlanOptions>();
+    o->command_line = command_line;
+    auto* cmd = sweep->add_subcommand(
+        "plan", "Expand a sweep file into DIR: sweep.yaml, one folder per cell, a CPU estimate");
+    cmd->add_option("FILE", o->file, "Sweep file (YAML)")
+        ->required()
+        ->check(regular_file_validator("sweep file"));
+    cmd->add_option("--out", o->out, "The sweep folder")->required();
+    cmd->add_flag("--force", o->force, "Replace a sweep folder planned from another file");
+    cmd->add_flag("--quiet", o->quiet, "No hints");
+    cmd->callback([o, &runner, &registry] {
+      runner = [o, &registry] { return run_plan(*o, registry); };
+    });
+  }
+  {
+    auto o = std::make_shared<RunOptions>();
+    auto* cmd = sweep->add_subcommand(
+        "run", "Run the cells here as separate processes, N at a time (done cells are skipped)");
+    cmd->add_option("DIR", o->dir, "The sweep folder (from sweep plan)")->required();
+    cmd->add_option("--jobs,-j", o->jobs,
+                    "Cells at a time (default: cores / resources.cpus, at least 1)")
+        ->check(CLI::Range(std::size_t{1}, kMaxThreads));
+    cmd->add_flag("--quiet", o->quiet, "No progress output");
+    cmd->callback([o, &runner] { runner = [o] { return run_local(*o); }; });
+  }
+  {
+    auto o = std::make_shared<CellOptions>();
+    auto* cmd = sweep->add_subcommand(
+        "cell", "Run one cell in this process (what each Slurm task and sweep run call)");
+    cmd->add_option("DIR", o->dir, "The sweep folder")->required();
+    cmd->add_option("ID", o->id, "The cell id (0-based, as in sweep status)")->required();
+    add_threads_option(*cmd, o->threads, "Worker threads (default: resources.cpus)")
+        ->each([o](const std::string&) { o->threads_given = true; });
+    cmd->add_flag("--quiet", o->quiet, "No progress output");
+    cmd->callback([o, &runner, &registry] {
+      runner = [o, &registry] { return run_cell(*o, registry); };
+    });
+  }
+  {
+    auto o = std::make_shared<SubmitOptions>();
+    auto* cmd = sweep->add_subcommand(
+        "submit", "Write DIR/slurm/sweep.sbatch (a job array, one task per cell) and sbatch it");
+    cmd->add_option("DIR", o->dir, "The sweep folder")->required();
+    cmd->add_option("--partition", o->partition, "Slurm partition (default: the site's)");
+    cmd->add_option("--account", o->account, "Slurm account (default: the site's)");
+    cmd->add_option("--time", o->time, "Time limit per cell (default: resources.time)")
+        ->each([](const std::string& v) { check_slurm_time(v, "--time"); });
+    cmd->add_option("--cpus-per-task", o->cpus_text, "CPUs per cell (default: resources.cpus)")
+        ->each([o](const std::string& v) { o->cpus = parse_cpus(v, "--cpus-per-task"); });
+    cmd->add_option("--mem", o->mem, "Memory per cell, e.g. 4G (default: resources.mem)")
+        ->each([](const std::string& v) { check_slurm_memory(v, "--mem"); });
+    cmd->add_option("--max-running", o->max_running_text, "At most K cells at once (%K)")
+        ->each([o](const std::string& v) { o->max_running = parse_cpus(v, "--max-running"); });
+    cmd->add_option("--sbatch-arg", o->sbatch_args,
+                    "Another #SBATCH line, e.g. --sbatch-arg=--qos=short (repeatable)");
+    cmd->add_flag("--dry-run", o->dry_run, "Write the script only");
+    cmd->add_flag("--force", o->force, "Submit again although the sweep was submitted");
+    cmd->callback([o, &runner] { runner = [o] { return run_submit(*o); }; });
+  }
+  {
+    auto* cmd = sweep->add_subcommand(
+        "status", "Cells by state (pending, running, done, failed, missing), with counts");
+    auto dir = std::make_shared<std::string>();
+    auto all = std::make_shared<bool>(false);
+    cmd->add_option("DIR", *dir, "The sweep folder")->required();
+    cmd->add_flag("--all", *all, "List done cells too (listed anyway up to 20 cells)");
+    cmd->callback([dir, all, &runner] { runner = [dir, all] { return run_status(*dir, *all); }; });
+  }
+  {
+    auto o = std::make_shared<SubmitOptions>();
+    auto* cmd = sweep->add_subcommand(
+        "resubmit", "Submit the failed and/or missing cells again (default: both)");
+    cmd->add_option("DIR", o->dir, "The sweep folder")->required();
+    cmd->add_flag("--failed", o->failed, "Only the failed cells");
+    cmd->add_flag("--missing", o->missing, "Only the missing cells (never started)");
+    cmd->add_option("--max-running", o->max_running_text,
+                    "At most K at once (default: as submitted)")
+        ->each([o](const std::string& v) { o->max_running = parse_cpus(v, "--max-running"); });
+    cmd->add_flag("--dry-run", o->dry_run, "Say what would be submitted");
+    cmd->callback([o, &runner] { runner = [o] { return run_resubmit(*o); }; });
+  }
+  {
+    auto o = std::make_shared<CollectOptions>();
+    o->command_line = command_line;
+    auto* cmd = sweep->add_subcommand(
+        "collect", "Pool the done cells into compare's report (works on a partial sweep)");
+    cmd->add_option("DIR", o->dir, "The sweep folder")->required();
+    cmd->add_option("--out", o->out, "Report folder (default: DIR/report)");
+    cmd->add_flag("--force", o->force, "Overwrite a non-empty --out that is a run folder");
+    cmd->add_flag("--quiet", o->quiet, "No ranking table");
+    cmd->callback([o, &runner] { runner = [o] { return run_collect(*o); }; });
+  }
+}
+
+}  // namespace maxinfo::experiments

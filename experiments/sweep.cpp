@@ -1,0 +1,713 @@
+// Sweep expansion, cell execution and collection (experiments/sweep.hpp).
+#include "experiments/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/csv.hpp"
+#include "core/error.hpp"
+#include "core/numeric_text.hpp"
+#include "core/statistics.hpp"
+#include "experiments/plot.hpp"
+
+namespace maxinfo::experiments {
+namespace fs = std::filesystem;
+namespace {
+
+// A YAML value as the text --set parses back into the same value (flow style, quoted if needed).
+std::string yaml_text(const YAML::Node& node) {
+  YAML::Emitter e;
+  e << YAML::Flow << node;
+  return e.c_str();
+}
+
+// Splits "a,b,{c: 1, d: 2},[1,2]" at top-level commas (not inside brackets, braces or quotes).
+std::vector<std::string> split_values(const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  int depth = 0;
+  char quote = 0;
+  for (char c : text) {
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      ++depth;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    } else if (c == ',' && depth == 0) {
+      out.push_back(cur);
+      cur.clear();
+      continue;
+    }
+    cur += c;
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::uint64_t parse_seed(const YAML::Node& n, const std::string& where) {
+  const std::string s = n.IsScalar() ? n.Scalar() : yaml_text(n);
+  const bool digits = !s.empty() && s.size() <= 20 &&
+                      std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (digits) {
+    try {
+      std::size_t used = 0;
+      const unsigned long long v = std::stoull(s, &used);
+      if (used == s.size()) return v;
+    } catch (const std::exception&) {
+    }
+  }
+  usage_fail(where + ": '" + s + "' is not a seed (an integer in [0, 18446744073709551615])");
+}
+
+std::vector<std::string> axis_points(const YAML::Node& list, const std::string& where) {
+  if (!list.IsSequence())
+    usage_fail(where + ": expected a list of values, e.g. [0.25, 0.5], got " + yaml_text(list));
+  if (list.size() == 0) usage_fail(where + ": an empty list (an empty grid)");
+  std::vector<std::string> out;
+  for (const YAML::Node& v : list) out.push_back(yaml_text(v));
+  return out;
+}
+
+void check_axes(const std::vector<SweepAxis>& axes, const std::string& origin) {
+  if (axes.empty())
+    usage_fail(origin +
+               ": an empty grid: give vary: {KEY: [V1, V2, ...]} (or zip: for paired lists)");
+  std::set<std::string> seen;
+  for (const SweepAxis& a : axes) {
+    if (a.points.empty()) usage_fail(origin + ": key '" + a.keys.front() + "' has no values");
+    for (const std::string& k : a.keys) {
+      if (k == "seed")
+        usage_fail(origin + ": key 'seed' cannot be varied; list the seeds with seeds: [..] or "
+                            "replicates: N (compare: --seeds)");
+      if (!seen.insert(k).second)
+        usage_fail(origin + ": key '" + k + "' is varied twice; give each key one list");
+    }
+  }
+}
+
+std::string cell_folder_name(std::size_t id, std::size_t n) {
+  std::size_t width = 3;
+  for (std::size_t m = n > 0 ? n - 1 : 0; m >= 1000; m /= 10) ++width;
+  std::ostringstream s;
+  s << "cells/" << std::setw(static_cast<int>(width)) << std::setfill('0') << id;
+  return s.str();
+}
+
+void apply_base(core::Config& cfg, const SweepSpec& spec) {
+  for (const auto& layer : spec.base) cfg.merge_node(layer.config, layer.origin);
+  for (const std::string& s : spec.sets) cfg.set(s);
+}
+
+// Pooled count, mean and sum of squared deviations (Chan et al.'s parallel update).
+struct Pool {
+  double n = 0.0, mean = 0.0, ss = 0.0;
+  std::size_t cells = 0;
+  void add(double n_b, double mean_b, double se_b) {
+    // a cell's sample variance is se² n, its sum of squares (n − 1) se² n
+    const double ss_b = n_b > 1.0 && std::isfinite(se_b) ? (n_b - 1.0) * se_b * se_b * n_b : 0.0;
+    ++cells;
+    if (n == 0.0) {
+      n = n_b;
+      mean = mean_b;
+      ss = ss_b;
+      return;
+    }
+    const double total = n + n_b, d = mean_b - mean;
+    mean += d * n_b / total;
+    ss += ss_b + d * d * n * n_b / total;
+    n = total;
+  }
+  double se() const { return n > 1.0 ? std::sqrt(ss / (n - 1.0) / n) : 0.0; }
+};
+
+double json_number(const nlohmann::json& v) {
+  return v.is_number() ? v.get<double>() : std::nan("");
+}
+
+}  // namespace
+
+std::string experiment_of_command(const std::string& command, const std::string& origin) {
+  if (command == "bandit") return "bandit";
+  if (command == "tabular run" || command == "tabular") return "tabular";
+  if (command == "deep train" || command == "deep") return "deep";
+  usage_fail(origin + ": key 'command' = '" + command +
+             "': expected one of bandit, tabular run, deep train");
+}
+
+SweepAxis parse_vary_option(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+    usage_fail("--vary '" + text +
+               "': expected KEY=V1,V2,... (for example "
+               "policy.eps-maxinfo.epsilon.alpha=0.25,0.333,0.5)");
+  }
+  SweepAxis a{{text.substr(0, eq)}, {}};
+  for (const std::string& v : split_values(text.substr(eq + 1))) {
+    if (v.empty()) usage_fail("--vary '" + text + "': an empty value in the list");
+    a.points.push_back({v});
+  }
+  return a;
+}
+
+SweepSpec read_sweep_file(const fs::path& file) {
+  SweepSpec spec;
+  spec.origin = "sweep file '" + file.string() + "'";
+  const YAML::Node doc = core::load_yaml_file(file.string(), "sweep file");
+  if (!doc.IsMap()) usage_fail(spec.origin + ": expected a map (command, vary, seeds, ...)");
+  static const std::vector<std::string> allowed = {
+      "command", "config", "base", "vary", "zip", "seeds", "replicates", "resources", "description"};
+  for (const auto& kv : doc) {
+    const std::string key = kv.first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      usage_fail(spec.origin + ": unknown key '" + key + "'; allowed: " + list);
+    }
+  }
+  if (!doc["command"] || !doc["command"].IsScalar())
+    usage_fail(spec.origin + ": key 'command' is missing (bandit, tabular run or deep train)");
+  spec.command = doc["command"].Scalar();
+  spec.experiment = experiment_of_command(spec.command, spec.origin);
+  if (spec.command == "tabular") spec.command = "tabular run";
+  if (spec.command == "deep") spec.command = "deep train";
+
+  auto add_layer = [&](YAML::Node node, const std::string& origin) {
+    if (node.IsNull()) return;
+    if (!node.IsMap()) usage_fail(origin + ": expected a map of config keys");
+    YAML::Node copy = YAML::Clone(node);
+    if (copy["experiment"]) {
+      const std::string e = copy["experiment"].Scalar();
+      if (e != spec.experiment)
+        usage_fail(origin + ": 'experiment: " + e + "' contradicts command '" + spec.command + "'");
+      if (spec.experiment != "tabular") copy.remove("experiment");
+    }
+    spec.base.push_back({copy, origin});
+  };
+  if (const YAML::Node c = doc["config"]) {
+    if (!c.IsScalar()) usage_fail(spec.origin + ": key 'config': expected a file path");
+    fs::path p = c.Scalar();
+    if (p.is_relative()) p = file.parent_path() / p;
+    add_layer(core::load_yaml_file(p.string(), "config file"), "file '" + p.string() + "'");
+  }
+  if (const YAML::Node b = doc["base"]) add_layer(b, spec.origin + " key 'base'");
+
+  if (const YAML::Node v = doc["vary"]) {
+    if (!v.IsMap()) usage_fail(spec.origin + ": key 'vary': expected a map KEY: [V1, V2, ...]");
+    for (const auto& kv : v) {
+      const std::string key = kv.first.Scalar();
+      SweepAxis a{{key}, {}};
+      for (const std::string& p : axis_points(kv.second, spec.origin + " vary key '" + key + "'"))
+        a.points.push_back({p});
+      spec.axes.push_back(std::move(a));
+    }
+  }
+  if (const YAML::Node z = doc["zip"]) {
+    if (!z.IsMap() || z.size() == 0)
+      usage_fail(spec.origin + ": key 'zip': expected a map KEY: [V1, V2, ...] of equal lengths");
+    SweepAxis a;
+    std::vector<std::vector<std::string>> lists;
+    for (const auto& kv : z) {
+      const std::string key = kv.first.Scalar();
+      lists.push_back(axis_points(kv.second, spec.origin + " zip key '" + key + "'"));
+      if (lists.back().size() != lists.front().size()) {
+        usage_fail(spec.origin + ": zip key '" + key + "' has " +
+                   std::to_string(lists.back().size()) + " values, key '" + a.keys.front() +
+                   "' has " + std::to_string(lists.front().size()) + "; zip lists pair up");
+      }
+      a.keys.push_back(key);
+    }
+    for (std::size_t i = 0; i < lists.front().size(); ++i) {
+      std::vector<std::string> point;
+      for (const auto& l : lists) point.push_back(l[i]);
+      a.points.push_back(std::move(point));
+    }
+    spec.axes.push_back(std::move(a));
+  }
+  check_axes(spec.axes, spec.origin);
+
+  if (doc["seeds"] && doc["replicates"])
+    usage_fail(spec.origin + ": give seeds: [..] or replicates: N, not both");
+  if (const YAML::Node s = doc["seeds"]) {
+    if (!s.IsSequence() || s.size() == 0)
+      usage_fail(spec.origin + ": key 'seeds': expected a non-empty list of integers");
+    std::set<std::uint64_t> seen;
+    for (const YAML::Node& v : s) {
+      const std::uint64_t seed = parse_seed(v, spec.origin + " key 'seeds'");
+      if (!seen.insert(seed).second)
+        usage_fail(spec.origin + ": key 'seeds': seed " + std::to_string(seed) +
+                   " is listed twice");
+      spec.seeds.push_back(seed);
+    }
+  }
+  if (const YAML::Node r = doc["replicates"]) {
+    const std::string t = r.IsScalar() ? r.Scalar() : yaml_text(r);
+    std::int64_t n = 0;
+    try {
+      std::size_t used = 0;
+      n = std::stoll(t, &used);
+      if (used != t.size()) n = 0;
+    } catch (const std::exception&) {
+      n = 0;
+    }
+    if (n < 1 || n > 100000)
+      usage_fail(spec.origin + ": key 'replicates' = '" + t +
+                 "': expected an integer in [1, 100000] (the number of seeds)");
+    spec.replicates = n;
+  }
+  if (const YAML::Node res = doc["resources"]) {
+    if (!res.IsMap()) usage_fail(spec.origin + ": key 'resources': expected {cpus, mem, time}");
+    for (const auto& kv : res) {
+      const std::string key = kv.first.Scalar();
+      const std::string val = kv.second.IsScalar() ? kv.second.Scalar() : yaml_text(kv.second);
+      if (key == "cpus") {
+        spec.resources.cpus = parse_cpus(val, spec.origin + " key 'resources.cpus'");
+      } else if (key == "mem") {
+        spec.resources.mem = check_slurm_memory(val, spec.origin + " key 'resources.mem'");
+      } else if (key == "time") {
+        spec.resources.time = check_slurm_time(val, spec.origin + " key 'resources.time'");
+      } else {
+        usage_fail(spec.origin + ": unknown key 'resources." + key + "'; allowed: cpus, mem, time");
+      }
+    }
+  }
+  return spec;
+}
+
+std::int64_t parse_cpus(const std::string& text, const std::string& where) {
+  const bool digits = !text.empty() && text.size() <= 5 &&
+                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const std::int64_t v = digits ? std::stoll(text) : 0;
+  if (v < 1 || v > 4096)
+    usage_fail(where + " = '" + text + "': expected an integer in [1, 4096]");
+  return v;
+}
+
+std::string check_slurm_memory(const std::string& text, const std::string& where) {
+  static const std::regex re("^[0-9]+[KMGT]?$");
+  if (!std::regex_match(text, re) || text.front() == '0')
+    usage_fail(where + " = '" + text + "': expected Slurm memory such as 500M, 4G or 16000");
+  return text;
+}
+
+std::string check_slurm_time(const std::string& text, const std::string& where) {
+  // minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS
+  static const std::regex re("^([0-9]+-[0-9]+(:[0-9]+){0,2}|[0-9]+(:[0-9]+){0,2})$");
+  if (!std::regex_match(text, re))
+    usage_fail(where + " = '" + text +
+               "': expected a Slurm time such as 30, 01:30:00 or 1-12:00:00 (D-HH:MM:SS)");
+  return text;
+}
+
+SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults) {
+  check_axes(spec.axes, spec.origin);
+  SweepPlan plan;
+  std::size_t n = 1;
+  for (const SweepAxis& a : spec.axes) n *= a.points.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t rest = i;
+    SweepVariant v;
+    for (std::size_t k = spec.axes.size(); k-- > 0;) {
+      const SweepAxis& a = spec.axes[k];
+      const std::vector<std::string>& point = a.points[rest % a.points.size()];
+      rest /= a.points.size();
+      for (std::size_t j = a.keys.size(); j-- > 0;)
+        v.sets.insert(v.sets.begin(), a.keys[j] + "=" + point[j]);
+    }
+    for (const auto& s : v.sets) v.label += (v.label.empty() ? "" : ", ") + s;
+    plan.variants.push_back(std::move(v));
+  }
+  // Every variant resolves (unknown keys, wrong types) before anything runs; its seed is the
+  // base's unless the spec lists seeds.
+  std::vector<std::uint64_t> seeds = spec.seeds;
+  if (seeds.empty()) {
+    core::Config cfg{YAML::Clone(defaults)};
+    apply_base(cfg, spec);
+    const auto base_seed = cfg.get<std::uint64_t>("seed");
+    const std::int64_t r = std::max<std::int64_t>(1, spec.replicates);
+    for (std::int64_t k = 0; k < r; ++k) seeds.push_back(base_seed + static_cast<std::uint64_t>(k));
+  }
+  for (const SweepVariant& v : plan.variants) {
+    core::Config cfg{YAML::Clone(defaults)};
+    apply_base(cfg, spec);
+    for (const std::string& s : v.sets) cfg.set(s, spec.origin + " vary");
+  }
+  const std::size_t n_cells = plan.variants.size() * seeds.size();
+  if (n_cells > kMaxSweepCells)
+    usage_fail(spec.origin + ": " + std::to_string(plan.variants.size()) + " variants x " +
+               std::to_string(seeds.size()) + " seeds = " + std::to_string(n_cells) +
+               " cells; at most " + std::to_string(kMaxSweepCells));
+  for (std::size_t v = 0; v < plan.variants.size(); ++v)
+    for (std::uint64_t s : seeds) {
+      const std::size_t id = plan.cells.size();
+      plan.cells.push_back({id, v, s, cell_folder_name(id, n_cells)});
+    }
+  spec.seeds = seeds;
+  spec.replicates = 0;
+  plan.spec = std::move(spec);
+  return plan;
+}
+
+core::Config cell_config(const SweepPlan& plan, const SweepCell& cell, YAML::Node defaults) {
+  core::Config cfg{std::move(defaults)};
+  apply_base(cfg, plan.spec);
+  for (const std::string& s : plan.variants.at(cell.variant).sets)
+    cfg.set(s, plan.spec.origin + " vary");
+  cfg.set("seed=" + std::to_string(cell.seed));
+  return cfg;
+}
+
+YAML::Node plan_to_yaml(const SweepPlan& plan) {
+  YAML::Node y(YAML::NodeType::Map);
+  y["format"] = "maxinfo sweep 1";
+  y["command"] = plan.spec.command;
+  y["experiment"] = plan.spec.experiment;
+  y["origin"] = plan.spec.origin;
+  YAML::Node base(YAML::NodeType::Sequence);
+  for (const auto& layer : plan.spec.base) {
+    YAML::Node l(YAML::NodeType::Map);
+    l["origin"] = layer.origin;
+    l["config"] = YAML::Clone(layer.config);
+    base.push_back(l);
+  }
+  y["base"] = base;
+  YAML::Node sets(YAML::NodeType::Sequence);
+  for (const auto& s : plan.spec.sets) sets.push_back(s);
+  y["sets"] = sets;
+  YAML::Node axes(YAML::NodeType::Sequence);
+  for (const SweepAxis& a : plan.spec.axes) {
+    YAML::Node an(YAML::NodeType::Map);
+    for (const auto& k : a.keys) an["keys"].push_back(k);
+    for (const auto& p : a.points) {
+      YAML::Node pn(YAML::NodeType::Sequence);
+      for (const auto& v : p) pn.push_back(v);
+      an["points"].push_back(pn);
+    }
+    axes.push_back(an);
+  }
+  y["axes"] = axes;
+  YAML::Node seeds(YAML::NodeType::Sequence);
+  for (std::uint64_t s : plan.spec.seeds) seeds.push_back(std::to_string(s));
+  y["seeds"] = seeds;
+  y["resources"]["cpus"] = plan.spec.resources.cpus;
+  y["resources"]["mem"] = plan.spec.resources.mem;
+  y["resources"]["time"] = plan.spec.resources.time;
+  YAML::Node variants(YAML::NodeType::Sequence);
+  for (const SweepVariant& v : plan.variants) {
+    YAML::Node vn(YAML::NodeType::Map);
+    vn["label"] = v.label;
+    for (const auto& s : v.sets) vn["sets"].push_back(s);
+    variants.push_back(vn);
+  }
+  y["variants"] = variants;
+  YAML::Node cells(YAML::NodeType::Sequence);
+  for (const SweepCell& c : plan.cells) {
+    YAML::Node cn(YAML::NodeType::Map);
+    cn["id"] = c.id;
+    cn["variant"] = c.variant;
+    cn["seed"] = std::to_string(c.seed);
+    cn["folder"] = c.folder;
+    cells.push_back(cn);
+  }
+  y["cells"] = cells;
+  return y;
+}
+
+SweepPlan read_plan(const fs::path& dir) {
+  const fs::path file = dir / "sweep.yaml";
+  if (!fs::exists(file))
+    usage_fail("'" + dir.string() + "' is not a sweep folder (no sweep.yaml; make one with "
+                                    "maxinfo sweep plan FILE --out DIR)");
+  const YAML::Node y = core::load_yaml_file(file.string(), "sweep.yaml");
+  SweepPlan plan;
+  try {
+    if (!y["format"] || y["format"].Scalar() != "maxinfo sweep 1")
+      usage_fail(file.string() + ": not a sweep.yaml this maxinfo wrote (format)");
+    plan.spec.command = y["command"].Scalar();
+    plan.spec.experiment = y["experiment"].Scalar();
+    plan.spec.origin = y["origin"].Scalar();
+    for (const YAML::Node& l : y["base"])
+      plan.spec.base.push_back({YAML::Clone(l["config"]), l["origin"].Scalar()});
+    for (const YAML::Node& s : y["sets"]) plan.spec.sets.push_back(s.Scalar());
+    for (const YAML::Node& a : y["axes"]) {
+      SweepAxis axis;
+      for (const YAML::Node& k : a["keys"]) axis.keys.push_back(k.Scalar());
+      for (const YAML::Node& p : a["points"]) {
+        std::vector<std::string> point;
+        for (const YAML::Node& v : p) point.push_back(v.Scalar());
+        axis.points.push_back(std::move(point));
+      }
+      plan.spec.axes.push_back(std::move(axis));
+    }
+    for (const YAML::Node& s : y["seeds"]) plan.spec.seeds.push_back(std::stoull(s.Scalar()));
+    plan.spec.resources.cpus = y["resources"]["cpus"].as<std::int64_t>();
+    plan.spec.resources.mem = y["resources"]["mem"].Scalar();
+    plan.spec.resources.time = y["resources"]["time"].Scalar();
+    for (const YAML::Node& v : y["variants"]) {
+      SweepVariant variant{v["label"].Scalar(), {}};
+      for (const YAML::Node& s : v["sets"]) variant.sets.push_back(s.Scalar());
+      plan.variants.push_back(std::move(variant));
+    }
+    for (const YAML::Node& c : y["cells"]) {
+      plan.cells.push_back({c["id"].as<std::size_t>(), c["variant"].as<std::size_t>(),
+                            std::stoull(c["seed"].Scalar()), c["folder"].Scalar()});
+      if (plan.cells.back().id != plan.cells.size() - 1 ||
+          plan.cells.back().variant >= plan.variants.size())
+        usage_fail(file.string() + ": cell " + std::to_string(plan.cells.size() - 1) +
+                   " is inconsistent");
+    }
+  } catch (const YAML::Exception& e) {
+    usage_fail(file.string() + ": damaged sweep.yaml (" + e.msg + ")");
+  } catch (const std::logic_error& e) {
+    usage_fail(file.string() + ": damaged sweep.yaml (" + e.what() + ")");
+  }
+  return plan;
+}
+
+CellFolderState cell_folder_state(const fs::path& sweep_dir, const SweepCell& cell) {
+  const fs::path dir = sweep_dir / cell.folder;
+  std::error_code ec;
+  if (fs::exists(dir / kCellResultFile, ec)) return CellFolderState::done;
+  if (fs::is_directory(dir, ec) && !fs::is_empty(dir, ec)) return CellFolderState::started;
+  return CellFolderState::empty;
+}
+
+void write_cell_result(const fs::path& cell_dir, const ExperimentOutput& out) {
+  nlohmann::json j = {{"x_label", out.x_label},
+                      {"y_label", out.y_label},
+                      {"metric", out.metric_name},
+                      {"higher_is_better", out.higher_is_better}};
+  nlohmann::json scores = nlohmann::json::array();
+  for (const MethodScore& s : out.scores)
+    scores.push_back({{"method", s.method}, {"mean", s.mean}, {"se", s.se}, {"n", s.replicates}});
+  j["scores"] = scores;
+  nlohmann::json curves = nlohmann::json::array();
+  for (const MethodCurve& c : out.curves) {
+    std::size_t n = 1;
+    for (const MethodScore& s : out.scores)
+      if (s.method == c.method) n = s.replicates;
+    // Thinned to at most kCellCurvePoints evenly spaced points and the last: the stride depends
+    // only on the curve's length, so every seed of a variant keeps the same x.
+    const std::size_t size = c.x.size();
+    const std::size_t stride =
+        std::max<std::size_t>(1, (size + kCellCurvePoints - 1) / kCellCurvePoints);
+    nlohmann::json xs = nlohmann::json::array(), ms = nlohmann::json::array(),
+                   ses = nlohmann::json::array();
+    for (std::size_t k = 0; k < size; ++k) {
+      if (k % stride != 0 && k + 1 != size) continue;
+      xs.push_back(c.x[k]);
+      ms.push_back(c.mean[k]);
+      ses.push_back(c.se[k]);
+    }
+    curves.push_back({{"method", c.method}, {"n", n}, {"x", xs}, {"mean", ms}, {"se", ses}});
+  }
+  j["curves"] = curves;
+  core::AtomicFile f(cell_dir / kCellResultFile);
+  f.stream() << j.dump() << "\n";
+  f.commit();
+}
+
+bool run_cell_here(const fs::path& sweep_dir, const SweepPlan& plan, const SweepCell& cell,
+                   const Experiment& experiment, const RunContext& ctx) {
+  const fs::path dir = sweep_dir / cell.folder;
+  if (fs::exists(dir / kCellResultFile)) return false;
+  core::Config cfg = cell_config(plan, cell, experiment.defaults());
+  fs::create_directories(dir);
+  ExperimentOutput out;
+  if (experiment.resume && fs::exists(dir / "checkpoint.pt")) {
+    out = experiment.resume(dir, ctx);
+  } else {
+    // Only this cell writes here: what an interrupted attempt left is cleared, and it reruns
+    // (its result is the same: the seed is the cell's, not the attempt's).
+    for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
+    core::RunFolder folder = core::RunFolder::create(dir, false);
+    out = experiment.run(cfg, folder, ctx);
+    folder.commit();
+  }
+  write_cell_result(dir, out);
+  return true;
+}
+
+CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
+                             const core::RunFolder& report, bool quiet) {
+  struct MethodPools {
+    std::string method;
+    Pool score;
+    std::map<double, Pool> curve;
+  };
+  std::vector<std::vector<MethodPools>> pools(plan.variants.size());
+  std::vector<std::size_t> planned(plan.variants.size(), 0), done(plan.variants.size(), 0);
+  std::string x_label = "x", y_label = "value", metric = "score";
+  bool higher_is_better = false, labelled = false;
+  CollectSummary sum;
+  sum.cells_planned = plan.cells.size();
+  core::AtomicFile cells_file(report.path() / "cells.csv");
+  core::CsvWriter cells_csv(cells_file.stream(), {"cell", "variant", "seed", "folder", "done"});
+  for (const SweepCell& cell : plan.cells) {
+    ++planned[cell.variant];
+    const fs::path file = sweep_dir / cell.folder / kCellResultFile;
+    const bool is_done = fs::exists(file);
+    cells_csv.write(cell.id, plan.variants[cell.variant].label, std::to_string(cell.seed),
+                    cell.folder, is_done);
+    if (!is_done) continue;
+    nlohmann::json j;
+    {
+      std::ifstream in(file);
+      try {
+        j = nlohmann::json::parse(in);
+      } catch (const nlohmann::json::exception& e) {
+        throw Error("cannot read " + file.string() + ": " + e.what() +
+                    " (delete it and rerun the cell: maxinfo sweep cell " + sweep_dir.string() +
+                    " " + std::to_string(cell.id) + ")");
+      }
+    }
+    if (!labelled) {
+      x_label = j.value("x_label", x_label);
+      y_label = j.value("y_label", y_label);
+      metric = j.value("metric", metric);
+      higher_is_better = j.value("higher_is_better", false);
+      labelled = true;
+    }
+    ++done[cell.variant];
+    ++sum.cells_done;
+    auto& methods = pools[cell.variant];
+    auto find = [&](const std::string& m) -> MethodPools& {
+      for (MethodPools& p : methods)
+        if (p.method == m) return p;
+      methods.push_back({m, {}, {}});
+      return methods.back();
+    };
+    for (const auto& s : j.at("scores"))
+      find(s.at("method").get<std::string>())
+          .score.add(s.at("n").get<double>(), json_number(s.at("mean")), json_number(s.at("se")));
+    for (const auto& c : j.at("curves")) {
+      MethodPools& p = find(c.at("method").get<std::string>());
+      const double n = c.at("n").get<double>();
+      const auto& xs = c.at("x");
+      const auto& ms = c.at("mean");
+      const auto& ses = c.at("se");
+      for (std::size_t k = 0; k < xs.size(); ++k)
+        p.curve[json_number(xs[k])].add(n, json_number(ms[k]), json_number(ses[k]));
+    }
+  }
+  cells_file.commit();
+
+  struct Row {
+    std::size_t variant;
+    const MethodPools* pools;
+    double lower, upper;
+  };
+  std::vector<Row> rows;
+  for (std::size_t v = 0; v < pools.size(); ++v)
+    for (const MethodPools& p : pools[v]) {
+      const double se = p.score.se();
+      const double half =
+          p.score.n >= 2.0 ? core::student_t_quantile(0.975, p.score.n - 1.0) * se : 0.0;
+      rows.push_back({v, &p, p.score.mean - half, p.score.mean + half});
+    }
+  std::vector<std::size_t> order(rows.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return higher_is_better ? rows[a].pools->score.mean > rows[b].pools->score.mean
+                            : rows[a].pools->score.mean < rows[b].pools->score.mean;
+  });
+  {
+    core::AtomicFile file(report.path() / "compare.csv");
+    core::CsvWriter csv(file.stream(),
+                        {"rank", "variant", "method", metric + "_mean", metric + "_se", "ci_lower",
+                         "ci_upper", "replicates", "cells", "cells_planned"});
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const Row& r = rows[order[k]];
+      csv.write(k + 1, plan.variants[r.variant].label, r.pools->method, r.pools->score.mean,
+                r.pools->score.se(), r.lower, r.upper,
+                static_cast<std::int64_t>(r.pools->score.n), r.pools->score.cells,
+                planned[r.variant]);
+    }
+    file.commit();
+  }
+  std::ostringstream dat;
+  std::vector<std::string> titles;
+  {
+    core::AtomicFile file(report.path() / "curves.csv");
+    core::CsvWriter csv(file.stream(), {"variant", "method", "x", "mean", "se", "n"});
+    for (const Row& r : rows) {
+      const std::string& label = plan.variants[r.variant].label;
+      dat << "# " << label << " | " << r.pools->method << "\n";
+      for (const auto& [x, p] : r.pools->curve) {
+        csv.write(label, r.pools->method, x, p.mean, p.se(), static_cast<std::int64_t>(p.n));
+        dat << core::format_double(x) << " " << core::format_double(p.mean) << " "
+            << core::format_double(p.se()) << "\n";
+      }
+      dat << "\n\n";
+      titles.push_back(label + " | " + r.pools->method);
+    }
+    file.commit();
+  }
+  if (!rows.empty()) {
+    report.write_text("comparison.dat", dat.str());
+    std::ostringstream body;
+    body << "set key outside right top box noenhanced\nset grid\nset xlabel "
+         << gnuplot_quote(x_label) << "\nset ylabel " << gnuplot_quote(y_label) << "\nset title "
+         << gnuplot_quote(plan.spec.command + ": mean ± s.e. over replicates and seeds (" +
+                          std::to_string(sum.cells_done) + " of " +
+                          std::to_string(sum.cells_planned) + " cells)")
+         << " noenhanced\nplot ";
+    for (std::size_t i = 0; i < titles.size(); ++i) {
+      const std::string lc = "linecolor " + std::to_string(i + 1);
+      body << (i ? ", \\\n     " : "") << "'comparison.dat' index " << i
+           << " using 1:($2-$3):($2+$3) with filledcurves fillstyle transparent solid 0.15 "
+              "noborder "
+           << lc << " notitle, '' index " << i << " using 1:2 with lines linewidth 2 " << lc
+           << " title " << gnuplot_quote(titles[i]);
+    }
+    body << "\n";
+    render_plot(report, "comparison", body.str(), 1300, 650);
+  }
+  if (quiet) return sum;
+  auto fixed = [](double v, int p) {
+    if (std::isnan(v)) return std::string("-");
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(p) << v;
+    return s.str();
+  };
+  std::size_t wv = 7, wm = 6;
+  for (const Row& r : rows) {
+    wv = std::max(wv, plan.variants[r.variant].label.size());
+    wm = std::max(wm, r.pools->method.size());
+  }
+  std::cout << "Ranking by " << metric
+            << (higher_is_better ? " (higher is better" : " (lower is better")
+            << "; 95% t intervals over replicates and seeds)\n"
+            << std::left << std::setw(6) << "rank" << std::setw(static_cast<int>(wv) + 2)
+            << "variant" << std::setw(static_cast<int>(wm) + 2) << "method" << std::right
+            << std::setw(22) << (metric + " (mean +- se)") << std::setw(24) << "95% interval"
+            << std::setw(8) << "cells" << "\n";
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const Row& r = rows[order[k]];
+    std::cout << std::left << std::setw(6) << k + 1 << std::setw(static_cast<int>(wv) + 2)
+              << plan.variants[r.variant].label << std::setw(static_cast<int>(wm) + 2)
+              << r.pools->method << std::right << std::setw(21)
+              << (fixed(r.pools->score.mean, 2) + " +- " + fixed(r.pools->score.se(), 2))
+              << std::setw(24) << ("[" + fixed(r.lower, 2) + ", " + fixed(r.upper, 2) + "]")
+              << std::setw(8)
+              << (std::to_string(r.pools->score.cells) + "/" + std::to_string(planned[r.variant]))
+              << "\n";
+  }
+  if (sum.cells_done < sum.cells_planned)
+    std::cout << "partial: " << sum.cells_done << " of " << sum.cells_planned
+              << " cells are done; the cells column says how many each row holds\n";
+  return sum;
+}
+
+}  // namespace maxinfo::experiments
