@@ -58,6 +58,7 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
 
   SweepSpec spec;
   spec.origin = "compare";
+  spec.vary_flag = "--vary";
   spec.experiment = experiment.name;
   spec.command = name == "tabular" ? "tabular run" : name == "deep" ? "deep train" : name;
   spec.base.push_back({base, "file '" + o.base + "'"});

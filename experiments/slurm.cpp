@@ -135,6 +135,7 @@ std::string sbatch_script(const SbatchOptions& o, const fs::path& maxinfo_binary
   if (o.max_running > 0) s << "%" << o.max_running;
   s << "\n"
     << "#SBATCH --output=" << (sweep_dir / "slurm" / "logs" / "%A_%a.out").string() << "\n"
+    << "#SBATCH --open-mode=append\n"
     << "#SBATCH --cpus-per-task=" << o.cpus << "\n";
   if (!o.mem.empty()) s << "#SBATCH --mem=" << o.mem << "\n";
   if (!o.time.empty()) s << "#SBATCH --time=" << o.time << "\n";
@@ -161,7 +162,8 @@ std::string sbatch_script(const SbatchOptions& o, const fs::path& maxinfo_binary
     << "done\n"
     << "if [ \"$rc\" -eq 138 ]; then  # 128 + SIGUSR1: stopped at a checkpoint before the limit\n"
     << "  echo \"cell $cell stopped at a checkpoint (exit $rc); requeueing\"\n"
-    << "  scontrol requeue \"${SLURM_JOB_ID}\"\n"
+    << "  # this task only: SLURM_JOB_ID of the array's last task names the whole array\n"
+    << "  scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"\n"
     << "fi\n"
     << "exit \"$rc\"\n";
   return s.str();

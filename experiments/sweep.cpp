@@ -341,7 +341,8 @@ SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults) {
   for (const SweepVariant& v : plan.variants) {
     core::Config cfg{YAML::Clone(defaults)};
     apply_base(cfg, spec);
-    for (const std::string& s : v.sets) cfg.set(s, spec.origin + " vary");
+    for (const std::string& s : v.sets)
+      cfg.set(s, spec.vary_flag.empty() ? spec.origin + " vary" : spec.vary_flag);
   }
   const std::size_t n_cells = plan.variants.size() * seeds.size();
   if (n_cells > kMaxSweepCells)
@@ -363,7 +364,7 @@ core::Config cell_config(const SweepPlan& plan, const SweepCell& cell, YAML::Nod
   core::Config cfg{std::move(defaults)};
   apply_base(cfg, plan.spec);
   for (const std::string& s : plan.variants.at(cell.variant).sets)
-    cfg.set(s, plan.spec.origin + " vary");
+    cfg.set(s, plan.spec.vary_flag.empty() ? plan.spec.origin + " vary" : plan.spec.vary_flag);
   cfg.set("seed=" + std::to_string(cell.seed));
   return cfg;
 }
@@ -525,7 +526,9 @@ bool run_cell_here(const fs::path& sweep_dir, const SweepPlan& plan, const Sweep
   core::Config cfg = cell_config(plan, cell, experiment.defaults());
   fs::create_directories(dir);
   ExperimentOutput out;
-  if (experiment.resume && fs::exists(dir / "checkpoint.pt")) {
+  // A deep cell whose config.yaml is in place resumes: its seeds continue from their
+  // checkpoints (a seed without one starts again), and finished seeds are kept.
+  if (experiment.resume && fs::exists(dir / "config.yaml")) {
     out = experiment.resume(dir, ctx);
   } else {
     // Only this cell writes here: what an interrupted attempt left is cleared, and it reruns

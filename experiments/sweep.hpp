@@ -46,6 +46,7 @@ struct SweepSpec {
   std::int64_t replicates = 0;       // how many seeds when none are listed (0: one)
   SweepResources resources;
   std::string origin;  // where it came from, for messages ("sweep file 'x.yaml'")
+  std::string vary_flag;  // how a grid value is named in messages ("--vary"; default origin + " vary")
 };
 
 /// One point of the grid: its KEY=VALUE assignments and a label built from them.
@@ -112,8 +113,8 @@ inline constexpr const char* kCellResultFile = "sweep_result.json";
 /// Writes kCellResultFile of a finished cell from what its experiment returned.
 void write_cell_result(const std::filesystem::path& cell_dir, const ExperimentOutput& out);
 
-/// Runs one cell in this process: skipped when done; a deep cell with a checkpoint resumes
-/// (experiment.resume), any other unfinished cell is cleared and run from the start. Returns
+/// Runs one cell in this process: skipped when done; a deep cell that has begun resumes
+/// (experiment.resume: every seed from its checkpoint), any other unfinished cell is cleared and run from the start. Returns
 /// true if it ran (false: it was already done).
 bool run_cell_here(const std::filesystem::path& sweep_dir, const SweepPlan& plan,
                    const SweepCell& cell, const Experiment& experiment, const RunContext& ctx);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian package the whole toolkit needs (idempotent; as root, no prompts);
-# clang and libclang-rt-14-dev are for the fuzz preset (libFuzzer, LeakSanitizer); --bench also
-# installs the benchmarks' comparison packages.
+# clang and libclang-rt-14-dev are for the fuzz preset (libFuzzer, LeakSanitizer); slurm-wlm and
+# munge are the single-node Slurm of scripts/slurm.sh (the cluster tests); --bench also installs
+# the benchmarks' comparison packages.
 set -euo pipefail
 
 packages=(
@@ -13,6 +14,7 @@ packages=(
   libtorch-dev libopenblas0-pthread
   gnuplot-nox
   clang libclang-rt-14-dev
+  slurm-wlm munge
 )
 # `scripts/setup.sh --bench` adds what benchmarks/deep/run.sh compares against (PyTorch-Python).
 if [ "${1:-}" = "--bench" ]; then packages+=(python3-torch); fi

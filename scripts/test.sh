@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command (what CI runs): set up, then
 #   1. ci preset (optimised, warnings as errors): build, run the unit, theory and deep labels;
+#      then the cluster label against a real single-node Slurm (scripts/slurm.sh start, ctest,
+#      scripts/slurm.sh stop): Slurm failing to start, or no cluster test, fails that phase;
 #   2. sanitize preset (ASan + UBSan, fail hard): build the test binaries that do not link
 #      libtorch and run each once (the unit and theory labels, and test_deep: MuJoCo envs);
 #   3. scripts/fuzz.sh: every libFuzzer target of fuzz/ for MAXINFO_FUZZ_SECONDS (default 30) s.
@@ -33,7 +35,25 @@ skip() { names+=("$1") secs+=(0) results+=("skipped: its build failed"); }
 sanitize_tests=(core/test_core gp/test_gp bandits/test_bandits cli/test_cli tabular/test_tabular
                 bandits/test_bandits_theory tabular/test_tabular_theory deep/test_deep)
 build_ci() { cmake --preset ci > /dev/null && cmake --build --preset ci; }
-test_ci() { ctest --test-dir build/ci -L 'unit|theory|deep' --output-on-failure --timeout 900 "$@"; }
+test_ci() {
+  ctest --test-dir build/ci -L 'unit|theory|deep' -LE cluster --output-on-failure --timeout 900 "$@"
+}
+# The cluster label runs against the Slurm of scripts/slurm.sh, stopped again however ctest ends.
+test_cluster() {
+  local n rc slurm_conf="${MAXINFO_SLURM_DIR:-/tmp/maxinfo-slurm}/slurm.conf"
+  n=$(ctest --test-dir build/ci -N -L cluster | sed -n 's/^Total Tests: *\([0-9]*\).*/\1/p')
+  if [ "${n:-0}" -eq 0 ]; then echo "test.sh: no tests carry the cluster label"; return 1; fi
+  trap 'bash scripts/slurm.sh stop; exit 130' INT TERM
+  if bash scripts/slurm.sh start; then
+    SLURM_CONF="$slurm_conf" ctest --test-dir build/ci -L cluster --output-on-failure --timeout 1200
+    rc=$?
+  else
+    rc=1
+  fi
+  bash scripts/slurm.sh stop
+  trap - INT TERM
+  return $rc
+}
 build_sanitize() {
   cmake --preset sanitize > /dev/null &&
     cmake --build --preset sanitize --target "${sanitize_tests[@]##*/}"
@@ -58,7 +78,13 @@ test_sanitize() {
   return $rc
 }
 
-if phase "ci build" build_ci; then phase "ci tests" test_ci "$@"; else skip "ci tests"; fi
+if phase "ci build" build_ci; then
+  phase "ci tests" test_ci "$@"
+  phase "cluster tests" test_cluster
+else
+  skip "ci tests"
+  skip "cluster tests"
+fi
 if phase "sanitize build" build_sanitize; then phase "sanitize tests" test_sanitize; else skip "sanitize tests"; fi
 build_fuzz() { cmake --preset fuzz > /dev/null && cmake --build --preset fuzz --target fuzzers; }
 if phase "fuzz build" build_fuzz; then

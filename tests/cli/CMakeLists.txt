@@ -1,5 +1,6 @@
 maxinfo_add_test(test_cli LABEL unit
   SOURCES test_cli_gp.cpp test_cli_bandit.cpp test_cli_reliability.cpp test_cli_faults.cpp
+          test_cli_sweep.cpp
   LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(test_cli PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
                                            MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

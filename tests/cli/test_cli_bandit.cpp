@@ -247,8 +247,8 @@ TEST(CliBandit, CompareRunsEveryVariantAndRanksThem) {
     EXPECT_GE(m, previous);  // ranked
     previous = m;
   }
-  for (int v = 1; v <= 4; ++v)
-    EXPECT_TRUE(fs::exists(dir.path() / "cmp" / ("variant-" + std::to_string(v)) / "steps.csv"));
+  for (int v = 0; v < 4; ++v)
+    EXPECT_TRUE(fs::exists(dir.path() / "cmp" / ("cells/00" + std::to_string(v)) / "steps.csv"));
   EXPECT_TRUE(fs::exists(dir.path() / "cmp" / "comparison.png"));
   const CommandOutput bad = run_maxinfo("compare --base " + dir.str("base.yaml") +
                                         " --vary policy.eps-maxinfo.nope=1 --out " + dir.str("c2"));

@@ -143,8 +143,8 @@ TEST(CliDeep, CompareRanksScheduleVariantsByFinalReturnOverSeeds) {
   const std::size_t mean = ranking.column("final evaluation return_mean");
   EXPECT_GE(std::stod(ranking.rows[0][mean]), std::stod(ranking.rows[1][mean]));
   EXPECT_EQ(ranking.rows[0][ranking.column("replicates")], "2");
-  for (const char* f : {"variant-1/seed-0/eval.csv", "variant-2/seed-1/eval.csv",
-                        "variant-1/learning_curve.png", "comparison.png"})
+  for (const char* f : {"cells/000/seed-0/eval.csv", "cells/001/seed-1/eval.csv",
+                        "cells/000/learning_curve.png", "comparison.png"})
     EXPECT_TRUE(fs::exists(dir.path() / "cmp" / f)) << f;
 }
 
