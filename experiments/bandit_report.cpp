@@ -508,7 +508,7 @@ ExperimentOutput to_experiment_output(const BanditReport& report) {
     out.curves.push_back(std::move(m));
     const auto& s = report.summary[i];
     out.scores.push_back({s.label, s.final_regret_mean, s.final_regret_se, s.final_regret_lower,
-                          s.final_regret_upper, s.replicates});
+                          s.final_regret_upper, s.replicates, {}});
   }
   return out;
 }

@@ -2,6 +2,7 @@
 // step CSV, the summary table and the regret plots; also the "bandit" experiment of compare.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -42,6 +43,15 @@ ExperimentOutput run_bandit_experiment(const core::Config& cfg, const core::RunF
                      {"threads", ctx.threads == 0 ? core::default_threads() : ctx.threads},
                      {"run_seconds", seconds}});
   ExperimentOutput out = to_experiment_output(report);
+  // replicate r of every policy plays the same problem draw: the pairs sweep collect tests
+  for (std::size_t p = 0; p < out.scores.size() && p < results.traces.size(); ++p)
+    for (const bandits::RunTrace& tr : results.traces[p]) {
+      double cum = 0.0;
+      for (double r : tr.regret) cum += r;
+      out.scores[p].per_replicate["R_T"].push_back(cum);
+      out.scores[p].per_replicate["simple_regret"].push_back(
+          tr.simple_regret.empty() ? std::nan("") : tr.simple_regret.back());
+    }
   if (report_out != nullptr) *report_out = std::move(report);
   return out;
 }

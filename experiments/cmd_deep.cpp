@@ -153,10 +153,11 @@ ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top,
   const auto agent = base.get<std::string>("agent.name");
   if (finals.size() > 1) {
     const core::MeanInterval mi = core::mean_interval(finals);
-    out.scores.push_back({agent, mi.mean, mi.se, mi.lower, mi.upper, mi.n});
+    out.scores.push_back({agent, mi.mean, mi.se, mi.lower, mi.upper, mi.n, {}});
   } else {
-    out.scores.push_back({agent, finals[0], 0.0, finals[0], finals[0], 1});
+    out.scores.push_back({agent, finals[0], 0.0, finals[0], finals[0], 1, {}});
   }
+  out.scores.back().per_replicate["final_return"] = finals;
   return out;
 }
 

@@ -290,7 +290,8 @@ ExperimentOutput run_tabular(const core::Config& cfg, const core::RunFolder& fol
                   solved_ok.empty() ? std::string("") : core::format_double(core::mean(solved_ok)),
                   solved / static_cast<double>(replicates));
     out.curves.push_back(std::move(curve));
-    out.scores.push_back({agents[ai], mi.mean, mi.se, mi.lower, mi.upper, mi.n});
+    out.scores.push_back({agents[ai], mi.mean, mi.se, mi.lower, mi.upper, mi.n, {}});
+    out.scores.back().per_replicate["final_regret"] = final_regret;
   }
   sf.commit();
   folder.write_text("curves.dat", dat.str());

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,9 @@ struct MethodScore {
   std::string method;
   double mean = 0.0, se = 0.0, lower = 0.0, upper = 0.0;
   std::size_t replicates = 0;
+  /// Per-replicate values by name ("R_T", "simple_regret", ...), replicate r of every method
+  /// on the same problem draw, so methods can be compared paired (sweep collect's paired.csv).
+  std::map<std::string, std::vector<double>> per_replicate;
 };
 
 /// What a run returns to compare: curves for one plot and scores for the ranking (lower is better).

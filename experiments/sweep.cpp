@@ -9,6 +9,7 @@
 #include <map>
 #include <regex>
 #include <set>
+#include <tuple>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -491,7 +492,11 @@ void write_cell_result(const fs::path& cell_dir, const ExperimentOutput& out) {
                       {"higher_is_better", out.higher_is_better}};
   nlohmann::json scores = nlohmann::json::array();
   for (const MethodScore& s : out.scores)
-    scores.push_back({{"method", s.method}, {"mean", s.mean}, {"se", s.se}, {"n", s.replicates}});
+    scores.push_back({{"method", s.method},
+                      {"mean", s.mean},
+                      {"se", s.se},
+                      {"n", s.replicates},
+                      {"per_replicate", s.per_replicate}});
   j["scores"] = scores;
   nlohmann::json curves = nlohmann::json::array();
   for (const MethodCurve& c : out.curves) {
@@ -529,6 +534,7 @@ bool run_cell_here(const fs::path& sweep_dir, const SweepPlan& plan, const Sweep
   // A deep cell whose config.yaml is in place resumes: its seeds continue from their
   // checkpoints (a seed without one starts again), and finished seeds are kept.
   if (experiment.resume && fs::exists(dir / "config.yaml")) {
+    if (!ctx.quiet) std::cerr << ctx.label << ": resuming (each seed from its checkpoint)\n";
     out = experiment.resume(dir, ctx);
   } else {
     // Only this cell writes here: what an interrupted attempt left is cleared, and it reruns
@@ -550,6 +556,9 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
     std::map<double, Pool> curve;
   };
   std::vector<std::vector<MethodPools>> pools(plan.variants.size());
+  // paired[v][(metric, a, b)]: differences a − b of replicate r of the same cell (same draw)
+  std::vector<std::map<std::tuple<std::string, std::size_t, std::size_t>, Pool>> paired(
+      plan.variants.size());
   std::vector<std::size_t> planned(plan.variants.size(), 0), done(plan.variants.size(), 0);
   std::string x_label = "x", y_label = "value", metric = "score";
   bool higher_is_better = false, labelled = false;
@@ -591,9 +600,27 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
       methods.push_back({m, {}, {}});
       return methods.back();
     };
-    for (const auto& s : j.at("scores"))
-      find(s.at("method").get<std::string>())
-          .score.add(s.at("n").get<double>(), json_number(s.at("mean")), json_number(s.at("se")));
+    std::vector<std::pair<std::size_t, const nlohmann::json*>> replicate_values;
+    for (const auto& s : j.at("scores")) {
+      MethodPools& p = find(s.at("method").get<std::string>());
+      p.score.add(s.at("n").get<double>(), json_number(s.at("mean")), json_number(s.at("se")));
+      if (s.contains("per_replicate"))
+        replicate_values.push_back({static_cast<std::size_t>(&p - methods.data()),
+                                    &s.at("per_replicate")});
+    }
+    for (std::size_t a = 0; a < replicate_values.size(); ++a)
+      for (std::size_t b = a + 1; b < replicate_values.size(); ++b)
+        for (const auto& [metric, va] : replicate_values[a].second->items()) {
+          if (!replicate_values[b].second->contains(metric)) continue;
+          const auto& vb = replicate_values[b].second->at(metric);
+          if (va.size() != vb.size()) continue;
+          Pool& d = paired[cell.variant][{metric, replicate_values[a].first,
+                                          replicate_values[b].first}];
+          for (std::size_t r = 0; r < va.size(); ++r) {
+            const double diff = json_number(va[r]) - json_number(vb[r]);
+            if (std::isfinite(diff)) d.add(1.0, diff, 0.0);
+          }
+        }
     for (const auto& c : j.at("curves")) {
       MethodPools& p = find(c.at("method").get<std::string>());
       const double n = c.at("n").get<double>();
@@ -657,6 +684,37 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
     }
     file.commit();
   }
+  struct PairRow {
+    std::size_t variant;
+    std::string metric, a, b;
+    double n, mean, se, t, p;
+  };
+  std::vector<PairRow> pair_rows;
+  for (std::size_t v = 0; v < paired.size(); ++v)
+    for (const auto& [key, d] : paired[v]) {
+      const auto& [metric, a, b] = key;
+      const double se = d.se();
+      double t = std::nan(""), p = std::nan("");
+      if (d.n >= 2.0) {
+        if (se > 0.0) {
+          t = d.mean / se;
+          p = 2.0 * (1.0 - core::student_t_cdf(std::abs(t), d.n - 1.0));
+        } else {
+          p = d.mean == 0.0 ? 1.0 : 0.0;
+        }
+      }
+      pair_rows.push_back(
+          {v, metric, pools[v][a].method, pools[v][b].method, d.n, d.mean, se, t, p});
+    }
+  {
+    core::AtomicFile file(report.path() / "paired.csv");
+    core::CsvWriter csv(file.stream(), {"variant", "metric", "method_a", "method_b", "pairs",
+                                        "mean_difference", "se", "t", "p_two_sided"});
+    for (const PairRow& r : pair_rows)
+      csv.write(plan.variants[r.variant].label, r.metric, r.a, r.b,
+                static_cast<std::int64_t>(r.n), r.mean, r.se, r.t, r.p);
+    file.commit();
+  }
   if (!rows.empty()) {
     report.write_text("comparison.dat", dat.str());
     std::ostringstream body;
@@ -706,6 +764,18 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
               << std::setw(8)
               << (std::to_string(r.pools->score.cells) + "/" + std::to_string(planned[r.variant]))
               << "\n";
+  }
+  if (!pair_rows.empty()) {
+    std::cout << "Paired differences a - b over replicates x seeds (same problem draw; "
+                 "paired.csv)\n";
+    for (const PairRow& r : pair_rows) {
+      std::ostringstream p;
+      p << std::setprecision(3) << r.p;
+      std::cout << "  " << plan.variants[r.variant].label << "  " << r.metric << ": " << r.a
+                << " - " << r.b << " = " << fixed(r.mean, 4) << " +- " << fixed(r.se, 4)
+                << "  (t = " << fixed(r.t, 2) << ", p = " << p.str() << ", "
+                << static_cast<std::int64_t>(r.n) << " pairs)\n";
+    }
   }
   if (sum.cells_done < sum.cells_planned)
     std::cout << "partial: " << sum.cells_done << " of " << sum.cells_planned

@@ -81,14 +81,18 @@ TEST(CliSweep, CollectPoolsReplicatesAndSeedsExactly) {
             0);
   ASSERT_EQ(run_maxinfo("sweep run --quiet " + dir.str("sw")).exit_code, 0);
   ASSERT_EQ(run_maxinfo("sweep collect --quiet " + dir.str("sw")).exit_code, 0);
-  std::vector<double> finals;  // variant 1 (cells 0, 1), gp-ucb: R_T of each replicate
+  // variant 1 (cells 0, 1): R_T of each replicate, per policy, in cell and replicate order
+  std::map<std::string, std::vector<double>> by_policy;
   for (const char* cell : {"cells/000", "cells/001"}) {
     const core::CsvTable t = core::read_csv(dir.path() / "sw" / cell / "steps.csv");
     for (const auto& row : t.rows)
-      if (row[t.column("policy")] == "gp-ucb" && row[t.column("t")] == "60")
-        finals.push_back(std::stod(row[t.column("cumulative_regret")]));
+      if (row[t.column("t")] == "60")
+        by_policy[row[t.column("policy")]].push_back(
+            std::stod(row[t.column("cumulative_regret")]));
   }
+  const std::vector<double>& finals = by_policy["gp-ucb"];
   ASSERT_EQ(finals.size(), 6u);
+  ASSERT_EQ(by_policy["eps-maxinfo"].size(), 6u);
   const core::CsvTable rank = core::read_csv(dir.path() / "sw" / "report" / "compare.csv");
   bool found = false;
   for (const auto& row : rank.rows) {
@@ -102,6 +106,26 @@ TEST(CliSweep, CollectPoolsReplicatesAndSeedsExactly) {
     EXPECT_NEAR(std::stod(row[rank.column("ci_lower")]), mi.lower, 1e-9);
     EXPECT_EQ(row[rank.column("replicates")], "6");
     EXPECT_EQ(row[rank.column("cells")], "2");
+  }
+  EXPECT_TRUE(found);
+  // paired.csv: eps-maxinfo − gp-ucb on the same six draws, against the closed form
+  std::vector<double> diff;
+  for (std::size_t i = 0; i < 6; ++i) diff.push_back(by_policy["eps-maxinfo"][i] - finals[i]);
+  const core::CsvTable pairs = core::read_csv(dir.path() / "sw" / "report" / "paired.csv");
+  found = false;
+  for (const auto& row : pairs.rows) {
+    if (row[pairs.column("variant")] != "problem.noise_sd=0.05" ||
+        row[pairs.column("metric")] != "R_T")
+      continue;
+    found = true;
+    EXPECT_EQ(row[pairs.column("method_a")], "eps-maxinfo");
+    EXPECT_EQ(row[pairs.column("method_b")], "gp-ucb");
+    EXPECT_EQ(row[pairs.column("pairs")], "6");
+    EXPECT_NEAR(std::stod(row[pairs.column("mean_difference")]), core::mean(diff), 1e-9);
+    EXPECT_NEAR(std::stod(row[pairs.column("se")]), core::standard_error(diff), 1e-9);
+    const double t = core::mean(diff) / core::standard_error(diff);
+    EXPECT_NEAR(std::stod(row[pairs.column("p_two_sided")]),
+                2.0 * (1.0 - core::student_t_cdf(std::abs(t), 5.0)), 1e-9);
   }
   EXPECT_TRUE(found);
 }
