@@ -97,6 +97,9 @@ MpiDefault=none
 # a submitted job starts within about 1 s (batch_sched_delay defaults to 3 s).
 MinJobAge=600
 KillWait=5
+# A requeued task may start again once its old credential has expired (default 120 s; starting
+# it sooner fails with "Job credential revoked"): 10 s keeps the requeue test short.
+AuthInfo=cred_expire=10
 SchedulerParameters=batch_sched_delay=0
 NodeName=localhost NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem State=UNKNOWN
 PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP

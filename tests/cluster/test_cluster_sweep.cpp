@@ -39,12 +39,16 @@ int count_of(const std::string& status, const std::string& state) {
 }
 
 // Waits until every cell of dir is done; fails (with the status and the logs) if one fails.
+// A cell counts as failed only after 5 polls in a row (1 s): while Slurm requeues a task it
+// is briefly in no queue state, and status sees a cell that stopped.
 void wait_until_done(const fs::path& dir, int cells, int seconds) {
   std::string last;
+  int failed_polls = 0;
   const bool ok = wait_for(
       [&] {
         last = run_maxinfo("sweep status " + dir.string()).output;
-        return count_of(last, "done") == cells || count_of(last, "failed") > 0;
+        failed_polls = count_of(last, "failed") > 0 ? failed_polls + 1 : 0;
+        return count_of(last, "done") == cells || failed_polls >= 5;
       },
       seconds);
   std::string logs;
@@ -229,16 +233,12 @@ TEST(ClusterSweep, USR1CheckpointsRequeuesAndResumesIdentically) {
   ASSERT_TRUE(wait_for([&] { return fs::exists(sweep / "cells/000" / "checkpoint.pt"); }, 300));
   const CommandOutput usr1 = run_shell("scancel --batch --signal=USR1 " + job + "_0");
   ASSERT_EQ(usr1.exit_code, 0) << usr1.output;
-  // Slurm holds a requeued job back for 120 s (BeginTime); start it now.
+  // The script says it requeues; Slurm starts the task again once its old credential expires
+  // (AuthInfo=cred_expire, 10 s in scripts/slurm.sh; a site's default is 120 s).
+  const fs::path log_file = sweep / "slurm" / "logs" / (job + "_0.out");
   ASSERT_TRUE(wait_for(
-      [&] {
-        const std::string q = run_shell("squeue -h -r -j " + job + " -o '%i|%T|%r'").output;
-        if (q.find("PENDING") == std::string::npos) return false;
-        run_shell("scontrol update JobId=" + job + "_0 StartTime=now");
-        return true;
-      },
-      180))
-      << "the task was not requeued";
+      [&] { return read_file(log_file).find("requeueing") != std::string::npos; }, 180))
+      << "the task was not requeued: " << read_file(log_file);
   wait_until_done(sweep, 1, 600);
   std::string log;
   for (const auto& e : fs::directory_iterator(sweep / "slurm" / "logs")) log += read_file(e.path());
