@@ -85,10 +85,14 @@ Experiment bandit_experiment() {
           {},
           [](const core::Config& cfg) {
             // 65 µs per policy-step of the default run (18 CPU-s for 7 policies x 20 replicates
-            // x 2000 steps on K = 500 arms, docs/performance.md), scaled by the arm count.
+            // x 2000 steps on K = 500 arms), scaled by the arm count; continuous mode 9 ms
+            // (hartmann6, T = 200, 1000 candidates, refits every 10 steps; docs/performance.md).
             const bandits::BanditSettings s = bandits::parse_bandit_settings(cfg);
             const double arms = cfg.has("arms.count") ? cfg.get<double>("arms.count") : 500.0;
-            return 65e-6 * std::max(1.0, arms / 500.0) * static_cast<double>(s.policies.size()) *
+            const double per_step = cfg.get<std::string>("arms.type") == "continuous"
+                                        ? 9e-3
+                                        : 65e-6 * std::max(1.0, arms / 500.0);
+            return per_step * static_cast<double>(s.policies.size()) *
                    static_cast<double>(s.replicates) * static_cast<double>(s.horizon);
           }};
 }

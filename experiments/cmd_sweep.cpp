@@ -120,10 +120,16 @@ struct PlanOptions {
   std::vector<std::string> command_line;
 };
 
-std::string format_hours(double seconds) {
+// "40 CPU-seconds", "12 CPU-minutes", "1.1 CPU-hours".
+std::string format_cpu_time(double seconds) {
   std::ostringstream s;
-  const double h = seconds / 3600.0;
-  s << std::setprecision(h < 10 ? 2 : 3) << h;
+  if (seconds < 90) {
+    s << std::setprecision(2) << std::max(seconds, 0.01) << " CPU-seconds";
+  } else if (seconds < 5400) {
+    s << std::setprecision(2) << seconds / 60.0 << " CPU-minutes";
+  } else {
+    s << std::setprecision(seconds < 36000 ? 2 : 3) << seconds / 3600.0 << " CPU-hours";
+  }
   return s.str();
 }
 
@@ -168,8 +174,8 @@ int run_plan(const PlanOptions& o, const ExperimentRegistry& registry) {
             << plan.spec.seeds.size() << " seeds) of `maxinfo " << plan.spec.command << "` in "
             << folder.target().string() << "\n";
   if (estimated) {
-    std::cout << "estimated CPU time: " << format_hours(cpu_seconds)
-              << " CPU-hours (an estimate from rates measured on the 2-core reference machine, "
+    std::cout << "estimated CPU time: " << format_cpu_time(cpu_seconds)
+              << " (an estimate from rates measured on the 2-core reference machine, "
                  "docs/performance.md; yours may differ)\n";
   }
   if (!o.quiet)

@@ -35,7 +35,7 @@ TEST(CliSweep, CellsEqualDirectRunsAndCollectEqualsCompare) {
       run_maxinfo("sweep plan " + dir.str("s.yaml") + " --out " + dir.str("sw"));
   ASSERT_EQ(plan.exit_code, 0) << plan.output;
   EXPECT_THAT(plan.output, HasSubstr("4 cells (2 variants x 2 seeds)"));
-  EXPECT_THAT(plan.output, HasSubstr("CPU-hours (an estimate"));
+  EXPECT_THAT(plan.output, HasSubstr("CPU-seconds (an estimate"));
   for (const char* c : {"cells/000", "cells/001", "cells/002", "cells/003"})
     EXPECT_TRUE(fs::is_directory(dir.path() / "sw" / c)) << c;
   // planning the same file again changes nothing
