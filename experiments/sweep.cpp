@@ -500,9 +500,15 @@ void write_cell_result(const fs::path& cell_dir, const ExperimentOutput& out) {
   j["scores"] = scores;
   nlohmann::json curves = nlohmann::json::array();
   for (const MethodCurve& c : out.curves) {
+    // A curve belongs to the score of its method; a deep run labels a single seed's curve
+    // "sac (1 seed, s.e. over eval episodes)", which is still the method "sac".
     std::size_t n = 1;
+    std::string method = c.method;
     for (const MethodScore& s : out.scores)
-      if (s.method == c.method) n = s.replicates;
+      if (c.method == s.method || c.method.rfind(s.method + " (", 0) == 0) {
+        n = s.replicates;
+        method = s.method;
+      }
     // Thinned to at most kCellCurvePoints evenly spaced points and the last: the stride depends
     // only on the curve's length, so every seed of a variant keeps the same x.
     const std::size_t size = c.x.size();
@@ -516,7 +522,7 @@ void write_cell_result(const fs::path& cell_dir, const ExperimentOutput& out) {
       ms.push_back(c.mean[k]);
       ses.push_back(c.se[k]);
     }
-    curves.push_back({{"method", c.method}, {"n", n}, {"x", xs}, {"mean", ms}, {"se", ses}});
+    curves.push_back({{"method", method}, {"n", n}, {"x", xs}, {"mean", ms}, {"se", ses}});
   }
   j["curves"] = curves;
   core::AtomicFile f(cell_dir / kCellResultFile);
@@ -734,6 +740,70 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
     }
     body << "\n";
     render_plot(report, "comparison", body.str(), 1300, 650);
+  }
+  // summary.md: the same tables as markdown, for docs (a table in docs/ comes from a command)
+  {
+    auto md = [](double v, int p) {
+      if (std::isnan(v)) return std::string("–");
+      std::ostringstream o;
+      o << std::fixed << std::setprecision(p) << v;
+      return o.str();
+    };
+    std::ostringstream m;
+    m << "Ranking by " << metric << (higher_is_better ? " (higher is better)" : " (lower is better)")
+      << ", mean ± s.e. over replicates × seeds, " << sum.cells_done << " of " << sum.cells_planned
+      << " cells:\n\n| rank | variant | method | " << metric
+      << " | 95% interval | replicates | cells |\n|---|---|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const Row& r = rows[order[k]];
+      m << "| " << k + 1 << " | " << plan.variants[r.variant].label << " | " << r.pools->method
+        << " | " << md(r.pools->score.mean, 2) << " ± " << md(r.pools->score.se(), 2) << " | ["
+        << md(r.lower, 2) << ", " << md(r.upper, 2) << "] | "
+        << static_cast<std::int64_t>(r.pools->score.n) << " | " << r.pools->score.cells << "/"
+        << planned[r.variant] << " |\n";
+    }
+    // the curves at up to 6 evenly spaced x of the longest curve
+    std::vector<double> xs;
+    for (const Row& r : rows)
+      if (r.pools->curve.size() > xs.size()) {
+        xs.clear();
+        for (const auto& [x, p] : r.pools->curve) xs.push_back(x);
+      }
+    if (!xs.empty()) {
+      std::vector<double> picks;
+      const std::size_t n_pick = std::min<std::size_t>(6, xs.size());
+      for (std::size_t i = 1; i <= n_pick; ++i)
+        picks.push_back(xs[(i * xs.size()) / n_pick - 1]);
+      m << "\n" << y_label << " (mean ± s.e.) at " << x_label << ":\n\n| variant | method |";
+      for (double x : picks) m << " " << core::format_double(x) << " |";
+      m << "\n|---|---|";
+      for (std::size_t i = 0; i < picks.size(); ++i) m << "---|";
+      m << "\n";
+      for (const Row& r : rows) {
+        m << "| " << plan.variants[r.variant].label << " | " << r.pools->method << " |";
+        for (double x : picks) {
+          const auto it = r.pools->curve.find(x);
+          m << " " << (it == r.pools->curve.end() ? std::string("–")
+                                                  : md(it->second.mean, 1) + " ± " +
+                                                        md(it->second.se(), 1))
+            << " |";
+        }
+        m << "\n";
+      }
+    }
+    if (!pair_rows.empty()) {
+      m << "\nPaired differences a − b over the same replicates × seeds:\n\n"
+           "| variant | metric | a − b | mean difference | t | p (two-sided) | pairs |\n"
+           "|---|---|---|---|---|---|---|\n";
+      for (const PairRow& r : pair_rows) {
+        std::ostringstream p;
+        p << std::setprecision(2) << r.p;
+        m << "| " << plan.variants[r.variant].label << " | " << r.metric << " | " << r.a << " − "
+          << r.b << " | " << md(r.mean, 4) << " ± " << md(r.se, 4) << " | " << md(r.t, 2)
+          << " | " << p.str() << " | " << static_cast<std::int64_t>(r.n) << " |\n";
+      }
+    }
+    report.write_text("summary.md", m.str());
   }
   if (quiet) return sum;
   auto fixed = [](double v, int p) {

@@ -127,8 +127,7 @@ struct CollectSummary {
 /// (mean ± s.e. by exact pooling of each cell's mean, s.e. and count), reading one cell file at
 /// a time, and writes compare.csv (the ranking), curves.csv (tidy), paired.csv (each pair of
 /// methods compared on the same replicates: mean difference, s.e., t, two-sided p), cells.csv,
-/// comparison.dat
-/// and the comparison plot into `report`; prints the ranking table to stdout.
+/// summary.md (those tables as markdown), comparison.dat and the comparison plot into `report`; prints the ranking table to stdout.
 CollectSummary collect_sweep(const std::filesystem::path& sweep_dir, const SweepPlan& plan,
                              const core::RunFolder& report, bool quiet);
 

@@ -132,6 +132,11 @@ TEST(ClusterSweep, JobArraysEqualLocalRunsAndCompare) {
     const fs::path slurm = dir.path() / (k.experiment + "-slurm");
     wait_until_done(slurm, 6, 900);
     ASSERT_EQ(run_maxinfo("sweep collect --quiet " + slurm.string()).exit_code, 0) << k.name;
+    // one row per (variant, method): 2 policies or agents for bandit and tabular, 1 for deep
+    const core::CsvTable rank = core::read_csv(slurm / "report" / "compare.csv");
+    EXPECT_EQ(rank.rows.size(), k.experiment == "deep" ? 2u : 4u) << k.name;
+    for (const auto& row : rank.rows) EXPECT_EQ(row[rank.column("replicates")], 
+                                                k.experiment == "deep" ? "3" : "6") << k.name;
     const std::string status = run_maxinfo("sweep status " + slurm.string()).output;
     EXPECT_THAT(status, HasSubstr("done 6 running 0 pending 0 failed 0 missing 0")) << status;
     // the same sweep here
