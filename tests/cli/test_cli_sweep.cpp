@@ -3,7 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -295,6 +299,49 @@ TEST(CliSweep, ATabularSweepRunsAndCollects) {
   EXPECT_EQ(rank.rows.size(), 4u);  // 2 variants x 2 agents
   EXPECT_EQ(rank.rows[0][rank.column("replicates")], "4");
   EXPECT_EQ(meta_of(dir.path() / "sw" / "cells/003")["command"], "tabular run");
+}
+
+// SIGTERM to `sweep run` reaches every running cell (in their own process groups), the runner
+// exits 143 once they have stopped, and running it again finishes every cell, each equal to its
+// direct run.
+TEST(CliSweep, ASignalToSweepRunReachesTheCellsAndARerunCompletes) {
+  TempDir dir("sweep-signal");
+  std::ofstream(dir.path() / "base.yaml")
+      << "horizon: 1500\nreplicates: 4\npolicies: [eps-maxinfo, gp-ucb]\narms: {count: 300}\n";
+  std::ofstream(dir.path() / "s.yaml") << "command: bandit\nconfig: base.yaml\n"
+                                       << "vary: {problem.noise_sd: [0.05, 0.1, 0.2]}\n"
+                                       << "seeds: [0, 1]\n";
+  ASSERT_EQ(run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw"))
+                .exit_code,
+            0);
+  const std::string start = "(bash -c 'echo $$ > " + dir.str("pid") + "; exec " + MAXINFO_BINARY +
+                            " sweep run --quiet --jobs 2 " + dir.str("sw") + "' > /dev/null 2>&1; echo $? > " +
+                            dir.str("rc") + ") &";
+  ASSERT_EQ(std::system(start.c_str()), 0);
+  const pid_t pid = read_pid(dir.path() / "pid");
+  ASSERT_GT(pid, 0);
+  for (int i = 0; i < 2000 && !fs::exists(dir.path() / "sw" / "logs" / "cell-1.log"); ++i)
+    usleep(5000);
+  ASSERT_TRUE(fs::exists(dir.path() / "sw" / "logs" / "cell-1.log"));
+  usleep(300000);  // the two cells are working
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  for (int i = 0; i < 6000 && !fs::exists(dir.path() / "rc"); ++i) usleep(10000);
+  ASSERT_TRUE(fs::exists(dir.path() / "rc"));
+  usleep(50000);
+  EXPECT_EQ(read_file(dir.path() / "rc"), "143\n");
+  const std::string after = run_maxinfo("sweep status " + dir.str("sw")).output;
+  EXPECT_THAT(after, HasSubstr("running 0")) << after;  // no cell outlived the runner
+  // the two cells running then (each about a second of work) were stopped, not waited for
+  EXPECT_THAT(after, HasSubstr("done 0 ")) << after;
+  const CommandOutput again = run_maxinfo("sweep run --quiet " + dir.str("sw"));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_THAT(run_maxinfo("sweep status " + dir.str("sw")).output, HasSubstr("done 6"));
+  const CommandOutput direct =
+      run_maxinfo("bandit --quiet --config " + dir.str("base.yaml") +
+                  " --set problem.noise_sd=0.05 --seed 1 --out " + dir.str("direct"));
+  ASSERT_EQ(direct.exit_code, 0) << direct.output;
+  EXPECT_EQ(read_file(dir.path() / "direct" / "steps.csv"),
+            read_file(dir.path() / "sw" / "cells/001" / "steps.csv"));
 }
 
 }  // namespace
