@@ -16,8 +16,9 @@ packages=(
   clang libclang-rt-14-dev
   slurm-wlm munge
 )
-# `scripts/setup.sh --bench` adds what benchmarks/deep/run.sh compares against (PyTorch-Python).
-if [ "${1:-}" = "--bench" ]; then packages+=(python3-torch); fi
+# `scripts/setup.sh --bench` adds what benchmarks/deep/run.sh compares against (PyTorch-Python)
+# and what benchmarks/sweeps/sweep_bench.sh uses (bc, GNU time).
+if [ "${1:-}" = "--bench" ]; then packages+=(python3-torch bc time); fi
 
 missing=()
 for p in "${packages[@]}"; do

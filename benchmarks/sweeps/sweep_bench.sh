@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# The sweep targets of docs/performance.md ("Sweeps"), measured in one run on this machine:
+#   1. the local backend keeps both cores busy: wall(--jobs 2) / wall(--jobs 1) on 4 CPU-bound
+#      bandit cells (target <= 0.55);
+#   2. the overhead of a cell beyond its own work: N tiny cells through `sweep run --jobs 1`
+#      against the same N runs as direct `maxinfo bandit` commands (target < 50 ms per cell);
+#   3. `sweep collect` over 500 bandit cells of the default size (target < 3 s): one default cell
+#      is run, and its sweep_result.json is copied into the other 499 cells (collect reads only
+#      that file), then collect is timed with its peak memory.
+# Usage: bash benchmarks/sweeps/sweep_bench.sh [MAXINFO_BINARY]   (default build/ci/bin/maxinfo)
+set -euo pipefail
+M="$(realpath "${1:-build/ci/bin/maxinfo}")"
+W="$(mktemp -d /tmp/maxinfo-sweep-bench.XXXXXX)"
+trap 'rm -rf "$W"' EXIT
+now() { date +%s.%N; }
+echo "maxinfo: $M ($("$M" --version)); $(nproc) cores; $(date -u +%FT%TZ)"
+
+# 1. parallel efficiency
+cat > "$W/cpu.yaml" <<'YAML'
+command: bandit
+base: {horizon: 2000, replicates: 6, policies: [eps-maxinfo, gp-ucb], arms: {count: 500}}
+vary: {problem.noise_sd: [0.05, 0.1, 0.15, 0.2]}
+seeds: [0]
+YAML
+for jobs in 1 2; do
+  "$M" sweep plan --quiet "$W/cpu.yaml" --out "$W/cpu$jobs" > /dev/null
+  t0=$(now); "$M" sweep run --quiet --jobs $jobs "$W/cpu$jobs"; t1=$(now)
+  eval "wall$jobs=$(echo "$t1 - $t0" | bc -l)"
+done
+printf '1. 4 CPU-bound cells: --jobs 1 %.2f s, --jobs 2 %.2f s, ratio %.3f (target <= 0.55)\n' \
+  "$wall1" "$wall2" "$(echo "$wall2 / $wall1" | bc -l)"
+cmp -s "$W/cpu1/cells/003/steps.csv" "$W/cpu2/cells/003/steps.csv" && echo "   (same steps.csv either way)"
+
+# 2. per-cell overhead
+N=40
+cat > "$W/tiny-base.yaml" <<'YAML'
+horizon: 20
+replicates: 1
+policies: [greedy]
+problem: {name: gaussian-arms, means: [0.1, 0.5, 0.9]}
+YAML
+seeds=$(seq -s, 0 $((N - 1)))
+printf 'command: bandit\nconfig: tiny-base.yaml\nvary: {problem.noise_sd: [0.1]}\nseeds: [%s]\n' "$seeds" > "$W/tiny.yaml"
+"$M" sweep plan --quiet "$W/tiny.yaml" --out "$W/tiny" > /dev/null
+t0=$(now); "$M" sweep run --quiet --jobs 1 "$W/tiny"; t1=$(now)
+t2=$(now)
+for s in $(seq 0 $((N - 1))); do
+  "$M" bandit --quiet --config "$W/tiny-base.yaml" --set problem.noise_sd=0.1 --seed "$s" \
+    --threads 1 --out "$W/direct-$s" > /dev/null
+done
+t3=$(now)
+sweep=$(echo "$t1 - $t0" | bc -l) direct=$(echo "$t3 - $t2" | bc -l)
+printf '2. %d tiny cells: sweep run %.2f s, %d direct runs %.2f s: overhead %.1f ms per cell (target < 50)\n' \
+  $N "$sweep" $N "$direct" "$(echo "($sweep - $direct) * 1000 / $N" | bc -l)"
+
+# 3. collect over 500 default-size cells
+printf 'command: bandit\nvary: {problem.noise_sd: [0.05, 0.06, 0.07, 0.08, 0.09, 0.1, 0.11, 0.12, 0.13, 0.14]}\nseeds: [%s]\n' \
+  "$(seq -s, 0 49)" > "$W/big.yaml"
+"$M" sweep plan --quiet "$W/big.yaml" --out "$W/big" > /dev/null
+t0=$(now); "$M" sweep cell "$W/big" 0 --quiet > /dev/null; t1=$(now)
+printf '3. one default-size cell (7 policies x 20 replicates x 2000 steps): %.1f s, result file %s bytes\n' \
+  "$(echo "$t1 - $t0" | bc -l)" "$(stat -c %s "$W/big/cells/000/sweep_result.json")"
+for d in "$W"/big/cells/*; do
+  [ -e "$d/sweep_result.json" ] || cp "$W/big/cells/000/sweep_result.json" "$d/"
+done
+sync
+for round in 1 2 3; do
+  /usr/bin/time -f '%e %M' -o "$W/time.txt" "$M" sweep collect --quiet "$W/big" > /dev/null
+  read -r secs kb < "$W/time.txt"
+  printf '   collect over 500 cells, round %d: %.2f s, peak RSS %d MB (target < 3 s)\n' \
+    "$round" "$secs" $((kb / 1024))
+done
