@@ -158,6 +158,16 @@ ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top,
     out.scores.push_back({agent, finals[0], 0.0, finals[0], finals[0], 1, {}});
   }
   out.scores.back().per_replicate["final_return"] = finals;
+  // pendulum tasks log coverage.csv: the visited fraction of the (θ, θ̇) grid at the end
+  std::vector<double> coverage;
+  for (const DeepRun& r : runs) {
+    if (!fs::exists(r.dir / "coverage.csv")) break;
+    const core::CsvTable t = core::read_csv(r.dir / "coverage.csv");
+    if (t.rows.empty()) break;
+    coverage.push_back(core::parse_double_field(t, t.rows.size() - 1, t.column("visited_fraction"),
+                                                t.source));
+  }
+  if (coverage.size() == runs.size()) out.scores.back().per_replicate["final_coverage"] = coverage;
   return out;
 }
 

@@ -560,6 +560,7 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
     std::string method;
     Pool score;
     std::map<double, Pool> curve;
+    std::map<std::string, Pool> metrics;  // per-replicate values (R_T, simple_regret, ...)
   };
   std::vector<std::vector<MethodPools>> pools(plan.variants.size());
   // paired[v][(metric, a, b)]: differences a − b of replicate r of the same cell (same draw)
@@ -603,16 +604,20 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
     auto find = [&](const std::string& m) -> MethodPools& {
       for (MethodPools& p : methods)
         if (p.method == m) return p;
-      methods.push_back({m, {}, {}});
+      methods.push_back({m, {}, {}, {}});
       return methods.back();
     };
     std::vector<std::pair<std::size_t, const nlohmann::json*>> replicate_values;
     for (const auto& s : j.at("scores")) {
       MethodPools& p = find(s.at("method").get<std::string>());
       p.score.add(s.at("n").get<double>(), json_number(s.at("mean")), json_number(s.at("se")));
-      if (s.contains("per_replicate"))
+      if (s.contains("per_replicate")) {
         replicate_values.push_back({static_cast<std::size_t>(&p - methods.data()),
                                     &s.at("per_replicate")});
+        for (const auto& [metric, values] : s.at("per_replicate").items())
+          for (const auto& v : values)
+            if (std::isfinite(json_number(v))) p.metrics[metric].add(1.0, json_number(v), 0.0);
+      }
     }
     for (std::size_t a = 0; a < replicate_values.size(); ++a)
       for (std::size_t b = a + 1; b < replicate_values.size(); ++b)
@@ -713,6 +718,15 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
           {v, metric, pools[v][a].method, pools[v][b].method, d.n, d.mean, se, t, p});
     }
   {
+    core::AtomicFile file(report.path() / "metrics.csv");
+    core::CsvWriter csv(file.stream(), {"variant", "method", "metric", "n", "mean", "se"});
+    for (const Row& r : rows)
+      for (const auto& [metric, p] : r.pools->metrics)
+        csv.write(plan.variants[r.variant].label, r.pools->method, metric,
+                  static_cast<std::int64_t>(p.n), p.mean, p.se());
+    file.commit();
+  }
+  {
     core::AtomicFile file(report.path() / "paired.csv");
     core::CsvWriter csv(file.stream(), {"variant", "metric", "method_a", "method_b", "pairs",
                                         "mean_difference", "se", "t", "p_two_sided"});
@@ -770,10 +784,12 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
         for (const auto& [x, p] : r.pools->curve) xs.push_back(x);
       }
     if (!xs.empty()) {
+      // every stride-th point counted back from the last (eval every 1000 to 10000: 2000, 4000,
+      // ..., 10000), at most 6
       std::vector<double> picks;
-      const std::size_t n_pick = std::min<std::size_t>(6, xs.size());
-      for (std::size_t i = 1; i <= n_pick; ++i)
-        picks.push_back(xs[(i * xs.size()) / n_pick - 1]);
+      const std::size_t stride = (xs.size() + 5) / 6;
+      for (std::size_t k = xs.size(); k >= stride && picks.size() < 6; k -= stride)
+        picks.insert(picks.begin(), xs[k - 1]);
       m << "\n" << y_label << " (mean ± s.e.) at " << x_label << ":\n\n| variant | method |";
       for (double x : picks) m << " " << core::format_double(x) << " |";
       m << "\n|---|---|";
@@ -786,6 +802,31 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
           m << " " << (it == r.pools->curve.end() ? std::string("–")
                                                   : md(it->second.mean, 1) + " ± " +
                                                         md(it->second.se(), 1))
+            << " |";
+        }
+        m << "\n";
+      }
+    }
+    std::vector<std::string> metric_names;
+    for (const Row& r : rows)
+      for (const auto& [metric, p] : r.pools->metrics)
+        if (std::find(metric_names.begin(), metric_names.end(), metric) == metric_names.end())
+          metric_names.push_back(metric);
+    if (!metric_names.empty()) {
+      m << "\nPer-replicate values (mean ± s.e. over replicates × seeds):\n\n| variant | method |";
+      for (const auto& name : metric_names) m << " " << name << " |";
+      m << "\n|---|---|";
+      for (std::size_t i = 0; i < metric_names.size(); ++i) m << "---|";
+      m << "\n";
+      for (const Row& r : rows) {
+        m << "| " << plan.variants[r.variant].label << " | " << r.pools->method << " |";
+        for (const auto& name : metric_names) {
+          const auto it = r.pools->metrics.find(name);
+          const int digits = it != r.pools->metrics.end() && std::abs(it->second.mean) < 10 ? 4 : 1;
+          m << " "
+            << (it == r.pools->metrics.end()
+                    ? std::string("–")
+                    : md(it->second.mean, digits) + " ± " + md(it->second.se(), digits))
             << " |";
         }
         m << "\n";

@@ -125,7 +125,8 @@ struct CollectSummary {
 };
 /// Pools every finished cell's result per (variant, method) over all its replicates and seeds
 /// (mean ± s.e. by exact pooling of each cell's mean, s.e. and count), reading one cell file at
-/// a time, and writes compare.csv (the ranking), curves.csv (tidy), paired.csv (each pair of
+/// a time, and writes compare.csv (the ranking), curves.csv (tidy), metrics.csv (each
+/// per-replicate value pooled: simple regret, final coverage, ...), paired.csv (each pair of
 /// methods compared on the same replicates: mean difference, s.e., t, two-sided p), cells.csv,
 /// summary.md (those tables as markdown), comparison.dat and the comparison plot into `report`; prints the ranking table to stdout.
 CollectSummary collect_sweep(const std::filesystem::path& sweep_dir, const SweepPlan& plan,
