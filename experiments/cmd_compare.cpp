@@ -69,15 +69,7 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
     usage_fail("compare: give --seed or --seeds, not both");
   if (o.common.seed_given) spec.seeds = {o.common.seed};
   for (const std::string& s : o.seeds) {
-    const bool digits = !s.empty() && s.size() <= 20 &&
-                        std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
-    std::uint64_t v = 0;
-    try {
-      if (!digits) throw std::invalid_argument(s);
-      v = std::stoull(s);
-    } catch (const std::exception&) {
-      usage_fail("--seeds '" + s + "': expected integers in [0, 18446744073709551615]");
-    }
+    const std::uint64_t v = parse_seed_text(s, "--seeds");
     if (std::find(spec.seeds.begin(), spec.seeds.end(), v) != spec.seeds.end())
       usage_fail("--seeds: seed " + s + " is listed twice");
     spec.seeds.push_back(v);

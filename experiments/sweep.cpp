@@ -58,18 +58,7 @@ std::vector<std::string> split_values(const std::string& text) {
 }
 
 std::uint64_t parse_seed(const YAML::Node& n, const std::string& where) {
-  const std::string s = n.IsScalar() ? n.Scalar() : yaml_text(n);
-  const bool digits = !s.empty() && s.size() <= 20 &&
-                      std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
-  if (digits) {
-    try {
-      std::size_t used = 0;
-      const unsigned long long v = std::stoull(s, &used);
-      if (used == s.size()) return v;
-    } catch (const std::exception&) {
-    }
-  }
-  usage_fail(where + ": '" + s + "' is not a seed (an integer in [0, 18446744073709551615])");
+  return parse_seed_text(n.IsScalar() ? n.Scalar() : yaml_text(n), where);
 }
 
 std::vector<std::string> axis_points(const YAML::Node& list, const std::string& where) {
@@ -138,6 +127,20 @@ double json_number(const nlohmann::json& v) {
 }
 
 }  // namespace
+
+std::uint64_t parse_seed_text(const std::string& s, const std::string& where) {
+  const bool digits = !s.empty() && s.size() <= 20 &&
+                      std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (digits) {
+    try {
+      std::size_t used = 0;
+      const unsigned long long v = std::stoull(s, &used);
+      if (used == s.size()) return v;
+    } catch (const std::exception&) {
+    }
+  }
+  usage_fail(where + ": '" + s + "' is not a seed (an integer in [0, 18446744073709551615])");
+}
 
 std::string experiment_of_command(const std::string& command, const std::string& origin) {
   if (command == "bandit") return "bandit";

@@ -89,6 +89,8 @@ inline constexpr std::size_t kCellCurvePoints = 250;
 /// and wrong types throw UsageError), the seeds fixed.
 SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults);
 
+/// A seed written as text: an integer in [0, 2^64 - 1], or UsageError naming `where`.
+std::uint64_t parse_seed_text(const std::string& text, const std::string& where);
 /// --cpus-per-task / resources.cpus: an integer in [1, 4096]; `where` names it in errors.
 std::int64_t parse_cpus(const std::string& text, const std::string& where);
 /// Slurm memory (500M, 4G, 16000) or UsageError naming `where`; returns text.
