@@ -3,7 +3,9 @@
 # R_T and simple regret, paired over replicates (paired.csv: same problem draw for both), on
 # gp-sample at d = 1, 2, 4, 6 (K = 500 random arms, T = 2000), and in continuous mode on
 # hartmann6 and ackley at d = 6, where a uniform point is rarely near the optimum (T = 200,
-# Matern-5/2 model refitted every 10 steps). 3 seeds x 10 replicates = 30 pairs per setting.
+# Matern-5/2 model; refitted every 10 steps on hartmann6; on ackley, whose values lie in about
+# [-22, 0], with a fixed outputscale of 100 instead: the marginal-likelihood fit failed there (no
+# L-BFGS start finite) for 2 of 3 seeds). 3 seeds x 10 replicates = 30 pairs per setting.
 command: bandit
 base:
   replicates: 10
@@ -17,6 +19,7 @@ zip:
   horizon: [2000, 2000, 2000, 2000, 200, 200]
   model.kernel: [rbf, rbf, rbf, rbf, matern52, matern52]
   model.lengthscale: [0.2, 0.2, 0.2, 0.2, 0.5, 0.5]
-  model.refit_every: [0, 0, 0, 0, 10, 10]
+  model.outputscale: [1.0, 1.0, 1.0, 1.0, 1.0, 100.0]
+  model.refit_every: [0, 0, 0, 0, 10, 0]
 seeds: [2025, 2026, 2027]
 resources: {cpus: 1, mem: 2G, time: "01:00:00"}
