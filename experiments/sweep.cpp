@@ -171,7 +171,8 @@ SweepSpec read_sweep_file(const fs::path& file) {
   const YAML::Node doc = core::load_yaml_file(file.string(), "sweep file");
   if (!doc.IsMap()) usage_fail(spec.origin + ": expected a map (command, vary, seeds, ...)");
   static const std::vector<std::string> allowed = {
-      "command", "config", "base", "vary", "zip", "seeds", "replicates", "resources", "description"};
+      "command", "config", "base",      "vary",       "zip",
+      "seeds",   "labels", "replicates", "resources", "description"};
   for (const auto& kv : doc) {
     const std::string key = kv.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
@@ -241,6 +242,17 @@ SweepSpec read_sweep_file(const fs::path& file) {
   }
   check_axes(spec.axes, spec.origin);
 
+  if (const YAML::Node l = doc["labels"]) {
+    if (!l.IsSequence() || l.size() == 0)
+      usage_fail(spec.origin + ": key 'labels': expected a list of names, one per variant");
+    std::set<std::string> seen;
+    for (const YAML::Node& v : l) {
+      const std::string name = v.IsScalar() ? v.Scalar() : yaml_text(v);
+      if (name.empty() || !seen.insert(name).second)
+        usage_fail(spec.origin + ": key 'labels': '" + name + "' is empty or listed twice");
+      spec.labels.push_back(name);
+    }
+  }
   if (doc["seeds"] && doc["replicates"])
     usage_fail(spec.origin + ": give seeds: [..] or replicates: N, not both");
   if (const YAML::Node s = doc["seeds"]) {
@@ -331,6 +343,12 @@ SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults) {
     }
     for (const auto& s : v.sets) v.label += (v.label.empty() ? "" : ", ") + s;
     plan.variants.push_back(std::move(v));
+  }
+  if (!spec.labels.empty()) {
+    if (spec.labels.size() != plan.variants.size())
+      usage_fail(spec.origin + ": key 'labels' has " + std::to_string(spec.labels.size()) +
+                 " names for " + std::to_string(plan.variants.size()) + " variants");
+    for (std::size_t i = 0; i < plan.variants.size(); ++i) plan.variants[i].label = spec.labels[i];
   }
   // Every variant resolves (unknown keys, wrong types) before anything runs; its seed is the
   // base's unless the spec lists seeds.

@@ -42,6 +42,7 @@ struct SweepSpec {
   std::vector<Layer> base;  // config layers every cell starts from, in order
   std::vector<std::string> sets;  // KEY=VALUE applied to every cell after base
   std::vector<SweepAxis> axes;    // the grid: the product of the axes
+  std::vector<std::string> labels;   // names of the variants in grid order (empty: KEY=VALUE, ...)
   std::vector<std::uint64_t> seeds;  // empty: `replicates` seeds from the base's seed on
   std::int64_t replicates = 0;       // how many seeds when none are listed (0: one)
   SweepResources resources;

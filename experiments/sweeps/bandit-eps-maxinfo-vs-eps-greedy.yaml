@@ -21,5 +21,7 @@ zip:
   model.lengthscale: [0.2, 0.2, 0.2, 0.2, 0.5, 0.5]
   model.outputscale: [1.0, 1.0, 1.0, 1.0, 1.0, 100.0]
   model.refit_every: [0, 0, 0, 0, 10, 0]
+labels: [gp-sample d=1, gp-sample d=2, gp-sample d=4, gp-sample d=6, hartmann6 continuous,
+         ackley d=6 continuous]
 seeds: [2025, 2026, 2027]
 resources: {cpus: 1, mem: 2G, time: "01:00:00"}

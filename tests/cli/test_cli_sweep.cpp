@@ -186,6 +186,8 @@ TEST(CliSweep, BadSweepFilesAreRefusedNamingTheKey) {
       {"command: bandit\nvary: {horizon: [10]}\nresources: {time: soon}\n", "resources.time"},
       {"command: bandit\nvary: {horizon: [10]}\nresources: {gpus: 1}\n", "resources.gpus"},
       {"command: bandit\nvary: {horizon: [10]}\nseeds: [0]\nreplicates: 2\n", "not both"},
+      {"command: bandit\nvary: {horizon: [10, 20]}\nlabels: [a]\n", "1 names for 2 variants"},
+      {"command: bandit\nvary: {horizon: [10, 20]}\nlabels: [a, a]\n", "'a' is empty or listed twice"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const fs::path f = dir.path() / ("bad" + std::to_string(i) + ".yaml");
@@ -288,7 +290,8 @@ TEST(CliSweep, ATabularSweepRunsAndCollects) {
   TempDir dir("sweep-tabular");
   std::ofstream(dir.path() / "s.yaml")
       << "command: tabular run\nbase: {episodes: 30, replicates: 2, agents: [q-learning, psrl],"
-         " env: {name: deepsea, size: 5}}\nvary:\n  gamma: [0.9, 0.99]\nreplicates: 2\n";
+         " env: {name: deepsea, size: 5}}\nvary:\n  gamma: [0.9, 0.99]\nreplicates: 2\n"
+         "labels: [short horizon, long horizon]\n";
   ASSERT_EQ(run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw"))
                 .exit_code,
             0);
@@ -298,6 +301,8 @@ TEST(CliSweep, ATabularSweepRunsAndCollects) {
   const core::CsvTable rank = core::read_csv(dir.path() / "sw" / "report" / "compare.csv");
   EXPECT_EQ(rank.rows.size(), 4u);  // 2 variants x 2 agents
   EXPECT_EQ(rank.rows[0][rank.column("replicates")], "4");
+  for (const auto& row : rank.rows)
+    EXPECT_THAT(row[rank.column("variant")], ::testing::AnyOf("short horizon", "long horizon"));
   EXPECT_EQ(meta_of(dir.path() / "sw" / "cells/003")["command"], "tabular run");
 }
 
