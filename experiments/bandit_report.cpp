@@ -325,22 +325,30 @@ void render_bandit_plots(const core::RunFolder& folder, const BanditReport& r) {
   ll << plot_header("Cumulative regret, log-log, fitted exponent b on [T/10, T]: " + r.title, "R_t")
      << "set logscale xy\nset format y '10^{%L}'\nset format x '10^{%L}'\n"
      << "set xrange [1:" << r.horizon << "]\nplot ";
+  // Log axes cannot show a curve that is 0 at every plotted t (greedy on the best arm from the
+  // start): gnuplot refuses a plot element without a point, so such a curve is left out, and
+  // with nothing left the plot is not drawn at all.
+  const auto ts = plotted_steps(r.horizon);
+  std::size_t drawn = 0;
   for (std::size_t i = 0; i < r.curves.size(); ++i) {
+    bool positive = false;
+    for (std::size_t t : ts) positive = positive || r.curves[i].regret_mean[t - 1] > 0;
+    if (!positive) continue;
     const auto& s = r.summary[i];
     const std::string title = r.curves[i].label + " (b = " + format_fixed(s.exponent, 2) + " [" +
                               format_fixed(s.exponent_lower, 2) + ", " +
                               format_fixed(s.exponent_upper, 2) + "])";
-    ll << (i ? ", \\\n     " : "") << "'curves.dat' index " << i
+    ll << (drawn++ ? ", \\\n     " : "") << "'curves.dat' index " << i
        << " using 1:($2 > 0 ? $2 : NaN) with lines linewidth 2 " << color(i) << " title "
        << gnuplot_quote(title);
   }
   for (std::size_t k = 0; k < ref_titles.size(); ++k) {
-    ll << ", \\\n     'references.dat' index " << k << " using 1:2 with lines dashtype "
+    ll << (drawn++ ? ", \\\n     " : "") << "'references.dat' index " << k << " using 1:2 with lines dashtype "
        << (k == 0 ? 2 : 4) << " linewidth 2 linecolor rgb '" << (k == 0 ? "black" : "#555555")
        << "' title " << gnuplot_quote(ref_titles[k] + ", scaled at T/10");
   }
   ll << "\n";
-  render_plot(folder, "regret_loglog", ll.str());
+  if (drawn > 0) render_plot(folder, "regret_loglog", ll.str());
 
   render_plot(
       folder, "simple_regret",

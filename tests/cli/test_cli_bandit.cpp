@@ -256,6 +256,24 @@ TEST(CliBandit, CompareRunsEveryVariantAndRanksThem) {
   EXPECT_FALSE(fs::exists(dir.path() / "c2"));
 }
 
+// Greedy that sits on the best arm from the first step has R_t = 0 throughout: the log-log plot
+// has nothing to draw, and the run once failed on gnuplot's "all points y value undefined".
+TEST(CliBandit, AZeroRegretRunSkipsTheLogLogPlotInsteadOfFailing) {
+  TempDir dir("bandit-zero-regret");
+  const CommandOutput r = run_maxinfo(
+      "bandit --quiet --problem gaussian-arms --set 'problem.means=[0.1, 0.5, 0.9]' "
+      "--set problem.noise_sd=0.1 --policies greedy -T 20 -R 1 --seed 10 --out " +
+      dir.str("run"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const core::CsvTable t = core::read_csv(dir.path() / "run" / "summary.csv");
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(std::stod(t.rows[0][t.column("final_regret_mean")]), 0.0);  // the case this covers
+  EXPECT_TRUE(fs::exists(dir.path() / "run" / "regret.png"));
+  EXPECT_FALSE(fs::exists(dir.path() / "run" / "regret_loglog.png"));
+  EXPECT_EQ(meta_of(dir.path() / "run")["complete"], true);
+  EXPECT_EQ(run_maxinfo("plot " + dir.str("run")).exit_code, 0);
+}
+
 TEST(CliBandit, ListsAndOtherModes) {
   const CommandOutput p = run_maxinfo("list policies");
   ASSERT_EQ(p.exit_code, 0);
