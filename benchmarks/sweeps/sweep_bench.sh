@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The sweep targets of docs/performance.md ("Sweeps"), measured in one run on this machine:
-#   1. the local backend keeps both cores busy: wall(--jobs 2) / wall(--jobs 1) on 4 CPU-bound
-#      bandit cells (target <= 0.55);
+#   1. the local backend keeps both cores busy: wall(--jobs 2) / wall(--jobs 1) on 8 CPU-bound
+#      bandit cells, median of 3 alternating rounds (target <= 0.55);
 #   2. the overhead of a cell beyond its own work: N tiny cells through `sweep run --jobs 1`
 #      against the same N runs as direct `maxinfo bandit` commands (target < 50 ms per cell);
 #   3. `sweep collect` over 500 bandit cells of the default size (target < 3 s): one default cell
@@ -15,21 +15,46 @@ trap 'rm -rf "$W"' EXIT
 now() { date +%s.%N; }
 echo "maxinfo: $M ($("$M" --version)); $(nproc) cores; $(date -u +%FT%TZ)"
 
-# 1. parallel efficiency
+# 1. parallel efficiency: 8 cells, 3 rounds alternating --jobs 1 and --jobs 2, median ratio.
+# K = 40 arms keeps each cell CPU-bound (its matrices fit in cache); at K = 500 two cells
+# contend for memory, and two plain shell loops of direct runs scale no better (0.545 here).
 cat > "$W/cpu.yaml" <<'YAML'
 command: bandit
-base: {horizon: 2000, replicates: 6, policies: [eps-maxinfo, gp-ucb], arms: {count: 500}}
+base: {horizon: 3000, replicates: 3, policies: [eps-maxinfo, gp-ucb], arms: {count: 40}}
 vary: {problem.noise_sd: [0.05, 0.1, 0.15, 0.2]}
-seeds: [0]
+seeds: [0, 1]
 YAML
-for jobs in 1 2; do
-  "$M" sweep plan --quiet "$W/cpu.yaml" --out "$W/cpu$jobs" > /dev/null
-  t0=$(now); "$M" sweep run --quiet --jobs $jobs "$W/cpu$jobs"; t1=$(now)
-  eval "wall$jobs=$(echo "$t1 - $t0" | bc -l)"
+ratios=() shells=()
+for round in 1 2 3; do
+  for jobs in 1 2; do
+    rm -rf "$W/cpu$jobs"
+    "$M" sweep plan --quiet "$W/cpu.yaml" --out "$W/cpu$jobs" > /dev/null
+    t0=$(now); "$M" sweep run --quiet --jobs $jobs "$W/cpu$jobs"; t1=$(now)
+    eval "wall$jobs=$(echo "$t1 - $t0" | bc -l)"
+  done
+  r=$(echo "$wall2 / $wall1" | bc -l)
+  ratios+=("$r")
+  # the machine's own scaling on the same 8 runs: two shell loops of direct runs, no sweep
+  t0=$(now)
+  for half in 0 1; do
+    (for v in 0 1 2 3; do
+       [ $((v % 2)) -eq $half ] || continue
+       for seed in 0 1; do
+         "$M" bandit --quiet --config "$W/cpu$jobs/cells/000/config.yaml" --seed $seed \
+           --set problem.noise_sd=0.0$((v + 5)) --threads 1 --out "$W/shell-$round-$v-$seed" > /dev/null
+       done
+     done) &
+  done
+  wait
+  t1=$(now)
+  shell=$(echo "($t1 - $t0) / $wall1" | bc -l)
+  shells+=("$shell")
+  printf '1. round %d, 8 CPU-bound cells: --jobs 1 %.2f s, --jobs 2 %.2f s, ratio %.3f; two shell loops: %.3f\n' \
+    "$round" "$wall1" "$wall2" "$r" "$shell"
 done
-printf '1. 4 CPU-bound cells: --jobs 1 %.2f s, --jobs 2 %.2f s, ratio %.3f (target <= 0.55)\n' \
-  "$wall1" "$wall2" "$(echo "$wall2 / $wall1" | bc -l)"
-cmp -s "$W/cpu1/cells/003/steps.csv" "$W/cpu2/cells/003/steps.csv" && echo "   (same steps.csv either way)"
+printf '   median ratio %.3f (target <= 0.55); the machine itself, two shell loops: %.3f\n' \
+  "$(printf '%s\n' "${ratios[@]}" | sort -g | sed -n 2p)" "$(printf '%s\n' "${shells[@]}" | sort -g | sed -n 2p)"
+cmp -s "$W/cpu1/cells/007/steps.csv" "$W/cpu2/cells/007/steps.csv" && echo "   (same steps.csv either way)"
 
 # 2. per-cell overhead
 N=40
@@ -52,6 +77,12 @@ t3=$(now)
 sweep=$(echo "$t1 - $t0" | bc -l) direct=$(echo "$t3 - $t2" | bc -l)
 printf '2. %d tiny cells: sweep run %.2f s, %d direct runs %.2f s: overhead %.1f ms per cell (target < 50)\n' \
   $N "$sweep" $N "$direct" "$(echo "($sweep - $direct) * 1000 / $N" | bc -l)"
+# the fixed part alone: `sweep cell` on a done cell starts, reads sweep.yaml and finds the result
+t0=$(now)
+for s in $(seq 0 $((N - 1))); do "$M" sweep cell "$W/tiny" "$s" > /dev/null; done
+t1=$(now)
+printf '   sweep cell on a done cell (process start, plan, state): %.1f ms each\n' \
+  "$(echo "($t1 - $t0) * 1000 / $N" | bc -l)"
 
 # 3. collect over 500 default-size cells
 printf 'command: bandit\nvary: {problem.noise_sd: [0.05, 0.06, 0.07, 0.08, 0.09, 0.1, 0.11, 0.12, 0.13, 0.14]}\nseeds: [%s]\n' \
