@@ -343,9 +343,10 @@ void render_bandit_plots(const core::RunFolder& folder, const BanditReport& r) {
        << gnuplot_quote(title);
   }
   for (std::size_t k = 0; k < ref_titles.size(); ++k) {
-    ll << (drawn++ ? ", \\\n     " : "") << "'references.dat' index " << k << " using 1:2 with lines dashtype "
-       << (k == 0 ? 2 : 4) << " linewidth 2 linecolor rgb '" << (k == 0 ? "black" : "#555555")
-       << "' title " << gnuplot_quote(ref_titles[k] + ", scaled at T/10");
+    ll << (drawn++ ? ", \\\n     " : "") << "'references.dat' index " << k
+       << " using 1:2 with lines dashtype " << (k == 0 ? 2 : 4) << " linewidth 2 linecolor rgb '"
+       << (k == 0 ? "black" : "#555555") << "' title "
+       << gnuplot_quote(ref_titles[k] + ", scaled at T/10");
   }
   ll << "\n";
   if (drawn > 0) render_plot(folder, "regret_loglog", ll.str());
@@ -515,8 +516,13 @@ ExperimentOutput to_experiment_output(const BanditReport& report) {
     for (std::size_t t = 1; t <= c.regret_mean.size(); ++t) m.x.push_back(double(t));
     out.curves.push_back(std::move(m));
     const auto& s = report.summary[i];
-    out.scores.push_back({s.label, s.final_regret_mean, s.final_regret_se, s.final_regret_lower,
-                          s.final_regret_upper, s.replicates, {}});
+    out.scores.push_back({s.label,
+                          s.final_regret_mean,
+                          s.final_regret_se,
+                          s.final_regret_lower,
+                          s.final_regret_upper,
+                          s.replicates,
+                          {}});
   }
   return out;
 }

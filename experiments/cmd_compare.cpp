@@ -84,9 +84,9 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
     top.write_text("sweep.yaml", YAML::Dump(plan_to_yaml(plan)) + "\n");
     const std::size_t n = plan.cells.size();
     for (const SweepCell& cell : plan.cells) {
-      const std::string label = plan.variants[cell.variant].label +
-                                (plan.spec.seeds.size() > 1 ? ", seed " + std::to_string(cell.seed)
-                                                            : std::string());
+      const std::string label =
+          plan.variants[cell.variant].label +
+          (plan.spec.seeds.size() > 1 ? ", seed " + std::to_string(cell.seed) : std::string());
       if (!o.common.quiet) std::cerr << "[" << cell.id + 1 << "/" << n << "] " << label << "\n";
       run_cell_here(top.path(), plan, cell, experiment,
                     {o.common.threads, o.common.quiet,
@@ -116,7 +116,8 @@ void add_compare_command(CLI::App& app, CommandRunner& runner, const ExperimentR
   auto* cmd = app.add_subcommand(
       "compare", "Run variants of a config (--vary KEY=v1,v2,...), plot them together, rank them");
   cmd->footer(
-      "Every combination of the --vary lists is one variant; each (variant, seed) is one cell, run\n"
+      "Every combination of the --vary lists is one variant; each (variant, seed) is one cell, "
+      "run\n"
       "into cells/NNN/ of the output folder with the experiment's own outputs. The ranking and\n"
       "compare.csv order every (variant, method) by the final score (R_T for bandits) pooled over\n"
       "replicates and seeds, with 95% t intervals; curves.csv holds the mean curves.\n"

@@ -164,8 +164,8 @@ ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top,
     if (!fs::exists(r.dir / "coverage.csv")) break;
     const core::CsvTable t = core::read_csv(r.dir / "coverage.csv");
     if (t.rows.empty()) break;
-    coverage.push_back(core::parse_double_field(t, t.rows.size() - 1, t.column("visited_fraction"),
-                                                t.source));
+    coverage.push_back(
+        core::parse_double_field(t, t.rows.size() - 1, t.column("visited_fraction"), t.source));
   }
   if (coverage.size() == runs.size()) out.scores.back().per_replicate["final_coverage"] = coverage;
   return out;

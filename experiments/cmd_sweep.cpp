@@ -57,8 +57,9 @@ fs::path self_binary() {
 }
 
 std::size_t parse_cell_id(const SweepPlan& plan, const std::string& text) {
-  const bool digits = !text.empty() && text.size() <= 9 &&
-                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const bool digits =
+      !text.empty() && text.size() <= 9 &&
+      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
   const std::size_t id = digits ? std::stoul(text) : plan.cells.size();
   if (id >= plan.cells.size())
     usage_fail("cell '" + text + "': expected an id in [0, " +
@@ -143,8 +144,7 @@ int run_plan(const PlanOptions& o, const ExperimentRegistry& registry) {
     std::ifstream in(dir / "sweep.yaml");
     const std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (old != text) {
-      usage_fail("--out " + dir.string() + " holds another sweep (" +
-                 read_plan(dir).spec.origin +
+      usage_fail("--out " + dir.string() + " holds another sweep (" + read_plan(dir).spec.origin +
                  "); give another --out, or --force to replace it and delete its cells");
     }
     std::size_t done = 0;
@@ -207,14 +207,14 @@ int run_cell(const CellOptions& o, const ExperimentRegistry& registry) {
                 (dir / "state" / (std::to_string(cell.id) + ".lock")).string() + " is locked)");
   const std::size_t threads =
       o.threads_given ? o.threads : static_cast<std::size_t>(plan.spec.resources.cpus);
-  const std::string label = "cell " + std::to_string(cell.id) + "/" +
-                            std::to_string(plan.cells.size()) + " (" +
-                            plan.variants[cell.variant].label + ", seed " +
-                            std::to_string(cell.seed) + ")";
+  const std::string label =
+      "cell " + std::to_string(cell.id) + "/" + std::to_string(plan.cells.size()) + " (" +
+      plan.variants[cell.variant].label + ", seed " + std::to_string(cell.seed) + ")";
   try {
     run_cell_here(dir, plan, cell, experiment, {threads, o.quiet, label});
   } catch (const std::exception& e) {
-    std::ofstream(failure_file(dir, cell.id)) << e.what() << "\n" << core::iso8601_utc_now() << "\n";
+    std::ofstream(failure_file(dir, cell.id)) << e.what() << "\n"
+                                              << core::iso8601_utc_now() << "\n";
     throw;
   }
   std::error_code ec;
@@ -228,11 +228,16 @@ int run_cell(const CellOptions& o, const ExperimentRegistry& registry) {
 enum class CellState { pending, running, done, failed, missing };
 const char* state_name(CellState s) {
   switch (s) {
-    case CellState::pending: return "pending";
-    case CellState::running: return "running";
-    case CellState::done: return "done";
-    case CellState::failed: return "failed";
-    case CellState::missing: return "missing";
+    case CellState::pending:
+      return "pending";
+    case CellState::running:
+      return "running";
+    case CellState::done:
+      return "done";
+    case CellState::failed:
+      return "failed";
+    case CellState::missing:
+      return "missing";
   }
   return "?";
 }
@@ -253,8 +258,7 @@ struct CellStatus {
   std::string detail;  // why it failed, where known
 };
 
-std::vector<CellStatus> cell_states(const fs::path& dir, const SweepPlan& plan,
-                                    std::string* note) {
+std::vector<CellStatus> cell_states(const fs::path& dir, const SweepPlan& plan, std::string* note) {
   std::vector<CellStatus> out(plan.cells.size());
   const nlohmann::json jobs = read_jobs(dir);
   std::map<std::size_t, std::string> queue;  // cell -> Slurm state
@@ -276,7 +280,7 @@ std::vector<CellStatus> cell_states(const fs::path& dir, const SweepPlan& plan,
     } else if (auto q = queue.find(c.id); q != queue.end()) {
       const std::string& st = q->second;
       s.state = st == "RUNNING" || st == "COMPLETING" || st == "CONFIGURING" ? CellState::running
-                                                                               : CellState::pending;
+                                                                             : CellState::pending;
       if (s.state == CellState::pending && st != "PENDING") s.detail = st;
     } else if (cell_locked_elsewhere(dir, c.id)) {
       s.state = CellState::running;
@@ -451,7 +455,8 @@ std::string submit_cells(const fs::path& dir, const std::vector<std::size_t>& ce
                 "); nothing was recorded as submitted");
   }
   std::string job = r.out.substr(0, r.out.find_first_of(";\n"));
-  if (job.empty() || !std::all_of(job.begin(), job.end(), [](char c) { return c >= '0' && c <= '9'; }))
+  if (job.empty() ||
+      !std::all_of(job.begin(), job.end(), [](char c) { return c >= '0' && c <= '9'; }))
     throw Error("sbatch printed no job id (stdout '" + r.out + "'); nothing was recorded");
   nlohmann::json jobs = read_jobs(dir);
   jobs.push_back({{"job_id", job},
@@ -470,7 +475,8 @@ int run_submit(const SubmitOptions& o) {
   const SweepPlan plan = read_plan(dir);
   if (!o.dry_run) need_sbatch();
   if (!read_jobs(dir).empty() && !o.force && !o.dry_run)
-    usage_fail("sweep " + dir.string() + " was submitted already (slurm/jobs.json); use "
+    usage_fail("sweep " + dir.string() +
+               " was submitted already (slurm/jobs.json); use "
                "maxinfo sweep resubmit for failed or missing cells, or --force to submit again");
   SbatchOptions s;
   s.job_name = "maxinfo-" + dir.filename().string();
@@ -506,8 +512,7 @@ int run_submit(const SubmitOptions& o) {
   }
   const std::string job = submit_cells(dir, todo, o.max_running);
   std::cout << "submitted job array " << job << ": " << todo.size() << " cells ("
-            << array_ranges(todo) << "); watch with maxinfo sweep status " << dir.string()
-            << "\n";
+            << array_ranges(todo) << "); watch with maxinfo sweep status " << dir.string() << "\n";
   return 0;
 }
 
@@ -515,8 +520,10 @@ int run_resubmit(const SubmitOptions& o) {
   const fs::path dir = fs::absolute(o.dir);
   const SweepPlan plan = read_plan(dir);
   if (!fs::exists(dir / "slurm" / "sweep.sbatch"))
-    usage_fail("sweep " + dir.string() + " has no slurm/sweep.sbatch: submit it first with "
-               "maxinfo sweep submit " + dir.string());
+    usage_fail("sweep " + dir.string() +
+               " has no slurm/sweep.sbatch: submit it first with "
+               "maxinfo sweep submit " +
+               dir.string());
   if (!o.dry_run) need_sbatch();
   const bool failed = o.failed || !o.missing, missing = o.missing || !o.failed;
   const std::vector<CellStatus> st = cell_states(dir, plan, nullptr);
@@ -526,7 +533,10 @@ int run_resubmit(const SubmitOptions& o) {
         (missing && st[c.id].state == CellState::missing))
       cells.push_back(c.id);
   if (cells.empty()) {
-    std::cout << "no " << (failed && missing ? "failed or missing" : failed ? "failed" : "missing")
+    std::cout << "no "
+              << (failed && missing ? "failed or missing"
+                  : failed          ? "failed"
+                                    : "missing")
               << " cells; nothing to resubmit\n";
     return 0;
   }
@@ -536,8 +546,9 @@ int run_resubmit(const SubmitOptions& o) {
     if (!jobs.empty()) max_running = jobs.back().value("max_running", std::int64_t{0});
   }
   if (o.dry_run) {
-    std::cout << "would resubmit " << cells.size() << " cells: sbatch --array="
-              << array_ranges(cells) << " " << (dir / "slurm" / "sweep.sbatch").string() << "\n";
+    std::cout << "would resubmit " << cells.size()
+              << " cells: sbatch --array=" << array_ranges(cells) << " "
+              << (dir / "slurm" / "sweep.sbatch").string() << "\n";
     return 0;
   }
   const std::string job = submit_cells(dir, cells, max_running);
@@ -611,9 +622,8 @@ void add_sweep_command(CLI::App& app, CommandRunner& runner, const ExperimentReg
     cmd->add_option("--out", o->out, "The sweep folder")->required();
     cmd->add_flag("--force", o->force, "Replace a sweep folder planned from another file");
     cmd->add_flag("--quiet", o->quiet, "No hints");
-    cmd->callback([o, &runner, &registry] {
-      runner = [o, &registry] { return run_plan(*o, registry); };
-    });
+    cmd->callback(
+        [o, &runner, &registry] { runner = [o, &registry] { return run_plan(*o, registry); }; });
   }
   {
     auto o = std::make_shared<RunOptions>();
@@ -635,9 +645,8 @@ void add_sweep_command(CLI::App& app, CommandRunner& runner, const ExperimentReg
     add_threads_option(*cmd, o->threads, "Worker threads (default: resources.cpus)")
         ->each([o](const std::string&) { o->threads_given = true; });
     cmd->add_flag("--quiet", o->quiet, "No progress output");
-    cmd->callback([o, &runner, &registry] {
-      runner = [o, &registry] { return run_cell(*o, registry); };
-    });
+    cmd->callback(
+        [o, &runner, &registry] { runner = [o, &registry] { return run_cell(*o, registry); }; });
   }
   {
     auto o = std::make_shared<SubmitOptions>();

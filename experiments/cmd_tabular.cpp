@@ -567,8 +567,8 @@ Experiment tabular_experiment() {
           [](const core::Config& cfg) {
             // 53 µs per agent-episode of the default DeepSea run (0.8 s for 6 agents x 5
             // replicates x 500 episodes, one thread, docs/performance.md), scaled by horizon.
-            const double horizon = static_cast<double>(
-                tab::make_environment(env_params(cfg)).horizon);
+            const double horizon =
+                static_cast<double>(tab::make_environment(env_params(cfg)).horizon);
             return 5.3e-6 * horizon * static_cast<double>(agent_names(cfg).size()) *
                    static_cast<double>(cfg.get<std::int64_t>("replicates")) *
                    static_cast<double>(cfg.get<std::int64_t>("episodes"));

@@ -27,7 +27,7 @@ int spawn_logged(const std::vector<std::string>& argv, const std::filesystem::pa
 /// The #SBATCH settings of a sweep's job-array script.
 struct SbatchOptions {
   std::string job_name;
-  std::size_t cells = 0;        // --array=0-(cells-1)
+  std::size_t cells = 0;         // --array=0-(cells-1)
   std::int64_t max_running = 0;  // %K (0: no limit)
   std::int64_t cpus = 1;
   std::string mem, time, partition, account;

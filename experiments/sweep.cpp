@@ -9,8 +9,8 @@
 #include <map>
 #include <regex>
 #include <set>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
@@ -79,8 +79,9 @@ void check_axes(const std::vector<SweepAxis>& axes, const std::string& origin) {
     if (a.points.empty()) usage_fail(origin + ": key '" + a.keys.front() + "' has no values");
     for (const std::string& k : a.keys) {
       if (k == "seed")
-        usage_fail(origin + ": key 'seed' cannot be varied; list the seeds with seeds: [..] or "
-                            "replicates: N (compare: --seeds)");
+        usage_fail(origin +
+                   ": key 'seed' cannot be varied; list the seeds with seeds: [..] or "
+                   "replicates: N (compare: --seeds)");
       if (!seen.insert(k).second)
         usage_fail(origin + ": key '" + k + "' is varied twice; give each key one list");
     }
@@ -171,7 +172,7 @@ SweepSpec read_sweep_file(const fs::path& file) {
   const YAML::Node doc = core::load_yaml_file(file.string(), "sweep file");
   if (!doc.IsMap()) usage_fail(spec.origin + ": expected a map (command, vary, seeds, ...)");
   static const std::vector<std::string> allowed = {
-      "command", "config", "base",      "vary",       "zip",
+      "command", "config", "base",       "vary",      "zip",
       "seeds",   "labels", "replicates", "resources", "description"};
   for (const auto& kv : doc) {
     const std::string key = kv.first.Scalar();
@@ -302,11 +303,11 @@ SweepSpec read_sweep_file(const fs::path& file) {
 }
 
 std::int64_t parse_cpus(const std::string& text, const std::string& where) {
-  const bool digits = !text.empty() && text.size() <= 5 &&
-                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const bool digits =
+      !text.empty() && text.size() <= 5 &&
+      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
   const std::int64_t v = digits ? std::stoll(text) : 0;
-  if (v < 1 || v > 4096)
-    usage_fail(where + " = '" + text + "': expected an integer in [1, 4096]");
+  if (v < 1 || v > 4096) usage_fail(where + " = '" + text + "': expected an integer in [1, 4096]");
   return v;
 }
 
@@ -450,8 +451,9 @@ YAML::Node plan_to_yaml(const SweepPlan& plan) {
 SweepPlan read_plan(const fs::path& dir) {
   const fs::path file = dir / "sweep.yaml";
   if (!fs::exists(file))
-    usage_fail("'" + dir.string() + "' is not a sweep folder (no sweep.yaml; make one with "
-                                    "maxinfo sweep plan FILE --out DIR)");
+    usage_fail("'" + dir.string() +
+               "' is not a sweep folder (no sweep.yaml; make one with "
+               "maxinfo sweep plan FILE --out DIR)");
   const YAML::Node y = core::load_yaml_file(file.string(), "sweep.yaml");
   SweepPlan plan;
   try {
@@ -633,8 +635,8 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
       MethodPools& p = find(s.at("method").get<std::string>());
       p.score.add(s.at("n").get<double>(), json_number(s.at("mean")), json_number(s.at("se")));
       if (s.contains("per_replicate")) {
-        replicate_values.push_back({static_cast<std::size_t>(&p - methods.data()),
-                                    &s.at("per_replicate")});
+        replicate_values.push_back(
+            {static_cast<std::size_t>(&p - methods.data()), &s.at("per_replicate")});
         for (const auto& [metric, values] : s.at("per_replicate").items())
           for (const auto& v : values)
             if (std::isfinite(json_number(v))) p.metrics[metric].add(1.0, json_number(v), 0.0);
@@ -646,8 +648,8 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
           if (!replicate_values[b].second->contains(metric)) continue;
           const auto& vb = replicate_values[b].second->at(metric);
           if (va.size() != vb.size()) continue;
-          Pool& d = paired[cell.variant][{metric, replicate_values[a].first,
-                                          replicate_values[b].first}];
+          Pool& d =
+              paired[cell.variant][{metric, replicate_values[a].first, replicate_values[b].first}];
           for (std::size_t r = 0; r < va.size(); ++r) {
             const double diff = json_number(va[r]) - json_number(vb[r]);
             if (std::isfinite(diff)) d.add(1.0, diff, 0.0);
@@ -692,9 +694,8 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
     for (std::size_t k = 0; k < order.size(); ++k) {
       const Row& r = rows[order[k]];
       csv.write(k + 1, plan.variants[r.variant].label, r.pools->method, r.pools->score.mean,
-                r.pools->score.se(), r.lower, r.upper,
-                static_cast<std::int64_t>(r.pools->score.n), r.pools->score.cells,
-                planned[r.variant]);
+                r.pools->score.se(), r.lower, r.upper, static_cast<std::int64_t>(r.pools->score.n),
+                r.pools->score.cells, planned[r.variant]);
     }
     file.commit();
   }
@@ -752,8 +753,8 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
     core::CsvWriter csv(file.stream(), {"variant", "metric", "method_a", "method_b", "pairs",
                                         "mean_difference", "se", "t", "p_two_sided"});
     for (const PairRow& r : pair_rows)
-      csv.write(plan.variants[r.variant].label, r.metric, r.a, r.b,
-                static_cast<std::int64_t>(r.n), r.mean, r.se, r.t, r.p);
+      csv.write(plan.variants[r.variant].label, r.metric, r.a, r.b, static_cast<std::int64_t>(r.n),
+                r.mean, r.se, r.t, r.p);
     file.commit();
   }
   if (!rows.empty()) {
@@ -785,7 +786,8 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
       return o.str();
     };
     std::ostringstream m;
-    m << "Ranking by " << metric << (higher_is_better ? " (higher is better)" : " (lower is better)")
+    m << "Ranking by " << metric
+      << (higher_is_better ? " (higher is better)" : " (lower is better)")
       << ", mean ± s.e. over replicates × seeds, " << sum.cells_done << " of " << sum.cells_planned
       << " cells:\n\n| rank | variant | method | " << metric
       << " | 95% interval | replicates | cells |\n|---|---|---|---|---|---|---|\n";
@@ -820,9 +822,10 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
         m << "| " << plan.variants[r.variant].label << " | " << r.pools->method << " |";
         for (double x : picks) {
           const auto it = r.pools->curve.find(x);
-          m << " " << (it == r.pools->curve.end() ? std::string("–")
-                                                  : md(it->second.mean, 1) + " ± " +
-                                                        md(it->second.se(), 1))
+          m << " "
+            << (it == r.pools->curve.end()
+                    ? std::string("–")
+                    : md(it->second.mean, 1) + " ± " + md(it->second.se(), 1))
             << " |";
         }
         m << "\n";
@@ -861,8 +864,8 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
         std::ostringstream p;
         p << std::setprecision(2) << r.p;
         m << "| " << plan.variants[r.variant].label << " | " << r.metric << " | " << r.a << " − "
-          << r.b << " | " << md(r.mean, 4) << " ± " << md(r.se, 4) << " | " << md(r.t, 2)
-          << " | " << p.str() << " | " << static_cast<std::int64_t>(r.n) << " |\n";
+          << r.b << " | " << md(r.mean, 4) << " ± " << md(r.se, 4) << " | " << md(r.t, 2) << " | "
+          << p.str() << " | " << static_cast<std::int64_t>(r.n) << " |\n";
       }
     }
     report.write_text("summary.md", m.str());
@@ -885,7 +888,8 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
             << std::left << std::setw(6) << "rank" << std::setw(static_cast<int>(wv) + 2)
             << "variant" << std::setw(static_cast<int>(wm) + 2) << "method" << std::right
             << std::setw(22) << (metric + " (mean +- se)") << std::setw(24) << "95% interval"
-            << std::setw(8) << "cells" << "\n";
+            << std::setw(8) << "cells"
+            << "\n";
   for (std::size_t k = 0; k < order.size(); ++k) {
     const Row& r = rows[order[k]];
     std::cout << std::left << std::setw(6) << k + 1 << std::setw(static_cast<int>(wv) + 2)

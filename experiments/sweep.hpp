@@ -39,15 +39,16 @@ struct SweepSpec {
     YAML::Node config;   // a map of config keys
     std::string origin;  // its source, for messages ("file 'base.yaml'")
   };
-  std::vector<Layer> base;  // config layers every cell starts from, in order
-  std::vector<std::string> sets;  // KEY=VALUE applied to every cell after base
-  std::vector<SweepAxis> axes;    // the grid: the product of the axes
+  std::vector<Layer> base;           // config layers every cell starts from, in order
+  std::vector<std::string> sets;     // KEY=VALUE applied to every cell after base
+  std::vector<SweepAxis> axes;       // the grid: the product of the axes
   std::vector<std::string> labels;   // names of the variants in grid order (empty: KEY=VALUE, ...)
   std::vector<std::uint64_t> seeds;  // empty: `replicates` seeds from the base's seed on
   std::int64_t replicates = 0;       // how many seeds when none are listed (0: one)
   SweepResources resources;
   std::string origin;  // where it came from, for messages ("sweep file 'x.yaml'")
-  std::string vary_flag;  // how a grid value is named in messages ("--vary"; default origin + " vary")
+  std::string
+      vary_flag;  // how a grid value is named in messages ("--vary"; default origin + " vary")
 };
 
 /// One point of the grid: its KEY=VALUE assignments and a label built from them.
@@ -117,8 +118,8 @@ inline constexpr const char* kCellResultFile = "sweep_result.json";
 void write_cell_result(const std::filesystem::path& cell_dir, const ExperimentOutput& out);
 
 /// Runs one cell in this process: skipped when done; a deep cell that has begun resumes
-/// (experiment.resume: every seed from its checkpoint), any other unfinished cell is cleared and run from the start. Returns
-/// true if it ran (false: it was already done).
+/// (experiment.resume: every seed from its checkpoint), any other unfinished cell is cleared and
+/// run from the start. Returns true if it ran (false: it was already done).
 bool run_cell_here(const std::filesystem::path& sweep_dir, const SweepPlan& plan,
                    const SweepCell& cell, const Experiment& experiment, const RunContext& ctx);
 
@@ -131,7 +132,8 @@ struct CollectSummary {
 /// a time, and writes compare.csv (the ranking), curves.csv (tidy), metrics.csv (each
 /// per-replicate value pooled: simple regret, final coverage, ...), paired.csv (each pair of
 /// methods compared on the same replicates: mean difference, s.e., t, two-sided p), cells.csv,
-/// summary.md (those tables as markdown), comparison.dat and the comparison plot into `report`; prints the ranking table to stdout.
+/// summary.md (those tables as markdown), comparison.dat and the comparison plot into `report`;
+/// prints the ranking table to stdout.
 CollectSummary collect_sweep(const std::filesystem::path& sweep_dir, const SweepPlan& plan,
                              const core::RunFolder& report, bool quiet);
 

@@ -176,8 +176,8 @@ CheckReport run_theory_checks(const SparseMdp& mdp, const CheckOptions& o) {
         sup_distance(apply_soft_optimality(mdp, pir.q, bonus, p), pir.q) / (1.0 - g);
     // 1e-10, unless doubles cannot resolve it at this value scale (α = 1e300 puts Q near 1e301)
     // or the reference is coarser: then the trace stops where rounding does, not at the cap.
-    rep.vi_tolerance = std::max(
-        {1e-10, 64.0 * std::numeric_limits<double>::epsilon() * vmax, 2.0 * ref_err});
+    rep.vi_tolerance =
+        std::max({1e-10, 64.0 * std::numeric_limits<double>::epsilon() * vmax, 2.0 * ref_err});
     rep.vi_errors.push_back(sup_distance(q, pir.q));
     std::int64_t k = 0;
     while (rep.vi_errors.back() > rep.vi_tolerance && k < kMaxTraceIterations) {
@@ -191,8 +191,7 @@ CheckReport run_theory_checks(const SparseMdp& mdp, const CheckOptions& o) {
     const double e0 = rep.vi_errors.front();
     const double vt = rep.vi_tolerance;
     const double bound =
-        e0 <= vt ? 0.0
-                 : std::ceil(std::log((vt - ref_err) / (e0 + ref_err)) / std::log(g)) + 1.0;
+        e0 <= vt ? 0.0 : std::ceil(std::log((vt - ref_err) / (e0 + ref_err)) / std::log(g)) + 1.0;
     std::ostringstream tol_note;
     tol_note << "tol " << std::setprecision(3) << vt;
     rep.rows.push_back(row("4 VI iterations to tol",

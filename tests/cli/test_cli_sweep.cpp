@@ -62,9 +62,9 @@ TEST(CliSweep, CellsEqualDirectRunsAndCollectEqualsCompare) {
   const CommandOutput col = run_maxinfo("sweep collect " + dir.str("sw"));
   ASSERT_EQ(col.exit_code, 0) << col.output;
   EXPECT_THAT(col.output, HasSubstr("Ranking by R_T"));
-  const CommandOutput cmp = run_maxinfo("compare --quiet --base " + dir.str("base.yaml") +
-                                        " --vary problem.noise_sd=0.05,0.2 --seeds 0,1 --out " +
-                                        dir.str("cmp"));
+  const CommandOutput cmp =
+      run_maxinfo("compare --quiet --base " + dir.str("base.yaml") +
+                  " --vary problem.noise_sd=0.05,0.2 --seeds 0,1 --out " + dir.str("cmp"));
   ASSERT_EQ(cmp.exit_code, 0) << cmp.output;
   for (const char* f : {"compare.csv", "curves.csv", "cells.csv"})
     EXPECT_EQ(read_file(dir.path() / "sw" / "report" / f), read_file(dir.path() / "cmp" / f)) << f;
@@ -80,9 +80,9 @@ TEST(CliSweep, CollectPoolsReplicatesAndSeedsExactly) {
   TempDir dir("sweep-pool");
   std::ofstream(dir.path() / "base.yaml") << kBase;
   write_sweep(dir.path() / "s.yaml");
-  ASSERT_EQ(run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw"))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw")).exit_code,
+      0);
   ASSERT_EQ(run_maxinfo("sweep run --quiet " + dir.str("sw")).exit_code, 0);
   ASSERT_EQ(run_maxinfo("sweep collect --quiet " + dir.str("sw")).exit_code, 0);
   // variant 1 (cells 0, 1): R_T of each replicate, per policy, in cell and replicate order
@@ -91,8 +91,7 @@ TEST(CliSweep, CollectPoolsReplicatesAndSeedsExactly) {
     const core::CsvTable t = core::read_csv(dir.path() / "sw" / cell / "steps.csv");
     for (const auto& row : t.rows)
       if (row[t.column("t")] == "60")
-        by_policy[row[t.column("policy")]].push_back(
-            std::stod(row[t.column("cumulative_regret")]));
+        by_policy[row[t.column("policy")]].push_back(std::stod(row[t.column("cumulative_regret")]));
   }
   const std::vector<double>& finals = by_policy["gp-ucb"];
   ASSERT_EQ(finals.size(), 6u);
@@ -138,9 +137,9 @@ TEST(CliSweep, StatusAndAPartialCollectSayWhatIsMissing) {
   TempDir dir("sweep-partial");
   std::ofstream(dir.path() / "base.yaml") << kBase;
   write_sweep(dir.path() / "s.yaml");
-  ASSERT_EQ(run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw"))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw")).exit_code,
+      0);
   const CommandOutput before = run_maxinfo("sweep status " + dir.str("sw"));
   ASSERT_EQ(before.exit_code, 0) << before.output;
   EXPECT_THAT(before.output, HasSubstr("done 0 running 0 pending 0 failed 0 missing 4"));
@@ -179,7 +178,8 @@ TEST(CliSweep, BadSweepFilesAreRefusedNamingTheKey) {
       {"command: bandit\nvary: {seed: [1, 2]}\n", "key 'seed' cannot be varied"},
       {"command: bandit\nzip: {horizon: [10, 20], replicates: [2]}\n",
        "zip key 'replicates' has 1 values"},
-      {"command: bandit\nvary: {horizon: [10, 20]}\nvary: {replicates: [2]}\n", "duplicate key 'vary'"},
+      {"command: bandit\nvary: {horizon: [10, 20]}\nvary: {replicates: [2]}\n",
+       "duplicate key 'vary'"},
       {"command: bandit\nvary: {horizonn: [10, 20]}\n", "horizonn"},
       {"command: gp\nvary: {horizon: [10, 20]}\n", "key 'command' = 'gp'"},
       {"command: bandit\nvary: {horizon: [10]}\nresources: {cpus: 0}\n", "resources.cpus"},
@@ -187,7 +187,8 @@ TEST(CliSweep, BadSweepFilesAreRefusedNamingTheKey) {
       {"command: bandit\nvary: {horizon: [10]}\nresources: {gpus: 1}\n", "resources.gpus"},
       {"command: bandit\nvary: {horizon: [10]}\nseeds: [0]\nreplicates: 2\n", "not both"},
       {"command: bandit\nvary: {horizon: [10, 20]}\nlabels: [a]\n", "1 names for 2 variants"},
-      {"command: bandit\nvary: {horizon: [10, 20]}\nlabels: [a, a]\n", "'a' is empty or listed twice"},
+      {"command: bandit\nvary: {horizon: [10, 20]}\nlabels: [a, a]\n",
+       "'a' is empty or listed twice"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const fs::path f = dir.path() / ("bad" + std::to_string(i) + ".yaml");
@@ -208,9 +209,9 @@ TEST(CliSweep, BadSweepFilesAreRefusedNamingTheKey) {
   // a folder planned from another sweep file is refused without --force
   write_sweep(dir.path() / "a.yaml");
   write_sweep(dir.path() / "b.yaml", "seeds: [5]\n");
-  ASSERT_EQ(run_maxinfo("sweep plan --quiet " + dir.str("a.yaml") + " --out " + dir.str("sw"))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_maxinfo("sweep plan --quiet " + dir.str("a.yaml") + " --out " + dir.str("sw")).exit_code,
+      0);
   const CommandOutput other =
       run_maxinfo("sweep plan " + dir.str("b.yaml") + " --out " + dir.str("sw"));
   EXPECT_EQ(other.exit_code, 2);
@@ -224,10 +225,10 @@ TEST(CliSweep, BadSweepFilesAreRefusedNamingTheKey) {
   // a folder that is not a run folder is never taken over
   fs::create_directories(dir.path() / "mine");
   std::ofstream(dir.path() / "mine" / "notes.txt") << "mine\n";
-  EXPECT_EQ(run_maxinfo("sweep plan " + dir.str("a.yaml") + " --out " + dir.str("mine") +
-                        " --force")
-                .exit_code,
-            2);
+  EXPECT_EQ(
+      run_maxinfo("sweep plan " + dir.str("a.yaml") + " --out " + dir.str("mine") + " --force")
+          .exit_code,
+      2);
   EXPECT_TRUE(fs::exists(dir.path() / "mine" / "notes.txt"));
 }
 
@@ -236,9 +237,9 @@ TEST(CliSweep, SubmitWritesAPlainJobArrayAndFailsClearlyWithoutSlurm) {
   std::ofstream(dir.path() / "base.yaml") << kBase;
   write_sweep(dir.path() / "s.yaml",
               "seeds: [0, 1]\nresources: {cpus: 2, mem: 2G, time: '00:10:00'}\n");
-  ASSERT_EQ(run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw"))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw")).exit_code,
+      0);
   // no sbatch on PATH: exit 2 naming the package and the local alternative
   const CommandOutput none = run_maxinfo_env("PATH=/nonexistent", "sweep submit " + dir.str("sw"));
   EXPECT_EQ(none.exit_code, 2) << none.output;
@@ -253,8 +254,8 @@ TEST(CliSweep, SubmitWritesAPlainJobArrayAndFailsClearlyWithoutSlurm) {
   for (const char* line :
        {"#SBATCH --array=0-3%3", "#SBATCH --cpus-per-task=2", "#SBATCH --mem=2G",
         "#SBATCH --time=00:10:00", "#SBATCH --partition=short", "#SBATCH --account=lab",
-        "#SBATCH --signal=B:USR1@120", "#SBATCH --requeue", "#SBATCH --qos=low",
-        "%A_%a.out", "SLURM_CPUS_PER_TASK", "scontrol requeue"})
+        "#SBATCH --signal=B:USR1@120", "#SBATCH --requeue", "#SBATCH --qos=low", "%A_%a.out",
+        "SLURM_CPUS_PER_TASK", "scontrol requeue"})
     EXPECT_THAT(script, HasSubstr(line)) << line;
   EXPECT_THAT(script, HasSubstr("'" + fs::canonical(MAXINFO_BINARY).string() + "' sweep cell '" +
                                 fs::absolute(dir.path() / "sw").string() + "'"));
@@ -271,8 +272,8 @@ TEST(CliSweep, SubmitWritesAPlainJobArrayAndFailsClearlyWithoutSlurm) {
   EXPECT_THAT(refused.output, HasSubstr("nothing was recorded"));
   EXPECT_FALSE(fs::exists(dir.path() / "sw" / "slurm" / "jobs.json"));
   // an accepting sbatch: the job id is recorded with the cells it holds
-  std::ofstream(dir.path() / "bin" / "sbatch") << "#!/bin/sh\necho \"$@\" > " << dir.str("args")
-                                               << "\necho 4242\n";
+  std::ofstream(dir.path() / "bin" / "sbatch")
+      << "#!/bin/sh\necho \"$@\" > " << dir.str("args") << "\necho 4242\n";
   const CommandOutput ok =
       run_maxinfo_env("PATH=" + dir.str("bin") + ":/usr/bin:/bin", "sweep submit " + dir.str("sw"));
   ASSERT_EQ(ok.exit_code, 0) << ok.output;
@@ -292,9 +293,9 @@ TEST(CliSweep, ATabularSweepRunsAndCollects) {
       << "command: tabular run\nbase: {episodes: 30, replicates: 2, agents: [q-learning, psrl],"
          " env: {name: deepsea, size: 5}}\nvary:\n  gamma: [0.9, 0.99]\nreplicates: 2\n"
          "labels: [short horizon, long horizon]\n";
-  ASSERT_EQ(run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw"))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw")).exit_code,
+      0);
   ASSERT_EQ(run_maxinfo("sweep run --quiet " + dir.str("sw")).exit_code, 0);
   const CommandOutput col = run_maxinfo("sweep collect --quiet " + dir.str("sw"));
   ASSERT_EQ(col.exit_code, 0) << col.output;
@@ -316,12 +317,12 @@ TEST(CliSweep, ASignalToSweepRunReachesTheCellsAndARerunCompletes) {
   std::ofstream(dir.path() / "s.yaml") << "command: bandit\nconfig: base.yaml\n"
                                        << "vary: {problem.noise_sd: [0.05, 0.1, 0.2]}\n"
                                        << "seeds: [0, 1]\n";
-  ASSERT_EQ(run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw"))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + dir.str("sw")).exit_code,
+      0);
   const std::string start = "(bash -c 'echo $$ > " + dir.str("pid") + "; exec " + MAXINFO_BINARY +
-                            " sweep run --quiet --jobs 2 " + dir.str("sw") + "' > /dev/null 2>&1; echo $? > " +
-                            dir.str("rc") + ") &";
+                            " sweep run --quiet --jobs 2 " + dir.str("sw") +
+                            "' > /dev/null 2>&1; echo $? > " + dir.str("rc") + ") &";
   ASSERT_EQ(std::system(start.c_str()), 0);
   const pid_t pid = read_pid(dir.path() / "pid");
   ASSERT_GT(pid, 0);

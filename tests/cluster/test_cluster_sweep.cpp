@@ -89,8 +89,8 @@ TEST(ClusterSweep, SlurmIsRunning) {
   ASSERT_EQ(r.exit_code, 0) << "sinfo failed: is Slurm running (scripts/slurm.sh start) and "
                                "SLURM_CONF set?\n"
                             << r.output;
-  EXPECT_THAT(r.output, ::testing::AnyOf(HasSubstr("idle"), HasSubstr("mixed"),
-                                         HasSubstr("allocated")))
+  EXPECT_THAT(r.output,
+              ::testing::AnyOf(HasSubstr("idle"), HasSubstr("mixed"), HasSubstr("allocated")))
       << r.output;
 }
 
@@ -121,9 +121,9 @@ TEST(ClusterSweep, JobArraysEqualLocalRunsAndCompare) {
                         << "\nvary:\n  " << k.vary_key << ": " << k.vary_yaml
                         << "\nseeds: [0, 1, 2]\nresources: {cpus: 1, mem: 1G, time: '00:20:00'}\n";
     const fs::path slurm = dir.path() / (k.experiment + "-slurm");
-    ASSERT_EQ(run_maxinfo("sweep plan --quiet " + file.string() + " --out " + slurm.string())
-                  .exit_code,
-              0);
+    ASSERT_EQ(
+        run_maxinfo("sweep plan --quiet " + file.string() + " --out " + slurm.string()).exit_code,
+        0);
     const CommandOutput sub = run_maxinfo("sweep submit " + slurm.string() + " --max-running 2");
     ASSERT_EQ(sub.exit_code, 0) << sub.output;
     EXPECT_THAT(sub.output, HasSubstr("submitted job array"));
@@ -135,8 +135,8 @@ TEST(ClusterSweep, JobArraysEqualLocalRunsAndCompare) {
     // one row per (variant, method): 2 policies or agents for bandit and tabular, 1 for deep
     const core::CsvTable rank = core::read_csv(slurm / "report" / "compare.csv");
     EXPECT_EQ(rank.rows.size(), k.experiment == "deep" ? 2u : 4u) << k.name;
-    for (const auto& row : rank.rows) EXPECT_EQ(row[rank.column("replicates")], 
-                                                k.experiment == "deep" ? "3" : "6") << k.name;
+    for (const auto& row : rank.rows)
+      EXPECT_EQ(row[rank.column("replicates")], k.experiment == "deep" ? "3" : "6") << k.name;
     const std::string status = run_maxinfo("sweep status " + slurm.string()).output;
     EXPECT_THAT(status, HasSubstr("done 6 running 0 pending 0 failed 0 missing 0")) << status;
     // the same sweep here
@@ -241,8 +241,8 @@ TEST(ClusterSweep, USR1CheckpointsRequeuesAndResumesIdentically) {
   // The script says it requeues; Slurm starts the task again once its old credential expires
   // (AuthInfo=cred_expire, 10 s in scripts/slurm.sh; a site's default is 120 s).
   const fs::path log_file = sweep / "slurm" / "logs" / (job + "_0.out");
-  ASSERT_TRUE(wait_for(
-      [&] { return read_file(log_file).find("requeueing") != std::string::npos; }, 180))
+  ASSERT_TRUE(
+      wait_for([&] { return read_file(log_file).find("requeueing") != std::string::npos; }, 180))
       << "the task was not requeued: " << read_file(log_file);
   wait_until_done(sweep, 1, 600);
   std::string log;
