@@ -270,7 +270,13 @@ std::vector<CellStatus> cell_states(const fs::path& dir, const SweepPlan& plan, 
     for (std::size_t c : job.at("cells").get<std::vector<std::size_t>>())
       if (c < out.size()) out[c].job = id;
     if (!have_squeue) continue;
-    for (const auto& [task, state] : squeue_array_states(id)) queue[task] = state;
+    try {
+      for (const auto& [task, state] : squeue_array_states(id)) queue[task] = state;
+    } catch (const Error& e) {
+      // status still shows what the folders say; resubmit (no note) must not guess, so it fails
+      if (note == nullptr) throw;
+      *note = std::string(e.what()) + "; Slurm's pending and running states are unknown here";
+    }
   }
   for (const SweepCell& c : plan.cells) {
     CellStatus& s = out[c.id];
