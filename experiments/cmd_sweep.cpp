@@ -355,20 +355,20 @@ struct RunOptions {
 int run_local(const RunOptions& o) {
   const fs::path dir = fs::absolute(o.dir);
   const SweepPlan plan = read_plan(dir);
-  std::vector<std::size_t> todo;
+  std::vector<std::size_t> unfinished;
   for (const SweepCell& c : plan.cells)
-    if (cell_folder_state(dir, c) != CellFolderState::done) todo.push_back(c.id);
+    if (cell_folder_state(dir, c) != CellFolderState::done) unfinished.push_back(c.id);
   const std::size_t cpus = static_cast<std::size_t>(plan.spec.resources.cpus);
   const std::size_t jobs =
       o.jobs > 0 ? o.jobs : std::max<std::size_t>(1, core::default_threads() / cpus);
   if (!o.quiet)
-    std::cerr << plan.cells.size() << " cells, " << plan.cells.size() - todo.size()
-              << " already done; running " << todo.size() << " with " << jobs << " at a time ("
-              << cpus << " thread" << (cpus == 1 ? "" : "s") << " each; logs in "
+    std::cerr << plan.cells.size() << " cells, " << plan.cells.size() - unfinished.size()
+              << " already done; running " << unfinished.size() << " with " << jobs
+              << " at a time (" << cpus << " thread" << (cpus == 1 ? "" : "s") << " each; logs in "
               << (dir / "logs").string() << ")\n";
   fs::create_directories(dir / "logs");
   const std::string binary = self_binary().string();
-  core::Progress progress("sweep run", static_cast<std::int64_t>(todo.size()), o.quiet);
+  core::Progress progress("sweep run", static_cast<std::int64_t>(unfinished.size()), o.quiet);
   std::map<int, std::size_t> children;  // pid -> cell
   std::vector<std::size_t> failed;
   std::size_t next = 0;
@@ -377,13 +377,13 @@ int run_local(const RunOptions& o) {
     // A signal to this process is passed on to every running cell (a deep cell checkpoints),
     // and the run stops once they have.
     core::GracefulStop graceful;
-    while (next < todo.size() || !children.empty()) {
+    while (next < unfinished.size() || !children.empty()) {
       if (stop == 0 && core::stop_signal() != 0) {
         stop = core::stop_signal();
         for (const auto& [pid, cell] : children) ::kill(pid, stop);
       }
-      while (stop == 0 && next < todo.size() && children.size() < jobs) {
-        const std::size_t id = todo[next++];
+      while (stop == 0 && next < unfinished.size() && children.size() < jobs) {
+        const std::size_t id = unfinished[next++];
         const fs::path log = dir / "logs" / ("cell-" + std::to_string(id) + ".log");
         const int pid = spawn_logged({binary, "sweep", "cell", dir.string(), std::to_string(id),
                                       "--threads", std::to_string(cpus), "--quiet"},
@@ -415,7 +415,7 @@ int run_local(const RunOptions& o) {
     std::sort(failed.begin(), failed.end());
     std::string list;
     for (std::size_t id : failed) list += (list.empty() ? "" : ", ") + std::to_string(id);
-    throw Error(std::to_string(failed.size()) + " of " + std::to_string(todo.size()) +
+    throw Error(std::to_string(failed.size()) + " of " + std::to_string(unfinished.size()) +
                 " cells failed (" + list + "); their logs: " + (dir / "logs").string() +
                 "/cell-ID.log. Rerun them with maxinfo sweep run " + dir.string());
   }
@@ -502,23 +502,24 @@ int run_submit(const SubmitOptions& o) {
   }
   fs::permissions(dir / "slurm" / "sweep.sbatch", fs::perms::owner_exec | fs::perms::group_exec,
                   fs::perm_options::add);
-  std::vector<std::size_t> todo;
+  std::vector<std::size_t> unfinished;
   for (const SweepCell& c : plan.cells)
-    if (cell_folder_state(dir, c) != CellFolderState::done) todo.push_back(c.id);
+    if (cell_folder_state(dir, c) != CellFolderState::done) unfinished.push_back(c.id);
   if (o.dry_run) {
     std::cout << "wrote " << (dir / "slurm" / "sweep.sbatch").string() << " (not submitted: "
-              << "--dry-run); submit with\n  sbatch --array=" << array_ranges(todo)
+              << "--dry-run); submit with\n  sbatch --array=" << array_ranges(unfinished)
               << (o.max_running > 0 ? "%" + std::to_string(o.max_running) : "") << " "
               << (dir / "slurm" / "sweep.sbatch").string() << "\n";
     return 0;
   }
-  if (todo.empty()) {
+  if (unfinished.empty()) {
     std::cout << "every cell is done; nothing to submit\n";
     return 0;
   }
-  const std::string job = submit_cells(dir, todo, o.max_running);
-  std::cout << "submitted job array " << job << ": " << todo.size() << " cells ("
-            << array_ranges(todo) << "); watch with maxinfo sweep status " << dir.string() << "\n";
+  const std::string job = submit_cells(dir, unfinished, o.max_running);
+  std::cout << "submitted job array " << job << ": " << unfinished.size() << " cells ("
+            << array_ranges(unfinished) << "); watch with maxinfo sweep status " << dir.string()
+            << "\n";
   return 0;
 }
 
