@@ -394,7 +394,7 @@ int run_local(const RunOptions& o) {
       int status = 0;
       const pid_t pid = ::waitpid(-1, &status, WNOHANG);
       if (pid <= 0) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));  // ~100 wakeups per second
         continue;
       }
       const auto it = children.find(pid);
