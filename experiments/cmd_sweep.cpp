@@ -170,6 +170,12 @@ int run_plan(const PlanOptions& o, const ExperimentRegistry& registry) {
                        {"cells", plan.cells.size()},
                        {"estimated_cpu_hours", estimated ? cpu_seconds / 3600.0 : -1.0}});
   });
+  // The old sweep's run state (what sweep run, cell, submit and collect wrote after its plan, so
+  // not in its meta.json files) belongs to cells that are gone: a stale failure marker or job id
+  // would misreport the new cells.
+  if (o.force)
+    for (const char* owned : {"logs", "state", "slurm", "report"})
+      fs::remove_all(folder.target() / owned);
   std::cout << plan.cells.size() << " cells (" << plan.variants.size() << " variants x "
             << plan.spec.seeds.size() << " seeds) of `maxinfo " << plan.spec.command << "` in "
             << folder.target().string() << "\n";

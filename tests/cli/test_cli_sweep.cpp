@@ -217,11 +217,21 @@ TEST(CliSweep, BadSweepFilesAreRefusedNamingTheKey) {
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_THAT(other.output, HasSubstr("holds another sweep"));
   EXPECT_TRUE(fs::exists(dir.path() / "sw" / "cells/003"));
+  // the old sweep's run state: a failure marker and a submitted job
+  fs::create_directories(dir.path() / "sw" / "state");
+  fs::create_directories(dir.path() / "sw" / "slurm");
+  std::ofstream(dir.path() / "sw" / "state" / "0.failed") << "old failure\n";
+  std::ofstream(dir.path() / "sw" / "slurm" / "jobs.json")
+      << "[{\"job_id\": \"7\", \"cells\": [0, 1]}]\n";
   const CommandOutput forced =
       run_maxinfo("sweep plan " + dir.str("b.yaml") + " --out " + dir.str("sw") + " --force");
   EXPECT_EQ(forced.exit_code, 0) << forced.output;
   EXPECT_THAT(forced.output, HasSubstr("2 cells (2 variants x 1 seeds)"));
   EXPECT_FALSE(fs::exists(dir.path() / "sw" / "cells/003"));
+  EXPECT_FALSE(fs::exists(dir.path() / "sw" / "slurm"));
+  const std::string fresh =
+      run_maxinfo_env("PATH=/usr/bin:/bin", "sweep status " + dir.str("sw")).output;
+  EXPECT_THAT(fresh, HasSubstr("failed 0 missing 2")) << fresh;
   // a folder that is not a run folder is never taken over
   fs::create_directories(dir.path() / "mine");
   std::ofstream(dir.path() / "mine" / "notes.txt") << "mine\n";
