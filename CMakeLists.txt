@@ -14,6 +14,7 @@ option(MAXINFO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MAXINFO_WERROR "Treat warnings as errors" OFF)
 option(MAXINFO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MAXINFO_FUZZ "Build the libFuzzer targets of fuzz/ (clang; ASan + UBSan)" OFF)
+option(MAXINFO_WITH_DEEP "Build deep/ and the deep commands (needs libtorch and MuJoCo)" ON)
 
 include(cmake/Dependencies.cmake)
 
@@ -50,22 +51,51 @@ if(NOT _git_rc EQUAL 0 OR MAXINFO_GIT_COMMIT STREQUAL "")
   set(MAXINFO_GIT_COMMIT "unknown")
 endif()
 
-# maxinfo_add_module(NAME SOURCES ... [PUBLIC libs...] [PRIVATE libs...]): the library
-# maxinfo_NAME with alias maxinfo::NAME, headers included from the repository root.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Every header is included as "maxinfo/<module>/..." (the installed layout), never as a generic
+# "core/..." that could collide with a consumer's own folders. In the build tree that prefix is
+# a folder of links to the module folders.
+set(MAXINFO_BUILD_INCLUDE_DIR "${PROJECT_BINARY_DIR}/include")
+file(MAKE_DIRECTORY "${MAXINFO_BUILD_INCLUDE_DIR}/maxinfo")
+foreach(m core gp bandits tabular deep)
+  if(NOT EXISTS "${MAXINFO_BUILD_INCLUDE_DIR}/maxinfo/${m}")
+    file(CREATE_LINK "${PROJECT_SOURCE_DIR}/${m}" "${MAXINFO_BUILD_INCLUDE_DIR}/maxinfo/${m}" SYMBOLIC)
+  endif()
+endforeach()
+
+# maxinfo_add_module(NAME COMPONENT C SOURCES ... [PUBLIC libs...] [PRIVATE libs...]): the
+# library maxinfo_NAME with alias maxinfo::NAME, installed in the export set of component C
+# (core gp bandits tabular deep), its headers under include/maxinfo/.
 function(maxinfo_add_module name)
-  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  cmake_parse_arguments(M "" "COMPONENT" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   add_library(maxinfo_${name} ${M_SOURCES})
   add_library(maxinfo::${name} ALIAS maxinfo_${name})
-  target_include_directories(maxinfo_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  set_target_properties(maxinfo_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(maxinfo_${name} PUBLIC $<BUILD_INTERFACE:${MAXINFO_BUILD_INCLUDE_DIR}>
+                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(maxinfo_${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE})
+  install(TARGETS maxinfo_${name} EXPORT maxinfo-${M_COMPONENT}-targets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT ${M_COMPONENT}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT ${M_COMPONENT})
+endfunction()
+
+# maxinfo_install_headers(FOLDER): FOLDER's headers (recursively) under include/maxinfo/FOLDER.
+function(maxinfo_install_headers folder component)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/maxinfo/${folder}
+          COMPONENT ${component} FILES_MATCHING PATTERN "*.hpp" PATTERN "assets" EXCLUDE)
 endfunction()
 
 add_subdirectory(core)
 add_subdirectory(gp)
 add_subdirectory(tabular)
 add_subdirectory(bandits)
-add_subdirectory(deep)
+if(MAXINFO_WITH_DEEP)
+  add_subdirectory(deep)
+endif()
 add_subdirectory(experiments)
+include(cmake/Package.cmake)
 
 if(MAXINFO_BUILD_TESTS)
   enable_testing()

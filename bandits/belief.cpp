@@ -1,13 +1,13 @@
-#include "bandits/belief.hpp"
+#include "maxinfo/bandits/belief.hpp"
 
 #include <cmath>
 #include <limits>
 
-#include "core/error.hpp"
-#include "core/information_gain.hpp"
-#include "core/numeric_text.hpp"
-#include "core/ziggurat.hpp"
-#include "gp/likelihood.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/information_gain.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/ziggurat.hpp"
+#include "maxinfo/gp/likelihood.hpp"
 
 namespace maxinfo::bandits {
 

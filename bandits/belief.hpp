@@ -9,12 +9,12 @@
 #include <memory>
 #include <vector>
 
-#include "bandits/problem.hpp"
-#include "core/config.hpp"
-#include "core/rng.hpp"
-#include "core/ziggurat.hpp"
-#include "gp/gaussian_process.hpp"
-#include "gp/posterior_cache.hpp"
+#include "maxinfo/bandits/problem.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/core/ziggurat.hpp"
+#include "maxinfo/gp/gaussian_process.hpp"
+#include "maxinfo/gp/posterior_cache.hpp"
 
 namespace maxinfo::bandits {
 
@@ -28,7 +28,7 @@ class ArmBelief {
   virtual const Eigen::VectorXd& mean() const = 0;
   /// Latent posterior variance of each arm's value (not including the observation noise).
   virtual const Eigen::VectorXd& variance() const = 0;
-  /// I(y_x; f | data) for one more observation of each arm (algorithms.md §1).
+  /// I(y_x; f | data) for one more observation of each arm (docs/theory.md §1).
   virtual const Eigen::VectorXd& information_gain() const = 0;
   /// One JOINT posterior draw of every arm's value into out (size K).
   virtual void sample(core::Rng& rng, Eigen::VectorXd& out) = 0;
@@ -144,7 +144,7 @@ class ArmSpaceGpBelief final : public ArmBelief {
 bool use_arm_space(Eigen::Index num_arms, std::int64_t horizon, const std::string& representation);
 
 /// Independent arms: Gaussian N(m0, σ²/κ) prior (posterior var σ²/(κ + N)) or Beta(1, 1) prior
-/// for Bernoulli rewards; the gain is ½ log(1 + 1/(κ + N)) (algorithms.md §1, κ = 2 for Beta(1,1)).
+/// for Bernoulli rewards; the gain is ½ log(1 + 1/(κ + N)) (docs/theory.md §1, κ = 2 for Beta(1,1)).
 class IndependentBelief final : public ArmBelief {
  public:
   IndependentBelief(Eigen::Index num_arms, RewardNoise noise, const ModelSettings& model);

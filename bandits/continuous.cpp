@@ -1,15 +1,15 @@
-#include "bandits/continuous.hpp"
+#include "maxinfo/bandits/continuous.hpp"
 
 #include <chrono>
 #include <cmath>
 
-#include "core/error.hpp"
-#include "core/information_gain.hpp"
-#include "core/schedule.hpp"
-#include "gp/acquisition_optimizer.hpp"
-#include "gp/likelihood.hpp"
-#include "gp/pathwise_sample.hpp"
-#include "gp/random_features.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/information_gain.hpp"
+#include "maxinfo/core/schedule.hpp"
+#include "maxinfo/gp/acquisition_optimizer.hpp"
+#include "maxinfo/gp/likelihood.hpp"
+#include "maxinfo/gp/pathwise_sample.hpp"
+#include "maxinfo/gp/random_features.hpp"
 
 namespace maxinfo::bandits {
 namespace {

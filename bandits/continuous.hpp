@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-#include "bandits/runner.hpp"
+#include "maxinfo/bandits/runner.hpp"
 
 namespace maxinfo::bandits {
 

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <set>
 
-#include "bandits/policy.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/schedule.hpp"
-#include "core/temperature.hpp"
+#include "maxinfo/bandits/policy.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/schedule.hpp"
+#include "maxinfo/core/temperature.hpp"
 
 namespace maxinfo::bandits {
 namespace {

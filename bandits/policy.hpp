@@ -12,10 +12,10 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "bandits/belief.hpp"
-#include "bandits/problem.hpp"
-#include "core/config.hpp"
-#include "core/rng.hpp"
+#include "maxinfo/bandits/belief.hpp"
+#include "maxinfo/bandits/problem.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::bandits {
 

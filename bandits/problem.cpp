@@ -1,12 +1,12 @@
-#include "bandits/problem.hpp"
+#include "maxinfo/bandits/problem.hpp"
 
 #include <cmath>
 
-#include "bandits/test_functions.hpp"
-#include "core/csv.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/rng.hpp"
+#include "maxinfo/bandits/test_functions.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::bandits {
 namespace {

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/config.hpp"
-#include "gp/kernel.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/gp/kernel.hpp"
 
 namespace maxinfo::bandits {
 

@@ -1,15 +1,15 @@
-#include "bandits/runner.hpp"
+#include "maxinfo/bandits/runner.hpp"
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
-#include "bandits/continuous.hpp"
-#include "core/error.hpp"
-#include "core/parallel.hpp"
-#include "core/rng.hpp"
-#include "core/statistics.hpp"
+#include "maxinfo/bandits/continuous.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/parallel.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/core/statistics.hpp"
 
 namespace maxinfo::bandits {
 namespace {

@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "bandits/belief.hpp"
-#include "bandits/policy.hpp"
-#include "bandits/problem.hpp"
-#include "core/config.hpp"
+#include "maxinfo/bandits/belief.hpp"
+#include "maxinfo/bandits/policy.hpp"
+#include "maxinfo/bandits/problem.hpp"
+#include "maxinfo/core/config.hpp"
 
 namespace maxinfo::bandits {
 

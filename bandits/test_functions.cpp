@@ -1,11 +1,11 @@
-#include "bandits/test_functions.hpp"
+#include "maxinfo/bandits/test_functions.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::bandits {
 namespace {

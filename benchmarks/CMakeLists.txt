@@ -1,4 +1,6 @@
 add_subdirectory(gp)
 add_subdirectory(bandits)
 add_subdirectory(tabular)
-add_subdirectory(deep)
+if(MAXINFO_WITH_DEEP)
+  add_subdirectory(deep)
+endif()

@@ -1,4 +1,4 @@
-#include "core/checksum.hpp"
+#include "maxinfo/core/checksum.hpp"
 
 #include <cstdio>
 

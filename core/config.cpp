@@ -1,13 +1,13 @@
-#include "core/config.hpp"
+#include "maxinfo/core/config.hpp"
 
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <type_traits>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/numeric_text.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/files.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::core {
 

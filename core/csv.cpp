@@ -1,4 +1,4 @@
-#include "core/csv.hpp"
+#include "maxinfo/core/csv.hpp"
 
 #include <array>
 #include <charconv>
@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/files.hpp"
 
 namespace maxinfo::core {
 

@@ -9,7 +9,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "core/numeric_text.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::core {
 

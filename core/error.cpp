@@ -1,4 +1,4 @@
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo {
 

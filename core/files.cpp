@@ -1,8 +1,8 @@
-#include "core/files.hpp"
+#include "maxinfo/core/files.hpp"
 
 #include <system_error>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::core {
 

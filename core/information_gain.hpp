@@ -1,4 +1,4 @@
-// Information-gain formulas shared by every module (algorithms.md §1).
+// Information-gain formulas shared by every module (docs/theory.md §1).
 #pragma once
 
 #include <cmath>

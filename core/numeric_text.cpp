@@ -1,4 +1,4 @@
-#include "core/numeric_text.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 #include <array>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "core/progress.hpp"
+#include "maxinfo/core/progress.hpp"
 
 #include <unistd.h>
 

@@ -1,8 +1,8 @@
-#include "core/rng.hpp"
+#include "maxinfo/core/rng.hpp"
 
 #include <cmath>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::core {
 

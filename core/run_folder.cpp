@@ -1,4 +1,4 @@
-#include "core/run_folder.hpp"
+#include "maxinfo/core/run_folder.hpp"
 
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -10,9 +10,9 @@
 #include <ctime>
 #include <system_error>
 
-#include "core/error.hpp"
-#include "core/parallel.hpp"
-#include "core/signals.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/parallel.hpp"
+#include "maxinfo/core/signals.hpp"
 
 #ifndef MAXINFO_VERSION
 #define MAXINFO_VERSION "unknown"

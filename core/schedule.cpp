@@ -1,13 +1,13 @@
-#include "core/schedule.hpp"
+#include "maxinfo/core/schedule.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
 
-#include "core/config.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::core {
 

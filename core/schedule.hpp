@@ -8,7 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "core/rng.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::core {
 

@@ -1,4 +1,4 @@
-#include "core/signals.hpp"
+#include "maxinfo/core/signals.hpp"
 
 #include <unistd.h>
 

@@ -1,13 +1,13 @@
-#include "core/statistics.hpp"
+#include "maxinfo/core/statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/rng.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::core {
 namespace {

@@ -1,11 +1,11 @@
-#include "core/temperature.hpp"
+#include "maxinfo/core/temperature.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::core {
 namespace {

@@ -3,7 +3,7 @@
 // SAC tunes its entropy weight α by descending log α · (H − H̄) (H the policy entropy, H̄ its
 // target); MaxInfoSAC tunes its information weight β by descending log β · (IG_π − IG_π̄)
 // (π̄ a Polyak-averaged target policy); the Boltzmann-MaxInfo bandit tunes τ and λ the same way
-// (algorithms.md §2, §5). All of them are one rule: log T ← log T − step(measured − target).
+// (docs/theory.md §2, §5). All of them are one rule: log T ← log T − step(measured − target).
 #pragma once
 
 #include <cstdint>

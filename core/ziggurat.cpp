@@ -1,4 +1,4 @@
-#include "core/ziggurat.hpp"
+#include "maxinfo/core/ziggurat.hpp"
 
 #include <algorithm>
 #include <array>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::core {
 namespace {

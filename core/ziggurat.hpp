@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <span>
 
-#include "core/rng.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::core {
 

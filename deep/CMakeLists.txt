@@ -1,11 +1,18 @@
 # maxinfo::deep: environments (classic control and dm_control-style MuJoCo tasks) so far.
-maxinfo_add_module(deep
+maxinfo_add_module(deep COMPONENT deep
   SOURCES envs/environment.cpp envs/rewards.cpp envs/classic_control.cpp envs/mujoco_env.cpp
           envs/dm_control_tasks.cpp envs/registry.cpp
   PUBLIC maxinfo::core Eigen3::Eigen mujoco::mujoco)
-# Where the tasks' default MJCF files live (tests and the binary read them from the source tree).
-set(MAXINFO_ASSET_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets" CACHE PATH "Folder of deep/assets MJCF files")
-target_compile_definitions(maxinfo_deep PRIVATE MAXINFO_ASSET_DIR="${MAXINFO_ASSET_DIR}")
+# The tasks' default MJCF files: found at run time in share/maxinfo/assets beside or above the
+# library or program (asset_dir(), deep/envs/mujoco_env.hpp), so the build tree gets a copy too.
+file(GLOB MAXINFO_ASSETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/assets/*.xml)
+foreach(asset ${MAXINFO_ASSETS})
+  get_filename_component(asset_name ${asset} NAME)
+  configure_file(${asset} ${PROJECT_BINARY_DIR}/share/maxinfo/assets/${asset_name} COPYONLY)
+endforeach()
+install(FILES ${MAXINFO_ASSETS} DESTINATION ${CMAKE_INSTALL_DATADIR}/maxinfo/assets COMPONENT deep)
+maxinfo_install_headers(deep deep)
+target_link_libraries(maxinfo_deep PRIVATE ${CMAKE_DL_LIBS})
 # maxinfo::deep_nets (libtorch) lives in its own library so the environments stay torch-free.
 add_subdirectory(nets)
 add_subdirectory(agents)

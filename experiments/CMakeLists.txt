@@ -4,21 +4,30 @@ add_library(maxinfo_experiments STATIC common.cpp plot.cpp cmd_gp.cpp cmd_list.c
   cmd_tabular.cpp deep_report.cpp deep_handoff.cpp sweep.cpp slurm.cpp cmd_sweep.cpp)
 target_include_directories(maxinfo_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(maxinfo_experiments PUBLIC maxinfo::core maxinfo::gp maxinfo::bandits maxinfo::tabular CLI11::CLI11)
+# Whether maxinfo-deep is built beside maxinfo (MAXINFO_WITH_DEEP): without it the deep commands
+# say so instead of looking for it.
+target_compile_definitions(maxinfo_experiments PRIVATE
+  MAXINFO_DEEP_BUILT=$<IF:$<BOOL:${MAXINFO_WITH_DEEP}>,1,0>)
 
-add_library(maxinfo_experiments_deep STATIC cmd_deep.cpp)
-target_link_libraries(maxinfo_experiments_deep PUBLIC maxinfo_experiments maxinfo::deep_train)
-
-# maxinfo-deep: the whole CLI. maxinfo: the same without libtorch (0.8 s and 166 MB to load);
-# `maxinfo deep ...`, `maxinfo list envs|agents` and deep compares exec maxinfo-deep beside it.
-add_executable(maxinfo-deep main.cpp)
-target_compile_definitions(maxinfo-deep PRIVATE MAXINFO_WITH_DEEP=1)
-target_link_libraries(maxinfo-deep PRIVATE maxinfo_experiments_deep)
 add_executable(maxinfo main.cpp)
 target_compile_definitions(maxinfo PRIVATE MAXINFO_WITH_DEEP=0)
 target_link_libraries(maxinfo PRIVATE maxinfo_experiments)
-# Whoever builds or tests maxinfo gets both; the sanitizer build (no libtorch under ASan) runs
-# only the commands without it.
-if(NOT MAXINFO_SANITIZE)
-  add_dependencies(maxinfo maxinfo-deep)
+set_target_properties(maxinfo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+install(TARGETS maxinfo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
+
+if(MAXINFO_WITH_DEEP)
+  add_library(maxinfo_experiments_deep STATIC cmd_deep.cpp)
+  target_link_libraries(maxinfo_experiments_deep PUBLIC maxinfo_experiments maxinfo::deep_train)
+  # maxinfo-deep: the whole CLI. maxinfo: the same without libtorch (0.8 s and 166 MB to load);
+  # `maxinfo deep ...`, `maxinfo list envs|agents` and deep compares exec maxinfo-deep beside it.
+  add_executable(maxinfo-deep main.cpp)
+  target_compile_definitions(maxinfo-deep PRIVATE MAXINFO_WITH_DEEP=1)
+  target_link_libraries(maxinfo-deep PRIVATE maxinfo_experiments_deep)
+  set_target_properties(maxinfo-deep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  install(TARGETS maxinfo-deep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
+  # Whoever builds or tests maxinfo gets both; the sanitizer build (no libtorch under ASan) runs
+  # only the commands without it.
+  if(NOT MAXINFO_SANITIZE)
+    add_dependencies(maxinfo maxinfo-deep)
+  endif()
 endif()
-set_target_properties(maxinfo maxinfo-deep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

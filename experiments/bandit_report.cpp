@@ -5,12 +5,12 @@
 #include <map>
 #include <sstream>
 
-#include "core/csv.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/statistics.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/statistics.hpp"
 #include "experiments/plot.hpp"
-#include "gp/information_gain.hpp"
+#include "maxinfo/gp/information_gain.hpp"
 
 namespace maxinfo::experiments {
 namespace {
@@ -192,7 +192,7 @@ BanditReport make_report(const bandits::BanditSettings& settings,
 
   const std::int64_t T = results.horizon;
   for (const auto& spec : settings.policies) {
-    // The ε-MaxInfo bound O(T^{1−α} polylog + T^{2α}) (algorithms.md §2) for a power schedule.
+    // The ε-MaxInfo bound O(T^{1−α} polylog + T^{2α}) (docs/theory.md §2) for a power schedule.
     const YAML::Node eps = spec.params["epsilon"];
     if (spec.name != "eps-maxinfo" || !eps.IsMap() || !eps["type"] ||
         eps["type"].Scalar() != "power")

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "bandits/runner.hpp"
-#include "core/run_folder.hpp"
+#include "maxinfo/bandits/runner.hpp"
+#include "maxinfo/core/run_folder.hpp"
 #include "experiments/experiment.hpp"
 
 namespace maxinfo::experiments {

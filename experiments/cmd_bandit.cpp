@@ -7,10 +7,10 @@
 #include <iostream>
 #include <limits>
 
-#include "bandits/runner.hpp"
-#include "core/error.hpp"
-#include "core/parallel.hpp"
-#include "core/progress.hpp"
+#include "maxinfo/bandits/runner.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/parallel.hpp"
+#include "maxinfo/core/progress.hpp"
 #include "experiments/bandit_report.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"

@@ -6,10 +6,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "core/csv.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/parallel.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/parallel.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"
 #include "experiments/plot.hpp"

@@ -9,13 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "core/csv.hpp"
-#include "core/error.hpp"
-#include "core/statistics.hpp"
-#include "deep/agents/registry.hpp"
-#include "deep/envs/registry.hpp"
-#include "deep/nets/device.hpp"
-#include "deep/train/trainer.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/statistics.hpp"
+#include "maxinfo/deep/agents/registry.hpp"
+#include "maxinfo/deep/envs/registry.hpp"
+#include "maxinfo/deep/nets/device.hpp"
+#include "maxinfo/deep/nets/gemm.hpp"
+#include "maxinfo/deep/train/trainer.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"
 #include "experiments/deep_report.hpp"
@@ -87,6 +88,7 @@ deep::TrainSummary train_seed(const core::Config& cfg, const fs::path& dir, bool
     s = deep::train(cfg, dir, resume, hooks);
     meta.update({{"training_complete", true},
                  {"steps", s.steps_done},
+                 {"sgemm", deep::sgemm_path(deep::choose_device(cfg.get<std::string>("device")))},
                  {"steps_per_second_last_session", s.steps_per_second},
                  {"compute_threads", hooks.threads}});
     folder.write_meta(meta);
@@ -102,6 +104,14 @@ ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top,
                            const RunContext& ctx, const std::vector<std::string>& command_line) {
   const std::int64_t replicates = replicates_of(base);
   const auto seed0 = base.get<std::uint64_t>("seed");
+  if (!ctx.quiet) {
+    const std::string path = deep::sgemm_path(deep::choose_device(base.get<std::string>("device")));
+    std::cerr << "matrix products: " << path
+              << (path == "onednn"   ? " (oneDNN's dnnl_sgemm; MAXINFO_SGEMM=torch for torch::mm)"
+                  : path == "torch" ? " (torch::mm; oneDNN's dnnl_sgemm is the default where present)"
+                                     : "")
+              << "\n";
+  }
   std::vector<DeepRun> runs;
   for (std::int64_t r = 0; r < replicates; ++r) {
     const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(r);
@@ -178,6 +188,7 @@ void validate(const core::Config& cfg) {
                "`, not `maxinfo deep train`");
   }
   replicates_of(cfg);
+  deep::sgemm_default_is_onednn();  // a bad MAXINFO_SGEMM is refused before a run folder exists
   deep::check_run_settings(cfg);
   auto env =
       deep::make_environment(cfg.get<std::string>("env.name"), cfg.get<std::string>("env.model"));

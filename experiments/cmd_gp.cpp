@@ -6,16 +6,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/csv.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/parallel.hpp"
-#include "core/progress.hpp"
-#include "core/rng.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/parallel.hpp"
+#include "maxinfo/core/progress.hpp"
+#include "maxinfo/core/rng.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"
 #include "experiments/plot.hpp"
-#include "gp/likelihood.hpp"
+#include "maxinfo/gp/likelihood.hpp"
 
 namespace maxinfo::experiments {
 namespace {

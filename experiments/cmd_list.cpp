@@ -1,12 +1,12 @@
 // `maxinfo list`: print what the registries hold, with parameters and defaults.
 #include <iostream>
 
-#include "bandits/policy.hpp"
-#include "bandits/problem.hpp"
-#include "core/error.hpp"
-#include "core/schedule.hpp"
+#include "maxinfo/bandits/policy.hpp"
+#include "maxinfo/bandits/problem.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/schedule.hpp"
 #include "experiments/commands.hpp"
-#include "gp/kernel.hpp"
+#include "maxinfo/gp/kernel.hpp"
 
 namespace maxinfo::experiments {
 namespace {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 #include "experiments/bandit_report.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/deep_report.hpp"

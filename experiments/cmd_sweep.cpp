@@ -18,11 +18,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/parallel.hpp"
-#include "core/progress.hpp"
-#include "core/signals.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/parallel.hpp"
+#include "maxinfo/core/progress.hpp"
+#include "maxinfo/core/signals.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"
 #include "experiments/slurm.hpp"

@@ -10,17 +10,17 @@
 #include <set>
 #include <sstream>
 
-#include "core/csv.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/parallel.hpp"
-#include "core/progress.hpp"
-#include "core/statistics.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/parallel.hpp"
+#include "maxinfo/core/progress.hpp"
+#include "maxinfo/core/statistics.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"
 #include "experiments/plot.hpp"
-#include "tabular/checks.hpp"
-#include "tabular/experiment.hpp"
+#include "maxinfo/tabular/checks.hpp"
+#include "maxinfo/tabular/experiment.hpp"
 
 namespace maxinfo::experiments {
 namespace {
@@ -69,6 +69,18 @@ beta: 0.5             # information weight, >= 0
 bonus_samples: 10     # I(s,a) = the Dirichlet gain after this many seeded draws per (s, a)
 prior: 1              # that posterior's Dirichlet prior per successor
 pairs: 50             # random Q pairs for the contraction check
+)") + kEnvDefaults);
+}
+
+// Every key `maxinfo tabular solve` accepts.
+YAML::Node solve_defaults() {
+  return YAML::Load(std::string(R"(
+mdp: ""               # an MDP file (docs/tabular.md); "" = the built-in env below
+gamma: 0.9            # the env's discount (a file gives its own)
+alpha: 0.1            # entropy temperature, >= 0 (0 = the hard-optimal Q, V and greedy pi)
+beta: 1.0             # information weight, >= 0, on the bonus
+bonus: ""             # a CSV state,action,bonus of I(s, a) >= 0 (unlisted pairs 0); "" = I = 0
+tolerance: 1e-10      # value iteration stops once the bound on ||Q_k - Q*|| is below this
 )") + kEnvDefaults);
 }
 
@@ -452,21 +464,24 @@ int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
 
 // ---------- check ----------
 
-int check_command(const CommonOptions& opts, const YAML::Node& flags) {
-  const core::Config cfg = load_config(check_defaults(), opts, flags);
+// The MDP a check or solve config names: its file, else the built-in env; `what` describes it.
+tab::SparseMdp config_mdp(const core::Config& cfg, std::string& what) {
   const std::string file = cfg.get<std::string>("mdp");
-  std::string what;
-  tab::SparseMdp mdp;
   if (file.empty()) {
     const tab::Environment env = tab::make_environment(env_params(cfg));
-    mdp = env.mdp;
-    what = env.description + " gamma=" + core::format_double(mdp.gamma);
-  } else {
-    mdp = tab::load_mdp_file(file);
-    what = file + " (S=" + std::to_string(mdp.num_states) +
-           ", A=" + std::to_string(mdp.num_actions) + ", gamma=" + core::format_double(mdp.gamma) +
-           ")";
+    what = env.description + " gamma=" + core::format_double(env.mdp.gamma);
+    return env.mdp;
   }
+  tab::SparseMdp mdp = tab::load_mdp_file(file);
+  what = file + " (S=" + std::to_string(mdp.num_states) + ", A=" + std::to_string(mdp.num_actions) +
+         ", gamma=" + core::format_double(mdp.gamma) + ")";
+  return mdp;
+}
+
+int check_command(const CommonOptions& opts, const YAML::Node& flags) {
+  const core::Config cfg = load_config(check_defaults(), opts, flags);
+  std::string what;
+  const tab::SparseMdp mdp = config_mdp(cfg, what);
   tab::CheckOptions o;
   o.params = {cfg.get<double>("alpha"), cfg.get<double>("beta")};
   if (!(o.params.alpha > 0.0) || !std::isfinite(o.params.alpha))
@@ -555,6 +570,74 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
   });
 }
 
+int solve_command(const CommonOptions& opts, const YAML::Node& flags) {
+  const core::Config cfg = load_config(solve_defaults(), opts, flags);
+  std::string what;
+  const tab::SparseMdp mdp = config_mdp(cfg, what);
+  const tab::SoftParams params{cfg.get<double>("alpha"), cfg.get<double>("beta")};
+  if (!(params.alpha >= 0.0) || !std::isfinite(params.alpha))
+    throw UsageError("config key 'alpha': must be >= 0 and finite (0 = hard-optimal), got " +
+                     core::format_double(params.alpha));
+  if (!(params.beta >= 0.0) || !std::isfinite(params.beta))
+    throw UsageError("config key 'beta': must be >= 0 and finite, got " +
+                     core::format_double(params.beta));
+  tab::IterationOptions iteration;
+  iteration.tolerance = cfg.get<double>("tolerance");
+  if (!(iteration.tolerance > 0.0) || !std::isfinite(iteration.tolerance))
+    throw UsageError("config key 'tolerance': must be > 0 and finite, got " +
+                     core::format_double(iteration.tolerance));
+  const std::string bonus_file = cfg.get<std::string>("bonus");
+  const tab::QTable bonus = bonus_file.empty()
+                                ? tab::QTable()
+                                : tab::load_bonus_csv(bonus_file, mdp.num_states, mdp.num_actions);
+  core::RunFolder folder = create_run_folder(opts, "tabular-solve");
+  return run_in_folder(folder, [&] {
+    folder.write_text("config.yaml", cfg.to_yaml_string());
+    const tab::IterationResult vi = tab::soft_value_iteration(mdp, bonus, params, iteration);
+    if (!vi.converged) {
+      fail("soft value iteration did not reach tolerance " +
+           core::format_double(iteration.tolerance) + " within " +
+           std::to_string(iteration.max_iterations) + " iterations (gamma = " +
+           core::format_double(mdp.gamma) + "); raise --set tolerance=...");
+    }
+    const Eigen::VectorXd v = tab::soft_state_value(vi.q, bonus, params);
+    const tab::Policy pi = tab::soft_improvement(vi.q, bonus, params);
+    {
+      core::AtomicFile f(folder.path() / "q.csv");
+      core::CsvWriter csv(f.stream(), {"state", "action", "q"});
+      for (tab::Index st = 0; st < mdp.num_states; ++st)
+        for (tab::Index a = 0; a < mdp.num_actions; ++a) csv.write(st, a, vi.q(st, a));
+      f.commit();
+    }
+    {
+      core::AtomicFile f(folder.path() / "v.csv");
+      core::CsvWriter csv(f.stream(), {"state", "v"});
+      for (tab::Index st = 0; st < mdp.num_states; ++st) csv.write(st, v(st));
+      f.commit();
+    }
+    {
+      core::AtomicFile f(folder.path() / "policy.csv");
+      core::CsvWriter csv(f.stream(), {"state", "action", "probability"});
+      for (tab::Index st = 0; st < mdp.num_states; ++st)
+        for (tab::Index a = 0; a < mdp.num_actions; ++a) csv.write(st, a, pi(st, a));
+      f.commit();
+    }
+    const double start_value = mdp.initial.dot(v);
+    folder.write_meta({{"command", "tabular solve"},
+                       {"complete", true},
+                       {"iterations", vi.iterations},
+                       {"initial_state_value", start_value}});
+    std::cout << (params.alpha > 0.0 ? "soft-optimal" : "hard-optimal") << " solution of " << what
+              << ", alpha=" << params.alpha << ", beta=" << params.beta
+              << (bonus_file.empty() ? " (no bonus)" : ", bonus " + bonus_file) << "\n"
+              << "  value iteration: " << vi.iterations << " iterations to "
+              << core::format_double(iteration.tolerance) << "; initial-state value "
+              << core::format_double(start_value) << "\n"
+              << "results: " << folder.target().string() << " (q.csv, v.csv, policy.csv)\n";
+    return 0;
+  });
+}
+
 }  // namespace
 
 Experiment tabular_experiment() {
@@ -578,7 +661,8 @@ Experiment tabular_experiment() {
 void add_tabular_command(CLI::App& app, CommandRunner& runner,
                          const std::vector<std::string>& command_line) {
   auto* tab_cmd = app.add_subcommand(
-      "tabular", "Tabular MDPs: Theorem 3.1 checks, exploration runs, DeepSea sweep");
+      "tabular",
+      "Tabular MDPs: Theorem 3.1 checks, soft-optimal solutions, exploration runs, DeepSea sweep");
   tab_cmd->require_subcommand(1);
   tab_cmd->footer(env_help() + agent_help() + "Docs: docs/tabular.md");
 
@@ -618,6 +702,47 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
       if (alpha_opt->count() > 0) flags["alpha"] = *alpha;
       if (beta_opt->count() > 0) flags["beta"] = *beta;
       runner = [common, flags] { return check_command(*common, flags); };
+    });
+  }
+  // solve
+  {
+    auto* cmd = tab_cmd->add_subcommand(
+        "solve", "Write the soft-optimal (or, at alpha 0, hard-optimal) Q, V and pi as CSVs");
+    auto common = std::make_shared<CommonOptions>();
+    common->command_line = command_line;
+    auto env = std::make_shared<std::string>();
+    auto mdp = std::make_shared<std::string>();
+    auto bonus = std::make_shared<std::string>();
+    auto alpha = std::make_shared<std::string>();
+    auto beta = std::make_shared<std::string>();
+    cmd->add_option("--env", *env, "Built-in environment (default: deepsea)");
+    cmd->add_option("--mdp", *mdp, "MDP file in the YAML format of docs/tabular.md")
+        ->check(regular_file_validator("MDP file"));
+    cmd->add_option("--bonus", *bonus, "CSV state,action,bonus of I(s,a) >= 0 (default: I = 0)")
+        ->check(regular_file_validator("bonus file"));
+    CLI::Option* alpha_opt = cmd->add_option(
+        "--alpha", *alpha, "Entropy temperature alpha >= 0 (default 0.1; 0 = hard-optimal)");
+    CLI::Option* beta_opt =
+        cmd->add_option("--beta", *beta, "Information weight beta >= 0 on the bonus (default 1)");
+    add_common_options(*cmd, *common);
+    cmd->footer(
+        "Solves Q* = T* Q* by soft value iteration, with T* Q = r + gamma P V and\n"
+        "V(s) = alpha log sum_a exp((Q(s,a) + beta I(s,a)) / alpha) (the hard max at alpha 0),\n"
+        "pi(a|s) proportional to exp((Q + beta I) / alpha) (uniform over the argmax at alpha 0).\n"
+        "Writes q.csv (state,action,q), v.csv (state,v) and policy.csv (state,action,probability)\n"
+        "into --out (default results/tabular-solve-<UTC time>). Theory: docs/theory.md section 4.\n"
+        "Config keys: mdp gamma alpha beta bonus tolerance env.* (see 'maxinfo tabular --help').\n"
+        "Example: maxinfo tabular solve --env riverswim --alpha 0 --out runs/riverswim-optimal");
+    cmd->callback([=, &runner] {
+      if (!env->empty() && !mdp->empty())
+        throw CLI::ValidationError("--env and --mdp", "give at most one of them");
+      YAML::Node flags(YAML::NodeType::Map);
+      if (!env->empty()) flags["env"]["name"] = *env;
+      if (!mdp->empty()) flags["mdp"] = *mdp;
+      if (!bonus->empty()) flags["bonus"] = *bonus;
+      if (alpha_opt->count() > 0) flags["alpha"] = *alpha;
+      if (beta_opt->count() > 0) flags["beta"] = *beta;
+      runner = [common, flags] { return solve_command(*common, flags); };
     });
   }
   // run and sweep share their flags

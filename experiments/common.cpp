@@ -5,9 +5,9 @@
 #include <iostream>
 #include <limits>
 
-#include "core/error.hpp"
-#include "core/files.hpp"
-#include "core/numeric_text.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/files.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::experiments {
 namespace {

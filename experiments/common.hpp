@@ -8,8 +8,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "core/config.hpp"
-#include "core/run_folder.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/run_folder.hpp"
 
 namespace maxinfo::experiments {
 

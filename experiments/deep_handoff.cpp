@@ -7,13 +7,19 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 #include "experiments/commands.hpp"
 
 namespace maxinfo::experiments {
 
 void run_in_deep_binary(const std::vector<std::string>& command_line) {
   namespace fs = std::filesystem;
+  if (!MAXINFO_DEEP_BUILT) {
+    throw Error(
+        "this command needs the deep module, and this maxinfo was built without it "
+        "(-DMAXINFO_WITH_DEEP=OFF): deep commands are not built; reconfigure with "
+        "-DMAXINFO_WITH_DEEP=ON (needs libtorch and MuJoCo)");
+  }
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw Error("cannot locate the maxinfo binary (/proc/self/exe): " + ec.message());

@@ -9,10 +9,10 @@
 #include <set>
 #include <sstream>
 
-#include "core/csv.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/statistics.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/statistics.hpp"
 #include "experiments/plot.hpp"
 
 namespace maxinfo::experiments {

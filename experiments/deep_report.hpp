@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/run_folder.hpp"
+#include "maxinfo/core/run_folder.hpp"
 #include "experiments/experiment.hpp"
 
 namespace maxinfo::experiments {

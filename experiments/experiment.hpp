@@ -11,8 +11,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "core/config.hpp"
-#include "core/run_folder.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/run_folder.hpp"
 
 namespace maxinfo::experiments {
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/run_folder.hpp"
-#include "core/signals.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/run_folder.hpp"
+#include "maxinfo/core/signals.hpp"
 #include "experiments/commands.hpp"
 
 int main(int argc, char** argv) {

@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "core/error.hpp"
-#include "core/signals.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/signals.hpp"
 
 namespace maxinfo::experiments {
 namespace {

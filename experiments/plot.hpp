@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "core/run_folder.hpp"
+#include "maxinfo/core/run_folder.hpp"
 
 namespace maxinfo::experiments {
 

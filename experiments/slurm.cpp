@@ -12,7 +12,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 extern char** environ;
 

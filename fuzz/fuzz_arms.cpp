@@ -7,10 +7,10 @@
 #include <string_view>
 #include <vector>
 
-#include "bandits/problem.hpp"
-#include "bandits/runner.hpp"
-#include "core/config.hpp"
-#include "core/error.hpp"
+#include "maxinfo/bandits/problem.hpp"
+#include "maxinfo/bandits/runner.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/error.hpp"
 #include "fuzz/fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -6,9 +6,9 @@
 #include <string>
 #include <string_view>
 
-#include "bandits/runner.hpp"
-#include "core/config.hpp"
-#include "core/error.hpp"
+#include "maxinfo/bandits/runner.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/error.hpp"
 #include "fuzz/fuzz_common.hpp"
 
 namespace {

@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 #include "fuzz/fuzz_common.hpp"
-#include "tabular/mdp.hpp"
+#include "maxinfo/tabular/mdp.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fz = maxinfo::fuzz;

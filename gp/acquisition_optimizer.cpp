@@ -1,9 +1,9 @@
-#include "gp/acquisition_optimizer.hpp"
+#include "maxinfo/gp/acquisition_optimizer.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::gp {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <Eigen/Dense>
 
-#include "gp/optimizer.hpp"
+#include "maxinfo/gp/optimizer.hpp"
 
 namespace maxinfo::gp {
 

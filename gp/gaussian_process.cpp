@@ -1,12 +1,12 @@
-#include "gp/gaussian_process.hpp"
+#include "maxinfo/gp/gaussian_process.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
-#include "core/error.hpp"
-#include "core/rng.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::gp {
 

@@ -6,7 +6,7 @@
 #include <random>
 #include <string>
 
-#include "gp/kernel.hpp"
+#include "maxinfo/gp/kernel.hpp"
 
 namespace maxinfo::gp {
 

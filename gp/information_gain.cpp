@@ -1,12 +1,12 @@
-#include "gp/information_gain.hpp"
+#include "maxinfo/gp/information_gain.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
-#include "core/error.hpp"
-#include "gp/gaussian_process.hpp"
-#include "gp/posterior_cache.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/gp/gaussian_process.hpp"
+#include "maxinfo/gp/posterior_cache.hpp"
 
 namespace maxinfo::gp {
 double set_information_gain(const Kernel& kernel, double noise_variance, const Eigen::MatrixXd& A) {

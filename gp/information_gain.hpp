@@ -4,8 +4,8 @@
 #include <Eigen/Dense>
 #include <vector>
 
-#include "core/information_gain.hpp"
-#include "gp/kernel.hpp"
+#include "maxinfo/core/information_gain.hpp"
+#include "maxinfo/gp/kernel.hpp"
 
 namespace maxinfo::gp {
 

@@ -1,9 +1,9 @@
-#include "gp/kernel.hpp"
+#include "maxinfo/gp/kernel.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::gp {
 namespace {

@@ -1,4 +1,4 @@
-#include "gp/likelihood.hpp"
+#include "maxinfo/gp/likelihood.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -7,9 +7,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/error.hpp"
-#include "core/parallel.hpp"
-#include "core/rng.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/parallel.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::gp {
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "gp/gaussian_process.hpp"
-#include "gp/optimizer.hpp"
+#include "maxinfo/gp/gaussian_process.hpp"
+#include "maxinfo/gp/optimizer.hpp"
 
 namespace maxinfo::gp {
 

@@ -1,11 +1,11 @@
-#include "gp/optimizer.hpp"
+#include "maxinfo/gp/optimizer.hpp"
 
 #include <cmath>
 #include <nlopt.hpp>
 #include <sstream>
 #include <vector>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::gp {
 namespace {

@@ -1,9 +1,9 @@
-#include "gp/pathwise_sample.hpp"
+#include "maxinfo/gp/pathwise_sample.hpp"
 
 #include <cmath>
 #include <string>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::gp {
 namespace {

@@ -3,10 +3,10 @@
 
 #include <Eigen/Dense>
 
-#include "core/rng.hpp"
-#include "gp/gaussian_process.hpp"
-#include "gp/kernel.hpp"
-#include "gp/random_features.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/gp/gaussian_process.hpp"
+#include "maxinfo/gp/kernel.hpp"
+#include "maxinfo/gp/random_features.hpp"
 
 namespace maxinfo::gp {
 

@@ -1,6 +1,6 @@
-#include "gp/posterior_cache.hpp"
+#include "maxinfo/gp/posterior_cache.hpp"
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::gp {
 

@@ -4,7 +4,7 @@
 #include <Eigen/Dense>
 #include <cstdint>
 
-#include "gp/gaussian_process.hpp"
+#include "maxinfo/gp/gaussian_process.hpp"
 
 namespace maxinfo::gp {
 

@@ -1,10 +1,10 @@
-#include "gp/random_features.hpp"
+#include "maxinfo/gp/random_features.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <string>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::gp {
 namespace {

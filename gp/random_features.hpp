@@ -4,8 +4,8 @@
 
 #include <Eigen/Dense>
 
-#include "core/rng.hpp"
-#include "gp/kernel.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/gp/kernel.hpp"
 
 namespace maxinfo::gp {
 

@@ -5,7 +5,12 @@
 #      scripts/slurm.sh stop): Slurm failing to start, or no cluster test, fails that phase;
 #   2. sanitize preset (ASan + UBSan, fail hard): build the test binaries that do not link
 #      libtorch and run each once (the unit and theory labels, and test_deep: MuJoCo envs);
-#   3. scripts/fuzz.sh: every libFuzzer target of fuzz/ for MAXINFO_FUZZ_SECONDS (default 30) s.
+#   3. the deep label again with MAXINFO_SGEMM=torch (the torch-product path, not oneDNN's);
+#   4. the installed package: the ci build installed to build/ci-prefix and examples/ built against
+#      it out of tree with the deep component (scripts/consumer.sh); then the nodeep preset
+#      (-DMAXINFO_WITH_DEEP=OFF, -march=x86-64-v3): build, the unit label, install, and examples/
+#      built with default flags under ASan against it;
+#   5. scripts/fuzz.sh: every libFuzzer target of fuzz/ for MAXINFO_FUZZ_SECONDS (default 30) s.
 # A failing phase fails the script; the phases after it still run (a test phase is skipped when
 # its build failed), and a breakdown of each phase's seconds is printed at the end.
 # Extra arguments go to the ci phase's ctest.
@@ -54,6 +59,15 @@ test_cluster() {
   trap - INT TERM
   return $rc
 }
+# The deep label on torch's own products (deep/nets/gemm.hpp): the path taken where oneDNN is absent.
+test_torch_products() {
+  MAXINFO_SGEMM=torch ctest --test-dir build/ci -L deep -LE cluster --output-on-failure --timeout 900
+}
+build_nodeep() { cmake --preset nodeep > /dev/null && cmake --build --preset nodeep; }
+test_nodeep() {
+  ctest --test-dir build/nodeep -L unit --output-on-failure --timeout 900 &&
+    bash scripts/consumer.sh build/nodeep build/nodeep-prefix --asan
+}
 build_sanitize() {
   cmake --preset sanitize > /dev/null &&
     cmake --build --preset sanitize --target "${sanitize_tests[@]##*/}"
@@ -80,11 +94,16 @@ test_sanitize() {
 
 if phase "ci build" build_ci; then
   phase "ci tests" test_ci "$@"
+  phase "torch products" test_torch_products
   phase "cluster tests" test_cluster
+  phase "deep consumer" bash scripts/consumer.sh build/ci build/ci-prefix --deep
 else
   skip "ci tests"
+  skip "torch products"
   skip "cluster tests"
+  skip "deep consumer"
 fi
+if phase "nodeep build" build_nodeep; then phase "nodeep tests" test_nodeep; else skip "nodeep tests"; fi
 if phase "sanitize build" build_sanitize; then phase "sanitize tests" test_sanitize; else skip "sanitize tests"; fi
 build_fuzz() { cmake --preset fuzz > /dev/null && cmake --build --preset fuzz --target fuzzers; }
 if phase "fuzz build" build_fuzz; then

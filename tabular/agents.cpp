@@ -1,17 +1,17 @@
-#include "tabular/agents.hpp"
+#include "maxinfo/tabular/agents.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
 
-#include "core/config.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/schedule.hpp"
-#include "core/temperature.hpp"
-#include "tabular/dirichlet.hpp"
-#include "tabular/soft_bellman.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/schedule.hpp"
+#include "maxinfo/core/temperature.hpp"
+#include "maxinfo/tabular/dirichlet.hpp"
+#include "maxinfo/tabular/soft_bellman.hpp"
 
 namespace maxinfo::tabular {
 namespace {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "core/rng.hpp"
-#include "tabular/mdp.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/tabular/mdp.hpp"
 
 namespace maxinfo::tabular {
 

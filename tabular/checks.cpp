@@ -1,4 +1,4 @@
-#include "tabular/checks.hpp"
+#include "maxinfo/tabular/checks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <limits>
 #include <sstream>
 
-#include "core/error.hpp"
-#include "tabular/dirichlet.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/tabular/dirichlet.hpp"
 
 namespace maxinfo::tabular {
 

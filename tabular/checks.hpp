@@ -1,4 +1,4 @@
-// The six checks of Theorem 3.1 (algorithms.md §4) as measurements on a given MDP: each returns
+// The six checks of Theorem 3.1 (docs/theory.md §4) as measurements on a given MDP: each returns
 // the measured number and its bound, so tests can also show that a broken operator fails them.
 #pragma once
 
@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/rng.hpp"
-#include "tabular/soft_bellman.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/tabular/soft_bellman.hpp"
 
 namespace maxinfo::tabular {
 
@@ -77,7 +77,7 @@ struct CheckReport {
   std::vector<CheckRow> rows;
   std::vector<double> vi_errors;   // ‖Q_k − Q*‖∞, k = 0, 1, ...
   std::int64_t vi_iterations = 0;  // to vi_tolerance, at most kMaxTraceIterations
-  double vi_tolerance = 1e-10;     // max(1e-10, 64 ulps of the value scale)
+  double vi_tolerance = 1e-10;     // max(1e-10, 64 ulps of vmax, 2·ref_err), docs/theory.md §4.3
   bool all_pass = false;
 };
 CheckReport run_theory_checks(const SparseMdp& mdp, const CheckOptions& options);

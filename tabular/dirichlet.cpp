@@ -1,9 +1,9 @@
-#include "tabular/dirichlet.hpp"
+#include "maxinfo/tabular/dirichlet.hpp"
 
 #include <cmath>
 
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::tabular {
 

@@ -1,4 +1,4 @@
-// The Dirichlet and Gaussian information gains of algorithms.md §1, for the tabular posterior.
+// The Dirichlet and Gaussian information gains of docs/theory.md §1, for the tabular posterior.
 #pragma once
 
 #include <cstdint>

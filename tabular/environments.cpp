@@ -1,12 +1,12 @@
-#include "tabular/environments.hpp"
+#include "maxinfo/tabular/environments.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "tabular/soft_bellman.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/tabular/soft_bellman.hpp"
 
 namespace maxinfo::tabular {
 namespace {

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "tabular/mdp.hpp"
+#include "maxinfo/tabular/mdp.hpp"
 
 namespace maxinfo::tabular {
 

@@ -1,8 +1,8 @@
-#include "tabular/experiment.hpp"
+#include "maxinfo/tabular/experiment.hpp"
 
 #include <cmath>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::tabular {
 

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/rng.hpp"
-#include "tabular/agents.hpp"
-#include "tabular/environments.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/tabular/agents.hpp"
+#include "maxinfo/tabular/environments.hpp"
 
 namespace maxinfo::tabular {
 

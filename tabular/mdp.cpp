@@ -1,4 +1,4 @@
-#include "tabular/mdp.hpp"
+#include "maxinfo/tabular/mdp.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -8,10 +8,10 @@
 #include <optional>
 #include <sstream>
 
-#include "core/config.hpp"
-#include "core/csv.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::tabular {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/rng.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::tabular {
 

@@ -1,4 +1,4 @@
-#include "tabular/soft_bellman.hpp"
+#include "maxinfo/tabular/soft_bellman.hpp"
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
@@ -6,8 +6,9 @@
 #include <cmath>
 #include <limits>
 
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::tabular {
 namespace {
@@ -344,6 +345,38 @@ Eigen::VectorXd finite_horizon_optimal_values(const SparseMdp& m, std::int64_t h
     v.swap(next);
   }
   return v;
+}
+
+QTable load_bonus_csv(const std::filesystem::path& path, Index num_states, Index num_actions) {
+  const core::CsvTable t = core::read_csv(path);
+  const std::size_t cs = t.column("state"), ca = t.column("action"), cb = t.column("bonus");
+  QTable bonus = QTable::Zero(num_states, num_actions);
+  std::vector<char> seen(static_cast<std::size_t>(num_states * num_actions), 0);
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const std::string where = path.string() + ":" + std::to_string(t.lines[r]);
+    auto index = [&](std::size_t col, Index n, const char* name) {
+      const auto v = core::parse_int64(t.rows[r][col]);
+      if (!v || *v < 0 || *v >= n) {
+        usage_fail(where + ": " + name + " '" + t.rows[r][col] + "' must be an integer in [0, " +
+                   std::to_string(n - 1) + "]");
+      }
+      return static_cast<Index>(*v);
+    };
+    const Index s = index(cs, num_states, "state"), a = index(ca, num_actions, "action");
+    const double b = core::parse_double_field(t, r, cb, path.string());
+    if (!(b >= 0.0)) {
+      usage_fail(where + ": bonus " + core::format_double(b) +
+                 " must be >= 0 (an information gain)");
+    }
+    char& mark = seen[static_cast<std::size_t>(s * num_actions + a)];
+    if (mark != 0) {
+      usage_fail(where + ": (state " + std::to_string(s) + ", action " + std::to_string(a) +
+                 ") is listed twice");
+    }
+    mark = 1;
+    bonus(s, a) = b;
+  }
+  return bonus;
 }
 
 }  // namespace maxinfo::tabular

@@ -1,12 +1,13 @@
 // Soft Bellman operators with an entropy temperature α and an information weight β on a bonus
-// I(s, a) ≥ 0 (algorithms.md §4; MaxInfoRL, Sukhija et al. 2025, Theorem 3.1), and their solvers.
+// I(s, a) ≥ 0 (docs/theory.md §4; MaxInfoRL, Sukhija et al. 2025, Theorem 3.1), and their solvers.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <filesystem>
 #include <vector>
 
-#include "tabular/mdp.hpp"
+#include "maxinfo/tabular/mdp.hpp"
 
 namespace maxinfo::tabular {
 
@@ -102,6 +103,11 @@ PolicyIterationResult soft_policy_iteration(const SparseMdp& mdp, const QTable& 
 
 /// Throws UsageError unless the policy is S×A with rows in [0, 1] summing to 1 within 1e-9.
 void validate_policy(const SparseMdp& mdp, const Policy& policy);
+
+/// A bonus table I(s, a) from a CSV with header state,action,bonus (a pair not listed gets 0);
+/// UsageError naming FILE:LINE for an index out of [0, S) × [0, A), a pair listed twice, or a
+/// bonus that is negative or not finite.
+QTable load_bonus_csv(const std::filesystem::path& path, Index num_states, Index num_actions);
 
 /// Finite-horizon hard values: V_h(s) = max_a r + Σ P V_{h+1}, undiscounted, V_H = 0; returns V_0.
 Eigen::VectorXd finite_horizon_optimal_values(const SparseMdp& mdp, std::int64_t horizon);

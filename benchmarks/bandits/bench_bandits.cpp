@@ -17,12 +17,12 @@
 #include <utility>
 #include <vector>
 
-#include "bandits/belief.hpp"
-#include "bandits/policy.hpp"
-#include "bandits/problem.hpp"
-#include "bandits/runner.hpp"
-#include "core/config.hpp"
-#include "core/rng.hpp"
+#include "maxinfo/bandits/belief.hpp"
+#include "maxinfo/bandits/policy.hpp"
+#include "maxinfo/bandits/problem.hpp"
+#include "maxinfo/bandits/runner.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace {
 

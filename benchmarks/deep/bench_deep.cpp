@@ -36,12 +36,12 @@
 #include <utility>
 #include <vector>
 
-#include "core/rng.hpp"
-#include "deep/agents/registry.hpp"
-#include "deep/envs/registry.hpp"
-#include "deep/nets/ensemble.hpp"
-#include "deep/nets/gemm.hpp"
-#include "deep/nets/replay_buffer.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/deep/agents/registry.hpp"
+#include "maxinfo/deep/envs/registry.hpp"
+#include "maxinfo/deep/nets/ensemble.hpp"
+#include "maxinfo/deep/nets/gemm.hpp"
+#include "maxinfo/deep/nets/replay_buffer.hpp"
 
 namespace {
 

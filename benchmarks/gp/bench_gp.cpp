@@ -23,10 +23,10 @@
 #include <string>
 #include <vector>
 
-#include "core/rng.hpp"
-#include "gp/gaussian_process.hpp"
-#include "gp/kernel.hpp"
-#include "gp/posterior_cache.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/gp/gaussian_process.hpp"
+#include "maxinfo/gp/kernel.hpp"
+#include "maxinfo/gp/posterior_cache.hpp"
 
 namespace {
 

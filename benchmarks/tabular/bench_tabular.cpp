@@ -6,8 +6,8 @@
 
 #include <cstdint>
 
-#include "tabular/environments.hpp"
-#include "tabular/soft_bellman.hpp"
+#include "maxinfo/tabular/environments.hpp"
+#include "maxinfo/tabular/soft_bellman.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "deep/nets/replay_buffer.hpp"
+#include "maxinfo/deep/nets/replay_buffer.hpp"
 
 namespace torch::serialize {
 class OutputArchive;

@@ -1,10 +1,10 @@
-#include "deep/agents/archive.hpp"
+#include "maxinfo/deep/agents/archive.hpp"
 
 #include <torch/torch.h>
 
 #include <sstream>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::deep {
 

@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <string>
 
-#include "core/rng.hpp"
-#include "core/temperature.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/core/temperature.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,6 +1,6 @@
-#include "deep/agents/bonus_sac_agent.hpp"
+#include "maxinfo/deep/agents/bonus_sac_agent.hpp"
 
-#include "deep/agents/side_by_side.hpp"
+#include "maxinfo/deep/agents/side_by_side.hpp"
 
 namespace maxinfo::deep {
 

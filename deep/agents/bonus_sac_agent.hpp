@@ -5,7 +5,7 @@
 
 #include <optional>
 
-#include "deep/agents/information_bonus.hpp"
+#include "maxinfo/deep/agents/information_bonus.hpp"
 
 namespace maxinfo::deep {
 

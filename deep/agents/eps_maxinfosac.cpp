@@ -1,4 +1,4 @@
-// ε-MaxInfoSAC (algorithms.md §5; the official torch code's MaxInfo ε-greedy): two SAC learners
+// ε-MaxInfoSAC (docs/theory.md §5; the official torch code's MaxInfo ε-greedy): two SAC learners
 // on one replay buffer. The extrinsic learner is trained on the task reward and is the one
 // evaluated; the intrinsic learner is trained on the ensemble's information gain at the stored
 // transition, IG(s, a), alone. Before each block of k environment steps the explore decision is
@@ -7,12 +7,12 @@
 
 #include <torch/torch.h>
 
-#include "core/schedule.hpp"
-#include "deep/agents/archive.hpp"
-#include "deep/agents/information_bonus.hpp"
-#include "deep/agents/registry.hpp"
-#include "deep/agents/settings.hpp"
-#include "deep/agents/side_by_side.hpp"
+#include "maxinfo/core/schedule.hpp"
+#include "maxinfo/deep/agents/archive.hpp"
+#include "maxinfo/deep/agents/information_bonus.hpp"
+#include "maxinfo/deep/agents/registry.hpp"
+#include "maxinfo/deep/agents/settings.hpp"
+#include "maxinfo/deep/agents/side_by_side.hpp"
 
 namespace maxinfo::deep {
 namespace {

@@ -1,11 +1,11 @@
-#include "deep/agents/information_bonus.hpp"
+#include "maxinfo/deep/agents/information_bonus.hpp"
 
 #include <torch/torch.h>
 
 #include <tuple>
 
-#include "deep/agents/archive.hpp"
-#include "deep/agents/settings.hpp"
+#include "maxinfo/deep/agents/archive.hpp"
+#include "maxinfo/deep/agents/settings.hpp"
 
 namespace maxinfo::deep {
 

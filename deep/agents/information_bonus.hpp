@@ -1,6 +1,6 @@
 #pragma once
 
-// The ensemble information-gain bonus of MaxInfoSAC (algorithms.md §5):
+// The ensemble information-gain bonus of MaxInfoSAC (docs/theory.md §5):
 //   b(s, a) = β · IĜ(s, a),  IĜ = (IG − μ) / σ  standardised by running statistics,
 // IG the batched dynamics ensemble's estimate (deep/nets/ensemble.hpp). β is either fixed (the
 // sac-intrinsic baseline's λ) or tuned by dual descent on log β · (mean IĜ(s, a~π) − mean
@@ -16,9 +16,9 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "core/temperature.hpp"
-#include "deep/agents/sac.hpp"
-#include "deep/nets/ensemble.hpp"
+#include "maxinfo/core/temperature.hpp"
+#include "maxinfo/deep/agents/sac.hpp"
+#include "maxinfo/deep/nets/ensemble.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,4 +1,4 @@
-// MaxInfoSAC (Sukhija et al. 2025, algorithms.md §5): SAC whose soft value carries β times the
+// MaxInfoSAC (Sukhija et al. 2025, docs/theory.md §5): SAC whose soft value carries β times the
 // dynamics ensemble's standardised information gain, in the critic target at (s', a' ~ π) and in
 // the actor loss at (s, a ~ π) with the gradient flowing through the ensemble into a. β is tuned
 // against a Polyak target actor; α exactly as in SAC. Per update, in the official JAX order:
@@ -7,9 +7,9 @@
 
 #include <torch/torch.h>
 
-#include "deep/agents/bonus_sac_agent.hpp"
-#include "deep/agents/registry.hpp"
-#include "deep/agents/settings.hpp"
+#include "maxinfo/deep/agents/bonus_sac_agent.hpp"
+#include "maxinfo/deep/agents/registry.hpp"
+#include "maxinfo/deep/agents/settings.hpp"
 
 namespace maxinfo::deep {
 namespace {

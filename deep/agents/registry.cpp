@@ -1,7 +1,7 @@
-#include "deep/agents/registry.hpp"
+#include "maxinfo/deep/agents/registry.hpp"
 
-#include "core/error.hpp"
-#include "deep/agents/sac.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/agents/sac.hpp"
 
 namespace maxinfo::deep {
 

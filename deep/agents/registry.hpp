@@ -11,7 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "deep/agents/agent.hpp"
+#include "maxinfo/deep/agents/agent.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,4 +1,4 @@
-#include "deep/agents/sac.hpp"
+#include "maxinfo/deep/agents/sac.hpp"
 
 #include <torch/torch.h>
 
@@ -6,9 +6,9 @@
 #include <sstream>
 #include <tuple>
 
-#include "core/error.hpp"
-#include "deep/agents/archive.hpp"
-#include "deep/agents/settings.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/agents/archive.hpp"
+#include "maxinfo/deep/agents/settings.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,7 +1,7 @@
 #pragma once
 
 // Soft actor-critic (Haarnoja et al. 2018, with the official MaxInfoRL code's defaults,
-// algorithms.md §5), written so exploration bonuses plug in rather than being copied in:
+// docs/theory.md §5), written so exploration bonuses plug in rather than being copied in:
 //   critic target  y = r + γ (1 − d) [min_i Q̄_i(s', a') − α log π(a'|s') + b̄(s', a')],  a' ~
 //   π(·|s') actor loss     E[α log π(a|s) − b(s, a) − min_i Q_i(s, a)],  a ~ π by
 //   reparameterisation α loss         log α · (H(π) − H̄),  H̄ = −|A|
@@ -16,11 +16,11 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "core/temperature.hpp"
-#include "deep/agents/agent.hpp"
-#include "deep/nets/fused_adam.hpp"
-#include "deep/nets/tanh_gaussian_actor.hpp"
-#include "deep/nets/twin_critic.hpp"
+#include "maxinfo/core/temperature.hpp"
+#include "maxinfo/deep/agents/agent.hpp"
+#include "maxinfo/deep/nets/fused_adam.hpp"
+#include "maxinfo/deep/nets/tanh_gaussian_actor.hpp"
+#include "maxinfo/deep/nets/twin_critic.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,12 +1,12 @@
-// SAC with a fixed intrinsic weight (the "λ constant" baseline of algorithms.md §5): MaxInfoSAC's
+// SAC with a fixed intrinsic weight (the "λ constant" baseline of docs/theory.md §5): MaxInfoSAC's
 // bonus λ · IĜ(s, a) in the critic target and the actor loss, but λ is never tuned, so the
 // comparison with maxinfosac isolates what the automatic β schedule buys.
 
 #include <torch/torch.h>
 
-#include "deep/agents/bonus_sac_agent.hpp"
-#include "deep/agents/registry.hpp"
-#include "deep/agents/settings.hpp"
+#include "maxinfo/deep/agents/bonus_sac_agent.hpp"
+#include "maxinfo/deep/agents/registry.hpp"
+#include "maxinfo/deep/agents/settings.hpp"
 
 namespace maxinfo::deep {
 namespace {

@@ -1,9 +1,9 @@
-#include "deep/agents/settings.hpp"
+#include "maxinfo/deep/agents/settings.hpp"
 
 #include <cmath>
 
-#include "core/config.hpp"
-#include "core/error.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::deep {
 namespace {

@@ -1,5 +1,5 @@
 <!-- maxinfo's cart-pole for the cartpole tasks, from dm_control's physical parameters
-     (anchors_rl.md §3.5): RK4 at 0.01 s, a 1 kg cart (box half-sizes .2 .15 .1) on a limited
+     (docs/theory.md §5.8): RK4 at 0.01 s, a 1 kg cart (box half-sizes .2 .15 .1) on a limited
      slider (+-1.8 m, solreflimit .08 1, damping 5e-4), one 0.1 kg capsule pole (length 1,
      r .045) on hinge_1 (damping 2e-6), qpos = (x, theta), theta = 0 upright. Motor gear 10. -->
 <mujoco model="cartpole">

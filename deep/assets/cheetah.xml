@@ -1,5 +1,5 @@
 <!-- maxinfo's planar half-cheetah for cheetah-run, from dm_control's physical parameters
-     (anchors_rl.md §3.5): Euler at 0.01 s, total mass 14 kg (settotalmass), 9 DoF in qpos order
+     (docs/theory.md §5.8): Euler at 0.01 s, total mass 14 kg (settotalmass), 9 DoF in qpos order
      rootx (slide x), rootz (slide z), rooty (hinge y), then the hinges bthigh, bshin, bfoot,
      fthigh, fshin, ffoot (class cheetah: axis y, limited, armature .1, damping .01, stiffness 8,
      overridden per joint), capsules of radius .046 with friction .4 .1 .1, motors of gear

@@ -1,5 +1,5 @@
 <!-- maxinfo's pendulum for pendulum-swingup, written from dm_control's physical parameters
-     (anchors_rl.md §3.5): pole body at z 0.6, hinge about y with damping 0.1, a 1 kg sphere
+     (docs/theory.md §5.8): pole body at z 0.6, hinge about y with damping 0.1, a 1 kg sphere
      (r 0.05) 0.5 m from the hinge, massless pole and base, so I_hinge = 0.001 + 0.25 = 0.251.
      qpos = 0 is upright. Motor torque gear 1, ctrl in [-1, 1]. -->
 <mujoco model="pendulum">

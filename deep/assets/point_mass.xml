@@ -1,5 +1,5 @@
 <!-- maxinfo's planar point mass for point_mass-easy, from dm_control's physical parameters
-     (anchors_rl.md §3.5): a 0.3 kg sphere (r .01) on slide joints root_x, root_y (limited
+     (docs/theory.md §5.8): a 0.3 kg sphere (r .01) on slide joints root_x, root_y (limited
      +-0.29, damping 1), driven through fixed tendons t1 = root_x, t2 = root_y by motors of gear
      0.1; target sphere r .015 at the centre; walls at +-0.3. -->
 <mujoco model="point_mass">

@@ -1,5 +1,5 @@
 <!-- maxinfo's two-link planar reacher for reacher-easy/hard, from dm_control's physical
-     parameters (anchors_rl.md §3.5): arm capsule 0.12 m, hand capsule 0.1 m, finger sphere
+     parameters (docs/theory.md §5.8): arm capsule 0.12 m, hand capsule 0.1 m, finger sphere
      r .01 at 0.12 from the hand, all r .01 at density 1000; hinges about z with damping .01,
      shoulder unlimited, wrist limited +-160 degrees; motors gear .05. The target geom is
      decoration: the tasks keep the target position and radius themselves. -->

@@ -1,10 +1,10 @@
-#include "deep/envs/classic_control.hpp"
+#include "maxinfo/deep/envs/classic_control.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::deep {
 namespace {

@@ -6,8 +6,8 @@
 
 #include <cstdint>
 
-#include "core/rng.hpp"
-#include "deep/envs/environment.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/deep/envs/environment.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,4 +1,4 @@
-#include "deep/envs/dm_control_tasks.hpp"
+#include "maxinfo/deep/envs/dm_control_tasks.hpp"
 
 #include <array>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <numbers>
 #include <utility>
 
-#include "core/error.hpp"
-#include "deep/envs/rewards.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/envs/rewards.hpp"
 
 namespace maxinfo::deep {
 namespace {

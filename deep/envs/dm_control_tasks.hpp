@@ -1,10 +1,10 @@
 #pragma once
 
 // dm_control suite tasks on our own MJCF files (deep/assets), rewards and observations as
-// dm_control defines them (../shared/reference/anchors_rl.md §3.4). All have 1000 control
+// dm_control defines them (docs/theory.md §5.8). All have 1000 control
 // steps per episode and one physics step per control step.
 
-#include "deep/envs/mujoco_env.hpp"
+#include "maxinfo/deep/envs/mujoco_env.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,10 +1,10 @@
-#include "deep/envs/environment.hpp"
+#include "maxinfo/deep/envs/environment.hpp"
 
 #include <cmath>
 #include <string>
 #include <utility>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::deep {
 

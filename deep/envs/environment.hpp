@@ -2,7 +2,7 @@
 
 // The one environment interface of the deep module, and its wrappers.
 //
-// Conventions (../shared/algorithms.md §5, dm_control's step semantics):
+// Conventions (docs/theory.md §5, dm_control's step semantics):
 // - actions live in [-1, 1] in every dimension; an environment clips what it is given to that
 //   box before it reaches the physics (a non-finite or wrongly sized action is an error);
 // - step() returns terminated (a true end: the learner's target uses mask 0) and truncated

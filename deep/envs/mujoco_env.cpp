@@ -1,16 +1,15 @@
-#include "deep/envs/mujoco_env.hpp"
+#include "maxinfo/deep/envs/mujoco_env.hpp"
+
+#include <dlfcn.h>
 
 #include <array>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <utility>
 
-#include "core/error.hpp"
-
-#ifndef MAXINFO_ASSET_DIR
-#error "MAXINFO_ASSET_DIR must be defined by deep/CMakeLists.txt"
-#endif
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::deep {
 
@@ -18,8 +17,49 @@ double uniform(core::Rng& rng, double lo, double hi) {
   return lo + (hi - lo) * core::uniform01(rng);
 }
 
+namespace {
+
+// share/maxinfo/assets in FROM's folder or one of up to four folders above it: the installed
+// layout (P/bin, P/lib beside P/share) and the build tree (build/X/bin, build/X/tests/deep).
+std::filesystem::path assets_above(std::filesystem::path from) {
+  std::error_code ec;
+  for (int up = 0; up < 5 && !from.empty(); ++up) {
+    const auto candidate = from / "share" / "maxinfo" / "assets";
+    if (std::filesystem::is_directory(candidate, ec)) return candidate;
+    if (from == from.parent_path()) break;
+    from = from.parent_path();
+  }
+  return {};
+}
+
+}  // namespace
+
 std::filesystem::path asset_dir() {
-  return std::filesystem::path(MAXINFO_ASSET_DIR);
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("MAXINFO_ASSET_DIR"); env != nullptr && *env != '\0') {
+    if (!fs::is_directory(env)) {
+      usage_fail("MAXINFO_ASSET_DIR='" + std::string(env) + "' is not a folder; it must hold " +
+                 "maxinfo's MJCF files (P/share/maxinfo/assets of an installed prefix P)");
+    }
+    return env;
+  }
+  // The library this code lives in (a shared maxinfo or the Python module), then the program.
+  std::error_code ec;
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&load_mujoco_model), &info) != 0 && info.dli_fname != nullptr) {
+    const fs::path lib = fs::weakly_canonical(info.dli_fname, ec);
+    if (!ec) {
+      if (auto found = assets_above(lib.parent_path()); !found.empty()) return found;
+    }
+  }
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    if (auto found = assets_above(exe.parent_path()); !found.empty()) return found;
+  }
+  usage_fail("cannot find maxinfo's MJCF files (share/maxinfo/assets beside or above " +
+             (ec ? std::string("this program") : exe.parent_path().string()) +
+             "): set MAXINFO_ASSET_DIR to P/share/maxinfo/assets of the prefix P maxinfo was " +
+             "installed to, or pass the model file explicitly");
 }
 
 ModelPtr load_mujoco_model(const std::filesystem::path& file) {

@@ -25,15 +25,17 @@
 
 #include <mujoco/mujoco.h>
 
-#include "core/rng.hpp"
-#include "deep/envs/environment.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/deep/envs/environment.hpp"
 
 namespace maxinfo::deep {
 
 // A compiled model shared read-only between environments.
 using ModelPtr = std::shared_ptr<const mjModel>;
 
-// The folder of our MJCF files (the MAXINFO_ASSET_DIR definition made by CMake).
+// The folder of the built-in tasks' MJCF files: $MAXINFO_ASSET_DIR if set, else share/maxinfo/assets
+// beside or up to four folders above the library or program (installed prefix or build tree);
+// usage error naming what to set when none is found.
 std::filesystem::path asset_dir();
 
 // Loads and compiles the MJCF file; Error naming the file and MuJoCo's message on failure.

@@ -1,11 +1,11 @@
-#include "deep/envs/registry.hpp"
+#include "maxinfo/deep/envs/registry.hpp"
 
 #include <functional>
 #include <utility>
 
-#include "core/error.hpp"
-#include "deep/envs/classic_control.hpp"
-#include "deep/envs/dm_control_tasks.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/envs/classic_control.hpp"
+#include "maxinfo/deep/envs/dm_control_tasks.hpp"
 
 namespace maxinfo::deep {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "deep/envs/environment.hpp"
+#include "maxinfo/deep/envs/environment.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,11 +1,11 @@
-#include "deep/envs/rewards.hpp"
+#include "maxinfo/deep/envs/rewards.hpp"
 
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <utility>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::deep {
 namespace {

@@ -1,11 +1,11 @@
-#include "deep/nets/device.hpp"
+#include "maxinfo/deep/nets/device.hpp"
 
 #include <dlfcn.h>
 #include <malloc.h>
 #include <torch/cuda.h>
 #include <torch/torch.h>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::deep {
 

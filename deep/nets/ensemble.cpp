@@ -1,4 +1,4 @@
-#include "deep/nets/ensemble.hpp"
+#include "maxinfo/deep/nets/ensemble.hpp"
 
 #include <torch/autograd.h>
 #include <torch/nn/init.h>
@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "deep/nets/gemm.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/nets/gemm.hpp"
 
 namespace maxinfo::deep {
 

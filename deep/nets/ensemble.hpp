@@ -1,6 +1,6 @@
 #pragma once
 
-// MaxInfoSAC's dynamics ensemble (algorithms.md §1 and §5; the official JAX code's
+// MaxInfoSAC's dynamics ensemble (docs/theory.md §1 and §5; the official JAX code's
 // DeterministicEnsemble): E MLPs on the normalised input [s, a] predicting the normalised
 // output [s' - s, r], computed for all members at once — each layer's weights are one
 // [E, in, out] tensor and one baddbmm — and its information gain
@@ -12,9 +12,9 @@
 #include <utility>
 #include <vector>
 
-#include "deep/nets/fused_adam.hpp"
-#include "deep/nets/mlp.hpp"
-#include "deep/nets/running_normalizer.hpp"
+#include "maxinfo/deep/nets/fused_adam.hpp"
+#include "maxinfo/deep/nets/mlp.hpp"
+#include "maxinfo/deep/nets/running_normalizer.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,4 +1,4 @@
-#include "deep/nets/fused_adam.hpp"
+#include "maxinfo/deep/nets/fused_adam.hpp"
 
 #include <torch/torch.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::deep {
 

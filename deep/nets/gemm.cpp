@@ -1,15 +1,16 @@
-#include "deep/nets/gemm.hpp"
+#include "maxinfo/deep/nets/gemm.hpp"
 
 #include <dlfcn.h>
 
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cstdlib>
 #include <atomic>
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::deep {
 
@@ -41,7 +42,7 @@ const OneDnn& onednn() {
 }
 
 std::atomic<bool>& enabled_flag() {
-  static std::atomic<bool> on{onednn().ok()};
+  static std::atomic<bool> on{sgemm_default_is_onednn()};
   return on;
 }
 
@@ -248,6 +249,27 @@ class BatchedLinearFunction : public torch::autograd::Function<BatchedLinearFunc
 
 bool onednn_sgemm_available() {
   return onednn().ok();
+}
+
+bool sgemm_default_is_onednn() {
+  const char* env = std::getenv("MAXINFO_SGEMM");
+  const std::string choice = env == nullptr ? "" : env;
+  if (choice.empty() || choice == "auto") return onednn().ok();
+  if (choice == "torch") return false;
+  if (choice == "onednn") {
+    if (!onednn().ok()) {
+      usage_fail("MAXINFO_SGEMM=onednn, but dnnl_sgemm is not in this process (this libtorch does "
+                 "not load oneDNN's libdnnl.so.2); use MAXINFO_SGEMM=torch or leave it unset");
+    }
+    return true;
+  }
+  usage_fail("MAXINFO_SGEMM='" + choice + "': allowed are auto (oneDNN when present, the default), "
+             "onednn and torch");
+}
+
+std::string sgemm_path(const c10::Device& device) {
+  if (!device.is_cpu()) return "torch (" + device.str() + ")";
+  return onednn_sgemm_enabled() ? "onednn" : "torch";
 }
 
 bool use_onednn_sgemm(bool on) {

@@ -11,11 +11,20 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <string>
 
 namespace maxinfo::deep {
 
 // True when dnnl_sgemm is present in this process.
 bool onednn_sgemm_available();
+
+// The setting the process starts with, from the environment variable MAXINFO_SGEMM: auto or unset
+// (oneDNN when present), onednn (UsageError when absent) or torch; another value is a UsageError.
+bool sgemm_default_is_onednn();
+
+// The product path float32 work on `device` takes now: "onednn", "torch", or "torch (cuda:0)"
+// off the CPU (recorded in a deep run's meta.json as sgemm).
+std::string sgemm_path(const c10::Device& device);
 
 // Switches the CPU float32 products between oneDNN (true, the default when present) and torch's
 // own (false, for benchmarks and tests); returns the previous setting. Process-wide.

@@ -1,12 +1,12 @@
-#include "deep/nets/mlp.hpp"
+#include "maxinfo/deep/nets/mlp.hpp"
 
 #include <torch/nn/init.h>
 
 #include <cmath>
 #include <string>
 
-#include "core/error.hpp"
-#include "deep/nets/gemm.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/nets/gemm.hpp"
 
 namespace maxinfo::deep {
 

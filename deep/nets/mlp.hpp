@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "deep/nets/gemm.hpp"
+#include "maxinfo/deep/nets/gemm.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,4 +1,4 @@
-#include "deep/nets/replay_buffer.hpp"
+#include "maxinfo/deep/nets/replay_buffer.hpp"
 
 #include <torch/serialize/archive.h>
 #include <torch/types.h>
@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::deep {
 

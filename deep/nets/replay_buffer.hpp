@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <span>
 
-#include "core/rng.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace torch::serialize {
 class OutputArchive;

@@ -1,8 +1,8 @@
-#include "deep/nets/running_normalizer.hpp"
+#include "maxinfo/deep/nets/running_normalizer.hpp"
 
 #include <string>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::deep {
 

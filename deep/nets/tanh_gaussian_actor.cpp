@@ -1,4 +1,4 @@
-#include "deep/nets/tanh_gaussian_actor.hpp"
+#include "maxinfo/deep/nets/tanh_gaussian_actor.hpp"
 
 #include <torch/autograd.h>
 #include <torch/nn/init.h>
@@ -8,8 +8,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/error.hpp"
-#include "deep/nets/gemm.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/nets/gemm.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,12 +1,12 @@
 #pragma once
 
-// SAC's squashed Gaussian policy (algorithms.md §5): a = tanh(u), u ~ N(mean(s), exp(log_std(s))²)
+// SAC's squashed Gaussian policy (docs/theory.md §5): a = tanh(u), u ~ N(mean(s), exp(log_std(s))²)
 // per action dimension, log_std clipped to [-10, 2] as in jaxrl's NormalTanhPolicy.
 
 #include <ATen/core/Generator.h>
 #include <c10/util/Optional.h>
 
-#include "deep/nets/mlp.hpp"
+#include "maxinfo/deep/nets/mlp.hpp"
 
 namespace maxinfo::deep {
 

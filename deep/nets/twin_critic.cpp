@@ -1,6 +1,6 @@
-#include "deep/nets/twin_critic.hpp"
+#include "maxinfo/deep/nets/twin_critic.hpp"
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::deep {
 

@@ -1,9 +1,9 @@
 #pragma once
 
 // SAC's twin soft Q-functions Q_1, Q_2(s, a) (clipped double-Q); targets are frozen copies kept
-// close by polyak_update with τ = 0.005 after every critic step (algorithms.md §5).
+// close by polyak_update with τ = 0.005 after every critic step (docs/theory.md §5).
 
-#include "deep/nets/mlp.hpp"
+#include "maxinfo/deep/nets/mlp.hpp"
 
 namespace maxinfo::deep {
 

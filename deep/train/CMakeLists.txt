@@ -1,5 +1,5 @@
 # maxinfo::deep_train: the environment loop of `maxinfo deep train` (evaluation, logs,
 # checkpoints, resume).
-maxinfo_add_module(deep_train
+maxinfo_add_module(deep_train COMPONENT deep
   SOURCES trainer.cpp
   PUBLIC maxinfo::deep_agents maxinfo::deep)

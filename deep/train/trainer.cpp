@@ -1,4 +1,4 @@
-#include "deep/train/trainer.hpp"
+#include "maxinfo/deep/train/trainer.hpp"
 
 #include <torch/torch.h>
 #include <unistd.h>
@@ -13,21 +13,21 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/checksum.hpp"
-#include "core/csv.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/progress.hpp"
-#include "core/rng.hpp"
-#include "core/run_folder.hpp"
-#include "core/signals.hpp"
-#include "core/statistics.hpp"
-#include "deep/agents/archive.hpp"
-#include "deep/agents/registry.hpp"
-#include "deep/agents/settings.hpp"
-#include "deep/envs/environment.hpp"
-#include "deep/envs/registry.hpp"
-#include "deep/nets/device.hpp"
+#include "maxinfo/core/checksum.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/progress.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/core/run_folder.hpp"
+#include "maxinfo/core/signals.hpp"
+#include "maxinfo/core/statistics.hpp"
+#include "maxinfo/deep/agents/archive.hpp"
+#include "maxinfo/deep/agents/registry.hpp"
+#include "maxinfo/deep/agents/settings.hpp"
+#include "maxinfo/deep/envs/environment.hpp"
+#include "maxinfo/deep/envs/registry.hpp"
+#include "maxinfo/deep/nets/device.hpp"
 
 namespace maxinfo::deep {
 namespace fs = std::filesystem;

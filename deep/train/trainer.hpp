@@ -18,7 +18,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "core/config.hpp"
+#include "maxinfo/core/config.hpp"
 
 namespace maxinfo::deep {
 

@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include "bandits/belief.hpp"
-#include "core/rng.hpp"
-#include "core/ziggurat.hpp"
-#include "gp/gaussian_process.hpp"
+#include "maxinfo/bandits/belief.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/core/ziggurat.hpp"
+#include "maxinfo/gp/gaussian_process.hpp"
 #include "test_helpers.hpp"
 
 namespace {

@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "bandits/runner.hpp"
-#include "core/config.hpp"
-#include "core/error.hpp"
+#include "maxinfo/bandits/runner.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::bandits::testing {
 

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "bandits/policy.hpp"
-#include "core/error.hpp"
+#include "maxinfo/bandits/policy.hpp"
+#include "maxinfo/core/error.hpp"
 #include "test_helpers.hpp"
 
 namespace {

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "bandits/problem.hpp"
-#include "core/error.hpp"
+#include "maxinfo/bandits/problem.hpp"
+#include "maxinfo/core/error.hpp"
 #include "test_helpers.hpp"
 
 namespace {

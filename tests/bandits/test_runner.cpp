@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "bandits/runner.hpp"
+#include "maxinfo/bandits/runner.hpp"
 #include "test_helpers.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-#include "bandits/test_functions.hpp"
+#include "maxinfo/bandits/test_functions.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/error.hpp"
-#include "core/rng.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::bandits {
 namespace {

@@ -8,9 +8,9 @@
 #include <iostream>
 #include <map>
 
-#include "bandits/runner.hpp"
-#include "core/statistics.hpp"
-#include "gp/information_gain.hpp"
+#include "maxinfo/bandits/runner.hpp"
+#include "maxinfo/core/statistics.hpp"
+#include "maxinfo/gp/information_gain.hpp"
 #include "test_helpers.hpp"
 
 namespace {

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "cli_helpers.hpp"
-#include "core/csv.hpp"
+#include "maxinfo/core/csv.hpp"
 
 namespace maxinfo::testing {
 namespace {
@@ -193,6 +193,25 @@ TEST(CliCommon, AnUnknownCommandIsNamedWithTheCommands) {
   EXPECT_THAT(r.output, ::testing::Not(HasSubstr("A subcommand is required")));
   const CommandOutput none = run_maxinfo("");
   EXPECT_EQ(none.exit_code, 2);  // no command at all: CLI11's usage, still exit 2
+}
+
+// Built with -DMAXINFO_WITH_DEEP=OFF, the deep commands exist and say they are not built; with
+// deep, `maxinfo deep --help` reaches maxinfo-deep.
+TEST(CliCommon, DeepCommandsSayWhetherTheyAreBuilt) {
+  const CommandOutput help = run_maxinfo("deep train --help");
+  const CommandOutput envs = run_maxinfo("list envs");
+#if MAXINFO_TEST_WITH_DEEP
+  EXPECT_EQ(help.exit_code, 0) << help.output;
+  EXPECT_THAT(help.output, HasSubstr("--agent"));
+  EXPECT_EQ(envs.exit_code, 0) << envs.output;
+  EXPECT_THAT(envs.output, HasSubstr("pendulum-swingup"));
+#else
+  for (const CommandOutput* r : {&help, &envs}) {
+    EXPECT_EQ(r->exit_code, 1) << r->output;
+    EXPECT_THAT(r->output, HasSubstr("deep commands are not built"));
+    EXPECT_THAT(r->output, HasSubstr("-DMAXINFO_WITH_DEEP=ON"));
+  }
+#endif
 }
 
 TEST(CliCommon, CompareErrorsNameVaryForAVaryValue) {

@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "cli_helpers.hpp"
-#include "core/csv.hpp"
+#include "maxinfo/core/csv.hpp"
 
 namespace maxinfo::testing {
 namespace {
@@ -23,6 +23,36 @@ const std::string kSmall =
     "deep train --quiet --env pendulum --set batch_size=32 --set 'agent.hidden=[32,32]' "
     "--set 'agent.ensemble.hidden=[32,32]' --set eval.every=250 --set eval.episodes=2 "
     "--set checkpoint_every=300 --set log_every=100 ";
+
+// The product path is printed and recorded; MAXINFO_SGEMM=torch switches it, a bad value is
+// refused before any folder exists. The environment the suite runs in (CI runs the deep label a
+// second time with MAXINFO_SGEMM=torch) decides what the default run must report.
+TEST(CliDeep, TrainPrintsAndRecordsTheMatrixProductPath) {
+  TempDir dir("deep-sgemm");
+  const std::string tiny =
+      "deep train --env pendulum --steps 60 --set batch_size=16 --set 'agent.hidden=[8]' "
+      "--set 'agent.ensemble.hidden=[8]' --set eval.every=60 --set eval.episodes=1 --out ";
+  const CommandOutput t = run_maxinfo_env("MAXINFO_SGEMM=torch", tiny + dir.str("torch"));
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  EXPECT_THAT(t.output, HasSubstr("matrix products: torch"));
+  EXPECT_EQ(meta_of(dir.path() / "torch").value("sgemm", ""), "torch");
+
+  const CommandOutput d = run_maxinfo(tiny + dir.str("default"));
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  const std::string recorded = meta_of(dir.path() / "default").value("sgemm", "");
+  const char* env = std::getenv("MAXINFO_SGEMM");
+  if (env != nullptr && std::string(env) == "torch") {
+    EXPECT_EQ(recorded, "torch");
+  } else {
+    EXPECT_TRUE(recorded == "onednn" || recorded == "torch") << recorded;
+    EXPECT_THAT(d.output, HasSubstr("matrix products: " + recorded));
+  }
+
+  const CommandOutput bad = run_maxinfo_env("MAXINFO_SGEMM=blas", tiny + dir.str("bad"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_THAT(bad.output, HasSubstr("MAXINFO_SGEMM='blas': allowed are auto"));
+  EXPECT_FALSE(fs::exists(dir.path() / "bad"));
+}
 
 TEST(CliDeep, TrainWritesLogsCheckpointAndPlotsThenEvalAndPlotReadThem) {
   TempDir dir("deep-train");

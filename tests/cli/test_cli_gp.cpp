@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_helpers.hpp"
-#include "core/csv.hpp"
+#include "maxinfo/core/csv.hpp"
 
 namespace maxinfo::testing {
 namespace {

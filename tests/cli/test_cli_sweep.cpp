@@ -13,8 +13,8 @@
 #include <map>
 
 #include "cli_helpers.hpp"
-#include "core/csv.hpp"
-#include "core/statistics.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/statistics.hpp"
 
 namespace maxinfo::testing {
 namespace {

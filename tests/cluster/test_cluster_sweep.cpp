@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "cli_helpers.hpp"
-#include "core/csv.hpp"
+#include "maxinfo/core/csv.hpp"
 
 namespace maxinfo::testing {
 namespace {

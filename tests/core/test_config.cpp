@@ -1,4 +1,4 @@
-#include "core/config.hpp"
+#include "maxinfo/core/config.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <functional>
 #include <limits>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace {
 

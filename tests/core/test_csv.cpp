@@ -1,4 +1,4 @@
-#include "core/csv.hpp"
+#include "maxinfo/core/csv.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "core/rng.hpp"
+#include "maxinfo/core/rng.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/parallel.hpp"
-#include "core/ziggurat.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/parallel.hpp"
+#include "maxinfo/core/ziggurat.hpp"
 
 namespace {
 

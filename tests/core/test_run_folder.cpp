@@ -1,4 +1,4 @@
-#include "core/run_folder.hpp"
+#include "maxinfo/core/run_folder.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace {
 

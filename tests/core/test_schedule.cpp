@@ -1,4 +1,4 @@
-#include "core/schedule.hpp"
+#include "maxinfo/core/schedule.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace {
 

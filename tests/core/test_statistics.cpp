@@ -1,12 +1,12 @@
-#include "core/statistics.hpp"
+#include "maxinfo/core/statistics.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/rng.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace {
 

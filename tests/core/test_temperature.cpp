@@ -1,4 +1,4 @@
-#include "core/temperature.hpp"
+#include "maxinfo/core/temperature.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::core {
 namespace {

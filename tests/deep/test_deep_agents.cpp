@@ -9,15 +9,15 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/config.hpp"
-#include "core/csv.hpp"
-#include "core/error.hpp"
-#include "core/numeric_text.hpp"
-#include "core/rng.hpp"
-#include "core/statistics.hpp"
-#include "deep/agents/registry.hpp"
-#include "deep/agents/sac.hpp"
-#include "deep/train/trainer.hpp"
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/core/statistics.hpp"
+#include "maxinfo/deep/agents/registry.hpp"
+#include "maxinfo/deep/agents/sac.hpp"
+#include "maxinfo/deep/train/trainer.hpp"
 
 namespace maxinfo::deep {
 namespace {

@@ -7,10 +7,10 @@
 #include <numbers>
 #include <sstream>
 
-#include "core/error.hpp"
-#include "deep/nets/fused_adam.hpp"
-#include "deep/nets/tanh_gaussian_actor.hpp"
-#include "deep/nets/twin_critic.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/nets/fused_adam.hpp"
+#include "maxinfo/deep/nets/tanh_gaussian_actor.hpp"
+#include "maxinfo/deep/nets/twin_critic.hpp"
 
 namespace maxinfo::deep {
 namespace {

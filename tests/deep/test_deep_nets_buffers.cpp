@@ -5,11 +5,11 @@
 #include <sstream>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/rng.hpp"
-#include "deep/nets/device.hpp"
-#include "deep/nets/replay_buffer.hpp"
-#include "deep/nets/running_normalizer.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/deep/nets/device.hpp"
+#include "maxinfo/deep/nets/replay_buffer.hpp"
+#include "maxinfo/deep/nets/running_normalizer.hpp"
 
 namespace maxinfo::deep {
 namespace {

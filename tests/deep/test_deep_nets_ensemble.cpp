@@ -1,4 +1,4 @@
-// The batched dynamics ensemble and its information gain (issue 5 §2, §5; algorithms.md §1).
+// The batched dynamics ensemble and its information gain (issue 5 §2, §5; docs/theory.md §1).
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -6,8 +6,8 @@
 #include <iostream>
 #include <sstream>
 
-#include "core/error.hpp"
-#include "deep/nets/ensemble.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/nets/ensemble.hpp"
 
 namespace maxinfo::deep {
 namespace {

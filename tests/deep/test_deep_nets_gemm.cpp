@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <vector>
 
-#include "deep/nets/gemm.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/nets/gemm.hpp"
 
 namespace maxinfo::deep {
 namespace {
@@ -19,7 +21,7 @@ class DeepNetsGemm : public ::testing::Test {
     torch::manual_seed(3);
   }
   void TearDown() override {
-    if (onednn_sgemm_available()) use_onednn_sgemm(true);
+    use_onednn_sgemm(sgemm_default_is_onednn());  // back to what MAXINFO_SGEMM chose
   }
 };
 
@@ -44,9 +46,25 @@ torch::Tensor reference_activation(const torch::Tensor& z, Nonlinearity act) {
 const Nonlinearity kActivations[] = {Nonlinearity::none, Nonlinearity::relu, Nonlinearity::silu};
 
 TEST_F(DeepNetsGemm, OneDnnIsFoundAndOnByDefaultWithDebiansLibtorch) {
-  // Debian's libtorch links libdnnl.so.2; without it every product silently costs 2x.
-  ASSERT_TRUE(onednn_sgemm_available());
-  EXPECT_TRUE(onednn_sgemm_enabled());
+  // Debian's libtorch links libdnnl.so.2; without it every product costs about 2x. Where it is
+  // missing, the torch path is what every other test of this label exercises.
+  if (!onednn_sgemm_available()) GTEST_SKIP() << "dnnl_sgemm is not in this process: torch path only";
+  const char* env = std::getenv("MAXINFO_SGEMM");
+  const bool torch_chosen = env != nullptr && std::string(env) == "torch";
+  EXPECT_EQ(onednn_sgemm_enabled(), !torch_chosen);
+  EXPECT_EQ(sgemm_path(c10::Device(c10::kCPU)), torch_chosen ? "torch" : "onednn");
+}
+
+TEST_F(DeepNetsGemm, TheProductPathFollowsTheSwitchAndNamesTheDevice) {
+  use_onednn_sgemm(false);
+  EXPECT_EQ(sgemm_path(c10::Device(c10::kCPU)), "torch");
+  EXPECT_EQ(sgemm_path(c10::Device(c10::kCUDA, 0)), "torch (cuda:0)");
+  if (onednn_sgemm_available()) {
+    use_onednn_sgemm(true);
+    EXPECT_EQ(sgemm_path(c10::Device(c10::kCPU)), "onednn");
+  } else {
+    EXPECT_THROW(use_onednn_sgemm(true), Error);
+  }
 }
 
 TEST_F(DeepNetsGemm, SgemmMatchesAFloat64ProductForEveryTransposeCaseAndStride) {

@@ -4,11 +4,11 @@
 #include <memory>
 #include <numbers>
 
-#include "core/error.hpp"
-#include "core/rng.hpp"
-#include "deep/envs/classic_control.hpp"
-#include "deep/envs/environment.hpp"
-#include "deep/envs/registry.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/deep/envs/classic_control.hpp"
+#include "maxinfo/deep/envs/environment.hpp"
+#include "maxinfo/deep/envs/registry.hpp"
 
 namespace maxinfo::deep {
 namespace {

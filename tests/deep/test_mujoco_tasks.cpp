@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/rng.hpp"
-#include "deep/envs/dm_control_tasks.hpp"
-#include "deep/envs/registry.hpp"
-#include "deep/envs/rewards.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/rng.hpp"
+#include "maxinfo/deep/envs/dm_control_tasks.hpp"
+#include "maxinfo/deep/envs/registry.hpp"
+#include "maxinfo/deep/envs/rewards.hpp"
 
 namespace maxinfo::deep {
 namespace {

@@ -5,8 +5,8 @@
 #include <numbers>
 #include <vector>
 
-#include "core/error.hpp"
-#include "deep/envs/rewards.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/envs/rewards.hpp"
 
 namespace maxinfo::deep {
 namespace {

@@ -1,11 +1,11 @@
-#include "gp/acquisition_optimizer.hpp"
+#include "maxinfo/gp/acquisition_optimizer.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::gp {
 namespace {

@@ -1,12 +1,12 @@
-#include "gp/gaussian_process.hpp"
+#include "maxinfo/gp/gaussian_process.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.hpp"
-#include "gp/posterior_cache.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/gp/posterior_cache.hpp"
 #include "test_helpers.hpp"
 
 namespace maxinfo::gp {

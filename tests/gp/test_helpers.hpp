@@ -3,7 +3,7 @@
 
 #include <Eigen/Dense>
 
-#include "core/rng.hpp"
+#include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::gp::testing {
 

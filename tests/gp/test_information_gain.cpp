@@ -1,11 +1,11 @@
-#include "gp/information_gain.hpp"
+#include "maxinfo/gp/information_gain.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 #include "test_helpers.hpp"
 
 namespace maxinfo::gp {

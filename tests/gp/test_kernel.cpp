@@ -1,11 +1,11 @@
-#include "gp/kernel.hpp"
+#include "maxinfo/gp/kernel.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 #include "test_helpers.hpp"
 
 namespace maxinfo::gp {

@@ -1,4 +1,4 @@
-#include "gp/likelihood.hpp"
+#include "maxinfo/gp/likelihood.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <mutex>
 #include <numbers>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 #include "test_helpers.hpp"
 
 namespace maxinfo::gp {

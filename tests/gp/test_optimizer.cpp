@@ -1,9 +1,9 @@
-#include "gp/optimizer.hpp"
+#include "maxinfo/gp/optimizer.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::gp {
 namespace {

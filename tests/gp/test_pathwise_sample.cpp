@@ -1,4 +1,4 @@
-#include "gp/pathwise_sample.hpp"
+#include "maxinfo/gp/pathwise_sample.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 #include "test_helpers.hpp"
 
 namespace maxinfo::gp {

@@ -1,4 +1,4 @@
-#include "gp/random_features.hpp"
+#include "maxinfo/gp/random_features.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <numbers>
 #include <utility>
 
-#include "core/error.hpp"
+#include "maxinfo/core/error.hpp"
 #include "test_helpers.hpp"
 
 namespace maxinfo::gp {

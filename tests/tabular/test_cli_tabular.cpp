@@ -3,12 +3,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "../cli/cli_helpers.hpp"
-#include "core/csv.hpp"
+#include "maxinfo/core/csv.hpp"
 
 namespace maxinfo::testing {
 namespace {
@@ -29,6 +30,58 @@ TEST(CliTabular, CheckPassesOnRiverSwimAndWritesThePlot) {
     EXPECT_TRUE(fs::exists(dir.path() / "c" / f)) << f;
   const core::CsvTable t = core::read_csv(dir.path() / "c/convergence.csv");
   EXPECT_GT(t.rows.size(), 100u);  // γ = 0.9 to 1e-10 takes a few hundred sweeps
+}
+
+// One state, two self-loop actions: V = α log Σ_a exp((r_a + β I_a)/α) / (1 − γ),
+// Q_a = r_a + γ V and π_a ∝ exp((r_a + β I_a)/α) in closed form; at α = 0 the hard max.
+TEST(CliTabular, SolveWritesTheClosedFormSoftAndHardOptimalSolutions) {
+  TempDir dir("tab-solve");
+  std::ofstream(dir.path() / "one.yaml")
+      << "states: 1\nactions: 2\ngamma: 0.8\nrewards: [[1, 0.5]]\n"
+         "transitions: [[0,0,0,1],[0,1,0,1]]\n";
+  std::ofstream(dir.path() / "bonus.csv") << "state,action,bonus\n0,1,0.4\n";
+  const double alpha = 0.5, beta = 2.0, gamma = 0.8;
+  const double x0 = 1.0, x1 = 0.5 + beta * 0.4;  // r + β I
+  const double v = alpha * std::log(std::exp(x0 / alpha) + std::exp(x1 / alpha)) / (1 - gamma);
+  const CommandOutput r = run_maxinfo("tabular solve --mdp " + dir.str("one.yaml") +
+                                      " --alpha 0.5 --beta 2 --bonus " + dir.str("bonus.csv") +
+                                      " --out " + dir.str("soft"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("soft-optimal solution of"));
+  const core::CsvTable vt = core::read_csv(dir.path() / "soft/v.csv");
+  ASSERT_EQ(vt.rows.size(), 1u);
+  EXPECT_NEAR(std::stod(vt.rows[0][1]), v, 1e-8);
+  const core::CsvTable qt = core::read_csv(dir.path() / "soft/q.csv");
+  ASSERT_EQ(qt.rows.size(), 2u);
+  EXPECT_NEAR(std::stod(qt.rows[0][2]), 1.0 + gamma * v, 1e-8);
+  EXPECT_NEAR(std::stod(qt.rows[1][2]), 0.5 + gamma * v, 1e-8);
+  const core::CsvTable pt = core::read_csv(dir.path() / "soft/policy.csv");
+  const double p1 = 1.0 / (1.0 + std::exp((x0 - x1) / alpha));
+  EXPECT_NEAR(std::stod(pt.rows[1][2]), p1, 1e-12);
+  EXPECT_NEAR(std::stod(pt.rows[0][2]) + std::stod(pt.rows[1][2]), 1.0, 1e-12);
+
+  // α = 0: V = max_a r_a / (1 − γ) = 5 without a bonus, and π puts all mass on action 0.
+  const CommandOutput h = run_maxinfo("tabular solve --quiet --mdp " + dir.str("one.yaml") +
+                                      " --alpha 0 --out " + dir.str("hard"));
+  ASSERT_EQ(h.exit_code, 0) << h.output;
+  EXPECT_THAT(h.output, HasSubstr("hard-optimal solution"));
+  EXPECT_NEAR(std::stod(core::read_csv(dir.path() / "hard/v.csv").rows[0][1]), 5.0, 1e-8);
+  const core::CsvTable hp = core::read_csv(dir.path() / "hard/policy.csv");
+  EXPECT_EQ(std::stod(hp.rows[0][2]), 1.0);
+  EXPECT_EQ(std::stod(hp.rows[1][2]), 0.0);
+
+  // Bad input names the key or the file line and leaves no folder.
+  const CommandOutput neg = run_maxinfo("tabular solve --mdp " + dir.str("one.yaml") +
+                                        " --alpha -1 --out " + dir.str("neg"));
+  EXPECT_EQ(neg.exit_code, 2);
+  EXPECT_THAT(neg.output, HasSubstr("config key 'alpha': must be >= 0"));
+  std::ofstream(dir.path() / "badbonus.csv") << "state,action,bonus\n0,0,0.1\n0,2,0.1\n";
+  const CommandOutput bb = run_maxinfo("tabular solve --mdp " + dir.str("one.yaml") +
+                                       " --bonus " + dir.str("badbonus.csv") + " --out " +
+                                       dir.str("bb"));
+  EXPECT_EQ(bb.exit_code, 2);
+  EXPECT_THAT(bb.output, HasSubstr("badbonus.csv:3: action '2' must be an integer in [0, 1]"));
+  for (const char* f : {"neg", "bb"}) EXPECT_FALSE(fs::exists(dir.path() / f)) << f;
 }
 
 TEST(CliTabular, CheckReadsAnMdpFileAndRejectsABadOne) {

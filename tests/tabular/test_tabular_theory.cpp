@@ -1,4 +1,4 @@
-// Theory checks of Theorem 3.1 (algorithms.md §4) on random Garnet MDPs and the built-in
+// Theory checks of Theorem 3.1 (docs/theory.md §4) on random Garnet MDPs and the built-in
 // environments. Every check is also run on a deliberately broken variant, which must fail it,
 // so a check that cannot fail would be caught here. Plus the DeepSea exploration result.
 #include <gmock/gmock.h>
@@ -6,11 +6,11 @@
 
 #include <cmath>
 
-#include "tabular/agents.hpp"
-#include "tabular/checks.hpp"
-#include "tabular/environments.hpp"
-#include "tabular/experiment.hpp"
-#include "tabular/soft_bellman.hpp"
+#include "maxinfo/tabular/agents.hpp"
+#include "maxinfo/tabular/checks.hpp"
+#include "maxinfo/tabular/environments.hpp"
+#include "maxinfo/tabular/experiment.hpp"
+#include "maxinfo/tabular/soft_bellman.hpp"
 
 namespace maxinfo::tabular {
 namespace {

@@ -10,13 +10,13 @@
 #include <numbers>
 #include <random>
 
-#include "core/error.hpp"
-#include "tabular/agents.hpp"
-#include "tabular/checks.hpp"
-#include "tabular/dirichlet.hpp"
-#include "tabular/environments.hpp"
-#include "tabular/experiment.hpp"
-#include "tabular/soft_bellman.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/tabular/agents.hpp"
+#include "maxinfo/tabular/checks.hpp"
+#include "maxinfo/tabular/dirichlet.hpp"
+#include "maxinfo/tabular/environments.hpp"
+#include "maxinfo/tabular/experiment.hpp"
+#include "maxinfo/tabular/soft_bellman.hpp"
 
 namespace maxinfo::tabular {
 namespace {
@@ -227,7 +227,7 @@ TEST(SoftBellman, PolicyValueOfTheSoftPolicyEqualsTheSoftValue) {
   EXPECT_NEAR((v - vp).cwiseAbs().maxCoeff(), 0.0, 1e-12);
 }
 
-// Golden values: pymdptoolbox's small() MDP (reference/anchors_rl.md §1.4), measured independently.
+// Golden values: pymdptoolbox's small() MDP (docs/theory.md §4.6), measured independently.
 TEST(Golden, TwoStateHardAndSoftValues) {
   const SparseMdp m = two_state_example(0.9);
   const auto hard = soft_value_iteration(m, QTable(), {0.0, 0.0});
