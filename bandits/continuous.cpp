@@ -59,7 +59,8 @@ RunTrace run_continuous_policy(const BanditSettings& s, const PolicySpec& spec,
           : nullptr;
   const auto tau = schedule_or_null(spec, "tau");
   const auto lambda = schedule_or_null(spec, "lambda");
-  const double delta = spec.params["delta"] ? spec.params["delta"].as<double>() : 0.1;
+  // delta is gp-ucb's (its default comes from the registry through spec.params).
+  const double delta = name == "gp-ucb" ? spec.params["delta"].as<double>() : 0.0;
   const bool fixed_beta = spec.params["beta"] && spec.params["beta"].Scalar() != "srinivas";
   const double M = static_cast<double>(s.continuous_candidates);
 

@@ -315,19 +315,8 @@ std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind
 // Shared helpers.
 
 Eigen::Index argmax_random_tie(const Eigen::Ref<const Eigen::VectorXd>& scores, core::Rng& rng) {
-  Eigen::Index best = 0, ties = 1;
-  double best_value = scores[0];
-  for (Eigen::Index i = 1; i < scores.size(); ++i) {
-    const double v = scores[i];
-    if (v > best_value) {
-      best_value = v;
-      best = i;
-      ties = 1;
-    } else if (v == best_value && core::uniform_index(rng, static_cast<std::size_t>(++ties)) == 0) {
-      best = i;  // reservoir sampling over the tied arms
-    }
-  }
-  return best;
+  return static_cast<Eigen::Index>(
+      core::argmax_random_tie(scores.data(), static_cast<std::size_t>(scores.size()), rng));
 }
 
 Eigen::Index Policy::recommend() const {

@@ -63,8 +63,11 @@ double standard_gamma(Rng& rng, double shape) {
     throw Error("standard_gamma: shape must be positive and finite");
   }
   if (shape < 1.0) {
-    // Gamma(a) = Gamma(a + 1) · U^(1/a): keeps the squeeze method's a >= 1 requirement.
-    const double u = open_uniform01(rng);
+    // Gamma(a) = Gamma(a + 1) · U^(1/a): keeps the squeeze method's a >= 1 requirement. U is
+    // uniform01 redrawn while 0 (tabular PSRL's draws depend on this exact sequence).
+    double u;
+    do u = uniform01(rng);
+    while (u <= 0.0);
     return standard_gamma(rng, shape + 1.0) * std::pow(u, 1.0 / shape);
   }
   const double d = shape - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);
@@ -79,6 +82,22 @@ double standard_gamma(Rng& rng, double shape) {
     if (u < 1.0 - 0.0331 * x * x * x * x) return d * v;
     if (u > 0.0 && std::log(u) < 0.5 * x * x + d * (1.0 - v + std::log(v))) return d * v;
   }
+}
+
+std::size_t argmax_random_tie(const double* x, std::size_t n, Rng& rng) {
+  std::size_t best = 0, ties = 1;
+  double best_value = x[0];
+  for (std::size_t i = 1; i < n; ++i) {
+    const double v = x[i];
+    if (v > best_value) {
+      best_value = v;
+      best = i;
+      ties = 1;
+    } else if (v == best_value && uniform_index(rng, ++ties) == 0) {
+      best = i;
+    }
+  }
+  return best;
 }
 
 double beta_variate(Rng& rng, double a, double b) {

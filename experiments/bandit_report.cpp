@@ -8,6 +8,7 @@
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/schedule.hpp"
 #include "maxinfo/core/statistics.hpp"
 #include "experiments/plot.hpp"
 #include "maxinfo/gp/information_gain.hpp"
@@ -146,17 +147,16 @@ std::string plot_header(const std::string& title, const std::string& ylabel) {
 }
 
 std::string band_plot(const BanditReport& r, int mean_col, int se_col) {
-  std::ostringstream s;
-  s << "plot ";
+  BandStyle style;
+  style.data = "curves.dat";
+  style.mean_col = mean_col;
+  style.se_col = se_col;
+  std::vector<std::string> titles;
   for (std::size_t i = 0; i < r.curves.size(); ++i) {
-    const std::string lc = color(i);
-    s << (i ? ", \\\n     " : "") << "'curves.dat' index " << i << " using 1:($" << mean_col << "-$"
-      << se_col << "):($" << mean_col << "+$" << se_col
-      << ") with filledcurves fillstyle transparent solid 0.2 noborder " << lc << " notitle, "
-      << "'' index " << i << " using 1:" << mean_col << " with lines linewidth 2 " << lc
-      << " title " << gnuplot_quote(r.curves[i].label);
+    style.colors.push_back(color(i));
+    titles.push_back(r.curves[i].label);
   }
-  return s.str() + "\n";
+  return mean_se_bands(style, titles);
 }
 
 }  // namespace
@@ -193,11 +193,11 @@ BanditReport make_report(const bandits::BanditSettings& settings,
   const std::int64_t T = results.horizon;
   for (const auto& spec : settings.policies) {
     // The ε-MaxInfo bound O(T^{1−α} polylog + T^{2α}) (docs/theory.md §2) for a power schedule.
-    const YAML::Node eps = spec.params["epsilon"];
-    if (spec.name != "eps-maxinfo" || !eps.IsMap() || !eps["type"] ||
-        eps["type"].Scalar() != "power")
-      continue;
-    const double alpha = eps["alpha"] ? eps["alpha"].as<double>() : 1.0 / 3.0;
+    if (spec.name != "eps-maxinfo") continue;
+    // The schedule as the policy builds it, its defaults filled in (no second default here).
+    const auto schedule = core::make_schedule(spec.params["epsilon"]);
+    if (schedule->name() != "power") continue;
+    const double alpha = schedule->to_yaml()["alpha"].as<double>();
     const double b = std::max(1.0 - alpha, 2.0 * alpha);
     std::ostringstream title;
     title << "T^{" << std::setprecision(3) << b << "} (eps-maxinfo bound at alpha = " << alpha

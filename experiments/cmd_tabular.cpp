@@ -183,16 +183,13 @@ std::string curve_plot(const std::vector<std::string>& agents, int value_col, in
   s << "set key top left box opaque\nset grid\nset xlabel 'episode'\nset ylabel "
     << gnuplot_quote(ylabel) << "\n"
     << "set title " << gnuplot_quote(title) << " noenhanced\n"
-    << (log_y ? "set logscale y\n" : "") << "plot ";
-  for (std::size_t i = 0; i < agents.size(); ++i) {
-    s << (i ? ", \\\n     " : "") << "'curves.dat' index " << i << " using 1:($" << value_col
-      << "-$" << se_col << "):($" << value_col << "+$" << se_col
-      << ") with filledcurves fillstyle transparent solid 0.2 noborder"
-      << " linecolor " << i + 1 << " notitle, \\\n     '' index " << i << " using 1:" << value_col
-      << " with lines linewidth 2 linecolor " << i + 1 << " title " << gnuplot_quote(agents[i])
-      << " noenhanced";
-  }
-  s << "\n";
+    << (log_y ? "set logscale y\n" : "");
+  BandStyle style;
+  style.data = "curves.dat";
+  style.mean_col = value_col;
+  style.se_col = se_col;
+  style.noenhanced_titles = true;
+  s << mean_se_bands(style, agents);
   return s.str();
 }
 
@@ -259,51 +256,30 @@ ExperimentOutput run_tabular(const core::Config& cfg, const core::RunFolder& fol
       sf.stream(), {"agent", "replicates", "episodes", "final_cumulative_regret_mean",
                     "final_cumulative_regret_se", "ci95_lower", "ci95_upper", "states_visited_mean",
                     "total_states", "first_solved_episode_mean", "solved_fraction"});
-  nlohmann::json seeds = nlohmann::json::object();
-  for (std::size_t ai = 0; ai < agents.size(); ++ai) {
-    MethodCurve curve{agents[ai], {}, {}, {}};
-    std::vector<double> final_regret, states, solved_at;
-    double solved = 0;
-    std::vector<std::vector<double>> cum(static_cast<std::size_t>(replicates)), cover(cum.size());
-    for (std::int64_t r = 0; r < replicates; ++r) {
-      const tab::EpisodeLog& log = slots[static_cast<std::size_t>(r) * agents.size() + ai].log;
-      double c = 0.0;
-      for (std::size_t e = 0; e < log.returns.size(); ++e) {
-        c += log.regrets[e];
-        cum[static_cast<std::size_t>(r)].push_back(c);
-        cover[static_cast<std::size_t>(r)].push_back(static_cast<double>(log.states_visited[e]));
-      }
-      final_regret.push_back(c);
-      states.push_back(static_cast<double>(log.states_visited.back()));
-      const std::int64_t fs = tab::first_solved_episode(log.bad);
-      solved_at.push_back(fs > 0 ? static_cast<double>(fs) : std::nan(""));
-      solved += fs > 0 ? 1 : 0;
-    }
+  std::vector<std::vector<tab::EpisodeLog>> logs(agents.size());
+  for (std::int64_t r = 0; r < replicates; ++r)
+    for (std::size_t ai = 0; ai < agents.size(); ++ai)
+      logs[ai].push_back(std::move(slots[static_cast<std::size_t>(r) * agents.size() + ai].log));
+  for (const tab::AgentSummary& a : tab::summarize(agents, logs)) {
+    MethodCurve curve{a.agent, {}, a.cumulative_regret_mean, a.cumulative_regret_se};
     for (std::int64_t e = 0; e < episodes; ++e) {
-      std::vector<double> col, ccol;
-      for (std::int64_t r = 0; r < replicates; ++r) {
-        col.push_back(cum[static_cast<std::size_t>(r)][static_cast<std::size_t>(e)]);
-        ccol.push_back(cover[static_cast<std::size_t>(r)][static_cast<std::size_t>(e)]);
-      }
+      const auto k = static_cast<std::size_t>(e);
       curve.x.push_back(static_cast<double>(e + 1));
-      curve.mean.push_back(core::mean(col));
-      curve.se.push_back(core::standard_error(col));
-      dat << e + 1 << ' ' << core::format_double(curve.mean.back()) << ' '
-          << core::format_double(curve.se.back()) << ' ' << core::format_double(core::mean(ccol))
-          << ' ' << core::format_double(core::standard_error(ccol)) << '\n';
+      dat << e + 1 << ' ' << core::format_double(a.cumulative_regret_mean[k]) << ' '
+          << core::format_double(a.cumulative_regret_se[k]) << ' '
+          << core::format_double(a.states_visited_mean[k]) << ' '
+          << core::format_double(a.states_visited_se[k]) << '\n';
     }
     dat << "\n\n";  // a gnuplot index block per agent
-    const core::MeanInterval mi = core::mean_interval(final_regret);
-    std::vector<double> solved_ok;
-    for (double x : solved_at)
-      if (!std::isnan(x)) solved_ok.push_back(x);
-    summary.write(agents[ai], replicates, episodes, mi.mean, mi.se, mi.lower, mi.upper,
-                  core::mean(states), env.mdp.num_states,
-                  solved_ok.empty() ? std::string("") : core::format_double(core::mean(solved_ok)),
-                  solved / static_cast<double>(replicates));
+    const core::MeanInterval& mi = a.final_regret_interval;
+    summary.write(a.agent, replicates, episodes, mi.mean, mi.se, mi.lower, mi.upper,
+                  a.states_visited_final_mean, env.mdp.num_states,
+                  std::isnan(a.first_solved_mean) ? std::string("")
+                                                  : core::format_double(a.first_solved_mean),
+                  a.solved_fraction);
     out.curves.push_back(std::move(curve));
-    out.scores.push_back({agents[ai], mi.mean, mi.se, mi.lower, mi.upper, mi.n, {}});
-    out.scores.back().per_replicate["final_regret"] = final_regret;
+    out.scores.push_back({a.agent, mi.mean, mi.se, mi.lower, mi.upper, mi.n, {}});
+    out.scores.back().per_replicate["final_regret"] = a.final_regret;
   }
   sf.commit();
   folder.write_text("curves.dat", dat.str());
@@ -658,6 +634,41 @@ Experiment tabular_experiment() {
           }};
 }
 
+namespace {
+
+// The flags `tabular check` and `solve` share: the MDP (--env or --mdp) and --alpha, --beta. The
+// numbers are kept as text and checked with their config keys, so no value is a "not given"
+// sentinel.
+struct MdpFlags {
+  std::shared_ptr<std::string> env = std::make_shared<std::string>();
+  std::shared_ptr<std::string> mdp = std::make_shared<std::string>();
+  std::shared_ptr<std::string> alpha = std::make_shared<std::string>();
+  std::shared_ptr<std::string> beta = std::make_shared<std::string>();
+  CLI::Option* alpha_opt = nullptr;
+  CLI::Option* beta_opt = nullptr;
+
+  void add(CLI::App& cmd, const std::string& alpha_help, const std::string& beta_help) {
+    cmd.add_option("--env", *env, "Built-in environment (default: deepsea)");
+    cmd.add_option("--mdp", *mdp, "MDP file in the YAML format of docs/tabular.md")
+        ->check(regular_file_validator("MDP file"));
+    alpha_opt = cmd.add_option("--alpha", *alpha, alpha_help);
+    beta_opt = cmd.add_option("--beta", *beta, beta_help);
+  }
+  // The flags as config overrides; --env with --mdp is a usage error.
+  YAML::Node overrides() const {
+    if (!env->empty() && !mdp->empty())
+      throw CLI::ValidationError("--env and --mdp", "give at most one of them");
+    YAML::Node flags(YAML::NodeType::Map);
+    if (!env->empty()) flags["env"]["name"] = *env;
+    if (!mdp->empty()) flags["mdp"] = *mdp;
+    if (alpha_opt->count() > 0) flags["alpha"] = *alpha;
+    if (beta_opt->count() > 0) flags["beta"] = *beta;
+    return flags;
+  }
+};
+
+}  // namespace
+
 void add_tabular_command(CLI::App& app, CommandRunner& runner,
                          const std::vector<std::string>& command_line) {
   auto* tab_cmd = app.add_subcommand(
@@ -672,18 +683,9 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
         "check", "Verify the soft Bellman theory checks 1-6 on an env or MDP file");
     auto common = std::make_shared<CommonOptions>();
     common->command_line = command_line;
-    auto env = std::make_shared<std::string>();
-    auto mdp = std::make_shared<std::string>();
-    auto alpha = std::make_shared<std::string>();
-    auto beta = std::make_shared<std::string>();
-    cmd->add_option("--env", *env, "Built-in environment (default: deepsea)");
-    cmd->add_option("--mdp", *mdp, "MDP file in the YAML format of docs/tabular.md")
-        ->check(regular_file_validator("MDP file"));
-    // Kept as text and checked with their config keys, so no value is a "not given" sentinel.
-    CLI::Option* alpha_opt =
-        cmd->add_option("--alpha", *alpha, "Entropy temperature alpha > 0 (default 0.1)");
-    CLI::Option* beta_opt =
-        cmd->add_option("--beta", *beta, "Information weight beta >= 0 (default 0.5)");
+    MdpFlags mdp;
+    mdp.add(*cmd, "Entropy temperature alpha > 0 (default 0.1)",
+            "Information weight beta >= 0 (default 0.5)");
     add_common_options(*cmd, *common);
     cmd->footer(
         "Prints each check, its measured value and bound, PASS or FAIL; exits 1 on any FAIL.\n"
@@ -694,13 +696,7 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
         "tabular --help').\n"
         "Example: maxinfo tabular check --env riverswim --alpha 0.05 --beta 1 --out runs/check1");
     cmd->callback([=, &runner] {
-      if (!env->empty() && !mdp->empty())
-        throw CLI::ValidationError("--env and --mdp", "give at most one of them");
-      YAML::Node flags(YAML::NodeType::Map);
-      if (!env->empty()) flags["env"]["name"] = *env;
-      if (!mdp->empty()) flags["mdp"] = *mdp;
-      if (alpha_opt->count() > 0) flags["alpha"] = *alpha;
-      if (beta_opt->count() > 0) flags["beta"] = *beta;
+      const YAML::Node flags = mdp.overrides();
       runner = [common, flags] { return check_command(*common, flags); };
     });
   }
@@ -710,20 +706,12 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
         "solve", "Write the soft-optimal (or, at alpha 0, hard-optimal) Q, V and pi as CSVs");
     auto common = std::make_shared<CommonOptions>();
     common->command_line = command_line;
-    auto env = std::make_shared<std::string>();
-    auto mdp = std::make_shared<std::string>();
+    MdpFlags mdp;
+    mdp.add(*cmd, "Entropy temperature alpha >= 0 (default 0.1; 0 = hard-optimal)",
+            "Information weight beta >= 0 on the bonus (default 1)");
     auto bonus = std::make_shared<std::string>();
-    auto alpha = std::make_shared<std::string>();
-    auto beta = std::make_shared<std::string>();
-    cmd->add_option("--env", *env, "Built-in environment (default: deepsea)");
-    cmd->add_option("--mdp", *mdp, "MDP file in the YAML format of docs/tabular.md")
-        ->check(regular_file_validator("MDP file"));
     cmd->add_option("--bonus", *bonus, "CSV state,action,bonus of I(s,a) >= 0 (default: I = 0)")
         ->check(regular_file_validator("bonus file"));
-    CLI::Option* alpha_opt = cmd->add_option(
-        "--alpha", *alpha, "Entropy temperature alpha >= 0 (default 0.1; 0 = hard-optimal)");
-    CLI::Option* beta_opt =
-        cmd->add_option("--beta", *beta, "Information weight beta >= 0 on the bonus (default 1)");
     add_common_options(*cmd, *common);
     cmd->footer(
         "Solves Q* = T* Q* by soft value iteration, with T* Q = r + gamma P V and\n"
@@ -734,14 +722,8 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
         "Config keys: mdp gamma alpha beta bonus tolerance env.* (see 'maxinfo tabular --help').\n"
         "Example: maxinfo tabular solve --env riverswim --alpha 0 --out runs/riverswim-optimal");
     cmd->callback([=, &runner] {
-      if (!env->empty() && !mdp->empty())
-        throw CLI::ValidationError("--env and --mdp", "give at most one of them");
-      YAML::Node flags(YAML::NodeType::Map);
-      if (!env->empty()) flags["env"]["name"] = *env;
-      if (!mdp->empty()) flags["mdp"] = *mdp;
+      YAML::Node flags = mdp.overrides();
       if (!bonus->empty()) flags["bonus"] = *bonus;
-      if (alpha_opt->count() > 0) flags["alpha"] = *alpha;
-      if (beta_opt->count() > 0) flags["beta"] = *beta;
       runner = [common, flags] { return solve_command(*common, flags); };
     });
   }

@@ -55,17 +55,11 @@ std::string curve_blocks(const std::vector<MethodCurve>& curves) {
 
 std::string band_plot(const std::string& dat, std::size_t n,
                       const std::vector<std::string>& titles) {
-  std::ostringstream body;
-  body << "plot ";
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::string lc = " linecolor " + std::to_string(i + 1);
-    body << (i ? ", \\\n     " : "") << gnuplot_quote(dat) << " index " << i
-         << " using 1:($2-$3):($2+$3) with filledcurves fillstyle transparent solid 0.2 noborder"
-         << lc << " notitle, '' index " << i << " using 1:2 with linespoints linewidth 2" << lc
-         << " title " << gnuplot_quote(titles[i]) << " noenhanced";
-  }
-  body << "\n";
-  return body.str();
+  BandStyle style;
+  style.data = dat;
+  style.line = "linespoints";
+  style.noenhanced_titles = true;
+  return mean_se_bands(style, std::vector<std::string>(titles.begin(), titles.begin() + n));
 }
 
 }  // namespace

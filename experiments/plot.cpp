@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/signals.hpp"
@@ -110,6 +111,23 @@ std::vector<std::string> redraw_plot_scripts(const core::RunFolder& folder) {
   std::sort(stems.begin(), stems.end());
   for (const std::string& stem : stems) run_plot_script(folder, stem);
   return stems;
+}
+
+std::string mean_se_bands(const BandStyle& style, const std::vector<std::string>& titles) {
+  std::ostringstream s;
+  const std::string m = std::to_string(style.mean_col), e = std::to_string(style.se_col);
+  s << "plot ";
+  for (std::size_t i = 0; i < titles.size(); ++i) {
+    const std::string lc = style.colors.empty() ? "linecolor " + std::to_string(i + 1)
+                                                : style.colors[i % style.colors.size()];
+    s << (i ? ", \\\n     " : "") << gnuplot_quote(style.data) << " index " << i << " using 1:($"
+      << m << "-$" << e << "):($" << m << "+$" << e << ") with filledcurves fillstyle transparent solid "
+      << style.opacity << " noborder " << lc << " notitle, \\\n     '' index " << i << " using 1:"
+      << m << " with " << style.line << " linewidth 2 " << lc << " title "
+      << gnuplot_quote(titles[i]) << (style.noenhanced_titles ? " noenhanced" : "");
+  }
+  s << "\n";
+  return s.str();
 }
 
 }  // namespace maxinfo::experiments

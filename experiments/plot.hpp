@@ -22,6 +22,22 @@ void run_plot_script(const core::RunFolder& folder, const std::string& stem);
 /// Redraws every *.gp script in the folder (sorted by name); returns their stems.
 std::vector<std::string> redraw_plot_scripts(const core::RunFolder& folder);
 
+/// How mean_se_bands draws: series i is block `index i` of `data`, x in column 1, the mean in
+/// mean_col and the standard error in se_col; colours are linecolor i+1 unless `colors` names
+/// gnuplot colour specs (cycled).
+struct BandStyle {
+  std::string data;                   // the gnuplot data file, e.g. "curves.dat"
+  int mean_col = 2, se_col = 3;
+  double opacity = 0.2;               // of the ± s.e. band
+  std::string line = "lines";         // or "linespoints"
+  bool noenhanced_titles = false;     // titles as typed (no gnuplot markup)
+  std::vector<std::string> colors;    // e.g. "linecolor rgb '#1f77b4'"; empty: linecolor i+1
+};
+
+/// The `plot` command of mean ± standard-error bands, one band and line per title: the same
+/// drawing for every command's learning and regret curves.
+std::string mean_se_bands(const BandStyle& style, const std::vector<std::string>& titles);
+
 /// Quotes a string for a gnuplot script.
 std::string gnuplot_quote(const std::string& s);
 

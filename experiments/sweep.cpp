@@ -765,16 +765,11 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
          << gnuplot_quote(plan.spec.command + ": mean ± s.e. over replicates and seeds (" +
                           std::to_string(sum.cells_done) + " of " +
                           std::to_string(sum.cells_planned) + " cells)")
-         << " noenhanced\nplot ";
-    for (std::size_t i = 0; i < titles.size(); ++i) {
-      const std::string lc = "linecolor " + std::to_string(i + 1);
-      body << (i ? ", \\\n     " : "") << "'comparison.dat' index " << i
-           << " using 1:($2-$3):($2+$3) with filledcurves fillstyle transparent solid 0.15 "
-              "noborder "
-           << lc << " notitle, '' index " << i << " using 1:2 with lines linewidth 2 " << lc
-           << " title " << gnuplot_quote(titles[i]);
-    }
-    body << "\n";
+         << " noenhanced\n";
+    BandStyle style;
+    style.data = "comparison.dat";
+    style.opacity = 0.15;
+    body << mean_se_bands(style, titles);
     render_plot(report, "comparison", body.str(), 1300, 650);
   }
   // summary.md: the same tables as markdown, for docs (a table in docs/ comes from a command)

@@ -36,7 +36,7 @@ consume() {
   run "$out/bandit_eps_maxinfo"
   run "$out/tabular_soft_bellman"
   if [ "$deep" = ON ]; then
-    run "$out/deep_maxinfosac_mjcf" examples/assets/heavy_pendulum.xml "$out/heavy-pendulum-run" 3000
+    run "$out/deep_maxinfosac_mjcf" examples/assets/heavy_pendulum.xml "$out/heavy-pendulum-run" 1500
   fi
 }
 # A prefix without deep: asking for it fails at configure time, naming why.

@@ -8,8 +8,8 @@
 #   3. the deep label again with MAXINFO_SGEMM=torch (the torch-product path, not oneDNN's);
 #   4. the installed package: the ci build installed to build/ci-prefix and examples/ built against
 #      it out of tree with the deep component (scripts/consumer.sh); then the nodeep preset
-#      (-DMAXINFO_WITH_DEEP=OFF, -march=x86-64-v3): build, the unit label, install, and examples/
-#      built with default flags under ASan against it;
+#      (-DMAXINFO_WITH_DEEP=OFF, -march=x86-64-v3): build, the CliCommon tests, install, and
+#      examples/ built against it with default flags, plain and under ASan;
 #   5. scripts/fuzz.sh: every libFuzzer target of fuzz/ for MAXINFO_FUZZ_SECONDS (default 30) s.
 # A failing phase fails the script; the phases after it still run (a test phase is skipped when
 # its build failed), and a breakdown of each phase's seconds is printed at the end.
@@ -63,9 +63,14 @@ test_cluster() {
 test_torch_products() {
   MAXINFO_SGEMM=torch ctest --test-dir build/ci -L deep -LE cluster --output-on-failure --timeout 900
 }
-build_nodeep() { cmake --preset nodeep > /dev/null && cmake --build --preset nodeep; }
+# Without deep/: the libraries, the maxinfo binary and test_cli (its CliCommon tests check that the
+# deep commands say they are not built); every other test already ran on the same sources in the
+# ci build. Then the install and examples/ against it (scripts/consumer.sh).
+build_nodeep() {
+  cmake --preset nodeep > /dev/null && cmake --build --preset nodeep --target maxinfo test_cli
+}
 test_nodeep() {
-  ctest --test-dir build/nodeep -L unit --output-on-failure --timeout 900 &&
+  ctest --test-dir build/nodeep -R '^CliCommon\.' --output-on-failure --timeout 900 &&
     bash scripts/consumer.sh build/nodeep build/nodeep-prefix --asan
 }
 build_sanitize() {

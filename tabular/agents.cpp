@@ -66,21 +66,9 @@ constexpr const char* kSoftQAlpha = "{type: constant, value: 0.05}";
 constexpr const char* kMaxInfoBeta = "{type: constant, value: 1}";
 constexpr const char* kEpsMaxInfoEpsilon = "{type: linear, start: 1, end: 0.1, fraction: 0.75}";
 
+// The greedy action of a Q row, ties at random (a fresh table must not always pick action 0).
 Index random_argmax(const double* q, Index A, core::Rng& rng) {
-  double best = -std::numeric_limits<double>::infinity();
-  Index count = 0, pick = 0;
-  for (Index a = 0; a < A; ++a) {
-    if (q[a] > best) {
-      best = q[a];
-      count = 1;
-      pick = a;
-    } else if (q[a] == best) {
-      // reservoir sampling over ties, so a fresh table does not always pick action 0
-      ++count;
-      if (core::uniform_index(rng, static_cast<std::size_t>(count)) == 0) pick = a;
-    }
-  }
-  return pick;
+  return static_cast<Index>(core::argmax_random_tie(q, static_cast<std::size_t>(A), rng));
 }
 
 Index sample_row(const double* p, Index A, core::Rng& rng) {
@@ -233,9 +221,9 @@ class Posterior {
     m.rest.resize(counts_.size());
     for (std::size_t k = 0; k < counts_.size(); ++k) {
       for (const auto& [t, n] : counts_[k])
-        m.rows[k].emplace_back(t, sample_gamma(n + prior_, rng));
+        m.rows[k].emplace_back(t, core::standard_gamma(rng, n + prior_));
       const auto unseen = c_.num_states - static_cast<Index>(counts_[k].size());
-      m.rest[k] = unseen > 0 ? sample_gamma(prior_ * unseen, rng) : 0.0;
+      m.rest[k] = unseen > 0 ? core::standard_gamma(rng, prior_ * unseen) : 0.0;
     }
     return m;
   }
@@ -538,29 +526,6 @@ YAML::Node resolved_agent_params(const std::string& name, const YAML::Node& para
   if (name == "maxinfo-soft") fill("beta", kMaxInfoBeta);
   if (name == "eps-maxinfo") fill("epsilon", kEpsMaxInfoEpsilon);
   return out;
-}
-
-double sample_gamma(double shape, core::Rng& rng) {
-  if (!(shape > 0.0) || !std::isfinite(shape))
-    fail("sample_gamma: shape must be positive, got " + core::format_double(shape));
-  if (shape < 1.0) {
-    double u;
-    do u = core::uniform01(rng);
-    while (u <= 0.0);
-    return sample_gamma(shape + 1.0, rng) * std::pow(u, 1.0 / shape);
-  }
-  const double d = shape - 1.0 / 3.0, c = 1.0 / std::sqrt(9.0 * d);
-  for (;;) {
-    double x, v;
-    do {
-      x = core::standard_normal(rng);
-      v = 1.0 + c * x;
-    } while (v <= 0.0);
-    v = v * v * v;
-    const double u = core::uniform01(rng);
-    if (u < 1.0 - 0.0331 * x * x * x * x) return d * v;
-    if (u > 0.0 && std::log(u) < 0.5 * x * x + d * (1.0 - v + std::log(v))) return d * v;
-  }
 }
 
 }  // namespace maxinfo::tabular

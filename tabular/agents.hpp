@@ -58,7 +58,4 @@ std::unique_ptr<Agent> make_agent(const std::string& name, const YAML::Node& par
 /// run folder's config.yaml shows what ran.
 YAML::Node resolved_agent_params(const std::string& name, const YAML::Node& params);
 
-/// A Gamma(shape, 1) draw (Marsaglia–Tsang; shape < 1 by the U^{1/shape} boost), shape > 0.
-double sample_gamma(double shape, core::Rng& rng);
-
 }  // namespace maxinfo::tabular

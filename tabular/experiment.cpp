@@ -62,4 +62,54 @@ bool deepsea_solved(const std::vector<std::uint8_t>& bad, std::int64_t size) {
                       std::ldexp(1.0, static_cast<int>(std::min<std::int64_t>(size, 1000))) + 100.0;
 }
 
+std::vector<AgentSummary> summarize(const std::vector<std::string>& agents,
+                                    const std::vector<std::vector<EpisodeLog>>& logs) {
+  if (logs.size() != agents.size() || agents.empty())
+    usage_fail("tabular::summarize: one list of logs per agent is needed");
+  const std::size_t replicates = logs.front().size();
+  const std::size_t episodes = replicates > 0 ? logs.front().front().returns.size() : 0;
+  if (replicates == 0 || episodes == 0) usage_fail("tabular::summarize: no episodes to summarise");
+  std::vector<AgentSummary> out;
+  for (std::size_t ai = 0; ai < agents.size(); ++ai) {
+    if (logs[ai].size() != replicates)
+      usage_fail("tabular::summarize: agent '" + agents[ai] + "' has another replicate count");
+    AgentSummary a;
+    a.agent = agents[ai];
+    std::vector<std::vector<double>> cum(replicates), cover(replicates);
+    std::vector<double> states, solved_at;
+    for (std::size_t r = 0; r < replicates; ++r) {
+      const EpisodeLog& log = logs[ai][r];
+      if (log.returns.size() != episodes || log.states_visited.size() != episodes)
+        usage_fail("tabular::summarize: agent '" + agents[ai] + "' has logs of other lengths");
+      double c = 0.0;
+      for (std::size_t e = 0; e < episodes; ++e) {
+        c += log.regrets[e];
+        cum[r].push_back(c);
+        cover[r].push_back(static_cast<double>(log.states_visited[e]));
+      }
+      a.final_regret.push_back(c);
+      states.push_back(static_cast<double>(log.states_visited.back()));
+      if (const std::int64_t fs = first_solved_episode(log.bad); fs > 0)
+        solved_at.push_back(static_cast<double>(fs));
+    }
+    std::vector<double> col(replicates), ccol(replicates);
+    for (std::size_t e = 0; e < episodes; ++e) {
+      for (std::size_t r = 0; r < replicates; ++r) {
+        col[r] = cum[r][e];
+        ccol[r] = cover[r][e];
+      }
+      a.cumulative_regret_mean.push_back(core::mean(col));
+      a.cumulative_regret_se.push_back(core::standard_error(col));
+      a.states_visited_mean.push_back(core::mean(ccol));
+      a.states_visited_se.push_back(core::standard_error(ccol));
+    }
+    a.final_regret_interval = core::mean_interval(a.final_regret);
+    a.states_visited_final_mean = core::mean(states);
+    a.first_solved_mean = solved_at.empty() ? std::nan("") : core::mean(solved_at);
+    a.solved_fraction = static_cast<double>(solved_at.size()) / static_cast<double>(replicates);
+    out.push_back(std::move(a));
+  }
+  return out;
+}
+
 }  // namespace maxinfo::tabular

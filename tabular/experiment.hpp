@@ -3,9 +3,11 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "maxinfo/core/rng.hpp"
+#include "maxinfo/core/statistics.hpp"
 #include "maxinfo/tabular/agents.hpp"
 #include "maxinfo/tabular/environments.hpp"
 
@@ -32,5 +34,23 @@ std::int64_t first_solved_episode(const std::vector<std::uint8_t>& bad);
 
 /// bsuite's criterion: solved iff that episode exists and is below 2^N + 100.
 bool deepsea_solved(const std::vector<std::uint8_t>& bad, std::int64_t size);
+
+/// One agent over its replicates: the per-episode mean ± standard error of the cumulative regret
+/// and of the states visited, and the final figures (`maxinfo tabular run`'s summary.csv).
+struct AgentSummary {
+  std::string agent;
+  std::vector<double> cumulative_regret_mean, cumulative_regret_se;  // per episode 1..E
+  std::vector<double> states_visited_mean, states_visited_se;        // per episode 1..E
+  std::vector<double> final_regret;  // per replicate: cumulative regret after the last episode
+  core::MeanInterval final_regret_interval;  // mean ± t-interval of final_regret
+  double states_visited_final_mean = 0.0;    // distinct states seen by the end, over replicates
+  double first_solved_mean = 0.0;  // first_solved_episode over the replicates that solved (NaN: none)
+  double solved_fraction = 0.0;    // replicates with a first_solved_episode
+};
+
+/// Summaries of logs[agent][replicate] (every agent the same number of replicates, every log the
+/// same number of episodes; UsageError otherwise), in the order of `agents`.
+std::vector<AgentSummary> summarize(const std::vector<std::string>& agents,
+                                    const std::vector<std::vector<EpisodeLog>>& logs);
 
 }  // namespace maxinfo::tabular

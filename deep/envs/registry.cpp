@@ -10,56 +10,55 @@
 namespace maxinfo::deep {
 namespace {
 
-// One registry entry: the default MJCF (empty for classic control) and a maker.
+// One registry entry: the task's metadata (EnvironmentInfo) and a maker.
 struct Entry {
-  std::string name;
-  std::string asset;
+  EnvironmentInfo info;
   std::function<std::unique_ptr<Environment>(ModelPtr, std::string)> make;
 };
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> kEntries = {
-      {"pendulum", "",
+      {{"pendulum", "", 1, true},
        [](ModelPtr, std::string) {
          return std::make_unique<TimeLimit>(std::make_unique<GymPendulum>(), 200);
        }},
-      {"mountaincar-continuous", "",
+      {{"mountaincar-continuous", "", 1, false},
        [](ModelPtr, std::string) {
          return std::make_unique<TimeLimit>(std::make_unique<GymMountainCar>(), 999);
        }},
-      {"pendulum-swingup", "pendulum.xml",
+      {{"pendulum-swingup", "pendulum.xml", 2, true},
        [](ModelPtr m, std::string f) {
          return std::make_unique<PendulumSwingup>(std::move(m), std::move(f));
        }},
-      {"cartpole-balance", "cartpole.xml",
+      {{"cartpole-balance", "cartpole.xml", 2, false},
        [](ModelPtr m, std::string f) {
          return std::make_unique<Cartpole>(std::move(m), std::move(f), false, false);
        }},
-      {"cartpole-balance_sparse", "cartpole.xml",
+      {{"cartpole-balance_sparse", "cartpole.xml", 2, false},
        [](ModelPtr m, std::string f) {
          return std::make_unique<Cartpole>(std::move(m), std::move(f), false, true);
        }},
-      {"cartpole-swingup", "cartpole.xml",
+      {{"cartpole-swingup", "cartpole.xml", 2, false},
        [](ModelPtr m, std::string f) {
          return std::make_unique<Cartpole>(std::move(m), std::move(f), true, false);
        }},
-      {"cartpole-swingup_sparse", "cartpole.xml",
+      {{"cartpole-swingup_sparse", "cartpole.xml", 2, false},
        [](ModelPtr m, std::string f) {
          return std::make_unique<Cartpole>(std::move(m), std::move(f), true, true);
        }},
-      {"point_mass-easy", "point_mass.xml",
+      {{"point_mass-easy", "point_mass.xml", 2, false},
        [](ModelPtr m, std::string f) {
          return std::make_unique<PointMass>(std::move(m), std::move(f));
        }},
-      {"reacher-easy", "reacher.xml",
+      {{"reacher-easy", "reacher.xml", 2, false},
        [](ModelPtr m, std::string f) {
          return std::make_unique<Reacher>(std::move(m), std::move(f), "reacher-easy", 0.05);
        }},
-      {"reacher-hard", "reacher.xml",
+      {{"reacher-hard", "reacher.xml", 2, false},
        [](ModelPtr m, std::string f) {
          return std::make_unique<Reacher>(std::move(m), std::move(f), "reacher-hard", 0.015);
        }},
-      {"cheetah-run", "cheetah.xml",
+      {{"cheetah-run", "cheetah.xml", 2, false},
        [](ModelPtr m, std::string f) {
          return std::make_unique<CheetahRun>(std::move(m), std::move(f));
        }},
@@ -71,27 +70,38 @@ const std::vector<Entry>& entries() {
 
 std::vector<std::string> environment_names() {
   std::vector<std::string> names;
-  for (const Entry& e : entries()) names.push_back(e.name);
+  for (const Entry& e : entries()) names.push_back(e.info.name);
   return names;
+}
+
+namespace {
+
+const Entry& find_entry(const std::string& name) {
+  for (const Entry& e : entries())
+    if (e.info.name == name) return e;
+  std::string known;
+  for (const Entry& e : entries()) known += (known.empty() ? "" : ", ") + e.info.name;
+  usage_fail("env.name = '" + name + "' is unknown; known: " + known);
+}
+
+}  // namespace
+
+const EnvironmentInfo& environment_info(const std::string& name) {
+  return find_entry(name).info;
 }
 
 std::unique_ptr<Environment> make_environment(const std::string& name,
                                               const std::string& model_file) {
-  for (const Entry& e : entries()) {
-    if (e.name != name) continue;
-    if (e.asset.empty()) {
-      if (!model_file.empty()) {
-        usage_fail("env.model = '" + model_file + "': task " + name +
-                   " is classic control and takes no MuJoCo model");
-      }
-      return e.make(nullptr, "");
+  const Entry& e = find_entry(name);
+  if (e.info.asset.empty()) {
+    if (!model_file.empty()) {
+      usage_fail("env.model = '" + model_file + "': task " + name +
+                 " is classic control and takes no MuJoCo model");
     }
-    const std::string file = model_file.empty() ? (asset_dir() / e.asset).string() : model_file;
-    return e.make(load_mujoco_model(file), file);
+    return e.make(nullptr, "");
   }
-  std::string known;
-  for (const Entry& e : entries()) known += (known.empty() ? "" : ", ") + e.name;
-  usage_fail("env.name = '" + name + "' is unknown; known: " + known);
+  const std::string file = model_file.empty() ? (asset_dir() / e.info.asset).string() : model_file;
+  return e.make(load_mujoco_model(file), file);
 }
 
 }  // namespace maxinfo::deep

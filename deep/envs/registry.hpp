@@ -10,6 +10,17 @@
 
 namespace maxinfo::deep {
 
+// A task's registry metadata.
+struct EnvironmentInfo {
+  std::string name;
+  std::string asset;               // its default MJCF file in the asset folder; empty: gym task
+  int default_action_repeat = 2;   // env.action_repeat 0 means this (dm_control tasks 2, gym 1)
+  bool logs_pendulum_states = false;  // (θ, θ̇) go to states.csv for the coverage plot
+};
+
+// The named task's metadata; UsageError listing the known names when it is unknown.
+const EnvironmentInfo& environment_info(const std::string& name);
+
 // Names make_environment() accepts, in a fixed order.
 std::vector<std::string> environment_names();
 

@@ -58,7 +58,7 @@ replicates: 1          # maxinfo deep train: seeds seed .. seed+replicates-1, ea
 }
 
 bool logs_pendulum_states(const std::string& env_name) {
-  return env_name == "pendulum-swingup" || env_name == "pendulum";
+  return environment_info(env_name).logs_pendulum_states;
 }
 
 namespace {
@@ -84,9 +84,9 @@ RunSettings read_settings(const core::Config& cfg) {
   s.device = cfg.get<std::string>("device");
   s.env_name = cfg.get<std::string>("env.name");
   s.env_model = cfg.get<std::string>("env.model");
-  const bool gym = s.env_name == "pendulum" || s.env_name == "mountaincar-continuous";
   const std::int64_t repeat = read_integer(r["env"], "action_repeat", "env.action_repeat", 0);
-  s.action_repeat = repeat == 0 ? (gym ? 1 : 2) : static_cast<int>(repeat);
+  s.action_repeat =
+      repeat == 0 ? environment_info(s.env_name).default_action_repeat : static_cast<int>(repeat);
   s.action_cost = read_number(
       r["env"], "action_cost", "env.action_cost", [](double x) { return x >= 0; }, "a number >= 0");
   s.steps = read_integer(r, "steps", "steps", 1);

@@ -25,7 +25,7 @@ namespace maxinfo::deep {
 // Every key of a deep run's config with its default.
 YAML::Node deep_defaults();
 
-// Observation names that identify the pendulum tasks whose (θ, θ̇) are logged for coverage.
+// Whether the task's registry entry logs the pendulum's (θ, θ̇) to states.csv for coverage.
 bool logs_pendulum_states(const std::string& env_name);
 
 // One evaluation: the deterministic policy's return on each of M episodes.

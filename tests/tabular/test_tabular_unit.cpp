@@ -530,7 +530,7 @@ TEST(Agents, GammaSamplerMoments) {
     double s = 0, s2 = 0;
     const int n = 200000;
     for (int i = 0; i < n; ++i) {
-      const double x = sample_gamma(shape, rng);
+      const double x = core::standard_gamma(rng, shape);
       s += x;
       s2 += x * x;
     }
