@@ -6,6 +6,7 @@
 #include <set>
 
 #include "maxinfo/bandits/policy.hpp"
+#include "maxinfo/core/argmax.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/schedule.hpp"

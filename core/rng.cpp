@@ -84,22 +84,6 @@ double standard_gamma(Rng& rng, double shape) {
   }
 }
 
-std::size_t argmax_random_tie(const double* x, std::size_t n, Rng& rng) {
-  std::size_t best = 0, ties = 1;
-  double best_value = x[0];
-  for (std::size_t i = 1; i < n; ++i) {
-    const double v = x[i];
-    if (v > best_value) {
-      best_value = v;
-      best = i;
-      ties = 1;
-    } else if (v == best_value && uniform_index(rng, ++ties) == 0) {
-      best = i;
-    }
-  }
-  return best;
-}
-
 double beta_variate(Rng& rng, double a, double b) {
   const double x = standard_gamma(rng, a);
   const double y = standard_gamma(rng, b);

@@ -46,10 +46,6 @@ double standard_gumbel(Rng& rng);
 // Gamma(shape, 1) by Marsaglia and Tsang (2000); shape > 0 (shape < 1 via the u^(1/shape) boost).
 double standard_gamma(Rng& rng, double shape);
 
-// The index of the largest of x[0..n) (n ≥ 1), ties broken uniformly at random by reservoir
-// sampling (one uniform_index draw per later tie, none for the first maximum).
-std::size_t argmax_random_tie(const double* x, std::size_t n, Rng& rng);
-
 // Beta(a, b) as G_a / (G_a + G_b) with independent gammas; a, b > 0.
 double beta_variate(Rng& rng, double a, double b);
 

@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
-# The README's test command (what CI runs): set up, then
+# The README's test command (what CI runs): set up, then, in this order:
 #   1. ci preset (optimised, warnings as errors): build, run the unit, theory and deep labels;
-#      then the cluster label against a real single-node Slurm (scripts/slurm.sh start, ctest,
-#      scripts/slurm.sh stop): Slurm failing to start, or no cluster test, fails that phase;
-#   2. sanitize preset (ASan + UBSan, fail hard): build the test binaries that do not link
+#      the deep label again with MAXINFO_SGEMM=torch (torch's products, not oneDNN's); the cluster
+#      label against a real single-node Slurm (scripts/slurm.sh start, ctest, scripts/slurm.sh
+#      stop): Slurm failing to start, or no cluster test, fails that phase; then the ci build
+#      installed to build/ci-prefix and examples/ built against it out of tree with the deep
+#      component (scripts/consumer.sh);
+#   2. nodeep preset (-DMAXINFO_WITH_DEEP=OFF, -march=x86-64-v3): the libraries, maxinfo and
+#      test_cli, the CliCommon tests, install, and examples/ built against it with default flags,
+#      plain and under ASan;
+#   3. sanitize preset (ASan + UBSan, fail hard): build the test binaries that do not link
 #      libtorch and run each once (the unit and theory labels, and test_deep: MuJoCo envs);
-#   3. the deep label again with MAXINFO_SGEMM=torch (the torch-product path, not oneDNN's);
-#   4. the installed package: the ci build installed to build/ci-prefix and examples/ built against
-#      it out of tree with the deep component (scripts/consumer.sh); then the nodeep preset
-#      (-DMAXINFO_WITH_DEEP=OFF, -march=x86-64-v3): build, the CliCommon tests, install, and
-#      examples/ built against it with default flags, plain and under ASan;
-#   5. scripts/fuzz.sh: every libFuzzer target of fuzz/ for MAXINFO_FUZZ_SECONDS (default 30) s.
+#   4. scripts/fuzz.sh: every libFuzzer target of fuzz/ for MAXINFO_FUZZ_SECONDS (default 30) s.
 # A failing phase fails the script; the phases after it still run (a test phase is skipped when
 # its build failed), and a breakdown of each phase's seconds is printed at the end.
 # Extra arguments go to the ci phase's ctest.

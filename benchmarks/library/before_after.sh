@@ -3,7 +3,7 @@
 # noise hits both alike, and prints a markdown table of medians and the new/old ratio:
 #   bandit   `maxinfo bandit --quiet` (the built-in default: 7 policies, 20 replicates, T = 2000)
 #   tabular  `maxinfo tabular run --quiet` (the default DeepSea run: 6 agents x 5 replicates)
-#   deep     `maxinfo deep train --env pendulum-swingup --agent maxinfosac --steps 1500`, its
+#   deep     `maxinfo deep train --env pendulum-swingup --agent maxinfosac --steps 600`, its
 #            agent steps per second as meta.json records them (higher is better)
 # Usage: bash benchmarks/library/before_after.sh OLD_BIN_DIR NEW_BIN_DIR [ROUNDS (default 3)]
 # Each BIN_DIR holds maxinfo and maxinfo-deep. Both get --threads 1, so the ratio is per core.
@@ -24,8 +24,8 @@ seconds() {
 }
 deep_rate() {
   rm -rf "$work/run"
-  "$1/maxinfo-deep" deep train --env pendulum-swingup --agent maxinfosac --steps 1500 \
-    --set eval.every=1500 --set eval.episodes=1 --quiet --threads 1 --out "$work/run" > /dev/null
+  "$1/maxinfo-deep" deep train --env pendulum-swingup --agent maxinfosac --steps 600 \
+    --set eval.every=600 --set eval.episodes=1 --quiet --threads 1 --out "$work/run" > /dev/null
   python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['steps_per_second_last_session'])" \
     "$work/run/meta.json"
 }

@@ -5,8 +5,11 @@ maxinfo_add_test(test_cli LABEL unit
 target_compile_definitions(test_cli PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
                                            MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli maxinfo)
-# Built without deep/, the tests of deep commands check the "not built" error instead.
-target_compile_definitions(test_cli PRIVATE MAXINFO_TEST_WITH_DEEP=$<IF:$<BOOL:${MAXINFO_WITH_DEEP}>,1,0>)
+# Built without deep/, the tests of deep commands check the "not built" error instead; the
+# sanitizer build configures deep/ but does not build maxinfo-deep (no libtorch under ASan).
+target_compile_definitions(test_cli PRIVATE
+  MAXINFO_TEST_WITH_DEEP=$<IF:$<BOOL:${MAXINFO_WITH_DEEP}>,1,0>
+  MAXINFO_TEST_DEEP_BINARY=$<IF:$<AND:$<BOOL:${MAXINFO_WITH_DEEP}>,$<NOT:$<BOOL:${MAXINFO_SANITIZE}>>>,1,0>)
 if(NOT MAXINFO_WITH_DEEP)
   return()
 endif()

@@ -198,6 +198,9 @@ TEST(CliCommon, AnUnknownCommandIsNamedWithTheCommands) {
 // Built with -DMAXINFO_WITH_DEEP=OFF, the deep commands exist and say they are not built; with
 // deep, `maxinfo deep --help` reaches maxinfo-deep.
 TEST(CliCommon, DeepCommandsSayWhetherTheyAreBuilt) {
+#if MAXINFO_TEST_WITH_DEEP && !MAXINFO_TEST_DEEP_BINARY
+  GTEST_SKIP() << "deep/ is configured but maxinfo-deep is not built here (the sanitizer build)";
+#endif
   const CommandOutput help = run_maxinfo("deep train --help");
   const CommandOutput envs = run_maxinfo("list envs");
 #if MAXINFO_TEST_WITH_DEEP
