@@ -144,7 +144,8 @@ class ArmSpaceGpBelief final : public ArmBelief {
 bool use_arm_space(Eigen::Index num_arms, std::int64_t horizon, const std::string& representation);
 
 /// Independent arms: Gaussian N(m0, σ²/κ) prior (posterior var σ²/(κ + N)) or Beta(1, 1) prior
-/// for Bernoulli rewards; the gain is ½ log(1 + 1/(κ + N)) (docs/theory.md §1, κ = 2 for Beta(1,1)).
+/// for Bernoulli rewards; the gain is ½ log(1 + 1/(κ + N)) (docs/theory.md §1, κ = 2 for
+/// Beta(1,1)).
 class IndependentBelief final : public ArmBelief {
  public:
   IndependentBelief(Eigen::Index num_arms, RewardNoise noise, const ModelSettings& model);

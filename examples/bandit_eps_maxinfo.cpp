@@ -9,7 +9,9 @@
 #include <maxinfo/core/rng.hpp>
 
 // Replace with your function; observations get N(0, 0.1²) noise below.
-double objective(double x) { return std::sin(3.0 * M_PI * x) * std::exp(-x); }
+double objective(double x) {
+  return std::sin(3.0 * M_PI * x) * std::exp(-x);
+}
 
 int main() {
   namespace mb = maxinfo::bandits;

@@ -35,7 +35,8 @@ int main() {
     const double var = 1.0 - ks.dot(K.ldlt().solve(ks));
     std::printf("x = %.2f: mean %.12f (closed form %.12f), variance %.12f (%.12f)\n", Xs(s, 0),
                 p.mean(s), mean, p.latent_variance(s), var);
-    worst = std::fmax(worst, std::fmax(std::abs(p.mean(s) - mean), std::abs(p.latent_variance(s) - var)));
+    worst = std::fmax(worst,
+                      std::fmax(std::abs(p.mean(s) - mean), std::abs(p.latent_variance(s) - var)));
   }
   return worst < 1e-12 ? 0 : 1;
 }

@@ -34,8 +34,8 @@ int main() {
   options.params = params;
   const mt::CheckReport report = mt::run_theory_checks(mdp, options);
   for (const auto& row : report.rows) {
-    std::printf("%-28s %-40s measured %-12.4g bound %-12.4g %s\n", row.check.c_str(), row.quantity.c_str(),
-                row.measured, row.bound, row.pass ? "pass" : "FAIL");
+    std::printf("%-28s %-40s measured %-12.4g bound %-12.4g %s\n", row.check.c_str(),
+                row.quantity.c_str(), row.measured, row.bound, row.pass ? "pass" : "FAIL");
   }
   return vi.converged && report.all_pass ? 0 : 1;
 }

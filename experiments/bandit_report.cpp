@@ -5,12 +5,12 @@
 #include <map>
 #include <sstream>
 
+#include "experiments/plot.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/schedule.hpp"
 #include "maxinfo/core/statistics.hpp"
-#include "experiments/plot.hpp"
 #include "maxinfo/gp/information_gain.hpp"
 
 namespace maxinfo::experiments {

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "experiments/experiment.hpp"
 #include "maxinfo/bandits/runner.hpp"
 #include "maxinfo/core/run_folder.hpp"
-#include "experiments/experiment.hpp"
 
 namespace maxinfo::experiments {
 

@@ -7,13 +7,13 @@
 #include <iostream>
 #include <limits>
 
+#include "experiments/bandit_report.hpp"
+#include "experiments/commands.hpp"
+#include "experiments/common.hpp"
 #include "maxinfo/bandits/runner.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/parallel.hpp"
 #include "maxinfo/core/progress.hpp"
-#include "experiments/bandit_report.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/common.hpp"
 
 namespace maxinfo::experiments {
 namespace {

@@ -6,14 +6,14 @@
 #include <iostream>
 #include <sstream>
 
-#include "maxinfo/core/csv.hpp"
-#include "maxinfo/core/error.hpp"
-#include "maxinfo/core/numeric_text.hpp"
-#include "maxinfo/core/parallel.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"
 #include "experiments/plot.hpp"
 #include "experiments/sweep.hpp"
+#include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/parallel.hpp"
 
 namespace maxinfo::experiments {
 namespace {

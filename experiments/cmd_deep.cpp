@@ -9,6 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "experiments/commands.hpp"
+#include "experiments/common.hpp"
+#include "experiments/deep_report.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/statistics.hpp"
@@ -17,9 +20,6 @@
 #include "maxinfo/deep/nets/device.hpp"
 #include "maxinfo/deep/nets/gemm.hpp"
 #include "maxinfo/deep/train/trainer.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/common.hpp"
-#include "experiments/deep_report.hpp"
 
 namespace maxinfo::experiments {
 namespace fs = std::filesystem;
@@ -107,9 +107,10 @@ ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top,
   if (!ctx.quiet) {
     const std::string path = deep::sgemm_path(deep::choose_device(base.get<std::string>("device")));
     std::cerr << "matrix products: " << path
-              << (path == "onednn"   ? " (oneDNN's dnnl_sgemm; MAXINFO_SGEMM=torch for torch::mm)"
-                  : path == "torch" ? " (torch::mm; oneDNN's dnnl_sgemm is the default where present)"
-                                     : "")
+              << (path == "onednn" ? " (oneDNN's dnnl_sgemm; MAXINFO_SGEMM=torch for torch::mm)"
+                  : path == "torch"
+                      ? " (torch::mm; oneDNN's dnnl_sgemm is the default where present)"
+                      : "")
               << "\n";
   }
   std::vector<DeepRun> runs;

@@ -6,15 +6,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "experiments/commands.hpp"
+#include "experiments/common.hpp"
+#include "experiments/plot.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/parallel.hpp"
 #include "maxinfo/core/progress.hpp"
 #include "maxinfo/core/rng.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/common.hpp"
-#include "experiments/plot.hpp"
 #include "maxinfo/gp/likelihood.hpp"
 
 namespace maxinfo::experiments {

@@ -1,11 +1,11 @@
 // `maxinfo list`: print what the registries hold, with parameters and defaults.
 #include <iostream>
 
+#include "experiments/commands.hpp"
 #include "maxinfo/bandits/policy.hpp"
 #include "maxinfo/bandits/problem.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/schedule.hpp"
-#include "experiments/commands.hpp"
 #include "maxinfo/gp/kernel.hpp"
 
 namespace maxinfo::experiments {

@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <tuple>
 
-#include "maxinfo/core/error.hpp"
 #include "experiments/bandit_report.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/deep_report.hpp"
 #include "experiments/plot.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::experiments {
 namespace {

@@ -18,15 +18,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "experiments/commands.hpp"
+#include "experiments/common.hpp"
+#include "experiments/slurm.hpp"
+#include "experiments/sweep.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/parallel.hpp"
 #include "maxinfo/core/progress.hpp"
 #include "maxinfo/core/signals.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/common.hpp"
-#include "experiments/slurm.hpp"
-#include "experiments/sweep.hpp"
 
 namespace maxinfo::experiments {
 namespace fs = std::filesystem;

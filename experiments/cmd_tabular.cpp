@@ -10,15 +10,15 @@
 #include <set>
 #include <sstream>
 
+#include "experiments/commands.hpp"
+#include "experiments/common.hpp"
+#include "experiments/plot.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/parallel.hpp"
 #include "maxinfo/core/progress.hpp"
 #include "maxinfo/core/statistics.hpp"
-#include "experiments/commands.hpp"
-#include "experiments/common.hpp"
-#include "experiments/plot.hpp"
 #include "maxinfo/tabular/checks.hpp"
 #include "maxinfo/tabular/experiment.hpp"
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "maxinfo/core/error.hpp"
 #include "experiments/commands.hpp"
+#include "maxinfo/core/error.hpp"
 
 namespace maxinfo::experiments {
 

@@ -9,11 +9,11 @@
 #include <set>
 #include <sstream>
 
+#include "experiments/plot.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/statistics.hpp"
-#include "experiments/plot.hpp"
 
 namespace maxinfo::experiments {
 namespace fs = std::filesystem;

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "maxinfo/core/run_folder.hpp"
 #include "experiments/experiment.hpp"
+#include "maxinfo/core/run_folder.hpp"
 
 namespace maxinfo::experiments {
 

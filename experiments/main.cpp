@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "experiments/commands.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/run_folder.hpp"
 #include "maxinfo/core/signals.hpp"
-#include "experiments/commands.hpp"
 
 int main(int argc, char** argv) {
   using namespace maxinfo;

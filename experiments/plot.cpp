@@ -121,10 +121,11 @@ std::string mean_se_bands(const BandStyle& style, const std::vector<std::string>
     const std::string lc = style.colors.empty() ? "linecolor " + std::to_string(i + 1)
                                                 : style.colors[i % style.colors.size()];
     s << (i ? ", \\\n     " : "") << gnuplot_quote(style.data) << " index " << i << " using 1:($"
-      << m << "-$" << e << "):($" << m << "+$" << e << ") with filledcurves fillstyle transparent solid "
-      << style.opacity << " noborder " << lc << " notitle, \\\n     '' index " << i << " using 1:"
-      << m << " with " << style.line << " linewidth 2 " << lc << " title "
-      << gnuplot_quote(titles[i]) << (style.noenhanced_titles ? " noenhanced" : "");
+      << m << "-$" << e << "):($" << m << "+$" << e
+      << ") with filledcurves fillstyle transparent solid " << style.opacity << " noborder " << lc
+      << " notitle, \\\n     '' index " << i << " using 1:" << m << " with " << style.line
+      << " linewidth 2 " << lc << " title " << gnuplot_quote(titles[i])
+      << (style.noenhanced_titles ? " noenhanced" : "");
   }
   s << "\n";
   return s.str();

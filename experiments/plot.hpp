@@ -26,12 +26,12 @@ std::vector<std::string> redraw_plot_scripts(const core::RunFolder& folder);
 /// mean_col and the standard error in se_col; colours are linecolor i+1 unless `colors` names
 /// gnuplot colour specs (cycled).
 struct BandStyle {
-  std::string data;                   // the gnuplot data file, e.g. "curves.dat"
+  std::string data;  // the gnuplot data file, e.g. "curves.dat"
   int mean_col = 2, se_col = 3;
-  double opacity = 0.2;               // of the ± s.e. band
-  std::string line = "lines";         // or "linespoints"
-  bool noenhanced_titles = false;     // titles as typed (no gnuplot markup)
-  std::vector<std::string> colors;    // e.g. "linecolor rgb '#1f77b4'"; empty: linecolor i+1
+  double opacity = 0.2;             // of the ± s.e. band
+  std::string line = "lines";       // or "linespoints"
+  bool noenhanced_titles = false;   // titles as typed (no gnuplot markup)
+  std::vector<std::string> colors;  // e.g. "linecolor rgb '#1f77b4'"; empty: linecolor i+1
 };
 
 /// The `plot` command of mean ± standard-error bands, one band and line per title: the same

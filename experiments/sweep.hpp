@@ -11,9 +11,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "experiments/experiment.hpp"
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/core/run_folder.hpp"
-#include "experiments/experiment.hpp"
 
 namespace maxinfo::experiments {
 

@@ -7,11 +7,11 @@
 #include <string_view>
 #include <vector>
 
+#include "fuzz/fuzz_common.hpp"
 #include "maxinfo/bandits/problem.hpp"
 #include "maxinfo/bandits/runner.hpp"
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/core/error.hpp"
-#include "fuzz/fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fz = maxinfo::fuzz;

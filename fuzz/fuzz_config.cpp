@@ -6,10 +6,10 @@
 #include <string>
 #include <string_view>
 
+#include "fuzz/fuzz_common.hpp"
 #include "maxinfo/bandits/runner.hpp"
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/core/error.hpp"
-#include "fuzz/fuzz_common.hpp"
 
 namespace {
 

@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <string_view>
 
+#include "fuzz/fuzz_common.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
-#include "fuzz/fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace fz = maxinfo::fuzz;

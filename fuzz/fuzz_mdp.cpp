@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "maxinfo/core/error.hpp"
 #include "fuzz/fuzz_common.hpp"
+#include "maxinfo/core/error.hpp"
 #include "maxinfo/tabular/mdp.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -5,8 +5,8 @@
 #include <limits>
 #include <optional>
 
-#include "maxinfo/core/config.hpp"
 #include "maxinfo/core/argmax.hpp"
+#include "maxinfo/core/config.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/schedule.hpp"

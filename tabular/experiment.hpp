@@ -44,8 +44,9 @@ struct AgentSummary {
   std::vector<double> final_regret;  // per replicate: cumulative regret after the last episode
   core::MeanInterval final_regret_interval;  // mean ± t-interval of final_regret
   double states_visited_final_mean = 0.0;    // distinct states seen by the end, over replicates
-  double first_solved_mean = 0.0;  // first_solved_episode over the replicates that solved (NaN: none)
-  double solved_fraction = 0.0;    // replicates with a first_solved_episode
+  double first_solved_mean =
+      0.0;                       // first_solved_episode over the replicates that solved (NaN: none)
+  double solved_fraction = 0.0;  // replicates with a first_solved_episode
 };
 
 /// Summaries of logs[agent][replicate] (every agent the same number of replicates, every log the

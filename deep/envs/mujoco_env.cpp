@@ -3,8 +3,8 @@
 #include <dlfcn.h>
 
 #include <array>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <utility>
@@ -46,7 +46,8 @@ std::filesystem::path asset_dir() {
   // The library this code lives in (a shared maxinfo or the Python module), then the program.
   std::error_code ec;
   Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&load_mujoco_model), &info) != 0 && info.dli_fname != nullptr) {
+  if (dladdr(reinterpret_cast<void*>(&load_mujoco_model), &info) != 0 &&
+      info.dli_fname != nullptr) {
     const fs::path lib = fs::weakly_canonical(info.dli_fname, ec);
     if (!ec) {
       if (auto found = assets_above(lib.parent_path()); !found.empty()) return found;

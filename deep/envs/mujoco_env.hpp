@@ -33,9 +33,9 @@ namespace maxinfo::deep {
 // A compiled model shared read-only between environments.
 using ModelPtr = std::shared_ptr<const mjModel>;
 
-// The folder of the built-in tasks' MJCF files: $MAXINFO_ASSET_DIR if set, else share/maxinfo/assets
-// beside or up to four folders above the library or program (installed prefix or build tree);
-// usage error naming what to set when none is found.
+// The folder of the built-in tasks' MJCF files: $MAXINFO_ASSET_DIR if set, else
+// share/maxinfo/assets beside or up to four folders above the library or program (installed prefix
+// or build tree); usage error naming what to set when none is found.
 std::filesystem::path asset_dir();
 
 // Loads and compiles the MJCF file; Error naming the file and MuJoCo's message on failure.

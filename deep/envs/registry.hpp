@@ -13,8 +13,8 @@ namespace maxinfo::deep {
 // A task's registry metadata.
 struct EnvironmentInfo {
   std::string name;
-  std::string asset;               // its default MJCF file in the asset folder; empty: gym task
-  int default_action_repeat = 2;   // env.action_repeat 0 means this (dm_control tasks 2, gym 1)
+  std::string asset;                  // its default MJCF file in the asset folder; empty: gym task
+  int default_action_repeat = 2;      // env.action_repeat 0 means this (dm_control tasks 2, gym 1)
   bool logs_pendulum_states = false;  // (θ, θ̇) go to states.csv for the coverage plot
 };
 

@@ -5,8 +5,8 @@
 #include <Eigen/Core>
 
 #include <algorithm>
-#include <cstdlib>
 #include <atomic>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -258,12 +258,14 @@ bool sgemm_default_is_onednn() {
   if (choice == "torch") return false;
   if (choice == "onednn") {
     if (!onednn().ok()) {
-      usage_fail("MAXINFO_SGEMM=onednn, but dnnl_sgemm is not in this process (this libtorch does "
-                 "not load oneDNN's libdnnl.so.2); use MAXINFO_SGEMM=torch or leave it unset");
+      usage_fail(
+          "MAXINFO_SGEMM=onednn, but dnnl_sgemm is not in this process (this libtorch does "
+          "not load oneDNN's libdnnl.so.2); use MAXINFO_SGEMM=torch or leave it unset");
     }
     return true;
   }
-  usage_fail("MAXINFO_SGEMM='" + choice + "': allowed are auto (oneDNN when present, the default), "
+  usage_fail("MAXINFO_SGEMM='" + choice +
+             "': allowed are auto (oneDNN when present, the default), "
              "onednn and torch");
 }
 

@@ -48,7 +48,8 @@ const Nonlinearity kActivations[] = {Nonlinearity::none, Nonlinearity::relu, Non
 TEST_F(DeepNetsGemm, OneDnnIsFoundAndOnByDefaultWithDebiansLibtorch) {
   // Debian's libtorch links libdnnl.so.2; without it every product costs about 2x. Where it is
   // missing, the torch path is what every other test of this label exercises.
-  if (!onednn_sgemm_available()) GTEST_SKIP() << "dnnl_sgemm is not in this process: torch path only";
+  if (!onednn_sgemm_available())
+    GTEST_SKIP() << "dnnl_sgemm is not in this process: torch path only";
   const char* env = std::getenv("MAXINFO_SGEMM");
   const bool torch_chosen = env != nullptr && std::string(env) == "torch";
   EXPECT_EQ(onednn_sgemm_enabled(), !torch_chosen);

@@ -43,9 +43,9 @@ TEST(CliTabular, SolveWritesTheClosedFormSoftAndHardOptimalSolutions) {
   const double alpha = 0.5, beta = 2.0, gamma = 0.8;
   const double x0 = 1.0, x1 = 0.5 + beta * 0.4;  // r + β I
   const double v = alpha * std::log(std::exp(x0 / alpha) + std::exp(x1 / alpha)) / (1 - gamma);
-  const CommandOutput r = run_maxinfo("tabular solve --mdp " + dir.str("one.yaml") +
-                                      " --alpha 0.5 --beta 2 --bonus " + dir.str("bonus.csv") +
-                                      " --out " + dir.str("soft"));
+  const CommandOutput r =
+      run_maxinfo("tabular solve --mdp " + dir.str("one.yaml") + " --alpha 0.5 --beta 2 --bonus " +
+                  dir.str("bonus.csv") + " --out " + dir.str("soft"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("soft-optimal solution of"));
   const core::CsvTable vt = core::read_csv(dir.path() / "soft/v.csv");
@@ -76,9 +76,8 @@ TEST(CliTabular, SolveWritesTheClosedFormSoftAndHardOptimalSolutions) {
   EXPECT_EQ(neg.exit_code, 2);
   EXPECT_THAT(neg.output, HasSubstr("config key 'alpha': must be >= 0"));
   std::ofstream(dir.path() / "badbonus.csv") << "state,action,bonus\n0,0,0.1\n0,2,0.1\n";
-  const CommandOutput bb = run_maxinfo("tabular solve --mdp " + dir.str("one.yaml") +
-                                       " --bonus " + dir.str("badbonus.csv") + " --out " +
-                                       dir.str("bb"));
+  const CommandOutput bb = run_maxinfo("tabular solve --mdp " + dir.str("one.yaml") + " --bonus " +
+                                       dir.str("badbonus.csv") + " --out " + dir.str("bb"));
   EXPECT_EQ(bb.exit_code, 2);
   EXPECT_THAT(bb.output, HasSubstr("badbonus.csv:3: action '2' must be an integer in [0, 1]"));
   for (const char* f : {"neg", "bb"}) EXPECT_FALSE(fs::exists(dir.path() / f)) << f;
