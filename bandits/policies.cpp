@@ -1,8 +1,9 @@
-// Every bandit policy, top to bottom: the registry (names, rules, parameters, defaults), then one
-// small class per rule. The generic rules read only the ArmBelief, so each is written once for GP
-// and independent-arm problems.
+// Every bandit policy, top to bottom: the rules (one small class each, choosing from a Domain so
+// that each is written once for arm sets and the box), then one registry entry per policy (its
+// description, the parse of its typed options, its maker) and the registry functions.
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <set>
 
 #include "maxinfo/bandits/policy.hpp"
@@ -13,317 +14,12 @@
 #include "maxinfo/core/temperature.hpp"
 
 namespace maxinfo::bandits {
-namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-const char* kEpsilonDefault = "!open {type: power, c: 1.0, alpha: 0.3333333333333333}";
-const char* kTauDefault = "!open {type: power, c: 1.0, alpha: 0.5}";
-const char* kEntropyDefault = "!open {type: power, c: 1.0, alpha: 0.3333333333333333}";
-const char* kTunerDefault = "{initial: 1.0, learning_rate: 0.01, optimizer: adam}";
-
-std::vector<PolicyParam> boltzmann_params(bool maxinfo) {
-  std::vector<PolicyParam> p = {
-      {"tau", kTauDefault,
-       "temperature tau_t: a schedule, or 'auto' (dual descent to entropy_target)"},
-      {"entropy_target", kEntropyDefault,
-       "with tau: auto, the target entropy is log(K) times this schedule"},
-      {"tau_tuner", kTunerDefault, "with tau: auto, the dual-descent settings for log tau"},
-  };
-  if (maxinfo) {
-    p.push_back({"lambda", "same",
-                 "information weight lambda_t: 'same' (= tau_t, paper eq. 7: exp(mu/tau + I)), a "
-                 "schedule, or 'auto' (dual descent on log lambda against a Polyak policy)"});
-    p.push_back({"lambda_tuner", kTunerDefault, "with lambda: auto, the dual-descent settings"});
-    p.push_back({"polyak", "0.005", "with lambda: auto, the Polyak rate of the target logits"});
-  }
-  return p;
-}
-
-}  // namespace
-
-const std::vector<PolicyInfo>& policy_registry() {
-  static const std::vector<PolicyInfo> registry = {
-      {"greedy", "argmax mu_{t-1}(x)", "", true, true, {}},
-      {"eps-greedy",
-       "with prob. eps_t a uniform random arm, else greedy",
-       "Auer et al. 2002",
-       true,
-       true,
-       {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
-      {"eps-maxinfo",
-       "with prob. eps_t argmax_x I(y_x; f | D) (= max variance), else greedy",
-       "Sukhija et al. 2025 (MaxInfoRL)",
-       true,
-       true,
-       {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
-      {"boltzmann", "sample x with prob. proportional to exp(mu(x) / tau_t)",
-       "Cesa-Bianchi et al. 2017", true, true, boltzmann_params(false)},
-      {"boltzmann-maxinfo",
-       "sample x with prob. proportional to exp((mu(x) + lambda_t I(x)) / tau_t)",
-       "Sukhija et al. 2025 (MaxInfoRL), eq. 7", true, true, boltzmann_params(true)},
-      {"gp-ucb",
-       "argmax mu + sqrt(beta_t) sigma",
-       "Srinivas et al. 2010, Thm 1",
-       true,
-       false,
-       {{"beta", "srinivas", "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
-        {"delta", "0.1", "confidence level delta in (0, 1) of the Srinivas schedule"}}},
-      {"gp-ts",
-       "argmax of one joint posterior sample (pathwise conditioning)",
-       "Russo & Van Roy 2014; Wilson et al. 2020",
-       true,
-       false,
-       {}},
-      {"max-variance",
-       "argmax sigma_{t-1}(x) (pure information; linear regret)",
-       "",
-       true,
-       true,
-       {}},
-      {"ids",
-       "information-directed sampling: the distribution on two arms minimising "
-       "(expected gap)^2 / (expected gain), gaps from the UCB/LCB bounds",
-       "Russo & Van Roy 2014; Kirschner & Krause 2018",
-       true,
-       true,
-       {{"beta", "srinivas", "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
-        {"delta", "0.1", "confidence level delta in (0, 1) of the Srinivas schedule"}}},
-      {"ucb1",
-       "pull each arm once, then argmax mean_i + scale sqrt(2 ln t / N_i)",
-       "Auer et al. 2002",
-       false,
-       true,
-       {{"scale", "auto", "'auto' = 1 for Bernoulli arms, the noise sd for Gaussian arms"}}},
-      {"kl-ucb",
-       "argmax max{q : N_i kl(mean_i, q) <= ln t + c ln ln t}",
-       "Garivier & Cappe 2011",
-       false,
-       true,
-       {{"c", "0.0", "coefficient of ln ln t (0 is the usual practical choice)"}}},
-      {"ts",
-       "argmax of a posterior draw (Beta(1,1) or Gaussian prior per arm)",
-       "Thompson 1933; Agrawal & Goyal 2012",
-       false,
-       true,
-       {}},
-      {"boltzmann-gumbel",
-       "argmax mean_i + C / sqrt(N_i) Z_i, Z_i ~ Gumbel(0, 1)",
-       "Cesa-Bianchi et al. 2017",
-       false,
-       true,
-       {{"C", "auto", "'auto' = the noise sd (0.5 for Bernoulli arms), or a positive number"}}},
-  };
-  return registry;
-}
-
-YAML::Node policy_defaults() {
-  std::string text = "policies: !open default\npolicy:\n";
-  for (const PolicyInfo& p : policy_registry()) {
-    if (p.params.empty()) {
-      text += "  " + p.name + ": {}\n";
-      continue;
-    }
-    text += "  " + p.name + ":\n";
-    for (const PolicyParam& q : p.params) text += "    " + q.name + ": " + q.default_yaml + "\n";
-  }
-  return YAML::Load(text);
-}
-
-// --------------------------------------------------------------------------------------------
-// Parameter parsing (validated once in parse_policies, re-read by the factories).
-
-namespace {
-
-const PolicyInfo* find_policy(const std::string& name) {
-  for (const PolicyInfo& p : policy_registry())
-    if (p.name == name) return &p;
-  return nullptr;
-}
-
-std::string policy_names(ProblemKind kind) {
-  std::string s;
-  for (const PolicyInfo& p : policy_registry()) {
-    if (kind == ProblemKind::kernel ? p.kernel_problems : p.independent_problems)
-      s += (s.empty() ? "" : ", ") + p.name;
-  }
-  return s;
-}
-
-// Reads params of one policy; `where` names the config key in errors.
-struct ParamReader {
-  const YAML::Node& params;
-  std::string where;  // e.g. "policy.eps-maxinfo"
-
-  std::string key(const std::string& name) const {
-    return "config key '" + where + "." + name + "'";
-  }
-  bool is(const std::string& name, const std::string& word) const {
-    const YAML::Node n = params[name];
-    return n.IsScalar() && n.Scalar() == word;
-  }
-  std::unique_ptr<core::Schedule> schedule(const std::string& name) const {
-    try {
-      return core::make_schedule(params[name]);
-    } catch (const UsageError& e) {
-      throw UsageError(key(name) + ": " + e.what());
-    }
-  }
-  double number(const std::string& name) const {
-    const YAML::Node n = params[name];
-    try {
-      return n.as<double>();
-    } catch (const YAML::Exception&) {
-      usage_fail(key(name) + " = " + core::describe_yaml(n) + ": expected a number");
-    }
-  }
-  double positive(const std::string& name) const {
-    const double v = number(name);
-    if (!(v > 0) || !std::isfinite(v)) {
-      usage_fail(key(name) + " = " + core::describe_yaml(params[name]) + ": must be positive");
-    }
-    return v;
-  }
-  core::DualTemperatureOptions tuner(const std::string& name) const {
-    try {
-      return core::dual_temperature_options(params[name]);
-    } catch (const UsageError& e) {
-      throw UsageError(key(name) + ": " + e.what());
-    }
-  }
-};
-
-// Checks every parameter of a spec by parsing it as the factory will.
-void validate_params(const PolicySpec& spec) {
-  const ParamReader r{spec.params, "policy." + spec.name};
-  const std::string& n = spec.name;
-  if (n == "eps-greedy" || n == "eps-maxinfo") {
-    core::make_probability_schedule(spec.params["epsilon"], r.where + ".epsilon");
-  } else if (n == "boltzmann" || n == "boltzmann-maxinfo") {
-    if (!r.is("tau", "auto")) r.schedule("tau");
-    r.schedule("entropy_target");
-    r.tuner("tau_tuner");
-    if (n == "boltzmann-maxinfo") {
-      if (!r.is("lambda", "auto") && !r.is("lambda", "same")) r.schedule("lambda");
-      r.tuner("lambda_tuner");
-      const double rate = r.positive("polyak");
-      if (rate > 1) usage_fail(r.key("polyak") + ": the Polyak rate must lie in (0, 1]");
-    }
-  } else if (n == "gp-ucb" || n == "ids") {
-    if (!r.is("beta", "srinivas")) r.positive("beta");
-    const double delta = r.number("delta");
-    if (!(delta > 0 && delta < 1)) {
-      usage_fail(r.key("delta") + " = " + core::format_double(delta) + ": must lie in (0, 1)");
-    }
-  } else if (n == "ucb1") {
-    if (!r.is("scale", "auto")) r.positive("scale");
-  } else if (n == "kl-ucb") {
-    const double c = r.number("c");
-    if (!(c >= 0) || !std::isfinite(c)) usage_fail(r.key("c") + ": must be >= 0");
-  } else if (n == "boltzmann-gumbel") {
-    if (!r.is("C", "auto")) r.positive("C");
-  }
-}
-
-}  // namespace
-
-std::vector<std::string> default_policies(ProblemKind kind) {
-  if (kind == ProblemKind::kernel) {
-    return {"eps-maxinfo", "boltzmann-maxinfo", "gp-ucb", "gp-ts",
-            "eps-greedy",  "boltzmann",         "greedy"};
-  }
-  return {"eps-maxinfo",      "boltzmann-maxinfo", "ucb1",      "kl-ucb", "ts",
-          "boltzmann-gumbel", "eps-greedy",        "boltzmann", "greedy"};
-}
-
-std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind) {
-  YAML::Node list = cfg.node("policies");
-  if (list.IsScalar() && list.Scalar() == "default") {
-    list = YAML::Node(YAML::NodeType::Sequence);
-    for (const auto& name : default_policies(kind)) list.push_back(name);
-  }
-  if (!list.IsSequence() || list.size() == 0) {
-    usage_fail(
-        "config key 'policies': expected 'default' or a non-empty list of policy names; "
-        "valid: " +
-        policy_names(kind));
-  }
-  std::vector<PolicySpec> specs;
-  std::set<std::string> labels;
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const YAML::Node entry = list[i];
-    PolicySpec spec;
-    YAML::Node overrides;
-    if (entry.IsScalar()) {
-      spec.name = entry.Scalar();
-    } else if (entry.IsMap() && entry["name"] && entry["name"].IsScalar()) {
-      spec.name = entry["name"].Scalar();
-      overrides = entry;
-    } else {
-      usage_fail("config key 'policies[" + std::to_string(i) +
-                 "]': expected a policy name or a "
-                 "map {name: NAME, label: LABEL, PARAM: VALUE...}, got " +
-                 core::describe_yaml(entry));
-    }
-    const PolicyInfo* info = find_policy(spec.name);
-    if (info == nullptr) {
-      usage_fail("config key 'policies[" + std::to_string(i) + "]': unknown policy '" + spec.name +
-                 "'; valid: " + policy_names(kind));
-    }
-    const bool applies =
-        kind == ProblemKind::kernel ? info->kernel_problems : info->independent_problems;
-    if (!applies) {
-      usage_fail("policy '" + spec.name + "' does not apply to " +
-                 (kind == ProblemKind::kernel ? "kernel problems (it needs independent arms)"
-                                              : "independent arms (it needs a kernel problem)") +
-                 "; valid here: " + policy_names(kind));
-    }
-    spec.label = spec.name;
-    spec.params = YAML::Clone(cfg.node("policy." + spec.name));
-    if (overrides) {
-      for (auto kv : overrides) {
-        const std::string k = kv.first.Scalar();
-        if (k == "name") continue;
-        if (k == "label") {
-          spec.label = kv.second.Scalar();
-          continue;
-        }
-        if (!spec.params[k]) {
-          std::string valid = "name, label";
-          for (const PolicyParam& p : info->params) valid += ", " + p.name;
-          usage_fail("config key 'policies[" + std::to_string(i) + "]." + k + "': " + spec.name +
-                     " has no parameter '" + k + "'; valid: " + valid);
-        }
-        spec.params[k] = YAML::Clone(kv.second);
-      }
-    }
-    if (spec.label.empty() || spec.label.find_first_of(",\"\n/") != std::string::npos) {
-      usage_fail("policy label '" + spec.label + "': must be non-empty without , \" / or newlines");
-    }
-    if (!labels.insert(spec.label).second) {
-      usage_fail("config key 'policies': the label '" + spec.label +
-                 "' appears twice; give "
-                 "repeated policies a distinct label: {name: " +
-                 spec.name + ", label: ...}");
-    }
-    validate_params(spec);
-    specs.push_back(std::move(spec));
-  }
-  return specs;
-}
-
-// --------------------------------------------------------------------------------------------
 // Shared helpers.
 
 Eigen::Index argmax_random_tie(const Eigen::Ref<const Eigen::VectorXd>& scores, core::Rng& rng) {
   return static_cast<Eigen::Index>(
       core::argmax_random_tie(scores.data(), static_cast<std::size_t>(scores.size()), rng));
-}
-
-Eigen::Index Policy::recommend() const {
-  Eigen::Index best;
-  belief_->mean().maxCoeff(&best);
-  return best;
 }
 
 std::pair<double, double> ids_mixture(double gap_a, double gain_a, double gap_b, double gain_b) {
@@ -610,6 +306,7 @@ Eigen::Index sample_softmax(const Eigen::VectorXd& logits, Eigen::VectorXd& prob
   return prob.size() - 1;  // u within round-off of 1
 }
 
+
 namespace {
 
 double entropy(const Eigen::VectorXd& prob) {
@@ -619,369 +316,624 @@ double entropy(const Eigen::VectorXd& prob) {
   return h;
 }
 
-Eigen::Index greedy_arm(const ArmBelief& b, core::Rng& rng) {
-  return argmax_random_tie(b.mean(), rng);
+// The arm belief a rule for fixed arm sets reads (the registry keeps them off the box).
+ArmBelief& arms_of(Domain& domain, const char* rule) {
+  ArmBelief* b = domain.arm_belief();
+  if (b == nullptr) fail(std::string(rule) + " needs a fixed arm set; it has no continuous mode");
+  return *b;
 }
 
-// ------------------------------------------------------------------------------- the rules
+// Index policies on independent arms read empirical means sums / counts.
+const IndependentBelief& independent_arms(Domain& domain, const char* rule) {
+  return static_cast<const IndependentBelief&>(arms_of(domain, rule));
+}
 
-class Greedy final : public Policy {
- public:
-  explicit Greedy(std::unique_ptr<ArmBelief> b) : Policy(std::move(b)) {}
-  Eigen::Index select(std::int64_t, std::int64_t, core::Rng& rng) override {
-    info_ = {};
-    return greedy_arm(*belief_, rng);
-  }
-};
+// The first arm never pulled, or −1: index rules pull every arm once first.
+Eigen::Index unpulled(const IndependentBelief& b) {
+  const auto& c = b.counts();
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c[i] == 0) return static_cast<Eigen::Index>(i);
+  return -1;
+}
 
-// ε-greedy and ε-MaxInfo differ only in where an exploration step goes.
-class EpsilonPolicy final : public Policy {
- public:
-  EpsilonPolicy(std::unique_ptr<ArmBelief> b, std::unique_ptr<core::Schedule> eps, bool maxinfo)
-      : Policy(std::move(b)), epsilon_(std::move(eps)), maxinfo_(maxinfo) {}
-  Eigen::Index select(std::int64_t t, std::int64_t horizon, core::Rng& rng) override {
-    info_ = {};
-    info_.epsilon = epsilon_->value(t, horizon);
-    info_.explored = core::uniform01(rng) < info_.epsilon;
-    if (!info_.explored) return greedy_arm(*belief_, rng);
-    if (maxinfo_) return argmax_random_tie(belief_->information_gain(), rng);
-    return static_cast<Eigen::Index>(
-        core::uniform_index(rng, static_cast<std::size_t>(belief_->num_arms())));
-  }
+double empirical_mean(const IndependentBelief& b, Eigen::Index i) {
+  return b.sums()[i] / static_cast<double>(b.counts()[static_cast<std::size_t>(i)]);
+}
 
- private:
-  std::unique_ptr<core::Schedule> epsilon_;
-  bool maxinfo_;
-};
-
-// Boltzmann and Boltzmann-MaxInfo: π(x) ∝ exp((μ(x) + λ I(x)) / τ), τ and λ scheduled or tuned.
-class BoltzmannPolicy final : public Policy {
- public:
-  BoltzmannPolicy(std::unique_ptr<ArmBelief> b, const YAML::Node& params, bool maxinfo,
-                  const std::string& where)
-      : Policy(std::move(b)), maxinfo_(maxinfo) {
-    const ParamReader r{params, where};
-    if (r.is("tau", "auto")) {
-      tau_tuner_ = std::make_unique<core::DualTemperature>(r.tuner("tau_tuner"));
-      entropy_target_ = r.schedule("entropy_target");
-    } else {
-      tau_ = r.schedule("tau");
-    }
-    if (maxinfo_) {
-      lambda_same_ = r.is("lambda", "same");
-      if (r.is("lambda", "auto")) {
-        lambda_tuner_ = std::make_unique<core::DualTemperature>(r.tuner("lambda_tuner"));
-        polyak_ = r.positive("polyak");
-      } else if (!lambda_same_) {
-        lambda_ = r.schedule("lambda");
-      }
+// argmax_i index(i, N_i) over arms (every arm has been pulled), first index on ties.
+template <class Index>
+Eigen::Index best_by(const IndependentBelief& b, Index index) {
+  Eigen::Index best = 0;
+  double best_index = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < b.num_arms(); ++i) {
+    const double v = index(i, static_cast<double>(b.counts()[static_cast<std::size_t>(i)]));
+    if (v > best_index) {
+      best_index = v;
+      best = i;
     }
   }
+  return best;
+}
 
-  Eigen::Index select(std::int64_t t, std::int64_t horizon, core::Rng& rng) override {
-    info_ = {};
-    const double tau = tau_tuner_ ? tau_tuner_->value() : tau_->value(t, horizon);
-    double lambda = 0.0;
-    if (maxinfo_) {
-      lambda = lambda_same_    ? tau
-               : lambda_tuner_ ? lambda_tuner_->value()
-                               : lambda_->value(t, horizon);
-      info_.lambda = lambda;
+Eigen::Index empirical_best(const IndependentBelief& b) {
+  Eigen::Index best = 0;
+  double v = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < b.num_arms(); ++i) {
+    if (b.counts()[static_cast<std::size_t>(i)] > 0 && empirical_mean(b, i) > v) {
+      v = empirical_mean(b, i);
+      best = i;
     }
-    info_.tau = tau;
-    if (!(tau > 0) || !std::isfinite(tau)) {
-      fail("boltzmann: the temperature tau_t = " + core::format_double(tau) +
-           " at t = " + std::to_string(t) + " is not positive and finite");
-    }
-    const Eigen::VectorXd& mu = belief_->mean();
-    if (maxinfo_) {
-      logits_ = (mu + lambda * belief_->information_gain()) / tau;
-    } else {
-      logits_ = mu / tau;
-    }
-    const Eigen::Index arm = sample_softmax(logits_, prob_, rng);
-    Eigen::Index greedy;
-    mu.maxCoeff(&greedy);
-    info_.explored = mu[arm] < mu[greedy];
-    if (tau_tuner_) {
-      const double target =
-          std::log(static_cast<double>(belief_->num_arms())) * entropy_target_->value(t, horizon);
-      tau_tuner_->update(entropy(prob_), target);
-    }
-    if (lambda_tuner_) {
-      if (target_logits_.size() == 0) target_logits_ = logits_;
-      core::polyak_update({target_logits_.data(), static_cast<std::size_t>(target_logits_.size())},
-                          {logits_.data(), static_cast<std::size_t>(logits_.size())}, polyak_);
-      const double top = target_logits_.maxCoeff();
-      target_prob_ = (target_logits_.array() - top).exp();
-      target_prob_ /= target_prob_.sum();
-      const Eigen::VectorXd& gain = belief_->information_gain();
-      lambda_tuner_->update(prob_.dot(gain), target_prob_.dot(gain));
-    }
-    return arm;
   }
+  return best;
+}
 
- private:
-  bool maxinfo_;
-  std::unique_ptr<core::Schedule> tau_, lambda_, entropy_target_;
-  std::unique_ptr<core::DualTemperature> tau_tuner_, lambda_tuner_;
-  bool lambda_same_ = false;
-  double polyak_ = 0.005;
-  Eigen::VectorXd logits_, prob_, target_logits_, target_prob_;
-};
-
-class GpUcb final : public Policy {
- public:
-  GpUcb(std::unique_ptr<ArmBelief> b, double fixed_beta, double delta)
-      : Policy(std::move(b)), fixed_beta_(fixed_beta), delta_(delta) {}
-  Eigen::Index select(std::int64_t t, std::int64_t, core::Rng& rng) override {
-    info_ = {};
-    const double K = static_cast<double>(belief_->num_arms());
-    const double beta =
-        std::isnan(fixed_beta_) ? srinivas_beta(K, static_cast<double>(t), delta_) : fixed_beta_;
-    score_ = belief_->mean().array() + std::sqrt(beta) * belief_->variance().array().sqrt();
-    const Eigen::Index arm = argmax_random_tie(score_, rng);
-    info_.explored = arm != recommend();
-    return arm;
-  }
-
- private:
-  double fixed_beta_, delta_;
-  Eigen::VectorXd score_;
-};
-
-// Thompson sampling: argmax of one joint posterior draw (GP pathwise, or per-arm posteriors).
-class Thompson final : public Policy {
- public:
-  explicit Thompson(std::unique_ptr<ArmBelief> b) : Policy(std::move(b)) {}
-  Eigen::Index select(std::int64_t, std::int64_t, core::Rng& rng) override {
-    info_ = {};
-    belief_->sample(rng, draw_);
-    const Eigen::Index arm = argmax_random_tie(draw_, rng);
-    info_.explored = arm != recommend();
-    return arm;
-  }
-
- private:
-  Eigen::VectorXd draw_;
-};
-
-class MaxVariance final : public Policy {
- public:
-  explicit MaxVariance(std::unique_ptr<ArmBelief> b) : Policy(std::move(b)) {}
-  Eigen::Index select(std::int64_t, std::int64_t, core::Rng& rng) override {
-    info_ = {};
-    info_.explored = true;
-    return argmax_random_tie(belief_->variance(), rng);
-  }
-};
-
-// Information-directed sampling (Russo & Van Roy 2014; Kirschner & Krause 2018): gap estimates
-// Δ̂(x) = max_x' u(x') − l(x) from the confidence bounds μ ± √β σ, gains I(x); the minimiser of
-// (p Δ̂_a + (1−p) Δ̂_b)² / (p I_a + (1−p) I_b) over two-arm mixtures, with a = argmin Δ̂ (the
-// optimal support has at most two arms; fixing one at the smallest gap keeps a step O(K)).
-class InformationDirected final : public Policy {
- public:
-  InformationDirected(std::unique_ptr<ArmBelief> b, double fixed_beta, double delta)
-      : Policy(std::move(b)), fixed_beta_(fixed_beta), delta_(delta) {}
-  Eigen::Index select(std::int64_t t, std::int64_t, core::Rng& rng) override {
-    info_ = {};
-    const Eigen::Index K = belief_->num_arms();
-    const double beta = std::isnan(fixed_beta_)
-                            ? srinivas_beta(static_cast<double>(K), static_cast<double>(t), delta_)
-                            : fixed_beta_;
-    const Eigen::ArrayXd width = std::sqrt(beta) * belief_->variance().array().sqrt();
-    const double top = (belief_->mean().array() + width).maxCoeff();
-    gap_ = (top - (belief_->mean().array() - width)).max(0.0);
-    const Eigen::VectorXd& gain = belief_->information_gain();
-    Eigen::Index a;
-    gap_.minCoeff(&a);
-    double best_ratio = std::numeric_limits<double>::infinity(), best_p = 1.0;
-    Eigen::Index best_b = a;
-    for (Eigen::Index b = 0; b < K; ++b) {
-      const auto [p, ratio] = ids_mixture(gap_[a], gain[a], gap_[b], gain[b]);
-      if (ratio < best_ratio) {
-        best_ratio = ratio;
-        best_p = p;
-        best_b = b;
-      }
-    }
-    const Eigen::Index arm = core::uniform01(rng) < best_p ? a : best_b;
-    info_.explored = arm != recommend();
-    return arm;
-  }
-
- private:
-  double fixed_beta_, delta_;
-  Eigen::ArrayXd gap_;
-};
-
-// Index policies on independent arms use empirical means sums / counts.
-class IndexPolicy : public Policy {
- protected:
-  using Policy::Policy;
-  const IndependentBelief& arms() const { return static_cast<const IndependentBelief&>(*belief_); }
-  // The first arm never pulled, or −1: index rules pull every arm once first.
-  Eigen::Index unpulled() const {
-    const auto& c = belief_->counts();
-    for (std::size_t i = 0; i < c.size(); ++i)
-      if (c[i] == 0) return static_cast<Eigen::Index>(i);
-    return -1;
-  }
-  double empirical_mean(Eigen::Index i) const {
-    return arms().sums()[i] / static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]);
-  }
-  // argmax_i index(i, N_i) over arms (every arm has been pulled), first index on ties.
-  template <class Index>
-  Eigen::Index best_by(Index index) const {
-    Eigen::Index best = 0;
-    double best_index = -std::numeric_limits<double>::infinity();
-    for (Eigen::Index i = 0; i < belief_->num_arms(); ++i) {
-      const double v =
-          index(i, static_cast<double>(belief_->counts()[static_cast<std::size_t>(i)]));
-      if (v > best_index) {
-        best_index = v;
-        best = i;
-      }
-    }
-    return best;
-  }
-  Eigen::Index empirical_best() const {
-    Eigen::Index best = 0;
-    double v = -std::numeric_limits<double>::infinity();
-    for (Eigen::Index i = 0; i < belief_->num_arms(); ++i) {
-      if (belief_->counts()[static_cast<std::size_t>(i)] > 0 && empirical_mean(i) > v) {
-        v = empirical_mean(i);
-        best = i;
-      }
-    }
-    return best;
-  }
-};
-
-class Ucb1 final : public IndexPolicy {
- public:
-  Ucb1(std::unique_ptr<ArmBelief> b, double scale) : IndexPolicy(std::move(b)), scale_(scale) {}
-  Eigen::Index select(std::int64_t t, std::int64_t, core::Rng&) override {
-    info_ = {};
-    if (const Eigen::Index u = unpulled(); u >= 0) {
-      info_.explored = true;
-      return u;
-    }
-    const double two_log_t = 2.0 * std::log(static_cast<double>(t));
-    const Eigen::Index best = best_by([&](Eigen::Index i, double n) {
-      return arms().sums()[i] / n + scale_ * std::sqrt(two_log_t / n);
-    });
-    info_.explored = best != empirical_best();
-    return best;
-  }
-
- private:
-  double scale_;
-};
-
-class KlUcb final : public IndexPolicy {
- public:
-  KlUcb(std::unique_ptr<ArmBelief> b, double c) : IndexPolicy(std::move(b)), c_(c) {}
-  Eigen::Index select(std::int64_t t, std::int64_t, core::Rng&) override {
-    info_ = {};
-    if (!all_pulled_) {  // counts only grow: once every arm is pulled, they stay so
-      if (const Eigen::Index u = unpulled(); u >= 0) {
-        info_.explored = true;
-        return u;
-      }
-      all_pulled_ = true;
-    }
-    const double lt = std::log(static_cast<double>(t));
-    const double bound = lt + (c_ > 0 && lt > 1 ? c_ * std::log(lt) : 0.0);
-    Eigen::Index best = 0;
-    if (arms().noise() == RewardNoise::gaussian) {
-      // Gaussian KL gives the closed form mean + σ sqrt(2 bound / N).
-      const double sd = arms().noise_sd();
-      best = best_by([&](Eigen::Index k, double n) {
-        return empirical_mean(k) + sd * std::sqrt(2.0 * bound / n);
-      });
-      info_.explored = best != empirical_best();
-    } else {
-      best = indices_.select(belief_->counts(), arms().sums(), bound);
-      info_.explored = best != indices_.best_mean();
-    }
-    return best;
-  }
-
- private:
-  double c_;
-  bool all_pulled_ = false;
-  KlUcbArgmax indices_;
-};
-
-class BoltzmannGumbel final : public IndexPolicy {
- public:
-  BoltzmannGumbel(std::unique_ptr<ArmBelief> b, double C) : IndexPolicy(std::move(b)), C_(C) {}
-  Eigen::Index select(std::int64_t, std::int64_t, core::Rng& rng) override {
-    info_ = {};
-    if (const Eigen::Index u = unpulled(); u >= 0) {
-      info_.explored = true;
-      return u;
-    }
-    // One Gumbel(0, 1) draw per arm, −log(−log u) as core::standard_gumbel computes it, drawn in
-    // arm order; the logarithms as two vectorised passes.
-    const Eigen::Index K = belief_->num_arms();
-    gumbel_.resize(K);
-    for (Eigen::Index k = 0; k < K; ++k) gumbel_[k] = core::open_uniform01(rng);
-    gumbel_ = -(-gumbel_.log()).log();
-    const Eigen::Index best = best_by([&](Eigen::Index k, double n) {
-      return empirical_mean(k) + C_ / std::sqrt(n) * gumbel_[k];
-    });
-    info_.explored = best != empirical_best();
-    return best;
-  }
-
- private:
-  double C_;
-  Eigen::ArrayXd gumbel_;
-};
+double confidence_beta(const ConfidenceOptions& o, const Domain& domain, std::int64_t t) {
+  return std::isnan(o.beta) ? srinivas_beta(domain.size(), static_cast<double>(t), o.delta)
+                            : o.beta;
+}
 
 }  // namespace
 
-std::unique_ptr<Policy> make_policy(const PolicySpec& spec, std::unique_ptr<ArmBelief> belief,
-                                    const BanditInstance& instance) {
-  const ParamReader r{spec.params, "policy." + spec.name};
-  const std::string& n = spec.name;
-  const double noise_sd = instance.noise == RewardNoise::bernoulli ? 0.5 : instance.noise_sd;
-  if (n == "greedy") return std::make_unique<Greedy>(std::move(belief));
-  if (n == "eps-greedy" || n == "eps-maxinfo") {
-    return std::make_unique<EpsilonPolicy>(
-        std::move(belief),
-        core::make_probability_schedule(spec.params["epsilon"], r.where + ".epsilon"),
-        n == "eps-maxinfo");
+// ------------------------------------------------------------------------------- the rules
+
+Choice Greedy::select(Domain& domain, std::int64_t, std::int64_t, core::Rng& rng) {
+  info_ = {};
+  return domain.greedy(rng);
+}
+
+Choice EpsGreedy::select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) {
+  info_ = {};
+  info_.epsilon = options_.epsilon->value(t, horizon);
+  info_.explored = core::uniform01(rng) < info_.epsilon;
+  return info_.explored ? domain.uniform(rng) : domain.greedy(rng);
+}
+
+Choice EpsMaxInfo::select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) {
+  info_ = {};
+  info_.epsilon = options_.epsilon->value(t, horizon);
+  info_.explored = core::uniform01(rng) < info_.epsilon;
+  return info_.explored ? domain.most_informative(rng) : domain.greedy(rng);
+}
+
+Boltzmann::Boltzmann(const BoltzmannOptions& options) : maxinfo_(false) {
+  static_cast<BoltzmannOptions&>(options_) = options;
+  if (!options_.tau) tau_tuner_ = std::make_unique<core::DualTemperature>(options_.tau_tuner);
+}
+
+Boltzmann::Boltzmann(const BoltzmannMaxInfoOptions& options) : maxinfo_(true), options_(options) {
+  if (!options_.tau) tau_tuner_ = std::make_unique<core::DualTemperature>(options_.tau_tuner);
+  if (options_.lambda_rule == LambdaRule::tuned)
+    lambda_tuner_ = std::make_unique<core::DualTemperature>(options_.lambda_tuner);
+}
+
+Choice Boltzmann::select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) {
+  info_ = {};
+  const double tau = tau_tuner_ ? tau_tuner_->value() : options_.tau->value(t, horizon);
+  double lambda = 0.0;
+  if (maxinfo_) {
+    lambda = options_.lambda_rule == LambdaRule::same ? tau
+             : lambda_tuner_                          ? lambda_tuner_->value()
+                                                      : options_.lambda->value(t, horizon);
+    info_.lambda = lambda;
   }
-  if (n == "boltzmann" || n == "boltzmann-maxinfo") {
-    return std::make_unique<BoltzmannPolicy>(std::move(belief), spec.params,
-                                             n == "boltzmann-maxinfo", r.where);
+  info_.tau = tau;
+  if (!(tau > 0) || !std::isfinite(tau)) {
+    fail("boltzmann: the temperature tau_t = " + core::format_double(tau) +
+         " at t = " + std::to_string(t) + " is not positive and finite");
   }
-  if (n == "gp-ucb") {
-    return std::make_unique<GpUcb>(
-        std::move(belief), r.is("beta", "srinivas") ? kNaN : r.positive("beta"), r.number("delta"));
+  const Eigen::VectorXd& mu = domain.candidates(rng);
+  if (maxinfo_) {
+    logits_ = (mu + lambda * domain.candidate_gain()) / tau;
+  } else {
+    logits_ = mu / tau;
   }
-  if (n == "gp-ts" || n == "ts") return std::make_unique<Thompson>(std::move(belief));
-  if (n == "max-variance") return std::make_unique<MaxVariance>(std::move(belief));
-  if (n == "ids") {
-    return std::make_unique<InformationDirected>(
-        std::move(belief), r.is("beta", "srinivas") ? kNaN : r.positive("beta"), r.number("delta"));
+  const Eigen::Index k = sample_softmax(logits_, prob_, rng);
+  Eigen::Index greedy;
+  mu.maxCoeff(&greedy);
+  info_.explored = mu[k] < mu[greedy];
+  if (tau_tuner_) {
+    const double target = std::log(domain.size()) * options_.entropy_target->value(t, horizon);
+    tau_tuner_->update(entropy(prob_), target);
   }
-  if (n == "ucb1") {
-    const double scale = r.is("scale", "auto")
-                             ? (instance.noise == RewardNoise::bernoulli ? 1.0 : noise_sd)
-                             : r.positive("scale");
-    return std::make_unique<Ucb1>(std::move(belief), scale);
+  if (lambda_tuner_) {
+    if (target_logits_.size() == 0) target_logits_ = logits_;
+    core::polyak_update({target_logits_.data(), static_cast<std::size_t>(target_logits_.size())},
+                        {logits_.data(), static_cast<std::size_t>(logits_.size())},
+                        options_.polyak);
+    const double top = target_logits_.maxCoeff();
+    target_prob_ = (target_logits_.array() - top).exp();
+    target_prob_ /= target_prob_.sum();
+    const Eigen::VectorXd& gain = domain.candidate_gain();
+    lambda_tuner_->update(prob_.dot(gain), target_prob_.dot(gain));
   }
-  if (n == "kl-ucb") return std::make_unique<KlUcb>(std::move(belief), r.number("c"));
-  if (n == "boltzmann-gumbel") {
-    return std::make_unique<BoltzmannGumbel>(std::move(belief),
-                                             r.is("C", "auto") ? noise_sd : r.positive("C"));
+  return domain.pick(k);
+}
+
+Choice GpUcb::select(Domain& domain, std::int64_t t, std::int64_t, core::Rng& rng) {
+  info_ = {};
+  const Choice c = domain.upper_confidence(confidence_beta(options_, domain, t), rng);
+  info_.explored = domain.leaves_greedy(c);
+  return c;
+}
+
+Choice Thompson::select(Domain& domain, std::int64_t, std::int64_t, core::Rng& rng) {
+  info_ = {};
+  const Choice c = domain.thompson(rng);
+  info_.explored = domain.leaves_greedy(c);
+  return c;
+}
+
+Choice MaxVariance::select(Domain& domain, std::int64_t, std::int64_t, core::Rng& rng) {
+  info_ = {};
+  info_.explored = true;
+  return domain.most_uncertain(rng);
+}
+
+// Gap estimates Δ̂(x) = max_x' u(x') − l(x) from the confidence bounds μ ± √β σ, gains I(x); the
+// minimiser over two-arm mixtures with a = argmin Δ̂ (the optimal support has at most two arms).
+Choice InformationDirected::select(Domain& domain, std::int64_t t, std::int64_t, core::Rng& rng) {
+  info_ = {};
+  const ArmBelief& b = arms_of(domain, "ids");
+  const Eigen::Index K = b.num_arms();
+  const double beta = confidence_beta(options_, domain, t);
+  const Eigen::ArrayXd width = std::sqrt(beta) * b.variance().array().sqrt();
+  const double top = (b.mean().array() + width).maxCoeff();
+  gap_ = (top - (b.mean().array() - width)).max(0.0);
+  const Eigen::VectorXd& gain = b.information_gain();
+  Eigen::Index a;
+  gap_.minCoeff(&a);
+  double best_ratio = std::numeric_limits<double>::infinity(), best_p = 1.0;
+  Eigen::Index best_b = a;
+  for (Eigen::Index j = 0; j < K; ++j) {
+    const auto [p, ratio] = ids_mixture(gap_[a], gain[a], gap_[j], gain[j]);
+    if (ratio < best_ratio) {
+      best_ratio = ratio;
+      best_p = p;
+      best_b = j;
+    }
   }
-  fail("make_policy: no factory for policy '" + n + "'");
+  const Eigen::Index arm = core::uniform01(rng) < best_p ? a : best_b;
+  info_.explored = domain.leaves_greedy(arm);
+  return arm;
+}
+
+Choice Ucb1::select(Domain& domain, std::int64_t t, std::int64_t, core::Rng&) {
+  info_ = {};
+  const IndependentBelief& b = independent_arms(domain, "ucb1");
+  if (const Eigen::Index u = unpulled(b); u >= 0) {
+    info_.explored = true;
+    return u;
+  }
+  const double two_log_t = 2.0 * std::log(static_cast<double>(t));
+  const double scale = options_.scale;
+  const Eigen::Index best = best_by(b, [&](Eigen::Index i, double n) {
+    return b.sums()[i] / n + scale * std::sqrt(two_log_t / n);
+  });
+  info_.explored = best != empirical_best(b);
+  return best;
+}
+
+Choice KlUcb::select(Domain& domain, std::int64_t t, std::int64_t, core::Rng&) {
+  info_ = {};
+  const IndependentBelief& b = independent_arms(domain, "kl-ucb");
+  if (!all_pulled_) {  // counts only grow: once every arm is pulled, they stay so
+    if (const Eigen::Index u = unpulled(b); u >= 0) {
+      info_.explored = true;
+      return u;
+    }
+    all_pulled_ = true;
+  }
+  const double lt = std::log(static_cast<double>(t));
+  const double c = options_.c;
+  const double bound = lt + (c > 0 && lt > 1 ? c * std::log(lt) : 0.0);
+  Eigen::Index best = 0;
+  if (b.noise() == RewardNoise::gaussian) {
+    // Gaussian KL gives the closed form mean + σ sqrt(2 bound / N).
+    const double sd = b.noise_sd();
+    best = best_by(b, [&](Eigen::Index k, double n) {
+      return empirical_mean(b, k) + sd * std::sqrt(2.0 * bound / n);
+    });
+    info_.explored = best != empirical_best(b);
+  } else {
+    best = indices_.select(b.counts(), b.sums(), bound);
+    info_.explored = best != indices_.best_mean();
+  }
+  return best;
+}
+
+Choice BoltzmannGumbel::select(Domain& domain, std::int64_t, std::int64_t, core::Rng& rng) {
+  info_ = {};
+  const IndependentBelief& b = independent_arms(domain, "boltzmann-gumbel");
+  if (const Eigen::Index u = unpulled(b); u >= 0) {
+    info_.explored = true;
+    return u;
+  }
+  // One Gumbel(0, 1) draw per arm, −log(−log u) as core::standard_gumbel computes it, drawn in
+  // arm order; the logarithms as two vectorised passes.
+  const Eigen::Index K = b.num_arms();
+  gumbel_.resize(K);
+  for (Eigen::Index k = 0; k < K; ++k) gumbel_[k] = core::open_uniform01(rng);
+  gumbel_ = -(-gumbel_.log()).log();
+  const double C = options_.C;
+  const Eigen::Index best = best_by(b, [&](Eigen::Index k, double n) {
+    return empirical_mean(b, k) + C / std::sqrt(n) * gumbel_[k];
+  });
+  info_.explored = best != empirical_best(b);
+  return best;
+}
+
+// ------------------------------------------------------------------------ the registry entries
+
+namespace {
+
+const char* kEpsilonDefault = "!open {type: power, c: 1.0, alpha: 0.3333333333333333}";
+const char* kTauDefault = "!open {type: power, c: 1.0, alpha: 0.5}";
+const char* kEntropyDefault = "!open {type: power, c: 1.0, alpha: 0.3333333333333333}";
+const char* kTunerDefault = "{initial: 1.0, learning_rate: 0.01, optimizer: adam}";
+
+std::vector<PolicyParam> boltzmann_params(bool maxinfo) {
+  std::vector<PolicyParam> p = {
+      {"tau", kTauDefault,
+       "temperature tau_t: a schedule, or 'auto' (dual descent to entropy_target)"},
+      {"entropy_target", kEntropyDefault,
+       "with tau: auto, the target entropy is log(K) times this schedule"},
+      {"tau_tuner", kTunerDefault, "with tau: auto, the dual-descent settings for log tau"},
+  };
+  if (maxinfo) {
+    p.push_back({"lambda", "same",
+                 "information weight lambda_t: 'same' (= tau_t, paper eq. 7: exp(mu/tau + I)), a "
+                 "schedule, or 'auto' (dual descent on log lambda against a Polyak policy)"});
+    p.push_back({"lambda_tuner", kTunerDefault, "with lambda: auto, the dual-descent settings"});
+    p.push_back({"polyak", "0.005", "with lambda: auto, the Polyak rate of the target logits"});
+  }
+  return p;
+}
+
+const std::vector<PolicyParam> kConfidenceParams = {
+    {"beta", "srinivas", "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
+    {"delta", "0.1", "confidence level delta in (0, 1) of the Srinivas schedule"}};
+
+// Auto-tuned temperatures follow an entropy over a fixed candidate set.
+void refuse_auto_on_box(const core::OptionsReader& r, const PolicyContext& c, const char* key) {
+  if (c.continuous && r.is(key, "auto")) {
+    usage_fail("config key '" + r.dotted(key) +
+               "' = auto: auto-tuned temperatures need a fixed arm set; in the continuous mode "
+               "give a schedule");
+  }
+}
+
+BoltzmannOptions parse_boltzmann(const core::OptionsReader& r, const PolicyContext& c) {
+  refuse_auto_on_box(r, c, "tau");
+  BoltzmannOptions o;
+  o.tau = r.is("tau", "auto") ? nullptr : r.schedule("tau");
+  o.entropy_target = r.schedule("entropy_target");
+  o.tau_tuner = r.tuner("tau_tuner");
+  return o;
+}
+
+BoltzmannMaxInfoOptions parse_boltzmann_maxinfo(const core::OptionsReader& r,
+                                                const PolicyContext& c) {
+  BoltzmannMaxInfoOptions o;
+  static_cast<BoltzmannOptions&>(o) = parse_boltzmann(r, c);
+  refuse_auto_on_box(r, c, "lambda");
+  if (r.is("lambda", "same")) {
+    o.lambda_rule = LambdaRule::same;
+  } else if (r.is("lambda", "auto")) {
+    o.lambda_rule = LambdaRule::tuned;
+  } else {
+    o.lambda_rule = LambdaRule::schedule;
+    o.lambda = r.schedule("lambda");
+  }
+  o.lambda_tuner = r.tuner("lambda_tuner");
+  o.polyak = r.number("polyak", [](double x) { return x > 0 && x <= 1; }, "a number in (0, 1]");
+  return o;
+}
+
+ConfidenceOptions parse_confidence(const core::OptionsReader& r, const PolicyContext&) {
+  ConfidenceOptions o;
+  if (!r.is("beta", "srinivas")) o.beta = r.positive("beta");
+  o.delta = r.number("delta", [](double x) { return x > 0 && x < 1; }, "a number in (0, 1)");
+  return o;
+}
+
+EpsilonOptions parse_epsilon(const core::OptionsReader& r, const PolicyContext&) {
+  EpsilonOptions o;
+  o.epsilon = r.probability_schedule("epsilon");
+  return o;
+}
+
+NoOptions parse_nothing(const core::OptionsReader&, const PolicyContext&) { return {}; }
+
+// The noise scale the 'auto' parameters of index policies take.
+double noise_scale(const BanditInstance& instance) {
+  return instance.noise == RewardNoise::bernoulli ? 0.5 : instance.noise_sd;
+}
+
+template <class P>
+auto plain_maker() {
+  return [](const NoOptions&, const BanditInstance&) { return std::make_unique<P>(); };
+}
+
+std::deque<PolicyEntry> builtin_policies() {
+  std::deque<PolicyEntry> e;
+  e.push_back(policy_entry<NoOptions>({"greedy", "argmax mu_{t-1}(x)", "", true, true, true, {}},
+                                      parse_nothing, plain_maker<Greedy>()));
+  e.push_back(policy_entry<EpsilonOptions>(
+      {"eps-greedy",
+       "with prob. eps_t a uniform random arm, else greedy",
+       "Auer et al. 2002",
+       true,
+       true,
+       true,
+       {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
+      parse_epsilon,
+      [](const EpsilonOptions& o, const BanditInstance&) { return std::make_unique<EpsGreedy>(o); }));
+  e.push_back(policy_entry<EpsilonOptions>(
+      {"eps-maxinfo",
+       "with prob. eps_t argmax_x I(y_x; f | D) (= max variance), else greedy",
+       "Sukhija et al. 2025 (MaxInfoRL)",
+       true,
+       true,
+       true,
+       {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
+      parse_epsilon,
+      [](const EpsilonOptions& o, const BanditInstance&) { return std::make_unique<EpsMaxInfo>(o); }));
+  e.push_back(policy_entry<BoltzmannOptions>(
+      {"boltzmann", "sample x with prob. proportional to exp(mu(x) / tau_t)",
+       "Cesa-Bianchi et al. 2017", true, true, true, boltzmann_params(false)},
+      parse_boltzmann,
+      [](const BoltzmannOptions& o, const BanditInstance&) { return std::make_unique<Boltzmann>(o); }));
+  e.push_back(policy_entry<BoltzmannMaxInfoOptions>(
+      {"boltzmann-maxinfo",
+       "sample x with prob. proportional to exp((mu(x) + lambda_t I(x)) / tau_t)",
+       "Sukhija et al. 2025 (MaxInfoRL), eq. 7", true, true, true, boltzmann_params(true)},
+      parse_boltzmann_maxinfo, [](const BoltzmannMaxInfoOptions& o, const BanditInstance&) {
+        return std::make_unique<Boltzmann>(o);
+      }));
+  e.push_back(policy_entry<ConfidenceOptions>(
+      {"gp-ucb", "argmax mu + sqrt(beta_t) sigma", "Srinivas et al. 2010, Thm 1", true, false, true,
+       kConfidenceParams},
+      parse_confidence,
+      [](const ConfidenceOptions& o, const BanditInstance&) { return std::make_unique<GpUcb>(o); }));
+  e.push_back(policy_entry<NoOptions>(
+      {"gp-ts",
+       "argmax of one joint posterior sample (pathwise conditioning)",
+       "Russo & Van Roy 2014; Wilson et al. 2020",
+       true,
+       false,
+       true,
+       {}},
+      parse_nothing, plain_maker<Thompson>()));
+  e.push_back(policy_entry<NoOptions>({"max-variance",
+                                       "argmax sigma_{t-1}(x) (pure information; linear regret)",
+                                       "",
+                                       true,
+                                       true,
+                                       true,
+                                       {}},
+                                      parse_nothing, plain_maker<MaxVariance>()));
+  e.push_back(policy_entry<ConfidenceOptions>(
+      {"ids",
+       "information-directed sampling: the distribution on two arms minimising "
+       "(expected gap)^2 / (expected gain), gaps from the UCB/LCB bounds",
+       "Russo & Van Roy 2014; Kirschner & Krause 2018", true, true, false, kConfidenceParams},
+      parse_confidence, [](const ConfidenceOptions& o, const BanditInstance&) {
+        return std::make_unique<InformationDirected>(o);
+      }));
+  e.push_back(policy_entry<Ucb1Options>(
+      {"ucb1",
+       "pull each arm once, then argmax mean_i + scale sqrt(2 ln t / N_i)",
+       "Auer et al. 2002",
+       false,
+       true,
+       false,
+       {{"scale", "auto", "'auto' = 1 for Bernoulli arms, the noise sd for Gaussian arms"}}},
+      [](const core::OptionsReader& r, const PolicyContext&) {
+        Ucb1Options o;
+        if (!r.is("scale", "auto")) o.scale = r.positive("scale");
+        return o;
+      },
+      [](Ucb1Options o, const BanditInstance& instance) {
+        if (std::isnan(o.scale))
+          o.scale = instance.noise == RewardNoise::bernoulli ? 1.0 : noise_scale(instance);
+        return std::make_unique<Ucb1>(o);
+      }));
+  e.push_back(policy_entry<KlUcbOptions>(
+      {"kl-ucb",
+       "argmax max{q : N_i kl(mean_i, q) <= ln t + c ln ln t}",
+       "Garivier & Cappe 2011",
+       false,
+       true,
+       false,
+       {{"c", "0.0", "coefficient of ln ln t (0 is the usual practical choice)"}}},
+      [](const core::OptionsReader& r, const PolicyContext&) {
+        KlUcbOptions o;
+        o.c = r.number("c", [](double x) { return x >= 0; }, "a number >= 0");
+        return o;
+      },
+      [](const KlUcbOptions& o, const BanditInstance&) { return std::make_unique<KlUcb>(o); }));
+  e.push_back(policy_entry<NoOptions>(
+      {"ts",
+       "argmax of a posterior draw (Beta(1,1) or Gaussian prior per arm)",
+       "Thompson 1933; Agrawal & Goyal 2012",
+       false,
+       true,
+       false,
+       {}},
+      parse_nothing, plain_maker<Thompson>()));
+  e.push_back(policy_entry<BoltzmannGumbelOptions>(
+      {"boltzmann-gumbel",
+       "argmax mean_i + C / sqrt(N_i) Z_i, Z_i ~ Gumbel(0, 1)",
+       "Cesa-Bianchi et al. 2017",
+       false,
+       true,
+       false,
+       {{"C", "auto", "'auto' = the noise sd (0.5 for Bernoulli arms), or a positive number"}}},
+      [](const core::OptionsReader& r, const PolicyContext&) {
+        BoltzmannGumbelOptions o;
+        if (!r.is("C", "auto")) o.C = r.positive("C");
+        return o;
+      },
+      [](BoltzmannGumbelOptions o, const BanditInstance& instance) {
+        if (std::isnan(o.C)) o.C = noise_scale(instance);
+        return std::make_unique<BoltzmannGumbel>(o);
+      }));
+  return e;
+}
+
+// Entries live in a deque: PolicySpec keeps pointers to them across later registrations.
+std::deque<PolicyEntry>& registry() {
+  static std::deque<PolicyEntry> entries = builtin_policies();
+  return entries;
+}
+
+bool applies(const PolicyInfo& p, ProblemKind kind, bool continuous) {
+  if (continuous && !p.continuous) return false;
+  return kind == ProblemKind::kernel ? p.kernel_problems : p.independent_problems;
+}
+
+std::string policy_names(ProblemKind kind, bool continuous) {
+  std::string s;
+  for (const PolicyEntry& e : registry())
+    if (applies(e.info, kind, continuous)) s += (s.empty() ? "" : ", ") + e.info.name;
+  return s;
+}
+
+}  // namespace
+
+bool register_policy(PolicyEntry entry) {
+  if (entry.info.name.empty() || !entry.parse || !entry.make)
+    fail("register_policy: an entry needs a name, a parse and a make function");
+  if (find_policy(entry.info.name) != nullptr)
+    fail("register_policy: a policy named '" + entry.info.name + "' is already registered");
+  registry().push_back(std::move(entry));
+  return true;
+}
+
+const std::deque<PolicyEntry>& policy_entries() { return registry(); }
+
+const PolicyEntry* find_policy(const std::string& name) {
+  for (const PolicyEntry& e : registry())
+    if (e.info.name == name) return &e;
+  return nullptr;
+}
+
+std::vector<PolicyInfo> policy_registry() {
+  std::vector<PolicyInfo> out;
+  for (const PolicyEntry& e : registry()) out.push_back(e.info);
+  return out;
+}
+
+YAML::Node policy_defaults() {
+  std::string text = "policies: !open default\npolicy:\n";
+  for (const PolicyEntry& e : registry()) {
+    const PolicyInfo& p = e.info;
+    if (p.params.empty()) {
+      text += "  " + p.name + ": {}\n";
+      continue;
+    }
+    text += "  " + p.name + ":\n";
+    for (const PolicyParam& q : p.params) text += "    " + q.name + ": " + q.default_yaml + "\n";
+  }
+  return YAML::Load(text);
+}
+
+std::vector<std::string> default_policies(ProblemKind kind) {
+  if (kind == ProblemKind::kernel) {
+    return {"eps-maxinfo", "boltzmann-maxinfo", "gp-ucb", "gp-ts",
+            "eps-greedy",  "boltzmann",         "greedy"};
+  }
+  return {"eps-maxinfo",      "boltzmann-maxinfo", "ucb1",      "kl-ucb", "ts",
+          "boltzmann-gumbel", "eps-greedy",        "boltzmann", "greedy"};
+}
+
+std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind,
+                                       bool continuous) {
+  YAML::Node list = cfg.node("policies");
+  if (list.IsScalar() && list.Scalar() == "default") {
+    list = YAML::Node(YAML::NodeType::Sequence);
+    for (const auto& name : default_policies(kind)) list.push_back(name);
+  }
+  if (!list.IsSequence() || list.size() == 0) {
+    usage_fail(
+        "config key 'policies': expected 'default' or a non-empty list of policy names; "
+        "valid: " +
+        policy_names(kind, continuous));
+  }
+  const PolicyContext context{kind, continuous};
+  std::vector<PolicySpec> specs;
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node entry = list[i];
+    PolicySpec spec;
+    YAML::Node overrides;
+    if (entry.IsScalar()) {
+      spec.name = entry.Scalar();
+    } else if (entry.IsMap() && entry["name"] && entry["name"].IsScalar()) {
+      spec.name = entry["name"].Scalar();
+      overrides = entry;
+    } else {
+      usage_fail("config key 'policies[" + std::to_string(i) +
+                 "]': expected a policy name or a "
+                 "map {name: NAME, label: LABEL, PARAM: VALUE...}, got " +
+                 core::describe_yaml(entry));
+    }
+    spec.entry = find_policy(spec.name);
+    if (spec.entry == nullptr) {
+      usage_fail("config key 'policies[" + std::to_string(i) + "]': unknown policy '" + spec.name +
+                 "'; valid: " + policy_names(kind, continuous));
+    }
+    const PolicyInfo& info = spec.entry->info;
+    if (!applies(info, kind, false)) {
+      usage_fail("policy '" + spec.name + "' does not apply to " +
+                 (kind == ProblemKind::kernel ? "kernel problems (it needs independent arms)"
+                                              : "independent arms (it needs a kernel problem)") +
+                 "; valid here: " + policy_names(kind, continuous));
+    }
+    if (continuous && !info.continuous) {
+      usage_fail("policy '" + spec.name +
+                 "' has no continuous mode (it needs a fixed arm set); valid here: " +
+                 policy_names(kind, continuous));
+    }
+    spec.label = spec.name;
+    spec.params = YAML::Clone(cfg.node("policy." + spec.name));
+    if (overrides) {
+      for (auto kv : overrides) {
+        const std::string k = kv.first.Scalar();
+        if (k == "name") continue;
+        if (k == "label") {
+          spec.label = kv.second.Scalar();
+          continue;
+        }
+        if (!spec.params[k]) {
+          std::string valid = "name, label";
+          for (const PolicyParam& p : info.params) valid += ", " + p.name;
+          usage_fail("config key 'policies[" + std::to_string(i) + "]." + k + "': " + spec.name +
+                     " has no parameter '" + k + "'; valid: " + valid);
+        }
+        spec.params[k] = YAML::Clone(kv.second);
+      }
+    }
+    if (spec.label.empty() || spec.label.find_first_of(",\"\n/") != std::string::npos) {
+      usage_fail("policy label '" + spec.label + "': must be non-empty without , \" / or newlines");
+    }
+    if (!labels.insert(spec.label).second) {
+      usage_fail("config key 'policies': the label '" + spec.label +
+                 "' appears twice; give "
+                 "repeated policies a distinct label: {name: " +
+                 spec.name + ", label: ...}");
+    }
+    spec.options = spec.entry->parse(core::OptionsReader(spec.params, "policy." + spec.name),
+                                     context);
+    specs.push_back(std::move(spec));
+  }
+  return specs;
+}
+
+std::unique_ptr<Policy> make_policy(const PolicySpec& spec, const BanditInstance& instance) {
+  if (spec.entry == nullptr || !spec.options)
+    fail("make_policy: the spec of '" + spec.name + "' was not made by parse_policies");
+  return spec.entry->make(*spec.options, instance);
 }
 
 }  // namespace maxinfo::bandits

@@ -1,9 +1,12 @@
-// Bandit policies behind one interface, built by name from a runtime registry.
+// Bandit policies behind one interface: each rule a class with typed options, choosing from a
+// Domain (arms or the box), and one runtime registry entry per policy (names in configs).
 #pragma once
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdint>
+#include <deque>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -13,8 +16,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include "maxinfo/bandits/belief.hpp"
+#include "maxinfo/bandits/domain.hpp"
 #include "maxinfo/bandits/problem.hpp"
 #include "maxinfo/core/config.hpp"
+#include "maxinfo/core/options.hpp"
+#include "maxinfo/core/schedule.hpp"
+#include "maxinfo/core/temperature.hpp"
 #include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::bandits {
@@ -28,63 +35,19 @@ struct StepInfo {
   double lambda = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// A bandit policy over a fixed arm set; it owns its belief about the arms.
+/// A bandit rule: it chooses from a Domain (a fixed arm set or the box) and keeps only its own
+/// state (tuned temperatures); the belief lives in the Domain, which the caller updates.
 class Policy {
  public:
   virtual ~Policy() = default;
-  /// The arm to play at step t (1-based) of a run of `horizon` steps.
-  virtual Eigen::Index select(std::int64_t t, std::int64_t horizon, core::Rng& rng) = 0;
-  /// Folds in the observation y of the arm just played.
-  void observe(Eigen::Index arm, double y) { belief_->observe(arm, y); }
-  /// The arm recommended now (argmax of the posterior mean): simple regret is measured there.
-  Eigen::Index recommend() const;
+  /// The choice at step t (1-based) of a run of `horizon` steps.
+  virtual Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) = 0;
   /// What the last select() did.
   const StepInfo& step_info() const { return info_; }
-  const ArmBelief& belief() const { return *belief_; }
 
  protected:
-  explicit Policy(std::unique_ptr<ArmBelief> belief) : belief_(std::move(belief)) {}
-  std::unique_ptr<ArmBelief> belief_;
   StepInfo info_;
 };
-
-/// One tunable parameter of a policy: its name, default (YAML text) and meaning.
-struct PolicyParam {
-  std::string name, default_yaml, description;
-};
-
-/// A registry entry, printed by `maxinfo list policies`.
-struct PolicyInfo {
-  std::string name, rule, citation;
-  bool kernel_problems = true;       // runs on gp-sample, rkhs and the test functions
-  bool independent_problems = true;  // runs on gaussian-arms and bernoulli-arms
-  std::vector<PolicyParam> params;
-};
-
-/// Every policy, in a stable order.
-const std::vector<PolicyInfo>& policy_registry();
-/// `policy: {NAME: {PARAM: default}}` for every policy (schedules as !open nodes), and the
-/// default `policies` list; part of `maxinfo bandit`'s config.
-YAML::Node policy_defaults();
-
-/// The policies `policies: default` runs: the seven for kernel problems; the MaxInfo
-/// rules, the index policies and the classic baselines for independent arms.
-std::vector<std::string> default_policies(ProblemKind kind);
-
-/// A policy chosen for a run: its registry name, its label in outputs, and its resolved params.
-struct PolicySpec {
-  std::string name, label;
-  YAML::Node params;  // policy.<name> with the list entry's overrides applied
-};
-
-/// Reads `policies` (each entry a name, or {name, label, params...}) against `policy.<name>`;
-/// unknown names and parameters, duplicate labels, invalid values and policies that do not apply
-/// to the problem kind throw UsageError naming them and what is valid.
-std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind);
-
-/// Builds a policy for one run on an instance; the spec must come from parse_policies.
-std::unique_ptr<Policy> make_policy(const PolicySpec& spec, std::unique_ptr<ArmBelief> belief,
-                                    const BanditInstance& instance);
 
 /// argmax of scores with ties broken uniformly at random (exact ties happen at the start).
 Eigen::Index argmax_random_tie(const Eigen::Ref<const Eigen::VectorXd>& scores, core::Rng& rng);
@@ -160,5 +123,273 @@ class KlUcbArgmax {
   double last_bound_ = 0;
   mutable std::int64_t evaluations_ = 0;
 };
+
+// ---------------------------------------------------------------------------- the options
+
+/// Base of every policy's typed options (what a registry entry parses once from YAML).
+struct PolicyOptions {
+  virtual ~PolicyOptions() = default;
+};
+/// A policy without options.
+struct NoOptions final : PolicyOptions {};
+
+/// ε-greedy and ε-MaxInfo: the exploration probability ε_t (default t^(−1/3), docs/theory.md §2).
+struct EpsilonOptions final : PolicyOptions {
+  std::shared_ptr<const core::Schedule> epsilon = core::power_schedule(1.0, 1.0 / 3.0);  // in [0, 1]
+};
+
+/// The policies' dual-descent defaults: T₀ = 1, Adam at learning rate 0.01.
+inline core::DualTemperatureOptions policy_tuner_defaults() {
+  core::DualTemperatureOptions o;
+  o.initial = 1.0;
+  o.learning_rate = 0.01;
+  o.optimizer = core::DualOptimizer::adam;
+  return o;
+}
+
+/// Boltzmann: the temperature τ_t, a schedule, or tuned by dual descent (tau == nullptr) to the
+/// entropy log(K) · entropy_target_t.
+struct BoltzmannOptions : PolicyOptions {
+  std::shared_ptr<const core::Schedule> tau = core::power_schedule(1.0, 0.5);  // nullptr: auto
+  std::shared_ptr<const core::Schedule> entropy_target =
+      core::power_schedule(1.0, 1.0 / 3.0);  // with tau auto
+  core::DualTemperatureOptions tau_tuner = policy_tuner_defaults();  // with tau auto
+};
+
+/// How Boltzmann-MaxInfo weighs the information gain: λ_t = τ_t (paper eq. 7), a schedule, or
+/// dual descent against a Polyak-averaged target policy.
+enum class LambdaRule { same, schedule, tuned };
+
+/// Boltzmann-MaxInfo: Boltzmann's options and the information weight λ_t.
+struct BoltzmannMaxInfoOptions final : BoltzmannOptions {
+  LambdaRule lambda_rule = LambdaRule::same;
+  std::shared_ptr<const core::Schedule> lambda;  // with LambdaRule::schedule
+  core::DualTemperatureOptions lambda_tuner = policy_tuner_defaults();  // with LambdaRule::tuned
+  double polyak = 0.005;                         // with LambdaRule::tuned, in (0, 1]
+};
+
+/// GP-UCB and IDS: β_t fixed, or Srinivas et al.'s 2 log(|D| t² π² / (6δ)) when beta is NaN.
+struct ConfidenceOptions final : PolicyOptions {
+  double beta = std::numeric_limits<double>::quiet_NaN();  // > 0, or NaN: srinivas
+  double delta = 0.1;                                      // in (0, 1)
+};
+
+/// UCB1's bonus scale (NaN: auto, 1 for Bernoulli arms, the noise sd for Gaussian arms).
+struct Ucb1Options final : PolicyOptions {
+  double scale = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// KL-UCB's exploration bound log t + c log log t, c ≥ 0.
+struct KlUcbOptions final : PolicyOptions {
+  double c = 0.0;
+};
+
+/// Boltzmann-Gumbel's perturbation scale C (NaN: auto, the noise sd; 0.5 for Bernoulli arms).
+struct BoltzmannGumbelOptions final : PolicyOptions {
+  double C = std::numeric_limits<double>::quiet_NaN();
+};
+
+// ---------------------------------------------------------------------------- the policies
+
+/// argmax μ_{t−1}(x).
+class Greedy final : public Policy {
+ public:
+  Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) override;
+};
+
+/// With probability ε_t a uniformly random choice, else greedy (Auer et al. 2002).
+class EpsGreedy final : public Policy {
+ public:
+  explicit EpsGreedy(EpsilonOptions options) : options_(std::move(options)) {}
+  Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) override;
+
+ private:
+  EpsilonOptions options_;
+};
+
+/// With probability ε_t the most informative choice argmax I(y_x; f | D), else greedy
+/// (MaxInfoRL's ε-MaxInfo, docs/theory.md §2).
+class EpsMaxInfo final : public Policy {
+ public:
+  explicit EpsMaxInfo(EpsilonOptions options) : options_(std::move(options)) {}
+  Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) override;
+
+ private:
+  EpsilonOptions options_;
+};
+
+/// Samples x with probability ∝ exp((μ(x) + λ_t I(x)) / τ_t) over the domain's candidates
+/// (λ = 0: Boltzmann; MaxInfoRL's Boltzmann-MaxInfo, eq. 7); τ and λ scheduled or tuned (the dual
+/// rule, docs/theory.md §2.3). Tuned temperatures need a fixed arm set.
+class Boltzmann final : public Policy {
+ public:
+  /// Plain Boltzmann exploration (Cesa-Bianchi et al. 2017).
+  explicit Boltzmann(const BoltzmannOptions& options);
+  /// Boltzmann-MaxInfo.
+  explicit Boltzmann(const BoltzmannMaxInfoOptions& options);
+  Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) override;
+
+ private:
+  bool maxinfo_;
+  BoltzmannMaxInfoOptions options_;  // the plain rule leaves the λ part unused
+  std::unique_ptr<core::DualTemperature> tau_tuner_, lambda_tuner_;
+  Eigen::VectorXd logits_, prob_, target_logits_, target_prob_;
+};
+
+/// argmax μ + √β_t σ (Srinivas et al. 2010).
+class GpUcb final : public Policy {
+ public:
+  explicit GpUcb(const ConfidenceOptions& options) : options_(options) {}
+  Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) override;
+
+ private:
+  ConfidenceOptions options_;
+};
+
+/// argmax of one joint posterior draw (Thompson 1933; GP draws by pathwise conditioning).
+class Thompson final : public Policy {
+ public:
+  Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) override;
+};
+
+/// argmax σ²_{t−1}(x): pure information, linear regret (a reference).
+class MaxVariance final : public Policy {
+ public:
+  Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) override;
+};
+
+/// Information-directed sampling on a fixed arm set (Russo & Van Roy 2014; Kirschner & Krause
+/// 2018): gaps from the bounds μ ± √β σ, the two-arm mixture minimising (gap)² / gain, one arm
+/// fixed at the smallest gap (O(K) per step).
+class InformationDirected final : public Policy {
+ public:
+  explicit InformationDirected(const ConfidenceOptions& options) : options_(options) {}
+  Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) override;
+
+ private:
+  ConfidenceOptions options_;
+  Eigen::ArrayXd gap_;
+};
+
+/// Pull every arm once, then argmax mean_i + scale √(2 ln t / N_i) (Auer et al. 2002);
+/// independent arms only. options.scale must be resolved (not NaN).
+class Ucb1 final : public Policy {
+ public:
+  explicit Ucb1(const Ucb1Options& options) : options_(options) {}
+  Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) override;
+
+ private:
+  Ucb1Options options_;
+};
+
+/// Pull every arm once, then argmax max{q : N_i kl(mean_i, q) ≤ ln t + c ln ln t} (Garivier &
+/// Cappé 2011): closed form for Gaussian arms, KlUcbArgmax for Bernoulli arms.
+class KlUcb final : public Policy {
+ public:
+  explicit KlUcb(const KlUcbOptions& options) : options_(options) {}
+  Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) override;
+
+ private:
+  KlUcbOptions options_;
+  bool all_pulled_ = false;
+  KlUcbArgmax indices_;
+};
+
+/// Pull every arm once, then argmax mean_i + C / √N_i Z_i, Z_i ~ Gumbel(0, 1) (Cesa-Bianchi et
+/// al. 2017); independent arms only. options.C must be resolved (not NaN).
+class BoltzmannGumbel final : public Policy {
+ public:
+  explicit BoltzmannGumbel(const BoltzmannGumbelOptions& options) : options_(options) {}
+  Choice select(Domain& domain, std::int64_t t, std::int64_t horizon, core::Rng& rng) override;
+
+ private:
+  BoltzmannGumbelOptions options_;
+  Eigen::ArrayXd gumbel_;
+};
+
+// ---------------------------------------------------------------------------- the registry
+
+/// One tunable parameter of a policy: its name, default (YAML text) and meaning.
+struct PolicyParam {
+  std::string name, default_yaml, description;
+};
+
+/// A registry entry's description, printed by `maxinfo list policies`.
+struct PolicyInfo {
+  std::string name, rule, citation;
+  bool kernel_problems = true;       // runs on gp-sample, rkhs and the test functions
+  bool independent_problems = true;  // runs on gaussian-arms and bernoulli-arms
+  bool continuous = true;            // runs on the box (arms.type: continuous)
+  std::vector<PolicyParam> params;
+};
+
+/// Where a policy is about to run, for parse-time checks.
+struct PolicyContext {
+  ProblemKind kind = ProblemKind::kernel;
+  bool continuous = false;
+};
+
+/// A policy's registry entry: its description, one parse of `policy.<name>` into typed options
+/// (UsageErrors name the key, the value and what is allowed), and a maker for one run.
+struct PolicyEntry {
+  PolicyInfo info;
+  std::function<std::shared_ptr<const PolicyOptions>(const core::OptionsReader&,
+                                                     const PolicyContext&)>
+      parse;
+  std::function<std::unique_ptr<Policy>(const PolicyOptions&, const BanditInstance&)> make;
+};
+
+/// An entry from typed functions: parse(reader, context) -> Options, make(options, instance).
+template <class Options, class Parse, class Make>
+PolicyEntry policy_entry(PolicyInfo info, Parse parse, Make make) {
+  return {std::move(info),
+          [parse](const core::OptionsReader& r, const PolicyContext& c)
+              -> std::shared_ptr<const PolicyOptions> {
+            return std::make_shared<const Options>(parse(r, c));
+          },
+          [make](const PolicyOptions& o, const BanditInstance& instance) -> std::unique_ptr<Policy> {
+            return make(static_cast<const Options&>(o), instance);
+          }};
+}
+
+/// Adds a policy to the registry (e.g. from a program's or a test's start-up); a name already
+/// registered throws Error. Returns true, so `static const bool r = register_policy(...)` works.
+bool register_policy(PolicyEntry entry);
+/// Every registered policy, built-in ones first, in a stable order.
+const std::deque<PolicyEntry>& policy_entries();
+/// The entry of a policy name, or nullptr.
+const PolicyEntry* find_policy(const std::string& name);
+/// Every policy's description, in registry order.
+std::vector<PolicyInfo> policy_registry();
+/// `policy: {NAME: {PARAM: default}}` for every policy (schedules as !open nodes), and the
+/// default `policies` list; part of `maxinfo bandit`'s config.
+YAML::Node policy_defaults();
+
+/// The policies `policies: default` runs: the seven for kernel problems; the MaxInfo
+/// rules, the index policies and the classic baselines for independent arms.
+std::vector<std::string> default_policies(ProblemKind kind);
+
+/// A policy chosen for a run: its registry name, its label in outputs, its resolved params (as
+/// written to config.yaml) and the typed options parsed from them once.
+struct PolicySpec {
+  std::string name, label;
+  YAML::Node params;  // policy.<name> with the list entry's overrides applied
+  std::shared_ptr<const PolicyOptions> options;
+  const PolicyEntry* entry = nullptr;
+  /// The typed options, or nullptr when they are of another type.
+  template <class Options>
+  const Options* options_as() const {
+    return dynamic_cast<const Options*>(options.get());
+  }
+};
+
+/// Reads `policies` (each entry a name, or {name, label, params...}) against `policy.<name>`;
+/// unknown names and parameters, duplicate labels, invalid values and policies that do not apply
+/// to the problem (kind, or the continuous box) throw UsageError naming them and what is valid.
+std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind,
+                                       bool continuous = false);
+
+/// Builds a policy for one run on an instance from a spec of parse_policies.
+std::unique_ptr<Policy> make_policy(const PolicySpec& spec, const BanditInstance& instance);
 
 }  // namespace maxinfo::bandits

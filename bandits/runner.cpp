@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "maxinfo/bandits/continuous.hpp"
+#include "maxinfo/bandits/domain.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/parallel.hpp"
 #include "maxinfo/core/rng.hpp"
@@ -56,46 +56,19 @@ BanditSettings parse_bandit_settings(const core::Config& cfg) {
   s.replicates = cfg.get_integer("replicates", 1, 100000);
   s.problem = parse_problem(cfg);
   s.model = parse_model(cfg, s.problem);
-  s.policies = parse_policies(cfg, s.problem.kind());
+  s.policies = parse_policies(cfg, s.problem.kind(), s.problem.continuous());
   s.continuous_candidates =
       cfg.get_integer("continuous.candidates", 2, std::numeric_limits<std::int64_t>::max());
   s.continuous_evaluations = static_cast<int>(
       cfg.get_integer("continuous.evaluations", 10, std::numeric_limits<int>::max()));
-  if (s.problem.continuous()) {
-    for (const PolicySpec& p : s.policies) {
-      if (p.name == "ucb1" || p.name == "kl-ucb" || p.name == "ts" || p.name == "boltzmann-gumbel")
-        usage_fail("policy '" + p.name + "' needs independent arms; it has no continuous mode");
-      if (p.name == "ids")
-        usage_fail("policy 'ids' has no continuous mode (its two-arm mixture needs an arm set)");
-      for (const char* key : {"tau", "lambda"}) {
-        const YAML::Node n = p.params[key];
-        if ((p.name == "boltzmann" || p.name == "boltzmann-maxinfo") && n && n.IsScalar() &&
-            n.Scalar() == "auto") {
-          usage_fail("config key 'policy." + p.name + "." + key +
-                     "' = auto: auto-tuned temperatures need a fixed arm set; in the continuous "
-                     "mode give a schedule");
-        }
-      }
-    }
-  }
   return s;
 }
 
-RunTrace run_policy(const BanditSettings& settings, const PolicySpec& spec,
-                    const BanditInstance& instance, std::int64_t replicate) {
-  if (!instance.function.empty()) return run_continuous_policy(settings, spec, instance, replicate);
-  using core::StreamPurpose;
-  const auto rep = static_cast<std::uint64_t>(replicate);
-  const std::uint64_t id = label_id(spec.label);
-  core::Rng rng = core::make_rng(settings.seed, {core::stream_id(StreamPurpose::policy), rep, id});
-  const std::uint64_t belief_seed =
-      core::derive_seed(settings.seed, {core::stream_id(StreamPurpose::init), rep, id});
-  const std::int64_t T = settings.horizon;
-  std::unique_ptr<Policy> policy =
-      make_policy(spec, make_belief(instance, settings.model, belief_seed, T), instance);
+namespace {
 
+RunTrace empty_trace(std::int64_t horizon, const BanditInstance& instance) {
   RunTrace tr;
-  const auto n = static_cast<std::size_t>(T);
+  const auto n = static_cast<std::size_t>(horizon);
   tr.arm.resize(n);
   tr.observation.resize(n);
   tr.regret.resize(n);
@@ -105,24 +78,92 @@ RunTrace run_policy(const BanditSettings& settings, const PolicySpec& spec,
   tr.tau.resize(n);
   tr.lambda.resize(n);
   tr.best_value = instance.best_value;
+  return tr;
+}
+
+void record_info(RunTrace& tr, std::size_t i, const StepInfo& info) {
+  tr.explored[i] = info.explored ? 1 : 0;
+  tr.epsilon[i] = info.epsilon;
+  tr.tau[i] = info.tau;
+  tr.lambda[i] = info.lambda;
+}
+
+// A fixed arm set: the policy chooses an arm, the instance observes it with its common noise.
+RunTrace run_on_arms(Policy& policy, ArmDomain& domain, const BanditInstance& instance,
+                     std::int64_t T, core::Rng& rng) {
+  RunTrace tr = empty_trace(T, instance);
   const auto start = std::chrono::steady_clock::now();
   for (std::int64_t t = 1; t <= T; ++t) {
-    const Eigen::Index arm = policy->select(t, T, rng);
+    const Eigen::Index arm = policy.select(domain, t, T, rng);
     const double y = instance.observe(arm, t);
-    policy->observe(arm, y);
+    domain.observe(arm, y);
     const auto i = static_cast<std::size_t>(t - 1);
-    const StepInfo& info = policy->step_info();
     tr.arm[i] = arm;
     tr.observation[i] = y;
     tr.regret[i] = instance.best_value - instance.values[arm];
-    tr.simple_regret[i] = instance.best_value - instance.values[policy->recommend()];
-    tr.explored[i] = info.explored ? 1 : 0;
-    tr.epsilon[i] = info.epsilon;
-    tr.tau[i] = info.tau;
-    tr.lambda[i] = info.lambda;
+    tr.simple_regret[i] = instance.best_value - instance.values[domain.recommend()];
+    record_info(tr, i, policy.step_info());
   }
   tr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return tr;
+}
+
+// The box: the first point is uniform (no data: every criterion is flat), then the policy's;
+// the recommendation is the observed point of largest posterior mean.
+RunTrace run_on_box(Policy& policy, BoxDomain& domain, const BanditInstance& instance,
+                    std::int64_t T, core::Rng& rng) {
+  RunTrace tr = empty_trace(T, instance);
+  const int d = instance.dim;
+  tr.arm.assign(tr.arm.size(), -1);
+  tr.point.resize(tr.arm.size() * static_cast<std::size_t>(d));
+  const auto start = std::chrono::steady_clock::now();
+  for (std::int64_t t = 1; t <= T; ++t) {
+    const auto i = static_cast<std::size_t>(t - 1);
+    Choice c = 0;
+    if (domain.model().size() == 0) {
+      c = domain.uniform(rng);
+      StepInfo first;
+      first.explored = true;
+      record_info(tr, i, first);
+    } else {
+      c = policy.select(domain, t, T, rng);
+      record_info(tr, i, policy.step_info());
+    }
+    const Eigen::VectorXd x = domain.chosen();
+    const double f = instance.value_at(x);
+    const double y = instance.observe_value(f, t);
+    domain.observe(c, y);
+    for (int j = 0; j < d; ++j) tr.point[i * static_cast<std::size_t>(d) + j] = x[j];
+    tr.observation[i] = y;
+    tr.regret[i] = instance.best_value - f;
+    tr.simple_regret[i] = instance.best_value - instance.value_at(domain.recommend());
+  }
+  tr.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return tr;
+}
+
+}  // namespace
+
+RunTrace run_policy(const BanditSettings& settings, const PolicySpec& spec,
+                    const BanditInstance& instance, std::int64_t replicate) {
+  using core::StreamPurpose;
+  const auto rep = static_cast<std::uint64_t>(replicate);
+  const std::uint64_t id = label_id(spec.label);
+  core::Rng rng = core::make_rng(settings.seed, {core::stream_id(StreamPurpose::policy), rep, id});
+  const std::uint64_t belief_seed =
+      core::derive_seed(settings.seed, {core::stream_id(StreamPurpose::init), rep, id});
+  const std::int64_t T = settings.horizon;
+  std::unique_ptr<Policy> policy = make_policy(spec, instance);
+  if (!instance.function.empty()) {
+    BoxOptions box;
+    box.dim = instance.dim;
+    box.candidates = settings.continuous_candidates;
+    box.global_evaluations = settings.continuous_evaluations;
+    BoxDomain domain(box, settings.model, belief_seed, T);
+    return run_on_box(*policy, domain, instance, T, rng);
+  }
+  ArmDomain domain(make_belief(instance, settings.model, belief_seed, T));
+  return run_on_arms(*policy, domain, instance, T, rng);
 }
 
 BanditResults run_bandit(const BanditSettings& s, std::size_t threads,

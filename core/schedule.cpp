@@ -299,6 +299,30 @@ std::unique_ptr<Schedule> make_schedule(const YAML::Node& node) {
   throw UsageError("schedule: unknown type '" + type.Scalar() + "'; valid types: " + valid_types());
 }
 
+std::unique_ptr<Schedule> power_schedule(double c, double alpha) {
+  YAML::Node n;
+  n["type"] = "power";
+  n["c"] = c;
+  n["alpha"] = alpha;
+  return make_schedule(n);
+}
+
+std::unique_ptr<Schedule> linear_schedule(double start, double end, double fraction) {
+  YAML::Node n;
+  n["type"] = "linear";
+  n["start"] = start;
+  n["end"] = end;
+  n["fraction"] = fraction;
+  return make_schedule(n);
+}
+
+std::unique_ptr<Schedule> constant_schedule(double value) {
+  YAML::Node n;
+  n["type"] = "constant";
+  n["value"] = value;
+  return make_schedule(n);
+}
+
 std::unique_ptr<Schedule> make_probability_schedule(const YAML::Node& node,
                                                     const std::string& key) {
   std::unique_ptr<Schedule> s;
@@ -327,7 +351,7 @@ std::vector<ScheduleInfo> list_schedules() {
   return out;
 }
 
-ExploreDecision::ExploreDecision(std::unique_ptr<Schedule> schedule, std::int64_t hold_k)
+ExploreDecision::ExploreDecision(std::shared_ptr<const Schedule> schedule, std::int64_t hold_k)
     : schedule_(std::move(schedule)), hold_k_(hold_k) {
   if (!schedule_) fail("ExploreDecision: schedule is null");
   if (hold_k_ < 1) {

@@ -36,6 +36,13 @@ std::unique_ptr<Schedule> make_schedule(const YAML::Node& node);
 // schedule's parameters and the value it would reach. Bandits, tabular and deep agents all use it.
 std::unique_ptr<Schedule> make_probability_schedule(const YAML::Node& node, const std::string& key);
 
+// min(cap, c·t^(−alpha)) with the default cap (the `power` type), for C++ callers.
+std::unique_ptr<Schedule> power_schedule(double c, double alpha);
+// The constant `value` (the `constant` type).
+std::unique_ptr<Schedule> constant_schedule(double value);
+// From start to end linearly over `fraction` of the horizon, then end (the `linear` type).
+std::unique_ptr<Schedule> linear_schedule(double start, double end, double fraction);
+
 // One registry entry, for `maxinfo list schedules`.
 struct ScheduleInfo {
   std::string name, description;
@@ -50,7 +57,7 @@ std::vector<ScheduleInfo> list_schedules();
 class ExploreDecision {
  public:
   // hold_k >= 1, else UsageError; schedule must not be null.
-  ExploreDecision(std::unique_ptr<Schedule> schedule, std::int64_t hold_k);
+  ExploreDecision(std::shared_ptr<const Schedule> schedule, std::int64_t hold_k);
   // Whether to explore at step t; draws uniform01(rng) < epsilon(t) only when t enters a new
   // block (t = 1, k+1, 2k+1, ... in sequential use), else repeats the block's decision.
   bool explore(std::int64_t t, std::int64_t horizon, Rng& rng);
@@ -69,7 +76,7 @@ class ExploreDecision {
   }
 
  private:
-  std::unique_ptr<Schedule> schedule_;
+  std::shared_ptr<const Schedule> schedule_;
   std::int64_t hold_k_;
   std::int64_t block_ = -1;  // the block whose decision is held; -1 before the first draw
   bool decision_ = false;

@@ -5,7 +5,7 @@
 #include <maxinfo/bandits/belief.hpp>
 #include <maxinfo/bandits/policy.hpp>
 #include <maxinfo/bandits/runner.hpp>
-#include <maxinfo/core/config.hpp>
+#include <maxinfo/core/schedule.hpp>
 #include <maxinfo/core/rng.hpp>
 
 // Replace with your function; observations get N(0, 0.1²) noise below.
@@ -21,21 +21,21 @@ int main() {
   arms.values = arms.arms.col(0).unaryExpr([](double x) { return objective(x); });
   arms.best_value = arms.values.maxCoeff(&arms.best_arm);
 
-  maxinfo::core::Config config(mb::bandit_defaults());  // ε_t = t^(−1/3), as `maxinfo bandit`
-  config.set("policies=[eps-maxinfo]");
-  const auto spec = mb::parse_policies(config, mb::ProblemKind::kernel).front();
+  mb::EpsilonOptions options;  // ε_t = t^(−1/3), the default of `maxinfo bandit`
+  options.epsilon = maxinfo::core::power_schedule(1.0, 1.0 / 3.0);
+  mb::EpsMaxInfo policy(options);
   mb::ModelSettings model;  // the learner's GP: RBF, lengthscale 0.2, noise variance 0.01
   model.gp.kernel = maxinfo::gp::Kernel::isotropic(maxinfo::gp::KernelType::rbf, 1, 0.2, 1.0);
-  auto policy = mb::make_policy(spec, mb::make_belief(arms, model, 1, horizon), arms);
+  mb::ArmDomain domain(mb::make_belief(arms, model, 1, horizon));
 
   maxinfo::core::Rng rng(7);
   double regret = 0.0;
   for (std::int64_t t = 1; t <= horizon; ++t) {
-    const Eigen::Index a = policy->select(t, horizon, rng);
-    policy->observe(a, objective(arms.arms(a, 0)) + 0.1 * maxinfo::core::standard_normal(rng));
+    const Eigen::Index a = policy.select(domain, t, horizon, rng);
+    domain.observe(a, objective(arms.arms(a, 0)) + 0.1 * maxinfo::core::standard_normal(rng));
     regret += arms.best_value - arms.values(a);
   }
-  const Eigen::Index best = policy->recommend();
+  const Eigen::Index best = domain.recommend();
   const double simple = arms.best_value - arms.values(best);
   std::printf("cumulative regret %.3f, recommended x = %.3f (best %.3f), simple regret %.4f\n",
               regret, arms.arms(best, 0), arms.arms(arms.best_arm, 0), simple);

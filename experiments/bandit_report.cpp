@@ -194,10 +194,10 @@ BanditReport make_report(const bandits::BanditSettings& settings,
   for (const auto& spec : settings.policies) {
     // The ε-MaxInfo bound O(T^{1−α} polylog + T^{2α}) (docs/theory.md §2) for a power schedule.
     if (spec.name != "eps-maxinfo") continue;
-    // The schedule as the policy builds it, its defaults filled in (no second default here).
-    const auto schedule = core::make_schedule(spec.params["epsilon"]);
-    if (schedule->name() != "power") continue;
-    const double alpha = schedule->to_yaml()["alpha"].as<double>();
+    // The schedule the policy runs with (its typed options; no second default here).
+    const auto* options = spec.options_as<bandits::EpsilonOptions>();
+    if (options == nullptr || options->epsilon->name() != "power") continue;
+    const double alpha = options->epsilon->to_yaml()["alpha"].as<double>();
     const double b = std::max(1.0 - alpha, 2.0 * alpha);
     std::ostringstream title;
     title << "T^{" << std::setprecision(3) << b << "} (eps-maxinfo bound at alpha = " << alpha
@@ -217,12 +217,13 @@ BanditReport make_report(const bandits::BanditSettings& settings,
     const gp::GreedyGain g = gp::greedy_information_gain(
         settings.model.gp.kernel, settings.model.gp.noise_variance, inst.arms, static_cast<int>(T));
     ReferenceCurve ref{"sqrt(t beta_t gamma_t) (GP-UCB bound)", spec.label, {}};
-    const double delta = spec.params["delta"].as<double>();
+    const auto* options = spec.options_as<bandits::ConfidenceOptions>();
+    if (options == nullptr) continue;
     const double K = static_cast<double>(inst.arms.rows());
     for (std::int64_t t = 1; t <= T; ++t) {
-      const double beta = spec.params["beta"].Scalar() == "srinivas"
-                              ? bandits::srinivas_beta(K, double(t), delta)
-                              : spec.params["beta"].as<double>();
+      const double beta = std::isnan(options->beta)
+                              ? bandits::srinivas_beta(K, double(t), options->delta)
+                              : options->beta;
       ref.shape.push_back(std::sqrt(double(t) * beta * g.upper_bound(static_cast<std::size_t>(t))));
     }
     r.references.push_back(std::move(ref));

@@ -18,10 +18,12 @@
 namespace maxinfo::experiments {
 namespace {
 
-// Runs a resolved config into an empty folder: the one code path of `bandit` and compare.
-ExperimentOutput run_bandit_experiment(const core::Config& cfg, const core::RunFolder& folder,
-                                       const RunContext& ctx, BanditReport* report_out = nullptr) {
-  const bandits::BanditSettings settings = bandits::parse_bandit_settings(cfg);
+// Runs a resolved config, already parsed into settings, into an empty folder: the one code path
+// of `bandit` and compare.
+ExperimentOutput run_bandit_experiment(const core::Config& cfg,
+                                       const bandits::BanditSettings& settings,
+                                       const core::RunFolder& folder, const RunContext& ctx,
+                                       BanditReport* report_out = nullptr) {
   folder.write_text("config.yaml", cfg.to_yaml_string());
   const std::size_t tasks =
       settings.policies.size() * static_cast<std::size_t>(settings.replicates);
@@ -58,11 +60,12 @@ ExperimentOutput run_bandit_experiment(const core::Config& cfg, const core::RunF
 
 int run_bandit_command(const CommonOptions& opts, const YAML::Node& flags) {
   const core::Config cfg = load_config(bandits::bandit_defaults(), opts, flags);
-  bandits::parse_bandit_settings(cfg);  // bad input fails before a folder exists
+  // Parsed once, before a folder exists, so bad input leaves nothing behind.
+  const bandits::BanditSettings settings = bandits::parse_bandit_settings(cfg);
   core::RunFolder folder = create_run_folder(opts, "bandit");
   BanditReport report;
   run_in_folder(folder, [&] {
-    run_bandit_experiment(cfg, folder, {opts.threads, opts.quiet, "bandit"}, &report);
+    run_bandit_experiment(cfg, settings, folder, {opts.threads, opts.quiet, "bandit"}, &report);
   });
   std::cout << report.title << "\n";
   print_summary_table(std::cout, report.summary);
@@ -79,7 +82,7 @@ Experiment bandit_experiment() {
           "GP / independent-arm bandits (maxinfo bandit)",
           bandits::bandit_defaults,
           [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
-            return run_bandit_experiment(cfg, folder, ctx);
+            return run_bandit_experiment(cfg, bandits::parse_bandit_settings(cfg), folder, ctx);
           },
           {},
           {},

@@ -194,8 +194,9 @@ void validate(const core::Config& cfg) {
   auto env =
       deep::make_environment(cfg.get<std::string>("env.name"), cfg.get<std::string>("env.model"));
   deep::choose_device(cfg.get<std::string>("device"));
-  deep::make_agent(cfg.node("agent"), env->observation_spec().size(), env->action_spec().size(),
-                   c10::Device(c10::kCPU), 0);
+  // Parses every agent option; builds no network (the trainer builds the one that runs).
+  deep::parse_agent_options(cfg.node("agent"), env->observation_spec().size(),
+                            env->action_spec().size());
 }
 
 void print_final(const ExperimentOutput& out, const fs::path& dir) {

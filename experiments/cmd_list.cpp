@@ -36,6 +36,7 @@ int list_policies() {
     std::string where = p.kernel_problems && p.independent_problems ? "all problems"
                         : p.kernel_problems                         ? "kernel problems"
                                                                     : "independent arms";
+    if (p.kernel_problems && !p.continuous) where += ", not the continuous mode";
     std::cout << p.name << "    [" << where << "]" << (p.citation.empty() ? "" : "  " + p.citation)
               << "\n    " << p.rule << "\n";
     for (const bandits::PolicyParam& q : p.params) {

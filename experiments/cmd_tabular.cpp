@@ -128,7 +128,7 @@ std::vector<std::string> agent_names(const core::Config& cfg) {
     if (!seen.insert(n).second)
       throw UsageError("config key 'agents': '" + n + "' is listed twice");
     if (!cfg.root()["agent"][n].IsDefined())
-      tab::make_agent(n, YAML::Node(), {1, 1, 1, 1, 0.5});  // throws the unknown-agent message
+      tab::parse_agent(n, YAML::Node());  // throws the unknown-agent message
   }
   return names;
 }
@@ -137,11 +137,18 @@ std::int64_t positive(const core::Config& cfg, const std::string& key) {
   return cfg.get_integer(key, 1, std::numeric_limits<std::int64_t>::max());
 }
 
+// The agents of `agents`, each parsed once from its agent.NAME block.
+std::vector<tab::AgentSpec> agent_specs(const core::Config& cfg) {
+  std::vector<tab::AgentSpec> specs;
+  for (const std::string& a : agent_names(cfg))
+    specs.push_back(tab::parse_agent(a, cfg.root()["agent"][a]));
+  return specs;
+}
+
 // The resolved config with every ~ schedule replaced by the one that ran.
-std::string resolved_yaml(const core::Config& cfg, const std::vector<std::string>& agents) {
+std::string resolved_yaml(const core::Config& cfg, const std::vector<tab::AgentSpec>& agents) {
   YAML::Node root = YAML::Clone(cfg.root());
-  for (const std::string& a : agents)
-    root["agent"][a] = tab::resolved_agent_params(a, cfg.root()["agent"][a]);
+  for (const tab::AgentSpec& a : agents) root["agent"][a.name] = a.resolved;
   YAML::Emitter e;
   e << root;
   return std::string(e.c_str()) + "\n";
@@ -193,21 +200,22 @@ std::string curve_plot(const std::vector<std::string>& agents, int value_col, in
   return s.str();
 }
 
-ExperimentOutput run_tabular(const core::Config& cfg, const core::RunFolder& folder,
-                             const RunContext& ctx) {
+// Runs a config whose agents are already parsed (run_command parses before a folder exists).
+ExperimentOutput run_tabular_parsed(const core::Config& cfg,
+                                    const std::vector<tab::AgentSpec>& specs,
+                                    const core::RunFolder& folder, const RunContext& ctx) {
+  std::vector<std::string> agents;
+  for (const tab::AgentSpec& a : specs) agents.push_back(a.name);
   if (const auto e = cfg.get<std::string>("experiment"); e != "tabular") {
     usage_fail("config key 'experiment' = '" + e + "': this config is for `maxinfo " + e +
                "`, not `maxinfo tabular run`");
   }
   const tab::Environment env = tab::make_environment(env_params(cfg));
-  const std::vector<std::string> agents = agent_names(cfg);
   const std::int64_t episodes = positive(cfg, "episodes"), replicates = positive(cfg, "replicates");
   const auto seed = cfg.get<std::uint64_t>("seed");
   const tab::AgentContext actx{env.mdp.num_states, env.mdp.num_actions, env.horizon, episodes,
                                env.mdp.gamma};
-  for (const std::string& a : agents)
-    tab::make_agent(a, cfg.root()["agent"][a], actx);  // validate first
-  folder.write_text("config.yaml", resolved_yaml(cfg, agents));
+  folder.write_text("config.yaml", resolved_yaml(cfg, specs));
 
   const std::size_t n_tasks = agents.size() * static_cast<std::size_t>(replicates);
   std::vector<RunSlot> slots(n_tasks);
@@ -216,7 +224,7 @@ ExperimentOutput run_tabular(const core::Config& cfg, const core::RunFolder& fol
   core::parallel_for(n_tasks, ctx.threads, [&](std::size_t i) {
     const std::size_t ai = i % agents.size();
     const auto rep = static_cast<std::uint64_t>(i / agents.size());
-    auto agent = tab::make_agent(agents[ai], cfg.root()["agent"][agents[ai]], actx);
+    auto agent = specs[ai].make(actx);
     core::Rng env_rng =
         core::make_rng(seed, {rep, ai, core::stream_id(core::StreamPurpose::noise)});
     core::Rng agent_rng =
@@ -304,14 +312,13 @@ int run_command(const CommonOptions& opts, const YAML::Node& flags) {
   const core::Config cfg = load_config(run_defaults(), opts, flags);
   // validate before a folder exists, so bad input leaves nothing behind
   const tab::Environment env = tab::make_environment(env_params(cfg));
-  const std::vector<std::string> agents = agent_names(cfg);
-  const tab::AgentContext actx{env.mdp.num_states, env.mdp.num_actions, env.horizon,
-                               positive(cfg, "episodes"), env.mdp.gamma};
+  const std::vector<tab::AgentSpec> agents = agent_specs(cfg);  // parsed once, here
+  positive(cfg, "episodes");
   positive(cfg, "replicates");
-  for (const std::string& a : agents) tab::make_agent(a, cfg.root()["agent"][a], actx);
   core::RunFolder folder = create_run_folder(opts, "tabular-run");
   run_in_folder(folder, [&] {
-    const ExperimentOutput out = run_tabular(cfg, folder, {opts.threads, opts.quiet, ""});
+    const ExperimentOutput out =
+        run_tabular_parsed(cfg, agents, folder, {opts.threads, opts.quiet, ""});
     std::cout << env.description << ", " << cfg.get<std::int64_t>("episodes") << " episodes x "
               << cfg.get<std::int64_t>("replicates") << " replicates (optimal return per episode "
               << env.optimal_return << ")\n";
@@ -329,7 +336,9 @@ int run_command(const CommonOptions& opts, const YAML::Node& flags) {
 
 int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
   const core::Config cfg = load_config(run_defaults(), opts, flags);
-  const std::vector<std::string> agents = agent_names(cfg);
+  const std::vector<tab::AgentSpec> specs = agent_specs(cfg);  // parsed once, here
+  std::vector<std::string> agents;
+  for (const tab::AgentSpec& a : specs) agents.push_back(a.name);
   const std::int64_t episodes = positive(cfg, "episodes"), replicates = positive(cfg, "replicates");
   const auto seed = cfg.get<std::uint64_t>("seed");
   const auto sizes_d = cfg.get<std::vector<double>>("sweep.sizes");
@@ -347,13 +356,10 @@ int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
   for (std::int64_t n : sizes) {
     ep.size = n;
     envs.push_back(tab::make_environment(ep));
-    const tab::AgentContext actx{envs.back().mdp.num_states, 2, envs.back().horizon, episodes,
-                                 envs.back().mdp.gamma};
-    for (const std::string& a : agents) tab::make_agent(a, cfg.root()["agent"][a], actx);
   }
   core::RunFolder folder = create_run_folder(opts, "tabular-sweep");
   run_in_folder(folder, [&] {
-    folder.write_text("config.yaml", resolved_yaml(cfg, agents));
+    folder.write_text("config.yaml", resolved_yaml(cfg, specs));
     const std::size_t per_size = agents.size() * static_cast<std::size_t>(replicates);
     const std::size_t n_tasks = per_size * sizes.size();
     std::vector<std::int64_t> first(n_tasks, 0), ran(n_tasks, 0);
@@ -368,7 +374,7 @@ int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
       const std::int64_t budget =
           std::min<std::int64_t>(episodes, static_cast<std::int64_t>(std::min(cap, 9e18)));
       const tab::AgentContext actx{env.mdp.num_states, 2, env.horizon, budget, env.mdp.gamma};
-      auto agent = tab::make_agent(agents[ai], cfg.root()["agent"][agents[ai]], actx);
+      auto agent = specs[ai].make(actx);
       const auto n = static_cast<std::uint64_t>(sizes[si]);
       core::Rng er =
           core::make_rng(seed, {n, rep, ai, core::stream_id(core::StreamPurpose::noise)});
@@ -620,7 +626,9 @@ Experiment tabular_experiment() {
   return {"tabular",
           "episodic tabular exploration (maxinfo tabular run): cumulative regret per agent",
           run_defaults,
-          run_tabular,
+          [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
+            return run_tabular_parsed(cfg, agent_specs(cfg), folder, ctx);
+          },
           {},
           {},
           [](const core::Config& cfg) {

@@ -7,6 +7,7 @@
 
 #include "maxinfo/core/argmax.hpp"
 #include "maxinfo/core/config.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/schedule.hpp"
@@ -16,50 +17,6 @@
 
 namespace maxinfo::tabular {
 namespace {
-
-// ---------- parameters ----------
-
-struct ParamReader {
-  const YAML::Node& node;
-  std::string agent;
-
-  std::string key(const std::string& k) const {
-    return "config key 'agent." + agent + "." + k + "'";
-  }
-  double number(const std::string& k, double lo, double hi, bool lo_open,
-                const char* allowed) const {
-    const YAML::Node n = node[k];
-    if (!n.IsDefined() || !n.IsScalar()) usage_fail(key(k) + ": missing or not a number");
-    const std::optional<double> v = core::parse_double(n.Scalar());
-    if (!v || !(lo_open ? *v > lo : *v >= lo) || !(*v <= hi) || std::isnan(*v))
-      usage_fail(key(k) + ": '" + n.Scalar() + "' is not allowed; " + allowed);
-    return *v;
-  }
-  bool flag(const std::string& k) const {
-    const YAML::Node n = node[k];
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      usage_fail(key(k) + ": must be true or false, got " + core::describe_yaml(n));
-    }
-  }
-  // An exploration-probability schedule: every value it can give must lie in [0, 1].
-  std::unique_ptr<core::Schedule> probability_schedule(const std::string& k,
-                                                       const char* fallback) const {
-    const YAML::Node n = node[k];
-    const YAML::Node use = (!n.IsDefined() || n.IsNull()) ? YAML::Load(fallback) : n;
-    return core::make_probability_schedule(use, "agent." + agent + "." + k);
-  }
-  std::unique_ptr<core::Schedule> schedule(const std::string& k, const char* fallback) const {
-    const YAML::Node n = node[k];
-    const YAML::Node use = (!n.IsDefined() || n.IsNull()) ? YAML::Load(fallback) : n;
-    try {
-      return core::make_schedule(use);
-    } catch (const UsageError& e) {
-      usage_fail(key(k) + ": " + e.what());
-    }
-  }
-};
 
 // Default schedules of the null (~) parameters, as YAML.
 constexpr const char* kQLearningEpsilon = "{type: constant, value: 0.1}";
@@ -85,12 +42,11 @@ Index sample_row(const double* p, Index A, core::Rng& rng) {
 
 class QLearning final : public Agent {
  public:
-  QLearning(const ParamReader& r, const AgentContext& c)
+  QLearning(const QLearningOptions& o, const AgentContext& c)
       : c_(c),
-        epsilon_(r.probability_schedule("epsilon", kQLearningEpsilon)),
-        lr_(r.number("learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1")),
-        q_(QTable::Constant(c.num_states, c.num_actions,
-                            r.number("initial_q", -1e12, 1e12, false, "a finite number"))) {}
+        epsilon_(o.epsilon),
+        lr_(o.learning_rate),
+        q_(QTable::Constant(c.num_states, c.num_actions, o.initial_q)) {}
   void begin_episode(std::int64_t episode, core::Rng&) override {
     eps_ = epsilon_->value(episode, c_.episodes);
   }
@@ -106,17 +62,17 @@ class QLearning final : public Agent {
 
  private:
   AgentContext c_;
-  std::unique_ptr<core::Schedule> epsilon_;
+  std::shared_ptr<const core::Schedule> epsilon_;
   double lr_, eps_ = 0.0;
   QTable q_;
 };
 
 class SoftQLearning final : public Agent {
  public:
-  SoftQLearning(const ParamReader& r, const AgentContext& c)
+  SoftQLearning(const SoftQOptions& o, const AgentContext& c)
       : c_(c),
-        alpha_(r.schedule("alpha", kSoftQAlpha)),
-        lr_(r.number("learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1")),
+        alpha_(o.alpha),
+        lr_(o.learning_rate),
         q_(QTable::Zero(c.num_states, c.num_actions)) {}
   void begin_episode(std::int64_t episode, core::Rng&) override {
     alpha_now_ = alpha_->value(episode, c_.episodes);
@@ -136,7 +92,7 @@ class SoftQLearning final : public Agent {
 
  private:
   AgentContext c_;
-  std::unique_ptr<core::Schedule> alpha_;
+  std::shared_ptr<const core::Schedule> alpha_;
   double lr_, alpha_now_ = 1.0;
   QTable q_;
 };
@@ -152,13 +108,8 @@ struct LumpedModel {
 
 class Posterior {
  public:
-  Posterior(const ParamReader& r, const AgentContext& c)
-      : c_(c),
-        prior_(
-            r.number("prior", 0.0, 1e6, true, "prior > 0 (Dirichlet concentration per successor)")),
-        kappa_(r.number("reward_kappa", 0.0, 1e12, true,
-                        "reward_kappa > 0 (prior precision in pseudo-samples)")),
-        noise_(r.number("reward_noise", 0.0, 1e12, true, "reward_noise > 0 (reward noise sd)")) {
+  Posterior(const ModelOptions& o, const AgentContext& c)
+      : c_(c), prior_(o.prior), kappa_(o.reward_kappa), noise_(o.reward_noise) {
     const std::size_t n = static_cast<std::size_t>(c.num_states) * c.num_actions;
     counts_.resize(n);
     visits_.assign(n, 0.0);
@@ -284,27 +235,25 @@ void plan(const LumpedModel& m, const QTable& reward, const QTable& bonus, SoftP
 struct PlanSettings {
   double tolerance;
   std::int64_t max_sweeps;
-  explicit PlanSettings(const ParamReader& r)
-      : tolerance(r.number("plan_tolerance", 0.0, 1.0, true, "0 < plan_tolerance <= 1")),
-        max_sweeps(static_cast<std::int64_t>(
-            r.number("plan_max_sweeps", 1.0, 1e9, false, "plan_max_sweeps >= 1"))) {}
+  explicit PlanSettings(const ModelOptions& o)
+      : tolerance(o.plan_tolerance), max_sweeps(o.plan_max_sweeps) {}
 };
 
 class MaxInfoSoft final : public Agent {
  public:
-  MaxInfoSoft(const ParamReader& r, const AgentContext& c)
+  MaxInfoSoft(const MaxInfoSoftOptions& o, const AgentContext& c)
       : c_(c),
-        post_(r, c),
-        plan_(r),
-        alpha_(r.number("alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)")),
-        beta_(r.schedule("beta", kMaxInfoBeta)),
-        auto_(r.flag("beta_auto")),
-        polyak_(r.number("polyak", 0.0, 1.0, true, "0 < polyak <= 1")) {
+        post_(o.model, c),
+        plan_(o.model),
+        alpha_(o.alpha),
+        beta_(o.beta),
+        auto_(o.beta_auto),
+        polyak_(o.polyak) {
     if (auto_) {
-      core::DualTemperatureOptions o;
-      o.initial = r.number("beta_initial", 0.0, 1e12, true, "beta_initial > 0");
-      o.learning_rate = r.number("beta_learning_rate", 0.0, 1e3, true, "beta_learning_rate > 0");
-      tuner_.emplace(o);
+      core::DualTemperatureOptions t;
+      t.initial = o.beta_initial;
+      t.learning_rate = o.beta_learning_rate;
+      tuner_.emplace(t);
     }
   }
   void begin_episode(std::int64_t episode, core::Rng&) override {
@@ -346,7 +295,7 @@ class MaxInfoSoft final : public Agent {
   Posterior post_;
   PlanSettings plan_;
   double alpha_;
-  std::unique_ptr<core::Schedule> beta_;
+  std::shared_ptr<const core::Schedule> beta_;
   bool auto_;
   double polyak_;
   std::optional<core::DualTemperature> tuner_;
@@ -358,14 +307,12 @@ class MaxInfoSoft final : public Agent {
 
 class EpsMaxInfo final : public Agent {
  public:
-  EpsMaxInfo(const ParamReader& r, const AgentContext& c)
+  EpsMaxInfo(const EpsMaxInfoOptions& o, const AgentContext& c)
       : c_(c),
-        post_(r, c),
-        plan_(r),
-        alpha_(r.number("alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)")),
-        explore_(r.probability_schedule("epsilon", kEpsMaxInfoEpsilon),
-                 static_cast<std::int64_t>(r.number(
-                     "hold", 1.0, 1e12, false, "hold >= 1 (steps an explore decision is kept)"))) {}
+        post_(o.model, c),
+        plan_(o.model),
+        alpha_(o.alpha),
+        explore_(o.epsilon, o.hold) {}
   void begin_episode(std::int64_t, core::Rng&) override {
     const LumpedModel m = post_.mean_model();
     plan(m, post_.reward_mean(), QTable(), {alpha_, 0.0}, c_.gamma, post_.terminal(),
@@ -411,7 +358,7 @@ class ModelBasedAgent : public Agent {
   }
 
  protected:
-  ModelBasedAgent(const ParamReader& r, const AgentContext& c) : c_(c), post_(r, c), plan_(r) {}
+  ModelBasedAgent(const ModelOptions& o, const AgentContext& c) : c_(c), post_(o, c), plan_(o) {}
   AgentContext c_;
   Posterior post_;
   PlanSettings plan_;
@@ -420,7 +367,7 @@ class ModelBasedAgent : public Agent {
 
 class Psrl final : public ModelBasedAgent {
  public:
-  Psrl(const ParamReader& r, const AgentContext& c) : ModelBasedAgent(r, c) {}
+  Psrl(const PsrlOptions& o, const AgentContext& c) : ModelBasedAgent(o.model, c) {}
   void begin_episode(std::int64_t, core::Rng& rng) override {
     plan(post_.sample_model(rng), post_.reward_sample(rng), QTable(), {0.0, 0.0}, c_.gamma,
          post_.terminal(), plan_.tolerance, plan_.max_sweeps, q_);
@@ -429,10 +376,8 @@ class Psrl final : public ModelBasedAgent {
 
 class Ucbvi final : public ModelBasedAgent {
  public:
-  Ucbvi(const ParamReader& r, const AgentContext& c)
-      : ModelBasedAgent(r, c),
-        scale_(r.number("bonus_scale", 0.0, 1e12, false, "bonus_scale >= 0")),
-        delta_(r.number("delta", 0.0, 1.0, true, "0 < delta <= 1")) {}
+  Ucbvi(const UcbviOptions& o, const AgentContext& c)
+      : ModelBasedAgent(o.model, c), scale_(o.bonus_scale), delta_(o.delta) {}
   void begin_episode(std::int64_t, core::Rng&) override {
     // UCBVI-CH's Hoeffding bonus (Azar et al. 2017) scaled by the episode length
     const double L =
@@ -501,32 +446,132 @@ YAML::Node agent_defaults() {
   return n;
 }
 
-std::unique_ptr<Agent> make_agent(const std::string& name, const YAML::Node& params,
-                                  const AgentContext& c) {
+namespace {
+
+void check_context(const AgentContext& c) {
   if (c.num_states < 1 || c.num_actions < 1 || c.horizon < 1 || c.episodes < 1)
     usage_fail("make_agent: the context needs positive sizes, horizon and episodes");
-  const ParamReader r{params, name};
-  if (name == "q-learning") return std::make_unique<QLearning>(r, c);
-  if (name == "soft-q") return std::make_unique<SoftQLearning>(r, c);
-  if (name == "maxinfo-soft") return std::make_unique<MaxInfoSoft>(r, c);
-  if (name == "eps-maxinfo") return std::make_unique<EpsMaxInfo>(r, c);
-  if (name == "psrl") return std::make_unique<Psrl>(r, c);
-  if (name == "ucbvi") return std::make_unique<Ucbvi>(r, c);
+}
+
+// A number in [lo, hi] (lo excluded when lo_open), else "KEY = 'V': expected ALLOWED".
+double in_range(const core::OptionsReader& r, const char* key, double lo, double hi, bool lo_open,
+                const char* allowed) {
+  return r.number(
+      key, [=](double v) { return (lo_open ? v > lo : v >= lo) && v <= hi; }, allowed);
+}
+
+ModelOptions parse_model(const core::OptionsReader& r) {
+  ModelOptions o;
+  o.prior = in_range(r, "prior", 0.0, 1e6, true, "prior > 0 (Dirichlet concentration per successor)");
+  o.reward_kappa = in_range(r, "reward_kappa", 0.0, 1e12, true,
+                            "reward_kappa > 0 (prior precision in pseudo-samples)");
+  o.reward_noise =
+      in_range(r, "reward_noise", 0.0, 1e12, true, "reward_noise > 0 (reward noise sd)");
+  o.plan_tolerance =
+      in_range(r, "plan_tolerance", 0.0, 1.0, true, "0 < plan_tolerance <= 1");
+  o.plan_max_sweeps = static_cast<std::int64_t>(
+      in_range(r, "plan_max_sweeps", 1.0, 1e9, false, "plan_max_sweeps >= 1"));
+  return o;
+}
+
+// The params as they ran: a ~ schedule becomes the default it stands for.
+YAML::Node resolve(const YAML::Node& params, const char* key,
+                   const std::shared_ptr<const core::Schedule>& used) {
+  YAML::Node out = YAML::Clone(params);
+  if (params[key].IsDefined()) out[key] = used->to_yaml();
+  return out;
+}
+
+template <class Options>
+AgentSpec spec_of(const std::string& name, YAML::Node resolved, Options o) {
+  return {name, std::move(resolved),
+          [o](const AgentContext& c) { return make_agent(o, c); }};
+}
+
+}  // namespace
+
+std::unique_ptr<Agent> make_agent(const QLearningOptions& o, const AgentContext& c) {
+  check_context(c);
+  return std::make_unique<QLearning>(o, c);
+}
+std::unique_ptr<Agent> make_agent(const SoftQOptions& o, const AgentContext& c) {
+  check_context(c);
+  return std::make_unique<SoftQLearning>(o, c);
+}
+std::unique_ptr<Agent> make_agent(const MaxInfoSoftOptions& o, const AgentContext& c) {
+  check_context(c);
+  return std::make_unique<MaxInfoSoft>(o, c);
+}
+std::unique_ptr<Agent> make_agent(const EpsMaxInfoOptions& o, const AgentContext& c) {
+  check_context(c);
+  return std::make_unique<EpsMaxInfo>(o, c);
+}
+std::unique_ptr<Agent> make_agent(const PsrlOptions& o, const AgentContext& c) {
+  check_context(c);
+  return std::make_unique<Psrl>(o, c);
+}
+std::unique_ptr<Agent> make_agent(const UcbviOptions& o, const AgentContext& c) {
+  check_context(c);
+  return std::make_unique<Ucbvi>(o, c);
+}
+
+AgentSpec parse_agent(const std::string& name, const YAML::Node& params) {
+  const core::OptionsReader r(params, "agent." + name);
+  if (name == "q-learning") {
+    QLearningOptions o;
+    o.epsilon = r.probability_schedule("epsilon", kQLearningEpsilon);
+    o.learning_rate = in_range(r, "learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1");
+    o.initial_q = in_range(r, "initial_q", -1e12, 1e12, false, "a finite number");
+    return spec_of(name, resolve(params, "epsilon", o.epsilon), o);
+  }
+  if (name == "soft-q") {
+    SoftQOptions o;
+    o.alpha = r.schedule("alpha", kSoftQAlpha);
+    o.learning_rate = in_range(r, "learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1");
+    return spec_of(name, resolve(params, "alpha", o.alpha), o);
+  }
+  if (name == "maxinfo-soft") {
+    MaxInfoSoftOptions o;
+    o.model = parse_model(r);
+    o.alpha = in_range(r, "alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)");
+    o.beta = r.schedule("beta", kMaxInfoBeta);
+    o.beta_auto = r.flag("beta_auto");
+    o.polyak = in_range(r, "polyak", 0.0, 1.0, true, "0 < polyak <= 1");
+    if (o.beta_auto) {
+      o.beta_initial = in_range(r, "beta_initial", 0.0, 1e12, true, "beta_initial > 0");
+      o.beta_learning_rate =
+          in_range(r, "beta_learning_rate", 0.0, 1e3, true, "beta_learning_rate > 0");
+    }
+    return spec_of(name, resolve(params, "beta", o.beta), o);
+  }
+  if (name == "eps-maxinfo") {
+    EpsMaxInfoOptions o;
+    o.model = parse_model(r);
+    o.alpha = in_range(r, "alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)");
+    o.epsilon = r.probability_schedule("epsilon", kEpsMaxInfoEpsilon);
+    o.hold = static_cast<std::int64_t>(
+        in_range(r, "hold", 1.0, 1e12, false, "hold >= 1 (steps an explore decision is kept)"));
+    return spec_of(name, resolve(params, "epsilon", o.epsilon), o);
+  }
+  if (name == "psrl") {
+    PsrlOptions o;
+    o.model = parse_model(r);
+    return spec_of(name, YAML::Clone(params), o);
+  }
+  if (name == "ucbvi") {
+    UcbviOptions o;
+    o.model = parse_model(r);
+    o.bonus_scale = in_range(r, "bonus_scale", 0.0, 1e12, false, "bonus_scale >= 0");
+    o.delta = in_range(r, "delta", 0.0, 1.0, true, "0 < delta <= 1");
+    return spec_of(name, YAML::Clone(params), o);
+  }
   usage_fail("config key 'agents': unknown agent '" + name +
              "'; allowed: q-learning, soft-q, maxinfo-soft, eps-maxinfo, psrl, ucbvi");
 }
 
-YAML::Node resolved_agent_params(const std::string& name, const YAML::Node& params) {
-  YAML::Node out = YAML::Clone(params);
-  const ParamReader r{params, name};
-  auto fill = [&](const char* key, const char* fallback) {
-    if (params[key].IsDefined()) out[key] = r.schedule(key, fallback)->to_yaml();
-  };
-  if (name == "q-learning") fill("epsilon", kQLearningEpsilon);
-  if (name == "soft-q") fill("alpha", kSoftQAlpha);
-  if (name == "maxinfo-soft") fill("beta", kMaxInfoBeta);
-  if (name == "eps-maxinfo") fill("epsilon", kEpsMaxInfoEpsilon);
-  return out;
+std::unique_ptr<Agent> make_agent(const std::string& name, const YAML::Node& params,
+                                  const AgentContext& context) {
+  return parse_agent(name, params).make(context);
 }
 
 }  // namespace maxinfo::tabular

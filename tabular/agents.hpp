@@ -5,11 +5,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "maxinfo/core/rng.hpp"
+#include "maxinfo/core/schedule.hpp"
 #include "maxinfo/tabular/mdp.hpp"
 
 namespace maxinfo::tabular {
@@ -37,6 +39,73 @@ class Agent {
   virtual double information_weight() const { return 0.0; }
 };
 
+/// The posterior and planner settings shared by the model-based agents.
+struct ModelOptions {
+  double prior = 0.001;           // Dirichlet concentration per successor state, > 0
+  double reward_kappa = 1.0;      // reward prior N(0, reward_noise² / reward_kappa), > 0
+  double reward_noise = 0.3;      // reward noise sd the posterior assumes, > 0
+  double plan_tolerance = 1e-6;   // soft value iteration stops at this sup-norm step, in (0, 1]
+  std::int64_t plan_max_sweeps = 5000;  // >= 1
+};
+
+/// Q-learning with ε-greedy actions, ε over episodes.
+struct QLearningOptions {
+  std::shared_ptr<const core::Schedule> epsilon = core::constant_schedule(0.1);  // in [0, 1]
+  double learning_rate = 0.1;  // in (0, 1]
+  double initial_q = 0.0;      // finite
+};
+
+/// Soft (Boltzmann) Q-learning, π ∝ exp(Q/α), α over episodes.
+struct SoftQOptions {
+  std::shared_ptr<const core::Schedule> alpha = core::constant_schedule(0.05);  // stays > 0
+  double learning_rate = 0.1;  // in (0, 1]
+};
+
+/// The MaxInfo soft agent: soft VI on the posterior mean with bonus β I, π ∝ exp((Q + βI)/α);
+/// β scheduled over episodes or tuned by dual descent (docs/theory.md §4).
+struct MaxInfoSoftOptions {
+  double alpha = 0.01;  // >= 0 (0: hard max)
+  std::shared_ptr<const core::Schedule> beta = core::constant_schedule(1.0);
+  bool beta_auto = false;
+  double beta_initial = 1.0, beta_learning_rate = 0.05;  // with beta_auto, > 0
+  double polyak = 0.05;                                   // target policy rate, in (0, 1]
+  ModelOptions model;
+};
+
+/// ε-MaxInfo: w.p. ε_t the policy planned for the information gain alone, else the extrinsic
+/// one; ε over steps, each decision held for `hold` steps.
+struct EpsMaxInfoOptions {
+  double alpha = 0.01;  // >= 0
+  std::shared_ptr<const core::Schedule> epsilon = core::linear_schedule(1.0, 0.1, 0.75);
+  std::int64_t hold = 1;  // >= 1
+  ModelOptions model;
+};
+
+/// Posterior sampling (Osband et al. 2013).
+struct PsrlOptions {
+  ModelOptions model;
+};
+
+/// UCBVI-CH style optimism: bonus bonus_scale · H · √(L / n).
+struct UcbviOptions {
+  double bonus_scale = 0.1;  // >= 0
+  double delta = 0.1;        // in (0, 1]
+  ModelOptions model;
+};
+
+/// An agent from typed options for a context with positive sizes (UsageError otherwise).
+std::unique_ptr<Agent> make_agent(const QLearningOptions& options, const AgentContext& context);
+/// As above.
+std::unique_ptr<Agent> make_agent(const SoftQOptions& options, const AgentContext& context);
+/// As above.
+std::unique_ptr<Agent> make_agent(const MaxInfoSoftOptions& options, const AgentContext& context);
+/// As above.
+std::unique_ptr<Agent> make_agent(const EpsMaxInfoOptions& options, const AgentContext& context);
+/// As above.
+std::unique_ptr<Agent> make_agent(const PsrlOptions& options, const AgentContext& context);
+/// As above.
+std::unique_ptr<Agent> make_agent(const UcbviOptions& options, const AgentContext& context);
+
 /// One registry entry: name, one-line description, and its parameters as YAML with defaults.
 struct AgentInfo {
   std::string name, description, defaults_yaml;
@@ -49,13 +118,20 @@ std::vector<AgentInfo> list_agents();
 /// which means the schedule named in the agent's description.
 YAML::Node agent_defaults();
 
-/// Builds an agent from its (merged) parameter map; bad values throw UsageError naming
+/// An agent chosen for a run: its options parsed once, the params that ran (every ~ schedule
+/// replaced by the one used, for the run folder's config.yaml), and a maker per run.
+struct AgentSpec {
+  std::string name;
+  YAML::Node resolved;
+  std::function<std::unique_ptr<Agent>(const AgentContext&)> make;
+};
+
+/// Parses agent `name`'s parameter map; an unknown name or a bad value throws UsageError naming
 /// agent.NAME.KEY, the value and what is allowed.
+AgentSpec parse_agent(const std::string& name, const YAML::Node& params);
+
+/// parse_agent(name, params).make(context).
 std::unique_ptr<Agent> make_agent(const std::string& name, const YAML::Node& params,
                                   const AgentContext& context);
-
-/// The agent's schedules as resolved from `params` (nulls replaced by the defaults), so that the
-/// run folder's config.yaml shows what ran.
-YAML::Node resolved_agent_params(const std::string& name, const YAML::Node& params);
 
 }  // namespace maxinfo::tabular

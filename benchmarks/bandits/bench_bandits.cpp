@@ -132,24 +132,24 @@ void BM_KernelStep(benchmark::State& state, const std::string& representation,
                    const std::string& name) {
   const KernelSetup& s = kernel_setup(representation);
   const std::int64_t n = state.range(0);
-  std::unique_ptr<bandits::Policy> policy =
-      bandits::make_policy(find_spec(s.settings, name), clone(*s.snapshots.at(n)), s.instance);
+  std::unique_ptr<bandits::Policy> policy = bandits::make_policy(find_spec(s.settings, name), s.instance);
+  bandits::ArmDomain domain(clone(*s.snapshots.at(n)));
   core::Rng rng = core::make_rng(
       kSeed, {core::stream_id(core::StreamPurpose::policy), static_cast<std::uint64_t>(n)});
   std::int64_t t = n + 1;
   // Untimed warm-up select (not observed): gp-ts builds its one-off K × K prior factor here
   // (BM_GpTsFirstSample times that), and the belief is brought into cache.
-  benchmark::DoNotOptimize(policy->select(t, kKernelHorizon, rng));
+  benchmark::DoNotOptimize(policy->select(domain, t, kKernelHorizon, rng));
   double total = 0.0;
   for (auto _ : state) {
-    const Index arm = policy->select(t, kKernelHorizon, rng);
+    const Index arm = policy->select(domain, t, kKernelHorizon, rng);
     const double y = s.instance.observe(arm, t);
-    policy->observe(arm, y);
+    domain.observe(arm, y);
     total += y;
     ++t;
   }
   benchmark::DoNotOptimize(total);
-  if (policy->belief().observations() != n + static_cast<std::int64_t>(state.iterations())) {
+  if (domain.belief().observations() != n + static_cast<std::int64_t>(state.iterations())) {
     state.SkipWithError("the belief did not fold in one observation per step");
   }
   state.counters["n"] = static_cast<double>(n);
@@ -163,11 +163,13 @@ void BM_GpTsFirstSample(benchmark::State& state, const std::string& representati
   for (auto _ : state) {
     state.PauseTiming();
     std::unique_ptr<bandits::Policy> policy =
-        bandits::make_policy(find_spec(s.settings, "gp-ts"), clone(*s.snapshots.at(0)), s.instance);
+        bandits::make_policy(find_spec(s.settings, "gp-ts"), s.instance);
+    auto domain = std::make_unique<bandits::ArmDomain>(clone(*s.snapshots.at(0)));
     state.ResumeTiming();
-    benchmark::DoNotOptimize(policy->select(1, kKernelHorizon, rng));
+    benchmark::DoNotOptimize(policy->select(*domain, 1, kKernelHorizon, rng));
     state.PauseTiming();
     policy.reset();
+    domain.reset();
     state.ResumeTiming();
   }
 }
@@ -213,18 +215,19 @@ void BM_IndependentStep(benchmark::State& state, const std::string& problem, std
   double total = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
-    std::unique_ptr<bandits::Policy> policy = bandits::make_policy(
-        spec, bandits::make_belief(s.instance, s.settings.model, kSeed, kIndependentHorizon),
-        s.instance);
+    std::unique_ptr<bandits::Policy> policy = bandits::make_policy(spec, s.instance);
+    auto domain = std::make_unique<bandits::ArmDomain>(
+        bandits::make_belief(s.instance, s.settings.model, kSeed, kIndependentHorizon));
     state.ResumeTiming();
     for (std::int64_t t = 1; t <= kIndependentHorizon; ++t) {
-      const Index arm = policy->select(t, kIndependentHorizon, rng);
+      const Index arm = policy->select(*domain, t, kIndependentHorizon, rng);
       const double y = s.instance.observe(arm, t);
-      policy->observe(arm, y);
+      domain->observe(arm, y);
       total += y;
     }
     state.PauseTiming();
     policy.reset();
+    domain.reset();
     state.ResumeTiming();
   }
   benchmark::DoNotOptimize(total);

@@ -4,12 +4,13 @@
 
 namespace maxinfo::deep {
 
-BonusSacAgent::BonusSacAgent(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
-                             c10::Device device, std::uint64_t seed,
+BonusSacAgent::BonusSacAgent(const SacSettings& sac, const EnsembleOptions& ensemble,
+                             std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
+                             std::uint64_t seed,
                              std::optional<core::DualTemperatureOptions> tuning, double weight,
                              int threads)
-    : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed),
-      bonus_(parse_ensemble_options(agent, obs_dim, act_dim), device, core::splitmix64(seed + 1),
+    : learner_(obs_dim, act_dim, sac, device, seed),
+      bonus_(ensemble, device, core::splitmix64(seed + 1),
              tuning, weight, learner_.actor(), learner_.settings().tau, learner_.generator()),
       parallel_(threads >= 2 && device.is_cpu()) {}
 

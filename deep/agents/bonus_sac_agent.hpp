@@ -12,10 +12,10 @@ namespace maxinfo::deep {
 // SAC whose soft value carries an InformationBonus.
 class BonusSacAgent : public Agent {
  public:
-  // The learner from the agent block; the bonus with its ensemble, β tuning (or none) and weight;
+  // The learner with its settings; the bonus with its ensemble, β tuning (or none) and weight;
   // threads >= 2 on the CPU computes the ensemble's gradient beside the SAC step.
-  BonusSacAgent(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
-                c10::Device device, std::uint64_t seed,
+  BonusSacAgent(const SacSettings& sac, const EnsembleOptions& ensemble, std::int64_t obs_dim,
+                std::int64_t act_dim, c10::Device device, std::uint64_t seed,
                 std::optional<core::DualTemperatureOptions> tuning, double weight, int threads);
   Eigen::VectorXd act(const Eigen::VectorXd& obs, std::int64_t step, std::int64_t horizon) override;
   Eigen::VectorXd evaluate(const Eigen::VectorXd& obs) override;

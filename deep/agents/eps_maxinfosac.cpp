@@ -11,7 +11,6 @@
 #include "maxinfo/deep/agents/archive.hpp"
 #include "maxinfo/deep/agents/information_bonus.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
-#include "maxinfo/deep/agents/settings.hpp"
 #include "maxinfo/deep/agents/side_by_side.hpp"
 
 namespace maxinfo::deep {
@@ -19,16 +18,15 @@ namespace {
 
 class EpsMaxInfoSac : public Agent {
  public:
-  EpsMaxInfoSac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
+  EpsMaxInfoSac(const AgentOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
                 c10::Device device, std::uint64_t seed, int threads)
-      : extrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, seed),
-        intrinsic_(obs_dim, act_dim, parse_sac_settings(agent), device, core::splitmix64(seed + 2)),
+      : extrinsic_(obs_dim, act_dim, o.sac, device, seed),
+        intrinsic_(obs_dim, act_dim, o.sac, device, core::splitmix64(seed + 2)),
         parallel_(threads >= 2 && device.is_cpu()),
-        decision_(core::make_probability_schedule(agent["epsilon"], "agent.epsilon"),
-                  read_integer(agent, "hold_steps", "agent.hold_steps", 1)),
+        decision_(o.epsilon, o.hold_steps),
         rng_(core::make_rng(seed, {core::stream_id(core::StreamPurpose::policy)})) {
     torch::manual_seed(core::splitmix64(seed + 1));
-    ensemble_ = Ensemble(parse_ensemble_options(agent, obs_dim, act_dim), device);
+    ensemble_ = Ensemble(o.ensemble, device);
   }
 
   std::string name() const override { return "eps-maxinfosac"; }
@@ -123,10 +121,10 @@ class EpsMaxInfoSac : public Agent {
 
 }  // namespace
 
-std::unique_ptr<Agent> make_eps_maxinfosac(const YAML::Node& agent, std::int64_t obs_dim,
+std::unique_ptr<Agent> make_eps_maxinfosac(const AgentOptions& options, std::int64_t obs_dim,
                                            std::int64_t act_dim, c10::Device device,
                                            std::uint64_t seed, int threads) {
-  return std::make_unique<EpsMaxInfoSac>(agent, obs_dim, act_dim, device, seed, threads);
+  return std::make_unique<EpsMaxInfoSac>(options, obs_dim, act_dim, device, seed, threads);
 }
 
 }  // namespace maxinfo::deep

@@ -5,20 +5,20 @@
 #include <tuple>
 
 #include "maxinfo/deep/agents/archive.hpp"
-#include "maxinfo/deep/agents/settings.hpp"
+#include "maxinfo/core/options.hpp"
 
 namespace maxinfo::deep {
 
 EnsembleOptions parse_ensemble_options(const YAML::Node& agent, std::int64_t obs_dim,
                                        std::int64_t act_dim) {
-  const YAML::Node e = agent["ensemble"];
+  const core::OptionsReader e(agent["ensemble"], "agent.ensemble");
   EnsembleOptions o;
   o.obs_dim = obs_dim;
   o.act_dim = act_dim;
-  o.members = read_integer(e, "members", "agent.ensemble.members", 2);
-  o.hidden = read_widths(e, "agent.ensemble.hidden");
-  o.learning_rate = read_positive(e, "learning_rate", "agent.ensemble.learning_rate");
-  o.noise_std = read_positive(e, "noise_std", "agent.ensemble.noise_std");
+  o.members = e.integer("members", 2);
+  o.hidden = e.positive_integers("hidden", "a list of positive layer widths, e.g. [256, 256]");
+  o.learning_rate = e.positive("learning_rate");
+  o.noise_std = e.positive("noise_std");
   return o;
 }
 

@@ -9,17 +9,16 @@
 
 #include "maxinfo/deep/agents/bonus_sac_agent.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
-#include "maxinfo/deep/agents/settings.hpp"
 
 namespace maxinfo::deep {
 namespace {
 
 class MaxInfoSac : public BonusSacAgent {
  public:
-  MaxInfoSac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
+  MaxInfoSac(const AgentOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
              c10::Device device, std::uint64_t seed, int threads)
-      : BonusSacAgent(agent, obs_dim, act_dim, device, seed, beta_tuning(agent),
-                      read_positive(agent["beta"], "initial", "agent.beta.initial"), threads) {}
+      : BonusSacAgent(o.sac, o.ensemble, obs_dim, act_dim, device, seed, o.beta_tuning,
+                      o.beta_initial, threads) {}
 
   std::string name() const override { return "maxinfosac"; }
 
@@ -43,24 +42,14 @@ class MaxInfoSac : public BonusSacAgent {
     return {"critic_loss", "actor_loss",       "alpha",       "beta", "entropy", "q_mean",
             "info_gain",   "target_info_gain", "ensemble_mse"};
   }
-
- private:
-  static std::optional<core::DualTemperatureOptions> beta_tuning(const YAML::Node& agent) {
-    const YAML::Node b = agent["beta"];
-    if (!read_bool(b, "tune", "agent.beta.tune")) return std::nullopt;
-    core::DualTemperatureOptions o;
-    o.initial = read_positive(b, "initial", "agent.beta.initial");
-    o.learning_rate = read_positive(b, "learning_rate", "agent.beta.learning_rate");
-    return o;
-  }
 };
 
 }  // namespace
 
-std::unique_ptr<Agent> make_maxinfosac(const YAML::Node& agent, std::int64_t obs_dim,
+std::unique_ptr<Agent> make_maxinfosac(const AgentOptions& options, std::int64_t obs_dim,
                                        std::int64_t act_dim, c10::Device device, std::uint64_t seed,
                                        int threads) {
-  return std::make_unique<MaxInfoSac>(agent, obs_dim, act_dim, device, seed, threads);
+  return std::make_unique<MaxInfoSac>(options, obs_dim, act_dim, device, seed, threads);
 }
 
 }  // namespace maxinfo::deep

@@ -1,6 +1,8 @@
 #include "maxinfo/deep/agents/registry.hpp"
 
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/options.hpp"
+#include "maxinfo/deep/agents/information_bonus.hpp"
 #include "maxinfo/deep/agents/sac.hpp"
 
 namespace maxinfo::deep {
@@ -43,19 +45,56 @@ hold_steps: 1           # eps-maxinfosac: env steps each explore decision is hel
 )");
 }
 
+AgentOptions parse_agent_options(const YAML::Node& agent, std::int64_t obs_dim,
+                                 std::int64_t act_dim) {
+  AgentOptions o;
+  o.name = agent["name"].as<std::string>();
+  bool known_name = false;
+  std::string known;
+  for (const AgentInfo& a : agent_infos()) {
+    known += (known.empty() ? "" : ", ") + a.name;
+    known_name = known_name || a.name == o.name;
+  }
+  if (!known_name) usage_fail("agent.name = '" + o.name + "' is unknown; known: " + known);
+  const core::OptionsReader r(agent, "agent");
+  o.sac = parse_sac_settings(agent);
+  if (o.name == "sac") return o;
+  o.ensemble = parse_ensemble_options(agent, obs_dim, act_dim);
+  if (o.name == "maxinfosac") {
+    const core::OptionsReader b(agent["beta"], "agent.beta");
+    o.beta_initial = b.positive("initial");
+    if (b.flag("tune")) {
+      core::DualTemperatureOptions t;
+      t.initial = o.beta_initial;
+      t.learning_rate = b.positive("learning_rate");
+      o.beta_tuning = t;
+    }
+  } else if (o.name == "eps-maxinfosac") {
+    o.epsilon = r.probability_schedule("epsilon");
+    o.hold_steps = r.integer("hold_steps", 1);
+  } else if (o.name == "sac-intrinsic") {
+    o.lambda = r.number("lambda", [](double x) { return x >= 0; }, "a number >= 0");
+  }
+  return o;
+}
+
+std::unique_ptr<Agent> make_agent(const AgentOptions& o, std::int64_t obs_dim,
+                                  std::int64_t act_dim, c10::Device device, std::uint64_t seed,
+                                  int threads) {
+  if (o.name == "sac") return std::make_unique<Sac>(o.sac, obs_dim, act_dim, device, seed);
+  if (o.name == "maxinfosac") return make_maxinfosac(o, obs_dim, act_dim, device, seed, threads);
+  if (o.name == "eps-maxinfosac")
+    return make_eps_maxinfosac(o, obs_dim, act_dim, device, seed, threads);
+  if (o.name == "sac-intrinsic")
+    return make_sac_intrinsic(o, obs_dim, act_dim, device, seed, threads);
+  usage_fail("agent.name = '" + o.name + "' is unknown");
+}
+
 std::unique_ptr<Agent> make_agent(const YAML::Node& agent, std::int64_t obs_dim,
                                   std::int64_t act_dim, c10::Device device, std::uint64_t seed,
                                   int threads) {
-  const std::string name = agent["name"].as<std::string>();
-  if (name == "sac") return std::make_unique<Sac>(agent, obs_dim, act_dim, device, seed);
-  if (name == "maxinfosac") return make_maxinfosac(agent, obs_dim, act_dim, device, seed, threads);
-  if (name == "eps-maxinfosac")
-    return make_eps_maxinfosac(agent, obs_dim, act_dim, device, seed, threads);
-  if (name == "sac-intrinsic")
-    return make_sac_intrinsic(agent, obs_dim, act_dim, device, seed, threads);
-  std::string known;
-  for (const AgentInfo& a : agent_infos()) known += (known.empty() ? "" : ", ") + a.name;
-  usage_fail("agent.name = '" + name + "' is unknown; known: " + known);
+  return make_agent(parse_agent_options(agent, obs_dim, act_dim), obs_dim, act_dim, device, seed,
+                    threads);
 }
 
 }  // namespace maxinfo::deep

@@ -8,27 +8,28 @@
 
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/deep/agents/archive.hpp"
-#include "maxinfo/deep/agents/settings.hpp"
+#include "maxinfo/core/options.hpp"
 
 namespace maxinfo::deep {
 
 SacSettings parse_sac_settings(const YAML::Node& agent) {
   SacSettings s;
-  s.hidden = read_widths(agent, "agent.hidden");
-  s.learning_rate = read_positive(agent, "learning_rate", "agent.learning_rate");
-  s.gamma = read_number(
-      agent, "gamma", "agent.gamma", [](double g) { return g >= 0 && g < 1; }, "0 <= gamma < 1");
-  s.tau = read_number(
-      agent, "tau", "agent.tau", [](double t) { return t > 0 && t <= 1; }, "0 < tau <= 1");
-  s.initial_alpha = read_positive(agent["alpha"], "initial", "agent.alpha.initial");
-  s.tune_alpha = read_bool(agent["alpha"], "tune", "agent.alpha.tune");
+  const core::OptionsReader r(agent, "agent"), alpha(agent["alpha"], "agent.alpha");
+  s.hidden = r.positive_integers("hidden", "a list of positive layer widths, e.g. [256, 256]");
+  s.learning_rate = r.positive("learning_rate");
+  s.gamma = r.number(
+      "gamma", [](double g) { return g >= 0 && g < 1; }, "0 <= gamma < 1");
+  s.tau = r.number(
+      "tau", [](double t) { return t > 0 && t <= 1; }, "0 < tau <= 1");
+  s.initial_alpha = alpha.positive("initial");
+  s.tune_alpha = alpha.flag("tune");
   const YAML::Node h = agent["target_entropy"];
   if (h && h.IsScalar() && h.as<std::string>() == "auto") {
     s.target_entropy_auto = true;
   } else {
     s.target_entropy_auto = false;
-    s.target_entropy = read_number(
-        agent, "target_entropy", "agent.target_entropy", [](double) { return true; },
+    s.target_entropy = r.number(
+        "target_entropy", [](double) { return true; },
         "'auto' or a finite number");
   }
   return s;
@@ -161,9 +162,9 @@ double scalar(const torch::Tensor& t) {
   return t.item<double>();
 }
 
-Sac::Sac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
-         std::uint64_t seed)
-    : learner_(obs_dim, act_dim, parse_sac_settings(agent), device, seed) {}
+Sac::Sac(const SacSettings& settings, std::int64_t obs_dim, std::int64_t act_dim,
+         c10::Device device, std::uint64_t seed)
+    : learner_(obs_dim, act_dim, settings, device, seed) {}
 
 Eigen::VectorXd Sac::act(const Eigen::VectorXd& obs, std::int64_t, std::int64_t) {
   return to_vector(learner_.sample_action(to_batch_tensor(obs, learner_.device())));

@@ -109,8 +109,8 @@ double scalar(const torch::Tensor& t);
 // Plain SAC as an Agent.
 class Sac : public Agent {
  public:
-  // SAC from the agent block of a config.
-  Sac(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
+  // SAC with parsed settings (parse_sac_settings).
+  Sac(const SacSettings& settings, std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
       std::uint64_t seed);
   std::string name() const override { return "sac"; }
   Eigen::VectorXd act(const Eigen::VectorXd& obs, std::int64_t step, std::int64_t horizon) override;

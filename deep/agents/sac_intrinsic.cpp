@@ -6,20 +6,16 @@
 
 #include "maxinfo/deep/agents/bonus_sac_agent.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
-#include "maxinfo/deep/agents/settings.hpp"
 
 namespace maxinfo::deep {
 namespace {
 
 class SacIntrinsic : public BonusSacAgent {
  public:
-  SacIntrinsic(const YAML::Node& agent, std::int64_t obs_dim, std::int64_t act_dim,
+  SacIntrinsic(const AgentOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
                c10::Device device, std::uint64_t seed, int threads)
-      : BonusSacAgent(
-            agent, obs_dim, act_dim, device, seed, std::nullopt,
-            read_number(
-                agent, "lambda", "agent.lambda", [](double x) { return x >= 0; }, "a number >= 0"),
-            threads) {}
+      : BonusSacAgent(o.sac, o.ensemble, obs_dim, act_dim, device, seed, std::nullopt, o.lambda,
+                      threads) {}
 
   std::string name() const override { return "sac-intrinsic"; }
 
@@ -47,10 +43,10 @@ class SacIntrinsic : public BonusSacAgent {
 
 }  // namespace
 
-std::unique_ptr<Agent> make_sac_intrinsic(const YAML::Node& agent, std::int64_t obs_dim,
+std::unique_ptr<Agent> make_sac_intrinsic(const AgentOptions& options, std::int64_t obs_dim,
                                           std::int64_t act_dim, c10::Device device,
                                           std::uint64_t seed, int threads) {
-  return std::make_unique<SacIntrinsic>(agent, obs_dim, act_dim, device, seed, threads);
+  return std::make_unique<SacIntrinsic>(options, obs_dim, act_dim, device, seed, threads);
 }
 
 }  // namespace maxinfo::deep

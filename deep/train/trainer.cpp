@@ -24,7 +24,7 @@
 #include "maxinfo/core/statistics.hpp"
 #include "maxinfo/deep/agents/archive.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
-#include "maxinfo/deep/agents/settings.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/deep/envs/environment.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
 #include "maxinfo/deep/nets/device.hpp"
@@ -84,19 +84,19 @@ RunSettings read_settings(const core::Config& cfg) {
   s.device = cfg.get<std::string>("device");
   s.env_name = cfg.get<std::string>("env.name");
   s.env_model = cfg.get<std::string>("env.model");
-  const std::int64_t repeat = read_integer(r["env"], "action_repeat", "env.action_repeat", 0);
+  const core::OptionsReader top(r, ""), env(r["env"], "env"), eval(r["eval"], "eval");
+  const std::int64_t repeat = env.integer("action_repeat", 0);
   s.action_repeat =
       repeat == 0 ? environment_info(s.env_name).default_action_repeat : static_cast<int>(repeat);
-  s.action_cost = read_number(
-      r["env"], "action_cost", "env.action_cost", [](double x) { return x >= 0; }, "a number >= 0");
-  s.steps = read_integer(r, "steps", "steps", 1);
-  s.batch_size = read_integer(r, "batch_size", "batch_size", 1);
-  s.buffer_size = std::min(read_integer(r, "buffer_size", "buffer_size", 1), s.steps);
-  s.random_steps = read_integer(r, "random_steps", "random_steps", 0);
-  s.eval_every = read_integer(r["eval"], "every", "eval.every", 1);
-  s.eval_episodes = read_integer(r["eval"], "episodes", "eval.episodes", 1);
-  s.log_every = read_integer(r, "log_every", "log_every", 1);
-  s.checkpoint_every = read_integer(r, "checkpoint_every", "checkpoint_every", 1);
+  s.action_cost = env.number("action_cost", [](double x) { return x >= 0; }, "a number >= 0");
+  s.steps = top.integer("steps", 1);
+  s.batch_size = top.integer("batch_size", 1);
+  s.buffer_size = std::min(top.integer("buffer_size", 1), s.steps);
+  s.random_steps = top.integer("random_steps", 0);
+  s.eval_every = eval.integer("every", 1);
+  s.eval_episodes = eval.integer("episodes", 1);
+  s.log_every = top.integer("log_every", 1);
+  s.checkpoint_every = top.integer("checkpoint_every", 1);
   s.agent = cfg.node("agent");
   // One update holds about (critics + actor + targets + ensemble members) × batch × width
   // activations and as many gradients; refuse a batch whose estimate exceeds this machine's

@@ -55,6 +55,7 @@ struct Fixture {
   BanditSettings settings;
   BanditInstance instance;
   std::unique_ptr<Policy> policy;
+  std::unique_ptr<ArmDomain> domain;
   Fixture(const std::string& name, const std::vector<std::string>& extra, std::vector<int> pulls) {
     std::vector<std::string> sets = {"problem.name=gaussian-arms", "problem.means=[0.1, 0.5, 0.2]",
                                      "problem.noise_sd=0.2", "policies=[" + name + "]"};
@@ -65,7 +66,11 @@ struct Fixture {
     for (std::size_t a = 0; a < pulls.size(); ++a)
       for (int k = 0; k < pulls[a]; ++k)
         belief->observe(static_cast<Eigen::Index>(a), instance.values[a]);
-    policy = make_policy(settings.policies[0], std::move(belief), instance);
+    domain = std::make_unique<ArmDomain>(std::move(belief));
+    policy = make_policy(settings.policies[0], instance);
+  }
+  Choice select(std::int64_t t, std::int64_t horizon, core::Rng& rng) {
+    return policy->select(*domain, t, horizon, rng);
   }
 };
 
@@ -75,9 +80,9 @@ TEST(BanditPolicies, EpsMaxInfoExploresAtTheMostInformativeArm) {
   Fixture exploit("eps-maxinfo", {"policy.eps-maxinfo.epsilon=0.0"}, {5, 9, 1});
   core::Rng rng = core::make_rng(2, {1});
   for (int k = 0; k < 50; ++k) {
-    EXPECT_EQ(explore.policy->select(k + 1, 100, rng), 2);
+    EXPECT_EQ(explore.select(k + 1, 100, rng), 2);
     EXPECT_TRUE(explore.policy->step_info().explored);
-    EXPECT_EQ(exploit.policy->select(k + 1, 100, rng), 1);
+    EXPECT_EQ(exploit.select(k + 1, 100, rng), 1);
     EXPECT_DOUBLE_EQ(exploit.policy->step_info().epsilon, 0.0);
   }
 }
@@ -87,7 +92,7 @@ TEST(BanditPolicies, BoltzmannMaxInfoSamplesExpMuOverTauPlusGain) {
   // same tolerance rejects plain Boltzmann's exp(μ/τ) (the information term matters here).
   const double tau = 0.1;
   Fixture f("boltzmann-maxinfo", {"policy.boltzmann-maxinfo.tau=0.1"}, {20, 20, 1});
-  const ArmBelief& b = f.policy->belief();
+  const ArmBelief& b = f.domain->belief();
   Eigen::VectorXd with_gain = (b.mean() / tau + b.information_gain()).array().exp();
   Eigen::VectorXd without = (b.mean() / tau).array().exp();
   with_gain /= with_gain.sum();
@@ -95,7 +100,7 @@ TEST(BanditPolicies, BoltzmannMaxInfoSamplesExpMuOverTauPlusGain) {
   core::Rng rng = core::make_rng(3, {1});
   const int N = 40000;
   Eigen::VectorXd freq = Eigen::VectorXd::Zero(3);
-  for (int k = 0; k < N; ++k) freq[f.policy->select(5, 100, rng)] += 1.0 / N;
+  for (int k = 0; k < N; ++k) freq[f.select(5, 100, rng)] += 1.0 / N;
   auto max_z = [&](const Eigen::VectorXd& p) {
     double z = 0;
     for (int i = 0; i < 3; ++i)
@@ -114,9 +119,9 @@ TEST(BanditPolicies, AutoTunedTemperatureReachesTheEntropyTarget) {
              "policy.boltzmann.tau_tuner={initial: 1.0, learning_rate: 0.05}"},
             {20, 20, 20});
   core::Rng rng = core::make_rng(4, {1});
-  for (int k = 0; k < 3000; ++k) f.policy->select(k + 1, 3000, rng);
+  for (int k = 0; k < 3000; ++k) f.select(k + 1, 3000, rng);
   const double tau = f.policy->step_info().tau;
-  Eigen::VectorXd p = (f.policy->belief().mean() / tau).array().exp();
+  Eigen::VectorXd p = (f.domain->belief().mean() / tau).array().exp();
   p /= p.sum();
   const double H = -(p.array() * p.array().log()).sum();
   EXPECT_NEAR(H, 0.5 * std::log(3.0), 0.05);
@@ -126,14 +131,14 @@ TEST(BanditPolicies, IndexPoliciesPullEveryArmFirstThenUseTheirIndex) {
   Fixture ucb("ucb1", {}, {0, 0, 0});
   core::Rng rng = core::make_rng(5, {1});
   for (Eigen::Index a = 0; a < 3; ++a) {
-    EXPECT_EQ(ucb.policy->select(a + 1, 100, rng), a);
-    ucb.policy->observe(a, ucb.instance.values[a]);
+    EXPECT_EQ(ucb.select(a + 1, 100, rng), a);
+    ucb.domain->observe(a, ucb.instance.values[a]);
   }
   // After pulls {50, 50, 1}: arm 2's bonus sqrt(2 ln t / 1) dominates its lower mean.
   Fixture late("ucb1", {}, {50, 50, 1});
-  EXPECT_EQ(late.policy->select(101, 200, rng), 2);
+  EXPECT_EQ(late.select(101, 200, rng), 2);
   Fixture kl("kl-ucb", {}, {50, 50, 50});
-  EXPECT_EQ(kl.policy->select(151, 200, rng), 1);
+  EXPECT_EQ(kl.select(151, 200, rng), 1);
 }
 
 TEST(BanditPolicies, RegistryErrorsListWhatIsValid) {
@@ -150,7 +155,7 @@ TEST(BanditPolicies, RegistryErrorsListWhatIsValid) {
                         "1.5) reaches 1.5; an exploration probability must lie in [0, 1]"));
   EXPECT_THAT(usage_message({"policy.eps-maxinfo.epsilon.alpha=-1"}),
               HasSubstr("policy.eps-maxinfo.epsilon"));
-  EXPECT_THAT(usage_message({"policy.gp-ucb.delta=2"}), HasSubstr("'policy.gp-ucb.delta'"));
+  EXPECT_THAT(usage_message({"policy.gp-ucb.delta=2"}), HasSubstr("policy.gp-ucb.delta = '2': expected a number in (0, 1)"));
   EXPECT_THAT(usage_message({"policy.boltzmann.tau=sometimes"}), HasSubstr("policy.boltzmann.tau"));
   // A schedule parameter is edited inside the open default.
   const BanditSettings s = settings_with({"policy.eps-maxinfo.epsilon.alpha=0.25"});
@@ -168,12 +173,13 @@ TEST(BanditPolicies, LazyKlUcbPicksTheExactArgmaxEveryStep) {
                                           "problem.means=[0.9, 0.85, 0.8, 0.5, 0.2, 0.05]",
                                           "policies=[kl-ucb]", "horizon=3000"});
   const BanditInstance inst = draw_instance(s.problem, 3, 0, 3000);
-  auto policy = make_policy(s.policies[0], make_belief(inst, s.model, 0, 3000), inst);
-  const auto& arms = static_cast<const IndependentBelief&>(policy->belief());
+  auto policy = make_policy(s.policies[0], inst);
+  ArmDomain domain(make_belief(inst, s.model, 0, 3000));
+  const auto& arms = static_cast<const IndependentBelief&>(domain.belief());
   core::Rng rng = core::make_rng(1, {1});
   int checked = 0;
   for (std::int64_t t = 1; t <= 3000; ++t) {
-    const Eigen::Index a = policy->select(t, 3000, rng);
+    const Eigen::Index a = policy->select(domain, t, 3000, rng);
     bool all_pulled = true;
     for (auto c : arms.counts()) all_pulled = all_pulled && c > 0;
     if (all_pulled) {
@@ -196,7 +202,7 @@ TEST(BanditPolicies, LazyKlUcbPicksTheExactArgmaxEveryStep) {
       }
       ++checked;
     }
-    policy->observe(a, inst.observe(a, t));
+    domain.observe(a, inst.observe(a, t));
   }
   EXPECT_GT(checked, 2990);
 }

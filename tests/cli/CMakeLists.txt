@@ -5,6 +5,14 @@ maxinfo_add_test(test_cli LABEL unit
 target_compile_definitions(test_cli PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
                                            MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli maxinfo)
+# The CLI with one more policy registered from a test file (round_robin_policy.cpp): adding a
+# policy is one file and one register_policy line.
+add_executable(maxinfo-test-policy ${PROJECT_SOURCE_DIR}/experiments/main.cpp round_robin_policy.cpp)
+target_compile_definitions(maxinfo-test-policy PRIVATE MAXINFO_WITH_DEEP=0)
+target_link_libraries(maxinfo-test-policy PRIVATE maxinfo_experiments)
+target_compile_definitions(test_cli PRIVATE
+  MAXINFO_TEST_POLICY_BINARY="$<TARGET_FILE:maxinfo-test-policy>")
+add_dependencies(test_cli maxinfo-test-policy)
 # Built without deep/, the tests of deep commands check the "not built" error instead; the
 # sanitizer build configures deep/ but does not build maxinfo-deep (no libtorch under ASan).
 target_compile_definitions(test_cli PRIVATE

@@ -324,5 +324,50 @@ TEST(CliBandit, ListsAndOtherModes) {
   }
 }
 
+TEST(CliBandit, APolicyRegisteredFromATestFileRunsEndToEnd) {
+  // maxinfo-test-policy is the CLI plus tests/cli/round_robin_policy.cpp, which registers
+  // round-robin (arm (t − 1 + offset) mod K) with one register_policy call.
+  const std::string binary = MAXINFO_TEST_POLICY_BINARY;
+  const CommandOutput list = run_shell(binary + " list policies");
+  ASSERT_EQ(list.exit_code, 0) << list.output;
+  EXPECT_THAT(list.output, HasSubstr("round-robin    [all problems, not the continuous mode]"));
+  EXPECT_THAT(list.output, HasSubstr("offset (default 0)"));
+  TempDir dir("bandit-registered");
+  const CommandOutput run = run_shell(
+      binary + " bandit --quiet -T 20 -R 2 --problem gaussian-arms --set arms.count=7 "
+               "--set 'policies=[greedy, {name: round-robin, label: rr3, offset: 3}]' --out " +
+      dir.str("run"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("rr3"));
+  const core::CsvTable steps = core::read_csv(dir.path() / "run" / "steps.csv");
+  const std::size_t policy = steps.column("policy"), t = steps.column("t"),
+                    arm = steps.column("arm");
+  std::size_t checked = 0;
+  for (const auto& row : steps.rows) {
+    if (row[policy] != "rr3") continue;
+    EXPECT_EQ(std::stoll(row[arm]), (std::stoll(row[t]) - 1 + 3) % 7) << "t = " << row[t];
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2u * 20u);
+  // Its typed option is parsed once, with the shared reader's message, before any folder exists.
+  const CommandOutput bad = run_shell(binary + " bandit --quiet -T 5 --problem gaussian-arms "
+                                               "--policies round-robin "
+                                               "--set policy.round-robin.offset=-1 --out " +
+                                      dir.str("bad"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.output,
+              HasSubstr("policy.round-robin.offset = '-1': expected an integer >= 0"));
+  EXPECT_FALSE(fs::exists(dir.path() / "bad"));
+  // The box has no arm set: the entry says so, and the parse refuses it.
+  const CommandOutput box = run_shell(binary + " bandit --quiet -T 5 --problem branin "
+                                               "--set arms.type=continuous "
+                                               "--policies round-robin --out " +
+                                      dir.str("box"));
+  EXPECT_EQ(box.exit_code, 2);
+  EXPECT_THAT(box.output, HasSubstr("policy 'round-robin' has no continuous mode"));
+  // The plain CLI does not know it.
+  EXPECT_THAT(run_maxinfo("list policies").output, ::testing::Not(HasSubstr("round-robin")));
+}
+
 }  // namespace
 }  // namespace maxinfo::testing

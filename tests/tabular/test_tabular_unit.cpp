@@ -475,8 +475,21 @@ TEST(Agents, SameSeedSameRunAndBadParamsAreNamed) {
   YAML::Node bad = YAML::Clone(defaults["q-learning"]);
   bad["learning_rate"] = 0;
   EXPECT_THAT(error_of([&] { make_agent("q-learning", bad, c); }),
-              HasSubstr("config key 'agent.q-learning.learning_rate': '0' is not allowed; 0 < "
-                        "learning_rate <= 1"));
+              HasSubstr("agent.q-learning.learning_rate = '0': expected 0 < learning_rate <= 1"));
+  // The typed options build the same agent as the parsed map: equal returns on one seed.
+  {
+    QLearningOptions o;
+    o.learning_rate = 0.1;
+    const AgentSpec spec = parse_agent("q-learning", defaults["q-learning"]);
+    auto typed = make_agent(o, c);
+    auto parsed = spec.make(c);
+    core::Rng e1(5), a1(6), e2(5), a2(6);
+    const EpisodeLog x = run_episodes(env, *typed, 30, e1, a1);
+    const EpisodeLog y = run_episodes(env, *parsed, 30, e2, a2);
+    EXPECT_EQ(x.returns, y.returns);
+    EXPECT_EQ(spec.resolved["epsilon"]["type"].as<std::string>(), "constant");
+    EXPECT_DOUBLE_EQ(spec.resolved["epsilon"]["value"].as<double>(), 0.1);
+  }
   bad = YAML::Clone(defaults["maxinfo-soft"]);
   bad["beta"] = YAML::Load("{type: wobble}");
   EXPECT_THAT(error_of([&] { make_agent("maxinfo-soft", bad, c); }),

@@ -1,0 +1,124 @@
+#include "maxinfo/core/options.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include "maxinfo/core/config.hpp"
+#include "maxinfo/core/error.hpp"
+
+namespace maxinfo::core {
+
+OptionsReader::OptionsReader(YAML::Node node, std::string where)
+    : node_(std::move(node)), where_(std::move(where)) {}
+
+std::string OptionsReader::dotted(const std::string& key) const {
+  return where_.empty() ? key : where_ + "." + key;
+}
+
+bool OptionsReader::has(const std::string& key) const {
+  const YAML::Node n = node_[key];
+  return n.IsDefined() && !n.IsNull();
+}
+
+bool OptionsReader::is(const std::string& key, const std::string& word) const {
+  const YAML::Node n = node_[key];
+  return n.IsDefined() && n.IsScalar() && n.Scalar() == word;
+}
+
+void OptionsReader::refuse(const std::string& key, const std::string& what) const {
+  usage_fail(dotted(key) + " = " + describe_yaml(node_[key]) + ": expected " + what);
+}
+
+double OptionsReader::number(const std::string& key, const std::function<bool(double)>& ok,
+                             const std::string& what) const {
+  const YAML::Node v = node_[key];
+  double x = NAN;
+  try {
+    if (!v.IsDefined() || !v.IsScalar()) refuse(key, what);
+    x = v.as<double>();
+  } catch (const YAML::Exception&) {
+    refuse(key, what);
+  }
+  if (!std::isfinite(x) || (ok && !ok(x))) refuse(key, what);
+  return x;
+}
+
+double OptionsReader::positive(const std::string& key) const {
+  return number(key, [](double x) { return x > 0; }, "a number > 0");
+}
+
+std::int64_t OptionsReader::integer(const std::string& key, std::int64_t lo,
+                                    std::int64_t hi) const {
+  const std::string what =
+      hi == std::numeric_limits<std::int64_t>::max()
+          ? "an integer >= " + std::to_string(lo)
+          : "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  const YAML::Node v = node_[key];
+  std::int64_t x = 0;
+  try {
+    if (!v.IsDefined() || !v.IsScalar()) refuse(key, what);
+    x = v.as<std::int64_t>();
+  } catch (const YAML::Exception&) {
+    refuse(key, what);
+  }
+  if (x < lo || x > hi) refuse(key, what);
+  return x;
+}
+
+bool OptionsReader::flag(const std::string& key) const {
+  try {
+    const YAML::Node v = node_[key];
+    if (!v.IsDefined() || !v.IsScalar()) refuse(key, "true or false");
+    return v.as<bool>();
+  } catch (const YAML::Exception&) {
+    refuse(key, "true or false");
+  }
+}
+
+std::vector<std::int64_t> OptionsReader::positive_integers(const std::string& key,
+                                                          const std::string& what) const {
+  const YAML::Node v = node_[key];
+  if (!v.IsDefined() || !v.IsSequence() || v.size() == 0) refuse(key, what);
+  std::vector<std::int64_t> out;
+  for (const YAML::Node& w : v) {
+    std::int64_t x = 0;
+    try {
+      x = w.as<std::int64_t>();
+    } catch (const YAML::Exception&) {
+      refuse(key, what);
+    }
+    if (x <= 0) refuse(key, what);
+    out.push_back(x);
+  }
+  return out;
+}
+
+YAML::Node OptionsReader::with_fallback(const std::string& key, const char* fallback) const {
+  const YAML::Node n = node_[key];
+  if (fallback != nullptr && (!n.IsDefined() || n.IsNull())) return YAML::Load(fallback);
+  return n;
+}
+
+std::shared_ptr<const Schedule> OptionsReader::schedule(const std::string& key,
+                                                        const char* fallback) const {
+  try {
+    return make_schedule(with_fallback(key, fallback));
+  } catch (const UsageError& e) {
+    usage_fail("config key '" + dotted(key) + "': " + e.what());
+  }
+}
+
+std::shared_ptr<const Schedule> OptionsReader::probability_schedule(const std::string& key,
+                                                                    const char* fallback) const {
+  return make_probability_schedule(with_fallback(key, fallback), dotted(key));
+}
+
+DualTemperatureOptions OptionsReader::tuner(const std::string& key) const {
+  try {
+    return dual_temperature_options(node_[key]);
+  } catch (const UsageError& e) {
+    usage_fail("config key '" + dotted(key) + "': " + e.what());
+  }
+}
+
+}  // namespace maxinfo::core
