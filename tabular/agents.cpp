@@ -403,49 +403,6 @@ constexpr const char* kModel =
 
 }  // namespace
 
-std::vector<AgentInfo> list_agents() {
-  return {
-      {"q-learning",
-       "Q-learning with epsilon-greedy actions; epsilon ~ = constant 0.1 (per episode)",
-       "epsilon: ~          # schedule over episodes; ~ = {type: constant, value: 0.1}\n"
-       "learning_rate: 0.1\ninitial_q: 0\n"},
-      {"soft-q",
-       "soft (Boltzmann) Q-learning: pi ~ exp(Q/alpha), soft TD target; alpha ~ = constant 0.05",
-       "alpha: ~            # schedule over episodes; ~ = {type: constant, value: "
-       "0.05}\nlearning_rate: 0.1\n"},
-      {"maxinfo-soft",
-       "MaxInfo soft agent: posterior-mean model, bonus = Dirichlet + reward information gain, "
-       "soft VI each "
-       "episode with pi ~ exp((Q + beta I)/alpha); beta scheduled (~ = constant 1) or auto-tuned",
-       std::string("alpha: 0.01\nbeta: ~             # schedule over episodes; ~ = {type: "
-                   "constant, value: 1}\n"
-                   "beta_auto: false    # true: dual descent on log beta (MaxInfoSAC's rule)\n"
-                   "beta_initial: 1\nbeta_learning_rate: 0.05\npolyak: 0.05        # target policy "
-                   "averaging rate per episode\n") +
-           kModel},
-      {"eps-maxinfo",
-       "epsilon-MaxInfo: w.p. epsilon act with the policy planned for the information gain alone, "
-       "else the "
-       "extrinsic one; epsilon ~ = linear 1 -> 0.1 over 75% of the steps",
-       std::string("alpha: 0.01\nepsilon: ~          # schedule over steps; ~ = {type: linear, "
-                   "start: 1, end: 0.1, fraction: 0.75}\n"
-                   "hold: 1             # steps an explore decision is held (step-switch k)\n") +
-           kModel},
-      {"psrl",
-       "posterior sampling (Osband et al. 2013): plan greedily in one posterior draw per episode",
-       kModel},
-      {"ucbvi",
-       "UCBVI-CH style optimism: empirical model + Hoeffding bonus scale * H * sqrt(L / n)",
-       std::string("bonus_scale: 0.1\ndelta: 0.1\n") + kModel},
-  };
-}
-
-YAML::Node agent_defaults() {
-  YAML::Node n(YAML::NodeType::Map);
-  for (const AgentInfo& a : list_agents()) n[a.name] = YAML::Load(a.defaults_yaml);
-  return n;
-}
-
 namespace {
 
 void check_context(const AgentContext& c) {
@@ -488,6 +445,110 @@ AgentSpec spec_of(const std::string& name, YAML::Node resolved, Options o) {
           [o](const AgentContext& c) { return make_agent(o, c); }};
 }
 
+
+
+AgentSpec parse_q_learning(const core::OptionsReader& r, const YAML::Node& params) {
+  QLearningOptions o;
+  o.epsilon = r.probability_schedule("epsilon", kQLearningEpsilon);
+  o.learning_rate = in_range(r, "learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1");
+  o.initial_q = in_range(r, "initial_q", -1e12, 1e12, false, "a finite number");
+  return spec_of("q-learning", resolve(params, "epsilon", o.epsilon), o);
+}
+
+AgentSpec parse_soft_q(const core::OptionsReader& r, const YAML::Node& params) {
+  SoftQOptions o;
+  o.alpha = r.schedule("alpha", kSoftQAlpha);
+  o.learning_rate = in_range(r, "learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1");
+  return spec_of("soft-q", resolve(params, "alpha", o.alpha), o);
+}
+
+AgentSpec parse_maxinfo_soft(const core::OptionsReader& r, const YAML::Node& params) {
+  MaxInfoSoftOptions o;
+  o.model = parse_model(r);
+  o.alpha = in_range(r, "alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)");
+  o.beta = r.schedule("beta", kMaxInfoBeta);
+  o.beta_auto = r.flag("beta_auto");
+  o.polyak = in_range(r, "polyak", 0.0, 1.0, true, "0 < polyak <= 1");
+  if (o.beta_auto) {
+    o.beta_initial = in_range(r, "beta_initial", 0.0, 1e12, true, "beta_initial > 0");
+    o.beta_learning_rate =
+        in_range(r, "beta_learning_rate", 0.0, 1e3, true, "beta_learning_rate > 0");
+  }
+  return spec_of("maxinfo-soft", resolve(params, "beta", o.beta), o);
+}
+
+AgentSpec parse_eps_maxinfo(const core::OptionsReader& r, const YAML::Node& params) {
+  EpsMaxInfoOptions o;
+  o.model = parse_model(r);
+  o.alpha = in_range(r, "alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)");
+  o.epsilon = r.probability_schedule("epsilon", kEpsMaxInfoEpsilon);
+  o.hold = static_cast<std::int64_t>(
+      in_range(r, "hold", 1.0, 1e12, false, "hold >= 1 (steps an explore decision is kept)"));
+  return spec_of("eps-maxinfo", resolve(params, "epsilon", o.epsilon), o);
+}
+
+AgentSpec parse_psrl(const core::OptionsReader& r, const YAML::Node& params) {
+  PsrlOptions o;
+  o.model = parse_model(r);
+  return spec_of("psrl", YAML::Clone(params), o);
+}
+
+AgentSpec parse_ucbvi(const core::OptionsReader& r, const YAML::Node& params) {
+  UcbviOptions o;
+  o.model = parse_model(r);
+  o.bonus_scale = in_range(r, "bonus_scale", 0.0, 1e12, false, "bonus_scale >= 0");
+  o.delta = in_range(r, "delta", 0.0, 1.0, true, "0 < delta <= 1");
+  return spec_of("ucbvi", YAML::Clone(params), o);
+}
+
+std::vector<AgentEntry> builtin_agents() {
+  return {
+      {{"q-learning",
+        "Q-learning with epsilon-greedy actions; epsilon ~ = constant 0.1 (per episode)",
+        "epsilon: ~          # schedule over episodes; ~ = {type: constant, value: 0.1}\n"
+        "learning_rate: 0.1\ninitial_q: 0\n"},
+       parse_q_learning},
+      {{"soft-q",
+        "soft (Boltzmann) Q-learning: pi ~ exp(Q/alpha), soft TD target; alpha ~ = constant 0.05",
+        "alpha: ~            # schedule over episodes; ~ = {type: constant, value: "
+        "0.05}\nlearning_rate: 0.1\n"},
+       parse_soft_q},
+      {{"maxinfo-soft",
+        "MaxInfo soft agent: posterior-mean model, bonus = Dirichlet + reward information gain, "
+        "soft VI each "
+        "episode with pi ~ exp((Q + beta I)/alpha); beta scheduled (~ = constant 1) or auto-tuned",
+        std::string("alpha: 0.01\nbeta: ~             # schedule over episodes; ~ = {type: "
+                    "constant, value: 1}\n"
+                    "beta_auto: false    # true: dual descent on log beta (MaxInfoSAC's rule)\n"
+                    "beta_initial: 1\nbeta_learning_rate: 0.05\npolyak: 0.05        # target "
+                    "policy averaging rate per episode\n") +
+            kModel},
+       parse_maxinfo_soft},
+      {{"eps-maxinfo",
+        "epsilon-MaxInfo: w.p. epsilon act with the policy planned for the information gain "
+        "alone, else the "
+        "extrinsic one; epsilon ~ = linear 1 -> 0.1 over 75% of the steps",
+        std::string("alpha: 0.01\nepsilon: ~          # schedule over steps; ~ = {type: linear, "
+                    "start: 1, end: 0.1, fraction: 0.75}\n"
+                    "hold: 1             # steps an explore decision is held (step-switch k)\n") +
+            kModel},
+       parse_eps_maxinfo},
+      {{"psrl",
+        "posterior sampling (Osband et al. 2013): plan greedily in one posterior draw per episode",
+        kModel},
+       parse_psrl},
+      {{"ucbvi",
+        "UCBVI-CH style optimism: empirical model + Hoeffding bonus scale * H * sqrt(L / n)",
+        std::string("bonus_scale: 0.1\ndelta: 0.1\n") + kModel},
+       parse_ucbvi},
+  };
+}
+
+std::vector<AgentEntry>& registry() {
+  static std::vector<AgentEntry> entries = builtin_agents();
+  return entries;
+}
+
 }  // namespace
 
 std::unique_ptr<Agent> make_agent(const QLearningOptions& o, const AgentContext& c) {
@@ -515,58 +576,35 @@ std::unique_ptr<Agent> make_agent(const UcbviOptions& o, const AgentContext& c) 
   return std::make_unique<Ucbvi>(o, c);
 }
 
+bool register_agent(AgentEntry entry) {
+  if (entry.info.name.empty() || !entry.parse)
+    fail("register_agent: an entry needs a name and a parse function");
+  for (const AgentEntry& e : registry())
+    if (e.info.name == entry.info.name)
+      fail("register_agent: an agent named '" + entry.info.name + "' is already registered");
+  registry().push_back(std::move(entry));
+  return true;
+}
+
+std::vector<AgentInfo> list_agents() {
+  std::vector<AgentInfo> out;
+  for (const AgentEntry& e : registry()) out.push_back(e.info);
+  return out;
+}
+
+YAML::Node agent_defaults() {
+  YAML::Node n(YAML::NodeType::Map);
+  for (const AgentInfo& a : list_agents()) n[a.name] = YAML::Load(a.defaults_yaml);
+  return n;
+}
+
 AgentSpec parse_agent(const std::string& name, const YAML::Node& params) {
-  const core::OptionsReader r(params, "agent." + name);
-  if (name == "q-learning") {
-    QLearningOptions o;
-    o.epsilon = r.probability_schedule("epsilon", kQLearningEpsilon);
-    o.learning_rate = in_range(r, "learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1");
-    o.initial_q = in_range(r, "initial_q", -1e12, 1e12, false, "a finite number");
-    return spec_of(name, resolve(params, "epsilon", o.epsilon), o);
+  std::string allowed;
+  for (const AgentEntry& e : registry()) {
+    if (e.info.name == name) return e.parse(core::OptionsReader(params, "agent." + name), params);
+    allowed += (allowed.empty() ? "" : ", ") + e.info.name;
   }
-  if (name == "soft-q") {
-    SoftQOptions o;
-    o.alpha = r.schedule("alpha", kSoftQAlpha);
-    o.learning_rate = in_range(r, "learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1");
-    return spec_of(name, resolve(params, "alpha", o.alpha), o);
-  }
-  if (name == "maxinfo-soft") {
-    MaxInfoSoftOptions o;
-    o.model = parse_model(r);
-    o.alpha = in_range(r, "alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)");
-    o.beta = r.schedule("beta", kMaxInfoBeta);
-    o.beta_auto = r.flag("beta_auto");
-    o.polyak = in_range(r, "polyak", 0.0, 1.0, true, "0 < polyak <= 1");
-    if (o.beta_auto) {
-      o.beta_initial = in_range(r, "beta_initial", 0.0, 1e12, true, "beta_initial > 0");
-      o.beta_learning_rate =
-          in_range(r, "beta_learning_rate", 0.0, 1e3, true, "beta_learning_rate > 0");
-    }
-    return spec_of(name, resolve(params, "beta", o.beta), o);
-  }
-  if (name == "eps-maxinfo") {
-    EpsMaxInfoOptions o;
-    o.model = parse_model(r);
-    o.alpha = in_range(r, "alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)");
-    o.epsilon = r.probability_schedule("epsilon", kEpsMaxInfoEpsilon);
-    o.hold = static_cast<std::int64_t>(
-        in_range(r, "hold", 1.0, 1e12, false, "hold >= 1 (steps an explore decision is kept)"));
-    return spec_of(name, resolve(params, "epsilon", o.epsilon), o);
-  }
-  if (name == "psrl") {
-    PsrlOptions o;
-    o.model = parse_model(r);
-    return spec_of(name, YAML::Clone(params), o);
-  }
-  if (name == "ucbvi") {
-    UcbviOptions o;
-    o.model = parse_model(r);
-    o.bonus_scale = in_range(r, "bonus_scale", 0.0, 1e12, false, "bonus_scale >= 0");
-    o.delta = in_range(r, "delta", 0.0, 1.0, true, "0 < delta <= 1");
-    return spec_of(name, YAML::Clone(params), o);
-  }
-  usage_fail("config key 'agents': unknown agent '" + name +
-             "'; allowed: q-learning, soft-q, maxinfo-soft, eps-maxinfo, psrl, ucbvi");
+  usage_fail("config key 'agents': unknown agent '" + name + "'; allowed: " + allowed);
 }
 
 std::unique_ptr<Agent> make_agent(const std::string& name, const YAML::Node& params,

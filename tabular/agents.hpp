@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/core/schedule.hpp"
 #include "maxinfo/tabular/mdp.hpp"
@@ -125,6 +126,17 @@ struct AgentSpec {
   YAML::Node resolved;
   std::function<std::unique_ptr<Agent>(const AgentContext&)> make;
 };
+
+/// A registry entry: the description and defaults, and one parse of agent.NAME into a spec
+/// (its maker holds the typed options). parse(reader, params) reads with the reader it is given.
+struct AgentEntry {
+  AgentInfo info;
+  std::function<AgentSpec(const core::OptionsReader&, const YAML::Node& params)> parse;
+};
+
+/// Adds an agent to the registry (at start-up); a name already registered throws Error.
+/// Returns true, so `static const bool r = register_agent(...)` works.
+bool register_agent(AgentEntry entry);
 
 /// Parses agent `name`'s parameter map; an unknown name or a bad value throws UsageError naming
 /// agent.NAME.KEY, the value and what is allowed.
