@@ -36,6 +36,7 @@ class ArmBelief {
   virtual std::int64_t observations() const = 0;
   /// How often each arm has been observed.
   const std::vector<std::int64_t>& counts() const { return counts_; }
+  /// The number of arms K.
   Eigen::Index num_arms() const { return static_cast<Eigen::Index>(counts_.size()); }
 
  protected:
@@ -45,9 +46,11 @@ class ArmBelief {
 
 /// The learner's model: GP hyperparameters for kernel problems, priors for independent arms.
 struct ModelSettings {
+  /// The GP's kernel, noise variance and prior mean (kernel problems).
   gp::Hyperparameters gp{gp::Kernel::isotropic(gp::KernelType::rbf, 2, 0.2, 1.0), 0.01, 0.0};
   std::int64_t refit_every = 0;  // refit the GP's hyperparameters every k observations; 0 = never
   std::string representation = "auto";  // auto | arms | data (see use_arm_space)
+  /// Random L-BFGS starts per refit, beside the current hyperparameters (>= 0).
   int refit_restarts = 2;
   double arm_prior_mean = 0.5;   // independent Gaussian arms: prior N(m0, σ²/κ)
   double arm_prior_count = 1.0;  // κ
@@ -67,6 +70,7 @@ ModelSettings parse_model(const core::Config& cfg, const ProblemSettings& proble
 class GpBelief final : public ArmBelief {
  public:
   /// A belief over the rows of arms; seed drives hyperparameter refits' random starts.
+  /// arms (K × d) is held by reference and must outlive the belief; horizon reserves room.
   GpBelief(const Eigen::MatrixXd& arms, const ModelSettings& model, std::uint64_t seed,
            std::int64_t horizon);
   void observe(Eigen::Index arm, double y) override;
@@ -75,6 +79,7 @@ class GpBelief final : public ArmBelief {
   const Eigen::VectorXd& information_gain() const override { return gain_; }
   void sample(core::Rng& rng, Eigen::VectorXd& out) override;
   std::int64_t observations() const override { return gp_.size(); }
+  /// The incremental GP over the observations so far.
   const gp::GaussianProcess& gp() const { return gp_; }
   /// Arms' largest count for which joint sampling is allowed (K × K factor memory).
   static constexpr Eigen::Index kMaxSampledArms = 6000;
@@ -111,6 +116,8 @@ gp::Hyperparameters refit_hyperparameters(const gp::Hyperparameters& current,
 /// Memory: two K × K matrices. A hyperparameter refit rebuilds Σ exactly from the per-arm sums.
 class ArmSpaceGpBelief final : public ArmBelief {
  public:
+  /// A belief over the rows of arms (K × d, K ≤ 6000, else UsageError), held by reference: arms
+  /// must outlive the belief. seed drives refits' random starts; horizon reserves room.
   ArmSpaceGpBelief(const Eigen::MatrixXd& arms, const ModelSettings& model, std::uint64_t seed,
                    std::int64_t horizon);
   void observe(Eigen::Index arm, double y) override;
@@ -119,6 +126,7 @@ class ArmSpaceGpBelief final : public ArmBelief {
   const Eigen::VectorXd& information_gain() const override { return gain_; }
   void sample(core::Rng& rng, Eigen::VectorXd& out) override;
   std::int64_t observations() const override { return static_cast<std::int64_t>(y_.size()); }
+  /// The current hyperparameters (refitted every model.refit_every observations, if set).
   const gp::Hyperparameters& hyperparameters() const { return hp_; }
 
  private:
@@ -148,6 +156,7 @@ bool use_arm_space(Eigen::Index num_arms, std::int64_t horizon, const std::strin
 /// Beta(1,1)).
 class IndependentBelief final : public ArmBelief {
  public:
+  /// num_arms arms under model's prior; Bernoulli arms use Beta(1, 1) (κ = 2) whatever model says.
   IndependentBelief(Eigen::Index num_arms, RewardNoise noise, const ModelSettings& model);
   void observe(Eigen::Index arm, double y) override;
   const Eigen::VectorXd& mean() const override { return mean_; }
@@ -157,7 +166,9 @@ class IndependentBelief final : public ArmBelief {
   std::int64_t observations() const override { return n_; }
   /// Sum of the observations of each arm (empirical means are sums / counts).
   const Eigen::VectorXd& sums() const { return sums_; }
+  /// The reward noise the posterior assumes.
   RewardNoise noise() const { return noise_; }
+  /// σ, the noise sd the Gaussian posterior assumes (model.arm_noise_sd).
   double noise_sd() const { return sigma_; }
 
  private:

@@ -21,10 +21,14 @@ enum class RewardNoise { gaussian, bernoulli };
 struct ProblemSettings {
   std::string name;  // gp-sample | rkhs | branin | hartmann3 | hartmann6 | ackley |
                      // gaussian-arms | bernoulli-arms
+  /// The arms' dimension d (for test functions, the function's own).
   int dim = 2;
+  /// The observation noise σ_n of gaussian problems (>= 0).
   double noise_sd = 0.1;
   gp::Kernel kernel = gp::Kernel::isotropic(gp::KernelType::rbf, 2, 0.2, 1.0);  // gp-sample, rkhs
+  /// rkhs: the RKHS norm of f.
   double rkhs_norm = 1.0;
+  /// rkhs: the number of kernel centres.
   std::int64_t rkhs_centers = 20;
   std::vector<double> arm_means;  // independent arms: given means ([] = drawn uniformly in [0,1])
   std::string arms_type = "random";  // random | grid | file | continuous
@@ -32,8 +36,11 @@ struct ProblemSettings {
   std::int64_t grid_per_axis = 20;   // grid arms
   std::string arms_file;             // file arms: a CSV of coordinates, one arm per row
 
+  /// independent for gaussian-arms and bernoulli-arms, kernel otherwise.
   ProblemKind kind() const;
+  /// bernoulli for bernoulli-arms, gaussian otherwise.
   RewardNoise noise() const;
+  /// Whether the arms are the whole unit cube (arms.type = continuous).
   bool continuous() const { return arms_type == "continuous"; }
 };
 
@@ -46,20 +53,26 @@ std::vector<std::pair<std::string, std::string>> list_problems();
 
 /// One draw of a problem: arm values, the best arm, and the replicate's common noise sequence.
 struct BanditInstance {
+  /// Kernel (correlated arms) or independent.
   ProblemKind kind = ProblemKind::kernel;
+  /// How an observation is drawn around the arm's value.
   RewardNoise noise = RewardNoise::gaussian;
+  /// σ_n of gaussian observations.
   double noise_sd = 0.1;
   Eigen::MatrixXd arms;  // K × d arm coordinates (K × 0 for independent arms; empty if continuous)
   Eigen::VectorXd values;  // f at each arm (the expected reward)
+  /// f*, the largest value (the regret's reference; the function's maximum if continuous).
   double best_value = 0.0;
   Eigen::Index best_arm = -1;  // -1 in continuous mode
   std::string function;        // continuous mode: the test-function name
+  /// The arms' dimension d.
   int dim = 0;
   // Common random numbers: step t (1-based) uses shocks[t − 1] whichever arm is played, so every
   // policy of a replicate sees the same noise sequence: y = f + σ·z (gaussian) or [u < p]
   // (bernoulli).
   std::vector<double> shocks;
 
+  /// The number of arms K (0 in continuous mode).
   Eigen::Index num_arms() const { return values.size(); }
   /// The observation of an arm at step t (1-based, t ≤ horizon).
   double observe(Eigen::Index arm, std::int64_t t) const;

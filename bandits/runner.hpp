@@ -16,11 +16,17 @@ namespace maxinfo::bandits {
 
 /// A whole bandit experiment, validated from the config.
 struct BanditSettings {
+  /// The master seed every problem draw, noise sequence and policy stream derives from.
   std::uint64_t seed = 0;
+  /// T, the steps per run, in [1, 10⁶].
   std::int64_t horizon = 2000;
+  /// Independent problem draws, in [1, 10⁵]; every policy sees the same draws and noise.
   std::int64_t replicates = 20;
+  /// The problem and its arms.
   ProblemSettings problem;
+  /// The learner's model.
   ModelSettings model;
+  /// The policies to run, each giving one trace per replicate.
   std::vector<PolicySpec> policies;
   std::int64_t continuous_candidates = 1000;  // continuous mode: Boltzmann candidate points
   int continuous_evaluations = 300;           // continuous mode: DIRECT-L budget per step
@@ -35,19 +41,27 @@ BanditSettings parse_bandit_settings(const core::Config& cfg);
 struct RunTrace {
   std::vector<std::int64_t> arm;  // -1 in continuous mode
   std::vector<double> point;      // continuous mode: the played x, T × d row-major
+  /// Per step: y_t, the regret f* − f(x_t), and the simple regret f* − f(recommended arm).
   std::vector<double> observation, regret, simple_regret;
+  /// Per step: 1 if the policy's step was exploratory, else 0.
   std::vector<std::uint8_t> explored;
   std::vector<double> epsilon, tau, lambda;  // NaN where the policy has none
   double seconds = 0.0;                      // wall time of the policy's select + observe
+  /// f*, the instance's best value.
   double best_value = 0.0;
 };
 
 /// Traces of every policy and replicate: traces[p][r].
 struct BanditResults {
+  /// The policies' labels, in settings order.
   std::vector<std::string> labels;
+  /// traces[p][r]: policy p on replicate r.
   std::vector<std::vector<RunTrace>> traces;
+  /// T, the steps per run.
   std::int64_t horizon = 0;
+  /// The problem's dimension d.
   int dim = 0;
+  /// Whether the arms were the whole unit cube.
   bool continuous = false;
 };
 
@@ -66,12 +80,19 @@ RunTrace run_policy(const BanditSettings& settings, const PolicySpec& spec,
 
 /// A policy's summary over replicates.
 struct PolicySummary {
+  /// The policy's label.
   std::string label;
+  /// Final cumulative regret R_T: mean, standard error and 95% t interval over replicates.
   double final_regret_mean = 0, final_regret_se = 0, final_regret_lower = 0, final_regret_upper = 0;
+  /// Final simple regret: mean and standard error over replicates.
   double simple_regret_mean = 0, simple_regret_se = 0;
+  /// The fitted exponent b and its bootstrap interval; NaN if T < 20 or the fit fails.
   double exponent = 0, exponent_lower = 0, exponent_upper = 0;  // R_t ≈ a·t^b on [T/10, T]
+  /// The mean fraction of exploratory steps.
   double explored_fraction = 0;
+  /// Wall time of select + observe per step, in µs, averaged over replicates.
   double microseconds_per_step = 0;
+  /// The number of replicates summarised.
   std::size_t replicates = 0;
 };
 
@@ -80,9 +101,11 @@ std::vector<PolicySummary> summarize(const BanditResults& results, std::uint64_t
 
 /// Mean and standard error over replicates of one per-step series of a policy.
 struct MeanCurve {
+  /// Per step: the mean and the standard error over replicates.
   std::vector<double> mean, se;
 };
 /// series(trace) picks the vector to average: e.g. the cumulative regret or the simple regret.
+/// Every series must have the same length (unchecked); no traces give an empty curve.
 MeanCurve mean_curve(const std::vector<RunTrace>& traces,
                      const std::function<std::vector<double>(const RunTrace&)>& series);
 /// R_t = Σ_{s ≤ t} r_s of one trace.

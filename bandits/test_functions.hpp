@@ -18,11 +18,14 @@ double ackley(const Eigen::Ref<const Eigen::VectorXd>& u);
 
 /// One benchmark objective: name, dimension, value on [0,1]^d, known maximum and a maximiser.
 struct TestFunction {
+  /// f on [0,1]^d, without checks.
   using ValueFn = double (*)(const Eigen::Ref<const Eigen::VectorXd>&);
 
+  /// The registry name, e.g. "branin".
   std::string name;
   int dim = 0;             // 0 = any dimension d >= 1
   double max_value = 0.0;  // sup over [0,1]^d (never below the value at maximiser())
+  /// The raw function behind value() (no dimension or domain check).
   ValueFn fn = nullptr;
 
   /// f(u) for u in [0,1]^d; throws UsageError on a wrong dimension or u outside the cube.

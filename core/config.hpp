@@ -17,12 +17,16 @@ namespace maxinfo::core {
 class Config {
  public:
   // `defaults` is the full tree of allowed keys with their default values (deep-copied).
+  // Null defaults mean an empty map; any other non-map throws Error.
   explicit Config(YAML::Node defaults);
   // YAML::Node copies share their tree, so a copy deep-clones it: setting a key on a copy
   // never changes the original, nor the other way round. Moves only hand the tree over.
   Config(const Config& other);
+  // Deep-clones other's tree over this one's (as the copy constructor does).
   Config& operator=(const Config& other);
+  // Takes other's tree without cloning; other still refers to it, so only destroy or reassign it.
   Config(Config&& other) noexcept;
+  // Takes other's tree without cloning (other still refers to it, as for the move constructor).
   Config& operator=(Config&& other) noexcept;
   ~Config() = default;
 

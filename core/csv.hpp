@@ -31,11 +31,17 @@ class CsvWriter {
 
   // The CSV text of one value (before quoting).
   static std::string to_field(double v) { return format_double(v); }
+  // A float in its shortest round-trip form as a float (not widened to double).
   static std::string to_field(float v);
+  // "true" or "false".
   static std::string to_field(bool v) { return v ? "true" : "false"; }
+  // The text itself.
   static std::string to_field(std::string_view v) { return std::string(v); }
+  // The text itself.
   static std::string to_field(const std::string& v) { return v; }
+  // The text itself (a null-terminated string).
   static std::string to_field(const char* v) { return std::string(v); }
+  // An integer in base 10 (bool has its own overload; char is excluded).
   template <class I>
   requires(std::integral<I> && !std::same_as<I, bool> && !std::same_as<I, char>) static std::string
       to_field(I v) {
@@ -53,7 +59,9 @@ std::string csv_quote(std::string_view field);
 
 // A parsed CSV file.
 struct CsvTable {
+  // The column names, in file order.
   std::vector<std::string> header;
+  // The data rows, each with exactly header.size() fields.
   std::vector<std::vector<std::string>> rows;
   std::vector<std::size_t> lines;  // the 1-based file line where each row starts (header = 1)
   std::string source;              // the file, for error messages

@@ -16,9 +16,11 @@ void install_signal_handlers();
 // While a GracefulStop lives, the first signal is recorded instead of ending the process.
 class GracefulStop {
  public:
+  // Asks for a graceful stop while this object lives (nestable: the live ones are counted).
   GracefulStop();
   GracefulStop(const GracefulStop&) = delete;
   GracefulStop& operator=(const GracefulStop&) = delete;
+  // Ends this request; once none is alive, a signal ends the process again.
   ~GracefulStop();
 };
 

@@ -21,6 +21,7 @@ enum class DualOptimizer { sgd, adam };
 struct DualTemperatureOptions {
   double initial = 1.0;         // T at the start, > 0
   double learning_rate = 3e-4;  // > 0 (the paper's Adam learning rate)
+  /// The step rule; Adam by default, as in the paper's code.
   DualOptimizer optimizer = DualOptimizer::adam;
   double beta1 = 0.9, beta2 = 0.999, epsilon = 1e-8;  // Adam's, as in PyTorch / optax
   double min_log = -30.0, max_log = 30.0;  // log T is kept finite; reaching a bound is reported
@@ -42,17 +43,24 @@ class DualTemperature {
   /// A non-finite measured or target throws Error (it would poison T for the rest of the run).
   void update(double measured, double target);
 
+  /// The current temperature T = exp(log_value()).
   double value() const;                      // T
+  /// The log-temperature θ.
   double log_value() const { return log_; }  // θ = log T
+  /// The number of update() calls so far.
   std::int64_t steps() const { return steps_; }
   /// Whether θ has been held at min_log or max_log (the dual problem had no interior solution).
   bool saturated() const { return saturated_; }
+  /// The options the tuner was built with.
   const DualTemperatureOptions& options() const { return options_; }
 
   /// Everything update() changes, for checkpoints: restore(state()) resumes bit-identically.
   struct State {
+    /// θ, and Adam's first and second moment estimates.
     double log_value = 0.0, m = 0.0, v = 0.0;
+    /// The number of update() calls so far.
     std::int64_t steps = 0;
+    /// Whether θ has been held at min_log or max_log.
     bool saturated = false;
   };
   /// The tuner's current state.

@@ -44,8 +44,10 @@ double standard_gamma_ziggurat(Rng& rng, const GammaShape& shape);
 
 // The constants of Beta(a, b) = G_a / (G_a + G_b).
 struct BetaShape {
+  // The constants of G_a and of G_b.
   GammaShape a, b;
 };
+// The constants of Beta(a, b); a, b > 0 and finite (else throws core::Error).
 BetaShape beta_shape(double a, double b);
 
 // out[i] = beta_variate_ziggurat(rng, a_i, b_i) for the shapes' (a_i, b_i), i = 0, 1, ... in

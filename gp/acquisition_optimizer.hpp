@@ -17,7 +17,9 @@ struct AcquisitionOptions {
 /// The maximiser found and what each stage reported. In global and local, x is that stage's
 /// point and value is the objective there (sign as maximised, not NLopt's negated one).
 struct AcquisitionResult {
+  /// The maximiser (size d).
   Eigen::VectorXd x;
+  /// f(x), the largest value found.
   double value = 0.0;
   OptimizerResult global;  // DIRECT-L
   OptimizerResult local;   // L-BFGS from the DIRECT-L optimum

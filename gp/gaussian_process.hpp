@@ -12,13 +12,17 @@ namespace maxinfo::gp {
 
 /// Posterior at a batch of points: mean, LATENT variance σ²(x) and predictive σ²(x) + σ_n².
 struct Prediction {
+  /// μ at each point (size m).
   Eigen::VectorXd mean;
+  /// σ² at each point, clamped at 0 against round-off (size m).
   Eigen::VectorXd latent_variance;
+  /// σ² + σ_n² at each point (size m).
   Eigen::VectorXd predictive_variance;
 };
 
 /// Posterior at one point with optional gradients w.r.t. the input (for continuous acquisition).
 struct PointPosterior {
+  /// μ(x).
   double mean = 0.0;
   double latent_variance = 0.0;   // σ²(x), clamped at 0 against round-off like predict()
   Eigen::VectorXd mean_gradient;  // ∇μ(x) = J α (empty unless asked for)
@@ -28,8 +32,11 @@ struct PointPosterior {
 /// Hyperparameters of a GP: the kernel, the observation-noise variance σ_n² and a constant prior
 /// mean.
 struct Hyperparameters {
+  /// The covariance kernel k.
   Kernel kernel;
+  /// The observation-noise variance σ_n² (> 0 and finite).
   double noise_variance;
+  /// The constant prior mean m (finite).
   double prior_mean = 0.0;
 };
 
@@ -39,21 +46,25 @@ struct Hyperparameters {
 /// grows by doubling) and O(n d) for the inputs.
 class GaussianProcess {
  public:
-  /// An empty GP; throws UsageError on non-positive/non-finite noise variance.
+  /// An empty GP; throws UsageError on a non-positive/non-finite noise variance or prior mean.
   GaussianProcess(Kernel kernel, double noise_variance, double prior_mean = 0.0);
+  /// An empty GP with hp's kernel, noise variance and prior mean (the same checks).
   explicit GaussianProcess(const Hyperparameters& hp);
 
   /// Appends one observation in O(n²); escalates jitter 1e-10·10^k (to 1e-4) if the new pivot is
   /// not positive.
+  /// A wrong dimension or non-finite x, y: UsageError; a pivot not positive at jitter 1e-4: Error.
   void add(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
   /// Replaces all data with (X, y) and factorises once in O(n³).
+  /// Mismatched sizes or non-finite data: UsageError; not factorisable at jitter 1e-4: Error.
   void fit(const Eigen::MatrixXd& X, const Eigen::VectorXd& y);
   /// Changes the hyperparameters and refactorises the data already held (O(n³)).
+  /// A different kernel dimension or a bad noise variance throws UsageError.
   void set_hyperparameters(const Hyperparameters& hp);
   /// Reserves room for n observations so that add() never reallocates below n.
   void reserve(Eigen::Index n);
 
-  /// Posterior mean and variances at the rows of Xs.
+  /// Posterior mean and variances at the rows of Xs (m × d); a wrong d or NaN/Inf: UsageError.
   Prediction predict(const Eigen::MatrixXd& Xs) const;
   /// Posterior mean and latent variance at one point in O(n²), with their gradients w.r.t. x
   /// when want_gradient (J = ∂k(x, X_n)/∂x, d × n, from Kernel::input_gradient). The variance
@@ -62,18 +73,25 @@ class GaussianProcess {
                                bool want_gradient) const;
   /// Posterior (latent) covariance matrix of f at the rows of Xs.
   Eigen::MatrixXd posterior_covariance(const Eigen::MatrixXd& Xs) const;
-  /// num_samples joint posterior draws of f at the rows of Xs (|Xs| × num_samples).
+  /// num_samples joint posterior draws of f at the rows of Xs (|Xs| × num_samples);
+  /// num_samples < 1: UsageError; a covariance not PSD even with jitter: Error.
   Eigen::MatrixXd sample(const Eigen::MatrixXd& Xs, int num_samples, std::mt19937_64& rng) const;
 
   /// Number of observations.
   Eigen::Index size() const { return n_; }
+  /// The input dimension d.
   int dim() const { return kernel_.dim(); }
+  /// The covariance kernel.
   const Kernel& kernel() const { return kernel_; }
+  /// The observation-noise variance σ_n².
   double noise_variance() const { return noise_variance_; }
+  /// The constant prior mean m.
   double prior_mean() const { return prior_mean_; }
+  /// The current hyperparameters: kernel, σ_n² and m.
   Hyperparameters hyperparameters() const { return {kernel_, noise_variance_, prior_mean_}; }
   /// The inputs (n × d) and targets held.
   Eigen::Ref<const Eigen::MatrixXd> inputs() const { return X_.topRows(n_); }
+  /// The targets y held (size n).
   Eigen::Ref<const Eigen::VectorXd> targets() const { return y_.head(n_); }
   /// The lower Cholesky factor of K + σ_n² I + diag(jitter) (n × n view).
   Eigen::Ref<const Eigen::MatrixXd> cholesky() const { return L_.topLeftCorner(n_, n_); }
@@ -113,8 +131,9 @@ class GaussianProcess {
 /// inf.
 void require_noise_variance(double noise_variance, const std::string& context);
 
-/// Smallest and largest jitter tried on a failing pivot (1e-10·10^k, k = 0..6).
+/// The smallest jitter tried on a failing pivot (1e-10·10^k, k = 0..6, up to kMaxJitter).
 inline constexpr double kMinJitter = 1e-10;
+/// The largest jitter: a pivot still not positive with it throws Error.
 inline constexpr double kMaxJitter = 1e-4;
 
 }  // namespace maxinfo::gp

@@ -21,21 +21,26 @@ std::vector<std::string> kernel_type_names();
 /// Points are the ROWS of a matrix (n × d). Log-space parameters: [log ℓ_1..log ℓ_d, log s²].
 class Kernel {
  public:
-  /// A kernel of the given family; throws on non-positive or non-finite lengthscales / outputscale.
+  /// A kernel of the given family in d = lengthscales.size() dimensions; throws UsageError on d = 0
+  /// or a non-positive or non-finite lengthscale or outputscale.
   Kernel(KernelType type, Eigen::VectorXd lengthscales, double outputscale);
-  /// An isotropic kernel in d dimensions (every lengthscale equal).
+  /// An isotropic kernel in d = dim dimensions (every lengthscale equal); dim < 1: UsageError.
   static Kernel isotropic(KernelType type, int dim, double lengthscale, double outputscale);
 
+  /// The kernel family.
   KernelType type() const { return type_; }
+  /// The input dimension d.
   int dim() const { return static_cast<int>(lengthscales_.size()); }
+  /// The ARD lengthscales ℓ (size d).
   const Eigen::VectorXd& lengthscales() const { return lengthscales_; }
+  /// The outputscale s² (the prior variance k(x, x)).
   double outputscale() const { return outputscale_; }
 
   /// Number of log-space parameters: d + 1.
   int num_params() const { return dim() + 1; }
   /// [log ℓ_1..log ℓ_d, log s²].
   Eigen::VectorXd log_params() const;
-  /// Sets the parameters from their logs; throws on a wrong size or a non-finite entry.
+  /// Sets the parameters from their logs; throws UsageError on a wrong size or a non-finite entry.
   void set_log_params(const Eigen::VectorXd& log_params);
 
   /// k(x, x') for two points of length d.

@@ -15,6 +15,7 @@ namespace maxinfo::gp {
 /// θ = [log ℓ_1..log ℓ_d, log s², log σ_n²]: the fitted parameters in log space.
 Eigen::VectorXd pack_log_params(const Hyperparameters& hp);
 /// Hyperparameters with θ applied to a template (kernel family and prior mean kept).
+/// θ must have d + 2 entries (else UsageError).
 Hyperparameters unpack_log_params(const Hyperparameters& like, const Eigen::VectorXd& theta);
 
 /// Scratch matrices reused across likelihood evaluations (one per thread): large n × n buffers
@@ -34,12 +35,16 @@ double log_marginal_likelihood(const Hyperparameters& hp, const Eigen::MatrixXd&
 
 /// Box bounds on the hyperparameters (natural units, all positive) and the multi-start plan.
 struct FitOptions {
+  /// Box on each lengthscale ℓ.
   double lengthscale_min = 1e-3, lengthscale_max = 1e3;
+  /// Box on the outputscale s².
   double outputscale_min = 1e-4, outputscale_max = 1e4;
+  /// Box on the noise variance σ_n².
   double noise_min = 1e-8, noise_max = 1e4;
   bool fit_noise = true;   // false keeps σ_n² fixed at its starting value
   int restarts = 5;        // random starts in addition to the given hyperparameters
   std::uint64_t seed = 0;  // for the random starts
+  /// Budget and tolerance of each L-BFGS start.
   OptimizerOptions optimizer{200, 1e-9};
   std::size_t threads = 1;  // starts run in parallel on this many threads (0 = all cores)
   /// Progress hook, called after each start (from worker threads when threads > 1).
@@ -48,18 +53,27 @@ struct FitOptions {
 
 /// One L-BFGS start: where it began, where it ended and NLopt's status.
 struct FitStart {
+  /// θ where the start began (clipped into the box) and where it stopped (pack_log_params order).
   Eigen::VectorXd theta0, theta;
+  /// log p(y | X, θ) where it stopped (−inf if not finite there).
   double log_likelihood = 0.0;
+  /// Objective evaluations used.
   int evaluations = 0;
+  /// NLopt's status, e.g. "success" or "roundoff limited".
   std::string status;
+  /// Whether NLopt succeeded and log_likelihood is finite.
   bool ok = false;
 };
 
 /// The best hyperparameters found, their log marginal likelihood, and every start's outcome.
 struct FitResult {
+  /// The best successful start's hyperparameters.
   Hyperparameters hyperparameters;
+  /// Their log marginal likelihood.
   double log_likelihood = 0.0;
+  /// Every start's outcome: the given hyperparameters first, then the random starts.
   std::vector<FitStart> starts;
+  /// The index in starts of the best one.
   int best_start = -1;
 };
 

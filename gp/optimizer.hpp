@@ -15,17 +15,22 @@ enum class Algorithm { lbfgs, direct_l };
 
 /// Stopping rules; every field must be positive.
 struct OptimizerOptions {
+  /// The most objective evaluations (>= 1).
   int max_evaluations = 500;
   double relative_tolerance = 1e-10;  // on x and on f
 };
 
 /// What the optimiser returned, including NLopt's status, never swallowed.
 struct OptimizerResult {
+  /// The point NLopt returned (size n).
   Eigen::VectorXd x;
+  /// f(x) as NLopt reported it (meaningful when ok()).
   double value = 0.0;
+  /// How many times f was called.
   int evaluations = 0;
   int nlopt_code = 0;  // the nlopt_result value (negative = failure)
   std::string status;  // e.g. "success", "ftol reached", "roundoff limited", "failure: ..."
+  /// Whether x is usable: NLopt succeeded (code > 0) or stopped roundoff-limited.
   bool ok() const { return nlopt_code > 0 || status == "roundoff limited"; }
 };
 

@@ -16,15 +16,18 @@ namespace maxinfo::gp {
 class PosteriorCache {
  public:
   /// A cache over the rows of arms (K × d); throws UsageError on an empty set or a dimension
-  /// mismatch.
+  /// mismatch or a non-finite coordinate.
   PosteriorCache(const GaussianProcess& gp, Eigen::MatrixXd arms);
 
   /// Brings μ and σ² up to date with the GP (appends new observations, or rebuilds after a refit).
+  /// Pass the GP the cache was built on (only new rows are appended); a new dimension: UsageError.
   void sync(const GaussianProcess& gp);
   /// Reserves room for n observations.
   void reserve(Eigen::Index n);
 
+  /// The arm set X (K × d).
   const Eigen::MatrixXd& arms() const { return arms_; }
+  /// The number of arms K.
   Eigen::Index num_arms() const { return arms_.rows(); }
   /// Posterior mean at each arm.
   const Eigen::VectorXd& mean() const { return mean_; }

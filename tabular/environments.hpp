@@ -13,6 +13,7 @@ namespace maxinfo::tabular {
 
 /// Parameters of a built-in environment; 0 (or a negative probability) means the env's default.
 struct EnvParams {
+  /// The registry name (see list_environments).
   std::string name = "deepsea";
   std::int64_t size = 0;            // chain length, DeepSea N, Garnet S, gridworld side
   std::int64_t actions = 0;         // Garnet A (default 4)
@@ -40,7 +41,9 @@ double estimated_run_bytes(double S, double A, double transitions);
 struct Environment {
   std::string name;         // registry name
   std::string description;  // with its parameters, e.g. "deepsea N=10 mapping_seed=42"
+  /// The true MDP, with γ = params.gamma.
   SparseMdp mdp;
+  /// The episode length H in steps.
   std::int64_t horizon = 0;
   std::vector<std::uint8_t> terminal;  // per state: entering it ends the episode (absorbing, r = 0)
   std::vector<std::uint8_t>
@@ -50,6 +53,7 @@ struct Environment {
 
 /// One registry entry, for --help and `maxinfo list envs`.
 struct EnvInfo {
+  /// The registry name and a one-line description.
   std::string name, description;
   std::vector<std::pair<std::string, std::string>> params;  // key, default
 };
@@ -66,6 +70,7 @@ Environment make_environment(const EnvParams& params);
 std::vector<std::uint8_t> deepsea_action_mapping(std::int64_t size, std::uint64_t seed);
 
 /// DeepSea's state index of cell (row, column), column ≤ row; the terminal is N(N+1)/2.
+/// row == size gives the terminal whatever the column; nothing is range-checked.
 Index deepsea_state(std::int64_t size, std::int64_t row, std::int64_t column);
 
 /// The two-state MDP of pymdptoolbox's small() example (γ = 0.9), with golden soft values.

@@ -38,6 +38,7 @@ bool deepsea_solved(const std::vector<std::uint8_t>& bad, std::int64_t size);
 /// One agent over its replicates: the per-episode mean ± standard error of the cumulative regret
 /// and of the states visited, and the final figures (`maxinfo tabular run`'s summary.csv).
 struct AgentSummary {
+  /// The agent's label.
   std::string agent;
   std::vector<double> cumulative_regret_mean, cumulative_regret_se;  // per episode 1..E
   std::vector<double> states_visited_mean, states_visited_se;        // per episode 1..E

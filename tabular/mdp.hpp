@@ -21,8 +21,11 @@ using Policy = QTable;
 /// (S, A, P, r, γ, ρ0) with P in compressed rows: the successors of (s, a) are
 /// next_state[row_start[k] .. row_start[k+1]) with k = s*A + a.
 struct SparseMdp {
+  /// S ≥ 1.
   Index num_states = 0;
+  /// A ≥ 1.
   Index num_actions = 0;
+  /// The discount γ ∈ [0, 1).
   double gamma = 0.9;
   std::vector<std::int64_t> row_start;  // S*A + 1 offsets
   std::vector<Index> next_state;        // sorted and distinct within each row

@@ -13,7 +13,9 @@ namespace maxinfo::tabular {
 
 /// α ≥ 0 is the entropy temperature (α = 0: the hard max / greedy limit); β ≥ 0 weighs I(s, a).
 struct SoftParams {
+  /// The entropy temperature α ≥ 0 (0 = hard max).
   double alpha = 1.0;
+  /// The information weight β ≥ 0 on I(s, a).
   double beta = 0.0;
 };
 
@@ -25,6 +27,7 @@ Eigen::VectorXd soft_state_value(const QTable& q, const QTable& bonus, SoftParam
 
 /// Buffers reused by soft_state_value_into, so repeated sweeps allocate nothing.
 struct SoftValueScratch {
+  /// Work arrays, resized on use; their contents between calls are meaningless.
   Eigen::ArrayXd exponents, sums;
 };
 
@@ -59,44 +62,57 @@ double sup_distance(const QTable& x, const QTable& y);
 /// Stopping rule and limits of the iterative solvers.
 struct IterationOptions {
   double tolerance = 1e-10;  // stop once the bound ‖Q_k − Q*‖∞ ≤ γ/(1−γ)·‖Q_k − Q_{k−1}‖∞ is below
+  /// The most sweeps (>= 1, else UsageError); stopping there leaves converged false.
   std::int64_t max_iterations = 1'000'000;
   bool keep_history = false;  // keep every iterate Q_k (checks and plots; memory S·A per step)
 };
 
 /// An iterative solver's answer: the last iterate, the steps ‖Q_k − Q_{k−1}‖∞ and optionally Q_k.
 struct IterationResult {
+  /// The last iterate Q_k (S×A).
   QTable q;
+  /// The sweeps done, k.
   std::int64_t iterations = 0;
+  /// Whether the stopping bound reached tolerance within max_iterations.
   bool converged = false;
+  /// ‖Q_j − Q_{j−1}‖∞ for j = 1..k.
   std::vector<double> steps;
   std::vector<QTable> history;  // Q_0, Q_1, ... when keep_history
 };
 
 /// Soft value iteration Q_{k+1} = T* Q_k from `initial` (empty = zeros).
+/// UsageError on bad α, β or bonus, tolerance ≤ 0, max_iterations < 1 or an initial not S×A.
 IterationResult soft_value_iteration(const SparseMdp& mdp, const QTable& bonus, SoftParams params,
                                      const IterationOptions& options = {},
                                      const QTable& initial = QTable());
 
 /// Iterative soft policy evaluation Q_{k+1} = T^π Q_k from zeros.
+/// UsageError on bad α, β, bonus or policy, tolerance ≤ 0 or max_iterations < 1.
 IterationResult soft_policy_evaluation_iterative(const SparseMdp& mdp, const Policy& policy,
                                                  const QTable& bonus, SoftParams params,
                                                  const IterationOptions& options = {});
 
 /// Exact soft policy evaluation: solves (I − γ P_π) V = c_π by sparse LU, then Q = B V.
+/// UsageError on bad α, β, bonus or policy; Error if the sparse LU or the solve fails.
 QTable soft_policy_evaluation_exact(const SparseMdp& mdp, const Policy& policy, const QTable& bonus,
                                     SoftParams params);
 
 /// Soft policy iteration's trace: Q^{π_k} for k = 0, 1, ... and the final policy.
 struct PolicyIterationResult {
+  /// Q^π of the final policy.
   QTable q;
+  /// The final policy.
   Policy policy;
+  /// The improvement steps done.
   std::int64_t iterations = 0;
+  /// Whether the stopping rule was met within max_iterations.
   bool converged = false;
   std::vector<QTable> q_history;  // Q^{π_0}, Q^{π_1}, ...
 };
 
 /// Exact evaluation then improvement from `initial` (empty = uniform) until ‖Q^{π_{k+1}} −
-/// Q^{π_k}‖∞ ≤ tolerance (or the greedy policy repeats at α = 0).
+/// Q^{π_k}‖∞ ≤ tolerance or the improved policy repeats exactly (in practice the greedy α = 0).
+/// q_history is always kept; bad α, β, bonus, initial or max_iterations < 1 throw UsageError.
 PolicyIterationResult soft_policy_iteration(const SparseMdp& mdp, const QTable& bonus,
                                             SoftParams params, const IterationOptions& options = {},
                                             const Policy& initial = Policy());
@@ -110,6 +126,7 @@ void validate_policy(const SparseMdp& mdp, const Policy& policy);
 QTable load_bonus_csv(const std::filesystem::path& path, Index num_states, Index num_actions);
 
 /// Finite-horizon hard values: V_h(s) = max_a r + Σ P V_{h+1}, undiscounted, V_H = 0; returns V_0.
+/// horizon ≥ 0 (else UsageError).
 Eigen::VectorXd finite_horizon_optimal_values(const SparseMdp& mdp, std::int64_t horizon);
 
 }  // namespace maxinfo::tabular

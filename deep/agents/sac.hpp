@@ -53,7 +53,9 @@ class ExplorationBonus {
 
 // What one SacLearner::update measured (detached scalars; converted on demand).
 struct SacStepStats {
+  // The critic and actor losses, the batch mean of Q_1 and the entropy estimate −mean log π.
   torch::Tensor critic_loss, actor_loss, q_mean, entropy;
+  // The α this step used (its value before the step's own α update).
   double alpha = 0.0;
 };
 

@@ -12,6 +12,7 @@ namespace maxinfo::deep {
 
 // A task's registry metadata.
 struct EnvironmentInfo {
+  // The name make_environment() accepts.
   std::string name;
   std::string asset;                  // its default MJCF file in the asset folder; empty: gym task
   int default_action_repeat = 2;      // env.action_repeat 0 means this (dm_control tasks 2, gym 1)

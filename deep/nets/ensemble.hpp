@@ -73,9 +73,12 @@ class EnsembleImpl : public torch::nn::Module {
   // the batch merged into copies of the normalisers, the loss at those and its gradients in the
   // parameters' grad fields.
   struct PendingStep {
+    // The input and output normalisers' statistics with the batch merged in.
     NormalizerStats input, output;
+    // The MSE before the step, a detached scalar tensor.
     torch::Tensor loss;
   };
+  // train_step's first half on the batch, as described above PendingStep.
   PendingStep train_gradient(const torch::Tensor& obs, const torch::Tensor& action,
                              const torch::Tensor& next_obs, const torch::Tensor& reward);
   // train_step's second half: adopts the merged normalisers and takes the Adam step; returns the

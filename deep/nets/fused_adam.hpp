@@ -14,11 +14,15 @@
 
 namespace maxinfo::deep {
 
-// Adam's hyperparameters, torch's defaults.
+// Adam's hyperparameters: torch's defaults except the learning rate (torch's is 1e-3).
 struct AdamSettings {
+  // The step size (> 0).
   double learning_rate = 3e-4;
+  // The first moment's decay, in [0, 1).
   double beta1 = 0.9;
+  // The second moment's decay, in [0, 1).
   double beta2 = 0.999;
+  // Added to sqrt(v̂) (> 0).
   double eps = 1e-8;
 };
 

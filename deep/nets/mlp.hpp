@@ -25,6 +25,7 @@ struct MlpOptions {
   std::int64_t in = 0;               // input width (> 0)
   std::vector<std::int64_t> hidden;  // hidden widths, each > 0 (may be empty: one linear map)
   std::int64_t out = 0;              // output width (> 0)
+  // The nonlinearity between layers.
   Activation activation = Activation::relu;
   bool activate_output = false;             // also apply the activation after the last layer
   double output_gain = 1.4142135623730951;  // orthogonal gain of the last layer (sqrt 2 = jaxrl's)

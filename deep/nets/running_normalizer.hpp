@@ -13,6 +13,7 @@ namespace maxinfo::deep {
 
 // A normaliser's statistics (float64): what merging a batch yields, before it is adopted.
 struct NormalizerStats {
+  // Per-dimension mean and variance, float64 [dim], and the capped point count, a float64 scalar.
   torch::Tensor mean, var, count;
 };
 

@@ -28,6 +28,7 @@ class TwinCriticImpl : public torch::nn::Module {
                                                   const torch::Tensor& action);
   // Q_i alone (i = 0 or 1) on concat(s, a), [B]; the two heads are independent networks, so they
   // can be evaluated and differentiated on two threads at once.
+  // Any other i throws Error.
   torch::Tensor head(int i, const torch::Tensor& obs, const torch::Tensor& action);
   // min(Q_1, Q_2), [B]: the clipped double-Q value used in targets and the actor loss.
   torch::Tensor min_q(const torch::Tensor& obs, const torch::Tensor& action);

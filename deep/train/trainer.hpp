@@ -30,7 +30,9 @@ bool logs_pendulum_states(const std::string& env_name);
 
 // One evaluation: the deterministic policy's return on each of M episodes.
 struct EvalResult {
+  // The agent step count at which the policy was evaluated.
   std::int64_t step = 0;
+  // The undiscounted return of each episode, in episode order.
   std::vector<double> returns;
 };
 
