@@ -15,6 +15,11 @@ option(MAXINFO_WERROR "Treat warnings as errors" OFF)
 option(MAXINFO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MAXINFO_FUZZ "Build the libFuzzer targets of fuzz/ (clang; ASan + UBSan)" OFF)
 option(MAXINFO_WITH_DEEP "Build deep/ and the deep commands (needs libtorch and MuJoCo)" ON)
+option(MAXINFO_PYTHON "Build the Python module (pybind11; Debian pybind11-dev, python3-numpy)" OFF)
+if(MAXINFO_PYTHON)
+  # The static libraries are linked into the Python extension, a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 include(cmake/Dependencies.cmake)
 
@@ -95,6 +100,9 @@ if(MAXINFO_WITH_DEEP)
   add_subdirectory(deep)
 endif()
 add_subdirectory(experiments)
+if(MAXINFO_PYTHON)
+  add_subdirectory(python)
+endif()
 include(cmake/Package.cmake)
 
 if(MAXINFO_BUILD_TESTS)

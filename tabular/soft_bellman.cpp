@@ -205,6 +205,7 @@ IterationResult iterate(const SparseMdp& m, const IterationOptions& o, QTable q,
   // a step δ bounds the error of the new iterate by γ/(1−γ)·δ
   const double factor = m.gamma / (1.0 - m.gamma);
   while (res.iterations < o.max_iterations) {
+    if (o.should_stop && o.should_stop()) throw Interrupted("soft value iteration: interrupted");
     step(q, next);
     const double d = sup_distance(next, q);
     q.swap(next);
@@ -310,6 +311,7 @@ PolicyIterationResult soft_policy_iteration(const SparseMdp& m, const QTable& bo
   res.q = soft_policy_evaluation_exact(m, res.policy, bonus, p);
   res.q_history.push_back(res.q);
   while (res.iterations < o.max_iterations) {
+    if (o.should_stop && o.should_stop()) throw Interrupted("soft policy iteration: interrupted");
     Policy next = soft_improvement(res.q, bonus, p);
     QTable q = soft_policy_evaluation_exact(m, next, bonus, p);
     ++res.iterations;

@@ -2,6 +2,8 @@
 // I(s, a) ≥ 0 (docs/theory.md §4; MaxInfoRL, Sukhija et al. 2025, Theorem 3.1), and their solvers.
 #pragma once
 
+#include <functional>
+
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
@@ -65,6 +67,8 @@ struct IterationOptions {
   /// The most sweeps (>= 1, else UsageError); stopping there leaves converged false.
   std::int64_t max_iterations = 1'000'000;
   bool keep_history = false;  // keep every iterate Q_k (checks and plots; memory S·A per step)
+  /// Polled before every sweep when set; true stops the solver with Interrupted (Ctrl-C).
+  std::function<bool()> should_stop;
 };
 
 /// An iterative solver's answer: the last iterate, the steps ‖Q_k − Q_{k−1}‖∞ and optionally Q_k.
