@@ -56,4 +56,23 @@ if [ $asan = 1 ]; then
   consume "$build/examples-consumer-asan" \
     "-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 fi
+# The installed Python module (a build with -DMAXINFO_PYTHON=ON), imported from the prefix alone
+# with the build tree out of the way: a GP posterior, a policy step, an MDP solve (and deep).
+if [ -d "$prefix/lib/python3/dist-packages/maxinfo" ]; then
+  echo "-- python3 -c 'import maxinfo' from $prefix/lib/python3/dist-packages"
+  (cd /tmp && PYTHONPATH="$(realpath "$prefix")/lib/python3/dist-packages" PYTHONDONTWRITEBYTECODE=1 \
+    MAXINFO_CHECK_DEEP="$deep" /usr/bin/python3 -c '
+import os, numpy as np, maxinfo
+assert maxinfo.__file__.startswith(os.environ["PYTHONPATH"]), maxinfo.__file__
+g = maxinfo.gp.GaussianProcess("rbf", dim=1)
+g.add(np.array([[0.5]]), [1.0])
+p = maxinfo.bandits.make_policy("eps-maxinfo", 4)
+p.observe(p.select(1), 0.5)
+m = maxinfo.tabular.MDP(np.full((2, 1, 2), 0.5), np.zeros((2, 1)), 0.9)
+assert maxinfo.tabular.soft_value_iteration(m, alpha=0.1)["converged"]
+if os.environ["MAXINFO_CHECK_DEEP"] == "ON":
+    assert "pendulum-swingup" in maxinfo.deep.list_environments()
+print("   maxinfo", maxinfo.__version__, "from", os.path.dirname(maxinfo.__file__))
+')
+fi
 echo "scripts/consumer.sh: every example ran against $prefix"

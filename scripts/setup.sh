@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian package the whole toolkit needs (idempotent; as root, no prompts);
 # clang and libclang-rt-14-dev are for the fuzz preset (libFuzzer, LeakSanitizer); slurm-wlm and
-# munge are the single-node Slurm of scripts/slurm.sh (the cluster tests); --bench also installs
+# munge are the single-node Slurm of scripts/slurm.sh (the cluster tests); pybind11, numpy and
+# pytest build and test the Python module (Debian's /usr/bin/python3); --bench also installs
 # the benchmarks' comparison packages.
 set -euo pipefail
 
@@ -15,6 +16,7 @@ packages=(
   gnuplot-nox
   clang libclang-rt-14-dev
   slurm-wlm munge
+  pybind11-dev python3-pybind11 python3-numpy python3-pytest
 )
 # `scripts/setup.sh --bench` adds what benchmarks/deep/run.sh compares against (PyTorch-Python)
 # and what benchmarks/sweeps/sweep_bench.sh uses (bc, GNU time).

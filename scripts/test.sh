@@ -42,7 +42,7 @@ sanitize_tests=(core/test_core gp/test_gp bandits/test_bandits cli/test_cli tabu
                 bandits/test_bandits_theory tabular/test_tabular_theory deep/test_deep)
 build_ci() { cmake --preset ci > /dev/null && cmake --build --preset ci; }
 test_ci() {
-  ctest --test-dir build/ci -L 'unit|theory|deep' -LE cluster --output-on-failure --timeout 900 "$@"
+  ctest --test-dir build/ci -L 'unit|theory|deep|python' -LE cluster --output-on-failure --timeout 900 "$@"
 }
 # The cluster label runs against the Slurm of scripts/slurm.sh, stopped again however ctest ends.
 test_cluster() {

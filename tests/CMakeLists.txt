@@ -17,3 +17,6 @@ if(MAXINFO_WITH_DEEP)
   add_subdirectory(deep)
   add_subdirectory(cluster)  # its sweeps include deep cells
 endif()
+if(MAXINFO_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -228,6 +228,25 @@ void bind_bandits(py::module_& m) {
             return Eigen::VectorXd(h.domain->belief().information_gain());
           },
           "I(y_x; f | D) of one more observation of every arm, in nats (a copy).")
+      .def(
+          "_run_loop",
+          [](PolicyHandle& h, const Array& values, const Array& noise, std::int64_t first_t) {
+            // The loop a Python caller writes, in C++: the benchmarks' reference
+            // (benchmarks/python). Step t plays a, observes values[a] + noise[t - first_t].
+            std::vector<std::int64_t> arms(static_cast<std::size_t>(noise.size()));
+            const double* f = values.data();
+            const double* z = noise.data();
+            for (py::ssize_t i = 0; i < noise.size(); ++i) {
+              const Eigen::Index a =
+                  h.policy->select(*h.domain, first_t + i, h.settings.horizon, h.rng);
+              h.domain->observe(a, f[a] + z[i]);
+              arms[static_cast<std::size_t>(i)] = a;
+            }
+            return arms;
+          },
+          py::arg("values"), py::arg("noise"), py::arg("first_t") = 1,
+          "select(t) and observe(a, values[a] + noise[i]) for len(noise) steps from t = first_t, "
+          "in C++ (a reference for benchmarks); returns the arms played.")
       .def_property_readonly(
           "num_arms", [](const PolicyHandle& h) { return h.instance.num_arms(); }, "K.")
       .def_property_readonly(

@@ -48,12 +48,12 @@ py::object from_yaml(const YAML::Node& node) {
     case YAML::NodeType::Map: {
       py::dict d;
       for (auto kv : node) d[py::str(kv.first.Scalar())] = from_yaml(kv.second);
-      return std::move(d);
+      return d;
     }
     case YAML::NodeType::Sequence: {
       py::list l;
       for (const YAML::Node& n : node) l.append(from_yaml(n));
-      return std::move(l);
+      return l;
     }
     case YAML::NodeType::Scalar: {
       const std::string& s = node.Scalar();

@@ -38,6 +38,7 @@ std::string train(py::handle config, const std::string& out, bool force, int thr
   core::RunFolder folder = core::RunFolder::create(out, force);
   folder.set_command_line({"python", "maxinfo.deep.train"});
   folder.write_text("config.yaml", cfg.to_yaml_string());
+  deep::configure_cpu_runtime(1);  // one libtorch and OpenBLAS thread per product, as the CLI
   std::atomic<bool> stop{false};
   deep::TrainHooks hooks;
   hooks.quiet = true;
