@@ -9,6 +9,8 @@ if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
+# tests/python runs pytest with the interpreter the module was built for.
+set(MAXINFO_PYTHON_EXECUTABLE "${Python3_EXECUTABLE}" CACHE INTERNAL "")
 
 set(MAXINFO_PYTHON_DIR "${PROJECT_BINARY_DIR}/python/maxinfo")
 set(MAXINFO_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages/maxinfo")

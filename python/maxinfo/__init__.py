@@ -23,7 +23,7 @@ for _name in ("gp", "bandits", "tabular"):
 
 def __getattr__(name):
     if name == "deep":  # imported on first use: it loads libtorch
-        from . import deep
+        import importlib
 
-        return deep
+        return importlib.import_module(__name__ + ".deep")
     raise AttributeError(f"module 'maxinfo' has no attribute {name!r}")

@@ -7,6 +7,6 @@ if(MAXINFO_WITH_DEEP)
                    "MAXINFO_ASSET_DIR=${PROJECT_BINARY_DIR}/share/maxinfo/assets")
 endif()
 add_test(NAME python.pytest
-         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
+         COMMAND ${MAXINFO_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(python.pytest PROPERTIES LABELS python ENVIRONMENT "${_env}" TIMEOUT 900)
