@@ -20,13 +20,17 @@ Eigen::Index argmax_tie(const Eigen::VectorXd& scores, core::Rng& rng) {
 
 // ------------------------------------------------------------------------------------- arms
 
-Choice ArmDomain::greedy(core::Rng& rng) { return argmax_tie(belief_->mean(), rng); }
+Choice ArmDomain::greedy(core::Rng& rng) {
+  return argmax_tie(belief_->mean(), rng);
+}
 
 Choice ArmDomain::most_informative(core::Rng& rng) {
   return argmax_tie(belief_->information_gain(), rng);
 }
 
-Choice ArmDomain::most_uncertain(core::Rng& rng) { return argmax_tie(belief_->variance(), rng); }
+Choice ArmDomain::most_uncertain(core::Rng& rng) {
+  return argmax_tie(belief_->variance(), rng);
+}
 
 Choice ArmDomain::uniform(core::Rng& rng) {
   return static_cast<Choice>(
@@ -79,7 +83,9 @@ Choice BoxDomain::greedy(core::Rng&) {
 }
 
 // I(y_x; f | D) = ½ log(1 + σ²(x)/σ_n²) is increasing in σ²(x): the same maximiser.
-Choice BoxDomain::most_informative(core::Rng& rng) { return most_uncertain(rng); }
+Choice BoxDomain::most_informative(core::Rng& rng) {
+  return most_uncertain(rng);
+}
 
 Choice BoxDomain::most_uncertain(core::Rng&) {
   return maximize([&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
@@ -108,8 +114,9 @@ Choice BoxDomain::upper_confidence(double beta, core::Rng&) {
 Choice BoxDomain::thompson(core::Rng& rng) {
   const gp::RandomFourierFeatures features(model_.kernel(), options_.pathwise_features, rng);
   const gp::PathwiseSample sample(model_, features, rng);
-  return maximize(
-      [&](const Eigen::VectorXd& z, Eigen::VectorXd* g) { return sample.value_and_gradient(z, g); });
+  return maximize([&](const Eigen::VectorXd& z, Eigen::VectorXd* g) {
+    return sample.value_and_gradient(z, g);
+  });
 }
 
 const Eigen::VectorXd& BoxDomain::candidates(core::Rng& rng) {

@@ -83,12 +83,12 @@ class ArmDomain final : public Domain {
 
 /// What a BoxDomain maximises with and how many candidates its sampling rules draw.
 struct BoxOptions {
-  int dim = 2;                        // d, the box is [0,1]^d
-  std::int64_t candidates = 1000;     // uniform points per candidates() call; also |D| of β_t
-  int global_evaluations = 300;       // DIRECT-L budget per maximisation
-  int local_evaluations = 100;        // L-BFGS polish budget
-  double relative_tolerance = 1e-8;   // both stages' NLopt tolerance
-  int pathwise_features = 1000;       // random Fourier features of a Thompson draw
+  int dim = 2;                       // d, the box is [0,1]^d
+  std::int64_t candidates = 1000;    // uniform points per candidates() call; also |D| of β_t
+  int global_evaluations = 300;      // DIRECT-L budget per maximisation
+  int local_evaluations = 100;       // L-BFGS polish budget
+  double relative_tolerance = 1e-8;  // both stages' NLopt tolerance
+  int pathwise_features = 1000;      // random Fourier features of a Thompson draw
 };
 
 /// The box [0,1]^d with a GP posterior: each criterion maximised by DIRECT-L and an L-BFGS polish

@@ -191,7 +191,7 @@ void KlUcbArgmax::solve(std::size_t i) {
 // Its loops are sensitive to code placement: the same machine code starting 16 bytes past a
 // 64-byte boundary ran 10-15% slower per kl-ucb step (docs/performance.md, "Library").
 [[gnu::aligned(64)]] Eigen::Index KlUcbArgmax::select(const std::vector<std::int64_t>& counts,
-                                 const Eigen::VectorXd& sums, double bound) {
+                                                      const Eigen::VectorXd& sums, double bound) {
   const std::size_t K = counts.size();
   if (count_.size() != K) {
     count_.assign(K, 0);
@@ -307,7 +307,6 @@ Eigen::Index sample_softmax(const Eigen::VectorXd& logits, Eigen::VectorXd& prob
   }
   return prob.size() - 1;  // u within round-off of 1
 }
-
 
 namespace {
 
@@ -627,14 +626,16 @@ BoltzmannMaxInfoOptions parse_boltzmann_maxinfo(const core::OptionsReader& r,
     o.lambda = r.schedule("lambda");
   }
   o.lambda_tuner = r.tuner("lambda_tuner");
-  o.polyak = r.number("polyak", [](double x) { return x > 0 && x <= 1; }, "a number in (0, 1]");
+  o.polyak = r.number(
+      "polyak", [](double x) { return x > 0 && x <= 1; }, "a number in (0, 1]");
   return o;
 }
 
 ConfidenceOptions parse_confidence(const core::OptionsReader& r, const PolicyContext&) {
   ConfidenceOptions o;
   if (!r.is("beta", "srinivas")) o.beta = r.positive("beta");
-  o.delta = r.number("delta", [](double x) { return x > 0 && x < 1; }, "a number in (0, 1)");
+  o.delta = r.number(
+      "delta", [](double x) { return x > 0 && x < 1; }, "a number in (0, 1)");
   return o;
 }
 
@@ -644,7 +645,9 @@ EpsilonOptions parse_epsilon(const core::OptionsReader& r, const PolicyContext&)
   return o;
 }
 
-NoOptions parse_nothing(const core::OptionsReader&, const PolicyContext&) { return {}; }
+NoOptions parse_nothing(const core::OptionsReader&, const PolicyContext&) {
+  return {};
+}
 
 // The noise scale the 'auto' parameters of index policies take.
 double noise_scale(const BanditInstance& instance) {
@@ -668,8 +671,9 @@ std::deque<PolicyEntry> builtin_policies() {
        true,
        true,
        {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
-      parse_epsilon,
-      [](const EpsilonOptions& o, const BanditInstance&) { return std::make_unique<EpsGreedy>(o); }));
+      parse_epsilon, [](const EpsilonOptions& o, const BanditInstance&) {
+        return std::make_unique<EpsGreedy>(o);
+      }));
   e.push_back(policy_entry<EpsilonOptions>(
       {"eps-maxinfo",
        "with prob. eps_t argmax_x I(y_x; f | D) (= max variance), else greedy",
@@ -678,13 +682,15 @@ std::deque<PolicyEntry> builtin_policies() {
        true,
        true,
        {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
-      parse_epsilon,
-      [](const EpsilonOptions& o, const BanditInstance&) { return std::make_unique<EpsMaxInfo>(o); }));
+      parse_epsilon, [](const EpsilonOptions& o, const BanditInstance&) {
+        return std::make_unique<EpsMaxInfo>(o);
+      }));
   e.push_back(policy_entry<BoltzmannOptions>(
       {"boltzmann", "sample x with prob. proportional to exp(mu(x) / tau_t)",
        "Cesa-Bianchi et al. 2017", true, true, true, boltzmann_params(false)},
-      parse_boltzmann,
-      [](const BoltzmannOptions& o, const BanditInstance&) { return std::make_unique<Boltzmann>(o); }));
+      parse_boltzmann, [](const BoltzmannOptions& o, const BanditInstance&) {
+        return std::make_unique<Boltzmann>(o);
+      }));
   e.push_back(policy_entry<BoltzmannMaxInfoOptions>(
       {"boltzmann-maxinfo",
        "sample x with prob. proportional to exp((mu(x) + lambda_t I(x)) / tau_t)",
@@ -695,17 +701,18 @@ std::deque<PolicyEntry> builtin_policies() {
   e.push_back(policy_entry<ConfidenceOptions>(
       {"gp-ucb", "argmax mu + sqrt(beta_t) sigma", "Srinivas et al. 2010, Thm 1", true, false, true,
        kConfidenceParams},
-      parse_confidence,
-      [](const ConfidenceOptions& o, const BanditInstance&) { return std::make_unique<GpUcb>(o); }));
-  e.push_back(policy_entry<NoOptions>(
-      {"gp-ts",
-       "argmax of one joint posterior sample (pathwise conditioning)",
-       "Russo & Van Roy 2014; Wilson et al. 2020",
-       true,
-       false,
-       true,
-       {}},
-      parse_nothing, plain_maker<Thompson>()));
+      parse_confidence, [](const ConfidenceOptions& o, const BanditInstance&) {
+        return std::make_unique<GpUcb>(o);
+      }));
+  e.push_back(
+      policy_entry<NoOptions>({"gp-ts",
+                               "argmax of one joint posterior sample (pathwise conditioning)",
+                               "Russo & Van Roy 2014; Wilson et al. 2020",
+                               true,
+                               false,
+                               true,
+                               {}},
+                              parse_nothing, plain_maker<Thompson>()));
   e.push_back(policy_entry<NoOptions>({"max-variance",
                                        "argmax sigma_{t-1}(x) (pure information; linear regret)",
                                        "",
@@ -750,19 +757,20 @@ std::deque<PolicyEntry> builtin_policies() {
        {{"c", "0.0", "coefficient of ln ln t (0 is the usual practical choice)"}}},
       [](const core::OptionsReader& r, const PolicyContext&) {
         KlUcbOptions o;
-        o.c = r.number("c", [](double x) { return x >= 0; }, "a number >= 0");
+        o.c = r.number(
+            "c", [](double x) { return x >= 0; }, "a number >= 0");
         return o;
       },
       [](const KlUcbOptions& o, const BanditInstance&) { return std::make_unique<KlUcb>(o); }));
-  e.push_back(policy_entry<NoOptions>(
-      {"ts",
-       "argmax of a posterior draw (Beta(1,1) or Gaussian prior per arm)",
-       "Thompson 1933; Agrawal & Goyal 2012",
-       false,
-       true,
-       false,
-       {}},
-      parse_nothing, plain_maker<Thompson>()));
+  e.push_back(
+      policy_entry<NoOptions>({"ts",
+                               "argmax of a posterior draw (Beta(1,1) or Gaussian prior per arm)",
+                               "Thompson 1933; Agrawal & Goyal 2012",
+                               false,
+                               true,
+                               false,
+                               {}},
+                              parse_nothing, plain_maker<Thompson>()));
   e.push_back(policy_entry<BoltzmannGumbelOptions>(
       {"boltzmann-gumbel",
        "argmax mean_i + C / sqrt(N_i) Z_i, Z_i ~ Gumbel(0, 1)",
@@ -812,7 +820,9 @@ bool register_policy(PolicyEntry entry) {
   return true;
 }
 
-const std::deque<PolicyEntry>& policy_entries() { return registry(); }
+const std::deque<PolicyEntry>& policy_entries() {
+  return registry();
+}
 
 const PolicyEntry* find_policy(const std::string& name) {
   for (const PolicyEntry& e : registry())
@@ -849,8 +859,7 @@ std::vector<std::string> default_policies(ProblemKind kind) {
           "boltzmann-gumbel", "eps-greedy",        "boltzmann", "greedy"};
 }
 
-std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind,
-                                       bool continuous) {
+std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind, bool continuous) {
   YAML::Node list = cfg.node("policies");
   if (list.IsScalar() && list.Scalar() == "default") {
     list = YAML::Node(YAML::NodeType::Sequence);
@@ -925,8 +934,8 @@ std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind
                  "repeated policies a distinct label: {name: " +
                  spec.name + ", label: ...}");
     }
-    spec.options = spec.entry->parse(core::OptionsReader(spec.params, "policy." + spec.name),
-                                     context);
+    spec.options =
+        spec.entry->parse(core::OptionsReader(spec.params, "policy." + spec.name), context);
     specs.push_back(std::move(spec));
   }
   return specs;

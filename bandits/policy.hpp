@@ -20,9 +20,9 @@
 #include "maxinfo/bandits/problem.hpp"
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/core/options.hpp"
+#include "maxinfo/core/rng.hpp"
 #include "maxinfo/core/schedule.hpp"
 #include "maxinfo/core/temperature.hpp"
-#include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::bandits {
 
@@ -135,7 +135,8 @@ struct NoOptions final : PolicyOptions {};
 
 /// ε-greedy and ε-MaxInfo: the exploration probability ε_t (default t^(−1/3), docs/theory.md §2).
 struct EpsilonOptions final : PolicyOptions {
-  std::shared_ptr<const core::Schedule> epsilon = core::power_schedule(1.0, 1.0 / 3.0);  // in [0, 1]
+  std::shared_ptr<const core::Schedule> epsilon =
+      core::power_schedule(1.0, 1.0 / 3.0);  // in [0, 1]
 };
 
 /// The policies' dual-descent defaults: T₀ = 1, Adam at learning rate 0.01.
@@ -152,7 +153,7 @@ inline core::DualTemperatureOptions policy_tuner_defaults() {
 struct BoltzmannOptions : PolicyOptions {
   std::shared_ptr<const core::Schedule> tau = core::power_schedule(1.0, 0.5);  // nullptr: auto
   std::shared_ptr<const core::Schedule> entropy_target =
-      core::power_schedule(1.0, 1.0 / 3.0);  // with tau auto
+      core::power_schedule(1.0, 1.0 / 3.0);                          // with tau auto
   core::DualTemperatureOptions tau_tuner = policy_tuner_defaults();  // with tau auto
 };
 
@@ -163,9 +164,9 @@ enum class LambdaRule { same, schedule, tuned };
 /// Boltzmann-MaxInfo: Boltzmann's options and the information weight λ_t.
 struct BoltzmannMaxInfoOptions final : BoltzmannOptions {
   LambdaRule lambda_rule = LambdaRule::same;
-  std::shared_ptr<const core::Schedule> lambda;  // with LambdaRule::schedule
+  std::shared_ptr<const core::Schedule> lambda;                         // with LambdaRule::schedule
   core::DualTemperatureOptions lambda_tuner = policy_tuner_defaults();  // with LambdaRule::tuned
-  double polyak = 0.005;                         // with LambdaRule::tuned, in (0, 1]
+  double polyak = 0.005;  // with LambdaRule::tuned, in (0, 1]
 };
 
 /// GP-UCB and IDS: β_t fixed, or Srinivas et al.'s 2 log(|D| t² π² / (6δ)) when beta is NaN.
@@ -342,14 +343,15 @@ struct PolicyEntry {
 /// An entry from typed functions: parse(reader, context) -> Options, make(options, instance).
 template <class Options, class Parse, class Make>
 PolicyEntry policy_entry(PolicyInfo info, Parse parse, Make make) {
-  return {std::move(info),
-          [parse](const core::OptionsReader& r, const PolicyContext& c)
-              -> std::shared_ptr<const PolicyOptions> {
-            return std::make_shared<const Options>(parse(r, c));
-          },
-          [make](const PolicyOptions& o, const BanditInstance& instance) -> std::unique_ptr<Policy> {
-            return make(static_cast<const Options&>(o), instance);
-          }};
+  return {
+      std::move(info),
+      [parse](const core::OptionsReader& r,
+              const PolicyContext& c) -> std::shared_ptr<const PolicyOptions> {
+        return std::make_shared<const Options>(parse(r, c));
+      },
+      [make](const PolicyOptions& o, const BanditInstance& instance) -> std::unique_ptr<Policy> {
+        return make(static_cast<const Options&>(o), instance);
+      }};
 }
 
 /// Adds a policy to the registry (e.g. from a program's or a test's start-up); a name already

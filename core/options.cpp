@@ -44,7 +44,8 @@ double OptionsReader::number(const std::string& key, const std::function<bool(do
 }
 
 double OptionsReader::positive(const std::string& key) const {
-  return number(key, [](double x) { return x > 0; }, "a number > 0");
+  return number(
+      key, [](double x) { return x > 0; }, "a number > 0");
 }
 
 std::int64_t OptionsReader::integer(const std::string& key, std::int64_t lo,
@@ -76,7 +77,7 @@ bool OptionsReader::flag(const std::string& key) const {
 }
 
 std::vector<std::int64_t> OptionsReader::positive_integers(const std::string& key,
-                                                          const std::string& what) const {
+                                                           const std::string& what) const {
   const YAML::Node v = node_[key];
   if (!v.IsDefined() || !v.IsSequence() || v.size() == 0) refuse(key, what);
   std::vector<std::int64_t> out;

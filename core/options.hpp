@@ -42,7 +42,8 @@ class OptionsReader {
   /// true or false.
   bool flag(const std::string& key) const;
   /// A non-empty list of positive integers (e.g. layer widths), refused as "expected WHAT".
-  std::vector<std::int64_t> positive_integers(const std::string& key, const std::string& what) const;
+  std::vector<std::int64_t> positive_integers(const std::string& key,
+                                              const std::string& what) const;
   /// A schedule (core::make_schedule); a missing or null option uses the YAML `fallback` when
   /// one is given. Its errors are prefixed "config key 'KEY': ".
   std::shared_ptr<const Schedule> schedule(const std::string& key,

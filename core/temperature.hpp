@@ -44,7 +44,7 @@ class DualTemperature {
   void update(double measured, double target);
 
   /// The current temperature T = exp(log_value()).
-  double value() const;                      // T
+  double value() const;  // T
   /// The log-temperature θ.
   double log_value() const { return log_; }  // θ = log T
   /// The number of update() calls so far.

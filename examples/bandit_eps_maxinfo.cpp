@@ -5,8 +5,8 @@
 #include <maxinfo/bandits/belief.hpp>
 #include <maxinfo/bandits/policy.hpp>
 #include <maxinfo/bandits/runner.hpp>
-#include <maxinfo/core/schedule.hpp>
 #include <maxinfo/core/rng.hpp>
+#include <maxinfo/core/schedule.hpp>
 
 // Replace with your function; observations get N(0, 0.1²) noise below.
 double objective(double x) {

@@ -7,9 +7,9 @@
 
 #include "maxinfo/core/argmax.hpp"
 #include "maxinfo/core/config.hpp"
-#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/schedule.hpp"
 #include "maxinfo/core/temperature.hpp"
 #include "maxinfo/tabular/dirichlet.hpp"
@@ -308,11 +308,7 @@ class MaxInfoSoft final : public Agent {
 class EpsMaxInfo final : public Agent {
  public:
   EpsMaxInfo(const EpsMaxInfoOptions& o, const AgentContext& c)
-      : c_(c),
-        post_(o.model, c),
-        plan_(o.model),
-        alpha_(o.alpha),
-        explore_(o.epsilon, o.hold) {}
+      : c_(c), post_(o.model, c), plan_(o.model), alpha_(o.alpha), explore_(o.epsilon, o.hold) {}
   void begin_episode(std::int64_t, core::Rng&) override {
     const LumpedModel m = post_.mean_model();
     plan(m, post_.reward_mean(), QTable(), {alpha_, 0.0}, c_.gamma, post_.terminal(),
@@ -419,13 +415,13 @@ double in_range(const core::OptionsReader& r, const char* key, double lo, double
 
 ModelOptions parse_model(const core::OptionsReader& r) {
   ModelOptions o;
-  o.prior = in_range(r, "prior", 0.0, 1e6, true, "prior > 0 (Dirichlet concentration per successor)");
+  o.prior =
+      in_range(r, "prior", 0.0, 1e6, true, "prior > 0 (Dirichlet concentration per successor)");
   o.reward_kappa = in_range(r, "reward_kappa", 0.0, 1e12, true,
                             "reward_kappa > 0 (prior precision in pseudo-samples)");
   o.reward_noise =
       in_range(r, "reward_noise", 0.0, 1e12, true, "reward_noise > 0 (reward noise sd)");
-  o.plan_tolerance =
-      in_range(r, "plan_tolerance", 0.0, 1.0, true, "0 < plan_tolerance <= 1");
+  o.plan_tolerance = in_range(r, "plan_tolerance", 0.0, 1.0, true, "0 < plan_tolerance <= 1");
   o.plan_max_sweeps = static_cast<std::int64_t>(
       in_range(r, "plan_max_sweeps", 1.0, 1e9, false, "plan_max_sweeps >= 1"));
   return o;
@@ -441,11 +437,8 @@ YAML::Node resolve(const YAML::Node& params, const char* key,
 
 template <class Options>
 AgentSpec spec_of(const std::string& name, YAML::Node resolved, Options o) {
-  return {name, std::move(resolved),
-          [o](const AgentContext& c) { return make_agent(o, c); }};
+  return {name, std::move(resolved), [o](const AgentContext& c) { return make_agent(o, c); }};
 }
-
-
 
 AgentSpec parse_q_learning(const core::OptionsReader& r, const YAML::Node& params) {
   QLearningOptions o;

@@ -42,24 +42,24 @@ class Agent {
 
 /// The posterior and planner settings shared by the model-based agents.
 struct ModelOptions {
-  double prior = 0.001;           // Dirichlet concentration per successor state, > 0
-  double reward_kappa = 1.0;      // reward prior N(0, reward_noise² / reward_kappa), > 0
-  double reward_noise = 0.3;      // reward noise sd the posterior assumes, > 0
-  double plan_tolerance = 1e-6;   // soft value iteration stops at this sup-norm step, in (0, 1]
+  double prior = 0.001;          // Dirichlet concentration per successor state, > 0
+  double reward_kappa = 1.0;     // reward prior N(0, reward_noise² / reward_kappa), > 0
+  double reward_noise = 0.3;     // reward noise sd the posterior assumes, > 0
+  double plan_tolerance = 1e-6;  // soft value iteration stops at this sup-norm step, in (0, 1]
   std::int64_t plan_max_sweeps = 5000;  // >= 1
 };
 
 /// Q-learning with ε-greedy actions, ε over episodes.
 struct QLearningOptions {
   std::shared_ptr<const core::Schedule> epsilon = core::constant_schedule(0.1);  // in [0, 1]
-  double learning_rate = 0.1;  // in (0, 1]
-  double initial_q = 0.0;      // finite
+  double learning_rate = 0.1;                                                    // in (0, 1]
+  double initial_q = 0.0;                                                        // finite
 };
 
 /// Soft (Boltzmann) Q-learning, π ∝ exp(Q/α), α over episodes.
 struct SoftQOptions {
   std::shared_ptr<const core::Schedule> alpha = core::constant_schedule(0.05);  // stays > 0
-  double learning_rate = 0.1;  // in (0, 1]
+  double learning_rate = 0.1;                                                   // in (0, 1]
 };
 
 /// The MaxInfo soft agent: soft VI on the posterior mean with bonus β I, π ∝ exp((Q + βI)/α);
@@ -69,7 +69,7 @@ struct MaxInfoSoftOptions {
   std::shared_ptr<const core::Schedule> beta = core::constant_schedule(1.0);
   bool beta_auto = false;
   double beta_initial = 1.0, beta_learning_rate = 0.05;  // with beta_auto, > 0
-  double polyak = 0.05;                                   // target policy rate, in (0, 1]
+  double polyak = 0.05;                                  // target policy rate, in (0, 1]
   ModelOptions model;
 };
 

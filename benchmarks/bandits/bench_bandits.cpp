@@ -132,7 +132,8 @@ void BM_KernelStep(benchmark::State& state, const std::string& representation,
                    const std::string& name) {
   const KernelSetup& s = kernel_setup(representation);
   const std::int64_t n = state.range(0);
-  std::unique_ptr<bandits::Policy> policy = bandits::make_policy(find_spec(s.settings, name), s.instance);
+  std::unique_ptr<bandits::Policy> policy =
+      bandits::make_policy(find_spec(s.settings, name), s.instance);
   bandits::ArmDomain domain(clone(*s.snapshots.at(n)));
   core::Rng rng = core::make_rng(
       kSeed, {core::stream_id(core::StreamPurpose::policy), static_cast<std::uint64_t>(n)});

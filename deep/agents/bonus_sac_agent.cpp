@@ -6,12 +6,11 @@ namespace maxinfo::deep {
 
 BonusSacAgent::BonusSacAgent(const SacSettings& sac, const EnsembleOptions& ensemble,
                              std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
-                             std::uint64_t seed,
-                             std::optional<core::DualTemperatureOptions> tuning, double weight,
-                             int threads)
+                             std::uint64_t seed, std::optional<core::DualTemperatureOptions> tuning,
+                             double weight, int threads)
     : learner_(obs_dim, act_dim, sac, device, seed),
-      bonus_(ensemble, device, core::splitmix64(seed + 1),
-             tuning, weight, learner_.actor(), learner_.settings().tau, learner_.generator()),
+      bonus_(ensemble, device, core::splitmix64(seed + 1), tuning, weight, learner_.actor(),
+             learner_.settings().tau, learner_.generator()),
       parallel_(threads >= 2 && device.is_cpu()) {}
 
 SacStepStats BonusSacAgent::update_learner_and_ensemble(const TransitionBatch& batch,

@@ -4,8 +4,8 @@
 
 #include <tuple>
 
-#include "maxinfo/deep/agents/archive.hpp"
 #include "maxinfo/core/options.hpp"
+#include "maxinfo/deep/agents/archive.hpp"
 
 namespace maxinfo::deep {
 

@@ -15,8 +15,8 @@ namespace {
 
 class MaxInfoSac : public BonusSacAgent {
  public:
-  MaxInfoSac(const AgentOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
-             c10::Device device, std::uint64_t seed, int threads)
+  MaxInfoSac(const AgentOptions& o, std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
+             std::uint64_t seed, int threads)
       : BonusSacAgent(o.sac, o.ensemble, obs_dim, act_dim, device, seed, o.beta_tuning,
                       o.beta_initial, threads) {}
 

@@ -73,14 +73,14 @@ AgentOptions parse_agent_options(const YAML::Node& agent, std::int64_t obs_dim,
     o.epsilon = r.probability_schedule("epsilon");
     o.hold_steps = r.integer("hold_steps", 1);
   } else if (o.name == "sac-intrinsic") {
-    o.lambda = r.number("lambda", [](double x) { return x >= 0; }, "a number >= 0");
+    o.lambda = r.number(
+        "lambda", [](double x) { return x >= 0; }, "a number >= 0");
   }
   return o;
 }
 
-std::unique_ptr<Agent> make_agent(const AgentOptions& o, std::int64_t obs_dim,
-                                  std::int64_t act_dim, c10::Device device, std::uint64_t seed,
-                                  int threads) {
+std::unique_ptr<Agent> make_agent(const AgentOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
+                                  c10::Device device, std::uint64_t seed, int threads) {
   if (o.name == "sac") return std::make_unique<Sac>(o.sac, obs_dim, act_dim, device, seed);
   if (o.name == "maxinfosac") return make_maxinfosac(o, obs_dim, act_dim, device, seed, threads);
   if (o.name == "eps-maxinfosac")

@@ -7,8 +7,8 @@
 #include <tuple>
 
 #include "maxinfo/core/error.hpp"
-#include "maxinfo/deep/agents/archive.hpp"
 #include "maxinfo/core/options.hpp"
+#include "maxinfo/deep/agents/archive.hpp"
 
 namespace maxinfo::deep {
 
@@ -29,8 +29,7 @@ SacSettings parse_sac_settings(const YAML::Node& agent) {
   } else {
     s.target_entropy_auto = false;
     s.target_entropy = r.number(
-        "target_entropy", [](double) { return true; },
-        "'auto' or a finite number");
+        "target_entropy", [](double) { return true; }, "'auto' or a finite number");
   }
   return s;
 }

@@ -17,6 +17,7 @@
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/progress.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/core/run_folder.hpp"
@@ -24,7 +25,6 @@
 #include "maxinfo/core/statistics.hpp"
 #include "maxinfo/deep/agents/archive.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
-#include "maxinfo/core/options.hpp"
 #include "maxinfo/deep/envs/environment.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
 #include "maxinfo/deep/nets/device.hpp"
@@ -88,7 +88,8 @@ RunSettings read_settings(const core::Config& cfg) {
   const std::int64_t repeat = env.integer("action_repeat", 0);
   s.action_repeat =
       repeat == 0 ? environment_info(s.env_name).default_action_repeat : static_cast<int>(repeat);
-  s.action_cost = env.number("action_cost", [](double x) { return x >= 0; }, "a number >= 0");
+  s.action_cost = env.number(
+      "action_cost", [](double x) { return x >= 0; }, "a number >= 0");
   s.steps = top.integer("steps", 1);
   s.batch_size = top.integer("batch_size", 1);
   s.buffer_size = std::min(top.integer("buffer_size", 1), s.steps);

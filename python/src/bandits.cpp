@@ -31,9 +31,9 @@ struct PolicyHandle {
 };
 
 std::unique_ptr<PolicyHandle> make_policy(const std::string& name, py::handle arms,
-                                          std::int64_t horizon, std::uint64_t seed,
-                                          double noise_sd, bool bernoulli, py::handle problem,
-                                          py::handle model, const py::kwargs& options) {
+                                          std::int64_t horizon, std::uint64_t seed, double noise_sd,
+                                          bool bernoulli, py::handle problem, py::handle model,
+                                          const py::kwargs& options) {
   core::Config cfg(bandits::bandit_defaults());
   const bool independent = py::isinstance<py::int_>(arms);
   Eigen::MatrixXd X;
@@ -153,7 +153,8 @@ py::dict steps_columns(const bandits::BanditResults& res) {
   d["replicate"] = to_array(replicate);
   d["t"] = to_array(t);
   d["arm"] = to_array(arm);
-  for (std::size_t j = 0; j < x.size(); ++j) d[py::str("x" + std::to_string(j + 1))] = to_array(x[j]);
+  for (std::size_t j = 0; j < x.size(); ++j)
+    d[py::str("x" + std::to_string(j + 1))] = to_array(x[j]);
   d["observation"] = to_array(observation);
   d["regret"] = to_array(regret);
   d["cumulative_regret"] = to_array(cumulative);

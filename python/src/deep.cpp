@@ -9,8 +9,8 @@
 #include "maxinfo/core/run_folder.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
-#include "maxinfo/deep/nets/gemm.hpp"
 #include "maxinfo/deep/nets/device.hpp"
+#include "maxinfo/deep/nets/gemm.hpp"
 #include "maxinfo/deep/train/trainer.hpp"
 
 namespace maxinfo::python {
@@ -23,14 +23,15 @@ std::string train(py::handle config, const std::string& out, bool force, int thr
     throw UsageError("config key 'experiment' = '" + e + "': this config is for `maxinfo " + e +
                      "`, not maxinfo.deep.train");
   if (cfg.get<std::int64_t>("replicates") != 1)
-    throw UsageError("config key 'replicates': maxinfo.deep.train runs one seed (set seed and "
-                     "call it per seed), `maxinfo deep train` runs several");
+    throw UsageError(
+        "config key 'replicates': maxinfo.deep.train runs one seed (set seed and "
+        "call it per seed), `maxinfo deep train` runs several");
   if (threads < 1) throw UsageError("threads: expected an integer >= 1");
   deep::sgemm_default_is_onednn();  // a bad MAXINFO_SGEMM is refused before a folder exists
   deep::check_run_settings(cfg);
   {
-    auto env = deep::make_environment(cfg.get<std::string>("env.name"),
-                                      cfg.get<std::string>("env.model"));
+    auto env =
+        deep::make_environment(cfg.get<std::string>("env.name"), cfg.get<std::string>("env.model"));
     deep::choose_device(cfg.get<std::string>("device"));
     deep::parse_agent_options(cfg.node("agent"), env->observation_spec().size(),
                               env->action_spec().size());
@@ -46,14 +47,15 @@ std::string train(py::handle config, const std::string& out, bool force, int thr
   hooks.keep_going = [&stop](std::int64_t) { return !stop.load(); };
   const deep::TrainSummary s =
       run_interruptible(stop, [&] { return deep::train(cfg, folder.path(), false, hooks); });
-  folder.write_meta({{"command", "python deep.train"},
-                     {"complete", true},
-                     {"training_complete", true},
-                     {"steps", s.steps_done},
-                     {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}},
-                     {"sgemm", deep::sgemm_path(deep::choose_device(cfg.get<std::string>("device")))},
-                     {"steps_per_second_last_session", s.steps_per_second},
-                     {"compute_threads", threads}});
+  folder.write_meta(
+      {{"command", "python deep.train"},
+       {"complete", true},
+       {"training_complete", true},
+       {"steps", s.steps_done},
+       {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}},
+       {"sgemm", deep::sgemm_path(deep::choose_device(cfg.get<std::string>("device")))},
+       {"steps_per_second_last_session", s.steps_per_second},
+       {"compute_threads", threads}});
   folder.commit();
   return folder.target().string();
 }
@@ -66,8 +68,8 @@ PYBIND11_MODULE(_deep, m) {
   namespace py = pybind11;
   maxinfo::python::register_exceptions(m);
   m.doc() = "SAC, MaxInfoSAC and ε-MaxInfoSAC on MuJoCo tasks (libtorch)";
-  m.def("train", &maxinfo::python::train, py::arg("config"), py::arg("out"),
-        py::kw_only(), py::arg("force") = false, py::arg("threads") = 1,
+  m.def("train", &maxinfo::python::train, py::arg("config"), py::arg("out"), py::kw_only(),
+        py::arg("force") = false, py::arg("threads") = 1,
         "Trains one seed of a `maxinfo deep train` config (a dict or YAML path) into the run "
         "folder `out` (refused if it holds files, unless force) and returns its path: "
         "config.yaml, train.csv, eval.csv, episodes.csv, checkpoint.pt, meta.json (no plots). "

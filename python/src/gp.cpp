@@ -27,14 +27,13 @@ gp::Kernel make_kernel(const std::string& name, int dim, py::handle lengthscale,
   }
   const Eigen::VectorXd ls = lengthscale.cast<Eigen::VectorXd>();
   if (dim > 0 && ls.size() != dim)
-    throw UsageError("lengthscale: " + std::to_string(ls.size()) + " values for dim = " +
-                     std::to_string(dim));
+    throw UsageError("lengthscale: " + std::to_string(ls.size()) +
+                     " values for dim = " + std::to_string(dim));
   return gp::Kernel(type, ls, outputscale);
 }
 
 // Points as an n × d matrix: a (n, d) array, or a (d,) array for one point when d = dim.
-Eigen::MatrixXd points(const Array& x,
-                       int dim, const char* name) {
+Eigen::MatrixXd points(const Array& x, int dim, const char* name) {
   Eigen::MatrixXd m;
   if (x.ndim() == 1 && dim == 1) {
     m = Eigen::Map<const Eigen::VectorXd>(x.data(), x.shape(0));
@@ -80,8 +79,8 @@ void bind_gp(py::module_& m) {
       "K(A, B) (|A| × |B|) of kernel `name` on the rows of A and B (B = A when omitted).");
   m.def(
       "information_gain",
-      [](const Array& X, const std::string& kernel, py::handle lengthscale,
-         double outputscale, double noise_variance) {
+      [](const Array& X, const std::string& kernel, py::handle lengthscale, double outputscale,
+         double noise_variance) {
         const int dim = X.ndim() == 2 ? static_cast<int>(X.shape(1)) : 1;
         return gp::set_information_gain(make_kernel(kernel, dim, lengthscale, outputscale),
                                         noise_variance, points(X, dim, "X"));

@@ -30,8 +30,9 @@ std::string shape_of(const py::array& a) {
 }
 
 void check_probability(double p, const std::string& where) {
-  if (!std::isfinite(p)) throw UsageError("P" + where + " = " + core::format_double(p) +
-                                          ": every probability must be finite");
+  if (!std::isfinite(p))
+    throw UsageError("P" + where + " = " + core::format_double(p) +
+                     ": every probability must be finite");
   if (p < 0.0 || p > 1.0)
     throw UsageError("P" + where + " = " + core::format_double(p) +
                      ": probabilities must lie in [0, 1]");
@@ -53,8 +54,8 @@ tab::SparseMdp make_mdp(py::handle P, const Array& R, double gamma, py::handle i
     const py::object csr = P.attr("tocsr")();
     const py::tuple shape = csr.attr("shape");
     if (shape[0].cast<py::ssize_t>() != S * A || shape[1].cast<py::ssize_t>() != S)
-      throw UsageError("P: a sparse P must have shape (S*A, S) = (" + std::to_string(S * A) +
-                       ", " + std::to_string(S) + ")");
+      throw UsageError("P: a sparse P must have shape (S*A, S) = (" + std::to_string(S * A) + ", " +
+                       std::to_string(S) + ")");
     csr.attr("sort_indices")();
     const auto indptr = csr.attr("indptr").cast<py::array_t<std::int64_t, py::array::forcecast>>();
     const auto indices =
@@ -177,8 +178,8 @@ void bind_tabular(py::module_& m) {
                                            iteration_options(tolerance, max_iterations, &stop));
         });
         py::dict d = solution(r.q, b, p);
-        d["trace"] = Eigen::VectorXd(
-            Eigen::Map<const Eigen::VectorXd>(r.steps.data(), static_cast<Eigen::Index>(r.steps.size())));
+        d["trace"] = Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(
+            r.steps.data(), static_cast<Eigen::Index>(r.steps.size())));
         d["iterations"] = r.iterations;
         d["converged"] = r.converged;
         return d;
@@ -243,9 +244,8 @@ void bind_tabular(py::module_& m) {
         }
         return rows;
       },
-      py::arg("mdp"), py::arg("alpha") = 0.1, py::arg("beta") = 0.5,
-      py::arg("bonus_samples") = 10, py::arg("prior") = 1.0, py::arg("pairs") = 50,
-      py::arg("seed") = 0,
+      py::arg("mdp"), py::arg("alpha") = 0.1, py::arg("beta") = 0.5, py::arg("bonus_samples") = 10,
+      py::arg("prior") = 1.0, py::arg("pairs") = 50, py::arg("seed") = 0,
       "The six Theorem 3.1 checks of `maxinfo tabular check` (the same rows as its checks.csv): "
       "a list of {check, quantity, measured, bound, pass, note}.");
 
@@ -321,18 +321,29 @@ void bind_tabular(py::module_& m) {
         p.name = env_name;
         for (auto kv : env) {
           const std::string k = py::str(kv.first);
-          if (k == "size") p.size = kv.second.cast<std::int64_t>();
-          else if (k == "actions") p.actions = kv.second.cast<std::int64_t>();
-          else if (k == "branching") p.branching = kv.second.cast<std::int64_t>();
-          else if (k == "fail_prob") p.fail_prob = kv.second.cast<double>();
-          else if (k == "slip") p.slip = kv.second.cast<double>();
-          else if (k == "mapping_seed") p.mapping_seed = kv.second.cast<std::uint64_t>();
-          else if (k == "randomize_actions") p.randomize_actions = kv.second.cast<bool>();
-          else if (k == "seed") p.seed = kv.second.cast<std::uint64_t>();
-          else if (k == "horizon") p.horizon = kv.second.cast<std::int64_t>();
-          else if (k == "gamma") p.gamma = kv.second.cast<double>();
+          if (k == "size")
+            p.size = kv.second.cast<std::int64_t>();
+          else if (k == "actions")
+            p.actions = kv.second.cast<std::int64_t>();
+          else if (k == "branching")
+            p.branching = kv.second.cast<std::int64_t>();
+          else if (k == "fail_prob")
+            p.fail_prob = kv.second.cast<double>();
+          else if (k == "slip")
+            p.slip = kv.second.cast<double>();
+          else if (k == "mapping_seed")
+            p.mapping_seed = kv.second.cast<std::uint64_t>();
+          else if (k == "randomize_actions")
+            p.randomize_actions = kv.second.cast<bool>();
+          else if (k == "seed")
+            p.seed = kv.second.cast<std::uint64_t>();
+          else if (k == "horizon")
+            p.horizon = kv.second.cast<std::int64_t>();
+          else if (k == "gamma")
+            p.gamma = kv.second.cast<double>();
           else
-            throw UsageError("env." + k + ": unknown; valid: size, actions, branching, fail_prob, "
+            throw UsageError("env." + k +
+                             ": unknown; valid: size, actions, branching, fail_prob, "
                              "slip, mapping_seed, randomize_actions, seed, horizon, gamma");
         }
         const tab::Environment e = tab::make_environment(p);
@@ -349,14 +360,13 @@ void bind_tabular(py::module_& m) {
                                     e.mdp.gamma};
         auto a = spec.make(ctx);
         // `maxinfo tabular run`'s streams for (replicate, agent index).
-        core::Rng env_rng =
-            core::make_rng(seed, {replicate, agent_index, core::stream_id(core::StreamPurpose::noise)});
+        core::Rng env_rng = core::make_rng(
+            seed, {replicate, agent_index, core::stream_id(core::StreamPurpose::noise)});
         core::Rng agent_rng = core::make_rng(
             seed, {replicate, agent_index, core::stream_id(core::StreamPurpose::policy)});
         std::atomic<bool> stop{false};
-        const tab::EpisodeLog log = run_interruptible(stop, [&] {
-          return tab::run_episodes(e, *a, episodes, env_rng, agent_rng);
-        });
+        const tab::EpisodeLog log = run_interruptible(
+            stop, [&] { return tab::run_episodes(e, *a, episodes, env_rng, agent_rng); });
         py::dict d;
         d["returns"] = log.returns;
         d["regrets"] = log.regrets;

@@ -155,7 +155,8 @@ TEST(BanditPolicies, RegistryErrorsListWhatIsValid) {
                         "1.5) reaches 1.5; an exploration probability must lie in [0, 1]"));
   EXPECT_THAT(usage_message({"policy.eps-maxinfo.epsilon.alpha=-1"}),
               HasSubstr("policy.eps-maxinfo.epsilon"));
-  EXPECT_THAT(usage_message({"policy.gp-ucb.delta=2"}), HasSubstr("policy.gp-ucb.delta = '2': expected a number in (0, 1)"));
+  EXPECT_THAT(usage_message({"policy.gp-ucb.delta=2"}),
+              HasSubstr("policy.gp-ucb.delta = '2': expected a number in (0, 1)"));
   EXPECT_THAT(usage_message({"policy.boltzmann.tau=sometimes"}), HasSubstr("policy.boltzmann.tau"));
   // A schedule parameter is edited inside the open default.
   const BanditSettings s = settings_with({"policy.eps-maxinfo.epsilon.alpha=0.25"});

@@ -17,7 +17,8 @@ struct RoundRobinOptions final : mb::PolicyOptions {
 class RoundRobin final : public mb::Policy {
  public:
   explicit RoundRobin(const RoundRobinOptions& options) : options_(options) {}
-  mb::Choice select(mb::Domain& domain, std::int64_t t, std::int64_t, maxinfo::core::Rng&) override {
+  mb::Choice select(mb::Domain& domain, std::int64_t t, std::int64_t,
+                    maxinfo::core::Rng&) override {
     info_ = {};
     const auto K = static_cast<std::int64_t>(domain.size());
     const mb::Choice arm = (t - 1 + options_.offset) % K;
@@ -30,7 +31,12 @@ class RoundRobin final : public mb::Policy {
 };
 
 const bool registered = mb::register_policy(mb::policy_entry<RoundRobinOptions>(
-    {"round-robin", "arm (t - 1 + offset) mod K", "a test-only policy", true, true, false,
+    {"round-robin",
+     "arm (t - 1 + offset) mod K",
+     "a test-only policy",
+     true,
+     true,
+     false,
      {{"offset", "0", "the arm played at t = 1"}}},
     [](const maxinfo::core::OptionsReader& r, const mb::PolicyContext&) {
       RoundRobinOptions o;

@@ -333,10 +333,11 @@ TEST(CliBandit, APolicyRegisteredFromATestFileRunsEndToEnd) {
   EXPECT_THAT(list.output, HasSubstr("round-robin    [all problems, not the continuous mode]"));
   EXPECT_THAT(list.output, HasSubstr("offset (default 0)"));
   TempDir dir("bandit-registered");
-  const CommandOutput run = run_shell(
-      binary + " bandit --quiet -T 20 -R 2 --problem gaussian-arms --set arms.count=7 "
-               "--set 'policies=[greedy, {name: round-robin, label: rr3, offset: 3}]' --out " +
-      dir.str("run"));
+  const CommandOutput run =
+      run_shell(binary +
+                " bandit --quiet -T 20 -R 2 --problem gaussian-arms --set arms.count=7 "
+                "--set 'policies=[greedy, {name: round-robin, label: rr3, offset: 3}]' --out " +
+                dir.str("run"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("rr3"));
   const core::CsvTable steps = core::read_csv(dir.path() / "run" / "steps.csv");
@@ -350,18 +351,19 @@ TEST(CliBandit, APolicyRegisteredFromATestFileRunsEndToEnd) {
   }
   EXPECT_EQ(checked, 2u * 20u);
   // Its typed option is parsed once, with the shared reader's message, before any folder exists.
-  const CommandOutput bad = run_shell(binary + " bandit --quiet -T 5 --problem gaussian-arms "
-                                               "--policies round-robin "
-                                               "--set policy.round-robin.offset=-1 --out " +
+  const CommandOutput bad = run_shell(binary +
+                                      " bandit --quiet -T 5 --problem gaussian-arms "
+                                      "--policies round-robin "
+                                      "--set policy.round-robin.offset=-1 --out " +
                                       dir.str("bad"));
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_THAT(bad.output,
-              HasSubstr("policy.round-robin.offset = '-1': expected an integer >= 0"));
+  EXPECT_THAT(bad.output, HasSubstr("policy.round-robin.offset = '-1': expected an integer >= 0"));
   EXPECT_FALSE(fs::exists(dir.path() / "bad"));
   // The box has no arm set: the entry says so, and the parse refuses it.
-  const CommandOutput box = run_shell(binary + " bandit --quiet -T 5 --problem branin "
-                                               "--set arms.type=continuous "
-                                               "--policies round-robin --out " +
+  const CommandOutput box = run_shell(binary +
+                                      " bandit --quiet -T 5 --problem branin "
+                                      "--set arms.type=continuous "
+                                      "--policies round-robin --out " +
                                       dir.str("box"));
   EXPECT_EQ(box.exit_code, 2);
   EXPECT_THAT(box.output, HasSubstr("policy 'round-robin' has no continuous mode"));
