@@ -60,7 +60,8 @@ fi
 # with the build tree out of the way: a GP posterior, a policy step, an MDP solve (and deep).
 if [ -d "$prefix/lib/python3/dist-packages/maxinfo" ]; then
   echo "-- python3 -c 'import maxinfo' from $prefix/lib/python3/dist-packages"
-  (cd /tmp && PYTHONPATH="$(realpath "$prefix")/lib/python3/dist-packages" PYTHONDONTWRITEBYTECODE=1 \
+  site="$(realpath "$prefix")/lib/python3/dist-packages"
+  (cd /tmp && PYTHONPATH="$site" PYTHONDONTWRITEBYTECODE=1 \
     MAXINFO_CHECK_DEEP="$deep" /usr/bin/python3 -c '
 import os, numpy as np, maxinfo
 assert maxinfo.__file__.startswith(os.environ["PYTHONPATH"]), maxinfo.__file__
