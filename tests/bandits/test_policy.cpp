@@ -158,6 +158,21 @@ TEST(BanditPolicies, RegistryErrorsListWhatIsValid) {
   EXPECT_THAT(usage_message({"policy.gp-ucb.delta=2"}),
               HasSubstr("policy.gp-ucb.delta = '2': expected a number in (0, 1)"));
   EXPECT_THAT(usage_message({"policy.boltzmann.tau=sometimes"}), HasSubstr("policy.boltzmann.tau"));
+  // The box has no fixed arm set: rules that need one, and auto-tuned temperatures, are refused.
+  const std::vector<std::string> box = {"problem.name=branin", "arms.type=continuous"};
+  auto on_box = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), box.begin(), box.end());
+    return usage_message(extra);
+  };
+  EXPECT_THAT(on_box({"policies=[ids]"}),
+              HasSubstr("policy 'ids' has no continuous mode (it needs a fixed arm set)"));
+  EXPECT_THAT(on_box({"policies=[boltzmann]", "policy.boltzmann.tau=auto"}),
+              HasSubstr("config key 'policy.boltzmann.tau' = auto: auto-tuned temperatures need "
+                        "a fixed arm set"));
+  EXPECT_THAT(on_box({"policies=[boltzmann-maxinfo]", "policy.boltzmann-maxinfo.lambda=auto"}),
+              HasSubstr("'policy.boltzmann-maxinfo.lambda' = auto"));
+  EXPECT_NO_THROW(settings_with({"problem.name=branin", "arms.type=continuous",
+                                 "policies=[boltzmann-maxinfo, gp-ucb, max-variance]"}));
   // A schedule parameter is edited inside the open default.
   const BanditSettings s = settings_with({"policy.eps-maxinfo.epsilon.alpha=0.25"});
   EXPECT_DOUBLE_EQ(s.policies[0].params["epsilon"]["alpha"].as<double>(), 0.25);
