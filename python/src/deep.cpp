@@ -39,6 +39,8 @@ std::string train(py::handle config, const std::string& out, bool force, int thr
   core::RunFolder folder = core::RunFolder::create(out, force);
   folder.set_command_line({"python", "maxinfo.deep.train"});
   folder.write_text("config.yaml", cfg.to_yaml_string());
+  // As the CLI's run folders: marked incomplete until training has ended (a Ctrl-C leaves it so).
+  folder.write_meta({{"command", "python deep.train"}, {"complete", false}});
   deep::configure_cpu_runtime(1);  // one libtorch and OpenBLAS thread per product, as the CLI
   std::atomic<bool> stop{false};
   deep::TrainHooks hooks;

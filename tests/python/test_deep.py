@@ -22,6 +22,9 @@ def test_a_python_run_equals_the_cli_run(tmp_path):
         pytest.skip("MAXINFO_DEEP_BINARY is not set (ctest sets it)")
     folder = deep.train(CONFIG, tmp_path / "py")
     assert folder == str(tmp_path / "py")
+    import json
+    meta = json.load(open(tmp_path / "py" / "meta.json"))
+    assert meta["complete"] is True and meta["steps"] == 300
     import subprocess
     args = [binary, "deep", "train", "--quiet", "--env", "pendulum-swingup", "--agent",
             "maxinfosac", "--steps", "300", "--seed", "4", "--out", str(tmp_path / "cli"),
