@@ -189,14 +189,7 @@ void validate(const core::Config& cfg) {
                "`, not `maxinfo deep train`");
   }
   replicates_of(cfg);
-  deep::sgemm_default_is_onednn();  // a bad MAXINFO_SGEMM is refused before a run folder exists
-  deep::check_run_settings(cfg);
-  auto env =
-      deep::make_environment(cfg.get<std::string>("env.name"), cfg.get<std::string>("env.model"));
-  deep::choose_device(cfg.get<std::string>("device"));
-  // Parses every agent option; builds no network (the trainer builds the one that runs).
-  deep::parse_agent_options(cfg.node("agent"), env->observation_spec().size(),
-                            env->action_spec().size());
+  deep::check_config(cfg);  // parses every option; builds no network
 }
 
 void print_final(const ExperimentOutput& out, const fs::path& dir) {

@@ -28,6 +28,7 @@
 #include "maxinfo/deep/envs/environment.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
 #include "maxinfo/deep/nets/device.hpp"
+#include "maxinfo/deep/nets/gemm.hpp"
 
 namespace maxinfo::deep {
 namespace fs = std::filesystem;
@@ -435,6 +436,16 @@ std::string eval_status(const std::vector<double>& returns) {
 
 void check_run_settings(const core::Config& cfg) {
   read_settings(cfg);
+}
+
+void check_config(const core::Config& cfg) {
+  sgemm_default_is_onednn();  // a bad MAXINFO_SGEMM is refused here
+  read_settings(cfg);
+  const std::unique_ptr<Environment> env =
+      make_environment(cfg.get<std::string>("env.name"), cfg.get<std::string>("env.model"));
+  choose_device(cfg.get<std::string>("device"));
+  parse_agent_options(cfg.node("agent"), static_cast<std::int64_t>(env->observation_spec().size()),
+                      static_cast<std::int64_t>(env->action_spec().size()));
 }
 
 TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,

@@ -59,6 +59,11 @@ struct TrainHooks {
 // bad values throw UsageError, so the CLI can refuse them before a run folder exists.
 void check_run_settings(const core::Config& cfg);
 
+// Every check a run of cfg passes before a run folder exists: the product path (MAXINFO_SGEMM),
+// the run settings, the environment and its model file, the device and every agent option
+// (parsed, no network built). Bad values throw UsageError naming the key.
+void check_config(const core::Config& cfg);
+
 // Trains the agent of cfg into folder (a fresh run folder holding config.yaml). With resume, the
 // folder's checkpoint is loaded and the logs are cut back to its step first.
 TrainSummary train(const core::Config& cfg, const std::filesystem::path& folder, bool resume,

@@ -27,15 +27,7 @@ std::string train(py::handle config, const std::string& out, bool force, int thr
         "config key 'replicates': maxinfo.deep.train runs one seed (set seed and "
         "call it per seed), `maxinfo deep train` runs several");
   if (threads < 1) throw UsageError("threads: expected an integer >= 1");
-  deep::sgemm_default_is_onednn();  // a bad MAXINFO_SGEMM is refused before a folder exists
-  deep::check_run_settings(cfg);
-  {
-    auto env =
-        deep::make_environment(cfg.get<std::string>("env.name"), cfg.get<std::string>("env.model"));
-    deep::choose_device(cfg.get<std::string>("device"));
-    deep::parse_agent_options(cfg.node("agent"), env->observation_spec().size(),
-                              env->action_spec().size());
-  }
+  deep::check_config(cfg);  // the CLI's checks, before a folder exists
   core::RunFolder folder = core::RunFolder::create(out, force);
   folder.set_command_line({"python", "maxinfo.deep.train"});
   folder.write_text("config.yaml", cfg.to_yaml_string());
