@@ -8,8 +8,8 @@ import time
 import pytest
 
 LONG_CALLS = {
-    # 40 policy-replicate pairs of ~0.2 s each: minutes in all
-    "bandits.run": "maxinfo.bandits.run({'horizon': 3000, 'replicates': 40, "
+    # 200 policy-replicate runs of ~0.1 s each: far longer than the 1.5 s before the signal
+    "bandits.run": "maxinfo.bandits.run({'horizon': 3000, 'replicates': 100, "
                    "'policies': ['gp-ucb', 'eps-maxinfo'], 'arms': {'count': 300}}, threads=1)",
     # gamma near 1 and a tiny tolerance: millions of sweeps
     "tabular.soft_value_iteration":
