@@ -476,19 +476,28 @@ TEST(Agents, SameSeedSameRunAndBadParamsAreNamed) {
   bad["learning_rate"] = 0;
   EXPECT_THAT(error_of([&] { make_agent("q-learning", bad, c); }),
               HasSubstr("agent.q-learning.learning_rate = '0': expected 0 < learning_rate <= 1"));
-  // The typed options build the same agent as the parsed map: equal returns on one seed.
+  // Typed options and the parsed map build the same agent (equal returns on one seed), and the
+  // options reach it: the defaults give other returns.
   {
     QLearningOptions o;
-    o.learning_rate = 0.1;
-    const AgentSpec spec = parse_agent("q-learning", defaults["q-learning"]);
+    o.epsilon = core::constant_schedule(0.5);
+    o.learning_rate = 0.5;
+    YAML::Node params = YAML::Clone(defaults["q-learning"]);
+    params["epsilon"] = 0.5;
+    params["learning_rate"] = 0.5;
+    const AgentSpec spec = parse_agent("q-learning", params);
+    auto run = [&](Agent& agent) {
+      core::Rng er(5), ar(6);
+      return run_episodes(env, agent, 30, er, ar).returns;
+    };
     auto typed = make_agent(o, c);
     auto parsed = spec.make(c);
-    core::Rng e1(5), a1(6), e2(5), a2(6);
-    const EpisodeLog x = run_episodes(env, *typed, 30, e1, a1);
-    const EpisodeLog y = run_episodes(env, *parsed, 30, e2, a2);
-    EXPECT_EQ(x.returns, y.returns);
+    auto plain = parse_agent("q-learning", defaults["q-learning"]).make(c);
+    const std::vector<double> r = run(*typed);
+    EXPECT_EQ(r, run(*parsed));
+    EXPECT_NE(r, run(*plain));
     EXPECT_EQ(spec.resolved["epsilon"]["type"].as<std::string>(), "constant");
-    EXPECT_DOUBLE_EQ(spec.resolved["epsilon"]["value"].as<double>(), 0.1);
+    EXPECT_DOUBLE_EQ(spec.resolved["epsilon"]["value"].as<double>(), 0.5);
   }
   bad = YAML::Clone(defaults["maxinfo-soft"]);
   bad["beta"] = YAML::Load("{type: wobble}");
