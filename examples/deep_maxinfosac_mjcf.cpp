@@ -30,7 +30,9 @@ int main(int argc, char** argv) {
 
   maxinfo::deep::TrainHooks hooks;
   hooks.quiet = true;
-  const auto summary = maxinfo::deep::train(config, folder, /*resume=*/false, hooks);
+  // Parsed and checked once (a bad key throws here), then trained.
+  const maxinfo::deep::RunSettings settings = maxinfo::deep::parse_run_settings(config);
+  const auto summary = maxinfo::deep::train(settings, folder, /*resume=*/false, hooks);
   const auto& last = summary.evals.back();
   double mean = 0.0;
   for (double r : last.returns) mean += r / static_cast<double>(last.returns.size());

@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "experiments/commands.hpp"
@@ -67,8 +68,9 @@ bool seed_complete(const fs::path& dir) {
 // Trains one seed into dir (fresh, or resumed from its checkpoint), then writes its meta.json
 // and plots. The seed is marked complete only once its last file (a plot) is in place; a seed
 // whose training finished but whose plots did not (a kill, a gnuplot failure) only redraws.
-deep::TrainSummary train_seed(const core::Config& cfg, const fs::path& dir, bool resume,
-                              const RunContext& ctx, const std::vector<std::string>& command_line) {
+deep::TrainSummary train_seed(const core::Config& cfg, const deep::RunSettings& settings,
+                              const fs::path& dir, bool resume, const RunContext& ctx,
+                              const std::vector<std::string>& command_line) {
   core::RunFolder folder = core::RunFolder::open_existing(dir);
   folder.set_command_line(command_line);
   nlohmann::json meta = {{"command", "deep train"},
@@ -85,10 +87,10 @@ deep::TrainSummary train_seed(const core::Config& cfg, const fs::path& dir, bool
     deep::TrainHooks hooks;
     hooks.quiet = ctx.quiet;
     hooks.threads = set_compute_threads(ctx.threads);
-    s = deep::train(cfg, dir, resume, hooks);
+    s = deep::train(settings, dir, resume, hooks);
     meta.update({{"training_complete", true},
                  {"steps", s.steps_done},
-                 {"sgemm", deep::sgemm_path(deep::choose_device(cfg.get<std::string>("device")))},
+                 {"sgemm", deep::sgemm_path(deep::choose_device(settings.device))},
                  {"steps_per_second_last_session", s.steps_per_second},
                  {"compute_threads", hooks.threads}});
     folder.write_meta(meta);
@@ -99,9 +101,11 @@ deep::TrainSummary train_seed(const core::Config& cfg, const fs::path& dir, bool
   return s;
 }
 
-// Trains every replicate of cfg under top; resume continues unfinished seeds and skips done ones.
-ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top, bool resume,
-                           const RunContext& ctx, const std::vector<std::string>& command_line) {
+// Trains every replicate of base under top; resume continues unfinished seeds and skips done
+// ones. parsed: base's settings when the caller has parsed them (validate), else parsed here.
+ExperimentOutput train_all(const core::Config& base, std::optional<deep::RunSettings> parsed,
+                           const core::RunFolder& top, bool resume, const RunContext& ctx,
+                           const std::vector<std::string>& command_line) {
   const std::int64_t replicates = replicates_of(base);
   const auto seed0 = base.get<std::uint64_t>("seed");
   if (!ctx.quiet) {
@@ -119,6 +123,10 @@ ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top,
     core::Config cfg = base;
     cfg.set("seed=" + std::to_string(seed));
     cfg.set("replicates=1");
+    // One seed's settings: base's own when it is that seed's config, else its config parsed once.
+    auto settings = [&] {
+      return replicates == 1 && parsed ? *parsed : deep::parse_run_settings(cfg);
+    };
     const fs::path dir = seed_folder(top.path(), replicates, seed);
     if (replicates > 1) fs::create_directories(dir);
     // The top folder's config.yaml is what --resume reads: in place before the first seed.
@@ -131,7 +139,7 @@ ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top,
         std::cerr << "seed " << seed << ": no checkpoint yet, starting it from step 0\n";
       if (!ctx.quiet && replicates > 1)
         std::cerr << "[seed " << seed << ", " << r + 1 << "/" << replicates << "]\n";
-      train_seed(cfg, dir, resume && has_checkpoint, ctx, command_line);
+      train_seed(cfg, settings(), dir, resume && has_checkpoint, ctx, command_line);
     }
     runs.push_back(read_deep_run(dir));
   }
@@ -182,14 +190,15 @@ ExperimentOutput train_all(const core::Config& base, const core::RunFolder& top,
   return out;
 }
 
-// Fails before any folder exists when the config cannot run (bad env, agent or key values).
-void validate(const core::Config& cfg) {
+// Parses cfg's settings once, failing before any folder exists when the config cannot run (bad
+// env, agent or key values).
+deep::RunSettings validate(const core::Config& cfg) {
   if (const auto e = cfg.get<std::string>("experiment"); e != "deep") {
     usage_fail("config key 'experiment' = '" + e + "': this config is for `maxinfo " + e +
                "`, not `maxinfo deep train`");
   }
   replicates_of(cfg);
-  deep::check_config(cfg);  // parses every option; builds no network
+  return deep::parse_run_settings(cfg);  // parses every option; builds no network
 }
 
 void print_final(const ExperimentOutput& out, const fs::path& dir) {
@@ -218,19 +227,19 @@ int train_command(const CommonOptions& opts, const YAML::Node& flags, const std:
     cfg.merge_file((fs::path(resume) / "config.yaml").string());
     const core::RunFolder top = core::RunFolder::open_existing(resume);
     const ExperimentOutput out =
-        train_all(cfg, top, true, {opts.threads, opts.quiet, ""}, opts.command_line);
+        train_all(cfg, std::nullopt, top, true, {opts.threads, opts.quiet, ""}, opts.command_line);
     print_final(out, top.path());
     return 0;
   }
   const core::Config cfg = load_config(deep_config_defaults(), opts, flags);
-  validate(cfg);
+  const deep::RunSettings settings = validate(cfg);
   core::RunFolder top = create_run_folder(
       opts, "deep-" + cfg.get<std::string>("agent.name") + "-" + cfg.get<std::string>("env.name"));
   // A fresh run removes its folder when it fails before its first checkpoint (or a finished
   // CSV); after one, the folder stays so that --resume can continue it.
   try {
     const ExperimentOutput out =
-        train_all(cfg, top, false, {opts.threads, opts.quiet, ""}, opts.command_line);
+        train_all(cfg, settings, top, false, {opts.threads, opts.quiet, ""}, opts.command_line);
     top.commit();
     print_final(out, top.path());
   } catch (...) {
@@ -260,7 +269,10 @@ int eval_command(const std::string& run, std::int64_t episodes, std::uint64_t se
   set_compute_threads(threads);
   if (episodes < 1) usage_fail("--episodes = " + std::to_string(episodes) + ": expected >= 1");
   if (!is_deep_run(run)) usage_fail("--run " + run + ": not a deep run folder");
-  const deep::EvalResult r = deep::evaluate_checkpoint(run, episodes, seed);
+  core::Config cfg(deep_config_defaults());
+  cfg.merge_file((fs::path(run) / "config.yaml").string());
+  const deep::EvalResult r =
+      deep::evaluate_checkpoint(deep::parse_run_settings(cfg), run, episodes, seed);
   const DeepRun info = read_deep_run(run);
   std::cout << info.agent << " on " << info.env << ", checkpoint at step " << r.step << ", "
             << episodes << " deterministic episodes (seed " << seed << "):\n";
@@ -318,9 +330,9 @@ Experiment deep_experiment() {
                kDeepExperimentDescription,
                deep_config_defaults,
                [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
-                 validate(cfg);
+                 const deep::RunSettings settings = validate(cfg);
                  folder.write_text("config.yaml", cfg.to_yaml_string());
-                 return train_all(cfg, folder, false, ctx, {});
+                 return train_all(cfg, settings, folder, false, ctx, {});
                },
                {},
                {},
@@ -328,7 +340,7 @@ Experiment deep_experiment() {
   e.resume = [](const fs::path& dir, const RunContext& ctx) {
     core::Config cfg(deep_config_defaults());
     cfg.merge_file((dir / "config.yaml").string());
-    return train_all(cfg, core::RunFolder::open_existing(dir), true, ctx, {});
+    return train_all(cfg, std::nullopt, core::RunFolder::open_existing(dir), true, ctx, {});
   };
   e.estimate_cpu_seconds = [](const core::Config& cfg) {
     // agent steps/s on one core (docs/deep.md): sac about 90, the ensemble agents about 28

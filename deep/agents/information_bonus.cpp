@@ -9,12 +9,9 @@
 
 namespace maxinfo::deep {
 
-EnsembleOptions parse_ensemble_options(const YAML::Node& agent, std::int64_t obs_dim,
-                                       std::int64_t act_dim) {
+EnsembleOptions parse_ensemble_options(const YAML::Node& agent) {
   const core::OptionsReader e(agent["ensemble"], "agent.ensemble");
   EnsembleOptions o;
-  o.obs_dim = obs_dim;
-  o.act_dim = act_dim;
   o.members = e.integer("members", 2);
   o.hidden = e.positive_integers("hidden", "a list of positive layer widths, e.g. [256, 256]");
   o.learning_rate = e.positive("learning_rate");

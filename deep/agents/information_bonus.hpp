@@ -22,9 +22,9 @@
 
 namespace maxinfo::deep {
 
-// Reads agent.ensemble.{members, hidden, learning_rate, noise_std}.
-EnsembleOptions parse_ensemble_options(const YAML::Node& agent, std::int64_t obs_dim,
-                                       std::int64_t act_dim);
+// Reads agent.ensemble.{members, hidden, learning_rate, noise_std} (obs_dim, act_dim left 0:
+// the maker sets them from the environment).
+EnsembleOptions parse_ensemble_options(const YAML::Node& agent);
 
 // β · standardised ensemble information gain, as an ExplorationBonus of a SacLearner.
 class InformationBonus : public ExplorationBonus {

@@ -1,5 +1,7 @@
 #include "maxinfo/deep/agents/registry.hpp"
 
+#include <deque>
+
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/deep/agents/information_bonus.hpp"
@@ -7,8 +9,11 @@
 
 namespace maxinfo::deep {
 
-const std::vector<AgentInfo>& agent_infos() {
-  static const std::vector<AgentInfo> kInfos = {
+namespace {
+
+// The built-in agents' entries: their infos, each parsed by parse_agent_options.
+std::deque<AgentEntry> builtin_entries() {
+  const std::vector<AgentInfo> infos = {
       {"sac",
        "soft actor-critic: twin critics, tanh-Gaussian actor, auto-tuned alpha",
        {"hidden", "learning_rate", "gamma", "tau", "alpha", "target_entropy"}},
@@ -25,11 +30,58 @@ const std::vector<AgentInfo>& agent_infos() {
        {"hidden", "learning_rate", "gamma", "tau", "alpha", "target_entropy", "ensemble",
         "lambda"}},
   };
-  return kInfos;
+  std::deque<AgentEntry> entries;
+  for (const AgentInfo& info : infos) {
+    entries.push_back({info, YAML::Node(), [](const YAML::Node& agent) {
+                         return agent_spec(parse_agent_options(agent)).make;
+                       }});
+  }
+  return entries;
+}
+
+// Every entry; a deque, so a registration never moves the entries found before it.
+std::deque<AgentEntry>& entries() {
+  static std::deque<AgentEntry> all = builtin_entries();
+  return all;
+}
+
+std::string known_names() {
+  std::string known;
+  for (const AgentEntry& e : entries()) known += (known.empty() ? "" : ", ") + e.info.name;
+  return known;
+}
+
+bool is_builtin(const std::string& name) {
+  return name == "sac" || name == "maxinfosac" || name == "eps-maxinfosac" ||
+         name == "sac-intrinsic";
+}
+
+}  // namespace
+
+bool register_agent(AgentEntry entry) {
+  if (find_agent(entry.info.name) != nullptr)
+    usage_fail("register_agent: an agent named '" + entry.info.name + "' is already registered");
+  if (!entry.parse) usage_fail("register_agent: agent '" + entry.info.name + "' has no parse");
+  if (entry.defaults && !entry.defaults.IsMap())
+    usage_fail("register_agent: agent '" + entry.info.name + "': defaults must be a map of keys");
+  entries().push_back(std::move(entry));
+  return true;
+}
+
+const AgentEntry* find_agent(const std::string& name) {
+  for (const AgentEntry& e : entries())
+    if (e.info.name == name) return &e;
+  return nullptr;
+}
+
+std::vector<AgentInfo> agent_infos() {
+  std::vector<AgentInfo> infos;
+  for (const AgentEntry& e : entries()) infos.push_back(e.info);
+  return infos;
 }
 
 YAML::Node agent_defaults() {
-  return YAML::Load(R"(
+  static const char* const kBuiltin = (R"(
 name: maxinfosac        # sac | maxinfosac | eps-maxinfosac | sac-intrinsic
 hidden: [256, 256]      # actor and critic hidden widths (ReLU)
 learning_rate: 0.0003   # Adam: actor, critic, alpha
@@ -43,23 +95,36 @@ lambda: 1.0             # sac-intrinsic's fixed information weight
 epsilon: !open {type: linear, start: 1.0, end: 0.1, fraction: 0.75}   # eps-maxinfosac
 hold_steps: 1           # eps-maxinfosac: env steps each explore decision is held (k)
 )");
+  YAML::Node defaults = YAML::Load(kBuiltin);
+  for (const AgentEntry& e : entries()) {
+    if (!e.defaults) continue;
+    for (const auto& kv : e.defaults) {
+      const std::string key = kv.first.Scalar();
+      if (!defaults[key]) defaults[key] = YAML::Clone(kv.second);
+    }
+  }
+  return defaults;
 }
 
-AgentOptions parse_agent_options(const YAML::Node& agent, std::int64_t obs_dim,
-                                 std::int64_t act_dim) {
+AgentSpec parse_agent(const YAML::Node& agent) {
+  const std::string name = agent["name"].as<std::string>();
+  const AgentEntry* entry = find_agent(name);
+  if (entry == nullptr) usage_fail("agent.name = '" + name + "' is unknown; known: " + known_names());
+  return {name, entry->parse(agent)};
+}
+
+AgentOptions parse_agent_options(const YAML::Node& agent) {
   AgentOptions o;
   o.name = agent["name"].as<std::string>();
-  bool known_name = false;
-  std::string known;
-  for (const AgentInfo& a : agent_infos()) {
-    known += (known.empty() ? "" : ", ") + a.name;
-    known_name = known_name || a.name == o.name;
+  if (!is_builtin(o.name)) {
+    usage_fail("agent.name = '" + o.name +
+               "' is not a built-in agent; built-in: sac, maxinfosac, eps-maxinfosac, "
+               "sac-intrinsic (parse_agent reads any registered one)");
   }
-  if (!known_name) usage_fail("agent.name = '" + o.name + "' is unknown; known: " + known);
   const core::OptionsReader r(agent, "agent");
   o.sac = parse_sac_settings(agent);
   if (o.name == "sac") return o;
-  o.ensemble = parse_ensemble_options(agent, obs_dim, act_dim);
+  o.ensemble = parse_ensemble_options(agent);
   if (o.name == "maxinfosac") {
     const core::OptionsReader b(agent["beta"], "agent.beta");
     o.beta_initial = b.positive("initial");
@@ -79,22 +144,33 @@ AgentOptions parse_agent_options(const YAML::Node& agent, std::int64_t obs_dim,
   return o;
 }
 
-std::unique_ptr<Agent> make_agent(const AgentOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
-                                  c10::Device device, std::uint64_t seed, int threads) {
+std::unique_ptr<Agent> make_agent(const AgentOptions& options, std::int64_t obs_dim,
+                                  std::int64_t act_dim, c10::Device device, std::uint64_t seed,
+                                  int threads) {
+  AgentOptions o = options;
+  o.ensemble.obs_dim = obs_dim;
+  o.ensemble.act_dim = act_dim;
   if (o.name == "sac") return std::make_unique<Sac>(o.sac, obs_dim, act_dim, device, seed);
   if (o.name == "maxinfosac") return make_maxinfosac(o, obs_dim, act_dim, device, seed, threads);
   if (o.name == "eps-maxinfosac")
     return make_eps_maxinfosac(o, obs_dim, act_dim, device, seed, threads);
   if (o.name == "sac-intrinsic")
     return make_sac_intrinsic(o, obs_dim, act_dim, device, seed, threads);
-  usage_fail("agent.name = '" + o.name + "' is unknown");
+  usage_fail("agent.name = '" + o.name + "' is not a built-in agent");
+}
+
+AgentSpec agent_spec(AgentOptions options) {
+  const std::string name = options.name;
+  return {name, [o = std::move(options)](std::int64_t obs_dim, std::int64_t act_dim,
+                                         c10::Device device, std::uint64_t seed, int threads) {
+            return make_agent(o, obs_dim, act_dim, device, seed, threads);
+          }};
 }
 
 std::unique_ptr<Agent> make_agent(const YAML::Node& agent, std::int64_t obs_dim,
                                   std::int64_t act_dim, c10::Device device, std::uint64_t seed,
                                   int threads) {
-  return make_agent(parse_agent_options(agent, obs_dim, act_dim), obs_dim, act_dim, device, seed,
-                    threads);
+  return parse_agent(agent).make(obs_dim, act_dim, device, seed, threads);
 }
 
 }  // namespace maxinfo::deep

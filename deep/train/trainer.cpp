@@ -66,19 +66,8 @@ namespace {
 
 constexpr const char* kCheckpoint = "checkpoint.pt";
 
-// The run's settings, read once from the resolved config.
-struct RunSettings {
-  std::uint64_t seed = 0;
-  std::string device = "cpu";
-  std::string env_name, env_model;
-  int action_repeat = 1;
-  double action_cost = 0.0;
-  std::int64_t steps = 0, batch_size = 0, buffer_size = 0, random_steps = 0;
-  std::int64_t eval_every = 0, eval_episodes = 0, log_every = 0, checkpoint_every = 0;
-  YAML::Node agent;
-};
-
-RunSettings read_settings(const core::Config& cfg) {
+// The loop's settings of cfg, checked; the agent, identity and environment are left to the caller.
+RunSettings read_loop_settings(const core::Config& cfg) {
   RunSettings s;
   const YAML::Node& r = cfg.root();
   s.seed = cfg.get<std::uint64_t>("seed");
@@ -99,16 +88,15 @@ RunSettings read_settings(const core::Config& cfg) {
   s.eval_episodes = eval.integer("episodes", 1);
   s.log_every = top.integer("log_every", 1);
   s.checkpoint_every = top.integer("checkpoint_every", 1);
-  s.agent = cfg.node("agent");
   // One update holds about (critics + actor + targets + ensemble members) × batch × width
   // activations and as many gradients; refuse a batch whose estimate exceeds this machine's
   // memory up front, instead of dying in the allocator mid-run.
-  const YAML::Node& agent = s.agent;  // const: lookups must not add keys
+  const YAML::Node a = cfg.node("agent");  // const: lookups must not add keys
   double widest = 1.0, members = 0.0;
-  for (const YAML::Node& h : {agent["hidden"], agent["ensemble"]["hidden"]})
+  for (const YAML::Node& h : {a["hidden"], a["ensemble"]["hidden"]})
     if (h && h.IsSequence())
       for (const auto& w : h) widest = std::max(widest, w.as<double>(1.0));
-  if (agent["ensemble"]["members"]) members = agent["ensemble"]["members"].as<double>(0.0);
+  if (a["ensemble"]["members"]) members = a["ensemble"]["members"].as<double>(0.0);
   const double bytes = static_cast<double>(s.batch_size) * widest * (6.0 + 2.0 * members) * 4.0 *
                        2.0 * 3.0;  // float32; values and gradients; ~3 layers
   const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
@@ -434,39 +422,33 @@ std::string eval_status(const std::vector<double>& returns) {
 
 }  // namespace
 
-void check_run_settings(const core::Config& cfg) {
-  read_settings(cfg);
-}
-
-void check_config(const core::Config& cfg) {
+RunSettings parse_run_settings(const core::Config& cfg) {
   sgemm_default_is_onednn();  // a bad MAXINFO_SGEMM is refused here
-  read_settings(cfg);
-  const std::unique_ptr<Environment> env =
-      make_environment(cfg.get<std::string>("env.name"), cfg.get<std::string>("env.model"));
-  choose_device(cfg.get<std::string>("device"));
-  parse_agent_options(cfg.node("agent"), static_cast<std::int64_t>(env->observation_spec().size()),
-                      static_cast<std::int64_t>(env->action_spec().size()));
+  RunSettings s = read_loop_settings(cfg);
+  make_environment(s.env_name, s.env_model);  // an unknown task or a bad model file, refused now
+  choose_device(s.device);
+  s.agent = parse_agent(cfg.node("agent"));
+  s.identity = config_identity(cfg.root());
+  return s;
 }
 
-TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
+TrainSummary train(const RunSettings& s, const fs::path& folder, bool resume,
                    const TrainHooks& hooks) {
-  const RunSettings s = read_settings(cfg);
   const c10::Device device = choose_device(s.device);
   std::unique_ptr<Environment> env = make_run_env(s);
   std::unique_ptr<Environment> eval_env = make_run_env(s);
   const auto obs_dim = static_cast<std::int64_t>(env->observation_spec().size());
   const auto act_dim = static_cast<std::int64_t>(env->action_spec().size());
-  std::unique_ptr<Agent> agent = make_agent(
-      s.agent, obs_dim, act_dim, device,
+  std::unique_ptr<Agent> agent = s.agent.make(
+      obs_dim, act_dim, device,
       core::derive_seed(s.seed, {core::stream_id(core::StreamPurpose::init)}), hooks.threads);
   ReplayBuffer buffer(s.buffer_size, obs_dim, act_dim, device);
 
   LoopState st;
   st.rng = core::make_rng(s.seed, {core::stream_id(core::StreamPurpose::policy)});
   st.next_checkpoint = s.checkpoint_every;
-  const std::string identity = config_identity(cfg.root());
-  st.config = identity;
-  if (resume) load_checkpoint(folder, *agent, buffer, st, identity);
+  st.config = s.identity;
+  if (resume) load_checkpoint(folder, *agent, buffer, st, s.identity);
   // The rows each log must hold up to the checkpoint's step (-1: not recorded, not checked).
   auto expected = [&](const char* name) {
     const auto it = st.log_rows.find(name);
@@ -618,18 +600,16 @@ TrainSummary train(const core::Config& cfg, const fs::path& folder, bool resume,
   return summary;
 }
 
-EvalResult evaluate_checkpoint(const fs::path& folder, std::int64_t episodes, std::uint64_t seed) {
-  core::Config cfg(deep_defaults());
-  cfg.merge_file((folder / "config.yaml").string());
-  RunSettings s = read_settings(cfg);
+EvalResult evaluate_checkpoint(const RunSettings& s, const fs::path& folder, std::int64_t episodes,
+                               std::uint64_t seed) {
   const c10::Device device = choose_device(s.device);
   std::unique_ptr<Environment> env = make_run_env(s);
   const auto obs_dim = static_cast<std::int64_t>(env->observation_spec().size());
   const auto act_dim = static_cast<std::int64_t>(env->action_spec().size());
-  std::unique_ptr<Agent> agent = make_agent(s.agent, obs_dim, act_dim, device, 0);
+  std::unique_ptr<Agent> agent = s.agent.make(obs_dim, act_dim, device, 0, 1);
   ReplayBuffer buffer(s.buffer_size, obs_dim, act_dim, device);
   LoopState st;
-  load_checkpoint(folder, *agent, buffer, st, config_identity(cfg.root()));
+  load_checkpoint(folder, *agent, buffer, st, s.identity);
   return {st.step, run_evaluation(*agent, *env, episodes, seed, 0)};
 }
 

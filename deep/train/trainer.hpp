@@ -19,6 +19,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "maxinfo/core/config.hpp"
+#include "maxinfo/deep/agents/registry.hpp"
 
 namespace maxinfo::deep {
 
@@ -55,23 +56,43 @@ struct TrainHooks {
   int threads = 1;  // compute threads for the agent's independent learners (results do not change)
 };
 
-// Reads and checks the loop's settings of cfg (ranges, the memory one update would need);
-// bad values throw UsageError, so the CLI can refuse them before a run folder exists.
-void check_run_settings(const core::Config& cfg);
+// Every setting of one run, parsed (deep_defaults() gives the same defaults as YAML).
+struct RunSettings {
+  std::uint64_t seed = 0;                // master seed: networks, replay, episodes, evaluation
+  std::string device = "cpu";            // cpu | cuda | cuda:N
+  std::string env_name = "pendulum-swingup";  // a registered task
+  std::string env_model;                 // a user MJCF replacing the task's, or empty
+  int action_repeat = 2;                 // env steps per agent step (the task's default resolved)
+  double action_cost = 0.0;              // r -= action_cost ||a||_2 per physics step, >= 0
+  std::int64_t steps = 50000;            // agent steps, >= 1
+  std::int64_t batch_size = 256;         // transitions per update, >= 1
+  std::int64_t buffer_size = 50000;      // replay capacity, 1 <= buffer_size <= steps
+  std::int64_t random_steps = 0;         // uniform random actions first, >= 0
+  std::int64_t eval_every = 10000;       // agent steps between evaluations, >= 1
+  std::int64_t eval_episodes = 5;        // deterministic episodes per evaluation, >= 1
+  std::int64_t log_every = 1000;         // agent steps between train.csv rows, >= 1
+  std::int64_t checkpoint_every = 10000;  // a checkpoint at the first episode end after each
+  AgentSpec agent = agent_spec(AgentOptions{});  // the parsed agent (parse_agent, agent_spec)
+  // The resolved config as sorted "key: value" lines without steps: what a resumed checkpoint
+  // must have been written with. Empty: not checked (settings built in code).
+  std::string identity;
+};
 
-// Every check a run of cfg passes before a run folder exists: the product path (MAXINFO_SGEMM),
-// the run settings, the environment and its model file, the device and every agent option
-// (parsed, no network built). Bad values throw UsageError naming the key.
-void check_config(const core::Config& cfg);
+// Parses and checks every setting of cfg once, before a run folder exists: the product path
+// (MAXINFO_SGEMM), the loop's ranges and the memory one update would need, the environment and
+// its model file, the device, and the agent block through its registry entry (no network is
+// built). Bad values throw UsageError naming the key.
+RunSettings parse_run_settings(const core::Config& cfg);
 
-// Trains the agent of cfg into folder (a fresh run folder holding config.yaml). With resume, the
-// folder's checkpoint is loaded and the logs are cut back to its step first.
-TrainSummary train(const core::Config& cfg, const std::filesystem::path& folder, bool resume,
+// Trains the agent of settings into folder (a fresh run folder; the caller writes config.yaml).
+// With resume, the folder's checkpoint is loaded (refused unless written with the same identity)
+// and the logs are cut back to its step first.
+TrainSummary train(const RunSettings& settings, const std::filesystem::path& folder, bool resume,
                    const TrainHooks& hooks = {});
 
-// Evaluates the checkpoint in folder over episodes episodes (seeded from seed) and returns
-// the returns.
-EvalResult evaluate_checkpoint(const std::filesystem::path& folder, std::int64_t episodes,
-                               std::uint64_t seed);
+// Evaluates the checkpoint in folder (a run of settings) over episodes episodes seeded from
+// seed, and returns the returns.
+EvalResult evaluate_checkpoint(const RunSettings& settings, const std::filesystem::path& folder,
+                               std::int64_t episodes, std::uint64_t seed);
 
 }  // namespace maxinfo::deep

@@ -27,7 +27,7 @@ std::string train(py::handle config, const std::string& out, bool force, int thr
         "config key 'replicates': maxinfo.deep.train runs one seed (set seed and "
         "call it per seed), `maxinfo deep train` runs several");
   if (threads < 1) throw UsageError("threads: expected an integer >= 1");
-  deep::check_config(cfg);  // the CLI's checks, before a folder exists
+  const deep::RunSettings settings = deep::parse_run_settings(cfg);  // before a folder exists
   core::RunFolder folder = core::RunFolder::create(out, force);
   folder.set_command_line({"python", "maxinfo.deep.train"});
   folder.write_text("config.yaml", cfg.to_yaml_string());
@@ -40,14 +40,14 @@ std::string train(py::handle config, const std::string& out, bool force, int thr
   hooks.threads = threads;
   hooks.keep_going = [&stop](std::int64_t) { return !stop.load(); };
   const deep::TrainSummary s =
-      run_interruptible(stop, [&] { return deep::train(cfg, folder.path(), false, hooks); });
+      run_interruptible(stop, [&] { return deep::train(settings, folder.path(), false, hooks); });
   folder.write_meta(
       {{"command", "python deep.train"},
        {"complete", true},
        {"training_complete", true},
        {"steps", s.steps_done},
-       {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}},
-       {"sgemm", deep::sgemm_path(deep::choose_device(cfg.get<std::string>("device")))},
+       {"seeds", {{"master", settings.seed}}},
+       {"sgemm", deep::sgemm_path(deep::choose_device(settings.device))},
        {"steps_per_second_last_session", s.steps_per_second},
        {"compute_threads", threads}});
   folder.commit();

@@ -25,10 +25,17 @@ endif()
 maxinfo_add_test(test_cli_deep LABEL deep
   SOURCES test_cli_deep.cpp
   LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
+# The deep CLI with one more agent registered from a test file (uniform_random_agent.cpp): adding
+# an agent is one file and one register_agent call.
+add_executable(maxinfo-deep-test-agent ${PROJECT_SOURCE_DIR}/experiments/main.cpp
+                                       uniform_random_agent.cpp)
+target_compile_definitions(maxinfo-deep-test-agent PRIVATE MAXINFO_WITH_DEEP=1)
+target_link_libraries(maxinfo-deep-test-agent PRIVATE maxinfo_experiments_deep)
 target_compile_definitions(test_cli_deep PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
                                                 MAXINFO_DEEP_BINARY="$<TARGET_FILE:maxinfo-deep>"
-                                                MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_cli_deep maxinfo)
+                                                MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MAXINFO_TEST_AGENT_BINARY="$<TARGET_FILE:maxinfo-deep-test-agent>")
+add_dependencies(test_cli_deep maxinfo maxinfo-deep-test-agent)
 # test_cli_deep_reliability (label deep): resume checks, a full disk, kills during plots.
 maxinfo_add_test(test_cli_deep_reliability LABEL deep
   SOURCES test_cli_deep_reliability.cpp

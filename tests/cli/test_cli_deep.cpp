@@ -189,6 +189,56 @@ TEST(CliDeep, ListShowsEnvironmentsAndAgents) {
     EXPECT_THAT(agents.output, HasSubstr(a));
 }
 
+TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) {
+  // maxinfo-deep-test-agent is the deep CLI plus tests/cli/uniform_random_agent.cpp, which
+  // registers uniform-random (actions uniform on [-scale, scale], a = 0 in evaluation) and its
+  // agent.scale key with one register_agent call.
+  const std::string binary = MAXINFO_TEST_AGENT_BINARY;
+  const CommandOutput list = run_shell(binary + " list agents");
+  ASSERT_EQ(list.exit_code, 0) << list.output;
+  EXPECT_THAT(list.output, HasSubstr("uniform-random\n    uniform random actions"));
+  EXPECT_THAT(list.output, HasSubstr("keys: agent.scale"));
+  EXPECT_THAT(list.output, HasSubstr("scale: 1.0"));
+  TempDir dir("deep-registered");
+  const CommandOutput run = run_shell(binary + " " + kSmall +
+                                      "--agent uniform-random --set agent.scale=0.25 --steps 400 "
+                                      "--out " + dir.str("run"));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_THAT(run.output, HasSubstr("uniform-random: final evaluation return"));
+  const fs::path folder = dir.path() / "run";
+  EXPECT_THAT(read_file(folder / "config.yaml"), HasSubstr("scale: 0.25"));
+  // The option reached the agent: every batch's largest |action| is within (0.2, 0.25].
+  const core::CsvTable train = core::read_csv(folder / "train.csv");
+  ASSERT_EQ(train.rows.size(), 4u);
+  for (std::size_t i = 0; i < train.rows.size(); ++i) {
+    const double m = std::stod(train.rows[i][train.column("max_abs_action")]);
+    EXPECT_LE(m, 0.25 + 1e-6) << i;
+    EXPECT_GT(m, 0.2) << i;
+  }
+  // Its checkpoint holds its state; deep eval loads it and plays a = 0 (the same return each
+  // episode: the gym pendulum's evaluation starts are seeded, so compare two evals instead).
+  const CommandOutput e1 = run_shell(binary + " deep eval --run " + folder.string() +
+                                     " --episodes 2 --seed 5");
+  const CommandOutput e2 = run_shell(binary + " deep eval --run " + folder.string() +
+                                     " --episodes 2 --seed 5");
+  ASSERT_EQ(e1.exit_code, 0) << e1.output;
+  EXPECT_THAT(e1.output, HasSubstr("uniform-random on pendulum, checkpoint at step 400"));
+  EXPECT_EQ(e1.output, e2.output);
+
+  const CommandOutput bad = run_shell(binary + " " + kSmall +
+                                      "--agent uniform-random --set agent.scale=2 --out " +
+                                      dir.str("bad"));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_THAT(bad.output, HasSubstr("agent.scale = '2': expected 0 < scale <= 1"));
+  EXPECT_FALSE(fs::exists(dir.path() / "bad"));
+  const CommandOutput unknown = run_shell(binary + " " + kSmall + "--agent nope --out " +
+                                          dir.str("bad"));
+  EXPECT_THAT(unknown.output, HasSubstr("known: sac, maxinfosac, eps-maxinfosac, sac-intrinsic, "
+                                        "uniform-random"));
+  // The shipped binary does not have it.
+  EXPECT_THAT(run_maxinfo("list agents").output, ::testing::Not(HasSubstr("uniform-random")));
+}
+
 // `maxinfo` is built without libtorch (0.8 s and 166 MB to load) and hands whatever needs the
 // deep module to maxinfo-deep beside it: the same output and exit codes, and a clear error
 // naming the missing binary when it is not there.

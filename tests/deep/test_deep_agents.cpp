@@ -153,6 +153,38 @@ TEST(EpsMaxInfoSac, ExploresWithProbabilityEpsilonAndHoldsEachDecisionForKSteps)
   }
 }
 
+// Typed options make the agent the parsed block makes (the same updates, bit for bit), a changed
+// option reaches it, and the registry refuses a taken name and lists what is known.
+TEST(AgentRegistry, TypedOptionsMakeTheParsedAgentAndNamesAreChecked) {
+  torch::set_num_threads(1);
+  const TransitionBatch batch = random_batch(32, 3, 1, 11);
+  const AgentOptions typed = parse_agent_options(tiny_agent("sac-intrinsic"));
+  EXPECT_EQ(typed.ensemble.obs_dim, 0);  // sized by the maker, from the environment
+  auto parsed = make_agent(tiny_agent("sac-intrinsic"), 3, 1, c10::Device(c10::kCPU), 4);
+  auto built = agent_spec(typed).make(3, 1, c10::Device(c10::kCPU), 4, 1);
+  AgentOptions other = typed;
+  other.lambda = 2.5;
+  auto changed = make_agent(other, 3, 1, c10::Device(c10::kCPU), 4);
+  for (int i = 0; i < 5; ++i) {
+    const std::vector<double> a = parsed->update(batch, true), b = built->update(batch, true);
+    EXPECT_EQ(a, b) << "update " << i;
+    EXPECT_EQ(metrics_of(*changed, batch, "lambda")[0], 2.5);
+  }
+  try {
+    register_agent({{"sac", "a second sac", {}}, YAML::Node(), [](const YAML::Node&) {
+                      return AgentMaker();
+                    }});
+    FAIL() << "a taken name was registered";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("'sac' is already registered"));
+  }
+  YAML::Node unknown = tiny_agent("sac");
+  unknown["name"] = "nope";
+  EXPECT_THROW(parse_agent(unknown), UsageError);
+  EXPECT_THROW(parse_agent_options(unknown), UsageError);
+  EXPECT_EQ(agent_infos().size(), 4u);  // this binary registers none of its own
+}
+
 TEST(InformationBonus, BetaIsTunedInMaxInfoSacAndLambdaStaysFixed) {
   torch::set_num_threads(1);
   const TransitionBatch batch = random_batch(32, 3, 1, 10);
@@ -206,16 +238,16 @@ TEST_P(ResumeTest, AKilledAndResumedRunReproducesTheUninterruptedOne) {
   Scratch a("resume-a-" + GetParam()), b("resume-b-" + GetParam());
   TrainHooks quiet;
   quiet.quiet = true;
-  const TrainSummary whole = train(cfg, a.path, false, quiet);
+  const TrainSummary whole = train(parse_run_settings(cfg), a.path, false, quiet);
   ASSERT_EQ(whole.steps_done, 1000);
 
   // Killed at step 700: the last checkpoint is the one at the end of the episode at step 600.
   TrainHooks kill = quiet;
   kill.keep_going = [](std::int64_t t) { return t < 700; };
-  const TrainSummary first = train(cfg, b.path, false, kill);
+  const TrainSummary first = train(parse_run_settings(cfg), b.path, false, kill);
   ASSERT_EQ(first.steps_done, 700);
   ASSERT_TRUE(fs::exists(b.path / "checkpoint.pt"));
-  const TrainSummary rest = train(cfg, b.path, true, quiet);
+  const TrainSummary rest = train(parse_run_settings(cfg), b.path, true, quiet);
   EXPECT_EQ(rest.steps_done, 1000);
   // The resumed part evaluated at 750 and 1000 again; the returns equal the whole run's.
   ASSERT_GE(rest.evals.size(), 2u);
@@ -233,7 +265,7 @@ TEST(Trainer, NonFiniteLossesStopTheRunAndLeaveTheLastCheckpointIntact) {
   TrainHooks kill;
   kill.quiet = true;
   kill.keep_going = [](std::int64_t t) { return t < 450; };
-  train(cfg, dir.path, false, kill);
+  train(parse_run_settings(cfg), dir.path, false, kill);
   const std::string before = slurp(dir.path / "checkpoint.pt");
   ASSERT_FALSE(before.empty());
   // The same folder trained afresh with an action cost of 1e30 per unit action (a resume must
@@ -246,7 +278,7 @@ TEST(Trainer, NonFiniteLossesStopTheRunAndLeaveTheLastCheckpointIntact) {
   TrainHooks quiet;
   quiet.quiet = true;
   try {
-    train(poisoned, dir.path, false, quiet);
+    train(parse_run_settings(poisoned), dir.path, false, quiet);
     FAIL() << "a run with non-finite losses finished";
   } catch (const Error& e) {
     EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("not finite"));
@@ -271,11 +303,11 @@ TEST(Trainer, ResultsDoNotDependOnTheThreadCount) {
     // One thread everywhere, against two libtorch threads and the agent's independent work on two
     // threads (ε-MaxInfoSAC's two learners; the ensemble's gradient beside the SAC step).
     torch::set_num_threads(1);
-    train(cfg, one.path, false, quiet);
+    train(parse_run_settings(cfg), one.path, false, quiet);
     torch::set_num_threads(2);
     TrainHooks two_threads = quiet;
     two_threads.threads = 2;
-    train(cfg, two.path, false, two_threads);
+    train(parse_run_settings(cfg), two.path, false, two_threads);
     torch::set_num_threads(1);
     EXPECT_EQ(slurp(one.path / "eval.csv"), slurp(two.path / "eval.csv")) << agent;
     EXPECT_EQ(train_log_without_timing(one.path), train_log_without_timing(two.path)) << agent;
@@ -302,7 +334,7 @@ double best_pendulum_return(double learning_rate, std::int64_t steps) {
     best = std::max(best, core::mean(r.returns));
     return best < -300.0;  // stop once the target is reached
   };
-  train(cfg, dir.path, false, hooks);
+  train(parse_run_settings(cfg), dir.path, false, hooks);
   return best;
 }
 
