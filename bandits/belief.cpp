@@ -6,6 +6,7 @@
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/information_gain.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/ziggurat.hpp"
 #include "maxinfo/gp/likelihood.hpp"
 
@@ -21,7 +22,7 @@ model:
   noise_sd: problem   # problem = problem.noise_sd, or a positive number
   prior_mean: 0.0     # the GP's constant prior mean
   refit_every: 0      # refit hyperparameters by marginal likelihood every k observations; 0 = never
-  refit_restarts: 2   # random L-BFGS starts per refit (beside the current hyperparameters)
+  refit_restarts: 2   # random L-BFGS starts per refit (beside the current ones), 0..1000
   representation: auto  # auto | arms (K x K posterior, O(K^2) per step) | data (O(nK + n^2) per step)
   arm_prior_mean: 0.5   # independent Gaussian arms: prior mean m0 ...
   arm_prior_count: 1.0  # ... and pseudo-count kappa (prior N(m0, sigma^2 / kappa))
@@ -30,47 +31,28 @@ model:
 
 ModelSettings parse_model(const core::Config& cfg, const ProblemSettings& problem) {
   ModelSettings m;
-  auto positive = [](double v, const std::string& key) {
-    if (!(v > 0) || !std::isfinite(v)) {
-      usage_fail("config key '" + key + "' = " + core::format_double(v) +
-                 ": must be positive and finite");
-    }
-    return v;
-  };
+  const core::OptionsReader r(cfg.root()["model"], "model");
   // Noise.
-  const std::string noise_text = cfg.node("model.noise_sd").Scalar();
   double noise_sd = problem.noise_sd;
-  if (noise_text != "problem") {
-    noise_sd = positive(cfg.get<double>("model.noise_sd"), "model.noise_sd");
+  if (!r.is("noise_sd", "problem")) {
+    noise_sd = r.number(
+        "noise_sd", [](double x) { return x > 0; }, "'problem' or a number > 0");
   } else if (problem.noise() == RewardNoise::bernoulli) {
     noise_sd = 0.5;  // a Bernoulli reward is 1/2-subgaussian
   } else if (!(noise_sd > 0)) {
-    usage_fail(
-        "config key 'model.noise_sd' = problem: the problem is noise-free (problem.noise_sd "
-        "= 0), but the model needs a positive noise; set model.noise_sd");
+    r.refuse("noise_sd",
+             "a number > 0: the problem is noise-free (problem.noise_sd = 0), but the model "
+             "needs a positive noise");
   }
   m.arm_noise_sd = noise_sd;
-  m.arm_prior_mean = cfg.get<double>("model.arm_prior_mean");
-  if (!std::isfinite(m.arm_prior_mean))
-    usage_fail("config key 'model.arm_prior_mean' must be finite");
-  m.arm_prior_count = positive(cfg.get<double>("model.arm_prior_count"), "model.arm_prior_count");
-  m.refit_every = cfg.get<std::int64_t>("model.refit_every");
-  if (m.refit_every < 0) {
-    usage_fail("config key 'model.refit_every' = " + std::to_string(m.refit_every) +
-               ": must be >= 0 (0 = never refit)");
-  }
-  m.refit_restarts = cfg.get<int>("model.refit_restarts");
-  if (m.refit_restarts < 0) {
-    usage_fail("config key 'model.refit_restarts' = " + std::to_string(m.refit_restarts) +
-               ": must be >= 0");
-  }
+  m.arm_prior_mean = r.number("arm_prior_mean");
+  m.arm_prior_count = r.positive("arm_prior_count");
+  m.refit_every = r.integer("refit_every", 0);  // 0 = never refit
+  m.refit_restarts = static_cast<int>(r.integer("refit_restarts", 0, 1000));
   m.representation = cfg.get<std::string>("model.representation");
-  if (m.representation != "auto" && m.representation != "arms" && m.representation != "data") {
-    usage_fail("config key 'model.representation' = '" + m.representation +
-               "': valid: auto, arms, data");
-  }
-  const double prior_mean = cfg.get<double>("model.prior_mean");
-  if (!std::isfinite(prior_mean)) usage_fail("config key 'model.prior_mean' must be finite");
+  if (m.representation != "auto" && m.representation != "arms" && m.representation != "data")
+    r.refuse("representation", "auto, arms or data");
+  const double prior_mean = r.number("prior_mean");
   if (problem.kind() == ProblemKind::independent) return m;
 
   const std::string kernel_text = cfg.get<std::string>("model.kernel");
@@ -85,15 +67,18 @@ ModelSettings parse_model(const core::Config& cfg, const ProblemSettings& proble
   if (cfg.node("model.lengthscale").IsSequence()) {
     const auto v = cfg.get<std::vector<double>>("model.lengthscale");
     if (static_cast<int>(v.size()) != problem.dim) {
-      usage_fail("config key 'model.lengthscale': a list of " + std::to_string(v.size()) +
-                 " values, but the problem has d = " + std::to_string(problem.dim));
+      r.refuse("lengthscale", "one lengthscale per dimension (the problem has d = " +
+                                  std::to_string(problem.dim) + "), or one number");
     }
-    for (int j = 0; j < problem.dim; ++j) ls[j] = positive(v[j], "model.lengthscale");
+    for (int j = 0; j < problem.dim; ++j) {
+      if (!(v[j] > 0) || !std::isfinite(v[j]))
+        r.refuse("lengthscale", "a number > 0, or a list of them");
+      ls[j] = v[j];
+    }
   } else {
-    ls.setConstant(positive(cfg.get<double>("model.lengthscale"), "model.lengthscale"));
+    ls.setConstant(r.positive("lengthscale"));
   }
-  m.gp = {gp::Kernel(type, ls, positive(cfg.get<double>("model.outputscale"), "model.outputscale")),
-          noise_sd * noise_sd, prior_mean};
+  m.gp = {gp::Kernel(type, ls, r.positive("outputscale")), noise_sd * noise_sd, prior_mean};
   return m;
 }
 

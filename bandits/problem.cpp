@@ -6,6 +6,7 @@
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::bandits {
@@ -37,10 +38,6 @@ std::string problem_names() {
   std::string s;
   for (const auto& [name, _] : problem_table()) s += (s.empty() ? "" : ", ") + name;
   return s;
-}
-
-std::string where(const std::string& key, const std::string& value) {
-  return "config key '" + key + "' = " + value + ": ";
 }
 
 // Arm coordinates from a CSV file: a header row, then one arm per row, every field a finite number.
@@ -119,22 +116,18 @@ std::vector<std::pair<std::string, std::string>> list_problems() {
 
 ProblemSettings parse_problem(const core::Config& cfg) {
   ProblemSettings s;
+  const core::OptionsReader problem(cfg.root()["problem"], "problem"),
+      arms(cfg.root()["arms"], "arms");
   s.name = cfg.get<std::string>("problem.name");
   bool known = false;
   for (const auto& [name, _] : problem_table()) known = known || name == s.name;
-  if (!known) {
-    usage_fail(where("problem.name", "'" + s.name + "'") +
-               "unknown problem; valid: " + problem_names());
-  }
-  s.noise_sd = cfg.get<double>("problem.noise_sd");
-  if (!(s.noise_sd >= 0.0) || !std::isfinite(s.noise_sd)) {
-    usage_fail(where("problem.noise_sd", format_double(s.noise_sd)) + "must be >= 0 and finite");
-  }
+  if (!known) problem.refuse("name", "a known problem; valid: " + problem_names());
+  s.noise_sd = problem.number(
+      "noise_sd", [](double x) { return x >= 0; }, "a number >= 0");
   s.arms_type = cfg.get<std::string>("arms.type");
   if (s.arms_type != "random" && s.arms_type != "grid" && s.arms_type != "file" &&
       s.arms_type != "continuous") {
-    usage_fail(where("arms.type", "'" + s.arms_type + "'") +
-               "valid types: random, grid, file, continuous");
+    arms.refuse("type", "one of the valid types: random, grid, file, continuous");
   }
   s.arm_count = cfg.get<std::int64_t>("arms.count");
   s.grid_per_axis = cfg.get<std::int64_t>("arms.per_axis");
@@ -143,17 +136,16 @@ ProblemSettings parse_problem(const core::Config& cfg) {
   // Dimension: fixed by a test function, else problem.dim (auto = 2).
   const std::string dim_text = cfg.node("problem.dim").Scalar();
   int requested = 0;
-  if (dim_text != "auto") {
-    requested = cfg.get<int>("problem.dim");
-    if (requested < 1 || requested > 50) {
-      usage_fail(where("problem.dim", dim_text) + "must be 'auto' or an integer in [1, 50]");
-    }
+  if (!problem.is("dim", "auto")) {
+    const auto d = core::parse_int64(dim_text);
+    if (!d || *d < 1 || *d > 50) problem.refuse("dim", "'auto' or an integer in [1, 50]");
+    requested = static_cast<int>(*d);
   }
   if (is_test_function(s.name)) {
     const TestFunction tf = test_function(s.name);
     if (tf.dim != 0 && requested != 0 && requested != tf.dim) {
-      usage_fail(where("problem.dim", dim_text) + s.name + " is " + std::to_string(tf.dim) +
-                 "-dimensional; leave problem.dim at auto or set it to " + std::to_string(tf.dim));
+      problem.refuse("dim", "auto or " + std::to_string(tf.dim) + " (" + s.name + " is " +
+                                std::to_string(tf.dim) + "-dimensional)");
     }
     s.dim = tf.dim != 0 ? tf.dim : (requested != 0 ? requested : 2);
   } else {
@@ -163,9 +155,9 @@ ProblemSettings parse_problem(const core::Config& cfg) {
   if (s.kind() == ProblemKind::independent) {
     s.arm_means = cfg.get<std::vector<double>>("problem.means");
     if (s.arms_type != "random") {
-      usage_fail(where("arms.type", "'" + s.arms_type + "'") + s.name +
-                 " has independent arms without coordinates; use arms.type=random (and "
-                 "problem.means or arms.count)");
+      arms.refuse("type", "random (" + s.name +
+                              " has independent arms without coordinates; give problem.means or "
+                              "arms.count)");
     }
     for (std::size_t i = 0; i < s.arm_means.size(); ++i) {
       const double m = s.arm_means[i];
@@ -175,20 +167,23 @@ ProblemSettings parse_problem(const core::Config& cfg) {
       const bool ok = std::isfinite(m) && std::abs(m) <= kMaxMean &&
                       (s.noise() == RewardNoise::gaussian || (m >= 0 && m <= 1));
       if (!ok) {
-        usage_fail(where("problem.means[" + std::to_string(i) + "]", format_double(m)) +
+        usage_fail("config key 'problem.means[" + std::to_string(i) + "]': expected " +
                    (s.noise() == RewardNoise::bernoulli
-                        ? "Bernoulli means must lie in [0, 1]"
-                        : "Gaussian means must be finite with |mean| <= 1e12"));
+                        ? "a mean in [0, 1] (Bernoulli means must lie in [0, 1])"
+                        : "a Gaussian mean, finite with |mean| <= 1e12") +
+                   ", got '" + format_double(m) + "'");
       }
     }
     const std::int64_t K = s.arm_means.empty() ? s.arm_count : std::int64_t(s.arm_means.size());
-    if (K < 2) usage_fail(where("arms.count", std::to_string(K)) + "a bandit needs K >= 2 arms");
+    if (K < 2) {
+      if (s.arm_means.empty()) arms.refuse("count", "at least 2 arms (a bandit needs K >= 2)");
+      problem.refuse("means", "at least 2 means (a bandit needs K >= 2 arms)");
+    }
     if (!s.arm_means.empty()) s.arm_count = K;
     return s;
   }
   if (!s.arm_means.empty() || cfg.get<std::vector<double>>("problem.means").size() > 0) {
-    usage_fail(where("problem.means", "a list") +
-               "only gaussian-arms and bernoulli-arms take means");
+    problem.refuse("means", "an empty list (only gaussian-arms and bernoulli-arms take means)");
   }
 
   // The generating kernel (gp-sample, rkhs).
@@ -198,51 +193,34 @@ ProblemSettings parse_problem(const core::Config& cfg) {
   if (ls.IsSequence()) {
     const auto v = cfg.get<std::vector<double>>("problem.lengthscale");
     if (static_cast<int>(v.size()) != s.dim) {
-      usage_fail(where("problem.lengthscale", "a list of " + std::to_string(v.size())) +
-                 "needs one lengthscale per dimension (" + std::to_string(s.dim) + ")");
+      problem.refuse("lengthscale", "one lengthscale per dimension (" + std::to_string(s.dim) +
+                                        "), or one number");
     }
     for (int j = 0; j < s.dim; ++j) lengthscales[j] = v[j];
   } else {
     lengthscales.setConstant(cfg.get<double>("problem.lengthscale"));
   }
   for (int j = 0; j < s.dim; ++j) {
-    if (!(lengthscales[j] > 0) || !std::isfinite(lengthscales[j])) {
-      usage_fail(where("problem.lengthscale", format_double(lengthscales[j])) +
-                 "must be positive and finite");
-    }
+    if (!(lengthscales[j] > 0) || !std::isfinite(lengthscales[j]))
+      problem.refuse("lengthscale", "a number > 0, or a list of them");
   }
-  const double outputscale = cfg.get<double>("problem.outputscale");
-  if (!(outputscale > 0) || !std::isfinite(outputscale)) {
-    usage_fail(where("problem.outputscale", format_double(outputscale)) +
-               "must be positive and finite");
-  }
+  const double outputscale = problem.positive("outputscale");
   s.kernel = gp::Kernel(type, lengthscales, outputscale);
-  s.rkhs_norm = cfg.get<double>("problem.rkhs_norm");
-  if (!(s.rkhs_norm > 0) || !std::isfinite(s.rkhs_norm)) {
-    usage_fail(where("problem.rkhs_norm", format_double(s.rkhs_norm)) +
-               "must be positive and finite");
-  }
-  s.rkhs_centers = cfg.get<std::int64_t>("problem.rkhs_centers");
-  if (s.rkhs_centers < 1) {
-    usage_fail(where("problem.rkhs_centers", std::to_string(s.rkhs_centers)) + "must be >= 1");
-  }
+  s.rkhs_norm = problem.positive("rkhs_norm");
+  s.rkhs_centers = problem.integer("rkhs_centers", 1);
 
-  if (s.arms_type == "random" && s.arm_count < 2) {
-    usage_fail(where("arms.count", std::to_string(s.arm_count)) + "a bandit needs K >= 2 arms");
-  }
+  if (s.arms_type == "random" && s.arm_count < 2)
+    arms.refuse("count", "at least 2 arms (a bandit needs K >= 2)");
   if (s.arms_type == "random" && s.arm_count > 20000) {
-    usage_fail(where("arms.count", std::to_string(s.arm_count)) +
-               "at most 20000 arms (the GP cache holds K x T values); use arms.type=continuous");
+    arms.refuse("count",
+                "at most 20000 arms (the GP cache holds K x T values; use arms.type=continuous)");
   }
   if (s.arms_type == "grid") {
-    if (s.grid_per_axis < 2) {
-      usage_fail(where("arms.per_axis", std::to_string(s.grid_per_axis)) + "must be >= 2");
-    }
+    s.grid_per_axis = arms.integer("per_axis", 2);
     const double K = std::pow(static_cast<double>(s.grid_per_axis), s.dim);
     if (K > 20000) {
-      usage_fail(where("arms.per_axis", std::to_string(s.grid_per_axis)) + "gives " +
-                 format_double(K) + " arms in " + std::to_string(s.dim) +
-                 " dimensions; at most 20000");
+      arms.refuse("per_axis", "at most 20000 arms in all (per_axis^d = " + format_double(K) +
+                                  " in " + std::to_string(s.dim) + " dimensions)");
     }
   }
   if (s.arms_type == "file") {
@@ -265,10 +243,9 @@ ProblemSettings parse_problem(const core::Config& cfg) {
     }
   }
   if (s.continuous() && !is_test_function(s.name)) {
-    usage_fail(where("arms.type", "'continuous'") +
-               "needs a test function with a known "
-               "maximum (branin, hartmann3, hartmann6, ackley); " +
-               s.name + " has none");
+    arms.refuse("type", "a finite arm set for " + s.name +
+                            " (the continuous mode needs a test function with a known maximum: "
+                            "branin, hartmann3, hartmann6, ackley)");
   }
   return s;
 }

@@ -8,6 +8,7 @@
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/files.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
 
 namespace maxinfo::core {
 
@@ -374,18 +375,11 @@ T Config::get(const std::string& dotted_key) const {
 
 std::int64_t Config::get_integer(const std::string& dotted_key, std::int64_t lo,
                                  std::int64_t hi) const {
-  const YAML::Node n = lookup(dotted_key);
-  const auto v = n.IsScalar() ? parse_int64(n.Scalar()) : std::nullopt;
-  if (!v || *v < lo || *v > hi) {
-    constexpr std::int64_t max = std::numeric_limits<std::int64_t>::max();
-    const std::string range =
-        hi == max && lo == 1   ? "a positive integer"
-        : hi == max && lo == 0 ? "a non-negative integer"
-        : hi == max            ? "an integer >= " + std::to_string(lo)
-                    : "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    type_error(dotted_key, range, n);
-  }
-  return *v;
+  lookup(dotted_key);  // an unknown key is refused as such
+  const auto dot = dotted_key.rfind('.');
+  if (dot == std::string::npos) return OptionsReader(root_, "").integer(dotted_key, lo, hi);
+  const std::string parent = dotted_key.substr(0, dot);
+  return OptionsReader(lookup(parent), parent).integer(dotted_key.substr(dot + 1), lo, hi);
 }
 
 std::string Config::to_yaml_string() const {

@@ -45,9 +45,9 @@ class Config {
   // std::vector<double> and std::vector<std::string>.
   template <class T>
   T get(const std::string& dotted_key) const;
-  // The integer at a dotted key, which must lie in [lo, hi]; otherwise UsageError names the key,
-  // the value and the range ("a positive integer" for [1, max], "a non-negative integer" for
-  // [0, max], else "an integer in [lo, hi]").
+  // The integer at a dotted key, which must lie in [lo, hi]: core::OptionsReader::integer on
+  // the key's map, so UsageError names the key, the range ("a positive integer" for [1, max], "a
+  // non-negative integer" for [0, max], else "an integer in [lo, hi]") and the value.
   std::int64_t get_integer(const std::string& dotted_key, std::int64_t lo, std::int64_t hi) const;
 
   // A deep copy of the node at a dotted key; missing throws UsageError.

@@ -5,6 +5,7 @@
 
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::core {
 
@@ -26,7 +27,8 @@ bool OptionsReader::is(const std::string& key, const std::string& word) const {
 }
 
 void OptionsReader::refuse(const std::string& key, const std::string& what) const {
-  usage_fail(dotted(key) + " = " + describe_yaml(node_[key]) + ": expected " + what);
+  usage_fail("config key '" + dotted(key) + "': expected " + what + ", got " +
+             describe_yaml(node_[key]));
 }
 
 double OptionsReader::number(const std::string& key, const std::function<bool(double)>& ok,
@@ -50,20 +52,17 @@ double OptionsReader::positive(const std::string& key) const {
 
 std::int64_t OptionsReader::integer(const std::string& key, std::int64_t lo,
                                     std::int64_t hi) const {
+  constexpr std::int64_t max = std::numeric_limits<std::int64_t>::max();
   const std::string what =
-      hi == std::numeric_limits<std::int64_t>::max()
-          ? "an integer >= " + std::to_string(lo)
-          : "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+      hi == max && lo == 1   ? "a positive integer"
+      : hi == max && lo == 0 ? "a non-negative integer"
+      : hi == max            ? "an integer >= " + std::to_string(lo)
+                  : "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   const YAML::Node v = node_[key];
-  std::int64_t x = 0;
-  try {
-    if (!v.IsDefined() || !v.IsScalar()) refuse(key, what);
-    x = v.as<std::int64_t>();
-  } catch (const YAML::Exception&) {
-    refuse(key, what);
-  }
-  if (x < lo || x > hi) refuse(key, what);
-  return x;
+  // parse_int64, not yaml-cpp's as<>: the text must be a plain decimal integer (no 0x, no 1e3).
+  const auto x = v.IsDefined() && v.IsScalar() ? parse_int64(v.Scalar()) : std::nullopt;
+  if (!x || *x < lo || *x > hi) refuse(key, what);
+  return *x;
 }
 
 bool OptionsReader::flag(const std::string& key) const {

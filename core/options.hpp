@@ -1,6 +1,7 @@
-// One reader for typed, range-checked options of a registry entry (a bandit policy, a tabular
-// agent, a deep agent): every refusal is a UsageError "KEY = 'VALUE': expected WHAT" naming the
-// full dotted key, so every module reports bad options the same way.
+// One reader for typed, range-checked options (a registry entry's block, a command's keys, the
+// config's own ranges through Config::get_integer): every refusal is a UsageError
+// "config key 'KEY': expected WHAT, got 'VALUE'" naming the full dotted key, the message
+// core::Config gives for a value of the wrong type, so every module reports bad values alike.
 #pragma once
 
 #include <cstdint>
@@ -31,12 +32,13 @@ class OptionsReader {
   bool has(const std::string& key) const;
   /// Whether the option is the scalar word (a keyword such as auto, same, srinivas).
   bool is(const std::string& key, const std::string& word) const;
-  /// A finite number satisfying ok; otherwise "KEY = 'V': expected WHAT".
+  /// A finite number satisfying ok; otherwise "config key 'KEY': expected WHAT, got 'V'".
   double number(const std::string& key, const std::function<bool(double)>& ok = {},
                 const std::string& what = "a number") const;
   /// A finite number > 0.
   double positive(const std::string& key) const;
-  /// An integer in [lo, hi] ("an integer >= lo" when hi is the largest int64).
+  /// A decimal integer in [lo, hi] ("a positive integer", "a non-negative integer" or "an integer
+  /// >= lo" when hi is the largest int64).
   std::int64_t integer(const std::string& key, std::int64_t lo,
                        std::int64_t hi = std::numeric_limits<std::int64_t>::max()) const;
   /// true or false.
@@ -53,7 +55,7 @@ class OptionsReader {
                                                        const char* fallback = nullptr) const;
   /// Dual-descent settings (core::dual_temperature_options), errors prefixed like schedule's.
   DualTemperatureOptions tuner(const std::string& key) const;
-  /// Throws "KEY = 'V': expected WHAT" for this option.
+  /// Throws "config key 'KEY': expected WHAT, got 'V'" for this option.
   [[noreturn]] void refuse(const std::string& key, const std::string& what) const;
 
  private:

@@ -12,6 +12,7 @@
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/parallel.hpp"
 #include "maxinfo/core/progress.hpp"
 #include "maxinfo/core/rng.hpp"
@@ -53,11 +54,9 @@ constexpr std::int64_t kMaxGpPoints = 20000;
 Dataset synthetic_data(const core::Config& cfg) {
   // An exact GP holds n x n kernel matrices: 20000 points already take about 6 GB.
   const auto n = cfg.get_integer("synthetic.n", 2, kMaxGpPoints);
-  const double sd = cfg.get<double>("synthetic.noise_sd");
-  if (!(sd >= 0.0) || !std::isfinite(sd)) {
-    throw UsageError("config key 'synthetic.noise_sd': must be >= 0 and finite, got " +
-                     core::format_double(sd));
-  }
+  const double sd = core::OptionsReader(cfg.root()["synthetic"], "synthetic")
+                        .number(
+                            "noise_sd", [](double x) { return x >= 0; }, "a number >= 0");
   core::Rng rng = core::make_rng(cfg.get<std::uint64_t>("seed"),
                                  {core::stream_id(core::StreamPurpose::problem)});
   Dataset d{Eigen::MatrixXd(n, 1), Eigen::VectorXd(n), {"x"}, "y"};
@@ -121,14 +120,14 @@ Eigen::MatrixXd prediction_grid(const Eigen::MatrixXd& X, std::int64_t per_axis_
                               2, static_cast<std::int64_t>(std::floor(std::pow(2e4, 1.0 / d))));
   }
   if (per_axis < 2) {
-    throw UsageError("config key 'grid_points': must be 0 (automatic) or >= 2, got " +
-                     std::to_string(per_axis));
+    throw UsageError("config key 'grid_points': expected 0 (automatic) or an integer >= 2, got '" +
+                     std::to_string(per_axis) + "'");
   }
   const double total = std::pow(static_cast<double>(per_axis), static_cast<double>(d));
   if (total > 1e6) {
-    throw UsageError("config key 'grid_points': " + std::to_string(per_axis) + " per axis in " +
-                     std::to_string(d) +
-                     " dimensions is more than 10^6 grid points; choose a smaller value");
+    throw UsageError("config key 'grid_points': expected at most 10^6 grid points in all, got '" +
+                     std::to_string(per_axis) + "' per axis in " + std::to_string(d) +
+                     " dimensions; choose a smaller value");
   }
   const Eigen::VectorXd lo = X.colwise().minCoeff(), hi = X.colwise().maxCoeff();
   const auto m = static_cast<Eigen::Index>(total);
@@ -305,11 +304,7 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
   const gp::KernelType type = gp::parse_kernel_type(cfg.get<std::string>("kernel"));
   cfg.get_integer("restarts", 0, 1000);  // each start is one L-BFGS run
   cfg.get_integer("max_evaluations", 1, 1000000);
-  const double noise_init = cfg.get<double>("noise_init");
-  if (!(noise_init > 0.0) || !std::isfinite(noise_init)) {
-    throw UsageError("config key 'noise_init': must be positive, got " +
-                     core::format_double(noise_init));
-  }
+  core::OptionsReader(cfg.root(), "").positive("noise_init");  // checked before the folder exists
   const Eigen::MatrixXd grid = prediction_grid(data.X, cfg.get<std::int64_t>("grid_points"));
 
   core::RunFolder folder = create_run_folder(opts, "gp");

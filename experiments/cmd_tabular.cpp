@@ -16,6 +16,7 @@
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/parallel.hpp"
 #include "maxinfo/core/progress.hpp"
 #include "maxinfo/core/statistics.hpp"
@@ -104,19 +105,16 @@ tab::EnvParams env_params(const core::Config& cfg) {
   p.size = positive_or_default(cfg, "env.size");
   p.actions = positive_or_default(cfg, "env.actions");
   p.branching = positive_or_default(cfg, "env.branching");
-  p.fail_prob = cfg.get<double>("env.fail_prob");
-  p.slip = cfg.get<double>("env.slip");
+  const core::OptionsReader env(cfg.root()["env"], "env");
+  p.fail_prob = env.number(
+      "fail_prob", [](double x) { return x >= 0 && x <= 1; }, "0 <= fail_prob <= 1");
+  p.slip = env.number(
+      "slip", [](double x) { return x >= 0 && x <= 1; }, "0 <= slip <= 1");
   p.mapping_seed = cfg.get<std::uint64_t>("env.mapping_seed");
   p.randomize_actions = cfg.get<bool>("env.randomize_actions");
   p.seed = cfg.get<std::uint64_t>("env.seed");
   p.horizon = positive_or_default(cfg, "env.horizon");
   p.gamma = cfg.get<double>("gamma");
-  if (!(p.fail_prob >= 0.0))
-    throw UsageError("config key 'env.fail_prob': must lie in [0, 1], got " +
-                     core::format_double(p.fail_prob));
-  if (!(p.slip >= 0.0))
-    throw UsageError("config key 'env.slip': must lie in [0, 1], got " +
-                     core::format_double(p.slip));
   return p;
 }
 
@@ -131,6 +129,11 @@ std::vector<std::string> agent_names(const core::Config& cfg) {
       tab::parse_agent(n, YAML::Node());  // throws the unknown-agent message
   }
   return names;
+}
+
+double non_negative(const core::OptionsReader& r, const std::string& key) {
+  return r.number(
+      key, [](double x) { return x >= 0; }, "a number >= 0");
 }
 
 std::int64_t positive(const core::Config& cfg, const std::string& key) {
@@ -342,14 +345,15 @@ int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
   const std::int64_t episodes = positive(cfg, "episodes"), replicates = positive(cfg, "replicates");
   const auto seed = cfg.get<std::uint64_t>("seed");
   const auto sizes_d = cfg.get<std::vector<double>>("sweep.sizes");
+  const core::OptionsReader sweep(cfg.root()["sweep"], "sweep");
   std::vector<std::int64_t> sizes;
   for (double d : sizes_d) {
     if (d != std::floor(d) || d < 1 || d > 2000)
-      throw UsageError("config key 'sweep.sizes': " + core::format_double(d) +
-                       " is not an integer in [1, 2000]");
+      sweep.refuse("sizes", "a list of integers in [1, 2000] (" + core::format_double(d) +
+                                " is not one)");
     sizes.push_back(static_cast<std::int64_t>(d));
   }
-  if (sizes.empty()) throw UsageError("config key 'sweep.sizes': give at least one size");
+  if (sizes.empty()) sweep.refuse("sizes", "a non-empty list of sizes");
   tab::EnvParams ep = env_params(cfg);
   ep.name = "deepsea";
   std::vector<tab::Environment> envs;
@@ -465,23 +469,13 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
   std::string what;
   const tab::SparseMdp mdp = config_mdp(cfg, what);
   tab::CheckOptions o;
-  o.params = {cfg.get<double>("alpha"), cfg.get<double>("beta")};
-  if (!(o.params.alpha > 0.0) || !std::isfinite(o.params.alpha))
-    throw UsageError("config key 'alpha': must be > 0 and finite, got " +
-                     core::format_double(o.params.alpha));
-  if (!(o.params.beta >= 0.0) || !std::isfinite(o.params.beta))
-    throw UsageError("config key 'beta': must be >= 0 and finite, got " +
-                     core::format_double(o.params.beta));
-  o.bonus_samples = cfg.get<std::int64_t>("bonus_samples");
-  if (o.bonus_samples < 0)
-    throw UsageError("config key 'bonus_samples': must be >= 0, got " +
-                     std::to_string(o.bonus_samples));
-  o.prior = cfg.get<double>("prior");
-  if (!(o.prior > 0.0))
-    throw UsageError("config key 'prior': must be > 0, got " + core::format_double(o.prior));
-  o.pairs = cfg.get<int>("pairs");
-  if (o.pairs < 1)
-    throw UsageError("config key 'pairs': must be >= 1, got " + std::to_string(o.pairs));
+  const core::OptionsReader r(cfg.root(), "");
+  o.params = {r.positive("alpha"), non_negative(r, "beta")};
+  o.bonus_samples = r.integer("bonus_samples", 0);
+  o.prior = r.positive("prior");
+  const std::int64_t pairs = r.integer("pairs", 1);
+  if (pairs > std::numeric_limits<int>::max()) r.refuse("pairs", "a positive integer below 2^31");
+  o.pairs = static_cast<int>(pairs);
   o.seed = cfg.get<std::uint64_t>("seed");
   // The convergence trace runs value iteration to 1e-10 (at most kMaxTraceIterations steps):
   // say up front when γ makes that long, with the work it asks for, rather than leave the user
@@ -556,18 +550,13 @@ int solve_command(const CommonOptions& opts, const YAML::Node& flags) {
   const core::Config cfg = load_config(solve_defaults(), opts, flags);
   std::string what;
   const tab::SparseMdp mdp = config_mdp(cfg, what);
-  const tab::SoftParams params{cfg.get<double>("alpha"), cfg.get<double>("beta")};
-  if (!(params.alpha >= 0.0) || !std::isfinite(params.alpha))
-    throw UsageError("config key 'alpha': must be >= 0 and finite (0 = hard-optimal), got " +
-                     core::format_double(params.alpha));
-  if (!(params.beta >= 0.0) || !std::isfinite(params.beta))
-    throw UsageError("config key 'beta': must be >= 0 and finite, got " +
-                     core::format_double(params.beta));
+  const core::OptionsReader r(cfg.root(), "");
+  const tab::SoftParams params{
+      r.number(
+          "alpha", [](double a) { return a >= 0; }, "a number >= 0 (0 = hard-optimal)"),
+      non_negative(r, "beta")};
   tab::IterationOptions iteration;
-  iteration.tolerance = cfg.get<double>("tolerance");
-  if (!(iteration.tolerance > 0.0) || !std::isfinite(iteration.tolerance))
-    throw UsageError("config key 'tolerance': must be > 0 and finite, got " +
-                     core::format_double(iteration.tolerance));
+  iteration.tolerance = r.positive("tolerance");
   const std::string bonus_file = cfg.get<std::string>("bonus");
   const tab::QTable bonus = bonus_file.empty()
                                 ? tab::QTable()

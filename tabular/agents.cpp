@@ -406,7 +406,8 @@ void check_context(const AgentContext& c) {
     usage_fail("make_agent: the context needs positive sizes, horizon and episodes");
 }
 
-// A number in [lo, hi] (lo excluded when lo_open), else "KEY = 'V': expected ALLOWED".
+// A number in [lo, hi] (lo excluded when lo_open), else "config key 'KEY': expected ALLOWED,
+// got 'V'".
 double in_range(const core::OptionsReader& r, const char* key, double lo, double hi, bool lo_open,
                 const char* allowed) {
   return r.number(

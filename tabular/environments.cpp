@@ -15,13 +15,15 @@ std::int64_t pick(std::int64_t v, std::int64_t def) {
   return v == 0 ? def : v;
 }
 
+// Refuses a value out of range as core::OptionsReader does: key (env.K, or gamma), the value and
+// what is allowed.
 void need(bool ok, const std::string& key, const std::string& value, const std::string& allowed) {
-  if (!ok) usage_fail("config key 'env." + key + "': " + value + " is not allowed; " + allowed);
+  if (!ok) usage_fail("config key '" + key + "': expected " + allowed + ", got '" + value + "'");
 }
 
 void require_size(std::int64_t n, std::int64_t lo, std::int64_t hi, const std::string& env) {
-  need(n >= lo && n <= hi, "size", std::to_string(n),
-       env + " needs " + std::to_string(lo) + " <= size <= " + std::to_string(hi));
+  need(n >= lo && n <= hi, "env.size", std::to_string(n),
+       std::to_string(lo) + " <= size <= " + std::to_string(hi) + " for " + env);
 }
 
 // Refuses an env too large to plan for, with the estimate and the limit (before any allocation).
@@ -133,8 +135,7 @@ double estimated_run_bytes(double S, double A, double transitions) {
 }
 
 Environment make_environment(const EnvParams& p) {
-  need(p.gamma >= 0.0 && p.gamma < 1.0, "gamma", core::format_double(p.gamma),
-       "gamma must lie in [0, 1)");
+  need(p.gamma >= 0.0 && p.gamma < 1.0, "gamma", core::format_double(p.gamma), "0 <= gamma < 1");
   Environment e;
   e.name = p.name;
   const std::string src = "env '" + p.name + "'";
@@ -187,7 +188,7 @@ Environment make_environment(const EnvParams& p) {
     require_size(n, 2, 1'000'000, "chain");
     require_memory("chain", n, 2, 2 * 2 * n, "size");
     const double fail = p.fail_prob < 0 ? 0.1 : p.fail_prob;
-    need(fail <= 1.0, "fail_prob", core::format_double(fail), "0 <= fail_prob <= 1");
+    need(fail <= 1.0, "env.fail_prob", core::format_double(fail), "0 <= fail_prob <= 1");
     e.horizon = pick(p.horizon, 20);
     MdpBuilder b(static_cast<Index>(n), 2, p.gamma, src);
     for (Index s = 0; s < n; ++s) {
@@ -206,9 +207,10 @@ Environment make_environment(const EnvParams& p) {
   } else if (p.name == "garnet") {
     const std::int64_t S = pick(p.size, 50), A = pick(p.actions, 4), B = pick(p.branching, 3);
     require_size(S, 1, 100'000'000, "garnet");
-    need(A >= 1 && A <= 1'000'000, "actions", std::to_string(A),
-         "garnet needs 1 <= actions <= 1e6");
-    need(B >= 1 && B <= S, "branching", std::to_string(B), "garnet needs 1 <= branching <= size");
+    need(A >= 1 && A <= 1'000'000, "env.actions", std::to_string(A),
+         "1 <= actions <= 1e6 for garnet");
+    need(B >= 1 && B <= S, "env.branching", std::to_string(B),
+         "1 <= branching <= size (" + std::to_string(S) + ") for garnet");
     require_memory("garnet", S, A,
                    static_cast<double>(S) * static_cast<double>(A) * static_cast<double>(B),
                    p.size != 0 ? "size" : "actions");
@@ -258,7 +260,7 @@ Environment make_environment(const EnvParams& p) {
     require_size(n, 2, 3000, "gridworld");
     require_memory("gridworld", n * n, 4, n * n * 4 * 5, "size");
     const double slip = p.slip < 0 ? 0.0 : p.slip;
-    need(slip <= 1.0, "slip", core::format_double(slip), "0 <= slip <= 1");
+    need(slip <= 1.0, "env.slip", core::format_double(slip), "0 <= slip <= 1");
     e.horizon = pick(p.horizon, 3 * n);
     const auto S = static_cast<Index>(n * n);
     const Index goal = S - 1;
@@ -289,10 +291,11 @@ Environment make_environment(const EnvParams& p) {
     e.terminal[static_cast<std::size_t>(goal)] = 1;
     e.description = "gridworld size=" + std::to_string(n) + " slip=" + core::format_double(slip);
   } else {
-    usage_fail("config key 'env.name': unknown environment '" + p.name +
-               "'; allowed: riverswim, riverswim-sl, deepsea, chain, garnet, gridworld");
+    need(false, "env.name", p.name,
+         "a known environment (unknown environment '" + p.name +
+             "'; allowed: riverswim, riverswim-sl, deepsea, chain, garnet, gridworld)");
   }
-  need(e.horizon >= 1, "horizon", std::to_string(e.horizon), "horizon must be >= 1 (0 = default)");
+  need(e.horizon >= 1, "env.horizon", std::to_string(e.horizon), "horizon >= 1 (0 = default)");
   if (e.terminal.empty()) e.terminal.assign(static_cast<std::size_t>(e.mdp.num_states), 0);
   if (e.bad_action.empty())
     e.bad_action.assign(static_cast<std::size_t>(e.mdp.num_states) * e.mdp.num_actions, 0);

@@ -9,7 +9,8 @@ namespace maxinfo::tabular {
 EpisodeLog run_episodes(const Environment& env, Agent& agent, std::int64_t episodes,
                         core::Rng& env_rng, core::Rng& agent_rng, std::int64_t stop_after) {
   if (episodes < 1)
-    usage_fail("config key 'episodes': must be >= 1, got " + std::to_string(episodes));
+    usage_fail("config key 'episodes': expected a positive integer, got '" +
+               std::to_string(episodes) + "'");
   const SparseMdp& m = env.mdp;
   EpisodeLog log;
   std::vector<std::uint8_t> seen(static_cast<std::size_t>(m.num_states), 0);

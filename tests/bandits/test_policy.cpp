@@ -156,7 +156,7 @@ TEST(BanditPolicies, RegistryErrorsListWhatIsValid) {
   EXPECT_THAT(usage_message({"policy.eps-maxinfo.epsilon.alpha=-1"}),
               HasSubstr("policy.eps-maxinfo.epsilon"));
   EXPECT_THAT(usage_message({"policy.gp-ucb.delta=2"}),
-              HasSubstr("policy.gp-ucb.delta = '2': expected a number in (0, 1)"));
+              HasSubstr("config key 'policy.gp-ucb.delta': expected a number in (0, 1), got '2'"));
   EXPECT_THAT(usage_message({"policy.boltzmann.tau=sometimes"}), HasSubstr("policy.boltzmann.tau"));
   // The box has no fixed arm set: rules that need one, and auto-tuned temperatures, are refused.
   const std::vector<std::string> box = {"problem.name=branin", "arms.type=continuous"};

@@ -130,11 +130,11 @@ TEST(BanditProblem, ArdLengthscaleListsAsDocumentedAtDimensionTwo) {
 
 TEST(BanditProblem, BadInputNamesKeyValueAndRange) {
   EXPECT_THAT(usage_message({"problem.name=banana"}),
-              HasSubstr("unknown problem; valid: gp-sample, rkhs, branin"));
+              HasSubstr("config key 'problem.name': expected a known problem; valid: gp-sample, rkhs, branin"));
   EXPECT_THAT(usage_message({"arms.count=1"}),
-              HasSubstr("'arms.count' = 1: a bandit needs K >= 2"));
+              HasSubstr("config key 'arms.count': expected at least 2 arms (a bandit needs K >= 2), got '1'"));
   EXPECT_THAT(usage_message({"problem.noise_sd=-0.1"}),
-              HasSubstr("'problem.noise_sd' = -0.1: must be >= 0"));
+              HasSubstr("config key 'problem.noise_sd': expected a number >= 0, got '-0.1'"));
   EXPECT_THAT(usage_message({"horizon=0"}),
               HasSubstr("config key 'horizon': expected an integer in [1, 1000000], got '0'"));
   EXPECT_THAT(usage_message({"horizon=twenty"}),

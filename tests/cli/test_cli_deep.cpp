@@ -132,8 +132,8 @@ TEST(CliDeep, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
   const std::vector<Case> cases = {
       {"--agent nope", "agent.name = 'nope' is unknown; known: sac, maxinfosac"},
       {"--env nope", "env.name = 'nope' is unknown; known: pendulum"},
-      {"--steps 0", "steps = '0': expected an integer >= 1"},
-      {"--set agent.gamma=1", "agent.gamma = '1': expected 0 <= gamma < 1"},
+      {"--steps 0", "config key 'steps': expected a positive integer, got '0'"},
+      {"--set agent.gamma=1", "config key 'agent.gamma': expected 0 <= gamma < 1, got '1'"},
       {"--set agent.typo=1", "typo"},
       {"--set env.model=/nonexistent.xml --env cartpole-swingup", "/nonexistent.xml"},
       {"--env pendulum --set env.model=x.xml", "takes no MuJoCo model"},
@@ -229,7 +229,7 @@ TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) 
                                       "--agent uniform-random --set agent.scale=2 --out " +
                                       dir.str("bad"));
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  EXPECT_THAT(bad.output, HasSubstr("agent.scale = '2': expected 0 < scale <= 1"));
+  EXPECT_THAT(bad.output, HasSubstr("config key 'agent.scale': expected 0 < scale <= 1, got '2'"));
   EXPECT_FALSE(fs::exists(dir.path() / "bad"));
   const CommandOutput unknown = run_shell(binary + " " + kSmall + "--agent nope --out " +
                                           dir.str("bad"));

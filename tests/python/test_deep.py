@@ -45,7 +45,7 @@ def test_a_python_run_equals_the_cli_run(tmp_path):
 
 
 def test_bad_deep_input_raises_value_error(tmp_path):
-    with pytest.raises(ValueError, match="agent.gamma = '1': expected 0 <= gamma < 1"):
+    with pytest.raises(ValueError, match="config key 'agent.gamma': expected 0 <= gamma < 1, got '1'"):
         deep.train({"agent": {"gamma": 1}}, tmp_path / "a")
     assert not os.path.exists(tmp_path / "a")
     with pytest.raises(ValueError, match="unknown"):

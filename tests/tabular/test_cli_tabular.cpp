@@ -74,7 +74,7 @@ TEST(CliTabular, SolveWritesTheClosedFormSoftAndHardOptimalSolutions) {
   const CommandOutput neg = run_maxinfo("tabular solve --mdp " + dir.str("one.yaml") +
                                         " --alpha -1 --out " + dir.str("neg"));
   EXPECT_EQ(neg.exit_code, 2);
-  EXPECT_THAT(neg.output, HasSubstr("config key 'alpha': must be >= 0"));
+  EXPECT_THAT(neg.output, HasSubstr("config key 'alpha': expected a number >= 0 (0 = hard-optimal), got '-1'"));
   std::ofstream(dir.path() / "badbonus.csv") << "state,action,bonus\n0,0,0.1\n0,2,0.1\n";
   const CommandOutput bb = run_maxinfo("tabular solve --mdp " + dir.str("one.yaml") + " --bonus " +
                                        dir.str("badbonus.csv") + " --out " + dir.str("bb"));
@@ -171,7 +171,7 @@ TEST(CliTabular, ZeroSizeOrHorizonIsRefusedNotTakenAsTheDefault) {
   const CommandOutput alpha =
       run_maxinfo("tabular check --env chain --alpha nan --out " + dir.str("a"));
   EXPECT_EQ(alpha.exit_code, 2) << alpha.output;  // nan is not a hidden "not given"
-  EXPECT_THAT(alpha.output, HasSubstr("config key 'alpha': must be > 0 and finite, got nan"));
+  EXPECT_THAT(alpha.output, HasSubstr("config key 'alpha': expected a number > 0, got 'nan'"));
   // ~ (the default) still means the env's own default
   const CommandOutput ok = run_maxinfo(
       "tabular run --env chain --agents q-learning --episodes 5 "

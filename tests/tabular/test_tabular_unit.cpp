@@ -402,7 +402,7 @@ TEST(Environments, AllBuildAndBadParametersAreNamed) {
   p.size = 5;
   p.branching = 6;
   EXPECT_THAT(error_of([&] { make_environment(p); }),
-              HasSubstr("config key 'env.branching': 6 is not allowed"));
+              HasSubstr("config key 'env.branching': expected 1 <= branching <= size (5) for garnet, got '6'"));
   p.name = "chain";
   p.fail_prob = 2.0;
   EXPECT_THAT(error_of([&] { make_environment(p); }), HasSubstr("env.fail_prob"));
@@ -475,7 +475,7 @@ TEST(Agents, SameSeedSameRunAndBadParamsAreNamed) {
   YAML::Node bad = YAML::Clone(defaults["q-learning"]);
   bad["learning_rate"] = 0;
   EXPECT_THAT(error_of([&] { make_agent("q-learning", bad, c); }),
-              HasSubstr("agent.q-learning.learning_rate = '0': expected 0 < learning_rate <= 1"));
+              HasSubstr("config key 'agent.q-learning.learning_rate': expected 0 < learning_rate <= 1, got '0'"));
   // Typed options and the parsed map build the same agent (equal returns on one seed), and the
   // options reach it: the defaults give other returns.
   {
