@@ -298,6 +298,13 @@ std::string agent_list() {
   return s;
 }
 
+// The agent block's keys (every registered agent's), comma-separated, for the help text.
+std::string agent_keys() {
+  std::string keys;
+  for (const auto& kv : deep::agent_defaults()) keys += (keys.empty() ? "" : ",") + kv.first.Scalar();
+  return keys;
+}
+
 int list_envs() {
   for (const std::string& name : deep::environment_names()) {
     const auto env = deep::make_environment(name);
@@ -367,8 +374,10 @@ void add_deep_command(CLI::App& app, CommandRunner& runner,
     auto resume = std::make_shared<std::string>();
     auto steps = std::make_shared<std::int64_t>(-1);
     cmd->add_option("--env", *env, "Task (default pendulum-swingup): " + env_list());
-    cmd->add_option("--agent", *agent,
-                    "sac | maxinfosac | eps-maxinfosac | sac-intrinsic (default maxinfosac)");
+    std::string agent_names;
+    for (const deep::AgentInfo& a : deep::agent_infos())
+      agent_names += (agent_names.empty() ? "" : " | ") + a.name;
+    cmd->add_option("--agent", *agent, agent_names + " (default maxinfosac)");
     cmd->add_option("--steps", *steps, "Agent steps, after action repeat (default 50000)");
     cmd->add_option("--device", *device, "cpu (default) | cuda | cuda:N");
     cmd->add_option("--resume", *resume,
@@ -386,8 +395,9 @@ void add_deep_command(CLI::App& app, CommandRunner& runner,
         "compute the ensemble's gradient beside the SAC step; results do not depend on it).\n"
         "Config keys: seed device steps batch_size buffer_size random_steps replicates\n"
         "eval.every eval.episodes log_every checkpoint_every env.{name,model,action_repeat,\n"
-        "action_cost} agent.{name,hidden,learning_rate,gamma,tau,alpha,target_entropy,ensemble,\n"
-        "beta,lambda,epsilon,hold_steps}.\n"
+        "action_cost} agent.{" +
+        agent_keys() +
+        "}.\n"
         "Example: maxinfo deep train --env pendulum-swingup --agent maxinfosac --steps 50000 "
         "--seed 0 --out runs/mis0");
     cmd->callback([=, &runner] {

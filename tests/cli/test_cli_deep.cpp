@@ -199,6 +199,9 @@ TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) 
   EXPECT_THAT(list.output, HasSubstr("uniform-random\n    uniform random actions"));
   EXPECT_THAT(list.output, HasSubstr("keys: agent.scale"));
   EXPECT_THAT(list.output, HasSubstr("scale: 1.0"));
+  const CommandOutput help = run_shell(binary + " deep train --help");
+  EXPECT_THAT(help.output, HasSubstr("sac-intrinsic | uniform-random (default maxinfosac)"));
+  EXPECT_THAT(help.output, HasSubstr(",hold_steps,scale}"));
   TempDir dir("deep-registered");
   const CommandOutput run = run_shell(binary + " " + kSmall +
                                       "--agent uniform-random --set agent.scale=0.25 --steps 400 "
