@@ -15,3 +15,26 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/maxinfoConfigVersion.cmak
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/maxinfoConfig.cmake ${PROJECT_BINARY_DIR}/maxinfoConfigVersion.cmake
         DESTINATION ${MAXINFO_CMAKE_DIR} COMPONENT core)
+
+# `cpack -G DEB` in a build folder: one maxinfo_VERSION_ARCH.deb of everything `cmake --install`
+# puts in place (libraries, headers, the CMake package, the CLI, assets, the Python module),
+# installed under /usr. Its runtime libraries come from dpkg-shlibdeps; the -dev packages are what
+# find_package(maxinfo) needs to build against it, and gnuplot draws the CLI's plots.
+# scripts/package.sh builds it and checks it; a Release build without debug information keeps it
+# small (the nodeep preset's: docs/library.md).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME maxinfo)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION} (MaxInfoRL): C++ library and CLI")
+set(CPACK_PACKAGE_CONTACT "maxinfo developers <maxinfo@localhost>")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(MAXINFO_DEB_DEPENDS
+    "libeigen3-dev (>= 3.4), libnlopt-cxx-dev, libyaml-cpp-dev, nlohmann-json3-dev, gnuplot-nox")
+if(MAXINFO_WITH_DEEP)
+  string(APPEND MAXINFO_DEB_DEPENDS ", libmujoco-dev, libtorch-dev")
+endif()
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "${MAXINFO_DEB_DEPENDS}")
+include(CPack)

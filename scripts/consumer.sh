@@ -1,27 +1,33 @@
 #!/usr/bin/env bash
 # Installs a built maxinfo to a prefix and builds examples/ against it as an out-of-tree project
 # (find_package(maxinfo COMPONENTS ...)) with that project's own default flags, then runs each
-# example. Usage: bash scripts/consumer.sh BUILD_DIR PREFIX [--deep] [--asan]
+# example. Usage: bash scripts/consumer.sh BUILD_DIR PREFIX [--deep] [--asan] [--installed]
 #   --deep: also the MaxInfoSAC example (the deep component);
+#   --installed: PREFIX already holds maxinfo (an unpacked .deb, scripts/package.sh): use it as
+#           it is instead of installing BUILD_DIR there (BUILD_DIR then only holds the builds);
 #   --asan: then a second copy built with -fsanitize=address,undefined (the libraries are not),
 #           which must run clean too. Both copies are needed: under ASan, Eigen hand-aligns every
 #           block in every translation unit (it trusts malloc only without the sanitizer), which
 #           hides an alignment-ABI mismatch; the plain copy is the one that aborts on it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 2 ] || { echo "usage: bash scripts/consumer.sh BUILD_DIR PREFIX [--deep] [--asan]" >&2; exit 2; }
+usage="usage: bash scripts/consumer.sh BUILD_DIR PREFIX [--deep] [--asan] [--installed]"
+[ $# -ge 2 ] || { echo "$usage" >&2; exit 2; }
 build="$1" prefix="$2"
 shift 2
-deep=OFF asan=0
+deep=OFF asan=0 installed=0
 for a in "$@"; do
   case "$a" in
     --deep) deep=ON ;;
     --asan) asan=1 ;;
-    *) echo "scripts/consumer.sh: unknown option '$a' (--deep, --asan)" >&2; exit 2 ;;
+    --installed) installed=1 ;;
+    *) echo "scripts/consumer.sh: unknown option '$a' (--deep, --asan, --installed)" >&2; exit 2 ;;
   esac
 done
-rm -rf "$prefix"
-cmake --install "$build" --prefix "$prefix" > /dev/null
+if [ $installed = 0 ]; then
+  rm -rf "$prefix"
+  cmake --install "$build" --prefix "$prefix" > /dev/null
+fi
 export ASAN_OPTIONS="detect_leaks=1" UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 run() { echo "-- $*"; "$@"; }
 # consume OUT FLAGS: examples/ configured into OUT with CMAKE_CXX_FLAGS=FLAGS, built and run.

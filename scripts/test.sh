@@ -8,7 +8,8 @@
 #      component (scripts/consumer.sh);
 #   2. nodeep preset (-DMAXINFO_WITH_DEEP=OFF, -march=x86-64-v3): the libraries, maxinfo and
 #      test_cli, the CliCommon tests, install, and examples/ built against it with default flags,
-#      plain and under ASan;
+#      plain and under ASan; then its Debian package (scripts/package.sh: cpack -G DEB, unpacked,
+#      its maxinfo run and examples/ built against it);
 #   3. sanitize preset (ASan + UBSan, fail hard): build the test binaries that do not link
 #      libtorch and run each once (the unit and theory labels, and test_deep: MuJoCo envs);
 #   4. scripts/fuzz.sh: every libFuzzer target of fuzz/ for MAXINFO_FUZZ_SECONDS (default 30) s.
@@ -72,7 +73,8 @@ build_nodeep() {
 }
 test_nodeep() {
   ctest --test-dir build/nodeep -R '^CliCommon\.' --output-on-failure --timeout 900 &&
-    bash scripts/consumer.sh build/nodeep build/nodeep-prefix --asan
+    bash scripts/consumer.sh build/nodeep build/nodeep-prefix --asan &&
+    bash scripts/package.sh build/nodeep
 }
 build_sanitize() {
   cmake --preset sanitize > /dev/null &&
