@@ -590,9 +590,12 @@ std::vector<PolicyParam> boltzmann_params(bool maxinfo) {
   return p;
 }
 
-const std::vector<PolicyParam> kConfidenceParams = {
-    {"beta", "srinivas", "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
-    {"delta", "0.1", "confidence level delta in (0, 1) of the Srinivas schedule"}};
+// A function, not a namespace-scope vector: a policy registered from another file's static
+// initialiser builds the built-in entries first, possibly before such a vector is constructed.
+std::vector<PolicyParam> confidence_params() {
+  return {{"beta", "srinivas", "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
+          {"delta", "0.1", "confidence level delta in (0, 1) of the Srinivas schedule"}};
+}
 
 // Auto-tuned temperatures follow an entropy over a fixed candidate set.
 void refuse_auto_on_box(const core::OptionsReader& r, const PolicyContext& c, const char* key) {
@@ -700,7 +703,7 @@ std::deque<PolicyEntry> builtin_policies() {
       }));
   e.push_back(policy_entry<ConfidenceOptions>(
       {"gp-ucb", "argmax mu + sqrt(beta_t) sigma", "Srinivas et al. 2010, Thm 1", true, false, true,
-       kConfidenceParams},
+       confidence_params()},
       parse_confidence, [](const ConfidenceOptions& o, const BanditInstance&) {
         return std::make_unique<GpUcb>(o);
       }));
@@ -725,7 +728,7 @@ std::deque<PolicyEntry> builtin_policies() {
       {"ids",
        "information-directed sampling: the distribution on two arms minimising "
        "(expected gap)^2 / (expected gain), gaps from the UCB/LCB bounds",
-       "Russo & Van Roy 2014; Kirschner & Krause 2018", true, true, false, kConfidenceParams},
+       "Russo & Van Roy 2014; Kirschner & Krause 2018", true, true, false, confidence_params()},
       parse_confidence, [](const ConfidenceOptions& o, const BanditInstance&) {
         return std::make_unique<InformationDirected>(o);
       }));

@@ -14,17 +14,17 @@ namespace {
 
 using core::format_double;
 
-const std::vector<std::pair<std::string, std::string>>& problem_table() {
-  static const std::vector<std::pair<std::string, std::string>> table = {
+// Every problem: the four families, with the test functions (built-in and registered) between
+// the GP families and the independent arms.
+std::vector<std::pair<std::string, std::string>> problem_table() {
+  std::vector<std::pair<std::string, std::string>> table = {
       {"gp-sample", "f drawn from the GP prior on the arm set (the theory's own setting)"},
       {"rkhs", "f = sum_j a_j k(., z_j) on random centres, scaled to problem.rkhs_norm"},
-      {"branin", "negated Branin-Hoo rescaled to [0,1]^2 (max -0.397887)"},
-      {"hartmann3", "negated Hartmann-3 on [0,1]^3 (max 3.86278)"},
-      {"hartmann6", "negated Hartmann-6 on [0,1]^6 (max 3.32237)"},
-      {"ackley", "negated Ackley rescaled to [0,1]^d (max 0)"},
-      {"gaussian-arms", "independent arms, Gaussian rewards N(mean, noise_sd^2)"},
-      {"bernoulli-arms", "independent arms, Bernoulli(mean) rewards"},
   };
+  for (const std::string& name : test_function_names())
+    table.emplace_back(name, test_function(name).description);
+  table.emplace_back("gaussian-arms", "independent arms, Gaussian rewards N(mean, noise_sd^2)");
+  table.emplace_back("bernoulli-arms", "independent arms, Bernoulli(mean) rewards");
   return table;
 }
 

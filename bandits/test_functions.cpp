@@ -1,6 +1,7 @@
 #include "maxinfo/bandits/test_functions.hpp"
 
 #include <cmath>
+#include <deque>
 #include <numbers>
 #include <sstream>
 
@@ -122,29 +123,66 @@ int TestFunction::resolve_dim(int d) const {
 
 Eigen::VectorXd TestFunction::maximiser(int d) const {
   const int n = resolve_dim(d);
-  if (name == "branin") return Eigen::Vector2d((kPi + 5.0) / 15.0, 2.275 / 15.0);
-  if (name == "hartmann3") return Eigen::Vector3d(0.114614, 0.555649, 0.852547);
-  if (name == "hartmann6") {
-    Eigen::VectorXd x(6);
-    x << 0.20169, 0.150011, 0.476874, 0.275332, 0.311652, 0.6573;
-    return x;
-  }
-  if (name == "ackley") return Eigen::VectorXd::Constant(n, 0.5);
-  throw UsageError("test function '" + name + "' has no known maximiser");
+  if (argmax == nullptr) throw UsageError("test function '" + name + "' has no known maximiser");
+  return argmax(n);
 }
 
-std::vector<std::string> test_function_names() {
-  return {"branin", "hartmann3", "hartmann6", "ackley"};
-}
+namespace {
 
-TestFunction test_function(const std::string& name) {
+// Every entry; a deque, so a registration never moves the entries found before it.
+std::deque<TestFunction>& entries() {
   // max_value: the supremum found by polishing the published optimum (pattern search to 1e-13),
   // rounded UP in the 14th digit so that no point of the cube exceeds it; the published
   // minimisers are rounded, so their values sit just below it.
-  if (name == "branin") return {"branin", 2, -5.0 / (4.0 * kPi), &branin};
-  if (name == "hartmann3") return {"hartmann3", 3, 3.8627797873327, &hartmann3};
-  if (name == "hartmann6") return {"hartmann6", 6, 3.3223680114156, &hartmann6};
-  if (name == "ackley") return {"ackley", 0, 0.0, &ackley};
+  static std::deque<TestFunction> all = {
+      {"branin", 2, -5.0 / (4.0 * kPi), &branin,
+       [](int) -> Eigen::VectorXd { return Eigen::Vector2d((kPi + 5.0) / 15.0, 2.275 / 15.0); },
+       "negated Branin-Hoo rescaled to [0,1]^2 (max -0.397887)"},
+      {"hartmann3", 3, 3.8627797873327, &hartmann3,
+       [](int) -> Eigen::VectorXd { return Eigen::Vector3d(0.114614, 0.555649, 0.852547); },
+       "negated Hartmann-3 on [0,1]^3 (max 3.86278)"},
+      {"hartmann6", 6, 3.3223680114156, &hartmann6,
+       [](int) -> Eigen::VectorXd {
+         Eigen::VectorXd x(6);
+         x << 0.20169, 0.150011, 0.476874, 0.275332, 0.311652, 0.6573;
+         return x;
+       },
+       "negated Hartmann-6 on [0,1]^6 (max 3.32237)"},
+      {"ackley", 0, 0.0, &ackley,
+       [](int d) -> Eigen::VectorXd { return Eigen::VectorXd::Constant(d, 0.5); },
+       "negated Ackley rescaled to [0,1]^d (max 0)"},
+  };
+  return all;
+}
+
+// The problem families of bandits/problem.cpp, which no test function may be named as.
+constexpr const char* kFamilies[] = {"gp-sample", "rkhs", "gaussian-arms", "bernoulli-arms"};
+
+}  // namespace
+
+bool register_test_function(TestFunction f) {
+  if (f.fn == nullptr) throw UsageError("register_test_function: '" + f.name + "' has no fn");
+  if (f.dim < 0) throw UsageError("register_test_function: '" + f.name + "' has dim < 0");
+  bool taken = false;
+  for (const char* family : kFamilies) taken = taken || f.name == family;
+  for (const TestFunction& e : entries()) taken = taken || e.name == f.name;
+  if (taken) {
+    throw UsageError("register_test_function: a problem named '" + f.name +
+                     "' is already registered");
+  }
+  entries().push_back(std::move(f));
+  return true;
+}
+
+std::vector<std::string> test_function_names() {
+  std::vector<std::string> names;
+  for (const TestFunction& e : entries()) names.push_back(e.name);
+  return names;
+}
+
+TestFunction test_function(const std::string& name) {
+  for (const TestFunction& e : entries())
+    if (e.name == name) return e;
   std::ostringstream msg;
   msg << "unknown test function '" << name << "'; valid names:";
   for (const std::string& valid : test_function_names()) msg << ' ' << valid;

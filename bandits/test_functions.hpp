@@ -27,6 +27,11 @@ struct TestFunction {
   double max_value = 0.0;  // sup over [0,1]^d (never below the value at maximiser())
   /// The raw function behind value() (no dimension or domain check).
   ValueFn fn = nullptr;
+  /// One maximiser for dimension d (already resolved), or nullptr when none is known.
+  using MaximiserFn = Eigen::VectorXd (*)(int d);
+  MaximiserFn argmax = nullptr;
+  /// One line for `maxinfo list problems`.
+  std::string description;
 
   /// f(u) for u in [0,1]^d; throws UsageError on a wrong dimension or u outside the cube.
   double value(const Eigen::Ref<const Eigen::VectorXd>& u) const;
@@ -36,10 +41,15 @@ struct TestFunction {
   int resolve_dim(int d) const;
 };
 
-/// The registry entry for "branin", "hartmann3", "hartmann6" or "ackley"; an unknown name throws
-/// UsageError listing the valid ones.
+/// Adds an objective as a bandit problem: `problem.name: NAME` then runs on random, grid or file
+/// arms and in the continuous mode, with its regret against max_value (call it from a static
+/// initialiser of its file). UsageError when the name is taken (test functions and the problem
+/// families share one namespace), fn is null, or dim < 0. Returns true.
+bool register_test_function(TestFunction f);
+/// The registry entry of a test function ("branin", "hartmann3", "hartmann6", "ackley" or a
+/// registered one); an unknown name throws UsageError listing the valid ones.
 TestFunction test_function(const std::string& name);
-/// Every registered name, in a stable order.
+/// Every registered name: the built-in four first, then in registration order.
 std::vector<std::string> test_function_names();
 
 }  // namespace maxinfo::bandits

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <functional>
 #include <random>
 
 #include "maxinfo/core/error.hpp"
@@ -73,30 +75,6 @@ SparseMdp river_swim(std::int64_t n, double gamma, const RiverSwimNumbers& k,
 
 }  // namespace
 
-std::vector<EnvInfo> list_environments() {
-  return {
-      {"riverswim",
-       "RiverSwim, Osband, Russo & Van Roy 2013 (TabulaRL): r(s0,left)=0.005, r(end,right)=1",
-       {{"size", "6"}, {"horizon", "20"}}},
-      {"riverswim-sl",
-       "RiverSwim, Strehl & Littman 2008 numbers: r(s0,left)=5, 10000 when right at the end stays",
-       {{"size", "6"}, {"horizon", "20"}}},
-      {"deepsea",
-       "bsuite DeepSea(N), deterministic: N x N grid, move cost 0.01/N, +1 at (N-1,N-1), N steps",
-       {{"size", "10"}, {"mapping_seed", "42"}, {"randomize_actions", "true"}, {"horizon", "N"}}},
-      {"chain",
-       "rlberry Chain(L): the move fails (goes the other way) w.p. fail_prob; r(s0)=0.05, r(end)=1",
-       {{"size", "5"}, {"fail_prob", "0.1"}, {"horizon", "20"}}},
-      {"garnet",
-       "random Garnet(S, A, branching): successors uniform, probabilities a random partition, r ~ "
-       "U(0,1)",
-       {{"size", "50"}, {"actions", "4"}, {"branching", "3"}, {"seed", "0"}, {"horizon", "20"}}},
-      {"gridworld",
-       "size x size grid from (0,0), 4 moves, +1 on entering the absorbing goal (size-1,size-1)",
-       {{"size", "6"}, {"slip", "0"}, {"horizon", "3*size"}}},
-  };
-}
-
 std::vector<std::uint8_t> deepsea_action_mapping(std::int64_t size, std::uint64_t seed) {
   // numpy's legacy seeding of MT19937 with a 32-bit integer is init_genrand, as std::mt19937
   std::mt19937 gen(static_cast<std::uint32_t>(seed & 0xffffffffu));
@@ -134,167 +112,243 @@ double estimated_run_bytes(double S, double A, double transitions) {
   return S * A * (8.0 + 8.0 + 8.0 * 8.0) + transitions * 2.0 * (sizeof(Index) + sizeof(double));
 }
 
+namespace {
+
+// The built-in environments' builders (EnvironmentEntry::build): each fills e.mdp, e.horizon,
+// e.description and, where the env has them, e.terminal and e.bad_action.
+void build_riverswim(const EnvParams& p, Environment& e) {
+  const std::string src = "env '" + p.name + "'";
+  const std::int64_t n = pick(p.size, 6);
+  require_size(n, 2, 1'000'000, p.name);
+  require_memory(p.name, n, 2, 3 * 2 * n, "size");
+  e.horizon = pick(p.horizon, 20);
+  const RiverSwimNumbers osband{0.4, 0.6, 0.05, 0.6, 0.35, 0.4, 0.6, 0.005, 1.0};
+  // Strehl & Littman pay 10000 only when right at the end stays there (p = 0.3): expected 3000
+  const RiverSwimNumbers sl{0.7, 0.3, 0.1, 0.6, 0.3, 0.7, 0.3, 5.0, 10000.0 * 0.3};
+  e.mdp = river_swim(n, p.gamma, p.name == "riverswim" ? osband : sl, src);
+  e.description = p.name + " size=" + std::to_string(n);
+}
+
+void build_deepsea(const EnvParams& p, Environment& e) {
+  const std::string src = "env '" + p.name + "'";
+  const std::int64_t n = pick(p.size, 10);
+  require_size(n, 1, 2000, "deepsea");
+  require_memory("deepsea", n * (n + 1) / 2 + 1, 2, 2 * (n * (n + 1) / 2 + 1), "size");
+  e.horizon = pick(p.horizon, n);
+  const std::vector<std::uint8_t> map =
+      p.randomize_actions ? deepsea_action_mapping(n, p.mapping_seed)
+                          : std::vector<std::uint8_t>(static_cast<std::size_t>(n * n), 1);
+  const auto S = static_cast<Index>(n * (n + 1) / 2 + 1);
+  const Index terminal = S - 1;
+  MdpBuilder b(S, 2, p.gamma, src);
+  e.bad_action.assign(static_cast<std::size_t>(S) * 2, 0);
+  for (std::int64_t r = 0; r < n; ++r)
+    for (std::int64_t c = 0; c <= r; ++c) {
+      const Index s = deepsea_state(n, r, c);
+      for (Index a = 0; a < 2; ++a) {
+        const bool right = a == map[static_cast<std::size_t>(r * n + c)];
+        // reward is computed before the move: +1 for right in the last column, 0.01/N per right
+        double reward = 0.0;
+        if (right) reward += (c == n - 1 ? 1.0 : 0.0) - 0.01 / static_cast<double>(n);
+        const std::int64_t col =
+            right ? std::min(c + 1, n - 1) : std::max<std::int64_t>(c - 1, 0);
+        b.add_transition(s, a, deepsea_state(n, r + 1, col), 1.0);
+        b.set_reward(s, a, reward);
+        if (!right && r == c) e.bad_action[static_cast<std::size_t>(s) * 2 + a] = 1;
+      }
+    }
+  for (Index a = 0; a < 2; ++a) b.add_transition(terminal, a, terminal, 1.0);
+  e.mdp = b.build();
+  e.terminal.assign(static_cast<std::size_t>(S), 0);
+  e.terminal[static_cast<std::size_t>(terminal)] = 1;
+  e.description = "deepsea N=" + std::to_string(n) +
+                  " mapping_seed=" + std::to_string(p.mapping_seed) +
+                  (p.randomize_actions ? "" : " (unrandomised)");
+}
+
+void build_chain(const EnvParams& p, Environment& e) {
+  const std::string src = "env '" + p.name + "'";
+  const std::int64_t n = pick(p.size, 5);
+  require_size(n, 2, 1'000'000, "chain");
+  require_memory("chain", n, 2, 2 * 2 * n, "size");
+  const double fail = p.fail_prob < 0 ? 0.1 : p.fail_prob;
+  need(fail <= 1.0, "env.fail_prob", core::format_double(fail), "0 <= fail_prob <= 1");
+  e.horizon = pick(p.horizon, 20);
+  MdpBuilder b(static_cast<Index>(n), 2, p.gamma, src);
+  for (Index s = 0; s < n; ++s) {
+    const Index left = std::max(s - 1, 0),
+                right = static_cast<Index>(std::min<std::int64_t>(s + 1, n - 1));
+    b.add_transition(s, 0, left, 1.0 - fail);
+    b.add_transition(s, 0, right, fail);
+    b.add_transition(s, 1, right, 1.0 - fail);
+    b.add_transition(s, 1, left, fail);
+    const double r = s == 0 ? 0.05 : (s == n - 1 ? 1.0 : 0.0);
+    b.set_reward(s, 0, r);
+    b.set_reward(s, 1, r);
+  }
+  e.mdp = b.build();
+  e.description = "chain size=" + std::to_string(n) + " fail_prob=" + core::format_double(fail);
+}
+
+void build_garnet(const EnvParams& p, Environment& e) {
+  const std::string src = "env '" + p.name + "'";
+  const std::int64_t S = pick(p.size, 50), A = pick(p.actions, 4), B = pick(p.branching, 3);
+  require_size(S, 1, 100'000'000, "garnet");
+  need(A >= 1 && A <= 1'000'000, "env.actions", std::to_string(A),
+       "1 <= actions <= 1e6 for garnet");
+  need(B >= 1 && B <= S, "env.branching", std::to_string(B),
+       "1 <= branching <= size (" + std::to_string(S) + ") for garnet");
+  require_memory("garnet", S, A,
+                 static_cast<double>(S) * static_cast<double>(A) * static_cast<double>(B),
+                 p.size != 0 ? "size" : "actions");
+  e.horizon = pick(p.horizon, 20);
+  core::Rng rng = core::make_rng(p.seed, {core::stream_id(core::StreamPurpose::problem)});
+  SparseMdp m;
+  m.num_states = static_cast<Index>(S);
+  m.num_actions = static_cast<Index>(A);
+  m.gamma = p.gamma;
+  m.reward = QTable(S, A);
+  m.initial = Eigen::VectorXd::Zero(S);
+  m.initial[0] = 1.0;
+  m.row_start.reserve(static_cast<std::size_t>(S * A + 1));
+  m.next_state.reserve(static_cast<std::size_t>(S * A * B));
+  m.probability.reserve(static_cast<std::size_t>(S * A * B));
+  m.row_start.push_back(0);
+  std::vector<Index> succ(static_cast<std::size_t>(B));
+  std::vector<double> cuts(static_cast<std::size_t>(B + 1));
+  for (std::int64_t k = 0; k < S * A; ++k) {
+    // B distinct successors by rejection (B ≤ S), probabilities from B − 1 sorted uniform cuts
+    for (std::int64_t i = 0; i < B; ++i) {
+      Index cand;
+      do {
+        cand = static_cast<Index>(core::uniform_index(rng, static_cast<std::size_t>(S)));
+      } while (std::find(succ.begin(), succ.begin() + i, cand) != succ.begin() + i);
+      succ[static_cast<std::size_t>(i)] = cand;
+    }
+    std::sort(succ.begin(), succ.end());
+    cuts[0] = 0.0;
+    cuts[static_cast<std::size_t>(B)] = 1.0;
+    for (std::int64_t i = 1; i < B; ++i) cuts[static_cast<std::size_t>(i)] = core::uniform01(rng);
+    std::sort(cuts.begin(), cuts.end());
+    for (std::int64_t i = 0; i < B; ++i) {
+      m.next_state.push_back(succ[static_cast<std::size_t>(i)]);
+      m.probability.push_back(cuts[static_cast<std::size_t>(i + 1)] -
+                              cuts[static_cast<std::size_t>(i)]);
+    }
+    m.row_start.push_back(static_cast<std::int64_t>(m.next_state.size()));
+    m.reward.data()[k] = core::uniform01(rng);
+  }
+  validate(m, src);
+  e.mdp = std::move(m);
+  e.description = "garnet S=" + std::to_string(S) + " A=" + std::to_string(A) +
+                  " branching=" + std::to_string(B) + " seed=" + std::to_string(p.seed);
+}
+
+void build_gridworld(const EnvParams& p, Environment& e) {
+  const std::string src = "env '" + p.name + "'";
+  const std::int64_t n = pick(p.size, 6);
+  require_size(n, 2, 3000, "gridworld");
+  require_memory("gridworld", n * n, 4, n * n * 4 * 5, "size");
+  const double slip = p.slip < 0 ? 0.0 : p.slip;
+  need(slip <= 1.0, "env.slip", core::format_double(slip), "0 <= slip <= 1");
+  e.horizon = pick(p.horizon, 3 * n);
+  const auto S = static_cast<Index>(n * n);
+  const Index goal = S - 1;
+  MdpBuilder b(S, 4, p.gamma, src);
+  const int dr[4] = {-1, 0, 1, 0}, dc[4] = {0, 1, 0, -1};  // up, right, down, left
+  for (Index s = 0; s < S; ++s) {
+    const std::int64_t r = s / n, c = s % n;
+    for (Index a = 0; a < 4; ++a) {
+      if (s == goal) {
+        b.add_transition(s, a, s, 1.0);
+        continue;
+      }
+      double to_goal = 0.0;
+      for (int m = 0; m < 4; ++m) {
+        const double pm = (m == a ? 1.0 - slip : 0.0) + slip / 4.0;
+        if (pm == 0.0) continue;
+        const std::int64_t nr = std::clamp<std::int64_t>(r + dr[m], 0, n - 1);
+        const std::int64_t nc = std::clamp<std::int64_t>(c + dc[m], 0, n - 1);
+        const auto next = static_cast<Index>(nr * n + nc);
+        b.add_transition(s, a, next, pm);
+        if (next == goal) to_goal += pm;
+      }
+      b.set_reward(s, a, to_goal);  // +1 paid on entering the goal, as an expected reward
+    }
+  }
+  e.mdp = b.build();
+  e.terminal.assign(static_cast<std::size_t>(S), 0);
+  e.terminal[static_cast<std::size_t>(goal)] = 1;
+  e.description = "gridworld size=" + std::to_string(n) + " slip=" + core::format_double(slip);
+}
+
+// Every entry; a deque, so a registration never moves the entries found before it.
+std::deque<EnvironmentEntry>& entries() {
+  static std::deque<EnvironmentEntry> all = [] {
+    const std::vector<EnvInfo> infos = {
+      {"riverswim",
+       "RiverSwim, Osband, Russo & Van Roy 2013 (TabulaRL): r(s0,left)=0.005, r(end,right)=1",
+       {{"size", "6"}, {"horizon", "20"}}},
+      {"riverswim-sl",
+       "RiverSwim, Strehl & Littman 2008 numbers: r(s0,left)=5, 10000 when right at the end stays",
+       {{"size", "6"}, {"horizon", "20"}}},
+      {"deepsea",
+       "bsuite DeepSea(N), deterministic: N x N grid, move cost 0.01/N, +1 at (N-1,N-1), N steps",
+       {{"size", "10"}, {"mapping_seed", "42"}, {"randomize_actions", "true"}, {"horizon", "N"}}},
+      {"chain",
+       "rlberry Chain(L): the move fails (goes the other way) w.p. fail_prob; r(s0)=0.05, r(end)=1",
+       {{"size", "5"}, {"fail_prob", "0.1"}, {"horizon", "20"}}},
+      {"garnet",
+       "random Garnet(S, A, branching): successors uniform, probabilities a random partition, r ~ "
+       "U(0,1)",
+       {{"size", "50"}, {"actions", "4"}, {"branching", "3"}, {"seed", "0"}, {"horizon", "20"}}},
+      {"gridworld",
+       "size x size grid from (0,0), 4 moves, +1 on entering the absorbing goal (size-1,size-1)",
+       {{"size", "6"}, {"slip", "0"}, {"horizon", "3*size"}}},
+    };
+    const std::vector<std::function<void(const EnvParams&, Environment&)>> builders = {
+        build_riverswim, build_riverswim, build_deepsea, build_chain, build_garnet, build_gridworld};
+    std::deque<EnvironmentEntry> d;
+    for (std::size_t i = 0; i < infos.size(); ++i) d.push_back({infos[i], builders[i]});
+    return d;
+  }();
+  return all;
+}
+
+}  // namespace
+
+bool register_environment(EnvironmentEntry entry) {
+  if (!entry.build)
+    usage_fail("register_environment: environment '" + entry.info.name + "' has no build");
+  for (const EnvironmentEntry& e : entries())
+    if (e.info.name == entry.info.name)
+      usage_fail("register_environment: an environment named '" + entry.info.name +
+                 "' is already registered");
+  entries().push_back(std::move(entry));
+  return true;
+}
+
+std::vector<EnvInfo> list_environments() {
+  std::vector<EnvInfo> infos;
+  for (const EnvironmentEntry& e : entries()) infos.push_back(e.info);
+  return infos;
+}
+
 Environment make_environment(const EnvParams& p) {
   need(p.gamma >= 0.0 && p.gamma < 1.0, "gamma", core::format_double(p.gamma), "0 <= gamma < 1");
+  const EnvironmentEntry* entry = nullptr;
+  std::string known;
+  for (const EnvironmentEntry& x : entries()) {
+    if (x.info.name == p.name) entry = &x;
+    known += (known.empty() ? "" : ", ") + x.info.name;
+  }
+  if (entry == nullptr) {
+    usage_fail("config key 'env.name': expected a known environment (unknown environment '" +
+               p.name + "'; allowed: " + known + "), got '" + p.name + "'");
+  }
   Environment e;
   e.name = p.name;
-  const std::string src = "env '" + p.name + "'";
-  if (p.name == "riverswim" || p.name == "riverswim-sl") {
-    const std::int64_t n = pick(p.size, 6);
-    require_size(n, 2, 1'000'000, p.name);
-    require_memory(p.name, n, 2, 3 * 2 * n, "size");
-    e.horizon = pick(p.horizon, 20);
-    const RiverSwimNumbers osband{0.4, 0.6, 0.05, 0.6, 0.35, 0.4, 0.6, 0.005, 1.0};
-    // Strehl & Littman pay 10000 only when right at the end stays there (p = 0.3): expected 3000
-    const RiverSwimNumbers sl{0.7, 0.3, 0.1, 0.6, 0.3, 0.7, 0.3, 5.0, 10000.0 * 0.3};
-    e.mdp = river_swim(n, p.gamma, p.name == "riverswim" ? osband : sl, src);
-    e.description = p.name + " size=" + std::to_string(n);
-  } else if (p.name == "deepsea") {
-    const std::int64_t n = pick(p.size, 10);
-    require_size(n, 1, 2000, "deepsea");
-    require_memory("deepsea", n * (n + 1) / 2 + 1, 2, 2 * (n * (n + 1) / 2 + 1), "size");
-    e.horizon = pick(p.horizon, n);
-    const std::vector<std::uint8_t> map =
-        p.randomize_actions ? deepsea_action_mapping(n, p.mapping_seed)
-                            : std::vector<std::uint8_t>(static_cast<std::size_t>(n * n), 1);
-    const auto S = static_cast<Index>(n * (n + 1) / 2 + 1);
-    const Index terminal = S - 1;
-    MdpBuilder b(S, 2, p.gamma, src);
-    e.bad_action.assign(static_cast<std::size_t>(S) * 2, 0);
-    for (std::int64_t r = 0; r < n; ++r)
-      for (std::int64_t c = 0; c <= r; ++c) {
-        const Index s = deepsea_state(n, r, c);
-        for (Index a = 0; a < 2; ++a) {
-          const bool right = a == map[static_cast<std::size_t>(r * n + c)];
-          // reward is computed before the move: +1 for right in the last column, 0.01/N per right
-          double reward = 0.0;
-          if (right) reward += (c == n - 1 ? 1.0 : 0.0) - 0.01 / static_cast<double>(n);
-          const std::int64_t col =
-              right ? std::min(c + 1, n - 1) : std::max<std::int64_t>(c - 1, 0);
-          b.add_transition(s, a, deepsea_state(n, r + 1, col), 1.0);
-          b.set_reward(s, a, reward);
-          if (!right && r == c) e.bad_action[static_cast<std::size_t>(s) * 2 + a] = 1;
-        }
-      }
-    for (Index a = 0; a < 2; ++a) b.add_transition(terminal, a, terminal, 1.0);
-    e.mdp = b.build();
-    e.terminal.assign(static_cast<std::size_t>(S), 0);
-    e.terminal[static_cast<std::size_t>(terminal)] = 1;
-    e.description = "deepsea N=" + std::to_string(n) +
-                    " mapping_seed=" + std::to_string(p.mapping_seed) +
-                    (p.randomize_actions ? "" : " (unrandomised)");
-  } else if (p.name == "chain") {
-    const std::int64_t n = pick(p.size, 5);
-    require_size(n, 2, 1'000'000, "chain");
-    require_memory("chain", n, 2, 2 * 2 * n, "size");
-    const double fail = p.fail_prob < 0 ? 0.1 : p.fail_prob;
-    need(fail <= 1.0, "env.fail_prob", core::format_double(fail), "0 <= fail_prob <= 1");
-    e.horizon = pick(p.horizon, 20);
-    MdpBuilder b(static_cast<Index>(n), 2, p.gamma, src);
-    for (Index s = 0; s < n; ++s) {
-      const Index left = std::max(s - 1, 0),
-                  right = static_cast<Index>(std::min<std::int64_t>(s + 1, n - 1));
-      b.add_transition(s, 0, left, 1.0 - fail);
-      b.add_transition(s, 0, right, fail);
-      b.add_transition(s, 1, right, 1.0 - fail);
-      b.add_transition(s, 1, left, fail);
-      const double r = s == 0 ? 0.05 : (s == n - 1 ? 1.0 : 0.0);
-      b.set_reward(s, 0, r);
-      b.set_reward(s, 1, r);
-    }
-    e.mdp = b.build();
-    e.description = "chain size=" + std::to_string(n) + " fail_prob=" + core::format_double(fail);
-  } else if (p.name == "garnet") {
-    const std::int64_t S = pick(p.size, 50), A = pick(p.actions, 4), B = pick(p.branching, 3);
-    require_size(S, 1, 100'000'000, "garnet");
-    need(A >= 1 && A <= 1'000'000, "env.actions", std::to_string(A),
-         "1 <= actions <= 1e6 for garnet");
-    need(B >= 1 && B <= S, "env.branching", std::to_string(B),
-         "1 <= branching <= size (" + std::to_string(S) + ") for garnet");
-    require_memory("garnet", S, A,
-                   static_cast<double>(S) * static_cast<double>(A) * static_cast<double>(B),
-                   p.size != 0 ? "size" : "actions");
-    e.horizon = pick(p.horizon, 20);
-    core::Rng rng = core::make_rng(p.seed, {core::stream_id(core::StreamPurpose::problem)});
-    SparseMdp m;
-    m.num_states = static_cast<Index>(S);
-    m.num_actions = static_cast<Index>(A);
-    m.gamma = p.gamma;
-    m.reward = QTable(S, A);
-    m.initial = Eigen::VectorXd::Zero(S);
-    m.initial[0] = 1.0;
-    m.row_start.reserve(static_cast<std::size_t>(S * A + 1));
-    m.next_state.reserve(static_cast<std::size_t>(S * A * B));
-    m.probability.reserve(static_cast<std::size_t>(S * A * B));
-    m.row_start.push_back(0);
-    std::vector<Index> succ(static_cast<std::size_t>(B));
-    std::vector<double> cuts(static_cast<std::size_t>(B + 1));
-    for (std::int64_t k = 0; k < S * A; ++k) {
-      // B distinct successors by rejection (B ≤ S), probabilities from B − 1 sorted uniform cuts
-      for (std::int64_t i = 0; i < B; ++i) {
-        Index cand;
-        do {
-          cand = static_cast<Index>(core::uniform_index(rng, static_cast<std::size_t>(S)));
-        } while (std::find(succ.begin(), succ.begin() + i, cand) != succ.begin() + i);
-        succ[static_cast<std::size_t>(i)] = cand;
-      }
-      std::sort(succ.begin(), succ.end());
-      cuts[0] = 0.0;
-      cuts[static_cast<std::size_t>(B)] = 1.0;
-      for (std::int64_t i = 1; i < B; ++i) cuts[static_cast<std::size_t>(i)] = core::uniform01(rng);
-      std::sort(cuts.begin(), cuts.end());
-      for (std::int64_t i = 0; i < B; ++i) {
-        m.next_state.push_back(succ[static_cast<std::size_t>(i)]);
-        m.probability.push_back(cuts[static_cast<std::size_t>(i + 1)] -
-                                cuts[static_cast<std::size_t>(i)]);
-      }
-      m.row_start.push_back(static_cast<std::int64_t>(m.next_state.size()));
-      m.reward.data()[k] = core::uniform01(rng);
-    }
-    validate(m, src);
-    e.mdp = std::move(m);
-    e.description = "garnet S=" + std::to_string(S) + " A=" + std::to_string(A) +
-                    " branching=" + std::to_string(B) + " seed=" + std::to_string(p.seed);
-  } else if (p.name == "gridworld") {
-    const std::int64_t n = pick(p.size, 6);
-    require_size(n, 2, 3000, "gridworld");
-    require_memory("gridworld", n * n, 4, n * n * 4 * 5, "size");
-    const double slip = p.slip < 0 ? 0.0 : p.slip;
-    need(slip <= 1.0, "env.slip", core::format_double(slip), "0 <= slip <= 1");
-    e.horizon = pick(p.horizon, 3 * n);
-    const auto S = static_cast<Index>(n * n);
-    const Index goal = S - 1;
-    MdpBuilder b(S, 4, p.gamma, src);
-    const int dr[4] = {-1, 0, 1, 0}, dc[4] = {0, 1, 0, -1};  // up, right, down, left
-    for (Index s = 0; s < S; ++s) {
-      const std::int64_t r = s / n, c = s % n;
-      for (Index a = 0; a < 4; ++a) {
-        if (s == goal) {
-          b.add_transition(s, a, s, 1.0);
-          continue;
-        }
-        double to_goal = 0.0;
-        for (int m = 0; m < 4; ++m) {
-          const double pm = (m == a ? 1.0 - slip : 0.0) + slip / 4.0;
-          if (pm == 0.0) continue;
-          const std::int64_t nr = std::clamp<std::int64_t>(r + dr[m], 0, n - 1);
-          const std::int64_t nc = std::clamp<std::int64_t>(c + dc[m], 0, n - 1);
-          const auto next = static_cast<Index>(nr * n + nc);
-          b.add_transition(s, a, next, pm);
-          if (next == goal) to_goal += pm;
-        }
-        b.set_reward(s, a, to_goal);  // +1 paid on entering the goal, as an expected reward
-      }
-    }
-    e.mdp = b.build();
-    e.terminal.assign(static_cast<std::size_t>(S), 0);
-    e.terminal[static_cast<std::size_t>(goal)] = 1;
-    e.description = "gridworld size=" + std::to_string(n) + " slip=" + core::format_double(slip);
-  } else {
-    need(false, "env.name", p.name,
-         "a known environment (unknown environment '" + p.name +
-             "'; allowed: riverswim, riverswim-sl, deepsea, chain, garnet, gridworld)");
-  }
+  entry->build(p, e);
   need(e.horizon >= 1, "env.horizon", std::to_string(e.horizon), "horizon >= 1 (0 = default)");
   if (e.terminal.empty()) e.terminal.assign(static_cast<std::size_t>(e.mdp.num_states), 0);
   if (e.bad_action.empty())

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,18 +52,32 @@ struct Environment {
   double optimal_return = 0.0;  // max expected return of one episode from ρ0
 };
 
-/// One registry entry, for --help and `maxinfo list envs`.
+/// What --help and `maxinfo list envs` say of an environment.
 struct EnvInfo {
   /// The registry name and a one-line description.
   std::string name, description;
   std::vector<std::pair<std::string, std::string>> params;  // key, default
 };
 
-/// Every built-in environment with its parameters.
+/// One registry entry: what the environment is, and its builder. build(params, e) fills e.mdp
+/// (γ = params.gamma), e.horizon (params.horizon, or the env's default when 0), e.description
+/// and, where the env has them, e.terminal and e.bad_action, from the shared env.* keys of
+/// params; a bad one throws UsageError naming it. make_environment does the rest.
+struct EnvironmentEntry {
+  EnvInfo info;
+  std::function<void(const EnvParams& params, Environment& e)> build;
+};
+
+/// Adds an environment (call it from a static initialiser of its file); UsageError when the
+/// name is taken. Returns true, so `const bool registered = register_environment(...)` reads well.
+bool register_environment(EnvironmentEntry entry);
+
+/// Every registered environment with its parameters: the built-in six first.
 std::vector<EnvInfo> list_environments();
 
-/// Builds a built-in environment; an unknown name or a bad parameter throws UsageError naming
-/// the config key (env.NAME), the value and what is allowed.
+/// Builds a registered environment, then checks its horizon and fills the default terminal and
+/// bad-action flags and the optimal return; an unknown name or a bad parameter throws UsageError
+/// naming the config key (env.NAME), the value and what is allowed.
 Environment make_environment(const EnvParams& params);
 
 /// bsuite's DeepSea action mapping: numpy RandomState(seed).binomial(1, 0.5, [N, N]) row-major,

@@ -124,5 +124,25 @@ TEST(TestFunctions, RegistryRejectsBadNamesAndDimensions) {
   EXPECT_EQ(test_function("branin").maximiser(2).size(), 2);
 }
 
+// register_test_function refuses a name that a test function or a problem family already has, and
+// an entry without a value function; the built-in four keep their order.
+TEST(TestFunctions, RegistrationRefusesTakenNamesAndEntriesWithoutAFunction) {
+  for (const char* name : {"branin", "gp-sample", "rkhs", "gaussian-arms", "bernoulli-arms"}) {
+    try {
+      register_test_function({name, 2, 0.0, &branin, nullptr, "again"});
+      FAIL() << name << " was registered twice";
+    } catch (const UsageError& e) {
+      EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("already registered")) << name;
+    }
+  }
+  EXPECT_THROW(register_test_function({"no-fn", 2, 0.0, nullptr, nullptr, ""}), UsageError);
+  EXPECT_THROW(register_test_function({"bad-dim", -1, 0.0, &branin, nullptr, ""}), UsageError);
+  const std::vector<std::string> names = test_function_names();
+  ASSERT_GE(names.size(), 4u);
+  EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 4),
+            (std::vector<std::string>{"branin", "hartmann3", "hartmann6", "ackley"}));
+  EXPECT_THROW(test_function("hartmann3").maximiser(2), UsageError);  // the wrong dimension
+}
+
 }  // namespace
 }  // namespace maxinfo::bandits

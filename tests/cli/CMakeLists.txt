@@ -1,13 +1,15 @@
 maxinfo_add_test(test_cli LABEL unit
   SOURCES test_cli_gp.cpp test_cli_bandit.cpp test_cli_reliability.cpp test_cli_faults.cpp
-          test_cli_sweep.cpp
+          test_cli_sweep.cpp test_cli_registered.cpp
   LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(test_cli PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
                                            MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli maxinfo)
-# The CLI with one more policy registered from a test file (round_robin_policy.cpp): adding a
-# policy is one file and one register_policy line.
-add_executable(maxinfo-test-policy ${PROJECT_SOURCE_DIR}/experiments/main.cpp round_robin_policy.cpp)
+# The CLI with one more policy (round_robin_policy.cpp), bandit problem and tabular environment
+# (registered_problems.cpp) registered from test files: adding one is one file and one
+# registration call.
+add_executable(maxinfo-test-policy ${PROJECT_SOURCE_DIR}/experiments/main.cpp round_robin_policy.cpp
+                                   registered_problems.cpp)
 target_compile_definitions(maxinfo-test-policy PRIVATE MAXINFO_WITH_DEEP=0)
 target_link_libraries(maxinfo-test-policy PRIVATE maxinfo_experiments)
 target_compile_definitions(test_cli PRIVATE

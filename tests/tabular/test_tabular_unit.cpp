@@ -90,6 +90,21 @@ TEST(Mdp, ValidationErrorsNameTheProblem) {
               HasSubstr("'initial' sums to 0.5"));
 }
 
+// register_environment refuses a taken name and an entry without a builder; the built-in six are
+// listed first, in their order.
+TEST(Environments, RegistrationRefusesTakenNamesAndEntriesWithoutABuilder) {
+  EXPECT_THAT(error_of([] {
+                register_environment({{"deepsea", "again", {}}, [](const EnvParams&, Environment&) {}});
+              }),
+              HasSubstr("'deepsea' is already registered"));
+  EXPECT_THAT(error_of([] { register_environment({{"no-build", "none", {}}, nullptr}); }),
+              HasSubstr("has no build"));
+  const std::vector<EnvInfo> envs = list_environments();
+  ASSERT_GE(envs.size(), 6u);
+  const char* builtin[] = {"riverswim", "riverswim-sl", "deepsea", "chain", "garnet", "gridworld"};
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(envs[i].name, builtin[i]);
+}
+
 TEST(Mdp, YamlRoundTripAndCsvTriplets) {
   TempFiles t;
   const SparseMdp m = two_state_example();
