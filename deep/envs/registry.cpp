@@ -1,5 +1,6 @@
 #include "maxinfo/deep/envs/registry.hpp"
 
+#include <deque>
 #include <functional>
 #include <utility>
 
@@ -10,14 +11,11 @@
 namespace maxinfo::deep {
 namespace {
 
-// One registry entry: the task's metadata (EnvironmentInfo) and a maker.
-struct Entry {
-  EnvironmentInfo info;
-  std::function<std::unique_ptr<Environment>(ModelPtr, std::string)> make;
-};
+using Entry = EnvironmentEntry;
 
-const std::vector<Entry>& entries() {
-  static const std::vector<Entry> kEntries = {
+// Every entry; a deque, so a registration never moves the entries found before it.
+std::deque<Entry>& entries() {
+  static std::deque<Entry> kEntries = {
       {{"pendulum", "", 1, true},
        [](ModelPtr, std::string) {
          return std::make_unique<TimeLimit>(std::make_unique<GymPendulum>(), 200);
@@ -67,6 +65,16 @@ const std::vector<Entry>& entries() {
 }
 
 }  // namespace
+
+bool register_environment(EnvironmentEntry entry) {
+  if (!entry.make) usage_fail("register_environment: task '" + entry.info.name + "' has no make");
+  for (const Entry& e : entries())
+    if (e.info.name == entry.info.name)
+      usage_fail("register_environment: a task named '" + entry.info.name +
+                 "' is already registered");
+  entries().push_back(std::move(entry));
+  return true;
+}
 
 std::vector<std::string> environment_names() {
   std::vector<std::string> names;

@@ -2,11 +2,13 @@
 
 // Environments by name: the gym classic-control tasks and the dm_control-style MuJoCo tasks.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "maxinfo/deep/envs/environment.hpp"
+#include "maxinfo/deep/envs/mujoco_env.hpp"
 
 namespace maxinfo::deep {
 
@@ -18,6 +20,19 @@ struct EnvironmentInfo {
   int default_action_repeat = 2;      // env.action_repeat 0 means this (dm_control tasks 2, gym 1)
   bool logs_pendulum_states = false;  // (θ, θ̇) go to states.csv for the coverage plot
 };
+
+// A task's registry entry: its metadata and a maker. make(model, file) builds the task on the
+// loaded MJCF model (null, and file empty, for a task without one: info.asset empty).
+struct EnvironmentEntry {
+  EnvironmentInfo info;
+  std::function<std::unique_ptr<Environment>(ModelPtr model, std::string file)> make;
+};
+
+// Adds a task (call it from a static initialiser of its file); UsageError when the name is
+// taken or make is empty. Returns true, so `const bool registered = register_environment(...)`
+// reads well. A task with an asset loads it from the asset folder (deep::asset_dir()) unless
+// env.model gives a file.
+bool register_environment(EnvironmentEntry entry);
 
 // The named task's metadata; UsageError listing the known names when it is unknown.
 const EnvironmentInfo& environment_info(const std::string& name);

@@ -27,10 +27,10 @@ endif()
 maxinfo_add_test(test_cli_deep LABEL deep
   SOURCES test_cli_deep.cpp
   LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
-# The deep CLI with one more agent registered from a test file (uniform_random_agent.cpp): adding
-# an agent is one file and one register_agent call.
+# The deep CLI with one more agent (uniform_random_agent.cpp) and task (short_pendulum_env.cpp)
+# registered from test files: adding one is one file and one registration call.
 add_executable(maxinfo-deep-test-agent ${PROJECT_SOURCE_DIR}/experiments/main.cpp
-                                       uniform_random_agent.cpp)
+                                       uniform_random_agent.cpp short_pendulum_env.cpp)
 target_compile_definitions(maxinfo-deep-test-agent PRIVATE MAXINFO_WITH_DEEP=1)
 target_link_libraries(maxinfo-deep-test-agent PRIVATE maxinfo_experiments_deep)
 target_compile_definitions(test_cli_deep PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"

@@ -238,8 +238,19 @@ TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) 
                                           dir.str("bad"));
   EXPECT_THAT(unknown.output, HasSubstr("known: sac, maxinfosac, eps-maxinfosac, sac-intrinsic, "
                                         "uniform-random"));
-  // The shipped binary does not have it.
+  // A task registered the same way (short_pendulum_env.cpp: the gym pendulum, 50-step episodes).
+  EXPECT_THAT(run_shell(binary + " list envs").output, HasSubstr("pendulum-short    obs 3, act 1"));
+  const CommandOutput short_run =
+      run_shell(binary + " " + kSmall + "--agent uniform-random --env pendulum-short --steps 150 "
+                         "--out " + dir.str("short"));
+  ASSERT_EQ(short_run.exit_code, 0) << short_run.output;
+  const core::CsvTable episodes = core::read_csv(dir.path() / "short" / "episodes.csv");
+  ASSERT_EQ(episodes.rows.size(), 3u);
+  for (const auto& row : episodes.rows) EXPECT_EQ(row[episodes.column("length")], "50");
+  EXPECT_TRUE(fs::exists(dir.path() / "short" / "states.csv"));  // its entry logs (θ, θ̇)
+  // The shipped binary has neither.
   EXPECT_THAT(run_maxinfo("list agents").output, ::testing::Not(HasSubstr("uniform-random")));
+  EXPECT_THAT(run_maxinfo("list envs").output, ::testing::Not(HasSubstr("pendulum-short")));
 }
 
 // `maxinfo` is built without libtorch (0.8 s and 166 MB to load) and hands whatever needs the
