@@ -240,9 +240,11 @@ TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) 
                                         "uniform-random"));
   // A task registered the same way (short_pendulum_env.cpp: the gym pendulum, 50-step episodes).
   EXPECT_THAT(run_shell(binary + " list envs").output, HasSubstr("pendulum-short    obs 3, act 1"));
-  const CommandOutput short_run =
-      run_shell(binary + " " + kSmall + "--agent uniform-random --env pendulum-short --steps 150 "
-                         "--out " + dir.str("short"));
+  std::string on_short = kSmall;
+  on_short.replace(on_short.find("--env pendulum "), 15, "--env pendulum-short ");
+  const CommandOutput short_run = run_shell(binary + " " + on_short +
+                                            "--agent uniform-random --steps 150 --out " +
+                                            dir.str("short"));
   ASSERT_EQ(short_run.exit_code, 0) << short_run.output;
   const core::CsvTable episodes = core::read_csv(dir.path() / "short" / "episodes.csv");
   ASSERT_EQ(episodes.rows.size(), 3u);
