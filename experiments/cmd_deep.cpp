@@ -301,7 +301,8 @@ std::string agent_list() {
 // The agent block's keys (every registered agent's), comma-separated, for the help text.
 std::string agent_keys() {
   std::string keys;
-  for (const auto& kv : deep::agent_defaults()) keys += (keys.empty() ? "" : ",") + kv.first.Scalar();
+  for (const auto& kv : deep::agent_defaults())
+    keys += (keys.empty() ? "" : ",") + kv.first.Scalar();
   return keys;
 }
 

@@ -349,8 +349,8 @@ int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
   std::vector<std::int64_t> sizes;
   for (double d : sizes_d) {
     if (d != std::floor(d) || d < 1 || d > 2000)
-      sweep.refuse("sizes", "a list of integers in [1, 2000] (" + core::format_double(d) +
-                                " is not one)");
+      sweep.refuse("sizes",
+                   "a list of integers in [1, 2000] (" + core::format_double(d) + " is not one)");
     sizes.push_back(static_cast<std::int64_t>(d));
   }
   if (sizes.empty()) sweep.refuse("sizes", "a non-empty list of sizes");

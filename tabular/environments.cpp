@@ -150,8 +150,7 @@ void build_deepsea(const EnvParams& p, Environment& e) {
         // reward is computed before the move: +1 for right in the last column, 0.01/N per right
         double reward = 0.0;
         if (right) reward += (c == n - 1 ? 1.0 : 0.0) - 0.01 / static_cast<double>(n);
-        const std::int64_t col =
-            right ? std::min(c + 1, n - 1) : std::max<std::int64_t>(c - 1, 0);
+        const std::int64_t col = right ? std::min(c + 1, n - 1) : std::max<std::int64_t>(c - 1, 0);
         b.add_transition(s, a, deepsea_state(n, r + 1, col), 1.0);
         b.set_reward(s, a, reward);
         if (!right && r == c) e.bad_action[static_cast<std::size_t>(s) * 2 + a] = 1;
@@ -286,28 +285,32 @@ void build_gridworld(const EnvParams& p, Environment& e) {
 std::deque<EnvironmentEntry>& entries() {
   static std::deque<EnvironmentEntry> all = [] {
     const std::vector<EnvInfo> infos = {
-      {"riverswim",
-       "RiverSwim, Osband, Russo & Van Roy 2013 (TabulaRL): r(s0,left)=0.005, r(end,right)=1",
-       {{"size", "6"}, {"horizon", "20"}}},
-      {"riverswim-sl",
-       "RiverSwim, Strehl & Littman 2008 numbers: r(s0,left)=5, 10000 when right at the end stays",
-       {{"size", "6"}, {"horizon", "20"}}},
-      {"deepsea",
-       "bsuite DeepSea(N), deterministic: N x N grid, move cost 0.01/N, +1 at (N-1,N-1), N steps",
-       {{"size", "10"}, {"mapping_seed", "42"}, {"randomize_actions", "true"}, {"horizon", "N"}}},
-      {"chain",
-       "rlberry Chain(L): the move fails (goes the other way) w.p. fail_prob; r(s0)=0.05, r(end)=1",
-       {{"size", "5"}, {"fail_prob", "0.1"}, {"horizon", "20"}}},
-      {"garnet",
-       "random Garnet(S, A, branching): successors uniform, probabilities a random partition, r ~ "
-       "U(0,1)",
-       {{"size", "50"}, {"actions", "4"}, {"branching", "3"}, {"seed", "0"}, {"horizon", "20"}}},
-      {"gridworld",
-       "size x size grid from (0,0), 4 moves, +1 on entering the absorbing goal (size-1,size-1)",
-       {{"size", "6"}, {"slip", "0"}, {"horizon", "3*size"}}},
+        {"riverswim",
+         "RiverSwim, Osband, Russo & Van Roy 2013 (TabulaRL): r(s0,left)=0.005, r(end,right)=1",
+         {{"size", "6"}, {"horizon", "20"}}},
+        {"riverswim-sl",
+         "RiverSwim, Strehl & Littman 2008 numbers: r(s0,left)=5, 10000 when right at the end "
+         "stays",
+         {{"size", "6"}, {"horizon", "20"}}},
+        {"deepsea",
+         "bsuite DeepSea(N), deterministic: N x N grid, move cost 0.01/N, +1 at (N-1,N-1), N steps",
+         {{"size", "10"}, {"mapping_seed", "42"}, {"randomize_actions", "true"}, {"horizon", "N"}}},
+        {"chain",
+         "rlberry Chain(L): the move fails (goes the other way) w.p. fail_prob; r(s0)=0.05, "
+         "r(end)=1",
+         {{"size", "5"}, {"fail_prob", "0.1"}, {"horizon", "20"}}},
+        {"garnet",
+         "random Garnet(S, A, branching): successors uniform, probabilities a random partition, r "
+         "~ "
+         "U(0,1)",
+         {{"size", "50"}, {"actions", "4"}, {"branching", "3"}, {"seed", "0"}, {"horizon", "20"}}},
+        {"gridworld",
+         "size x size grid from (0,0), 4 moves, +1 on entering the absorbing goal (size-1,size-1)",
+         {{"size", "6"}, {"slip", "0"}, {"horizon", "3*size"}}},
     };
     const std::vector<std::function<void(const EnvParams&, Environment&)>> builders = {
-        build_riverswim, build_riverswim, build_deepsea, build_chain, build_garnet, build_gridworld};
+        build_riverswim, build_riverswim, build_deepsea,
+        build_chain,     build_garnet,    build_gridworld};
     std::deque<EnvironmentEntry> d;
     for (std::size_t i = 0; i < infos.size(); ++i) d.push_back({infos[i], builders[i]});
     return d;

@@ -109,7 +109,8 @@ hold_steps: 1           # eps-maxinfosac: env steps each explore decision is hel
 AgentSpec parse_agent(const YAML::Node& agent) {
   const std::string name = agent["name"].as<std::string>();
   const AgentEntry* entry = find_agent(name);
-  if (entry == nullptr) usage_fail("agent.name = '" + name + "' is unknown; known: " + known_names());
+  if (entry == nullptr)
+    usage_fail("agent.name = '" + name + "' is unknown; known: " + known_names());
   return {name, entry->parse(agent)};
 }
 

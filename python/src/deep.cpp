@@ -41,15 +41,14 @@ std::string train(py::handle config, const std::string& out, bool force, int thr
   hooks.keep_going = [&stop](std::int64_t) { return !stop.load(); };
   const deep::TrainSummary s =
       run_interruptible(stop, [&] { return deep::train(settings, folder.path(), false, hooks); });
-  folder.write_meta(
-      {{"command", "python deep.train"},
-       {"complete", true},
-       {"training_complete", true},
-       {"steps", s.steps_done},
-       {"seeds", {{"master", settings.seed}}},
-       {"sgemm", deep::sgemm_path(deep::choose_device(settings.device))},
-       {"steps_per_second_last_session", s.steps_per_second},
-       {"compute_threads", threads}});
+  folder.write_meta({{"command", "python deep.train"},
+                     {"complete", true},
+                     {"training_complete", true},
+                     {"steps", s.steps_done},
+                     {"seeds", {{"master", settings.seed}}},
+                     {"sgemm", deep::sgemm_path(deep::choose_device(settings.device))},
+                     {"steps_per_second_last_session", s.steps_per_second},
+                     {"compute_threads", threads}});
   folder.commit();
   return folder.target().string();
 }

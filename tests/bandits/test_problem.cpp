@@ -129,10 +129,14 @@ TEST(BanditProblem, ArdLengthscaleListsAsDocumentedAtDimensionTwo) {
 }
 
 TEST(BanditProblem, BadInputNamesKeyValueAndRange) {
-  EXPECT_THAT(usage_message({"problem.name=banana"}),
-              HasSubstr("config key 'problem.name': expected a known problem; valid: gp-sample, rkhs, branin"));
-  EXPECT_THAT(usage_message({"arms.count=1"}),
-              HasSubstr("config key 'arms.count': expected at least 2 arms (a bandit needs K >= 2), got '1'"));
+  EXPECT_THAT(
+      usage_message({"problem.name=banana"}),
+      HasSubstr(
+          "config key 'problem.name': expected a known problem; valid: gp-sample, rkhs, branin"));
+  EXPECT_THAT(
+      usage_message({"arms.count=1"}),
+      HasSubstr(
+          "config key 'arms.count': expected at least 2 arms (a bandit needs K >= 2), got '1'"));
   EXPECT_THAT(usage_message({"problem.noise_sd=-0.1"}),
               HasSubstr("config key 'problem.noise_sd': expected a number >= 0, got '-0.1'"));
   EXPECT_THAT(usage_message({"horizon=0"}),

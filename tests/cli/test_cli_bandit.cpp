@@ -357,7 +357,10 @@ TEST(CliBandit, APolicyRegisteredFromATestFileRunsEndToEnd) {
                                       "--set policy.round-robin.offset=-1 --out " +
                                       dir.str("bad"));
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_THAT(bad.output, HasSubstr("config key 'policy.round-robin.offset': expected a non-negative integer, got '-1'"));
+  EXPECT_THAT(
+      bad.output,
+      HasSubstr(
+          "config key 'policy.round-robin.offset': expected a non-negative integer, got '-1'"));
   EXPECT_FALSE(fs::exists(dir.path() / "bad"));
   // The box has no arm set: the entry says so, and the parse refuses it.
   const CommandOutput box = run_shell(binary +

@@ -205,7 +205,8 @@ TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) 
   TempDir dir("deep-registered");
   const CommandOutput run = run_shell(binary + " " + kSmall +
                                       "--agent uniform-random --set agent.scale=0.25 --steps 400 "
-                                      "--out " + dir.str("run"));
+                                      "--out " +
+                                      dir.str("run"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_THAT(run.output, HasSubstr("uniform-random: final evaluation return"));
   const fs::path folder = dir.path() / "run";
@@ -220,31 +221,29 @@ TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) 
   }
   // Its checkpoint holds its state; deep eval loads it and plays a = 0 (the same return each
   // episode: the gym pendulum's evaluation starts are seeded, so compare two evals instead).
-  const CommandOutput e1 = run_shell(binary + " deep eval --run " + folder.string() +
-                                     " --episodes 2 --seed 5");
-  const CommandOutput e2 = run_shell(binary + " deep eval --run " + folder.string() +
-                                     " --episodes 2 --seed 5");
+  const CommandOutput e1 =
+      run_shell(binary + " deep eval --run " + folder.string() + " --episodes 2 --seed 5");
+  const CommandOutput e2 =
+      run_shell(binary + " deep eval --run " + folder.string() + " --episodes 2 --seed 5");
   ASSERT_EQ(e1.exit_code, 0) << e1.output;
   EXPECT_THAT(e1.output, HasSubstr("uniform-random on pendulum, checkpoint at step 400"));
   EXPECT_EQ(e1.output, e2.output);
 
-  const CommandOutput bad = run_shell(binary + " " + kSmall +
-                                      "--agent uniform-random --set agent.scale=2 --out " +
-                                      dir.str("bad"));
+  const CommandOutput bad = run_shell(
+      binary + " " + kSmall + "--agent uniform-random --set agent.scale=2 --out " + dir.str("bad"));
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_THAT(bad.output, HasSubstr("config key 'agent.scale': expected 0 < scale <= 1, got '2'"));
   EXPECT_FALSE(fs::exists(dir.path() / "bad"));
-  const CommandOutput unknown = run_shell(binary + " " + kSmall + "--agent nope --out " +
-                                          dir.str("bad"));
+  const CommandOutput unknown =
+      run_shell(binary + " " + kSmall + "--agent nope --out " + dir.str("bad"));
   EXPECT_THAT(unknown.output, HasSubstr("known: sac, maxinfosac, eps-maxinfosac, sac-intrinsic, "
                                         "uniform-random"));
   // A task registered the same way (short_pendulum_env.cpp: the gym pendulum, 50-step episodes).
   EXPECT_THAT(run_shell(binary + " list envs").output, HasSubstr("pendulum-short    obs 3, act 1"));
   std::string on_short = kSmall;
   on_short.replace(on_short.find("--env pendulum "), 15, "--env pendulum-short ");
-  const CommandOutput short_run = run_shell(binary + " " + on_short +
-                                            "--agent uniform-random --steps 150 --out " +
-                                            dir.str("short"));
+  const CommandOutput short_run = run_shell(
+      binary + " " + on_short + "--agent uniform-random --steps 150 --out " + dir.str("short"));
   ASSERT_EQ(short_run.exit_code, 0) << short_run.output;
   const core::CsvTable episodes = core::read_csv(dir.path() / "short" / "episodes.csv");
   ASSERT_EQ(episodes.rows.size(), 3u);

@@ -27,28 +27,30 @@ TEST(CliRegistered, ATestFunctionRegisteredFromATestFileIsABanditProblem) {
   const CommandOutput shipped_policies = run_maxinfo("list policies");
   const CommandOutput policies = run_shell(binary + " list policies");
   std::istringstream lines(shipped_policies.output);
-  for (std::string line; std::getline(lines, line);)
-    EXPECT_THAT(policies.output, HasSubstr(line));
+  for (std::string line; std::getline(lines, line);) EXPECT_THAT(policies.output, HasSubstr(line));
   TempDir dir("registered-sphere");
   // The continuous mode: every regret is the closed form ||x - 0.3||^2 of the point played.
-  const CommandOutput run = run_shell(
-      binary + " bandit --quiet -T 12 -R 2 --set problem.name=sphere --set problem.dim=3 "
-               "--set arms.type=continuous --policies gp-ucb,eps-maxinfo --out " +
-      dir.str("box"));
+  const CommandOutput run =
+      run_shell(binary +
+                " bandit --quiet -T 12 -R 2 --set problem.name=sphere --set problem.dim=3 "
+                "--set arms.type=continuous --policies gp-ucb,eps-maxinfo --out " +
+                dir.str("box"));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const core::CsvTable steps = core::read_csv(dir.path() / "box" / "steps.csv");
   ASSERT_EQ(steps.rows.size(), 2u * 2u * 12u);
   const std::size_t regret = steps.column("regret");
   for (const auto& row : steps.rows) {
     double sq = 0.0;
-    for (const char* x : {"x1", "x2", "x3"}) sq += std::pow(std::stod(row[steps.column(x)]) - 0.3, 2);
+    for (const char* x : {"x1", "x2", "x3"})
+      sq += std::pow(std::stod(row[steps.column(x)]) - 0.3, 2);
     EXPECT_NEAR(std::stod(row[regret]), sq, 1e-9);
   }
   // On a grid of arms: the best arm of a 3 x 3 x 3 grid is (0.5, 0.5, 0.5), so f* = -0.12.
-  const CommandOutput grid = run_shell(
-      binary + " bandit --quiet -T 10 -R 1 --set problem.name=sphere --set problem.dim=3 "
-               "--set arms.type=grid --set arms.per_axis=3 --policies greedy --out " +
-      dir.str("grid"));
+  const CommandOutput grid =
+      run_shell(binary +
+                " bandit --quiet -T 10 -R 1 --set problem.name=sphere --set problem.dim=3 "
+                "--set arms.type=grid --set arms.per_axis=3 --policies greedy --out " +
+                dir.str("grid"));
   ASSERT_EQ(grid.exit_code, 0) << grid.output;
   // The shipped binary does not know it, and says which problems it does know.
   const CommandOutput shipped =

@@ -25,8 +25,7 @@ class UniformRandom final : public md::Agent {
   std::string name() const override { return "uniform-random"; }
   Eigen::VectorXd act(const Eigen::VectorXd&, std::int64_t, std::int64_t) override {
     Eigen::VectorXd a(act_dim_);
-    for (Eigen::Index i = 0; i < a.size(); ++i)
-      a[i] = scale_ * (2.0 * core::uniform01(rng_) - 1.0);
+    for (Eigen::Index i = 0; i < a.size(); ++i) a[i] = scale_ * (2.0 * core::uniform01(rng_) - 1.0);
     return a;
   }
   Eigen::VectorXd evaluate(const Eigen::VectorXd&) override {
@@ -55,10 +54,10 @@ const bool registered = md::register_agent(
     {{"uniform-random", "uniform random actions on [-scale, scale] (a test-only agent)", {"scale"}},
      YAML::Load("scale: 1.0   # uniform-random: the action range"),
      [](const YAML::Node& agent) -> md::AgentMaker {
-       const double scale = core::OptionsReader(agent, "agent")
-                                .number(
-                                    "scale", [](double s) { return s > 0 && s <= 1; },
-                                    "0 < scale <= 1");
+       const double scale =
+           core::OptionsReader(agent, "agent")
+               .number(
+                   "scale", [](double s) { return s > 0 && s <= 1; }, "0 < scale <= 1");
        return [scale](std::int64_t, std::int64_t act_dim, c10::Device, std::uint64_t seed, int) {
          return std::make_unique<UniformRandom>(scale, act_dim, seed);
        };

@@ -96,7 +96,8 @@ TEST(OptionsReader, ConfigTypeErrorsGetIntegerAndTheReaderShareOneWording) {
   const std::string from_config = refusal([&] { c.get_integer("run.horizon", 1, 1000); });
   const std::string from_reader =
       refusal([&] { OptionsReader(c.root()["run"], "run").integer("horizon", 1, 1000); });
-  EXPECT_EQ(from_config, "config key 'run.horizon': expected an integer in [1, 1000], got 'twenty'");
+  EXPECT_EQ(from_config,
+            "config key 'run.horizon': expected an integer in [1, 1000], got 'twenty'");
   EXPECT_EQ(from_reader, from_config);
   c.set("run.rate=abc");
   EXPECT_EQ(refusal([&] { c.get<double>("run.rate"); }),

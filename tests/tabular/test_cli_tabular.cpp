@@ -74,7 +74,8 @@ TEST(CliTabular, SolveWritesTheClosedFormSoftAndHardOptimalSolutions) {
   const CommandOutput neg = run_maxinfo("tabular solve --mdp " + dir.str("one.yaml") +
                                         " --alpha -1 --out " + dir.str("neg"));
   EXPECT_EQ(neg.exit_code, 2);
-  EXPECT_THAT(neg.output, HasSubstr("config key 'alpha': expected a number >= 0 (0 = hard-optimal), got '-1'"));
+  EXPECT_THAT(neg.output,
+              HasSubstr("config key 'alpha': expected a number >= 0 (0 = hard-optimal), got '-1'"));
   std::ofstream(dir.path() / "badbonus.csv") << "state,action,bonus\n0,0,0.1\n0,2,0.1\n";
   const CommandOutput bb = run_maxinfo("tabular solve --mdp " + dir.str("one.yaml") + " --bonus " +
                                        dir.str("badbonus.csv") + " --out " + dir.str("bb"));

@@ -93,11 +93,14 @@ TEST(Mdp, ValidationErrorsNameTheProblem) {
 // register_environment refuses a taken name and an entry without a builder; the built-in six are
 // listed first, in their order.
 TEST(Environments, RegistrationRefusesTakenNamesAndEntriesWithoutABuilder) {
+  EXPECT_THAT(
+      error_of([] {
+        register_environment({{"deepsea", "again", {}}, [](const EnvParams&, Environment&) {}});
+      }),
+      HasSubstr("'deepsea' is already registered"));
   EXPECT_THAT(error_of([] {
-                register_environment({{"deepsea", "again", {}}, [](const EnvParams&, Environment&) {}});
+                register_environment({{"no-build", "none", {}}, nullptr});
               }),
-              HasSubstr("'deepsea' is already registered"));
-  EXPECT_THAT(error_of([] { register_environment({{"no-build", "none", {}}, nullptr}); }),
               HasSubstr("has no build"));
   const std::vector<EnvInfo> envs = list_environments();
   ASSERT_GE(envs.size(), 6u);
@@ -416,8 +419,10 @@ TEST(Environments, AllBuildAndBadParametersAreNamed) {
   p.name = "garnet";
   p.size = 5;
   p.branching = 6;
-  EXPECT_THAT(error_of([&] { make_environment(p); }),
-              HasSubstr("config key 'env.branching': expected 1 <= branching <= size (5) for garnet, got '6'"));
+  EXPECT_THAT(
+      error_of([&] { make_environment(p); }),
+      HasSubstr(
+          "config key 'env.branching': expected 1 <= branching <= size (5) for garnet, got '6'"));
   p.name = "chain";
   p.fail_prob = 2.0;
   EXPECT_THAT(error_of([&] { make_environment(p); }), HasSubstr("env.fail_prob"));
@@ -489,8 +494,10 @@ TEST(Agents, SameSeedSameRunAndBadParamsAreNamed) {
   }
   YAML::Node bad = YAML::Clone(defaults["q-learning"]);
   bad["learning_rate"] = 0;
-  EXPECT_THAT(error_of([&] { make_agent("q-learning", bad, c); }),
-              HasSubstr("config key 'agent.q-learning.learning_rate': expected 0 < learning_rate <= 1, got '0'"));
+  EXPECT_THAT(
+      error_of([&] { make_agent("q-learning", bad, c); }),
+      HasSubstr(
+          "config key 'agent.q-learning.learning_rate': expected 0 < learning_rate <= 1, got '0'"));
   // Typed options and the parsed map build the same agent (equal returns on one seed), and the
   // options reach it: the defaults give other returns.
   {
