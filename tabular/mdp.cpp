@@ -195,6 +195,17 @@ T scalar(const YAML::Node& n, const std::string& file, const std::string& key, c
   }
 }
 
+// A plain decimal integer: not yaml-cpp's as<>, which reads a leading 0 as octal (states: 010 would
+// be 8 states).
+long long integer(const YAML::Node& n, const std::string& file, const std::string& key) {
+  const std::optional<std::int64_t> v = n.IsScalar() ? core::parse_int64(n.Scalar()) : std::nullopt;
+  if (!v) {
+    usage_fail(at(file, n) + ": key '" + key + "' must be an integer, got " +
+               core::describe_yaml(n));
+  }
+  return *v;
+}
+
 double number(const YAML::Node& n, const std::string& file, const std::string& key) {
   if (!n.IsScalar())
     usage_fail(at(file, n) + ": key '" + key + "' must be a number, got " + core::describe_yaml(n));
@@ -231,8 +242,8 @@ SparseMdp load_mdp_file(const std::filesystem::path& path) {
   if (inline_t == csv_t)
     usage_fail("MDP file '" + file + "': give exactly one of 'transitions' and 'transitions_csv'");
 
-  const auto S = scalar<long long>(root["states"], file, "states", "an integer");
-  const auto A = scalar<long long>(root["actions"], file, "actions", "an integer");
+  const long long S = integer(root["states"], file, "states");
+  const long long A = integer(root["actions"], file, "actions");
   if (S < 1 || S > 100'000'000)
     usage_fail(at(file, root["states"]) + ": key 'states' must be in [1, 1e8], got " +
                std::to_string(S));

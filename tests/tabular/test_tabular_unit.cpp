@@ -138,6 +138,12 @@ TEST(Mdp, BadFilesGetClearErrors) {
   EXPECT_THAT(err(head + "transitions: [[0, 0, 1, 1]]\nextra: 1\n"),
               HasSubstr("unknown key 'extra'"));
   EXPECT_THAT(err(head), HasSubstr("exactly one of 'transitions' and 'transitions_csv'"));
+  // Sizes are plain decimal integers: a leading 0 is not octal (states: 0500000001 once read as
+  // 83886081 states, under the 1e8 limit, and allocated them; the fuzzer found it).
+  EXPECT_THAT(err("states: 0500000001\nactions: 1\ngamma: 0.9\nrewards: []\ntransitions: []\n"),
+              HasSubstr("key 'states' must be in [1, 1e8], got 500000001"));
+  EXPECT_THAT(err("states: 0x10\nactions: 1\ngamma: 0.9\nrewards: []\ntransitions: []\n"),
+              HasSubstr("key 'states' must be an integer, got '0x10'"));
   EXPECT_THAT(err(head + "transitions: [[0, 0, 1.5, 1], [1, 0, 1, 1]]\n"),
               HasSubstr("transitions[0][2] (next_state)' must be an integer index, got 1.5"));
   EXPECT_THAT(err(head + "transitions: [[0, 0, 1, x], [1, 0, 1, 1]]\n"),
