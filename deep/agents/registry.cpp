@@ -51,6 +51,11 @@ std::string known_names() {
   return known;
 }
 
+// Whether an entry brings keys of its own (a null or undefined node brings none).
+bool has_defaults(const AgentEntry& e) {
+  return e.defaults.IsDefined() && !e.defaults.IsNull();
+}
+
 bool is_builtin(const std::string& name) {
   return name == "sac" || name == "maxinfosac" || name == "eps-maxinfosac" ||
          name == "sac-intrinsic";
@@ -62,7 +67,7 @@ bool register_agent(AgentEntry entry) {
   if (find_agent(entry.info.name) != nullptr)
     usage_fail("register_agent: an agent named '" + entry.info.name + "' is already registered");
   if (!entry.parse) usage_fail("register_agent: agent '" + entry.info.name + "' has no parse");
-  if (entry.defaults && !entry.defaults.IsMap())
+  if (has_defaults(entry) && !entry.defaults.IsMap())
     usage_fail("register_agent: agent '" + entry.info.name + "': defaults must be a map of keys");
   entries().push_back(std::move(entry));
   return true;
@@ -97,7 +102,7 @@ hold_steps: 1           # eps-maxinfosac: env steps each explore decision is hel
 )");
   YAML::Node defaults = YAML::Load(kBuiltin);
   for (const AgentEntry& e : entries()) {
-    if (!e.defaults) continue;
+    if (!has_defaults(e)) continue;
     for (const auto& kv : e.defaults) {
       const std::string key = kv.first.Scalar();
       if (!defaults[key]) defaults[key] = YAML::Clone(kv.second);

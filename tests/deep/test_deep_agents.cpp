@@ -183,6 +183,17 @@ TEST(AgentRegistry, TypedOptionsMakeTheParsedAgentAndNamesAreChecked) {
   EXPECT_THROW(parse_agent(unknown), UsageError);
   EXPECT_THROW(parse_agent_options(unknown), UsageError);
   EXPECT_EQ(agent_infos().size(), 4u);  // this binary registers none of its own
+  // An agent without keys of its own (null defaults) registers, and is made through its entry.
+  EXPECT_TRUE(register_agent(
+      {{"sac-again", "sac under another name", {}}, YAML::Node(), [](const YAML::Node& agent) {
+         YAML::Node as_sac = YAML::Clone(agent);
+         as_sac["name"] = "sac";
+         return agent_spec(parse_agent_options(as_sac)).make;
+       }}));
+  YAML::Node again = tiny_agent("sac");
+  again["name"] = "sac-again";
+  EXPECT_EQ(parse_agent(again).make(3, 1, c10::Device(c10::kCPU), 4, 1)->name(), "sac");
+  EXPECT_EQ(agent_defaults().size(), tiny_agent("sac").size());  // no key was added
 }
 
 TEST(InformationBonus, BetaIsTunedInMaxInfoSacAndLambdaStaysFixed) {
