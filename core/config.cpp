@@ -1,9 +1,15 @@
 #include "maxinfo/core/config.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <type_traits>
+#include <unordered_map>
+
+#include <yaml-cpp/anchor.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/files.hpp"
@@ -17,6 +23,93 @@ namespace {
 // The largest config file or --set value read (bytes): configs are small, and YAML of tens of
 // MB takes seconds and GBs to parse before its keys can be checked.
 constexpr std::uintmax_t kMaxConfigBytes = 1 << 20;
+
+// The most nodes a YAML document may hold with its aliases expanded, when its text is shorter
+// (a longer text may hold as many nodes as it has bytes): nested aliases multiply, so 500
+// bytes can stand for 10^18 nodes, and every walk of the tree (the duplicate-key check, the
+// merge, a clone) visits each of them. A document without aliases never comes near it.
+constexpr std::uint64_t kMaxExpandedNodes = 1 << 20;
+
+// An alias refused by ExpandedSize, with where it was.
+struct AliasRefusal {
+  std::string reason;
+  YAML::Mark mark;
+};
+
+// Counts the nodes of the first document of a YAML text as they would be with every alias
+// expanded, without expanding any (an alias adds the count of the node its anchor names), and
+// throws AliasRefusal once the count passes `limit` or an alias names a node that contains it
+// (a cycle, which no walk of the tree would leave).
+class ExpandedSize final : public YAML::EventHandler {
+ public:
+  explicit ExpandedSize(std::uint64_t limit) : limit_(limit) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
+    leaf(mark, anchor);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    for (const Open& o : open_) {
+      if (o.anchor == anchor) {
+        throw AliasRefusal{"an alias names a node that contains it (a cycle)", mark};
+      }
+    }
+    const auto it = sizes_.find(anchor);
+    add(it == sizes_.end() ? 1 : it->second, mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    start(mark, anchor);
+  }
+  void OnSequenceEnd() override { end(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    start(mark, anchor);
+  }
+  void OnMapEnd() override { end(); }
+
+ private:
+  struct Open {
+    YAML::anchor_t anchor;
+    std::uint64_t before;  // the count before this node
+  };
+  void add(std::uint64_t n, const YAML::Mark& mark) {
+    total_ += n;  // n <= limit_ and total_ <= limit_ before, so this cannot overflow
+    if (total_ > limit_) {
+      throw AliasRefusal{"with its aliases expanded it holds more than " + std::to_string(limit_) +
+                             " nodes (the limit)",
+                         mark};
+    }
+  }
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    add(1, mark);
+    if (anchor != YAML::NullAnchor) sizes_[anchor] = 1;
+  }
+  void start(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    open_.push_back({anchor, total_});
+    add(1, mark);
+  }
+  void end() {
+    if (open_.empty()) return;
+    const Open o = open_.back();
+    open_.pop_back();
+    if (o.anchor != YAML::NullAnchor) sizes_[o.anchor] = total_ - o.before;
+  }
+
+  std::uint64_t limit_;
+  std::uint64_t total_ = 0;
+  std::vector<Open> open_;
+  std::unordered_map<YAML::anchor_t, std::uint64_t> sizes_;
+};
+
+// YAML::Load(text), refusing before the tree is built (and walked) a document whose aliases
+// expand it past kMaxExpandedNodes (or its length in bytes, if larger) or form a cycle; the
+// UsageError starts with `origin` and names the line as `where` + ":" + line (or "line N").
+// yaml-cpp's own errors are left to the caller.
+YAML::Node load_bounded(const std::string& text, const std::string& origin,
+                        const std::string& where);
 
 std::vector<std::string> split_key(const std::string& dotted) {
   std::vector<std::string> parts;
@@ -70,6 +163,8 @@ T convert(const YAML::Node& n, const std::string& key) {
   } else if constexpr (std::is_integral_v<T> && std::is_signed_v<T>) {
     // Not a number at all: say so, not the C++ type's range (keys with a range of their own are
     // read with get_integer, which names it).
+    if (n.IsScalar() && is_non_decimal_integer(n.Scalar()))
+      type_error(key, std::string("an integer") + kPlainDecimalNote, n);
     const auto v = n.IsScalar() ? parse_int64(n.Scalar()) : std::nullopt;
     if (!v) type_error(key, "an integer", n);
     if (*v < std::numeric_limits<T>::min() || *v > std::numeric_limits<T>::max()) {
@@ -80,6 +175,12 @@ T convert(const YAML::Node& n, const std::string& key) {
     }
     return static_cast<T>(*v);
   } else if constexpr (std::is_integral_v<T> && std::is_unsigned_v<T>) {
+    if (n.IsScalar() && is_non_decimal_integer(n.Scalar())) {
+      type_error(key,
+                 "an integer in [0, " + std::to_string(std::numeric_limits<T>::max()) + "]" +
+                     kPlainDecimalNote,
+                 n);
+    }
     const auto v = n.IsScalar() ? parse_uint64(n.Scalar()) : std::nullopt;
     if (!v || *v > std::numeric_limits<T>::max()) {
       type_error(key, "an integer in [0, " + std::to_string(std::numeric_limits<T>::max()) + "]",
@@ -112,22 +213,37 @@ std::string at_line(const std::string& where, const YAML::Mark& mark) {
   return where.empty() ? "line " + line : where + ":" + line;
 }
 
+YAML::Node load_bounded(const std::string& text, const std::string& origin,
+                        const std::string& where) {
+  {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    ExpandedSize counter(std::max<std::uint64_t>(kMaxExpandedNodes, text.size()));
+    try {
+      parser.HandleNextDocument(counter);
+    } catch (const AliasRefusal& r) {
+      throw UsageError(origin + ": the alias at " + at_line(where, r.mark) + " is refused: " +
+                       r.reason + "; write the values out instead of nesting aliases");
+    }
+  }
+  return YAML::Load(text);
+}
+
 void check_unique(const YAML::Node& n, const std::string& prefix, const std::string& origin,
                   const std::string& where) {
   if (n.IsMap()) {
-    std::vector<std::pair<std::string, YAML::Mark>> seen;
+    std::unordered_map<std::string, YAML::Mark> seen;  // a map may have 10^5 keys
     for (const auto& kv : n) {
       const bool scalar = kv.first.IsScalar();
       const std::string key = scalar ? kv.first.Scalar() : describe_yaml(kv.first);
       const std::string dotted = join_key(prefix, key);
       if (scalar) {
-        for (const auto& [k, mark] : seen) {
-          if (k != key) continue;
+        const auto [it, fresh] = seen.emplace(key, kv.first.Mark());
+        if (!fresh) {
           throw UsageError(origin + ": duplicate key '" + dotted + "' at " +
                            at_line(where, kv.first.Mark()) + " (first given at " +
-                           at_line(where, mark) + "); give each key once");
+                           at_line(where, it->second) + "); give each key once");
         }
-        seen.emplace_back(key, kv.first.Mark());
       }
       check_unique(kv.second, dotted, origin, where);
     }
@@ -284,7 +400,7 @@ void Config::set(const std::string& assignment, const std::string& flag) {
   }
   YAML::Node value;
   try {
-    value = YAML::Load(text);
+    value = load_bounded(text, origin, "");
   } catch (const YAML::Exception& e) {
     throw UsageError(flag + " '" + assignment + "': invalid YAML value: " + e.msg);
   }
@@ -403,11 +519,13 @@ template std::vector<std::string> Config::get<std::vector<std::string>>(const st
 
 YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
   require_regular_file(path, what);
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw UsageError("cannot read " + what + " '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
   YAML::Node node;
   try {
-    node = YAML::Load(in);
+    node = load_bounded(text.str(), what + " '" + path + "'", path);
   } catch (const YAML::Exception& e) {
     throw UsageError(what + " '" + path + "' line " + std::to_string(e.mark.line + 1) +
                      ", column " + std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg);
@@ -419,7 +537,7 @@ YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
 YAML::Node load_yaml_text(const std::string& text, const std::string& origin) {
   YAML::Node node;
   try {
-    node = YAML::Load(text);
+    node = load_bounded(text, origin, "");
   } catch (const YAML::Exception& e) {
     throw UsageError(origin + ": invalid YAML at line " + std::to_string(e.mark.line + 1) +
                      ", column " + std::to_string(e.mark.column + 1) + ": " + e.msg);

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -355,6 +356,59 @@ TEST(Config, AHugeFileOrSetValueIsRefusedBeforeItIsParsed) {
   }
   std::filesystem::remove(path);
   EXPECT_THROW(c.set("a=[" + std::string(2 << 20, '1') + "]"), maxinfo::UsageError);
+}
+
+}  // namespace
+
+namespace {
+
+// A "billion laughs" document: `levels` levels of `width` aliases each, so it stands for
+// width^levels nodes in a few hundred bytes.
+std::string nested_aliases(int levels, int width) {
+  std::string text = "l0: &l0 [x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= levels; ++i) {
+    text += "l" + std::to_string(i) + ": &l" + std::to_string(i) + " [";
+    for (int j = 0; j < width; ++j) text += (j ? ", *l" : "*l") + std::to_string(i - 1);
+    text += "]\n";
+  }
+  return text;
+}
+
+// Nested aliases are refused before any walk of the tree (which visits every expanded node and
+// took minutes), wherever YAML is read: a file, a --set value, load_yaml_text; so is an alias
+// inside the node it names (a cycle, which the walk never left).
+TEST(Config, NestedAliasesAreRefusedBeforeTheTreeIsWalked) {
+  const std::string bomb = nested_aliases(9, 8);  // 8^10 nodes in ~450 bytes
+  const auto start = std::chrono::steady_clock::now();
+  const auto path = write_file("aliases.yaml", bomb);
+  Config c(defaults());
+  const std::string from_file = usage_error([&] { c.merge_file(path.string()); });
+  EXPECT_THAT(from_file, HasSubstr("config file '" + path.string() + "'"));
+  EXPECT_THAT(from_file, HasSubstr("the alias at " + path.string() + ":"));
+  EXPECT_THAT(from_file, HasSubstr("more than 1048576 nodes (the limit)"));
+  EXPECT_THAT(usage_error([&] { maxinfo::core::load_yaml_file(path.string(), "MDP file"); }),
+              HasSubstr("MDP file '" + path.string() + "'"));
+  std::filesystem::remove(path);
+
+  const std::string set_value =
+      "{a: &a0 [x,x,x,x,x,x,x,x], b: &a1 [*a0,*a0,*a0,*a0,*a0,*a0,*a0,"
+      "*a0], c: &a2 [*a1,*a1,*a1,*a1,*a1,*a1,*a1,*a1], d: &a3 [*a2,*a2,"
+      "*a2,*a2,*a2,*a2,*a2,*a2], e: &a4 [*a3,*a3,*a3,*a3,*a3,*a3,*a3,*a3]"
+      ", f: &a5 [*a4,*a4,*a4,*a4,*a4,*a4,*a4,*a4], g: &a6 [*a5,*a5,*a5,"
+      "*a5,*a5,*a5,*a5,*a5], h: [*a6,*a6,*a6,*a6,*a6,*a6,*a6,*a6]}";
+  EXPECT_THAT(usage_error([&] { c.set("policy.schedule=" + set_value); }),
+              HasSubstr("--set policy.schedule="));
+  EXPECT_THAT(usage_error([&] { maxinfo::core::load_yaml_text(bomb, "sweep file 'x'"); }),
+              HasSubstr("sweep file 'x': the alias at line "));
+  EXPECT_THAT(usage_error([&] { maxinfo::core::load_yaml_text("a: &a [1, *a]\n", "t"); }),
+              HasSubstr("t: the alias at line 1 is refused: an alias names a node that contains "
+                        "it (a cycle)"));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+
+  // An alias that stays small still works, and a copy of the config is independent of it.
+  c.set("policy.schedule={a: &s [1, 2], b: *s}");
+  EXPECT_EQ(c.node("policy.schedule")["b"][1].as<int>(), 2);
+  EXPECT_EQ(maxinfo::core::load_yaml_text(nested_aliases(3, 8), "t")["l3"].size(), 8u);
 }
 
 }  // namespace
