@@ -61,6 +61,25 @@ std::optional<std::uint64_t> parse_uint64(std::string_view text) {
   return value;
 }
 
+bool is_non_decimal_integer(std::string_view text) {
+  std::string_view s = trim(text);
+  if (!s.empty() && (s.front() == '+' || s.front() == '-')) s.remove_prefix(1);
+  if (s.size() < 2 || s.front() != '0') return false;
+  const auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
+  const char base = s[1];
+  if (base == 'x' || base == 'X' || base == 'o' || base == 'O' || base == 'b' || base == 'B') {
+    if (s.size() == 2) return false;
+    for (char c : s.substr(2)) {
+      const bool hex = is_digit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F');
+      if (!hex && c != '_') return false;
+    }
+    return true;
+  }
+  for (char c : s)
+    if (!is_digit(c) && c != '_') return false;
+  return true;
+}
+
 std::string format_double(double value) {
   std::array<char, 64> buf{};
   const auto [end, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), value);

@@ -59,8 +59,10 @@ std::int64_t OptionsReader::integer(const std::string& key, std::int64_t lo,
       : hi == max            ? "an integer >= " + std::to_string(lo)
                   : "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   const YAML::Node v = node_[key];
-  // parse_int64, not yaml-cpp's as<>: the text must be a plain decimal integer (no 0x, no 1e3).
-  const auto x = v.IsDefined() && v.IsScalar() ? parse_int64(v.Scalar()) : std::nullopt;
+  const bool scalar = v.IsDefined() && v.IsScalar();
+  // Not yaml-cpp's as<>: the text must be a plain decimal integer (no 0x, no 010, no 1e3).
+  if (scalar && is_non_decimal_integer(v.Scalar())) refuse(key, what + kPlainDecimalNote);
+  const auto x = scalar ? parse_int64(v.Scalar()) : std::nullopt;
   if (!x || *x < lo || *x > hi) refuse(key, what);
   return *x;
 }
@@ -80,15 +82,17 @@ std::vector<std::int64_t> OptionsReader::positive_integers(const std::string& ke
   const YAML::Node v = node_[key];
   if (!v.IsDefined() || !v.IsSequence() || v.size() == 0) refuse(key, what);
   std::vector<std::int64_t> out;
-  for (const YAML::Node& w : v) {
-    std::int64_t x = 0;
-    try {
-      x = w.as<std::int64_t>();
-    } catch (const YAML::Exception&) {
-      refuse(key, what);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const YAML::Node w = v[i];
+    // Not yaml-cpp's as<>, which reads [010] as 8 and [0x10] as 16.
+    if (w.IsScalar() && is_non_decimal_integer(w.Scalar())) {
+      usage_fail("config key '" + dotted(key) + "[" + std::to_string(i) +
+                 "]': expected a positive integer" + kPlainDecimalNote + ", got " +
+                 describe_yaml(w));
     }
-    if (x <= 0) refuse(key, what);
-    out.push_back(x);
+    const auto x = w.IsScalar() ? parse_int64(w.Scalar()) : std::nullopt;
+    if (!x || *x <= 0) refuse(key, what);
+    out.push_back(*x);
   }
   return out;
 }

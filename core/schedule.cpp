@@ -80,9 +80,11 @@ class Params {
     }
     const std::optional<std::int64_t> x =
         v.IsScalar() ? parse_int64(v.Scalar()) : std::optional<std::int64_t>();
-    if (!x || !ok(*x)) {
+    // 010 would be ten here but eight to yaml-cpp and C: refused, saying how to write it.
+    const bool decimal = !v.IsScalar() || !is_non_decimal_integer(v.Scalar());
+    if (!x || !ok(*x) || !decimal) {
       throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
-                       " is invalid; allowed: " + range);
+                       " is invalid; allowed: " + range + (decimal ? "" : kPlainDecimalNote));
     }
     return *x;
   }

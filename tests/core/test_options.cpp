@@ -11,6 +11,7 @@
 
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 
 namespace maxinfo::core {
 namespace {
@@ -105,6 +106,53 @@ TEST(OptionsReader, ConfigTypeErrorsGetIntegerAndTheReaderShareOneWording) {
   EXPECT_THAT(refusal([&] { c.get_integer("run.nope", 1, 10); }), HasSubstr("does not exist"));
   c.set("run.horizon=250");
   EXPECT_EQ(c.get_integer("run.horizon", 1, 1000), 250);
+}
+
+// A leading 0 or a 0x/0o/0b prefix is refused wherever an integer is read, never read as
+// octal or hex (yaml-cpp's as<> read [010] as 8 and [0x10] as 16) nor as decimal.
+TEST(OptionsReader, IntegersWithALeadingZeroOrABasePrefixAreRefusedNamingKeyAndValue) {
+  const YAML::Node block = YAML::Load(
+      "octal: 010\nhex: 0x10\nminus: -07\nzero: 0\nplus: +5\n"
+      "widths_octal: [64, 010]\nwidths_hex: [0x10]\nwidths_ok: [64, 32]\n");
+  const OptionsReader r(block, "agent");
+  const auto max = std::numeric_limits<std::int64_t>::max();
+  EXPECT_EQ(refusal([&] { r.integer("octal", 1, max); }),
+            "config key 'agent.octal': expected a positive integer written in plain decimal (no "
+            "leading 0, no 0x, 0o or 0b: 010 is not read as octal), got '010'");
+  EXPECT_THAT(refusal([&] { r.integer("hex", 0, 100); }),
+              HasSubstr("expected an integer in [0, 100] written in plain decimal"));
+  EXPECT_THAT(refusal([&] { r.integer("minus", -10, 10); }), HasSubstr("got '-07'"));
+  EXPECT_EQ(r.integer("zero", 0, max), 0);
+  EXPECT_EQ(r.integer("plus", 0, max), 5);
+  EXPECT_EQ(refusal([&] { r.positive_integers("widths_octal", "layer widths"); }),
+            "config key 'agent.widths_octal[1]': expected a positive integer written in plain "
+            "decimal (no leading 0, no 0x, 0o or 0b: 010 is not read as octal), got '010'");
+  EXPECT_THAT(refusal([&] { r.positive_integers("widths_hex", "layer widths"); }),
+              HasSubstr("'agent.widths_hex[0]'"));
+  EXPECT_EQ(r.positive_integers("widths_ok", "layer widths"), (std::vector<std::int64_t>{64, 32}));
+
+  // Config's integer getters say the same, for signed and unsigned types.
+  Config c(YAML::Load("run: {horizon: 10, seed: 1}\n"));
+  c.set("run.horizon=010");
+  EXPECT_THAT(refusal([&] { c.get<std::int64_t>("run.horizon"); }),
+              HasSubstr("config key 'run.horizon': expected an integer written in plain decimal"));
+  EXPECT_THAT(refusal([&] { c.get<int>("run.horizon"); }), HasSubstr("got '010'"));
+  EXPECT_THAT(refusal([&] { c.get_integer("run.horizon", 1, 1000); }),
+              HasSubstr("expected an integer in [1, 1000] written in plain decimal"));
+  c.set("run.seed=0x10");
+  EXPECT_THAT(refusal([&] { c.get<std::uint64_t>("run.seed"); }),
+              HasSubstr("written in plain decimal (no leading 0, no 0x, 0o or 0b: 010 is not "
+                        "read as octal), got '0x10'"));
+  c.set("run.seed=10");
+  EXPECT_EQ(c.get<std::uint64_t>("run.seed"), 10u);
+}
+
+TEST(NumericText, NonDecimalIntegerSpellings) {
+  using maxinfo::core::is_non_decimal_integer;
+  for (const char* t : {"010", "00", "-010", "+07", "0x10", "0X1f", "0o17", "0b101", " 010 "})
+    EXPECT_TRUE(is_non_decimal_integer(t)) << t;
+  for (const char* t : {"0", "-0", "10", "0.5", "010.5", "1e3", "0x", "abc", "", "0xg"})
+    EXPECT_FALSE(is_non_decimal_integer(t)) << t;
 }
 
 }  // namespace
