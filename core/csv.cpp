@@ -94,8 +94,12 @@ CsvTable read_csv(const std::filesystem::path& path) {
     after_quote = false;
     line_empty = true;
   };
-  for (std::size_t i = 0; i < text.size(); ++i) {
+  // A UTF-8 byte order mark (as spreadsheet programs write) is not part of the first name.
+  const std::size_t first = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  for (std::size_t i = first; i < text.size(); ++i) {
     const char c = text[i];
+    // A CR alone ends a line as LF does (old Mac line endings); CR LF is one line end.
+    const bool lone_cr = c == '\r' && (i + 1 == text.size() || text[i + 1] != '\n');
     if (in_quotes) {
       if (c == '"') {
         if (i + 1 < text.size() && text[i + 1] == '"') {
@@ -106,13 +110,13 @@ CsvTable read_csv(const std::filesystem::path& path) {
           after_quote = true;
         }
       } else {
-        if (c == '\n') ++line;
+        if (c == '\n' || lone_cr) ++line;
         field += c;
       }
       continue;
     }
-    if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') continue;
-    if (c == '\n') {
+    if (c == '\r' && !lone_cr) continue;
+    if (c == '\n' || lone_cr) {
       end_record();
       ++line;
       record_line = line;
@@ -143,6 +147,12 @@ CsvTable read_csv(const std::filesystem::path& path) {
   }
   if (records.empty()) throw UsageError(file + ": empty CSV file (no header line)");
   table.header = records.front();
+  // Names are compared without the spaces around them: "x, y" has the columns x and y.
+  for (std::string& name : table.header) {
+    const auto b = name.find_first_not_of(" \t");
+    name = b == std::string::npos ? std::string()
+                                  : name.substr(b, name.find_last_not_of(" \t") - b + 1);
+  }
   const std::size_t n = table.header.size();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < i; ++j) {

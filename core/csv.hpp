@@ -69,8 +69,10 @@ struct CsvTable {
   std::size_t column(const std::string& name) const;
 };
 
-// Reads a CSV (quoted fields, CRLF, trailing blank lines accepted); a row with the wrong field
-// count throws UsageError "FILE:LINE: expected N fields, found M".
+// Reads a CSV (quoted fields, LF, CRLF or CR-only line ends, a leading UTF-8 byte order mark and
+// trailing blank lines accepted; spaces and tabs around a header name are not part of it, so
+// "x, y" names x and y); a row with the wrong field count throws UsageError
+// "FILE:LINE: expected N fields, found M".
 CsvTable read_csv(const std::filesystem::path& path);
 
 // Parses one field as a finite double; errors name "FILE:LINE:COLUMN 'name'" and the text.

@@ -129,3 +129,31 @@ TEST_F(CsvTest, NonNumericAndNonFiniteFields) {
 }
 
 }  // namespace
+
+namespace {
+
+// What spreadsheet programs write: a UTF-8 byte order mark, CR-only (old Mac) or CRLF line
+// ends, and a space after each comma of the header, all read as the plain file.
+TEST_F(CsvTest, ByteOrderMarkCrOnlyLineEndsAndSpacesInTheHeaderAreAccepted) {
+  for (const std::string& text :
+       {std::string("\xEF\xBB\xBFx, y\n1, 2\n3, 4\n"), std::string("x,y\r1,2\r3, 4\r"),
+        std::string("\xEF\xBB\xBF x ,\ty\r\n1,2\r\n3,4\r\n"), std::string("x,y\r1,2\r3,4")}) {
+    write(text);
+    const auto t = read_csv(path_);
+    EXPECT_EQ(t.header, (std::vector<std::string>{"x", "y"})) << text;
+    ASSERT_EQ(t.rows.size(), 2u) << text;
+    EXPECT_EQ(t.column("y"), 1u);
+    EXPECT_EQ(maxinfo::core::parse_double_field(t, 1, 1, path_.string()), 4.0) << text;
+  }
+  // Line numbers count CR-only line ends.
+  write("x,y\r1,2\r3,4\r\r");
+  const auto t = read_csv(path_);
+  EXPECT_EQ(t.lines, (std::vector<std::size_t>{2, 3}));
+  write("x,y\r1,2\r3\r");
+  EXPECT_THAT(error_reading(), HasSubstr(path_.string() + ":3: expected 2 fields, found 1"));
+  // Names that differ only by spaces are the same name.
+  write("x, x\n1,2\n");
+  EXPECT_THAT(error_reading(), HasSubstr("duplicate column name 'x'"));
+}
+
+}  // namespace
