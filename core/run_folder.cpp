@@ -54,8 +54,8 @@ int likely_write_errno(const fs::path& file) {
 
 }  // namespace
 
-RunFolder::RunFolder(fs::path dir, fs::path target)
-    : path_(std::move(dir)), target_(std::move(target)) {
+RunFolder::RunFolder(fs::path dir, fs::path target, bool created)
+    : path_(std::move(dir)), target_(std::move(target)), created_(created) {
   start_clock();
 }
 
@@ -86,9 +86,15 @@ nlohmann::json read_meta(const fs::path& dir) {
 
 }  // namespace
 
-RunFolder RunFolder::create(const fs::path& dir, bool force) {
+RunFolder RunFolder::create(const fs::path& dir, bool force, bool claimed) {
   std::error_code ec;
   const fs::file_status status = fs::status(dir, ec);  // follows a symlink to its target
+  if (!fs::exists(status) && fs::is_symlink(fs::symlink_status(dir, ec))) {
+    throw UsageError("output path '" + dir.string() + "' is a symlink to '" +
+                     fs::read_symlink(dir, ec).string() +
+                     "', which does not exist; create the folder it points to, or pick another "
+                     "--out");
+  }
   if (fs::exists(status)) {
     if (!fs::is_directory(status)) {
       throw UsageError("output path '" + dir.string() + "' exists and is not a folder");
@@ -114,12 +120,13 @@ RunFolder RunFolder::create(const fs::path& dir, bool force) {
         throw UsageError("cannot create the staging folder '" + stage.string() + "' beside '" +
                          dir.string() + "': " + ec.message());
       }
-      return RunFolder(stage, dir);
+      return RunFolder(stage, dir, true);
     }
+    return RunFolder(dir, dir, claimed);  // an empty folder: the run writes into it
   }
   fs::create_directories(dir, ec);
   if (ec) throw UsageError("cannot create output folder '" + dir.string() + "': " + ec.message());
-  return RunFolder(dir, dir);
+  return RunFolder(dir, dir, true);
 }
 
 RunFolder RunFolder::open_existing(const fs::path& dir) {
@@ -127,7 +134,7 @@ RunFolder RunFolder::open_existing(const fs::path& dir) {
   if (!fs::is_directory(dir, ec)) {
     throw UsageError("run folder '" + dir.string() + "' does not exist or is not a folder");
   }
-  return RunFolder(dir, dir);
+  return RunFolder(dir, dir, false);
 }
 
 void RunFolder::commit() {

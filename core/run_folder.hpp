@@ -18,8 +18,10 @@ class RunFolder {
   // Creates dir (and parents). A non-empty existing folder is refused unless force; with force
   // it must be a maxinfo run folder (a meta.json naming a command), and the new run is written
   // to a sibling staging folder that commit() moves into dir, so the old results are replaced
-  // only once the new run has succeeded. Starts the run clock.
-  static RunFolder create(const std::filesystem::path& dir, bool force);
+  // only once the new run has succeeded. A symlink to nothing is refused (nothing is created at
+  // its target). `claimed`: the caller has just created dir, empty, for this run (so created()
+  // is true although dir existed). Starts the run clock.
+  static RunFolder create(const std::filesystem::path& dir, bool force, bool claimed = false);
   // Opens an existing folder (for resume or replot); a missing one throws UsageError.
   static RunFolder open_existing(const std::filesystem::path& dir);
 
@@ -29,6 +31,9 @@ class RunFolder {
   const std::filesystem::path& target() const { return target_; }
   // Whether the run is writing to a staging folder beside an existing run it will replace.
   bool staged() const { return path_ != target_; }
+  // Whether this run made path() (false for an empty folder that existed before: a failed run
+  // may empty that one, but not remove it).
+  bool created() const { return created_; }
   // Moves a staged run into target(): files of the old run (its meta.json "files") that the
   // new run does not write are removed, the new ones renamed over the old, meta.json last;
   // files that no maxinfo run wrote stay. A no-op when not staged.
@@ -46,10 +51,11 @@ class RunFolder {
   void write_meta(const nlohmann::json& extra) const;
 
  private:
-  RunFolder(std::filesystem::path dir, std::filesystem::path target);
+  RunFolder(std::filesystem::path dir, std::filesystem::path target, bool created);
 
   std::filesystem::path path_;
   std::filesystem::path target_;
+  bool created_ = true;
   std::vector<std::string> command_line_;
   std::chrono::system_clock::time_point start_wall_;
   std::chrono::steady_clock::time_point start_steady_;

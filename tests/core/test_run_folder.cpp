@@ -152,3 +152,42 @@ TEST_F(RunFolderTest, MetaJsonHasTheFields) {
 }
 
 }  // namespace
+
+namespace {
+
+// A symlink to nothing as the folder is named as such (not "File exists"), and nothing is made.
+TEST_F(RunFolderTest, ADanglingSymlinkIsRefusedSayingWhatItIs) {
+  fs::create_directories(dir_);
+  fs::create_symlink(dir_ / "missing", dir_ / "link");
+  try {
+    RunFolder::create(dir_ / "link", false);
+    FAIL() << "a dangling symlink was accepted";
+  } catch (const maxinfo::UsageError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("output path '" + (dir_ / "link").string() +
+                                               "' is a symlink to '" + (dir_ / "missing").string() +
+                                               "', which does not exist"));
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "missing"));
+  // A symlink to a folder is that folder.
+  fs::create_directories(dir_ / "real");
+  fs::create_symlink(dir_ / "real", dir_ / "good");
+  EXPECT_TRUE(RunFolder::create(dir_ / "good", false).created() == false);
+}
+
+// Whether the run made its folder: a fresh one and a staging folder yes, an empty folder that
+// was there before no (unless the caller claimed it just now).
+TEST_F(RunFolderTest, CreatedSaysWhetherTheRunMadeItsFolder) {
+  EXPECT_TRUE(RunFolder::create(dir_ / "fresh", false).created());
+  EXPECT_FALSE(RunFolder::create(dir_ / "fresh", false).created());
+  EXPECT_TRUE(RunFolder::create(dir_ / "fresh", false, true).created());
+  {
+    RunFolder old = RunFolder::create(dir_ / "fresh", false);
+    old.write_meta({{"command", "test"}});
+  }
+  const RunFolder staged = RunFolder::create(dir_ / "fresh", true);
+  EXPECT_TRUE(staged.staged());
+  EXPECT_TRUE(staged.created());
+  fs::remove_all(staged.path());
+}
+
+}  // namespace
