@@ -1,14 +1,18 @@
 // `maxinfo sweep plan|run|cell|submit|status|resubmit|collect`: a grid of variants x seeds run
 // as one run folder per cell, locally (child processes) or as a Slurm job array, and collected
 // into compare's report (docs/sweeps.md).
+#include <fcntl.h>
 #include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -60,6 +64,7 @@ std::size_t parse_cell_id(const SweepPlan& plan, const std::string& text) {
   const bool digits =
       !text.empty() && text.size() <= 9 &&
       std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (plan.cells.empty()) usage_fail("cell '" + text + "': the sweep has no cells");
   const std::size_t id = digits ? std::stoul(text) : plan.cells.size();
   if (id >= plan.cells.size())
     usage_fail("cell '" + text + "': expected an id in [0, " +
@@ -73,10 +78,12 @@ std::size_t parse_cell_id(const SweepPlan& plan, const std::string& text) {
 class CellLock {
  public:
   CellLock(const fs::path& dir, std::size_t id) {
-    fs::create_directories(dir / "state");
+    std::error_code ec;
+    fs::create_directories(dir / "state", ec);
+    if (ec) throw_write_error("to the sweep folder: cannot create", dir / "state", ec.value());
     path_ = dir / "state" / (std::to_string(id) + ".lock");
     fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw Error("cannot open " + path_.string() + ": " + std::strerror(errno));
+    if (fd_ < 0) throw_write_error("the cell's lock", path_, errno);
     held_ = ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
   }
   CellLock(const CellLock&) = delete;
@@ -105,6 +112,44 @@ bool cell_locked_elsewhere(const fs::path& dir, std::size_t id) {
 fs::path failure_file(const fs::path& dir, std::size_t id) {
   return dir / "state" / (std::to_string(id) + ".failed");
 }
+
+// state/ID.failed, reserved while the cell runs: its space is taken when the cell starts, so a
+// failure that filled the disk still records why. Written in place and renamed, so a .failed
+// file is always whole.
+class FailureRecord {
+ public:
+  static constexpr std::size_t kSize = 4096;
+  FailureRecord(const fs::path& dir, std::size_t id)
+      : final_(failure_file(dir, id)), reserved_(final_.string() + ".reserved") {
+    fd_ = ::open(reserved_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd_ >= 0 && ::posix_fallocate(fd_, 0, static_cast<off_t>(kSize)) != 0) {
+      // no reservation (the disk is full already): the record is written as a plain file
+    }
+  }
+  FailureRecord(const FailureRecord&) = delete;
+  FailureRecord& operator=(const FailureRecord&) = delete;
+  ~FailureRecord() {
+    if (fd_ >= 0) ::close(fd_);
+    std::error_code ec;
+    fs::remove(reserved_, ec);
+  }
+  // Records text (cut to kSize bytes) as the cell's failure.
+  void write(const std::string& text) {
+    const std::string t = text.substr(0, kSize);
+    if (fd_ >= 0 && ::pwrite(fd_, t.data(), t.size(), 0) == static_cast<ssize_t>(t.size()) &&
+        ::ftruncate(fd_, static_cast<off_t>(t.size())) == 0 && ::close(fd_) == 0) {
+      fd_ = -1;
+      std::error_code ec;
+      fs::rename(reserved_, final_, ec);
+      if (!ec) return;
+    }
+    std::ofstream(final_) << t;
+  }
+
+ private:
+  fs::path final_, reserved_;
+  int fd_ = -1;
+};
 
 std::string first_line(const fs::path& file) {
   std::ifstream in(file);
@@ -216,11 +261,11 @@ int run_cell(const CellOptions& o, const ExperimentRegistry& registry) {
   const std::string label =
       "cell " + std::to_string(cell.id) + "/" + std::to_string(plan.cells.size()) + " (" +
       plan.variants[cell.variant].label + ", seed " + std::to_string(cell.seed) + ")";
+  FailureRecord record(dir, cell.id);
   try {
     run_cell_here(dir, plan, cell, experiment, {threads, o.quiet, label});
   } catch (const std::exception& e) {
-    std::ofstream(failure_file(dir, cell.id)) << e.what() << "\n"
-                                              << core::iso8601_utc_now() << "\n";
+    record.write(std::string(e.what()) + "\n" + core::iso8601_utc_now() + "\n");
     throw;
   }
   std::error_code ec;
@@ -299,6 +344,9 @@ std::vector<CellStatus> cell_states(const fs::path& dir, const SweepPlan& plan, 
     } else if (f == CellFolderState::started || fs::exists(failure_file(dir, c.id))) {
       s.state = CellState::failed;
       if (fs::exists(failure_file(dir, c.id))) s.detail = first_line(failure_file(dir, c.id));
+      const fs::path result = dir / c.folder / kCellResultFile;
+      if (s.detail.empty() && fs::exists(result))
+        s.detail = "damaged " + std::string(kCellResultFile) + ": " + cell_result_problem(result);
       if (s.detail.empty() && !s.job.empty() && have_squeue) {
         const std::string st = scontrol_task_state(s.job, c.id);
         s.detail = st.empty() ? "stopped without finishing" : "Slurm: " + st;
@@ -372,42 +420,90 @@ int run_local(const RunOptions& o) {
               << " already done; running " << unfinished.size() << " with " << jobs
               << " at a time (" << cpus << " thread" << (cpus == 1 ? "" : "s") << " each; logs in "
               << (dir / "logs").string() << ")\n";
-  fs::create_directories(dir / "logs");
+  {
+    std::error_code ec;
+    fs::create_directories(dir / "logs", ec);
+    if (ec) throw_write_error("to the sweep folder: cannot create", dir / "logs", ec.value());
+  }
   const std::string binary = self_binary().string();
   core::Progress progress("sweep run", static_cast<std::int64_t>(unfinished.size()), o.quiet);
   std::map<int, std::size_t> children;  // pid -> cell
   std::vector<std::size_t> failed;
-  std::size_t next = 0;
+  std::deque<std::size_t> queue(unfinished.begin(), unfinished.end());
+  // Cells another process runs (a second sweep run, a sweep cell, the cells of a killed sweep
+  // run): waited for, not failed; once it lets go, a done cell counts and any other is run here.
+  std::vector<std::size_t> elsewhere;
+  std::size_t run_elsewhere = 0;
+  auto wait_elsewhere = [&](std::size_t id) {
+    if (std::find(elsewhere.begin(), elsewhere.end(), id) != elsewhere.end()) return;
+    elsewhere.push_back(id);
+    if (!o.quiet)
+      std::cerr << "cell " << id << ": running elsewhere (another process holds "
+                << (dir / "state" / (std::to_string(id) + ".lock")).string()
+                << "); waiting for it\n";
+  };
+  auto is_done = [&](std::size_t id) {
+    return cell_folder_state(dir, plan.cells[id]) == CellFolderState::done;
+  };
   int stop = 0;
   {
     // A signal to this process is passed on to every running cell (a deep cell checkpoints),
     // and the run stops once they have.
     core::GracefulStop graceful;
-    while (next < unfinished.size() || !children.empty()) {
+    while (!queue.empty() || !children.empty() || !elsewhere.empty()) {
       if (stop == 0 && core::stop_signal() != 0) {
         stop = core::stop_signal();
         for (const auto& [pid, cell] : children) ::kill(pid, stop);
       }
-      while (stop == 0 && next < unfinished.size() && children.size() < jobs) {
-        const std::size_t id = unfinished[next++];
+      if (stop != 0 && children.empty()) break;
+      for (auto it = elsewhere.begin(); stop == 0 && it != elsewhere.end();) {
+        if (cell_locked_elsewhere(dir, *it)) {
+          ++it;
+          continue;
+        }
+        if (is_done(*it)) {
+          ++run_elsewhere;
+          progress.advance();
+        } else {
+          queue.push_front(*it);
+        }
+        it = elsewhere.erase(it);
+      }
+      while (stop == 0 && !queue.empty() && children.size() < jobs) {
+        const std::size_t id = queue.front();
+        queue.pop_front();
+        if (cell_locked_elsewhere(dir, id)) {
+          wait_elsewhere(id);
+          continue;
+        }
         const fs::path log = dir / "logs" / ("cell-" + std::to_string(id) + ".log");
         const int pid = spawn_logged({binary, "sweep", "cell", dir.string(), std::to_string(id),
                                       "--threads", std::to_string(cpus), "--quiet"},
                                      log);
         children[pid] = id;
       }
-      if (children.empty()) break;
       int status = 0;
-      const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+      const pid_t pid = children.empty() ? 0 : ::waitpid(-1, &status, WNOHANG);
       if (pid <= 0) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));  // ~100 wakeups per second
         continue;
       }
       const auto it = children.find(pid);
       if (it == children.end()) continue;
-      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-      if (!ok && stop == 0) failed.push_back(it->second);
+      const std::size_t id = it->second;
       children.erase(it);
+      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      if (!ok && stop == 0) {
+        // refused because another process took the cell first: its outcome is that process's
+        if (is_done(id)) {
+          ++run_elsewhere;
+        } else if (cell_locked_elsewhere(dir, id)) {
+          wait_elsewhere(id);
+          continue;
+        } else {
+          failed.push_back(id);
+        }
+      }
       progress.advance();
     }
   }
@@ -419,15 +515,22 @@ int run_local(const RunOptions& o) {
                       stop);
   if (!failed.empty()) {
     std::sort(failed.begin(), failed.end());
-    std::string list;
-    for (std::size_t id : failed) list += (list.empty() ? "" : ", ") + std::to_string(id);
+    std::string list, reasons;
+    for (std::size_t id : failed) {
+      list += (list.empty() ? "" : ", ") + std::to_string(id);
+      // the reason the cell recorded (state/ID.failed), also when its log could not take it
+      const std::string why = first_line(failure_file(dir, id));
+      if (!why.empty()) reasons += "\n  cell " + std::to_string(id) + ": " + why;
+    }
     throw Error(std::to_string(failed.size()) + " of " + std::to_string(unfinished.size()) +
                 " cells failed (" + list + "); their logs: " + (dir / "logs").string() +
-                "/cell-ID.log. Rerun them with maxinfo sweep run " + dir.string());
+                "/cell-ID.log. Rerun them with maxinfo sweep run " + dir.string() + reasons);
   }
   if (!o.quiet)
     std::cout << "all " << plan.cells.size() << " cells done; collect with maxinfo sweep collect "
               << dir.string() << "\n";
+  if (!o.quiet && run_elsewhere > 0)
+    std::cout << "(" << run_elsewhere << " of them were run by another process)\n";
   return 0;
 }
 
@@ -500,17 +603,31 @@ int run_submit(const SubmitOptions& o) {
   s.partition = o.partition;
   s.account = o.account;
   s.extra = o.sbatch_args;
-  fs::create_directories(dir / "slurm" / "logs");
+  // every value is checked (one token each) before anything is written
+  const std::string script = sbatch_script(s, self_binary(), dir);
   {
-    core::AtomicFile f(dir / "slurm" / "sweep.sbatch");
-    f.stream() << sbatch_script(s, self_binary(), dir);
+    std::error_code ec;
+    fs::create_directories(dir / "slurm" / "logs", ec);
+    if (ec)
+      throw_write_error("to the sweep folder: cannot create", dir / "slurm" / "logs", ec.value());
+    const fs::path file = dir / "slurm" / "sweep.sbatch";
+    const int fd = ::open((file.string() + ".tmp").c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) throw_write_error("the job script", file, errno);
+    ::close(fd);
+    core::AtomicFile f(file);
+    f.stream() << script;
     f.commit();
+    fs::permissions(file, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
+    if (ec) throw_write_error("the job script", file, ec.value());
   }
-  fs::permissions(dir / "slurm" / "sweep.sbatch", fs::perms::owner_exec | fs::perms::group_exec,
-                  fs::perm_options::add);
   std::vector<std::size_t> unfinished;
   for (const SweepCell& c : plan.cells)
     if (cell_folder_state(dir, c) != CellFolderState::done) unfinished.push_back(c.id);
+  if (o.dry_run && unfinished.empty()) {
+    std::cout << "wrote " << (dir / "slurm" / "sweep.sbatch").string()
+              << " (not submitted: --dry-run); every cell is done, so there is nothing to submit\n";
+    return 0;
+  }
   if (o.dry_run) {
     std::cout << "wrote " << (dir / "slurm" / "sweep.sbatch").string() << " (not submitted: "
               << "--dry-run); submit with\n  sbatch --array=" << array_ranges(unfinished)
@@ -572,6 +689,21 @@ int run_resubmit(const SubmitOptions& o) {
 
 // ---- collect -------------------------------------------------------------------------------
 
+// p made absolute with its symlinks resolved (as far as it exists), without a trailing slash.
+fs::path real_path(const fs::path& p) {
+  fs::path r = fs::weakly_canonical(fs::absolute(p)).lexically_normal();
+  if (!r.has_filename() && r.has_parent_path() && r != r.root_path()) r = r.parent_path();
+  return r;
+}
+
+// Whether inner is outer or lies below it (both from real_path).
+bool is_within(const fs::path& inner, const fs::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i)
+    if (i == inner.end() || *i != *o) return false;
+  return true;
+}
+
 struct CollectOptions {
   std::string dir, out;
   bool force = false, quiet = false;
@@ -582,6 +714,20 @@ int run_collect(const CollectOptions& o) {
   const fs::path dir = o.dir;
   const SweepPlan plan = read_plan(dir);
   const fs::path out = o.out.empty() ? dir / "report" : fs::path(o.out);
+  // The report never overlaps the sweep: --force replaces the files a report folder lists, and
+  // the sweep folder's own list holds cells/ and sweep.yaml. Only DIR/report lies inside.
+  if (!o.out.empty()) {
+    const fs::path sweep_real = real_path(dir), out_real = real_path(out);
+    if (out_real != sweep_real / "report") {
+      const char* where = out_real == sweep_real            ? "the sweep folder itself"
+                          : is_within(out_real, sweep_real) ? "inside the sweep folder"
+                          : is_within(sweep_real, out_real) ? "a folder that holds the sweep"
+                                                            : nullptr;
+      if (where != nullptr)
+        usage_fail("--out '" + o.out + "': expected a folder outside the sweep folder " +
+                   dir.string() + " (or its report/), got " + where);
+    }
+  }
   // A report collect wrote earlier is derived data: collecting again replaces it.
   bool force = o.force;
   if (fs::exists(out / "meta.json")) {
@@ -593,8 +739,13 @@ int run_collect(const CollectOptions& o) {
   }
   core::RunFolder report = core::RunFolder::create(out, force);
   report.set_command_line(o.command_line);
+  // Marked as collect's report from the start, so an interrupted collect leaves a folder that
+  // the next collect replaces and `maxinfo plot` redraws.
+  const nlohmann::json incomplete = {
+      {"command", "sweep collect"}, {"complete", false}, {"sweep", fs::absolute(dir).string()}};
   CollectSummary sum;
   run_in_folder(report, [&] {
+    report.write_meta(incomplete);
     sum = collect_sweep(dir, plan, report, o.quiet);
     report.write_meta({{"command", "sweep collect"},
                        {"complete", true},
@@ -666,8 +817,10 @@ void add_sweep_command(CLI::App& app, CommandRunner& runner, const ExperimentReg
     auto* cmd = sweep->add_subcommand(
         "submit", "Write DIR/slurm/sweep.sbatch (a job array, one task per cell) and sbatch it");
     cmd->add_option("DIR", o->dir, "The sweep folder")->required();
-    cmd->add_option("--partition", o->partition, "Slurm partition (default: the site's)");
-    cmd->add_option("--account", o->account, "Slurm account (default: the site's)");
+    cmd->add_option("--partition", o->partition, "Slurm partition (default: the site's)")
+        ->each([](const std::string& v) { check_sbatch_token(v, "--partition"); });
+    cmd->add_option("--account", o->account, "Slurm account (default: the site's)")
+        ->each([](const std::string& v) { check_sbatch_token(v, "--account"); });
     cmd->add_option("--time", o->time, "Time limit per cell (default: resources.time)")
         ->each([](const std::string& v) { check_slurm_time(v, "--time"); });
     cmd->add_option("--cpus-per-task", o->cpus_text, "CPUs per cell (default: resources.cpus)")
@@ -677,7 +830,9 @@ void add_sweep_command(CLI::App& app, CommandRunner& runner, const ExperimentReg
     cmd->add_option("--max-running", o->max_running_text, "At most K cells at once (%K)")
         ->each([o](const std::string& v) { o->max_running = parse_cpus(v, "--max-running"); });
     cmd->add_option("--sbatch-arg", o->sbatch_args,
-                    "Another #SBATCH line, e.g. --sbatch-arg=--qos=short (repeatable)");
+                    "Another #SBATCH line, e.g. --sbatch-arg=--qos=short (repeatable; one token "
+                    "each)")
+        ->each([](const std::string& v) { check_sbatch_token(v, "--sbatch-arg"); });
     cmd->add_flag("--dry-run", o->dry_run, "Write the script only");
     cmd->add_flag("--force", o->force, "Submit again although the sweep was submitted");
     cmd->callback([o, &runner] { runner = [o] { return run_submit(*o); }; });

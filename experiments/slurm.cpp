@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -103,11 +104,43 @@ ProcessResult run_capture(const std::vector<std::string>& argv) {
   return r;
 }
 
+void throw_write_error(const std::string& what, const fs::path& path, int err) {
+  const std::string msg = "cannot write " + what + " " + path.string() + ": " + std::strerror(err);
+  if (err == EROFS || err == EACCES || err == EPERM) throw UsageError(msg);
+  throw Error(msg);
+}
+
+const std::string& check_sbatch_token(const std::string& value, const std::string& where,
+                                      bool allow_empty) {
+  if (value.empty() && allow_empty) return value;
+  for (char c : value) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u <= 0x20 || u == 0x7f)
+      usage_fail(where + " = '" + value +
+                 "': expected one token (no space, tab, line break or other control "
+                 "character), got " +
+                 (c == '\n'  ? "a line break"
+                  : c == ' ' ? "a space"
+                             : "a control character"));
+  }
+  if (value.empty()) usage_fail(where + " = '': expected one token, got an empty value");
+  return value;
+}
+
 int spawn_logged(const std::vector<std::string>& argv, const fs::path& log) {
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw_write_error("the log", log, errno);
+  // Room for the child's last words: space past the end is taken now, while there is some, so
+  // an error that a full disk caused still reaches the log (best effort: not every filesystem
+  // can reserve).
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && ::fallocate(fd, FALLOC_FL_KEEP_SIZE, st.st_size, 64 * 1024) != 0) {
+    // no reservation: the log still works until the disk is full
+  }
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  posix_spawn_file_actions_adddup2(&fa, fd, 1);
+  posix_spawn_file_actions_adddup2(&fa, fd, 2);
   // Its own process group: a terminal's Ctrl-C reaches only the parent, which passes it on
   // once (a second SIGINT would end a deep cell before its checkpoint).
   posix_spawnattr_t attr;
@@ -119,12 +152,25 @@ int spawn_logged(const std::vector<std::string>& argv, const fs::path& log) {
   const int rc = posix_spawn(&pid, args[0], &fa, &attr, args.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   posix_spawnattr_destroy(&attr);
+  ::close(fd);
   if (rc != 0) throw Error("cannot start " + argv[0] + ": " + std::strerror(rc));
   return pid;
 }
 
 std::string sbatch_script(const SbatchOptions& o, const fs::path& maxinfo_binary,
                           const fs::path& sweep_dir) {
+  check_sbatch_token(o.job_name, "the job name (maxinfo- and the sweep folder's name)");
+  check_sbatch_token(o.mem, "--mem", true);
+  check_sbatch_token(o.time, "--time", true);
+  check_sbatch_token(o.partition, "--partition", true);
+  check_sbatch_token(o.account, "--account", true);
+  for (const std::string& e : o.extra) check_sbatch_token(e, "--sbatch-arg");
+  for (const fs::path& p : {sweep_dir, maxinfo_binary})
+    for (char c : p.string())
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        usage_fail("the path '" + p.string() +
+                   "' holds a line break or another control character, which a job script "
+                   "cannot hold safely; rename the folder");
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# maxinfo sweep: one array task per cell (cell id = SLURM_ARRAY_TASK_ID); written by\n"

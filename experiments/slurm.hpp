@@ -21,8 +21,22 @@ std::string find_on_path(const std::string& name);
 /// that cannot be started gives exit code 127 and the reason in err.
 ProcessResult run_capture(const std::vector<std::string>& argv);
 /// Starts argv (a path) in its own process group with stdout and stderr appended to log;
-/// returns its pid (throws Error on failure).
+/// returns its pid. The log is opened here, with room reserved past its end, so a child that
+/// fills the disk can still log why it stopped; a log that cannot be opened throws
+/// (throw_write_error naming it), a program that cannot be started throws Error naming it.
 int spawn_logged(const std::vector<std::string>& argv, const std::filesystem::path& log);
+
+/// Throws for a write to `path` that failed with errno `err`: UsageError (exit 2) when the place
+/// cannot be written at all (read-only filesystem, no permission), else Error; the message is
+/// "cannot write WHAT PATH: REASON".
+[[noreturn]] void throw_write_error(const std::string& what, const std::filesystem::path& path,
+                                    int err);
+
+/// value as one #SBATCH token, or UsageError "WHERE = 'VALUE': expected one token ...": a
+/// space, a tab, a line break or any other control character would end the token, or the line
+/// (the rest then runs as shell), so none is allowed; `allow_empty` passes "".
+const std::string& check_sbatch_token(const std::string& value, const std::string& where,
+                                      bool allow_empty = false);
 
 /// The #SBATCH settings of a sweep's job-array script.
 struct SbatchOptions {
@@ -33,7 +47,9 @@ struct SbatchOptions {
   std::string mem, time, partition, account;
   std::vector<std::string> extra;  // --sbatch-arg values, one #SBATCH line each
 };
-/// The job-array script: each task runs `maxinfo sweep cell DIR $SLURM_ARRAY_TASK_ID` with
+/// The job-array script (every value checked with check_sbatch_token, the folder's path for
+/// control characters: UsageError): each task runs `maxinfo sweep cell DIR $SLURM_ARRAY_TASK_ID`
+/// with
 /// --threads from SLURM_CPUS_PER_TASK; on USR1 (sent 120 s before the time limit) it passes
 /// the signal on, and a cell that stopped at a checkpoint (exit 138) requeues its task.
 std::string sbatch_script(const SbatchOptions& o, const std::filesystem::path& maxinfo_binary,

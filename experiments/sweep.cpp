@@ -2,10 +2,13 @@
 #include "experiments/sweep.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <regex>
 #include <set>
@@ -101,6 +104,52 @@ void apply_base(core::Config& cfg, const SweepSpec& spec) {
   for (const std::string& s : spec.sets) cfg.set(s);
 }
 
+// Every dotted key of a resolved config with its value as YAML text (maps walked, lists and
+// scalars whole).
+void flatten(const YAML::Node& node, const std::string& prefix,
+             std::map<std::string, std::string>& out) {
+  if (node.IsMap() && node.size() > 0) {
+    for (const auto& kv : node)
+      flatten(kv.second, prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar(),
+              out);
+    return;
+  }
+  out[prefix] = yaml_text(node);
+}
+
+// How the config in file (read over defaults, as a resumed run reads it) differs from planned:
+// the first key whose value differs, or why the file cannot be read; "" when they agree.
+std::string config_difference(const fs::path& file, const core::Config& planned,
+                              const YAML::Node& defaults) {
+  core::Config found{YAML::Clone(defaults)};
+  try {
+    found.merge_file(file.string());
+  } catch (const Error& e) {
+    return std::string("it cannot be read: ") + e.what();
+  }
+  std::map<std::string, std::string> a, b;
+  flatten(found.root(), "", a);
+  flatten(planned.root(), "", b);
+  for (const auto& [key, value] : b) {
+    const auto it = a.find(key);
+    if (it == a.end()) return "key '" + key + "' is missing; the plan has " + value;
+    if (it->second != value)
+      return "key '" + key + "' = " + it->second + " there, " + value + " in the plan";
+  }
+  for (const auto& [key, value] : a)
+    if (!b.count(key)) return "key '" + key + "' = " + value + " is not in the plan";
+  return "";
+}
+
+// A count or index written by plan: plain decimal digits, at most 9 of them.
+std::size_t plain_index(const std::string& text, const std::string& where) {
+  const bool digits =
+      !text.empty() && text.size() <= 9 &&
+      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (!digits) usage_fail(where + " = '" + text + "': expected a non-negative integer");
+  return static_cast<std::size_t>(*core::parse_uint64(text));
+}
+
 // Pooled count, mean and sum of squared deviations (Chan et al.'s parallel update).
 struct Pool {
   double n = 0.0, mean = 0.0, ss = 0.0;
@@ -127,19 +176,93 @@ double json_number(const nlohmann::json& v) {
   return v.is_number() ? v.get<double>() : std::nan("");
 }
 
+// Why j is not a cell result as write_cell_result writes it ("" when it is one): every field
+// collect reads is present with its type, each score's mean is a finite number, and a curve's
+// lists have one entry per x. NaN is written as null, so null stands for it where allowed.
+std::string result_problem(const nlohmann::json& j) {
+  if (!j.is_object()) return "not a JSON object";
+  for (const char* k : {"x_label", "y_label", "metric"})
+    if (j.contains(k) && !j.at(k).is_string()) return std::string("'") + k + "' is not a string";
+  if (j.contains("higher_is_better") && !j.at("higher_is_better").is_boolean())
+    return "'higher_is_better' is not true or false";
+  auto number_or_null = [](const nlohmann::json& v) { return v.is_number() || v.is_null(); };
+  auto count = [](const nlohmann::json& v) {
+    return v.is_number_integer() && v.get<std::int64_t>() >= 1;
+  };
+  if (!j.contains("scores") || !j.at("scores").is_array() || j.at("scores").empty())
+    return "no list 'scores'";
+  std::size_t i = 0;
+  for (const auto& sc : j.at("scores")) {
+    const std::string at = "scores[" + std::to_string(i++) + "]";
+    if (!sc.is_object() || !sc.contains("method") || !sc.at("method").is_string())
+      return at + " has no method";
+    if (!sc.contains("n") || !count(sc.at("n"))) return at + ".n is not a positive integer";
+    if (!sc.contains("mean") || !sc.at("mean").is_number() ||
+        !std::isfinite(sc.at("mean").get<double>()))
+      return at + ".mean = " + (sc.contains("mean") ? sc.at("mean").dump() : "(none)") +
+             ": expected a finite number";
+    if (!sc.contains("se") || !number_or_null(sc.at("se"))) return at + ".se is not a number";
+    if (sc.contains("per_replicate")) {
+      const auto& per = sc.at("per_replicate");
+      if (!per.is_object()) return at + ".per_replicate is not a map";
+      for (const auto& [name, values] : per.items()) {
+        if (!values.is_array()) return at + ".per_replicate." + name + " is not a list";
+        for (const auto& v : values)
+          if (!number_or_null(v)) return at + ".per_replicate." + name + " holds " + v.dump();
+      }
+    }
+  }
+  if (!j.contains("curves") || !j.at("curves").is_array()) return "no list 'curves'";
+  i = 0;
+  for (const auto& c : j.at("curves")) {
+    const std::string at = "curves[" + std::to_string(i++) + "]";
+    if (!c.is_object() || !c.contains("method") || !c.at("method").is_string())
+      return at + " has no method";
+    if (!c.contains("n") || !count(c.at("n"))) return at + ".n is not a positive integer";
+    for (const char* k : {"x", "mean", "se"})
+      if (!c.contains(k) || !c.at(k).is_array() || c.at(k).size() != c.at("x").size())
+        return at + "." + k + " is not a list as long as x";
+    for (const auto& x : c.at("x"))
+      if (!x.is_number() || !std::isfinite(x.get<double>()))
+        return at + ".x holds " + x.dump() + ": expected finite numbers";
+    for (const char* k : {"mean", "se"})
+      for (const auto& v : c.at(k))
+        if (!number_or_null(v)) return at + "." + k + " holds " + v.dump();
+  }
+  return "";
+}
+
+// The cell result in file, validated; problem says why it cannot be used ("" when it can).
+nlohmann::json read_cell_result(const fs::path& file, std::string& problem) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    problem = fs::exists(file, ec) ? "not a regular file" : "missing";
+    return nullptr;
+  }
+  std::ifstream in(file);
+  if (!in) {
+    problem = std::string("cannot be read: ") + std::strerror(errno);
+    return nullptr;
+  }
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    problem = std::string("not valid JSON (") + e.what() + ")";
+    return nullptr;
+  }
+  problem = result_problem(j);
+  return problem.empty() ? j : nlohmann::json(nullptr);
+}
+
 }  // namespace
 
 std::uint64_t parse_seed_text(const std::string& s, const std::string& where) {
-  const bool digits = !s.empty() && s.size() <= 20 &&
-                      std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
-  if (digits) {
-    try {
-      std::size_t used = 0;
-      const unsigned long long v = std::stoull(s, &used);
-      if (used == s.size()) return v;
-    } catch (const std::exception&) {
-    }
-  }
+  // plain decimal digits only: no sign (so "-1" is never 2^64 - 1), no 0x, no exponent
+  const bool digits =
+      !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (digits)
+    if (const auto v = core::parse_uint64(s)) return *v;
   usage_fail(where + ": '" + s + "' is not a seed (an integer in [0, 18446744073709551615])");
 }
 
@@ -182,8 +305,12 @@ SweepSpec read_sweep_file(const fs::path& file) {
       usage_fail(spec.origin + ": unknown key '" + key + "'; allowed: " + list);
     }
   }
-  if (!doc["command"] || !doc["command"].IsScalar())
+  if (!doc["command"])
     usage_fail(spec.origin + ": key 'command' is missing (bandit, tabular run or deep train)");
+  if (!doc["command"].IsScalar())
+    usage_fail(spec.origin + ": key 'command' = " + yaml_text(doc["command"]) +
+               ": expected one of bandit, tabular run, deep train, got " +
+               core::describe_yaml(doc["command"]));
   spec.command = doc["command"].Scalar();
   spec.experiment = experiment_of_command(spec.command, spec.origin);
   if (spec.command == "tabular") spec.command = "tabular run";
@@ -270,14 +397,10 @@ SweepSpec read_sweep_file(const fs::path& file) {
   }
   if (const YAML::Node r = doc["replicates"]) {
     const std::string t = r.IsScalar() ? r.Scalar() : yaml_text(r);
-    std::int64_t n = 0;
-    try {
-      std::size_t used = 0;
-      n = std::stoll(t, &used);
-      if (used != t.size()) n = 0;
-    } catch (const std::exception&) {
-      n = 0;
-    }
+    const bool digits = !t.empty() && t.size() <= 6 && std::all_of(t.begin(), t.end(), [](char c) {
+      return c >= '0' && c <= '9';
+    });
+    const std::int64_t n = digits ? core::parse_int64(t).value_or(0) : 0;
     if (n < 1 || n > 100000)
       usage_fail(spec.origin + ": key 'replicates' = '" + t +
                  "': expected an integer in [1, 100000] (the number of seeds)");
@@ -321,17 +444,70 @@ std::string check_slurm_memory(const std::string& text, const std::string& where
 std::string check_slurm_time(const std::string& text, const std::string& where) {
   // minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS
   static const std::regex re("^([0-9]+-[0-9]+(:[0-9]+){0,2}|[0-9]+(:[0-9]+){0,2})$");
-  if (!std::regex_match(text, re))
-    usage_fail(where + " = '" + text +
-               "': expected a Slurm time such as 30, 01:30:00 or 1-12:00:00 (D-HH:MM:SS)");
+  const std::string expected =
+      "': expected a Slurm time such as 30, 01:30:00 or 1-12:00:00 (D-HH:MM:SS) of at most " +
+      std::to_string(kMaxSlurmDays) + " days";
+  if (!std::regex_match(text, re)) usage_fail(where + " = '" + text + expected);
+  // The fields as Slurm reads them; each is bounded before it is added, so 20 digits cannot wrap.
+  std::vector<std::int64_t> parts;
+  std::int64_t days = 0;
+  std::string rest = text;
+  if (const auto dash = text.find('-'); dash != std::string::npos) {
+    rest = text.substr(dash + 1);
+    const std::string d = text.substr(0, dash);
+    days = d.size() <= 9 ? core::parse_int64(d).value_or(-1) : -1;
+    if (days < 0 || days > kMaxSlurmDays) usage_fail(where + " = '" + text + expected);
+  }
+  std::stringstream fields(rest);
+  for (std::string f; std::getline(fields, f, ':');) {
+    const std::int64_t v = f.size() <= 9 ? core::parse_int64(f).value_or(-1) : -1;
+    if (v < 0) usage_fail(where + " = '" + text + expected);
+    parts.push_back(v);
+  }
+  // without days: M, M:S, H:M:S; with days: D-H, D-H:M, D-H:M:S
+  std::int64_t seconds = days * 86400;
+  const bool with_days = text.find('-') != std::string::npos;
+  const std::vector<std::int64_t> scale = with_days ? std::vector<std::int64_t>{3600, 60, 1}
+                                          : parts.size() == 1 ? std::vector<std::int64_t>{60}
+                                          : parts.size() == 2
+                                              ? std::vector<std::int64_t>{60, 1}
+                                              : std::vector<std::int64_t>{3600, 60, 1};
+  for (std::size_t i = 0; i < parts.size(); ++i) seconds += parts[i] * scale[i];
+  if (seconds > kMaxSlurmDays * 86400) usage_fail(where + " = '" + text + expected);
   return text;
 }
 
 SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults) {
   check_axes(spec.axes, spec.origin);
   SweepPlan plan;
+  // The cell count is checked before anything is built: each factor against the limit, so the
+  // product can neither allocate a huge plan nor wrap round to a small one.
+  const std::size_t n_seeds =
+      spec.seeds.empty() ? static_cast<std::size_t>(std::max<std::int64_t>(1, spec.replicates))
+                         : spec.seeds.size();
   std::size_t n = 1;
-  for (const SweepAxis& a : spec.axes) n *= a.points.size();
+  bool too_many = n_seeds > kMaxSweepCells;
+  for (const SweepAxis& a : spec.axes) {
+    if (a.points.size() > kMaxSweepCells || n > kMaxSweepCells / a.points.size())
+      too_many = true;
+    else
+      n *= a.points.size();
+  }
+  if (too_many || n > kMaxSweepCells / n_seeds) {
+    std::string grid;
+    for (std::size_t k = 0; k < spec.axes.size(); ++k) {
+      if (k == 6) {
+        grid += " x ... (" + std::to_string(spec.axes.size() - 6) + " more keys)";
+        break;
+      }
+      const SweepAxis& a = spec.axes[k];
+      grid += (k ? " x " : "") + a.keys.front() + (a.keys.size() > 1 ? " (zip)" : "") + " (" +
+              std::to_string(a.points.size()) + " values)";
+    }
+    usage_fail(spec.origin + ": the grid " + grid + " x " + std::to_string(n_seeds) +
+               " seeds is more than " + std::to_string(kMaxSweepCells) + " cells; at most " +
+               std::to_string(kMaxSweepCells) + " cells (Slurm's default MaxArraySize is 1001)");
+  }
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t rest = i;
     SweepVariant v;
@@ -359,6 +535,11 @@ SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults) {
     apply_base(cfg, spec);
     const auto base_seed = cfg.get<std::uint64_t>("seed");
     const std::int64_t r = std::max<std::int64_t>(1, spec.replicates);
+    if (base_seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(r - 1))
+      usage_fail(spec.origin + ": key 'replicates' = '" + std::to_string(r) + "' from seed " +
+                 std::to_string(base_seed) +
+                 ": expected seed + replicates - 1 at most 18446744073709551615 (the seeds "
+                 "would wrap round to 0); give a smaller seed or list the seeds with seeds: [..]");
     for (std::int64_t k = 0; k < r; ++k) seeds.push_back(base_seed + static_cast<std::uint64_t>(k));
   }
   for (const SweepVariant& v : plan.variants) {
@@ -475,8 +656,14 @@ SweepPlan read_plan(const fs::path& dir) {
       }
       plan.spec.axes.push_back(std::move(axis));
     }
-    for (const YAML::Node& s : y["seeds"]) plan.spec.seeds.push_back(std::stoull(s.Scalar()));
-    plan.spec.resources.cpus = y["resources"]["cpus"].as<std::int64_t>();
+    for (const YAML::Node& s : y["seeds"])
+      plan.spec.seeds.push_back(parse_seed_text(s.Scalar(), file.string() + " key 'seeds'"));
+    plan.spec.resources.cpus =
+        parse_cpus(y["resources"]["cpus"].Scalar(), file.string() + " key 'resources.cpus'");
+    if (!y["resources"]["time"].Scalar().empty())
+      check_slurm_time(y["resources"]["time"].Scalar(), file.string() + " key 'resources.time'");
+    if (!y["resources"]["mem"].Scalar().empty())
+      check_slurm_memory(y["resources"]["mem"].Scalar(), file.string() + " key 'resources.mem'");
     plan.spec.resources.mem = y["resources"]["mem"].Scalar();
     plan.spec.resources.time = y["resources"]["time"].Scalar();
     for (const YAML::Node& v : y["variants"]) {
@@ -484,13 +671,24 @@ SweepPlan read_plan(const fs::path& dir) {
       for (const YAML::Node& s : v["sets"]) variant.sets.push_back(s.Scalar());
       plan.variants.push_back(std::move(variant));
     }
+    const std::size_t n_cells = y["cells"].size();
+    if (n_cells == 0 || n_cells > kMaxSweepCells || plan.variants.empty())
+      usage_fail(file.string() + ": damaged sweep.yaml: it lists " + std::to_string(n_cells) +
+                 " cells and " + std::to_string(plan.variants.size()) +
+                 " variants (a plan has 1 to " + std::to_string(kMaxSweepCells) +
+                 " cells); plan it again with maxinfo sweep plan FILE --out DIR --force");
     for (const YAML::Node& c : y["cells"]) {
-      plan.cells.push_back({c["id"].as<std::size_t>(), c["variant"].as<std::size_t>(),
-                            std::stoull(c["seed"].Scalar()), c["folder"].Scalar()});
-      if (plan.cells.back().id != plan.cells.size() - 1 ||
-          plan.cells.back().variant >= plan.variants.size())
+      const std::string where = file.string() + " cell " + std::to_string(plan.cells.size());
+      const std::size_t id = plain_index(c["id"].Scalar(), where + " key 'id'");
+      const std::size_t variant = plain_index(c["variant"].Scalar(), where + " key 'variant'");
+      plan.cells.push_back({id, variant, parse_seed_text(c["seed"].Scalar(), where + " key 'seed'"),
+                            c["folder"].Scalar()});
+      // the folder is the one plan gives this id: a sweep.yaml never points a cell (which a
+      // rerun clears) anywhere else
+      if (id != plan.cells.size() - 1 || variant >= plan.variants.size() ||
+          plan.cells.back().folder != cell_folder_name(id, n_cells))
         usage_fail(file.string() + ": cell " + std::to_string(plan.cells.size() - 1) +
-                   " is inconsistent");
+                   " is inconsistent (id, variant or folder)");
     }
   } catch (const YAML::Exception& e) {
     usage_fail(file.string() + ": damaged sweep.yaml (" + e.msg + ")");
@@ -500,10 +698,16 @@ SweepPlan read_plan(const fs::path& dir) {
   return plan;
 }
 
+std::string cell_result_problem(const fs::path& file) {
+  std::string problem;
+  read_cell_result(file, problem);
+  return problem;
+}
+
 CellFolderState cell_folder_state(const fs::path& sweep_dir, const SweepCell& cell) {
   const fs::path dir = sweep_dir / cell.folder;
   std::error_code ec;
-  if (fs::exists(dir / kCellResultFile, ec)) return CellFolderState::done;
+  if (cell_result_problem(dir / kCellResultFile).empty()) return CellFolderState::done;
   if (fs::is_directory(dir, ec) && !fs::is_empty(dir, ec)) return CellFolderState::started;
   return CellFolderState::empty;
 }
@@ -556,13 +760,22 @@ void write_cell_result(const fs::path& cell_dir, const ExperimentOutput& out) {
 bool run_cell_here(const fs::path& sweep_dir, const SweepPlan& plan, const SweepCell& cell,
                    const Experiment& experiment, const RunContext& ctx) {
   const fs::path dir = sweep_dir / cell.folder;
-  if (fs::exists(dir / kCellResultFile)) return false;
+  if (cell_result_problem(dir / kCellResultFile).empty()) return false;
   core::Config cfg = cell_config(plan, cell, experiment.defaults());
   fs::create_directories(dir);
   ExperimentOutput out;
   // A deep cell whose config.yaml is in place resumes: its seeds continue from their
-  // checkpoints (a seed without one starts again), and finished seeds are kept.
-  if (experiment.resume && fs::exists(dir / "config.yaml")) {
+  // checkpoints (a seed without one starts again), and finished seeds are kept. Resuming runs
+  // what that config.yaml says, so it must be the plan's config for this cell; one that is not
+  // (edited, emptied, damaged) is not this cell's run, and the cell starts again.
+  std::string differs;
+  if (experiment.resume && fs::exists(dir / "config.yaml"))
+    differs = config_difference(dir / "config.yaml", cfg, experiment.defaults());
+  if (!differs.empty())
+    std::cerr << (ctx.label.empty() ? "cell " + std::to_string(cell.id) : ctx.label)
+              << ": its config.yaml is not the plan's (" << differs
+              << "); its files are cleared and it starts again\n";
+  if (experiment.resume && fs::exists(dir / "config.yaml") && differs.empty()) {
     if (!ctx.quiet) std::cerr << ctx.label << ": resuming (each seed from its checkpoint)\n";
     out = experiment.resume(dir, ctx);
   } else {
@@ -599,20 +812,19 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
   for (const SweepCell& cell : plan.cells) {
     ++planned[cell.variant];
     const fs::path file = sweep_dir / cell.folder / kCellResultFile;
-    const bool is_done = fs::exists(file);
+    // A result that is not one write_cell_result wrote (empty, damaged, a non-finite mean) is
+    // an unfinished cell: it is left out, and said so.
+    std::string problem;
+    const nlohmann::json j = read_cell_result(file, problem);
+    const bool is_done = problem.empty();
     cells_csv.write(cell.id, plan.variants[cell.variant].label, std::to_string(cell.seed),
                     cell.folder, is_done);
-    if (!is_done) continue;
-    nlohmann::json j;
-    {
-      std::ifstream in(file);
-      try {
-        j = nlohmann::json::parse(in);
-      } catch (const nlohmann::json::exception& e) {
-        throw Error("cannot read " + file.string() + ": " + e.what() +
-                    " (delete it and rerun the cell: maxinfo sweep cell " + sweep_dir.string() +
-                    " " + std::to_string(cell.id) + ")");
-      }
+    if (!is_done) {
+      if (problem != "missing")
+        std::cerr << "note: cell " << cell.id << " is left out: " << file.string() << ": "
+                  << problem << " (rerun the cell: maxinfo sweep cell " << sweep_dir.string() << " "
+                  << cell.id << ")\n";
+      continue;
     }
     if (!labelled) {
       x_label = j.value("x_label", x_label);
@@ -757,21 +969,6 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
                 r.mean, r.se, r.t, r.p);
     file.commit();
   }
-  if (!rows.empty()) {
-    report.write_text("comparison.dat", dat.str());
-    std::ostringstream body;
-    body << "set key outside right top box noenhanced\nset grid\nset xlabel "
-         << gnuplot_quote(x_label) << "\nset ylabel " << gnuplot_quote(y_label) << "\nset title "
-         << gnuplot_quote(plan.spec.command + ": mean ± s.e. over replicates and seeds (" +
-                          std::to_string(sum.cells_done) + " of " +
-                          std::to_string(sum.cells_planned) + " cells)")
-         << " noenhanced\n";
-    BandStyle style;
-    style.data = "comparison.dat";
-    style.opacity = 0.15;
-    body << mean_se_bands(style, titles);
-    render_plot(report, "comparison", body.str(), 1300, 650);
-  }
   // summary.md: the same tables as markdown, for docs (a table in docs/ comes from a command)
   {
     auto md = [](double v, int p) {
@@ -864,6 +1061,23 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
       }
     }
     report.write_text("summary.md", m.str());
+  }
+  // the plot last: an interrupted drawing leaves every table in place, and the pictures are
+  // redrawn from comparison.gp
+  if (!rows.empty()) {
+    report.write_text("comparison.dat", dat.str());
+    std::ostringstream body;
+    body << "set key outside right top box noenhanced\nset grid\nset xlabel "
+         << gnuplot_quote(x_label) << "\nset ylabel " << gnuplot_quote(y_label) << "\nset title "
+         << gnuplot_quote(plan.spec.command + ": mean ± s.e. over replicates and seeds (" +
+                          std::to_string(sum.cells_done) + " of " +
+                          std::to_string(sum.cells_planned) + " cells)")
+         << " noenhanced\n";
+    BandStyle style;
+    style.data = "comparison.dat";
+    style.opacity = 0.15;
+    body << mean_se_bands(style, titles);
+    render_plot(report, "comparison", body.str(), 1300, 650);
   }
   if (quiet) return sum;
   auto fixed = [](double v, int p) {

@@ -97,7 +97,10 @@ std::uint64_t parse_seed_text(const std::string& text, const std::string& where)
 std::int64_t parse_cpus(const std::string& text, const std::string& where);
 /// Slurm memory (500M, 4G, 16000) or UsageError naming `where`; returns text.
 std::string check_slurm_memory(const std::string& text, const std::string& where);
-/// Slurm time (30, 01:30:00, 1-12:00:00) or UsageError naming `where`; returns text.
+/// The longest time limit a cell may ask for.
+inline constexpr std::int64_t kMaxSlurmDays = 365;
+/// Slurm time (30, 01:30:00, 1-12:00:00) of at most kMaxSlurmDays, or UsageError naming `where`;
+/// returns text.
 std::string check_slurm_time(const std::string& text, const std::string& where);
 /// A cell's resolved config: defaults, base, the spec's sets, the variant's sets, its seed.
 core::Config cell_config(const SweepPlan& plan, const SweepCell& cell, YAML::Node defaults);
@@ -109,17 +112,23 @@ SweepPlan read_plan(const std::filesystem::path& dir);
 
 /// Where a cell stands, from its folder (no scheduler involved).
 enum class CellFolderState { done, started, empty };
-/// done: its sweep_result.json is in place; started: it has files (a run began); empty.
+/// done: its sweep_result.json is in place and valid (cell_result_problem); started: it has
+/// files (a run began, or its result is damaged); empty.
 CellFolderState cell_folder_state(const std::filesystem::path& sweep_dir, const SweepCell& cell);
 
 /// The file in a finished cell's folder that collect reads: its curves (thinned) and scores.
 inline constexpr const char* kCellResultFile = "sweep_result.json";
+/// Why the cell result in `file` cannot be used, "" when it can: "missing", not valid JSON, or a
+/// field collect reads absent or of the wrong type (each score's mean must be a finite number).
+std::string cell_result_problem(const std::filesystem::path& file);
 /// Writes kCellResultFile of a finished cell from what its experiment returned.
 void write_cell_result(const std::filesystem::path& cell_dir, const ExperimentOutput& out);
 
 /// Runs one cell in this process: skipped when done; a deep cell that has begun resumes
-/// (experiment.resume: every seed from its checkpoint), any other unfinished cell is cleared and
-/// run from the start. Returns true if it ran (false: it was already done).
+/// (experiment.resume: every seed from its checkpoint) when its config.yaml is the plan's config
+/// for the cell; any other unfinished cell (and a deep one whose config.yaml differs: a note on
+/// stderr names the key) is cleared and run from the start. Returns true if it ran (false: it was
+/// already done).
 bool run_cell_here(const std::filesystem::path& sweep_dir, const SweepPlan& plan,
                    const SweepCell& cell, const Experiment& experiment, const RunContext& ctx);
 
