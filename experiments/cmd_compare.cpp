@@ -145,7 +145,8 @@ void add_compare_command(CLI::App& app, CommandRunner& runner, const ExperimentR
       ->delimiter(',');
   // --config is the base here; the other shared flags apply to every variant.
   cmd->add_option("--set", o->common.sets, "Override a config key in every variant (repeatable)");
-  cmd->add_option("--out", o->common.out, "Output folder (default: results/compare-<UTC time>)");
+  cmd->add_option("--out", o->common.out, "Output folder (default: results/compare-<UTC time>)")
+      ->check(non_empty_validator("--out", "a folder"));
   add_seed_option(*cmd, o->common.seed, "Master seed for every variant", &o->common.seed_given);
   add_threads_option(*cmd, o->common.threads, "Worker threads (0 = all cores)");
   cmd->add_flag("--force", o->common.force, "Overwrite a non-empty output folder");

@@ -39,8 +39,10 @@ CLI::Validator unsigned_validator(std::uint64_t max, const std::string& range,
   return CLI::Validator(
       [max, range](std::string& text) -> std::string {
         const auto v = core::parse_uint64(text);
-        if (v && *v <= max) return "";
-        return "'" + text + "' is not allowed; expected " + range;
+        const bool decimal = !core::is_non_decimal_integer(text);
+        if (v && *v <= max && decimal) return "";
+        return "'" + text + "' is not allowed; expected " + range +
+               (decimal ? "" : core::kPlainDecimalNote);
       },
       "UINT", name);
 }
@@ -56,6 +58,16 @@ CLI::Validator threads_validator() {
   return unsigned_validator(
       kMaxThreads, "an integer in [0, " + std::to_string(kMaxThreads) + "] (0 = all cores)",
       "THREADS");
+}
+
+CLI::Validator non_empty_validator(const std::string& flag, const std::string& what) {
+  return CLI::Validator(
+      [flag, what](std::string& text) -> std::string {
+        if (!text.empty()) return "";
+        return "expected " + what + ", got '' (an empty value; leave " + flag +
+               " out for the default)";
+      },
+      "", "NON_EMPTY");
 }
 
 CLI::Validator regular_file_validator(const std::string& what) {
@@ -88,7 +100,11 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
                  "YAML config file; keys override the built-in defaults")
       ->check(regular_file_validator("config file"));
   app.add_option("--set", options.sets, "Override one config key, e.g. --set seed=3 (repeatable)");
-  app.add_option("--out", options.out, "Output folder (default: results/<command>-<UTC time>)");
+  app.add_option("--out", options.out, "Output folder (default: results/<command>-<UTC time>)")
+      ->check(non_empty_validator("--out", "a folder"));
+  // A command's --env (added before these) reads an empty value as "not given": refuse it.
+  if (CLI::Option* env = app.get_option_no_throw("--env"))
+    env->check(non_empty_validator("--env", "an environment name"));
   add_seed_option(app, options.seed, "Master seed; every random stream is derived from it",
                   &options.seed_given);
   add_threads_option(app, options.threads,
@@ -129,7 +145,8 @@ core::RunFolder create_run_folder(const CommonOptions& options, const std::strin
   } else {
     core::require_resolvable_path(dir, "output folder");
   }
-  core::RunFolder folder = core::RunFolder::create(dir, options.force);
+  // A default folder was made empty just above, for this run: a failure removes it.
+  core::RunFolder folder = core::RunFolder::create(dir, options.force, options.out.empty());
   folder.set_command_line(options.command_line);
   folder.write_meta({{"command", name_of_command(options.command_line)}, {"complete", false}});
   return folder;
@@ -138,7 +155,14 @@ core::RunFolder create_run_folder(const CommonOptions& options, const std::strin
 void keep_or_discard_failed_run(const core::RunFolder& folder) {
   std::error_code ec;
   if (!core::has_finished_csv(folder.path())) {
-    std::filesystem::remove_all(folder.path(), ec);
+    if (folder.created()) {
+      std::filesystem::remove_all(folder.path(), ec);
+      return;
+    }
+    // The folder was there, empty, before the run: everything in it is the run's, the folder
+    // itself is not.
+    for (const auto& e : std::filesystem::directory_iterator(folder.path(), ec))
+      std::filesystem::remove_all(e.path(), ec);
     return;
   }
   std::cerr << "the run failed; the CSVs it finished are kept in " << folder.path().string()

@@ -34,6 +34,9 @@ inline constexpr std::size_t kMaxThreads = 4096;
 CLI::Validator seed_validator();
 /// Accepts an integer in [0, kMaxThreads] (0 = all cores); -1 and the like are refused.
 CLI::Validator threads_validator();
+/// Refuses an empty value, which an option whose default is "not given" would otherwise read as
+/// the default: "expected WHAT, got '' ..." (CLI11 puts the flag in front).
+CLI::Validator non_empty_validator(const std::string& flag, const std::string& what);
 /// Accepts the path of an existing regular file (or a symlink to one); a missing path, a
 /// directory, a FIFO or a symlink loop is refused saying which. `what` names it ("config file").
 CLI::Validator regular_file_validator(const std::string& what);
@@ -46,7 +49,8 @@ CLI::Option* add_seed_option(CLI::App& app, std::uint64_t& seed, const std::stri
 CLI::Option* add_threads_option(CLI::App& app, std::size_t& threads,
                                 const std::string& description);
 
-/// Adds --config, --set, --out, --seed, --threads, --force and --quiet to a subcommand.
+/// Adds --config, --set, --out, --seed, --threads, --force and --quiet to a subcommand; an
+/// empty --out, and an empty --env when the subcommand has one already, are refused.
 void add_common_options(CLI::App& app, CommonOptions& options);
 
 /// Defaults → --config file → the subcommand's own flags → --set → --seed; unknown keys are errors.
