@@ -14,6 +14,9 @@ namespace {
 
 using core::format_double;
 
+// The most independent arms (gaussian-arms, bernoulli-arms without problem.means).
+constexpr std::int64_t kMaxIndependentArms = 1'000'000;
+
 // Every problem: the four families, with the test functions (built-in and registered) between
 // the GP families and the independent arms.
 std::vector<std::pair<std::string, std::string>> problem_table() {
@@ -175,6 +178,12 @@ ProblemSettings parse_problem(const core::Config& cfg) {
       }
     }
     const std::int64_t K = s.arm_means.empty() ? s.arm_count : std::int64_t(s.arm_means.size());
+    // Checked before any arm exists: each policy keeps statistics per arm and scans them all
+    // every step, so 10^8 arms took gigabytes before anything else could fail.
+    if (s.arm_means.empty() && K > kMaxIndependentArms) {
+      arms.refuse("count", "at most " + std::to_string(kMaxIndependentArms) + " arms (" + s.name +
+                               ": every policy keeps and scans statistics for each arm)");
+    }
     if (K < 2) {
       if (s.arm_means.empty()) arms.refuse("count", "at least 2 arms (a bandit needs K >= 2)");
       problem.refuse("means", "at least 2 means (a bandit needs K >= 2 arms)");
