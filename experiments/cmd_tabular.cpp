@@ -7,6 +7,7 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -64,7 +65,7 @@ YAML::Node check_defaults() {
   return YAML::Load(std::string(R"(
 seed: 0
 mdp: ""               # an MDP file (docs/tabular.md); "" = the built-in env below
-gamma: 0.9            # the env's discount (a file gives its own)
+gamma: ~              # the env's discount; ~ = 0.9 (an MDP file gives its own: a gamma set here must equal it)
 alpha: 0.1            # entropy temperature, > 0
 beta: 0.5             # information weight, >= 0
 bonus_samples: 10     # I(s,a) = the Dirichlet gain after this many seeded draws per (s, a)
@@ -77,7 +78,7 @@ pairs: 50             # random Q pairs for the contraction check
 YAML::Node solve_defaults() {
   return YAML::Load(std::string(R"(
 mdp: ""               # an MDP file (docs/tabular.md); "" = the built-in env below
-gamma: 0.9            # the env's discount (a file gives its own)
+gamma: ~              # the env's discount; ~ = 0.9 (an MDP file gives its own: a gamma set here must equal it)
 alpha: 0.1            # entropy temperature, >= 0 (0 = the hard-optimal Q, V and greedy pi)
 beta: 1.0             # information weight, >= 0, on the bonus
 bonus: ""             # a CSV state,action,bonus of I(s, a) >= 0 (unlisted pairs 0); "" = I = 0
@@ -99,7 +100,19 @@ std::int64_t positive_or_default(const core::Config& cfg, const std::string& key
   return *v;
 }
 
-tab::EnvParams env_params(const core::Config& cfg) {
+// The discount `check` and `solve` give a built-in env when gamma is ~.
+constexpr double kCheckGamma = 0.9;
+
+// The config's gamma, a number in [0, 1); ~ reads as `fallback` where the command has one.
+double config_gamma(const core::Config& cfg, std::optional<double> fallback) {
+  const core::OptionsReader r(cfg.root(), "");
+  if (!r.has("gamma") && fallback) return *fallback;
+  return r.number(
+      "gamma", [](double g) { return g >= 0 && g < 1; }, "0 <= gamma < 1");
+}
+
+tab::EnvParams env_params(const core::Config& cfg,
+                          std::optional<double> gamma_fallback = std::nullopt) {
   tab::EnvParams p;
   p.name = cfg.get<std::string>("env.name");
   p.size = positive_or_default(cfg, "env.size");
@@ -114,7 +127,7 @@ tab::EnvParams env_params(const core::Config& cfg) {
   p.randomize_actions = cfg.get<bool>("env.randomize_actions");
   p.seed = cfg.get<std::uint64_t>("env.seed");
   p.horizon = positive_or_default(cfg, "env.horizon");
-  p.gamma = cfg.get<double>("gamma");
+  p.gamma = config_gamma(cfg, gamma_fallback);
   return p;
 }
 
@@ -451,17 +464,48 @@ int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
 // ---------- check ----------
 
 // The MDP a check or solve config names: its file, else the built-in env; `what` describes it.
+// A file's discount is its own: a gamma set beside it must be that one, else it is refused.
 tab::SparseMdp config_mdp(const core::Config& cfg, std::string& what) {
   const std::string file = cfg.get<std::string>("mdp");
   if (file.empty()) {
-    const tab::Environment env = tab::make_environment(env_params(cfg));
+    const tab::Environment env = tab::make_environment(env_params(cfg, kCheckGamma));
     what = env.description + " gamma=" + core::format_double(env.mdp.gamma);
     return env.mdp;
   }
+  const bool gamma_set = core::OptionsReader(cfg.root(), "").has("gamma");
+  const double gamma = gamma_set ? config_gamma(cfg, std::nullopt) : 0.0;
   tab::SparseMdp mdp = tab::load_mdp_file(file);
+  if (gamma_set && gamma != mdp.gamma) {
+    usage_fail("config key 'gamma' = '" + cfg.node("gamma").Scalar() + "': the MDP file '" + file +
+               "' gives its own discount, gamma: " + core::format_double(mdp.gamma) +
+               "; change it in the file, or leave gamma unset");
+  }
   what = file + " (S=" + std::to_string(mdp.num_states) + ", A=" + std::to_string(mdp.num_actions) +
          ", gamma=" + core::format_double(mdp.gamma) + ")";
   return mdp;
+}
+
+// Refuses, before any folder exists, inputs whose soft values overflow a double, naming the key
+// behind the largest term of the bound: the rewards (the MDP file or the env), beta or the bonus
+// file, or alpha. `bonus_key` is false where there is no bonus file (check's bonus is computed).
+void refuse_soft_overflow(const core::Config& cfg, const tab::SparseMdp& mdp, double max_bonus,
+                          tab::SoftParams p, bool bonus_key) {
+  const std::string why = tab::soft_value_overflow(mdp, max_bonus, p);
+  if (why.empty()) return;
+  const tab::SoftValueBound b = tab::soft_value_bound(mdp, max_bonus, p);
+  std::string key = "alpha";
+  if (b.max_reward >= b.bonus_term && b.max_reward >= b.entropy_term)
+    key = cfg.get<std::string>("mdp").empty() ? "env.name" : "mdp";
+  else if (b.bonus_term >= b.entropy_term)
+    key = bonus_key && max_bonus > p.beta ? "bonus" : "beta";
+  usage_fail("config key '" + key + "' = '" + cfg.node(key).Scalar() + "': " + why);
+}
+
+// The config as it ran, for config.yaml: gamma is the discount used (the env's or the file's).
+std::string ran_config_yaml(const core::Config& cfg, const tab::SparseMdp& mdp) {
+  core::Config ran = cfg;
+  ran.set("gamma=" + core::format_double(mdp.gamma));
+  return ran.to_yaml_string();
 }
 
 int check_command(const CommonOptions& opts, const YAML::Node& flags) {
@@ -477,6 +521,8 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
   if (pairs > std::numeric_limits<int>::max()) r.refuse("pairs", "a positive integer below 2^31");
   o.pairs = static_cast<int>(pairs);
   o.seed = cfg.get<std::uint64_t>("seed");
+  // the checks' bonus is a Dirichlet gain over S successors, at most log S nats
+  refuse_soft_overflow(cfg, mdp, std::log(static_cast<double>(mdp.num_states)), o.params, false);
   // The convergence trace runs value iteration to 1e-10 (at most kMaxTraceIterations steps):
   // say up front when γ makes that long, with the work it asks for, rather than leave the user
   // waiting without a figure.
@@ -491,7 +537,7 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
   }
   core::RunFolder folder = create_run_folder(opts, "tabular-check");
   return run_in_folder(folder, [&] {
-    folder.write_text("config.yaml", cfg.to_yaml_string());
+    folder.write_text("config.yaml", ran_config_yaml(cfg, mdp));
     const tab::CheckReport rep = tab::run_theory_checks(mdp, o);
     std::cout << "Theorem 3.1 checks on " << what << ", alpha=" << o.params.alpha
               << ", beta=" << o.params.beta << "\n";
@@ -561,9 +607,10 @@ int solve_command(const CommonOptions& opts, const YAML::Node& flags) {
   const tab::QTable bonus = bonus_file.empty()
                                 ? tab::QTable()
                                 : tab::load_bonus_csv(bonus_file, mdp.num_states, mdp.num_actions);
+  refuse_soft_overflow(cfg, mdp, bonus.size() == 0 ? 0.0 : bonus.maxCoeff(), params, true);
   core::RunFolder folder = create_run_folder(opts, "tabular-solve");
   return run_in_folder(folder, [&] {
-    folder.write_text("config.yaml", cfg.to_yaml_string());
+    folder.write_text("config.yaml", ran_config_yaml(cfg, mdp));
     const tab::IterationResult vi = tab::soft_value_iteration(mdp, bonus, params, iteration);
     if (!vi.converged) {
       fail("soft value iteration did not reach tolerance " +

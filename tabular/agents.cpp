@@ -199,10 +199,28 @@ class Posterior {
   QTable gain_;
 };
 
+void plan_sweeps(const LumpedModel& m, const QTable& reward, const QTable& bonus, SoftParams p,
+                 double gamma, const std::vector<std::uint8_t>& terminal, double tolerance,
+                 std::int64_t max_sweeps, QTable& q);
+
 // Soft value iteration on a lumped model; known terminal states have value 0. Warm-started from q.
+// A Q that leaves the doubles (rewards or weights too large) is an Error naming the inputs.
 void plan(const LumpedModel& m, const QTable& reward, const QTable& bonus, SoftParams p,
           double gamma, const std::vector<std::uint8_t>& terminal, double tolerance,
           std::int64_t max_sweeps, QTable& q) {
+  plan_sweeps(m, reward, bonus, p, gamma, terminal, tolerance, max_sweeps, q);
+  if (q.allFinite()) return;
+  using core::format_double;
+  fail("planning on the posterior model overflowed: the planned Q is not finite (alpha = " +
+       format_double(p.alpha) + ", beta = " + format_double(p.beta) +
+       ", max |reward| = " + format_double(reward.cwiseAbs().maxCoeff()) +
+       ", max bonus = " + format_double(bonus.size() == 0 ? 0.0 : bonus.maxCoeff()) +
+       ", gamma = " + format_double(gamma) + "): the values leave a double's range");
+}
+
+void plan_sweeps(const LumpedModel& m, const QTable& reward, const QTable& bonus, SoftParams p,
+                 double gamma, const std::vector<std::uint8_t>& terminal, double tolerance,
+                 std::int64_t max_sweeps, QTable& q) {
   const Index S = static_cast<Index>(reward.rows()), A = static_cast<Index>(reward.cols());
   if (q.rows() != S || q.cols() != A) q = QTable::Zero(S, A);
   QTable next(S, A);
@@ -228,7 +246,7 @@ void plan(const LumpedModel& m, const QTable& reward, const QTable& bonus, SoftP
     }
     const double d = sup_distance(next, q);
     q.swap(next);
-    if (d <= tolerance) return;
+    if (d <= tolerance || !std::isfinite(d)) return;  // plan() reports a Q that overflowed
   }
 }
 
@@ -272,6 +290,7 @@ class MaxInfoSoft final : public Agent {
     } else {
       beta_now_ = beta_->value(episode, c_.episodes);
     }
+    check_beta(episode);
     visited_.clear();
     plan(post_.mean_model(), post_.reward_mean(), post_.information_gain(), {alpha_, beta_now_},
          c_.gamma, post_.terminal(), plan_.tolerance, plan_.max_sweeps, q_);
@@ -291,6 +310,24 @@ class MaxInfoSoft final : public Agent {
   double information_weight() const override { return beta_now_; }
 
  private:
+  // β I enters the planned values as β max I / (1 − γ): one beyond a double's range is refused
+  // (a scheduled β is the config's; a tuned one is a runtime failure) before it plans NaNs.
+  void check_beta(std::int64_t episode) const {
+    const double max_gain = post_.information_gain().maxCoeff();
+    const double bound =
+        (beta_now_ * max_gain + alpha_ * std::log(static_cast<double>(c_.num_actions))) /
+        (1 - c_.gamma);
+    if (bound <= kMaxSoftValueBound) return;
+    using core::format_double;
+    const std::string why =
+        " at episode " + std::to_string(episode) + ", where (beta max I + alpha log A) / (1 - " +
+        "gamma) = " + format_double(bound) + " (max I = " + format_double(max_gain) +
+        ") overflows the planned values (at most " + format_double(kMaxSoftValueBound) + ")";
+    if (auto_) fail("maxinfo-soft: the auto-tuned beta reached " + format_double(beta_now_) + why);
+    usage_fail("config key 'agent.maxinfo-soft.beta': the schedule reaches " +
+               format_double(beta_now_) + why + "; choose a smaller beta");
+  }
+
   AgentContext c_;
   Posterior post_;
   PlanSettings plan_;
@@ -423,8 +460,8 @@ ModelOptions parse_model(const core::OptionsReader& r) {
   o.reward_noise =
       in_range(r, "reward_noise", 0.0, 1e12, true, "reward_noise > 0 (reward noise sd)");
   o.plan_tolerance = in_range(r, "plan_tolerance", 0.0, 1.0, true, "0 < plan_tolerance <= 1");
-  o.plan_max_sweeps = static_cast<std::int64_t>(
-      in_range(r, "plan_max_sweeps", 1.0, 1e9, false, "plan_max_sweeps >= 1"));
+  // integers through the integer reader: 2.5 or 1e3 is refused, never truncated
+  o.plan_max_sweeps = r.integer("plan_max_sweeps", 1, 1'000'000'000);
   return o;
 }
 
@@ -476,8 +513,7 @@ AgentSpec parse_eps_maxinfo(const core::OptionsReader& r, const YAML::Node& para
   o.model = parse_model(r);
   o.alpha = in_range(r, "alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)");
   o.epsilon = r.probability_schedule("epsilon", kEpsMaxInfoEpsilon);
-  o.hold = static_cast<std::int64_t>(
-      in_range(r, "hold", 1.0, 1e12, false, "hold >= 1 (steps an explore decision is kept)"));
+  o.hold = r.integer("hold", 1, 1'000'000'000'000);
   return spec_of("eps-maxinfo", resolve(params, "epsilon", o.epsilon), o);
 }
 

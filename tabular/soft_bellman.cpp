@@ -20,6 +20,29 @@ inline double shifted(const QTable& q, const QTable& bonus, double beta, Index s
 
 }  // namespace
 
+SoftValueBound soft_value_bound(const SparseMdp& mdp, double max_bonus, SoftParams p) {
+  SoftValueBound b;
+  b.max_reward = mdp.reward.size() == 0 ? 0.0 : mdp.reward.cwiseAbs().maxCoeff();
+  b.bonus_term = p.beta == 0.0 || max_bonus == 0.0 ? 0.0 : p.beta * max_bonus;
+  b.entropy_term = p.alpha == 0.0 ? 0.0 : p.alpha * std::log(static_cast<double>(mdp.num_actions));
+  b.bound = (b.max_reward + b.bonus_term + b.entropy_term) / (1.0 - mdp.gamma);
+  return b;
+}
+
+std::string soft_value_overflow(const SparseMdp& mdp, double max_bonus, SoftParams p) {
+  const SoftValueBound b = soft_value_bound(mdp, max_bonus, p);
+  if (b.bound <= kMaxSoftValueBound) return "";  // NaN is refused too
+  using core::format_double;
+  return "the soft values overflow a double: |Q*| <= (max|r| + beta max I + alpha log A) / "
+         "(1 - gamma) = (" +
+         format_double(b.max_reward) + " + " + format_double(b.bonus_term) + " + " +
+         format_double(b.entropy_term) + ") / (1 - " + format_double(mdp.gamma) +
+         ") = " + format_double(b.bound) + ", above the " + format_double(kMaxSoftValueBound) +
+         " the operators keep finite (alpha = " + format_double(p.alpha) +
+         ", beta = " + format_double(p.beta) + ", max I = " + format_double(max_bonus) +
+         "); rescale the rewards or lower alpha or beta";
+}
+
 void validate_soft(const SparseMdp& mdp, const QTable& bonus, SoftParams p) {
   if (!(p.alpha >= 0.0) || !std::isfinite(p.alpha))
     usage_fail("alpha must be finite and >= 0 (0 = hard max), got " + core::format_double(p.alpha));
@@ -33,6 +56,9 @@ void validate_soft(const SparseMdp& mdp, const QTable& bonus, SoftParams p) {
     if (!(bonus.array() >= 0.0).all() || !bonus.allFinite())
       usage_fail("the information bonus must be finite and >= 0 everywhere");
   }
+  const std::string overflow =
+      soft_value_overflow(mdp, bonus.size() == 0 ? 0.0 : bonus.maxCoeff(), p);
+  if (!overflow.empty()) usage_fail(overflow);
 }
 
 void soft_state_value_into(const QTable& q, const QTable& bonus, SoftParams p, Eigen::VectorXd& v,
@@ -58,12 +84,15 @@ void soft_state_value_into(const QTable& q, const QTable& bonus, SoftParams p, E
       return;
     }
     const double neg_inv_alpha = -1.0 / p.alpha;
+    // below α ≈ 5.6e-309 the inverse overflows (0 · inf would be NaN at a tie): divide instead
+    const bool divide = !std::isfinite(neg_inv_alpha);
     z.resize(S);
     for (Eigen::Index s = 0; s < S; ++s) {
       const double x0 = plain ? qp[2 * s] : qp[2 * s] + beta * bp[2 * s];
       const double x1 = plain ? qp[2 * s + 1] : qp[2 * s + 1] + beta * bp[2 * s + 1];
       v[s] = std::max(x0, x1);
-      z[s] = std::abs(x0 - x1) * neg_inv_alpha;  // ≤ 0: nothing overflows however small α is
+      // ≤ 0: nothing overflows however small α is
+      z[s] = divide ? -std::abs(x0 - x1) / p.alpha : std::abs(x0 - x1) * neg_inv_alpha;
     }
     // two passes: exp and log fused in one loop spill their polynomial constants (measured slower)
     z = z.exp();
@@ -84,8 +113,14 @@ void soft_state_value_into(const QTable& q, const QTable& bonus, SoftParams p, E
   if (p.alpha == 0.0) return;
   // max-shifted: every exponent is ≤ 0, so nothing overflows however small α is
   const double inv_alpha = 1.0 / p.alpha;
-  for (Eigen::Index s = 0; s < S; ++s)
-    z.segment(s * A, A) = (z.segment(s * A, A) - v[s]) * inv_alpha;
+  if (std::isfinite(inv_alpha)) {
+    for (Eigen::Index s = 0; s < S; ++s)
+      z.segment(s * A, A) = (z.segment(s * A, A) - v[s]) * inv_alpha;
+  } else {
+    // α below ≈ 5.6e-309: its inverse overflows (0 · inf would be NaN at the max), so divide
+    for (Eigen::Index s = 0; s < S; ++s)
+      z.segment(s * A, A) = (z.segment(s * A, A) - v[s]) / p.alpha;
+  }
   z = z.exp();
   Eigen::ArrayXd& sums = scratch.sums;
   sums.resize(S);
@@ -193,6 +228,12 @@ double sup_distance(const QTable& x, const QTable& y) {
 
 namespace {
 
+// The solvers' guard for what validate_soft's bound did not foresee: a Q that left the doubles.
+[[noreturn]] void overflowed(std::int64_t sweeps) {
+  fail("soft value iteration overflowed: Q is not finite after " + std::to_string(sweeps) +
+       " sweeps although every input is (the soft values leave a double's range)");
+}
+
 template <class Step>
 IterationResult iterate(const SparseMdp& m, const IterationOptions& o, QTable q, Step&& step) {
   if (!(o.tolerance > 0.0))
@@ -208,6 +249,7 @@ IterationResult iterate(const SparseMdp& m, const IterationOptions& o, QTable q,
     if (o.should_stop && o.should_stop()) throw Interrupted("soft value iteration: interrupted");
     step(q, next);
     const double d = sup_distance(next, q);
+    if (!std::isfinite(d)) overflowed(res.iterations + 1);
     q.swap(next);
     ++res.iterations;
     res.steps.push_back(d);
@@ -217,6 +259,7 @@ IterationResult iterate(const SparseMdp& m, const IterationOptions& o, QTable q,
       break;
     }
   }
+  if (!q.allFinite()) overflowed(res.iterations);
   res.q = std::move(q);
   return res;
 }

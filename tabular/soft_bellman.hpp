@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "maxinfo/tabular/mdp.hpp"
@@ -21,7 +22,27 @@ struct SoftParams {
   double beta = 0.0;
 };
 
-/// Throws UsageError unless α and β are finite and ≥ 0 and the bonus is empty (I ≡ 0) or S×A.
+/// The terms of the bound on the soft values, |Q*| ≤ (max|r| + β max I + α log A)/(1 − γ).
+struct SoftValueBound {
+  double max_reward = 0.0;    // max |r(s, a)|
+  double bonus_term = 0.0;    // β · max I
+  double entropy_term = 0.0;  // α · log A
+  double bound = 0.0;         // (max_reward + bonus_term + entropy_term) / (1 − γ)
+};
+
+/// The largest value bound the operators take: their intermediates reach four times it (x = Q + βI
+/// up to twice the bound, and differences of two such x), which must stay a finite double.
+inline constexpr double kMaxSoftValueBound = 4.4e307;
+
+/// The bound for (mdp, params) and a bonus whose largest entry is max_bonus (0 without one).
+SoftValueBound soft_value_bound(const SparseMdp& mdp, double max_bonus, SoftParams params);
+
+/// "" when soft_value_bound is at most kMaxSoftValueBound, else why the soft values would
+/// overflow a double: the bound, each term and γ (the caller names the input it came from).
+std::string soft_value_overflow(const SparseMdp& mdp, double max_bonus, SoftParams params);
+
+/// Throws UsageError unless α and β are finite and ≥ 0, the bonus is empty (I ≡ 0) or S×A with
+/// finite entries ≥ 0, and the soft values fit a double (soft_value_overflow is "").
 void validate_soft(const SparseMdp& mdp, const QTable& bonus, SoftParams params);
 
 /// V(s) = α log Σ_a exp((Q(s,a) + β I(s,a)) / α), by a max-shifted log-sum-exp (max at α = 0).

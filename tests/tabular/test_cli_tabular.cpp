@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <yaml-cpp/yaml.h>
 #include <cmath>
 #include <ctime>
 #include <fstream>
@@ -82,6 +83,89 @@ TEST(CliTabular, SolveWritesTheClosedFormSoftAndHardOptimalSolutions) {
   EXPECT_EQ(bb.exit_code, 2);
   EXPECT_THAT(bb.output, HasSubstr("badbonus.csv:3: action '2' must be an integer in [0, 1]"));
   for (const char* f : {"neg", "bb"}) EXPECT_FALSE(fs::exists(dir.path() / f)) << f;
+}
+
+// An MDP file gives its own discount: a gamma set beside it is checked, and one that is not the
+// file's is refused rather than ignored; config.yaml records the discount that ran.
+TEST(CliTabular, AGammaSetBesideAnMdpFileIsCheckedAndNeverIgnored) {
+  TempDir dir("tab-gamma");
+  std::ofstream(dir.path() / "one.yaml")
+      << "states: 1\nactions: 2\ngamma: 0.8\nrewards: [[1, 0.5]]\n"
+         "transitions: [[0,0,0,1],[0,1,0,1]]\n";
+  const std::string solve = "tabular solve --quiet --mdp " + dir.str("one.yaml") + " ";
+  struct Case {
+    std::string set, message;
+  };
+  for (const Case& c :
+       {Case{"gamma=1", "config key 'gamma': expected 0 <= gamma < 1, got '1'"},
+        Case{"gamma=nan", "config key 'gamma': expected 0 <= gamma < 1, got 'nan'"},
+        Case{"gamma=0.5", "config key 'gamma' = '0.5': the MDP file '" + dir.str("one.yaml") +
+                              "' gives its own discount, gamma: 0.8"}}) {
+    for (const char* cmd : {"solve", "check"}) {
+      const CommandOutput r =
+          run_maxinfo("tabular " + std::string(cmd) + " --quiet --mdp " + dir.str("one.yaml") +
+                      " --set " + c.set + " --out " + dir.str("bad"));
+      EXPECT_EQ(r.exit_code, 2) << cmd << " " << c.set << ": " << r.output;
+      EXPECT_THAT(r.output, HasSubstr(c.message)) << cmd << " " << c.set;
+      EXPECT_FALSE(fs::exists(dir.path() / "bad"));
+    }
+  }
+  // the file's own gamma, repeated, is accepted; config.yaml records the discount used
+  const CommandOutput same = run_maxinfo(solve + "--set gamma=0.8 --out " + dir.str("same"));
+  ASSERT_EQ(same.exit_code, 0) << same.output;
+  const CommandOutput unset = run_maxinfo(solve + "--out " + dir.str("unset"));
+  ASSERT_EQ(unset.exit_code, 0) << unset.output;
+  for (const char* run : {"same", "unset"}) {
+    const YAML::Node ran = YAML::LoadFile((dir.path() / run / "config.yaml").string());
+    EXPECT_EQ(ran["gamma"].as<double>(), 0.8) << run;
+  }
+  // a built-in env takes the gamma given (0.9 when unset)
+  const CommandOutput env =
+      run_maxinfo("tabular solve --quiet --env chain --set gamma=0.5 --out " + dir.str("env"));
+  ASSERT_EQ(env.exit_code, 0) << env.output;
+  EXPECT_THAT(env.output, HasSubstr("gamma=0.5"));
+  const CommandOutput plain =
+      run_maxinfo("tabular solve --quiet --env chain --out " + dir.str("p"));
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_THAT(plain.output, HasSubstr("gamma=0.9"));
+  EXPECT_EQ(YAML::LoadFile((dir.path() / "p/config.yaml").string())["gamma"].Scalar(), "0.9");
+}
+
+// Finite inputs whose soft values leave a double's range are refused up front as overflow, with
+// the key behind them and no folder (they once ran to "did not reach tolerance, raise --set
+// tolerance"); an alpha whose inverse overflows is the hard max, and solves.
+TEST(CliTabular, SolveRefusesInputsWhoseValuesOverflowByTheirKey) {
+  TempDir dir("tab-overflow");
+  const std::string mdp = "states: 1\nactions: 2\ngamma: 0.8\ntransitions: [[0,0,0,1],[0,1,0,1]]\n";
+  std::ofstream(dir.path() / "one.yaml") << mdp << "rewards: [[1, 0.5]]\n";
+  std::ofstream(dir.path() / "huge.yaml") << mdp << "rewards: [[1e308, 0.5]]\n";
+  std::ofstream(dir.path() / "small.csv") << "state,action,bonus\n0,1,0.4\n";
+  std::ofstream(dir.path() / "huge.csv") << "state,action,bonus\n0,1,1e308\n";
+  const std::string one = "tabular solve --quiet --mdp " + dir.str("one.yaml") + " ";
+  struct Case {
+    std::string args, message;
+  };
+  for (const Case& c :
+       {Case{one + "--alpha 1e308", "config key 'alpha' = '1e308': the soft values overflow"},
+        Case{one + "--beta 1e308 --bonus " + dir.str("small.csv"),
+             "config key 'beta' = '1e308': the soft values overflow"},
+        Case{one + "--bonus " + dir.str("huge.csv"),
+             "config key 'bonus' = '" + dir.str("huge.csv") + "': the soft values overflow"},
+        Case{"tabular solve --quiet --mdp " + dir.str("huge.yaml"),
+             "config key 'mdp' = '" + dir.str("huge.yaml") + "': the soft values overflow"},
+        Case{"tabular check --quiet --mdp " + dir.str("huge.yaml"),
+             "config key 'mdp' = '" + dir.str("huge.yaml") + "': the soft values overflow"},
+        Case{"tabular check --quiet --env chain --beta 1e308",
+             "config key 'beta' = '1e308': the soft values overflow"}}) {
+    const CommandOutput r = run_maxinfo(c.args + " --out " + dir.str("x"));
+    EXPECT_EQ(r.exit_code, 2) << c.args << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.message)) << c.args;
+    EXPECT_THAT(r.output, ::testing::Not(HasSubstr("tolerance"))) << c.args;
+    EXPECT_FALSE(fs::exists(dir.path() / "x")) << c.args;
+  }
+  const CommandOutput tiny = run_maxinfo(one + "--alpha 1e-320 --out " + dir.str("tiny"));
+  ASSERT_EQ(tiny.exit_code, 0) << tiny.output;
+  EXPECT_NEAR(std::stod(core::read_csv(dir.path() / "tiny/v.csv").rows[0][1]), 5.0, 1e-8);
 }
 
 TEST(CliTabular, CheckReadsAnMdpFileAndRejectsABadOne) {

@@ -189,6 +189,59 @@ TEST(SoftBellman, LogSumExpIsStableAtTinyAndZeroAlpha) {
   EXPECT_EQ(soft_state_value(q, bonus, {0.0, 1.0})[0], 1002.0);
 }
 
+// Below α ≈ 5.6e-309 the inverse 1/α overflows; 0 · inf at the max (or a tie) was NaN, and value
+// iteration then reported "did not reach tolerance". Such an α is the hard max, within α log A.
+TEST(SoftBellman, ATemperatureWhoseInverseOverflowsIsTheHardMaxNotNaN) {
+  for (int A : {2, 3}) {
+    QTable q = QTable::Constant(2, A, 1.5);
+    q(1, 0) = 2.0;
+    const Eigen::VectorXd v = soft_state_value(q, QTable(), {1e-320, 0.0});
+    ASSERT_TRUE(v.allFinite()) << A;
+    EXPECT_EQ(v[0], 1.5) << A;
+    EXPECT_EQ(v[1], 2.0) << A;
+    const Policy p = soft_improvement(q, QTable(), {1e-320, 0.0});
+    EXPECT_DOUBLE_EQ(p(0, 0), 1.0 / A);
+    EXPECT_EQ(p(1, 0), 1.0);
+  }
+  EnvParams e;
+  e.name = "riverswim";
+  const SparseMdp mdp = make_environment(e).mdp;
+  const IterationResult tiny = soft_value_iteration(mdp, QTable(), {1e-320, 0.0});
+  const IterationResult hard = soft_value_iteration(mdp, QTable(), {0.0, 0.0});
+  ASSERT_TRUE(tiny.converged);
+  EXPECT_LT((tiny.q - hard.q).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// Inputs whose soft values leave a double's range are refused as overflow before any sweep
+// (alpha = 1e308 once returned NaN values with only converged = false).
+TEST(SoftBellman, InputsWhoseValuesOverflowADoubleAreRefusedAsOverflow) {
+  MdpBuilder b(2, 2, 0.9);
+  for (Index s = 0; s < 2; ++s)
+    for (Index a = 0; a < 2; ++a) b.add_transition(s, a, (s + a) % 2, 1.0);
+  b.set_reward(0, 1, 1.0);
+  const SparseMdp mdp = b.build();
+  const QTable bonus = QTable::Constant(2, 2, 0.5);
+  auto refusal = [&](const SparseMdp& m, const QTable& i, SoftParams p) {
+    return error_of([&] { soft_value_iteration(m, i, p); });
+  };
+  EXPECT_THAT(refusal(mdp, QTable(), {1e308, 0.0}), HasSubstr("the soft values overflow a double"));
+  EXPECT_THAT(refusal(mdp, bonus, {0.1, 1e308}), HasSubstr("beta = 1e+308"));
+  EXPECT_THAT(refusal(mdp, QTable::Constant(2, 2, 1e308), {0.1, 1.0}), HasSubstr("max I = 1e+308"));
+  SparseMdp big = mdp;
+  big.reward(0, 0) = 1e308;
+  EXPECT_THAT(refusal(big, QTable(), {0.1, 0.0}), HasSubstr("(1e+308 + 0 + "));
+  EXPECT_THAT(error_of([&] {
+                soft_policy_iteration(big, QTable(), {0.1, 0.0});
+              }),
+              HasSubstr("overflow"));
+  // just inside the bound it runs, and the values are finite
+  SparseMdp edge = mdp;
+  edge.reward(0, 0) = 1e305;
+  const IterationResult r = soft_value_iteration(edge, QTable(), {0.1, 0.0});
+  EXPECT_TRUE(r.q.allFinite());
+  EXPECT_TRUE(soft_value_overflow(edge, 0.0, {0.1, 0.0}).empty());
+}
+
 // The two-action fast path (one exp and one log per state) and the general path both match a
 // direct long-double α log Σ exp(x/α), with and without the bonus, and reusing one scratch.
 TEST(SoftBellman, StateValueMatchesDirectLogSumExpForEveryActionCount) {
@@ -533,6 +586,56 @@ TEST(Agents, SameSeedSameRunAndBadParamsAreNamed) {
               HasSubstr("agent.maxinfo-soft.beta"));
   EXPECT_THAT(error_of([&] { make_agent("sarsa", defaults["psrl"], c); }),
               HasSubstr("unknown agent 'sarsa'"));
+}
+
+// Integer options are read as integers: 2.5 or 1e3 is refused with the key, never truncated
+// (hold 2.5 once ran as 2 while the config recorded 2.5).
+TEST(Agents, IntegerOptionsRefuseFractionsRatherThanTruncating) {
+  const YAML::Node defaults = agent_defaults();
+  struct Case {
+    const char* agent;
+    const char* key;
+    const char* value;
+    const char* message;
+  };
+  for (const Case& c :
+       {Case{"eps-maxinfo", "hold", "2.5",
+             "config key 'agent.eps-maxinfo.hold': expected an integer in [1, 1000000000000], "
+             "got '2.5'"},
+        Case{"eps-maxinfo", "hold", "1e3", "expected an integer in [1, 1000000000000]"},
+        Case{"eps-maxinfo", "hold", "0", "expected an integer in [1, 1000000000000]"},
+        Case{"psrl", "plan_max_sweeps", "10.5",
+             "config key 'agent.psrl.plan_max_sweeps': expected an integer in [1, 1000000000], "
+             "got '10.5'"},
+        Case{"maxinfo-soft", "plan_max_sweeps", "2e3", "expected an integer in [1, 1000000000]"}}) {
+    YAML::Node params = YAML::Clone(defaults[c.agent]);
+    params[c.key] = YAML::Load(c.value);
+    const std::string e = error_of([&] { parse_agent(c.agent, params); });
+    EXPECT_THAT(e, HasSubstr(c.message)) << c.agent << "." << c.key << " = " << c.value;
+  }
+  YAML::Node ok = YAML::Clone(defaults["eps-maxinfo"]);
+  ok["hold"] = YAML::Load("3");
+  ok["plan_max_sweeps"] = YAML::Load("20");
+  EXPECT_NO_THROW(parse_agent("eps-maxinfo", ok));
+}
+
+// A β schedule whose bonus term overflows the planned values is refused by its key as the first
+// episode plans (it once planned NaN values and acted on them).
+TEST(Agents, AnInformationWeightThatOverflowsThePlanIsRefusedByItsKey) {
+  EnvParams p;
+  p.name = "riverswim";
+  const Environment env = make_environment(p);
+  const AgentContext c{env.mdp.num_states, env.mdp.num_actions, env.horizon, 5, 0.95};
+  YAML::Node params = YAML::Clone(agent_defaults()["maxinfo-soft"]);
+  params["beta"] = 1e308;
+  auto agent = make_agent("maxinfo-soft", params, c);
+  core::Rng er(1), ar(2);
+  EXPECT_THAT(error_of([&] { run_episodes(env, *agent, 5, er, ar); }),
+              HasSubstr("config key 'agent.maxinfo-soft.beta': the schedule reaches 1e+308 at "
+                        "episode 1"));
+  params["beta"] = 1e3;  // large, but the values stay finite
+  auto fine = make_agent("maxinfo-soft", params, c);
+  EXPECT_NO_THROW(run_episodes(env, *fine, 5, er, ar));
 }
 
 // maxinfo-soft's auto-tuned β (MaxInfoSAC's dual rule on log β, fed with the information gain the
