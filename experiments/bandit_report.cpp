@@ -105,7 +105,7 @@ std::string curves_dat(const BanditReport& r) {
   std::ostringstream s;
   const auto ts = plotted_steps(r.horizon);
   for (const PolicyCurves& c : r.curves) {
-    s << "# " << c.label << "\n";
+    s << "# " << gnuplot_line(c.label) << "\n";
     for (std::size_t t : ts) {
       const std::size_t i = t - 1;
       auto v = [](double x) { return std::isnan(x) ? std::string("NaN") : core::format_double(x); };
@@ -133,7 +133,7 @@ std::string references_dat(const BanditReport& r, std::vector<std::string>& titl
     const PolicyCurves* c = find_curves(r, ref.policy);
     if (c == nullptr || !(c->regret_mean[anchor] > 0) || !(ref.shape[anchor] > 0)) continue;
     const double scale = c->regret_mean[anchor] / ref.shape[anchor];
-    s << "# " << ref.title << "\n";
+    s << "# " << gnuplot_line(ref.title) << "\n";
     for (std::size_t t : ts) s << t << " " << core::format_double(scale * ref.shape[t - 1]) << "\n";
     s << "\n\n";
     titles.push_back(ref.title);

@@ -44,7 +44,7 @@ std::vector<std::string> agent_order(const std::vector<DeepRun>& runs) {
 std::string curve_blocks(const std::vector<MethodCurve>& curves) {
   std::ostringstream dat;
   for (const MethodCurve& c : curves) {
-    dat << "# " << c.method << "\n";
+    dat << "# " << gnuplot_line(c.method) << "\n";
     for (std::size_t k = 0; k < c.x.size(); ++k)
       dat << core::format_double(c.x[k]) << " " << core::format_double(c.mean[k]) << " "
           << core::format_double(c.se[k]) << "\n";
@@ -184,7 +184,7 @@ void render_deep_plots(const core::RunFolder& out, const std::vector<DeepRun>& r
         if (std::find(t.header.begin(), t.header.end(), name) == t.header.end()) continue;
         if (t.rows.empty()) continue;  // a run shorter than log_every has no train.csv rows
         const std::size_t cs = t.column("step"), cv = t.column(name);
-        dat << "# " << agent << " " << name << "\n";
+        dat << "# " << gnuplot_line(agent) << " " << name << "\n";
         for (std::size_t i = 0; i < t.rows.size(); ++i)
           dat << t.rows[i][cs] << " " << core::parse_double_field(t, i, cv, t.source) << "\n";
         dat << "\n\n";
@@ -228,7 +228,7 @@ void render_deep_plots(const core::RunFolder& out, const std::vector<DeepRun>& r
       }
     }
     if (by_step.empty()) continue;
-    frac_dat << "# " << agent << "\n";
+    frac_dat << "# " << gnuplot_line(agent) << "\n";
     for (const auto& [step, v] : by_step)
       frac_dat << step << " " << core::format_double(core::mean(v)) << " "
                << core::format_double(v.size() > 1 ? core::standard_error(v) : 0.0) << "\n";

@@ -27,13 +27,23 @@ std::string shell_quote(const std::string& s) {
 
 }  // namespace
 
+std::string gnuplot_line(const std::string& s) {
+  std::string out = s;
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == '\x7f') c = ' ';
+  return out;
+}
+
 std::string gnuplot_quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
+  // Single quotes: gnuplot expands backquotes (a shell command) and backslash escapes only
+  // inside double quotes; inside single quotes the one special character is the quote itself,
+  // written twice.
+  std::string out = "'";
+  for (char c : gnuplot_line(s)) {
+    if (c == '\'') out += '\'';
     out += c;
   }
-  return out + "\"";
+  return out + "'";
 }
 
 void render_plot(const core::RunFolder& folder, const std::string& stem, const std::string& body,
@@ -66,6 +76,10 @@ void run_plot_script(const core::RunFolder& folder, const std::string& stem) {
         "gnuplot not found: install the Debian package gnuplot-nox (sudo bash scripts/setup.sh)");
   }
   const std::string script = stem + ".gp";
+  if (gnuplot_line(stem) != stem) {
+    usage_fail("plot script '" + (folder.path() / script).string() +
+               "': a name with a control character cannot be drawn; rename the script");
+  }
   const std::filesystem::path log = folder.path() / (stem + ".gnuplot.log");
   // The redraw hint names path(): for a failed --force run the data is in its staging folder.
   // A signal while gnuplot runs is only recorded: gnuplot finishes its picture, its temporary
@@ -74,9 +88,10 @@ void run_plot_script(const core::RunFolder& folder, const std::string& stem) {
   for (const std::string term : {"png", "svg"}) {
     const std::string final_name = stem + "." + term;
     const std::string tmp_name = final_name + ".tmp";
-    const std::string cmd = "cd " + shell_quote(folder.path().string()) +
-                            " && gnuplot -e \"term='" + term + "'; outfile='" + tmp_name + "'\" " +
-                            shell_quote(script) + " 2> " + shell_quote(log.filename().string());
+    const std::string cmd = "cd " + shell_quote(folder.path().string()) + " && gnuplot -e " +
+                            shell_quote("term='" + term + "'; outfile=" + gnuplot_quote(tmp_name)) +
+                            " " + shell_quote("./" + script) + " 2> " +
+                            shell_quote(log.filename().string());
     const int rc = std::system(cmd.c_str());
     if (const int sig = core::stop_signal(); sig != 0) {
       std::error_code ec;

@@ -38,7 +38,14 @@ struct BandStyle {
 /// drawing for every command's learning and regret curves.
 std::string mean_se_bands(const BandStyle& style, const std::vector<std::string>& titles);
 
-/// Quotes a string for a gnuplot script.
+/// `s` as a gnuplot string literal that gnuplot takes as plain text: single-quoted (no
+/// backquote command substitution, no backslash escapes; a quote inside is written twice), with
+/// newlines, carriage returns and other control characters as spaces (a newline would end the
+/// script line). Every text that comes from the user goes into a script through it.
 std::string gnuplot_quote(const std::string& s);
+
+/// `s` with its control characters (newlines included) as spaces: a text that must stay on one
+/// line of a script or data file, e.g. a `# label` comment line of a .dat file.
+std::string gnuplot_line(const std::string& s);
 
 }  // namespace maxinfo::experiments

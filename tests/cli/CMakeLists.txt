@@ -1,7 +1,8 @@
 maxinfo_add_test(test_cli LABEL unit
   SOURCES test_cli_gp.cpp test_cli_bandit.cpp test_cli_reliability.cpp test_cli_faults.cpp
-          test_cli_sweep.cpp test_cli_registered.cpp
-  LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
+          test_cli_sweep.cpp test_cli_registered.cpp test_cli_labels.cpp
+          test_cli_values.cpp
+  LIBS maxinfo::core maxinfo_experiments nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(test_cli PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
                                            MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli maxinfo)
