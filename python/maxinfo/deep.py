@@ -4,7 +4,6 @@ train(config, out) runs one seed of a `maxinfo deep train` config in C++ (the ne
 C++) and returns the run folder; load_run(folder) reads any `maxinfo deep train` folder into
 numpy arrays. Importing this module loads libtorch (about a second).
 """
-import csv as _csv
 import os as _os
 
 import numpy as _np
@@ -49,14 +48,12 @@ def list_environments():
 
 
 def _read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(_csv.reader(f))
-    if not rows:
-        return {}
-    header, body = rows[0], rows[1:]
+    # The CLI's reader: an empty file or a row with a field missing (a truncated line) raises
+    # ValueError naming the file and line.
+    header, body = _maxinfo.read_csv(path)
     out = {}
     for j, name in enumerate(header):
-        column = [r[j] if j < len(r) else "" for r in body]
+        column = [r[j] for r in body]
         try:
             out[name] = _np.array([float(v) if v != "" else _np.nan for v in column])
         except ValueError:
@@ -68,7 +65,8 @@ def load_run(folder):
     """A run folder as dicts of numpy columns: train, eval, episodes (and states), plus config.
 
     Works on the folders of maxinfo.deep.train and of `maxinfo deep train`; one file missing
-    gives an empty dict; a folder without config.yaml raises ValueError.
+    gives an empty dict; a folder without config.yaml, or a CSV the CLI would refuse (a
+    truncated row), raises ValueError.
     """
     folder = _os.fspath(folder)
     config = _os.path.join(folder, "config.yaml")

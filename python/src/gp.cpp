@@ -4,9 +4,12 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "convert.hpp"
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/gp/gaussian_process.hpp"
 #include "maxinfo/gp/information_gain.hpp"
 #include "maxinfo/gp/likelihood.hpp"
@@ -17,15 +20,51 @@ namespace {
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
+// A Python number or numpy scalar (np.float32, np.int64, a 0-d array) as a double; nullopt for
+// anything else (a sequence, an array with dimensions, a string).
+std::optional<double> scalar(py::handle v) {
+  if (py::isinstance<py::bool_>(v) || py::isinstance<py::str>(v)) return std::nullopt;
+  if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) return v.cast<double>();
+  if (py::isinstance<py::array>(v)) {
+    const py::array a = v.cast<py::array>();
+    if (a.ndim() != 0) return std::nullopt;
+    return scalar(a.attr("item")());
+  }
+  // numpy scalars (np.float32, np.int64, ...) have item() and a dtype
+  if (py::hasattr(v, "item") && py::hasattr(v, "dtype")) return scalar(v.attr("item")());
+  return std::nullopt;
+}
+
+std::string type_name(py::handle v) {
+  return py::str(v.get_type().attr("__name__")).cast<std::string>();
+}
+
+// A 1-d sequence of numbers (list, tuple, array of any numeric dtype) as a vector; UsageError
+// naming `name` and `what` otherwise.
+Eigen::VectorXd numbers(py::handle v, const std::string& name, const std::string& what) {
+  if (py::isinstance<py::str>(v) || py::isinstance<py::bytes>(v) || v.is_none())
+    throw UsageError(name + ": expected " + what + ", got a " + type_name(v));
+  const py::array a = py::array::ensure(v);  // null (the error cleared) when not array-like
+  if (!a || a.ndim() != 1)
+    throw UsageError(name + ": expected " + what + ", got a " + type_name(v) +
+                     (a ? " of " + std::to_string(a.ndim()) + " dimensions" : std::string()));
+  const auto kind = a.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw UsageError(name + ": expected " + what + ", got a " + type_name(v) + " of dtype " +
+                     py::str(a.dtype()).cast<std::string>());
+  return a.cast<Array>().cast<Eigen::VectorXd>();
+}
+
 // A kernel from its name and parameters: lengthscale a number (isotropic) or one per dimension.
 gp::Kernel make_kernel(const std::string& name, int dim, py::handle lengthscale,
                        double outputscale) {
   const gp::KernelType type = gp::parse_kernel_type(name);
-  if (py::isinstance<py::float_>(lengthscale) || py::isinstance<py::int_>(lengthscale)) {
+  if (const auto ell = scalar(lengthscale)) {
     if (dim < 1) throw UsageError("dim: expected an integer >= 1, got " + std::to_string(dim));
-    return gp::Kernel::isotropic(type, dim, lengthscale.cast<double>(), outputscale);
+    return gp::Kernel::isotropic(type, dim, *ell, outputscale);
   }
-  const Eigen::VectorXd ls = lengthscale.cast<Eigen::VectorXd>();
+  const Eigen::VectorXd ls =
+      numbers(lengthscale, "lengthscale", "a number or one number per dimension");
   if (dim > 0 && ls.size() != dim)
     throw UsageError("lengthscale: " + std::to_string(ls.size()) +
                      " values for dim = " + std::to_string(dim));
@@ -105,20 +144,32 @@ void bind_gp(py::module_& m) {
       .def(
           "add",
           [](gp::GaussianProcess& g, const Array& x, py::handle y) {
+            // Every point and value is checked before the first is added, and several points
+            // go into a copy that replaces the GP only once all are in: a refused call leaves
+            // the GP as it was.
             const Eigen::MatrixXd X = points(x, g.dim(), "x");
-            Eigen::VectorXd Y;
-            if (py::isinstance<py::float_>(y) || py::isinstance<py::int_>(y)) {
-              Y = Eigen::VectorXd::Constant(1, y.cast<double>());
-            } else {
-              Y = y.cast<Eigen::VectorXd>();
-            }
+            const auto one = scalar(y);
+            const Eigen::VectorXd Y = one ? Eigen::VectorXd::Constant(1, *one)
+                                          : numbers(y, "y", "a number or one number per point");
             if (Y.size() != X.rows())
               throw UsageError("y: " + std::to_string(Y.size()) + " values for " +
                                std::to_string(X.rows()) + " points");
-            for (Eigen::Index i = 0; i < X.rows(); ++i) g.add(X.row(i).transpose(), Y[i]);
+            for (Eigen::Index i = 0; i < Y.size(); ++i)
+              if (!std::isfinite(Y[i]))
+                throw UsageError("y[" + std::to_string(i) + "] = " + core::format_double(Y[i]) +
+                                 ": expected a finite number");
+            if (X.rows() == 1) {
+              g.add(X.row(0).transpose(), Y[0]);
+              return;
+            }
+            gp::GaussianProcess next = g;
+            next.reserve(next.size() + X.rows());
+            for (Eigen::Index i = 0; i < X.rows(); ++i) next.add(X.row(i).transpose(), Y[i]);
+            g = std::move(next);
           },
           py::arg("x"), py::arg("y"),
-          "Appends observations: one point (d,) and a number, or points (n, d) and y (n,).")
+          "Appends observations: one point (d,) and a number, or points (n, d) and y (n,); "
+          "all or none (ValueError naming the first bad value).")
       .def(
           "predict",
           [](const gp::GaussianProcess& g, const Array& X, bool include_noise) {

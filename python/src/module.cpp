@@ -3,6 +3,7 @@
 
 #include "convert.hpp"
 #include "maxinfo/core/config.hpp"
+#include "maxinfo/core/csv.hpp"
 
 namespace maxinfo::python {
 void bind_gp(py::module_& m);
@@ -27,4 +28,13 @@ PYBIND11_MODULE(_maxinfo, m) {
         return mp::from_yaml(maxinfo::core::load_yaml_file(path, "YAML file"));
       },
       py::arg("path"), "A YAML file (a run folder's config.yaml) as dicts and lists.");
+  m.def(
+      "read_csv",
+      [](const std::string& path) {
+        const maxinfo::core::CsvTable t = maxinfo::core::read_csv(path);
+        return py::make_tuple(t.header, t.rows);
+      },
+      py::arg("path"),
+      "(header, rows) of a CSV file, read as the CLI reads it: ValueError naming the file and "
+      "line for a row with the wrong number of fields (a truncated row).");
 }

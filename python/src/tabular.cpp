@@ -10,6 +10,7 @@
 #include "convert.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/tabular/agents.hpp"
 #include "maxinfo/tabular/checks.hpp"
@@ -319,28 +320,38 @@ void bind_tabular(py::module_& m) {
         if (episodes < 1) throw UsageError("episodes: expected an integer >= 1");
         tab::EnvParams p;
         p.name = env_name;
-        for (auto kv : env) {
-          const std::string k = py::str(kv.first);
+        // The values as YAML (numpy scalars included) through the config's reader: a float for
+        // an integer key, say, is refused naming the key, the value and what is allowed.
+        const YAML::Node values = to_yaml(env, "env");
+        const core::OptionsReader r(values, "env");
+        auto seed_of = [&](const std::string& k) {
+          const YAML::Node v = values[k];
+          const auto x = v.IsScalar() ? core::parse_uint64(v.Scalar()) : std::nullopt;
+          if (!x) r.refuse(k, "a non-negative integer");
+          return *x;
+        };
+        for (auto kv : values) {
+          const std::string k = kv.first.Scalar();
           if (k == "size")
-            p.size = kv.second.cast<std::int64_t>();
+            p.size = r.integer(k, 0);
           else if (k == "actions")
-            p.actions = kv.second.cast<std::int64_t>();
+            p.actions = r.integer(k, 0);
           else if (k == "branching")
-            p.branching = kv.second.cast<std::int64_t>();
+            p.branching = r.integer(k, 0);
           else if (k == "fail_prob")
-            p.fail_prob = kv.second.cast<double>();
+            p.fail_prob = r.number(k);
           else if (k == "slip")
-            p.slip = kv.second.cast<double>();
+            p.slip = r.number(k);
           else if (k == "mapping_seed")
-            p.mapping_seed = kv.second.cast<std::uint64_t>();
+            p.mapping_seed = seed_of(k);
           else if (k == "randomize_actions")
-            p.randomize_actions = kv.second.cast<bool>();
+            p.randomize_actions = r.flag(k);
           else if (k == "seed")
-            p.seed = kv.second.cast<std::uint64_t>();
+            p.seed = seed_of(k);
           else if (k == "horizon")
-            p.horizon = kv.second.cast<std::int64_t>();
+            p.horizon = r.integer(k, 0);
           else if (k == "gamma")
-            p.gamma = kv.second.cast<double>();
+            p.gamma = r.number(k);
           else
             throw UsageError("env." + k +
                              ": unknown; valid: size, actions, branching, fail_prob, "
