@@ -141,6 +141,10 @@ ProblemSettings parse_problem(const core::Config& cfg) {
   int requested = 0;
   if (!problem.is("dim", "auto")) {
     const auto d = core::parse_int64(dim_text);
+    if (core::is_non_decimal_integer(dim_text)) {
+      problem.refuse("dim",
+                     std::string("'auto' or an integer in [1, 50]") + core::kPlainDecimalNote);
+    }
     if (!d || *d < 1 || *d > 50) problem.refuse("dim", "'auto' or an integer in [1, 50]");
     requested = static_cast<int>(*d);
   }

@@ -38,6 +38,11 @@ TEST(CliValues, OctalAndHexIntegersAreRefusedNamingKeyValueAndWhatIsAllowed) {
     EXPECT_THAT(r.output, HasSubstr(std::string("got '") + v + "'")) << v;
     EXPECT_THAT(r.output, HasSubstr(kNote)) << v;
   }
+  const CommandOutput dim =
+      run_maxinfo("bandit --quiet --set problem.dim=02 -T 5 -R 1 --out " + dir.str("x"));
+  EXPECT_EQ(dim.exit_code, 2) << dim.output;
+  EXPECT_THAT(dim.output, HasSubstr("config key 'problem.dim'"));
+  EXPECT_THAT(dim.output, HasSubstr(kNote));
   std::ofstream(dir.path() / "c.yaml") << "arms: {count: 020}\n";
   const CommandOutput file =
       run_maxinfo(kArms + "--config " + dir.str("c.yaml") + " --out " + dir.str("x"));
