@@ -8,6 +8,8 @@
 #include <thread>
 #include <vector>
 
+#include "maxinfo/core/signals.hpp"
+
 namespace maxinfo::core {
 
 // The number of hardware threads (at least 1): the default for --threads.
@@ -51,7 +53,11 @@ void parallel_for(std::size_t n_tasks, std::size_t threads, F&& task) {
   {
     std::vector<std::jthread> pool;
     pool.reserve(threads - 1);
-    for (std::size_t t = 0; t + 1 < threads; ++t) pool.emplace_back(worker);
+    for (std::size_t t = 0; t + 1 < threads; ++t)
+      pool.emplace_back([&] {
+        block_stop_signals_in_this_thread();  // signals go to the main thread (core/signals.hpp)
+        worker();
+      });
     worker();  // the calling thread works too
   }            // jthreads join here
   if (first_error) std::rethrow_exception(first_error);

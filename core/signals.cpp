@@ -1,5 +1,6 @@
 #include "maxinfo/core/signals.hpp"
 
+#include <pthread.h>
 #include <unistd.h>
 
 #include <array>
@@ -22,6 +23,21 @@ std::array<Slot, kSlots> g_slots;
 std::atomic<int> g_graceful{0};
 std::atomic<int> g_stop_signal{0};
 std::atomic<bool> g_installed{false};
+
+// The handler runs on this stack, never at the interrupted code's stack pointer: oneDNN's JIT
+// sgemm kernels (Debian's libdnnl 2.6, AVX-512) use rsp as a data register, so a signal frame
+// pushed at rsp would land in whatever buffer rsp points at, typically the heap (a crash seconds
+// later in free; docs/reliability.md). 256 KiB holds the kernel's frame with the full register
+// state (about 11 KiB with AMX), the handler, and the dynamic linker's first-call resolver.
+constexpr std::size_t kAltStackBytes = 256 * 1024;
+alignas(64) std::array<char, kAltStackBytes> g_alt_stack;
+
+sigset_t stop_signal_set() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaddset(&set, sig);
+  return set;
+}
 
 void remove_temporaries() {
   for (Slot& s : g_slots)
@@ -49,11 +65,20 @@ extern "C" void on_signal(int sig) {
 
 void install_signal_handlers() {
   if (g_installed.exchange(true)) return;
+  stack_t ss{};
+  ss.ss_sp = g_alt_stack.data();
+  ss.ss_size = g_alt_stack.size();
+  const bool alt = ::sigaltstack(&ss, nullptr) == 0;
   struct sigaction sa {};
   sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;
+  sa.sa_mask = stop_signal_set();  // one handler at a time
+  sa.sa_flags = SA_RESTART | (alt ? SA_ONSTACK : 0);
   for (int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaction(sig, &sa, nullptr);
+}
+
+void block_stop_signals_in_this_thread() {
+  const sigset_t set = stop_signal_set();
+  ::pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
 
 GracefulStop::GracefulStop() {
@@ -66,6 +91,10 @@ GracefulStop::~GracefulStop() {
 
 int stop_signal() {
   return g_stop_signal.load();
+}
+
+void clear_stop_signal() {
+  g_stop_signal.store(0);
 }
 
 int register_temporary(const std::filesystem::path& path) {

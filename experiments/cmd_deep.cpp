@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
@@ -34,6 +35,15 @@ YAML::Node deep_config_defaults() {
 std::int64_t replicates_of(const core::Config& cfg) {
   const auto r = cfg.get<std::int64_t>("replicates");
   if (r < 1) usage_fail("replicates = " + std::to_string(r) + ": expected an integer >= 1");
+  // Replicate r trains seed + r: refuse a range that would wrap past 2^64 - 1 to seed 0.
+  const auto seed = cfg.get<std::uint64_t>("seed");
+  if (seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(r - 1)) {
+    usage_fail("seed = " + std::to_string(seed) + ": with replicates = " + std::to_string(r) +
+               " the seeds seed, ..., seed + " + std::to_string(r - 1) +
+               " would pass 2^64 - 1 and wrap to 0; expected a seed <= " +
+               std::to_string(std::numeric_limits<std::uint64_t>::max() -
+                              static_cast<std::uint64_t>(r - 1)));
+  }
   return r;
 }
 

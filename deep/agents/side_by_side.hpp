@@ -7,6 +7,8 @@
 #include <future>
 #include <utility>
 
+#include "maxinfo/core/signals.hpp"
+
 namespace maxinfo::deep {
 
 // Runs first() and second(), concurrently when parallel (second on a new thread); the results
@@ -18,7 +20,12 @@ void side_by_side(bool parallel, F&& first, G&& second) {
     second();
     return;
   }
-  std::future<void> other = std::async(std::launch::async, std::forward<G>(second));
+  // The new thread never takes a stop signal: oneDNN's kernels may run there with rsp pointing
+  // into the heap, where a signal frame would be written (core/signals.hpp).
+  std::future<void> other = std::async(std::launch::async, [&second] {
+    core::block_stop_signals_in_this_thread();
+    second();
+  });
   try {
     first();
   } catch (...) {

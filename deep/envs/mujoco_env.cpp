@@ -64,6 +64,9 @@ std::filesystem::path asset_dir() {
 }
 
 ModelPtr load_mujoco_model(const std::filesystem::path& file) {
+  if (std::filesystem::is_directory(file)) {
+    usage_fail("MuJoCo model '" + file.string() + "': is a folder, expected an MJCF (.xml) file");
+  }
   if (!std::filesystem::is_regular_file(file)) {
     usage_fail("MuJoCo model '" + file.string() + "': no such file");
   }

@@ -92,22 +92,35 @@ RunSettings read_loop_settings(const core::Config& cfg) {
   // activations and as many gradients; refuse a batch whose estimate exceeds this machine's
   // memory up front, instead of dying in the allocator mid-run.
   const YAML::Node a = cfg.node("agent");  // const: lookups must not add keys
+  // The estimate names the key that made it large: the batch, or the widest layer (agent.hidden
+  // or agent.ensemble.hidden), whichever sits further above its default.
   double widest = 1.0, members = 0.0;
-  for (const YAML::Node& h : {a["hidden"], a["ensemble"]["hidden"]})
+  std::string widest_key = "agent.hidden";
+  for (const auto& [h, key] : {std::pair{a["hidden"], "agent.hidden"},
+                               std::pair{a["ensemble"]["hidden"], "agent.ensemble.hidden"}})
     if (h && h.IsSequence())
-      for (const auto& w : h) widest = std::max(widest, w.as<double>(1.0));
+      for (const auto& w : h)
+        if (w.as<double>(1.0) > widest) {
+          widest = w.as<double>(1.0);
+          widest_key = key;
+        }
   if (a["ensemble"]["members"]) members = a["ensemble"]["members"].as<double>(0.0);
   const double bytes = static_cast<double>(s.batch_size) * widest * (6.0 + 2.0 * members) * 4.0 *
                        2.0 * 3.0;  // float32; values and gradients; ~3 layers
   const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
                         static_cast<double>(::sysconf(_SC_PAGE_SIZE));
   if (memory > 0 && bytes > 0.5 * memory) {
-    usage_fail("batch_size = " + std::to_string(s.batch_size) + ": one update would need about " +
-               std::to_string(static_cast<std::int64_t>(bytes / 1e9)) +
-               " GB, over half of this "
-               "machine's " +
-               std::to_string(static_cast<std::int64_t>(memory / 1e9)) +
-               " GB (the official code uses 256)");
+    const bool blame_width = widest > static_cast<double>(s.batch_size);
+    const std::string culprit =
+        blame_width
+            ? widest_key + " has a layer of " + std::to_string(static_cast<std::int64_t>(widest)) +
+                  " units (with batch_size = " + std::to_string(s.batch_size) + ")"
+            : "batch_size = " + std::to_string(s.batch_size) + " (with layers of up to " +
+                  std::to_string(static_cast<std::int64_t>(widest)) + " units)";
+    usage_fail(culprit + ": one update would need about " +
+               std::to_string(static_cast<std::int64_t>(bytes / 1e9)) + " GB, over half of this " +
+               "machine's " + std::to_string(static_cast<std::int64_t>(memory / 1e9)) +
+               " GB (the official code uses batch_size 256 and layers of 256 units)");
   }
   return s;
 }
@@ -355,8 +368,16 @@ std::string read_verified_checkpoint(const fs::path& file) {
          "removed); start a fresh run");
   }
   const std::string want = core::fnv1a64_hex(data) + " " + std::to_string(data.size());
+  bool any_line = false;
   for (std::string line; std::getline(sums, line);) {
     if (line == "fnv1a64 " + want) return data;
+    any_line = any_line || line.rfind("fnv1a64 ", 0) == 0;
+  }
+  if (!any_line) {
+    // The checksum file is what is damaged (emptied, truncated): the checkpoint may be fine.
+    fail("checkpoint " + file.string() + " cannot be verified: its checksum file " +
+         sum_file.string() +
+         " is empty or holds no 'fnv1a64 HEX BYTES' line (damaged); it is not loaded");
   }
   fail("checkpoint " + file.string() + " is corrupted: its checksum (fnv1a64 " + want +
        ") does not match " + sum_file.string() + "; it is not loaded");
@@ -434,6 +455,9 @@ RunSettings parse_run_settings(const core::Config& cfg) {
 
 TrainSummary train(const RunSettings& s, const fs::path& folder, bool resume,
                    const TrainHooks& hooks) {
+  // From here on a stop signal is recorded and the loop stops at its next episode end (with a
+  // checkpoint); before the loop starts, that is the first episode end.
+  const core::GracefulStop graceful;
   const c10::Device device = choose_device(s.device);
   std::unique_ptr<Environment> env = make_run_env(s);
   std::unique_ptr<Environment> eval_env = make_run_env(s);
@@ -472,7 +496,6 @@ TrainSummary train(const RunSettings& s, const fs::path& folder, bool resume,
   }
 
   TrainSummary summary;
-  const core::GracefulStop graceful;  // a signal now stops the loop at the next episode end
   core::Progress progress("deep train " + agent->name() + " " + s.env_name, s.steps, hooks.quiet);
   progress.advance(st.step);
   const auto start = std::chrono::steady_clock::now();
