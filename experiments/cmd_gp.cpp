@@ -109,6 +109,40 @@ Dataset csv_data(const core::Config& cfg) {
   return d;
 }
 
+// The mean of v without overflow (scaled by its largest magnitude).
+double stable_mean(const Eigen::VectorXd& v) {
+  const double top = v.cwiseAbs().maxCoeff();
+  return top > 0.0 ? top * (v / top).mean() : 0.0;
+}
+
+// Refuses, by column, data a fit cannot scale: an input whose span leaves a double's range, or a
+// target whose spread about its mean is outside what the standardised fit can map back.
+void check_columns(const Dataset& d, const std::string& source) {
+  for (Eigen::Index j = 0; j < d.X.cols(); ++j) {
+    const double span = d.X.col(j).maxCoeff() - d.X.col(j).minCoeff();
+    if (!std::isfinite(span)) {
+      throw UsageError("column '" + d.x_names[static_cast<std::size_t>(j)] + "' of " + source +
+                       ": its values span from " + core::format_double(d.X.col(j).minCoeff()) +
+                       " to " + core::format_double(d.X.col(j).maxCoeff()) +
+                       ", beyond a double's range; rescale the column");
+    }
+  }
+  const Eigen::VectorXd centred = d.y.array() - stable_mean(d.y);
+  const double top = centred.cwiseAbs().maxCoeff();
+  const double sd =
+      top > 0.0
+          ? top * std::sqrt((centred / top).squaredNorm() / static_cast<double>(centred.size()))
+          : 0.0;
+  const double hi = gp::max_target_scale(), lo = gp::min_target_scale();
+  if (!(sd <= hi) || (sd > 0.0 && sd < lo)) {
+    throw UsageError("column '" + d.y_name + "' of " + source + ": its standard deviation is " +
+                     core::format_double(sd) + ", outside [" + core::format_double(lo) + ", " +
+                     core::format_double(hi) +
+                     "] where the fitted outputscale and noise (up to 1e4 times its square) "
+                     "stay within a double's range; rescale the column");
+  }
+}
+
 // A regular grid spanning the data (5% margin per side).
 Eigen::MatrixXd prediction_grid(const Eigen::MatrixXd& X, std::int64_t per_axis_setting) {
   const auto d = X.cols();
@@ -195,7 +229,7 @@ std::string posterior_map_body(const Dataset& d, const std::string& kernel_text)
     << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
     << "set xlabel " << gnuplot_quote(d.x_names[0]) << " noenhanced\n"
     << "set ylabel " << gnuplot_quote(d.x_names[1]) << " noenhanced\n"
-    << "set title 'posterior mean of " << d.y_name << "' noenhanced\n"
+    << "set title " << gnuplot_quote("posterior mean of " + d.y_name) << " noenhanced\n"
     << "splot 'posterior_grid.csv' skip 1 using 1:2:3 with image notitle, " << points << "\n"
     << "set title 'posterior sd (latent)'\n"
     << "splot 'posterior_grid.csv' skip 1 using 1:2:4 with image notitle, " << points << "\n"
@@ -221,9 +255,10 @@ void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, cons
   // Data-scaled initial guess: ℓ = 0.3·range, s² = var(y), σ_n² = noise_init·var(y), m = mean(y).
   const Eigen::VectorXd range =
       (data.X.colwise().maxCoeff() - data.X.colwise().minCoeff()).transpose();
-  const double var_y = std::max((data.y.array() - data.y.mean()).square().mean(), 1e-12);
+  const double mean_y = stable_mean(data.y);
+  const double var_y = std::max((data.y.array() - mean_y).square().mean(), 1e-12);
   Eigen::VectorXd ls = (0.3 * range.array()).max(1e-3);
-  const gp::Hyperparameters initial{gp::Kernel(type, ls, var_y), noise_init * var_y, data.y.mean()};
+  const gp::Hyperparameters initial{gp::Kernel(type, ls, var_y), noise_init * var_y, mean_y};
   gp::FitOptions fit_options;
   fit_options.restarts = restarts;
   fit_options.threads = opts.threads;
@@ -266,8 +301,18 @@ void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, cons
                                                       : nlohmann::json(nullptr)},
                       {"evaluations", s.evaluations}});
   }
-  summary["fit"] = {
-      {"optimizer", "NLopt LD_LBFGS"}, {"best_start", fit.best_start}, {"starts", starts}};
+  nlohmann::json at_bounds = nlohmann::json::array();
+  for (const gp::BoundHit& h : fit.at_bounds) {
+    at_bounds.push_back({{"parameter", h.parameter},
+                         {"value", h.value},
+                         {"bound", h.bound},
+                         {"side", h.upper ? "upper" : "lower"}});
+  }
+  summary["fit"] = {{"optimizer", "NLopt LD_LBFGS"},
+                    {"best_start", fit.best_start},
+                    {"starts", starts},
+                    {"standardised_by", fit.target_scale},
+                    {"at_bounds", at_bounds}};
   folder.write_text("summary.json", summary.dump(2) + "\n");
 
   if (data.X.cols() == 1) render_plot(folder, "posterior", posterior_plot_body(data, k.describe()));
@@ -286,6 +331,12 @@ void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, cons
             << "  L-BFGS starts            " << fit.starts.size() << " (best: " << fit.best_start
             << ", status '" << fit.starts[static_cast<std::size_t>(fit.best_start)].status << "')\n"
             << "  results                  " << folder.target().string() << "\n";
+  if (!fit.at_bounds.empty()) {
+    std::cerr << "warning: the fit ended on a bound of its search box (" +
+                     gp::describe_bound_hits(fit.at_bounds) +
+                     "): the box, not the data, set that value; summary.json lists it under "
+                     "fit.at_bounds\n";
+  }
 }
 
 int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
@@ -293,6 +344,7 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
 
   const bool builtin = cfg.get<std::string>("data").empty();
   const Dataset data = builtin ? synthetic_data(cfg) : csv_data(cfg);
+  check_columns(data, builtin ? "the built-in data" : "'" + cfg.get<std::string>("data") + "'");
   if (data.y.size() > kMaxGpPoints) {
     throw UsageError("config key 'data': " + std::to_string(data.y.size()) +
                      " points; an exact GP needs about " +

@@ -77,7 +77,32 @@ void check_bound(const char* name, double lo, double hi) {
   }
 }
 
+std::string format_number(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
 }  // namespace
+
+double max_target_scale(const FitOptions& o) {
+  return 0.5 *
+         std::sqrt(std::numeric_limits<double>::max() / std::max(o.outputscale_max, o.noise_max));
+}
+
+double min_target_scale(const FitOptions& o) {
+  return 2.0 *
+         std::sqrt(std::numeric_limits<double>::min() / std::min(o.outputscale_min, o.noise_min));
+}
+
+std::string describe_bound_hits(const std::vector<BoundHit>& hits) {
+  std::string out;
+  for (const BoundHit& h : hits) {
+    out += (out.empty() ? "" : "; ") + h.parameter + " = " + format_number(h.value) + " at its " +
+           (h.upper ? "upper" : "lower") + " bound " + format_number(h.bound);
+  }
+  return out;
+}
 
 FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::MatrixXd& X,
                               const Eigen::VectorXd& y, const FitOptions& options) {
@@ -94,6 +119,30 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
   if (options.restarts < 0)
     throw UsageError("fit restarts must be >= 0, got " + std::to_string(options.restarts));
 
+  // Standardise: fit (y − m)/c, c the root mean square of y − m (computed without overflow)
+  // rounded to a power of two, so that dividing by c and c² is exact.
+  const double m = initial.prior_mean;
+  const Eigen::ArrayXd centred = y.array() - m;
+  const double top = centred.abs().maxCoeff();
+  const double rms = top > 0.0 ? top * std::sqrt((centred / top).square().mean()) : 0.0;
+  const double rms_max = max_target_scale(options);
+  const double rms_min = min_target_scale(options);
+  if (!(rms <= rms_max) || (rms > 0.0 && rms < rms_min)) {
+    throw UsageError("fit: the targets' root mean square about the prior mean is " +
+                     format_number(rms) + ", outside [" + format_number(rms_min) + ", " +
+                     format_number(rms_max) +
+                     "] where the outputscale and noise bounds, scaled by its square, stay "
+                     "within a double's range; rescale y");
+  }
+  const double c = rms > 0.0 ? std::exp2(std::round(std::log2(rms))) : 1.0;
+  const double log_c2 = 2.0 * std::log(c);
+  const Eigen::VectorXd ys = centred.matrix() / c;
+  Hyperparameters scaled = initial;
+  scaled.prior_mean = 0.0;
+  scaled.kernel = Kernel(initial.kernel.type(), initial.kernel.lengthscales(),
+                         initial.kernel.outputscale() / (c * c));
+  scaled.noise_variance = initial.noise_variance / (c * c);
+
   const int d = initial.kernel.dim();
   const int p = d + 2;
   Eigen::VectorXd lower(p), upper(p);
@@ -104,7 +153,7 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
   lower[d + 1] = std::log(options.noise_min);
   upper[d + 1] = std::log(options.noise_max);
 
-  const double fixed_log_noise = std::log(initial.noise_variance);
+  const double fixed_log_noise = std::log(scaled.noise_variance);
   const int free = options.fit_noise ? p : p - 1;
   auto full_theta = [&](const Eigen::VectorXd& z) {
     Eigen::VectorXd t(p);
@@ -115,7 +164,7 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
   // Starting points: the given hyperparameters (clipped into the box), then data-scaled random
   // ones.
   const Eigen::VectorXd range = (X.colwise().maxCoeff() - X.colwise().minCoeff()).transpose();
-  const double var_y = std::max((y.array() - y.mean()).square().mean(), 1e-12);
+  const double var_y = std::max((ys.array() - ys.mean()).square().mean(), 1e-12);
   core::Rng rng = core::make_rng(options.seed, {0x6669747374617274ULL});
   auto uniform_log = [&](double lo, double hi) {
     lo = std::log(lo);
@@ -123,7 +172,7 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
     return lo + (hi - lo) * core::uniform01(rng);
   };
   std::vector<Eigen::VectorXd> starts;
-  starts.push_back(pack_log_params(initial).cwiseMax(lower).cwiseMin(upper));
+  starts.push_back(pack_log_params(scaled).cwiseMax(lower).cwiseMin(upper));
   for (int s = 0; s < options.restarts; ++s) {
     Eigen::VectorXd t(p);
     for (int j = 0; j < d; ++j) {
@@ -139,7 +188,7 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
   auto make_objective = [&](LikelihoodWorkspace& ws) -> Objective {
     return [&](const Eigen::VectorXd& z, Eigen::VectorXd* g) {
       Eigen::VectorXd full_grad;
-      const double lml = log_marginal_likelihood(unpack_log_params(initial, full_theta(z)), X, y,
+      const double lml = log_marginal_likelihood(unpack_log_params(scaled, full_theta(z)), X, ys,
                                                  g ? &full_grad : nullptr, &ws);
       if (!std::isfinite(lml)) {
         if (g) g->setZero(z.size());
@@ -164,19 +213,61 @@ FitResult fit_hyperparameters(const Hyperparameters& initial, const Eigen::Matri
     start.evaluations = r.evaluations;
     start.status = r.status;
     start.log_likelihood = r.value < 1e299 ? -r.value : -std::numeric_limits<double>::infinity();
-    start.ok = r.ok() && std::isfinite(start.log_likelihood);
+    // L-BFGS's generic failure is its line search giving up (near points where K_y is not
+    // positive definite, as noise-free data drives σ_n² to its bound): NLopt still returns the
+    // best point it reached, as for "roundoff limited", so a finite one is a usable stop.
+    const bool line_search_gave_up = r.status == "failure: nlopt failure";
+    start.ok = (r.ok() || line_search_gave_up) && std::isfinite(start.log_likelihood);
     const int finished = ++done;
     if (options.on_start_done) options.on_start_done(finished, static_cast<int>(starts.size()));
   });
-  FitResult result{initial, -std::numeric_limits<double>::infinity(), std::move(outcomes), -1};
+  // Back to natural units: s² and σ_n² times c², log p(y) = log p((y − m)/c) − n log c.
+  const double log_jacobian = static_cast<double>(y.size()) * std::log(c);
+  auto natural = [&](Eigen::VectorXd theta) {
+    theta.tail(2).array() += log_c2;
+    return theta;
+  };
+  FitResult result{initial, -std::numeric_limits<double>::infinity(), std::move(outcomes), -1, {},
+                   c};
+  int best = -1;
   for (std::size_t i = 0; i < result.starts.size(); ++i) {
     const FitStart& start = result.starts[i];
-    if (start.ok && start.log_likelihood > result.log_likelihood) {
-      result.log_likelihood = start.log_likelihood;
-      result.hyperparameters = unpack_log_params(initial, start.theta);
-      result.best_start = static_cast<int>(i);
+    if (start.ok && (best < 0 || start.log_likelihood > result.starts[best].log_likelihood))
+      best = static_cast<int>(i);
+  }
+  if (best >= 0) {
+    const Eigen::VectorXd& t = result.starts[static_cast<std::size_t>(best)].theta;
+    Hyperparameters fitted = unpack_log_params(scaled, t);
+    fitted.kernel = Kernel(fitted.kernel.type(), fitted.kernel.lengthscales(),
+                           fitted.kernel.outputscale() * (c * c));
+    fitted.noise_variance =
+        options.fit_noise ? fitted.noise_variance * (c * c) : initial.noise_variance;
+    fitted.prior_mean = m;
+    result.hyperparameters = fitted;
+    result.best_start = best;
+    for (int j = 0; j < free; ++j) {
+      const bool low = t[j] - lower[j] <= 1e-4, high = upper[j] - t[j] <= 1e-4;
+      if (!low && !high) continue;
+      const bool scaled_unit = j >= d;  // outputscale and noise: bounds in units of c²
+      BoundHit h;
+      h.parameter = j < d    ? "lengthscale[" + std::to_string(j) + "]"
+                    : j == d ? "outputscale"
+                             : "noise_variance";
+      h.value = j < d    ? fitted.kernel.lengthscales()[j]
+                : j == d ? fitted.kernel.outputscale()
+                         : fitted.noise_variance;
+      h.upper = high;
+      h.bound = std::exp(high ? upper[j] : lower[j]) * (scaled_unit ? c * c : 1.0);
+      result.at_bounds.push_back(h);
     }
   }
+  for (FitStart& start : result.starts) {
+    start.theta0 = natural(start.theta0);
+    start.theta = natural(start.theta);
+    start.log_likelihood -= log_jacobian;  // −inf stays −inf
+  }
+  if (best >= 0)
+    result.log_likelihood = result.starts[static_cast<std::size_t>(best)].log_likelihood;
   if (result.best_start < 0) {
     std::ostringstream msg;
     // A start fails when NLopt reports an error, or when it stops normally ("success": the

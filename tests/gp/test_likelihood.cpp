@@ -147,16 +147,74 @@ TEST(Likelihood, FitFailuresAreReportedNotSwallowed) {
               ::testing::ThrowsMessage<UsageError>(HasSubstr("NaN or Inf")));
 }
 
-TEST(Likelihood, AFailedFitSaysWhatFailedNotSuccess) {
-  // finite data whose quadratic form overflows: -log p is +inf at every point, so each start
-  // stops at once (the sentinel's gradient is zero) with NLopt's own status "success"
-  Eigen::MatrixXd X(5, 1);
-  X << 0.0, 0.25, 0.5, 0.75, 1.0;
-  Eigen::VectorXd y(5);
-  y << 1e170, -1e170, 1e170, -1e170, 1e170;
-  const Hyperparameters hp{Kernel::isotropic(KernelType::rbf, 1, 0.3, 1.0), 0.1, 0.0};
+// The fit runs on standardised targets, so it is equivariant in the scale of y: 1000·y (with the
+// initial guess scaled alike) gives the same lengthscale, 10^6 times the outputscale and noise,
+// and log p lower by n log 1000. Fitted on y itself, the outputscale of such data once stopped
+// at the box's 1e4 and the fit reported success.
+TEST(Likelihood, ScalingTheTargetsScalesTheFitAndKeepsTheLengthscales) {
+  core::Rng rng = core::make_rng(26, {1});
+  const Eigen::MatrixXd X = testing::uniform_points(40, 1, rng) * 4.0;
+  Eigen::VectorXd y(40);
+  for (int i = 0; i < 40; ++i)
+    y[i] = std::sin(3 * X(i, 0)) + 0.3 * X(i, 0) + 0.2 * core::standard_normal(rng);
+  const double mean = y.mean(), var = (y.array() - mean).square().mean();
   FitOptions o;
-  o.restarts = 0;  // the initial guess alone (random restarts scale with var(y), which overflows)
+  o.restarts = 2;
+  const double k = 1000.0;
+  const FitResult a = fit_hyperparameters(
+      {Kernel::isotropic(KernelType::matern52, 1, 1.2, var), 0.1 * var, mean}, X, y, o);
+  const Eigen::VectorXd ky = k * y;
+  const FitResult b = fit_hyperparameters(
+      {Kernel::isotropic(KernelType::matern52, 1, 1.2, k * k * var), 0.1 * k * k * var, k * mean},
+      X, ky, o);
+  EXPECT_TRUE(a.at_bounds.empty()) << describe_bound_hits(a.at_bounds);
+  EXPECT_TRUE(b.at_bounds.empty()) << describe_bound_hits(b.at_bounds);
+  const double la = a.hyperparameters.kernel.lengthscales()[0];
+  EXPECT_NEAR(b.hyperparameters.kernel.lengthscales()[0], la, 1e-4 * la);
+  const double sa = a.hyperparameters.kernel.outputscale();
+  EXPECT_NEAR(b.hyperparameters.kernel.outputscale(), k * k * sa, 1e-4 * k * k * sa);
+  const double na = a.hyperparameters.noise_variance;
+  EXPECT_NEAR(b.hyperparameters.noise_variance, k * k * na, 1e-4 * k * k * na);
+  EXPECT_NEAR(b.log_likelihood, a.log_likelihood - 40 * std::log(k), 1e-6);
+  EXPECT_EQ(b.hyperparameters.prior_mean, k * mean);  // the prior mean is kept, not fitted
+  // the reported log p is that of the natural-unit hyperparameters on the data
+  EXPECT_NEAR(b.log_likelihood, log_marginal_likelihood(b.hyperparameters, X, ky), 1e-8);
+}
+
+// A best fit that ends on a bound of the box says so: the parameter, its value and the bound.
+TEST(Likelihood, AFitThatEndsOnABoundSaysSo) {
+  core::Rng rng = core::make_rng(27, {1});
+  const Eigen::MatrixXd X = testing::uniform_points(30, 1, rng) * 4.0;
+  Eigen::VectorXd y(30);
+  for (int i = 0; i < 30; ++i) y[i] = std::sin(X(i, 0)) + 0.05 * core::standard_normal(rng);
+  const Hyperparameters start{Kernel::isotropic(KernelType::rbf, 1, 0.005, 1.0), 0.01, 0.0};
+  FitOptions o;
+  o.restarts = 1;
+  o.lengthscale_max = 0.01;  // far below the data's smoothness (about 1)
+  const FitResult fit = fit_hyperparameters(start, X, y, o);
+  // (interpolating at that lengthscale, the noise goes to its lower bound as well)
+  ASSERT_GE(fit.at_bounds.size(), 1u);
+  EXPECT_EQ(fit.at_bounds[0].parameter, "lengthscale[0]") << describe_bound_hits(fit.at_bounds);
+  EXPECT_TRUE(fit.at_bounds[0].upper);
+  EXPECT_NEAR(fit.at_bounds[0].bound, 0.01, 1e-12);
+  EXPECT_NEAR(fit.at_bounds[0].value, 0.01, 1e-5);
+  EXPECT_THAT(describe_bound_hits(fit.at_bounds),
+              HasSubstr("lengthscale[0] = 0.01 at its upper bound 0.01"));
+  // in the default box the same data fits inside it
+  EXPECT_TRUE(fit_hyperparameters(start, X, y).at_bounds.empty());
+}
+
+TEST(Likelihood, AFailedFitSaysWhatFailedNotSuccess) {
+  // inputs 1e300 apart: every off-diagonal matern32 entry is inf · 0 at any lengthscale of the
+  // box, so log p is not finite anywhere and each start stops at once (the sentinel's gradient
+  // is zero) with NLopt's own status "success"
+  Eigen::MatrixXd X(5, 1);
+  X << 0.0, 1e300, 2e300, 3e300, 4e300;
+  Eigen::VectorXd y(5);
+  y << 1.0, -1.0, 1.0, -1.0, 1.0;
+  const Hyperparameters hp{Kernel::isotropic(KernelType::matern32, 1, 0.3, 1.0), 0.1, 0.0};
+  FitOptions o;
+  o.restarts = 1;
   try {
     fit_hyperparameters(hp, X, y, o);
     FAIL() << "the fit succeeded";
@@ -169,6 +227,27 @@ TEST(Likelihood, AFailedFitSaysWhatFailedNotSuccess) {
     EXPECT_THAT(msg, HasSubstr("start 0: the log marginal likelihood is not finite"));
     EXPECT_THAT(msg, HasSubstr("NLopt status"));
   }
+}
+
+// Targets whose scale the box cannot follow within a double (the outputscale up to 1e4 times the
+// square of their root mean square) are refused up front as bad input, with that scale.
+TEST(Likelihood, TargetsBeyondADoublesScaleAreRefusedUpFront) {
+  Eigen::MatrixXd X(5, 1);
+  X << 0.0, 0.25, 0.5, 0.75, 1.0;
+  const Hyperparameters hp{Kernel::isotropic(KernelType::rbf, 1, 0.3, 1.0), 0.1, 0.0};
+  for (double scale : {1e170, 1e-170}) {
+    Eigen::VectorXd y(5);
+    y << scale, -scale, scale, -scale, scale;
+    EXPECT_THAT([&] { fit_hyperparameters(hp, X, y); },
+                ::testing::ThrowsMessage<UsageError>(
+                    HasSubstr("the targets' root mean square about the prior mean is")))
+        << scale;
+  }
+  EXPECT_NEAR(max_target_scale(), 6.7e151, 1e150);
+  EXPECT_NEAR(min_target_scale(), 2.98e-150, 1e-151);
+  // y equal to the prior mean everywhere is no scale at all: it fits (c = 1)
+  const FitResult flat = fit_hyperparameters(hp, X, Eigen::VectorXd::Zero(5));
+  EXPECT_EQ(flat.target_scale, 1.0);
 }
 
 }  // namespace
