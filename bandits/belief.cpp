@@ -215,6 +215,8 @@ ArmSpaceGpBelief::ArmSpaceGpBelief(const Eigen::MatrixXd& arms, const ModelSetti
 void ArmSpaceGpBelief::rebuild() {
   const Eigen::Index K = arms_.rows();
   const double m = hp_.prior_mean, noise = hp_.noise_variance;
+  residual_sq_ = 0.0;
+  for (const double v : y_) residual_sq_ += (v - m) * (v - m);
   hp_.kernel.lower_matrix(arms_, cov_);
   cov_.triangularView<Eigen::StrictlyUpper>() = cov_.transpose();  // full prior K(X, X)
   mean_ = Eigen::VectorXd::Constant(K, m);
@@ -259,10 +261,25 @@ void ArmSpaceGpBelief::refit() {
 
 void ArmSpaceGpBelief::observe(Eigen::Index a, double y) {
   const Eigen::Index K = arms_.rows();
+  {
+    // the data form's check (GaussianProcess::add), before anything changes
+    const double m = hp_.prior_mean;
+    const double sum_sq = residual_sq_ + (y - m) * (y - m);
+    const double reach = gp::posterior_mean_reach(hp_.kernel.diagonal(), hp_.noise_variance,
+                                                  static_cast<double>(y_.size() + 1), sum_sq);
+    if (!(reach <= gp::kMaxPosteriorReach)) {
+      fail("gp model: observation " + std::to_string(y_.size() + 1) + " (arm " + std::to_string(a) +
+           "), y = " + core::format_double(y) +
+           ", overflows the posterior: its mean can reach m + s^2 sqrt(n) |y - m| / noise = " +
+           core::format_double(reach) + " (at most " + core::format_double(gp::kMaxPosteriorReach) +
+           "); rescale the observations");
+    }
+  }
   ++counts_[static_cast<std::size_t>(a)];
   sums_[a] += y;
   pulled_.push_back(a);
   y_.push_back(y);
+  residual_sq_ += (y - hp_.prior_mean) * (y - hp_.prior_mean);
   if (model_.refit_every > 0 && static_cast<std::int64_t>(y_.size()) % model_.refit_every == 0) {
     refit();
     return;
@@ -360,6 +377,21 @@ const Eigen::VectorXd& IndependentBelief::information_gain() const {
 }
 
 void IndependentBelief::observe(Eigen::Index arm, double y) {
+  if (noise_ == RewardNoise::bernoulli && !(y >= 0.0 && y <= 1.0)) {
+    usage_fail("observation y = " + core::format_double(y) + " of arm " + std::to_string(arm) +
+               ": Bernoulli rewards must lie in [0, 1]");
+  }
+  {
+    // refused before anything changes: a sum or mean that overflows
+    const double sum = sums_[arm] + y;
+    const double n = static_cast<double>(counts_[static_cast<std::size_t>(arm)] + 1);
+    const double mean = (kappa_ * m0_ + sum) / (kappa_ + n);
+    if (!std::isfinite(sum) || !std::isfinite(mean)) {
+      fail("observation y = " + core::format_double(y) + " of arm " + std::to_string(arm) +
+           " overflows its posterior: the sum of its observations becomes " +
+           core::format_double(sum) + "; rescale the observations");
+    }
+  }
   ++counts_[static_cast<std::size_t>(arm)];
   sums_[arm] += y;
   ++n_;

@@ -140,6 +140,7 @@ class ArmSpaceGpBelief final : public ArmBelief {
   Eigen::VectorXd mean_, var_, gain_, sums_, column_;
   std::vector<Eigen::Index> pulled_;
   std::vector<double> y_;
+  double residual_sq_ = 0.0;  // Σ (y − m)², for the overflow check of observe
   std::uint64_t seed_;
   Eigen::MatrixXd prior_factor_;  // L_X, built on the first sample() per hyperparameter setting
   bool factor_ready_ = false;

@@ -428,6 +428,12 @@ Choice Boltzmann::select(Domain& domain, std::int64_t t, std::int64_t horizon, c
   } else {
     logits_ = mu / tau;
   }
+  if (!logits_.allFinite()) {
+    fail("boltzmann: the logits (mu + lambda I) / tau overflow at t = " + std::to_string(t) +
+         " (tau = " + core::format_double(tau) + ", lambda = " + core::format_double(lambda) +
+         ", max |mu| = " + core::format_double(mu.cwiseAbs().maxCoeff()) +
+         "); rescale the rewards or raise tau");
+  }
   const Eigen::Index k = sample_softmax(logits_, prob_, rng);
   Eigen::Index greedy;
   mu.maxCoeff(&greedy);

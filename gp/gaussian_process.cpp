@@ -18,6 +18,11 @@ void require_noise_variance(double noise_variance, const std::string& context) {
   }
 }
 
+double posterior_mean_reach(double outputscale, double noise_variance, double n,
+                            double residual_sum_sq) {
+  return outputscale * std::sqrt(n) * std::sqrt(residual_sum_sq) / noise_variance;
+}
+
 namespace {
 
 // A pivot this small relative to the diagonal is round-off, not information.
@@ -71,6 +76,22 @@ void GaussianProcess::check_point(const Eigen::Ref<const Eigen::VectorXd>& x, do
 
 void GaussianProcess::add(const Eigen::Ref<const Eigen::VectorXd>& x, double y) {
   check_point(x, y);
+  {
+    // refused before anything changes: an observation whose posterior could leave the doubles
+    const double r = y - prior_mean_;
+    const double sum_sq = (y_.head(n_).array() - prior_mean_).square().sum() + r * r;
+    const double reach = posterior_mean_reach(kernel_.diagonal(), noise_variance_,
+                                              static_cast<double>(n_ + 1), sum_sq);
+    if (!(reach <= kMaxPosteriorReach)) {
+      std::ostringstream msg;
+      msg << "GP add: observation " << n_ + 1 << ", y = " << y
+          << ", overflows the posterior: its mean can reach m + s^2 sqrt(n) |y - m| / noise = "
+          << reach << " with m = " << prior_mean_ << ", s^2 = " << kernel_.diagonal()
+          << ", noise = " << noise_variance_ << " (at most " << kMaxPosteriorReach
+          << "); rescale the observations";
+      throw Error(msg.str());
+    }
+  }
   if (n_ == X_.rows()) grow(2 * X_.rows());
   const Eigen::Index n = n_;
   X_.row(n) = x.transpose();

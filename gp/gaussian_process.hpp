@@ -53,7 +53,9 @@ class GaussianProcess {
 
   /// Appends one observation in O(n²); escalates jitter 1e-10·10^k (to 1e-4) if the new pivot is
   /// not positive.
-  /// A wrong dimension or non-finite x, y: UsageError; a pivot not positive at jitter 1e-4: Error.
+  /// A wrong dimension or non-finite x, y: UsageError; a pivot not positive at jitter 1e-4, or a
+  /// finite y whose posterior could overflow (posterior_mean_reach above kMaxPosteriorReach):
+  /// Error naming y, the GP unchanged.
   void add(const Eigen::Ref<const Eigen::VectorXd>& x, double y);
   /// Replaces all data with (X, y) and factorises once in O(n³).
   /// Mismatched sizes or non-finite data: UsageError; not factorisable at jitter 1e-4: Error.
@@ -130,6 +132,16 @@ class GaussianProcess {
 /// Throws UsageError "<context>: noise variance must be positive and finite, got V" unless 0 < V <
 /// inf.
 void require_noise_variance(double noise_variance, const std::string& context);
+
+/// How far from the prior mean m the posterior mean can reach: |μ(x) − m| = |k(x)ᵀ(K + σ_n²I)⁻¹
+/// (y − m)| ≤ s² √n ‖y − m‖₂ / σ_n², for n targets whose squared residuals sum to
+/// residual_sum_sq (inf when anything overflows).
+double posterior_mean_reach(double outputscale, double noise_variance, double n,
+                            double residual_sum_sq);
+
+/// The largest reach an observation may give: a posterior within it stays a finite double with
+/// room for the policies' scores (μ + √β σ).
+inline constexpr double kMaxPosteriorReach = 1e300;
 
 /// The smallest jitter tried on a failing pivot (1e-10·10^k, k = 0..6, up to kMaxJitter).
 inline constexpr double kMinJitter = 1e-10;

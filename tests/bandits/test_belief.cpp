@@ -1,8 +1,10 @@
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "maxinfo/bandits/belief.hpp"
+#include "maxinfo/core/error.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/core/ziggurat.hpp"
 #include "maxinfo/gp/gaussian_process.hpp"
@@ -160,6 +162,56 @@ TEST(IndependentBeliefs, GaussianAndBetaPosteriorsInClosedForm) {
     s += draw[0];
   }
   EXPECT_NEAR(s / 20000, 0.6, 0.006);
+}
+
+// A finite observation whose posterior would overflow (1e308, or sums past the doubles) is an
+// Error that says so, and the belief is left as it was: the policy never reads an infinite or
+// NaN mean (a mean of -inf once kept being selected).
+TEST(Beliefs, AnObservationThatWouldOverflowIsRefusedAndLeavesTheBeliefUnchanged) {
+  const BanditSettings s = settings_with({"arms.count=6"});
+  const BanditInstance inst = draw_instance(s.problem, 3, 0, 50);
+  ModelSettings m;
+  std::vector<std::pair<std::string, std::unique_ptr<ArmBelief>>> beliefs;
+  beliefs.emplace_back("arm space", std::make_unique<ArmSpaceGpBelief>(inst.arms, s.model, 1, 50));
+  beliefs.emplace_back("data form", std::make_unique<GpBelief>(inst.arms, s.model, 1, 50));
+  beliefs.emplace_back("gaussian arms",
+                       std::make_unique<IndependentBelief>(6, RewardNoise::gaussian, m));
+  for (auto& [name, b] : beliefs) {
+    b->observe(1, 0.5);
+    const Eigen::VectorXd mean = b->mean(), var = b->variance();
+    for (double y : {1e308, -1e308, 1e200}) {
+      bool threw = false;
+      try {
+        b->observe(0, y);
+      } catch (const UsageError& e) {
+        ADD_FAILURE() << name << ": an overflow is a runtime Error: " << e.what();
+      } catch (const Error& e) {
+        threw = true;
+        EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("overflows")) << name;
+      }
+      EXPECT_TRUE(threw || (b->mean().allFinite() && b->variance().allFinite()))
+          << name << ", y = " << y;
+      if (!threw) continue;
+      EXPECT_EQ(b->observations(), 1) << name;
+      EXPECT_EQ(b->mean(), mean) << name;
+      EXPECT_EQ(b->variance(), var) << name;
+    }
+    // a GP mean can reach s² √n ‖y − m‖ / σ² (1e308 is refused); an arm's mean is an average
+    if (name != "gaussian arms") {
+      EXPECT_EQ(b->observations(), 1) << name << ": 1e308 is refused";
+    }
+  }
+  // sums that overflow only together are refused as well
+  IndependentBelief g(2, RewardNoise::gaussian, m);
+  g.observe(0, 1.5e308);
+  EXPECT_THROW(g.observe(0, 1.5e308), Error);
+  EXPECT_TRUE(g.mean().allFinite());
+  // a Bernoulli reward outside [0, 1] is bad input
+  IndependentBelief b(2, RewardNoise::bernoulli, m);
+  EXPECT_THROW(b.observe(0, 1e308), UsageError);
+  EXPECT_THROW(b.observe(0, -0.5), UsageError);
+  EXPECT_TRUE(b.variance().allFinite());
+  EXPECT_EQ(b.observations(), 0);
 }
 
 TEST(GpBeliefs, RepresentationChoiceFollowsTheCostModel) {
