@@ -11,6 +11,17 @@
 
 #include "cli_helpers.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define MAXINFO_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define MAXINFO_TEST_ASAN 1
+#endif
+#endif
+#ifndef MAXINFO_TEST_ASAN
+#define MAXINFO_TEST_ASAN 0
+#endif
+
 namespace maxinfo::testing {
 namespace {
 
@@ -119,8 +130,15 @@ TEST(CliValues, NestedYamlAliasesAreRefusedBeforeAnyWalkWhereverYamlIsRead) {
 TEST(CliValues, AHugeArmCountIsRefusedBeforeAnyArmIsBuilt) {
   TempDir dir("values-arms");
   // Under 1 GiB of address space: 10^8 arms took 2.4 GB before failing with bad_alloc (exit 1).
-  const CommandOutput r = run_shell("ulimit -v 1048576; " + std::string(MAXINFO_BINARY) + " " +
-                                    kArms + "--set arms.count=100000000 --out " + dir.str("x"));
+  // (The sanitizer build reserves terabytes of address space for its shadow memory, so it runs
+  // without the limit.)
+#if MAXINFO_TEST_ASAN
+  const std::string limit;
+#else
+  const std::string limit = "ulimit -v 1048576; ";
+#endif
+  const CommandOutput r = run_shell(limit + std::string(MAXINFO_BINARY) + " " + kArms +
+                                    "--set arms.count=100000000 --out " + dir.str("x"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("config key 'arms.count': expected at most 1000000 arms"));
   EXPECT_THAT(r.output, HasSubstr("got '100000000'"));
