@@ -594,7 +594,10 @@ int run_submit(const SubmitOptions& o) {
                " was submitted already (slurm/jobs.json); use "
                "maxinfo sweep resubmit for failed or missing cells, or --force to submit again");
   SbatchOptions s;
+  // the folder's name as one token (a space in it would end --job-name's value)
   s.job_name = "maxinfo-" + dir.filename().string();
+  for (char& c : s.job_name)
+    if (static_cast<unsigned char>(c) <= 0x20 || c == 0x7f) c = '_';
   s.cells = plan.cells.size();
   s.max_running = o.max_running;
   s.cpus = o.cpus > 0 ? o.cpus : plan.spec.resources.cpus;

@@ -1,6 +1,6 @@
 maxinfo_add_test(test_cli LABEL unit
   SOURCES test_cli_gp.cpp test_cli_bandit.cpp test_cli_reliability.cpp test_cli_faults.cpp
-          test_cli_sweep.cpp test_cli_registered.cpp test_cli_labels.cpp
+          test_cli_sweep.cpp test_cli_sweep_hostile.cpp test_cli_registered.cpp test_cli_labels.cpp
           test_cli_values.cpp
   LIBS maxinfo::core maxinfo_experiments nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(test_cli PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
