@@ -74,6 +74,8 @@ void install_signal_handlers() {
   sa.sa_mask = stop_signal_set();  // one handler at a time
   sa.sa_flags = SA_RESTART | (alt ? SA_ONSTACK : 0);
   for (int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaction(sig, &sa, nullptr);
+  // A process started from a thread that blocked them (a worker) inherits that mask.
+  ::pthread_sigmask(SIG_UNBLOCK, &sa.sa_mask, nullptr);
 }
 
 void block_stop_signals_in_this_thread() {

@@ -1,5 +1,7 @@
-// Issue 14's deep promises end to end: multi-seed resume after a kill, checked checkpoints
-// (checksum, config, logs), a full disk, and a run marked complete only after its plots.
+// The deep promises of docs/reliability.md end to end: multi-seed resume after a kill, checked
+// checkpoints (checksum, config, logs), a full disk, a run marked complete only after its plots,
+// and stop signals at random moments of training.
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -7,9 +9,12 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <thread>
+#include <vector>
 
 #include "cli_helpers.hpp"
 
@@ -130,6 +135,16 @@ TEST_F(ResumeChecks, ATruncatedCheckpointIsRefusedNamingTheFile) {
   const CommandOutput r = run_maxinfo("deep train --resume " + run.string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_THAT(r.output, HasSubstr((run / "checkpoint.pt").string()));
+}
+
+TEST_F(ResumeChecks, AnEmptiedChecksumFileIsReportedAsSuchNotAsACorruptedCheckpoint) {
+  const fs::path run = copy("empty-sums");
+  std::ofstream(run / "checkpoint.pt.fnv1a64", std::ios::trunc).close();
+  const CommandOutput r = run_maxinfo("deep train --resume " + run.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("cannot be verified: its checksum file"));
+  EXPECT_THAT(r.output, HasSubstr("is empty or holds no 'fnv1a64 HEX BYTES' line"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("is corrupted")));
 }
 
 TEST_F(ResumeChecks, ADeletedTrainLogIsRefused) {
@@ -259,6 +274,141 @@ TEST(CliDeepReliability, SigtermOrSigusr1CheckpointsAtTheNextEpisodeEndAndResume
     EXPECT_EQ(read_file(dir.path() / "whole" / "episodes.csv"), read_file(run / "episodes.csv"))
         << name;
   }
+}
+
+// Starts maxinfo-deep ARGS (split on spaces) with its output to log; returns its pid.
+pid_t spawn_deep(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd >= 0) {
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+  }
+  std::vector<char*> argv{const_cast<char*>(MAXINFO_DEEP_BINARY)};
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  ::execv(MAXINFO_DEEP_BINARY, argv.data());
+  ::_exit(127);
+}
+
+std::vector<std::string> split_words(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+// One try of the random-signal test: train, signal after delay_ms, then resume if stopped; the
+// run must then equal the uninterrupted one. Returns "" or what went wrong; *stopped says
+// whether the signal stopped the run (rather than arriving after its end).
+std::string signal_try(const std::string& args, const fs::path& whole, const fs::path& run, int sig,
+                       double delay_ms, bool* stopped) {
+  const fs::path log = run.string() + ".log";
+  const pid_t pid = spawn_deep(split_words(args + "--out " + run.string()), log);
+  if (pid <= 0) return "cannot start maxinfo-deep";
+  // The handlers hold a graceful stop once train.csv exists (train() takes it first).
+  if (!wait_for([&] { return fs::exists(run / "train.csv"); })) return "no train.csv";
+  std::this_thread::sleep_for(
+      std::chrono::microseconds(static_cast<std::int64_t>(1000 * delay_ms)));
+  ::kill(pid, sig);
+  int status = 0;
+  if (::waitpid(pid, &status, 0) != pid) return "waitpid failed";
+  const std::string out = read_file(log);
+  // After training and plotting (the last meta.json) the signal ends the process as it would
+  // any program: allowed. A crash (SIGABRT, SIGSEGV, exit 134) is not.
+  const bool by_our_signal = WIFSIGNALED(status) && WTERMSIG(status) == sig;
+  if (!WIFEXITED(status) && !by_our_signal)
+    return "ended by signal " + std::to_string(WTERMSIG(status)) + "\n" + out;
+  const int rc = by_our_signal ? 128 + sig : WEXITSTATUS(status);
+  if (rc != 0 && rc != 128 + sig) return "exit " + std::to_string(rc) + "\n" + out;
+  *stopped = rc != 0;
+  if (*stopped) {
+    if (!fs::exists(run / "checkpoint.pt")) return "no checkpoint\n" + out;
+    const CommandOutput r = run_maxinfo("deep train --resume " + run.string());
+    if (r.exit_code != 0) return "resume failed\n" + out + r.output;
+  }
+  for (const char* file : {"eval.csv", "episodes.csv", "states.csv"})
+    if (read_file(whole / file) != read_file(run / file))
+      return std::string(file) + " differs from the uninterrupted run's\n" + out;
+  if (!meta_of(run).value("complete", false)) return "meta.json is not complete\n" + out;
+  fs::remove_all(run);
+  return "";
+}
+
+// A stop signal at a random moment of a MaxInfoSAC run (during updates, evaluation, a checkpoint
+// or the plots) ends it with 128 + the signal after a checkpoint, or lets it finish; never a
+// crash. The checkpoint is valid and --resume reaches the uninterrupted result byte for byte.
+// (DeepNetsSignals.AStopSignalDuringProductsChangesNoNumberAndNoHeap is the product-level test
+// that crashed on the first try before the handler had its own stack; here a signal rarely lands
+// inside a large product, so this test is about the whole run.) It runs on
+// whichever product path the environment selects (the ci tests: oneDNN; the torch products
+// phase: MAXINFO_SGEMM=torch). MAXINFO_SIGNAL_TRIES sets the number of tries (50), two at a time.
+TEST(CliDeepReliability, StopSignalsAtRandomMomentsCheckpointCleanlyAndResumeIdentically) {
+  TempDir dir("deep-signals");
+  const std::string args =
+      "deep train --quiet --threads 1 --env pendulum --steps 400 --set batch_size=32 "
+      "--set agent.hidden=[128,128] --set agent.ensemble.hidden=[32,32] "
+      "--set agent.ensemble.members=3 --set eval.every=200 --set eval.episodes=1 "
+      "--set checkpoint_every=100000 --set log_every=100 ";
+  const auto start = std::chrono::steady_clock::now();
+  const CommandOutput whole = run_maxinfo(args + "--out " + dir.str("whole"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  const double run_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  int tries = 50;
+  if (const char* env = std::getenv("MAXINFO_SIGNAL_TRIES")) tries = std::atoi(env);
+  // Delays from the first line of train.csv to past the run's end, so that every phase
+  // (updates, evaluation, the checkpoint, the plots, the exit) is hit.
+  std::mt19937_64 rng(20261221);
+  std::uniform_real_distribution<double> delay_ms(0.0, 1.1 * run_ms);
+  const int signals[] = {SIGTERM, SIGUSR1, SIGINT};
+  int stopped_count = 0;
+  for (int i = 0; i < tries; i += 2) {
+    std::string err[2];
+    bool stopped[2] = {false, false};
+    std::vector<std::thread> pair;
+    for (int j = 0; j < 2 && i + j < tries; ++j) {
+      const double d = delay_ms(rng);
+      pair.emplace_back([&, j, d] {
+        const int n = i + j;
+        err[j] = signal_try(args, dir.path() / "whole", dir.path() / ("try" + std::to_string(n)),
+                            signals[n % 3], d, &stopped[j]);
+      });
+    }
+    for (std::thread& t : pair) t.join();
+    for (int j = 0; j < 2 && i + j < tries; ++j) {
+      ASSERT_EQ(err[j], "") << "try " << i + j << " (signal " << signals[(i + j) % 3] << ")";
+      stopped_count += stopped[j];
+    }
+  }
+  // Most delays land inside the run, so most tries must have been stopped by their signal.
+  EXPECT_GE(stopped_count, tries / 2);
+}
+
+// Checks before any folder exists, each naming the key that is wrong.
+TEST(CliDeepReliability, BadSizesSeedsAndModelPathsAreRefusedNamingTheKey) {
+  TempDir dir("deep-refusals");
+  const CommandOutput wide =
+      run_maxinfo(kSmall + "--steps 400 --set 'agent.hidden=[100000000]' --out " + dir.str("a"));
+  EXPECT_EQ(wide.exit_code, 2) << wide.output;
+  EXPECT_THAT(wide.output, HasSubstr("agent.hidden has a layer of 100000000 units"));
+  EXPECT_THAT(wide.output, ::testing::Not(HasSubstr("error: batch_size")));
+  const CommandOutput batch =
+      run_maxinfo(kSmall + "--steps 400 --set batch_size=2000000000 --out " + dir.str("b"));
+  EXPECT_EQ(batch.exit_code, 2) << batch.output;
+  EXPECT_THAT(batch.output, HasSubstr("error: batch_size = 2000000000"));
+  const CommandOutput wrap = run_maxinfo(
+      kSmall + "--steps 400 --seed 18446744073709551614 --set replicates=3 --out " + dir.str("c"));
+  EXPECT_EQ(wrap.exit_code, 2) << wrap.output;
+  EXPECT_THAT(wrap.output, HasSubstr("seed = 18446744073709551614: with replicates = 3"));
+  EXPECT_THAT(wrap.output, HasSubstr("expected a seed <= 18446744073709551613"));
+  const CommandOutput folder =
+      run_maxinfo("deep train --quiet --env pendulum-swingup --set env.model=" + dir.str() +
+                  " --steps 10 --out " + dir.str("d"));
+  EXPECT_EQ(folder.exit_code, 2) << folder.output;
+  EXPECT_THAT(folder.output, HasSubstr("is a folder, expected an MJCF (.xml) file"));
+  for (const char* out : {"a", "b", "c", "d"}) EXPECT_FALSE(fs::exists(dir.path() / out)) << out;
 }
 
 TEST(CliDeepReliability, ARunOnAReadOnlyFilesystemExitsTwoNamingIt) {

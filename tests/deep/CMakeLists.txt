@@ -7,7 +7,7 @@ target_compile_definitions(test_deep PRIVATE
 # test_deep_nets (label deep): libtorch networks, replay buffer, normalisers, dynamics ensemble.
 maxinfo_add_test(test_deep_nets LABEL deep
   SOURCES test_deep_nets_actor_critic.cpp test_deep_nets_buffers.cpp test_deep_nets_ensemble.cpp
-          test_deep_nets_gemm.cpp
+          test_deep_nets_gemm.cpp test_deep_nets_signals.cpp
   LIBS maxinfo::deep_nets)
 # test_deep_agents (label deep): the agents, the trainer, checkpoints and resume.
 maxinfo_add_test(test_deep_agents LABEL deep
