@@ -485,7 +485,8 @@ int run_local(const RunOptions& o) {
       int status = 0;
       const pid_t pid = children.empty() ? 0 : ::waitpid(-1, &status, WNOHANG);
       if (pid <= 0) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));  // ~100 wakeups per second
+        // ~100 wakeups per second while cells run here; 10 while only waiting for others
+        std::this_thread::sleep_for(std::chrono::milliseconds(children.empty() ? 100 : 10));
         continue;
       }
       const auto it = children.find(pid);
