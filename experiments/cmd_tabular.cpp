@@ -91,11 +91,13 @@ tolerance: 1e-10      # value iteration stops once the bound on ||Q_k - Q*|| is 
 std::int64_t positive_or_default(const core::Config& cfg, const std::string& key) {
   const YAML::Node n = cfg.node(key);
   if (n.IsNull()) return 0;
-  const auto v = n.IsScalar() ? core::parse_int64(n.Scalar()) : std::nullopt;
+  // Plain decimal only, as everywhere: 010 is not read as 10 (nor as octal 8).
+  const bool non_decimal = n.IsScalar() && core::is_non_decimal_integer(n.Scalar());
+  const auto v = n.IsScalar() && !non_decimal ? core::parse_int64(n.Scalar()) : std::nullopt;
   if (!v || *v < 1) {
-    throw UsageError("config key '" + key +
-                     "': expected a positive integer (or ~ for the env's default), got " +
-                     core::describe_yaml(n));
+    throw UsageError("config key '" + key + "': expected a positive integer" +
+                     (non_decimal ? core::kPlainDecimalNote : "") +
+                     " (or ~ for the env's default), got " + core::describe_yaml(n));
   }
   return *v;
 }

@@ -168,6 +168,19 @@ TEST(CliTabular, SolveRefusesInputsWhoseValuesOverflowByTheirKey) {
   EXPECT_NEAR(std::stod(core::read_csv(dir.path() / "tiny/v.csv").rows[0][1]), 5.0, 1e-8);
 }
 
+TEST(CliTabular, EnvSizesAreReadInPlainDecimalOnly) {
+  TempDir dir("tabular-decimal");
+  for (const char* value : {"010", "0x10"}) {
+    const CommandOutput r =
+        run_maxinfo("tabular check --env riverswim --set env.size=" + std::string(value) +
+                    " --out " + dir.str(value));
+    EXPECT_EQ(r.exit_code, 2) << value << ": " << r.output;
+    EXPECT_THAT(r.output, ::testing::HasSubstr("config key 'env.size'")) << value;
+    EXPECT_THAT(r.output, ::testing::HasSubstr("plain decimal")) << value;
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / value)) << value;
+  }
+}
+
 TEST(CliTabular, CheckReadsAnMdpFileAndRejectsABadOne) {
   TempDir dir("tab-mdp");
   std::ofstream(dir.path() / "ok.yaml")
