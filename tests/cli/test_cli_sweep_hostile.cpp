@@ -359,7 +359,25 @@ TEST(CliSweepHostile, AReadOnlySweepFolderNamesWhatCannotBeWritten) {
   ASSERT_EQ(
       run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + sw.string()).exit_code,
       0);
+  // a second sweep whose logs/ and state/ exist already: the cell's log is what cannot be made
+  const fs::path sw2 = mnt / "sw2";
+  ASSERT_EQ(
+      run_maxinfo("sweep plan --quiet " + dir.str("s.yaml") + " --out " + sw2.string()).exit_code,
+      0);
+  fs::create_directories(sw2 / "logs");
+  fs::create_directories(sw2 / "state");
   ASSERT_EQ(::mount("tmpfs", mnt.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, "size=4m"), 0);
+  const CommandOutput log = run_maxinfo("sweep run " + sw2.string());
+  EXPECT_EQ(log.exit_code, 2) << log.output;
+  EXPECT_THAT(log.output,
+              HasSubstr("cannot write the log " + (sw2 / "logs" / "cell-0.log").string() +
+                        ": Read-only file system"));
+  EXPECT_THAT(log.output, Not(HasSubstr("cannot start")));
+  const CommandOutput lock = run_maxinfo("sweep cell " + sw2.string() + " 0");
+  EXPECT_EQ(lock.exit_code, 2) << lock.output;
+  EXPECT_THAT(lock.output,
+              HasSubstr("cannot write the cell's lock " + (sw2 / "state" / "0.lock").string() +
+                        ": Read-only file system"));
   struct Case {
     std::string args, names;
   };
