@@ -14,4 +14,7 @@ maxinfo_add_fuzzer(fuzz_config LIBS maxinfo::bandits)
 maxinfo_add_fuzzer(fuzz_csv LIBS maxinfo::core)
 maxinfo_add_fuzzer(fuzz_mdp LIBS maxinfo::tabular)
 maxinfo_add_fuzzer(fuzz_arms LIBS maxinfo::bandits)
-add_custom_target(fuzzers DEPENDS fuzz_config fuzz_csv fuzz_mdp fuzz_arms)
+maxinfo_add_fuzzer(fuzz_sweep LIBS maxinfo_experiments)
+maxinfo_add_fuzzer(fuzz_sweep_result LIBS maxinfo_experiments)
+add_custom_target(fuzzers DEPENDS fuzz_config fuzz_csv fuzz_mdp fuzz_arms fuzz_sweep
+                                  fuzz_sweep_result)

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(fuzz_config fuzz_csv fuzz_mdp fuzz_arms); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(fuzz_config fuzz_csv fuzz_mdp fuzz_arms fuzz_sweep fuzz_sweep_result); fi
 
 cmake --preset fuzz > /dev/null
 cmake --build --preset fuzz --target "${targets[@]}"
