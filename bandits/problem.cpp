@@ -16,6 +16,7 @@ using core::format_double;
 
 // The most independent arms (gaussian-arms, bernoulli-arms without problem.means).
 constexpr std::int64_t kMaxIndependentArms = 1'000'000;
+constexpr std::int64_t kMaxRkhsCenters = 10'000;
 
 // Every problem: the four families, with the test functions (built-in and registered) between
 // the GP families and the independent arms.
@@ -220,7 +221,8 @@ ProblemSettings parse_problem(const core::Config& cfg) {
   const double outputscale = problem.positive("outputscale");
   s.kernel = gp::Kernel(type, lengthscales, outputscale);
   s.rkhs_norm = problem.positive("rkhs_norm");
-  s.rkhs_centers = problem.integer("rkhs_centers", 1);
+  // The centres' Gram matrix (c x c doubles) is built: 10000 centres are 800 MB.
+  s.rkhs_centers = problem.integer("rkhs_centers", 1, kMaxRkhsCenters);
 
   if (s.arms_type == "random" && s.arm_count < 2)
     arms.refuse("count", "at least 2 arms (a bandit needs K >= 2)");

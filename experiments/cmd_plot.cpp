@@ -9,6 +9,7 @@
 
 #include "experiments/bandit_report.hpp"
 #include "experiments/commands.hpp"
+#include "experiments/common.hpp"
 #include "experiments/deep_report.hpp"
 #include "experiments/plot.hpp"
 #include "maxinfo/core/error.hpp"
@@ -119,7 +120,8 @@ void add_plot_command(CLI::App& app, CommandRunner& runner) {
                   "A run folder of maxinfo bandit or deep train; for deep runs, several folders "
                   "(seeds, agents) are drawn together as mean +- s.e. over seeds")
       ->required();
-  cmd->add_option("--out", *out, "Where several deep runs' plots go");
+  cmd->add_option("--out", *out, "Where several deep runs' plots go")
+      ->check(non_empty_validator("--out", "a folder"));
   cmd->callback([=, &runner] { runner = [=] { return run_plot(*dirs, *out); }; });
 }
 

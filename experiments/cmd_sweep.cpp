@@ -84,7 +84,12 @@ class CellLock {
     path_ = dir / "state" / (std::to_string(id) + ".lock");
     fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw_write_error("the cell's lock", path_, errno);
-    held_ = ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
+    // A few tries: cell_locked_elsewhere (status, another sweep run) holds a shared lock for a
+    // moment to look, which must not make this runner give the cell up.
+    for (int tries = 0; tries < 30 && !held_; ++tries) {
+      held_ = ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
+      if (!held_) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
   }
   CellLock(const CellLock&) = delete;
   CellLock& operator=(const CellLock&) = delete;
@@ -261,6 +266,10 @@ int run_cell(const CellOptions& o, const ExperimentRegistry& registry) {
   const std::string label =
       "cell " + std::to_string(cell.id) + "/" + std::to_string(plan.cells.size()) + " (" +
       plan.variants[cell.variant].label + ", seed " + std::to_string(cell.seed) + ")";
+  // This attempt's reason, or none: a failure record of an earlier attempt would be shown as
+  // this one's if it were killed.
+  std::error_code stale;
+  fs::remove(failure_file(dir, cell.id), stale);
   FailureRecord record(dir, cell.id);
   try {
     run_cell_here(dir, plan, cell, experiment, {threads, o.quiet, label});
@@ -429,6 +438,7 @@ int run_local(const RunOptions& o) {
   core::Progress progress("sweep run", static_cast<std::int64_t>(unfinished.size()), o.quiet);
   std::map<int, std::size_t> children;  // pid -> cell
   std::vector<std::size_t> failed;
+  std::map<std::size_t, int> killed_by;  // cells ended by a signal: its number
   std::deque<std::size_t> queue(unfinished.begin(), unfinished.end());
   // Cells another process runs (a second sweep run, a sweep cell, the cells of a killed sweep
   // run): waited for, not failed; once it lets go, a done cell counts and any other is run here.
@@ -503,6 +513,8 @@ int run_local(const RunOptions& o) {
           continue;
         } else {
           failed.push_back(id);
+          // a cell killed (SIGKILL, the OOM killer, a crash) recorded no reason of its own
+          if (WIFSIGNALED(status)) killed_by[id] = WTERMSIG(status);
         }
       }
       progress.advance();
@@ -520,7 +532,10 @@ int run_local(const RunOptions& o) {
     for (std::size_t id : failed) {
       list += (list.empty() ? "" : ", ") + std::to_string(id);
       // the reason the cell recorded (state/ID.failed), also when its log could not take it
-      const std::string why = first_line(failure_file(dir, id));
+      const auto killed = killed_by.find(id);
+      const std::string why = killed != killed_by.end()
+                                  ? "killed by signal " + std::to_string(killed->second)
+                                  : first_line(failure_file(dir, id));
       if (!why.empty()) reasons += "\n  cell " + std::to_string(id) + ": " + why;
     }
     throw Error(std::to_string(failed.size()) + " of " + std::to_string(unfinished.size()) +
@@ -787,7 +802,9 @@ void add_sweep_command(CLI::App& app, CommandRunner& runner, const ExperimentReg
     cmd->add_option("FILE", o->file, "Sweep file (YAML)")
         ->required()
         ->check(regular_file_validator("sweep file"));
-    cmd->add_option("--out", o->out, "The sweep folder")->required();
+    cmd->add_option("--out", o->out, "The sweep folder")
+        ->required()
+        ->check(non_empty_validator("--out", "a folder"));
     cmd->add_flag("--force", o->force, "Replace a sweep folder planned from another file");
     cmd->add_flag("--quiet", o->quiet, "No hints");
     cmd->callback(
@@ -869,7 +886,8 @@ void add_sweep_command(CLI::App& app, CommandRunner& runner, const ExperimentReg
     auto* cmd = sweep->add_subcommand(
         "collect", "Pool the done cells into compare's report (works on a partial sweep)");
     cmd->add_option("DIR", o->dir, "The sweep folder")->required();
-    cmd->add_option("--out", o->out, "Report folder (default: DIR/report)");
+    cmd->add_option("--out", o->out, "Report folder (default: DIR/report)")
+        ->check(non_empty_validator("--out", "a folder"));
     cmd->add_flag("--force", o->force, "Overwrite a non-empty --out that is a run folder");
     cmd->add_flag("--quiet", o->quiet, "No ranking table");
     cmd->callback([o, &runner] { runner = [o] { return run_collect(*o); }; });

@@ -157,6 +157,22 @@ int spawn_logged(const std::vector<std::string>& argv, const fs::path& log) {
   return pid;
 }
 
+namespace {
+
+// An #SBATCH value as sbatch reads it: sbatch splits those lines at whitespace, except inside
+// double quotes, where \" and \\ stand for themselves. Plain values stay as they are.
+std::string sbatch_value(const std::string& v) {
+  if (v.find_first_of(" \t\"\\") == std::string::npos) return v;
+  std::string out = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
 std::string sbatch_script(const SbatchOptions& o, const fs::path& maxinfo_binary,
                           const fs::path& sweep_dir) {
   check_sbatch_token(o.job_name, "the job name (maxinfo- and the sweep folder's name)");
@@ -180,7 +196,8 @@ std::string sbatch_script(const SbatchOptions& o, const fs::path& maxinfo_binary
     << "#SBATCH --array=0-" << (o.cells == 0 ? 0 : o.cells - 1);
   if (o.max_running > 0) s << "%" << o.max_running;
   s << "\n"
-    << "#SBATCH --output=" << (sweep_dir / "slurm" / "logs" / "%A_%a.out").string() << "\n"
+    << "#SBATCH --output=" << sbatch_value((sweep_dir / "slurm" / "logs" / "%A_%a.out").string())
+    << "\n"
     << "#SBATCH --open-mode=append\n"
     << "#SBATCH --cpus-per-task=" << o.cpus << "\n";
   if (!o.mem.empty()) s << "#SBATCH --mem=" << o.mem << "\n";

@@ -146,7 +146,9 @@ std::size_t plain_index(const std::string& text, const std::string& where) {
   const bool digits =
       !text.empty() && text.size() <= 9 &&
       std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
-  if (!digits) usage_fail(where + " = '" + text + "': expected a non-negative integer");
+  if (!digits || core::is_non_decimal_integer(text))
+    usage_fail(where + " = '" + text + "': expected a non-negative integer" +
+               (digits ? core::kPlainDecimalNote : ""));
   return static_cast<std::size_t>(*core::parse_uint64(text));
 }
 
@@ -180,6 +182,11 @@ double json_number(const nlohmann::json& v) {
 // collect reads is present with its type, each score's mean is a finite number, and a curve's
 // lists have one entry per x. NaN is written as null, so null stands for it where allowed.
 std::string result_problem(const nlohmann::json& j) {
+  // A value as a message shows it: scalars as written, a list or map by its type only (dump()
+  // recurses, and a crafted file nests deep enough to overflow the stack).
+  const auto shown = [](const nlohmann::json& v) {
+    return v.is_structured() ? std::string("a ") + v.type_name() : v.dump();
+  };
   if (!j.is_object()) return "not a JSON object";
   for (const char* k : {"x_label", "y_label", "metric"})
     if (j.contains(k) && !j.at(k).is_string()) return std::string("'") + k + "' is not a string";
@@ -199,7 +206,7 @@ std::string result_problem(const nlohmann::json& j) {
     if (!sc.contains("n") || !count(sc.at("n"))) return at + ".n is not a positive integer";
     if (!sc.contains("mean") || !sc.at("mean").is_number() ||
         !std::isfinite(sc.at("mean").get<double>()))
-      return at + ".mean = " + (sc.contains("mean") ? sc.at("mean").dump() : "(none)") +
+      return at + ".mean = " + (sc.contains("mean") ? shown(sc.at("mean")) : "(none)") +
              ": expected a finite number";
     if (!sc.contains("se") || !number_or_null(sc.at("se"))) return at + ".se is not a number";
     if (sc.contains("per_replicate")) {
@@ -208,7 +215,7 @@ std::string result_problem(const nlohmann::json& j) {
       for (const auto& [name, values] : per.items()) {
         if (!values.is_array()) return at + ".per_replicate." + name + " is not a list";
         for (const auto& v : values)
-          if (!number_or_null(v)) return at + ".per_replicate." + name + " holds " + v.dump();
+          if (!number_or_null(v)) return at + ".per_replicate." + name + " holds " + shown(v);
       }
     }
   }
@@ -224,10 +231,10 @@ std::string result_problem(const nlohmann::json& j) {
         return at + "." + k + " is not a list as long as x";
     for (const auto& x : c.at("x"))
       if (!x.is_number() || !std::isfinite(x.get<double>()))
-        return at + ".x holds " + x.dump() + ": expected finite numbers";
+        return at + ".x holds " + shown(x) + ": expected finite numbers";
     for (const char* k : {"mean", "se"})
       for (const auto& v : c.at(k))
-        if (!number_or_null(v)) return at + "." + k + " holds " + v.dump();
+        if (!number_or_null(v)) return at + "." + k + " holds " + shown(v);
   }
   return "";
 }
@@ -237,6 +244,13 @@ nlohmann::json read_cell_result(const fs::path& file, std::string& problem) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) {
     problem = fs::exists(file, ec) ? "not a regular file" : "missing";
+    return nullptr;
+  }
+  // A cell writes a few hundred KiB at most (kCellCurvePoints per curve).
+  constexpr std::uintmax_t kMaxResultBytes = 16u << 20;
+  if (const std::uintmax_t bytes = fs::file_size(file, ec); !ec && bytes > kMaxResultBytes) {
+    problem = std::to_string(bytes) + " bytes, more than a cell writes (at most " +
+              std::to_string(kMaxResultBytes) + ")";
     return nullptr;
   }
   std::ifstream in(file);
@@ -261,6 +275,9 @@ std::uint64_t parse_seed_text(const std::string& s, const std::string& where) {
   // plain decimal digits only: no sign (so "-1" is never 2^64 - 1), no 0x, no exponent
   const bool digits =
       !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (digits && core::is_non_decimal_integer(s))  // 010: C and YAML would read eight
+    usage_fail(where + ": '" + s + "' is not a seed (an integer in [0, 18446744073709551615]" +
+               core::kPlainDecimalNote + ")");
   if (digits)
     if (const auto v = core::parse_uint64(s)) return *v;
   usage_fail(where + ": '" + s + "' is not a seed (an integer in [0, 18446744073709551615])");
@@ -400,10 +417,12 @@ SweepSpec read_sweep_file(const fs::path& file) {
     const bool digits = !t.empty() && t.size() <= 6 && std::all_of(t.begin(), t.end(), [](char c) {
       return c >= '0' && c <= '9';
     });
-    const std::int64_t n = digits ? core::parse_int64(t).value_or(0) : 0;
+    const bool octal_looking = digits && core::is_non_decimal_integer(t);
+    const std::int64_t n = digits && !octal_looking ? core::parse_int64(t).value_or(0) : 0;
     if (n < 1 || n > 100000)
       usage_fail(spec.origin + ": key 'replicates' = '" + t +
-                 "': expected an integer in [1, 100000] (the number of seeds)");
+                 "': expected an integer in [1, 100000] (the number of seeds)" +
+                 (octal_looking ? core::kPlainDecimalNote : ""));
     spec.replicates = n;
   }
   if (const YAML::Node res = doc["resources"]) {
@@ -771,10 +790,20 @@ bool run_cell_here(const fs::path& sweep_dir, const SweepPlan& plan, const Sweep
   std::string differs;
   if (experiment.resume && fs::exists(dir / "config.yaml"))
     differs = config_difference(dir / "config.yaml", cfg, experiment.defaults());
-  if (!differs.empty())
-    std::cerr << (ctx.label.empty() ? "cell " + std::to_string(cell.id) : ctx.label)
-              << ": its config.yaml is not the plan's (" << differs
+  const std::string name = ctx.label.empty() ? "cell " + std::to_string(cell.id) : ctx.label;
+  if (!differs.empty()) {
+    // Checkpoints are hours of training: neither resumed under another config nor discarded
+    // without the user saying so.
+    for (const auto& entry : fs::recursive_directory_iterator(dir))
+      if (entry.path().filename() == "checkpoint.pt")
+        usage_fail(name + ": its config.yaml is not the plan's (" + differs + "), and " +
+                   entry.path().string() +
+                   " holds training of that config; resuming would continue another run and "
+                   "restarting would discard it, so nothing was changed: delete " +
+                   dir.string() + " to run the cell again from the start");
+    std::cerr << name << ": its config.yaml is not the plan's (" << differs
               << "); its files are cleared and it starts again\n";
+  }
   if (experiment.resume && fs::exists(dir / "config.yaml") && differs.empty()) {
     if (!ctx.quiet) std::cerr << ctx.label << ": resuming (each seed from its checkpoint)\n";
     out = experiment.resume(dir, ctx);
@@ -918,7 +947,7 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
     core::CsvWriter csv(file.stream(), {"variant", "method", "x", "mean", "se", "n"});
     for (const Row& r : rows) {
       const std::string& label = plan.variants[r.variant].label;
-      dat << "# " << label << " | " << r.pools->method << "\n";
+      dat << "# " << gnuplot_line(label + " | " + r.pools->method) << "\n";  // one line
       for (const auto& [x, p] : r.pools->curve) {
         csv.write(label, r.pools->method, x, p.mean, p.se(), static_cast<std::int64_t>(p.n));
         dat << core::format_double(x) << " " << core::format_double(p.mean) << " "

@@ -209,6 +209,10 @@ TEST(CliSweepHostile, SbatchValuesMustBeOneToken) {
       0);
   EXPECT_THAT(read_file(dir.path() / "my sweep" / "slurm" / "sweep.sbatch"),
               HasSubstr("\n#SBATCH --job-name=maxinfo-my_sweep\n"));
+  // and the log path is one quoted value (sbatch splits #SBATCH lines at spaces outside quotes)
+  EXPECT_THAT(
+      read_file(dir.path() / "my sweep" / "slurm" / "sweep.sbatch"),
+      HasSubstr("\n#SBATCH --output=\"" + dir.str("my sweep") + "/slurm/logs/%A_%a.out\"\n"));
   // one token each is written as before
   const CommandOutput ok = run_maxinfo_env(
       "PATH=/nonexistent",
@@ -278,14 +282,14 @@ TEST(CliSweepHostile, SeedsNeverWrapAndAreReadAsPlainDecimal) {
   ASSERT_EQ(edge.exit_code, 0) << edge.output;
   EXPECT_THAT(run_maxinfo("sweep status " + dir.str("edge")).output,
               HasSubstr("18446744073709551615"));
-  for (const char* bad : {"-1", "0x10", "1e3", "18446744073709551616"}) {
+  for (const char* bad : {"-1", "0x10", "1e3", "18446744073709551616", "010"}) {
     const CommandOutput r = plan_text(
         dir, "bad", std::string("command: bandit\nvary: {horizon: [10]}\nseeds: [") + bad + "]\n");
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.output;
     EXPECT_THAT(r.output, HasSubstr(std::string("'") + bad + "' is not a seed")) << bad;
   }
   // replicates: plain decimal too
-  for (const char* bad : {"0x10", "+3", "1e2"}) {
+  for (const char* bad : {"0x10", "+3", "1e2", "010"}) {
     const CommandOutput r =
         plan_text(dir, "rep",
                   std::string("command: bandit\nvary: {horizon: [10]}\nreplicates: ") + bad + "\n");
@@ -301,7 +305,9 @@ TEST(CliSweepHostile, SeedsNeverWrapAndAreReadAsPlainDecimal) {
       {std::regex_replace(text, std::regex("cpus: 1\n"), "cpus: 0x1\n"),
        "key 'resources.cpus' = '0x1': expected an integer in [1, 4096]"},
       {std::regex_replace(text, std::regex("id: 1\n"), "id: 0x1\n"),
-       "key 'id' = '0x1': expected a non-negative integer"}};
+       "key 'id' = '0x1': expected a non-negative integer"},
+      {std::regex_replace(text, std::regex("id: 1\n"), "id: 01\n"),
+       "key 'id' = '01': expected a non-negative integer written in plain decimal"}};
   for (const auto& [edited, expected] : edits) {
     ASSERT_NE(edited, text);
     std::ofstream(sw / "sweep.yaml", std::ios::trunc) << edited;
@@ -521,6 +527,18 @@ TEST(CliSweepHostile, ADeepCellWhoseConfigIsNotThePlansStartsAgain) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_THAT(resumed.output, HasSubstr("resuming"));
   EXPECT_THAT(resumed.output, Not(HasSubstr("not the plan's")));
+  // edited beside its checkpoint: refused, nothing touched (the training is not discarded)
+  fs::remove(cell / "sweep_result.json");
+  const std::string seed5 = std::regex_replace(planned, std::regex("\nseed: 0\n"), "\nseed: 5\n");
+  std::ofstream(cell / "config.yaml", std::ios::trunc) << seed5;
+  // (a 60-step run ends mid-episode, before its first checkpoint: one stands in for training)
+  std::ofstream(cell / "checkpoint.pt") << "training";
+  const CommandOutput kept = run_maxinfo("sweep cell " + sw.string() + " 0");
+  EXPECT_EQ(kept.exit_code, 2) << kept.output;
+  EXPECT_THAT(kept.output, HasSubstr("holds training of that config"));
+  EXPECT_THAT(kept.output, HasSubstr("key 'seed' = 5 there, 0 in the plan"));
+  EXPECT_TRUE(fs::exists(cell / "checkpoint.pt"));
+  EXPECT_EQ(read_file(cell / "config.yaml"), seed5);
   for (const std::string& edited :
        {std::regex_replace(planned, std::regex("\nseed: 0\n"), "\nseed: 5\n"), std::string()}) {
     fs::remove(cell / "sweep_result.json");

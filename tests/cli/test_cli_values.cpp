@@ -143,6 +143,15 @@ TEST(CliValues, AHugeArmCountIsRefusedBeforeAnyArmIsBuilt) {
   EXPECT_THAT(r.output, HasSubstr("config key 'arms.count': expected at most 1000000 arms"));
   EXPECT_THAT(r.output, HasSubstr("got '100000000'"));
   EXPECT_FALSE(fs::exists(dir.path() / "x"));
+  // the RKHS test function's centres likewise (their Gram matrix is c x c)
+  const CommandOutput rkhs = run_shell(limit + std::string(MAXINFO_BINARY) +
+                                       " bandit --quiet -T 5 --set problem.name=rkhs "
+                                       "--set problem.rkhs_centers=1000000 --out " +
+                                       dir.str("y"));
+  EXPECT_EQ(rkhs.exit_code, 2) << rkhs.output;
+  EXPECT_THAT(rkhs.output, HasSubstr("problem.rkhs_centers"));
+  EXPECT_THAT(rkhs.output, HasSubstr("10000"));
+  EXPECT_FALSE(fs::exists(dir.path() / "y"));
 }
 
 TEST(CliValues, OutputFolderAndEnvironmentEdgeCases) {
@@ -160,7 +169,9 @@ TEST(CliValues, OutputFolderAndEnvironmentEdgeCases) {
   const std::string in_dir = "cd " + dir.str() + " && " + std::string(MAXINFO_BINARY) + " ";
   std::ofstream(dir.path() / "base.yaml") << "experiment: bandit\nhorizon: 10\n";
   for (const std::string& c :
-       {kArms + "--out ''", std::string("compare --base base.yaml --vary horizon=5,10 --out ''")}) {
+       {kArms + "--out ''", std::string("compare --base base.yaml --vary horizon=5,10 --out ''"),
+        std::string("sweep plan base.yaml --out ''"), std::string("sweep collect . --out ''"),
+        std::string("plot . --out ''")}) {
     const CommandOutput out = run_shell(in_dir + c);
     EXPECT_EQ(out.exit_code, 2) << c << ": " << out.output;
     EXPECT_THAT(out.output, HasSubstr("--out: expected a folder, got ''")) << c;
