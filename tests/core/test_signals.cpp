@@ -37,7 +37,7 @@ __attribute__((noinline)) void spin_with_stack_pointer_at(char* top, const volat
 
 TEST(StopSignals, TheHandlerNeverWritesAtTheInterruptedStackPointer) {
   install_signal_handlers();
-  clear_stop_signal();  // the tests of this binary may share one process
+  clear_stop_signal();          // the tests of this binary may share one process
   const GracefulStop graceful;  // the signal is recorded, not fatal
   std::vector<unsigned char> heap(1 << 20, 0xA5);
   char* top = reinterpret_cast<char*>(heap.data()) + heap.size() / 2;
