@@ -149,8 +149,8 @@ TEST(CliValues, AHugeArmCountIsRefusedBeforeAnyArmIsBuilt) {
                                        "--set problem.rkhs_centers=1000000 --out " +
                                        dir.str("y"));
   EXPECT_EQ(rkhs.exit_code, 2) << rkhs.output;
-  EXPECT_THAT(rkhs.output, HasSubstr("problem.rkhs_centers"));
-  EXPECT_THAT(rkhs.output, HasSubstr("10000"));
+  EXPECT_THAT(rkhs.output, HasSubstr("config key 'problem.rkhs_centers': expected an integer in "
+                                     "[1, 10000], got '1000000'"));
   EXPECT_FALSE(fs::exists(dir.path() / "y"));
 }
 
