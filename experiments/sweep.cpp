@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <regex>
@@ -89,6 +90,13 @@ void check_axes(const std::vector<SweepAxis>& axes, const std::string& origin) {
         usage_fail(origin + ": key '" + k + "' is varied twice; give each key one list");
     }
   }
+  // A key varied inside another varied key ('arms' and 'arms.count') would make a cell's value
+  // depend on the order of the sets; it also lets expand_sweep check each value once.
+  for (auto it = seen.begin(); it != seen.end(); ++it)
+    for (auto jt = std::next(it); jt != seen.end() && jt->rfind(*it, 0) == 0; ++jt)
+      if ((*jt)[it->size()] == '.')
+        usage_fail(origin + ": key '" + *jt + "' lies inside the varied key '" + *it +
+                   "'; vary one or the other");
 }
 
 std::string cell_folder_name(std::size_t id, std::size_t n) {
@@ -561,11 +569,17 @@ SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults) {
                  "would wrap round to 0); give a smaller seed or list the seeds with seeds: [..]");
     for (std::int64_t k = 0; k < r; ++k) seeds.push_back(base_seed + static_cast<std::uint64_t>(k));
   }
-  for (const SweepVariant& v : plan.variants) {
+  // Every value of every axis is checked once, set in turn on one resolved base: no varied key
+  // lies inside another (check_axes), so whether a cell's sets apply depends on each set alone,
+  // and a grid of 1000 cells costs its 2 x 32 values, not 1000 resolved configs.
+  {
     core::Config cfg{YAML::Clone(defaults)};
     apply_base(cfg, spec);
-    for (const std::string& s : v.sets)
-      cfg.set(s, spec.vary_flag.empty() ? spec.origin + " vary" : spec.vary_flag);
+    for (const SweepAxis& a : spec.axes)
+      for (const std::vector<std::string>& point : a.points)
+        for (std::size_t j = 0; j < a.keys.size(); ++j)
+          cfg.set(a.keys[j] + "=" + point[j],
+                  spec.vary_flag.empty() ? spec.origin + " vary" : spec.vary_flag);
   }
   const std::size_t n_cells = plan.variants.size() * seeds.size();
   if (n_cells > kMaxSweepCells)

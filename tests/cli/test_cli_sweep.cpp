@@ -176,6 +176,11 @@ TEST(CliSweep, BadSweepFilesAreRefusedNamingTheKey) {
        "key 'horizon' is varied twice"},
       {"command: bandit\nvary: {horizon: [10, 20]}\nseeds: [0, 3, 0]\n", "seed 0 is listed twice"},
       {"command: bandit\nvary: {seed: [1, 2]}\n", "key 'seed' cannot be varied"},
+      {"command: bandit\nvary: {arms: [{count: 3}], arms.count: [4, 5]}\n",
+       "key 'arms.count' lies inside the varied key 'arms'"},
+      // each value is checked, the second value of the second axis too
+      {"command: bandit\nvary: {horizon: [10, 20], arms.count: [5, many]}\n",
+       "config key 'arms.count'"},
       {"command: bandit\nzip: {horizon: [10, 20], replicates: [2]}\n",
        "zip key 'replicates' has 1 values"},
       {"command: bandit\nvary: {horizon: [10, 20]}\nvary: {replicates: [2]}\n",
