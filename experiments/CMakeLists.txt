@@ -18,6 +18,9 @@ install(TARGETS maxinfo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cl
 if(MAXINFO_WITH_DEEP)
   add_library(maxinfo_experiments_deep STATIC cmd_deep.cpp)
   target_link_libraries(maxinfo_experiments_deep PUBLIC maxinfo_experiments maxinfo::deep_train)
+  if(MAXINFO_TORCH_PCH)
+    target_precompile_headers(maxinfo_experiments_deep REUSE_FROM maxinfo_deep_nets)
+  endif()
   # maxinfo-deep: the whole CLI. maxinfo: the same without libtorch (0.8 s and 166 MB to load);
   # `maxinfo deep ...`, `maxinfo list envs|agents` and deep compares exec maxinfo-deep beside it.
   add_executable(maxinfo-deep main.cpp)

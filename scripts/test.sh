@@ -1,18 +1,21 @@
 #!/usr/bin/env bash
 # The README's test command (what CI runs): set up, then, in this order:
-#   1. ci preset (optimised, warnings as errors): build, run the unit, theory and deep labels;
+#   1. ci preset (optimised, warnings as errors): build, run the unit, theory and deep labels
+#      (two tests at a time);
 #      the deep label again with MAXINFO_SGEMM=torch (torch's products, not oneDNN's); the cluster
 #      label against a real single-node Slurm (scripts/slurm.sh start, ctest, scripts/slurm.sh
 #      stop): Slurm failing to start, or no cluster test, fails that phase; then the ci build
 #      installed to build/ci-prefix and examples/ built against it out of tree with the deep
 #      component (scripts/consumer.sh);
 #   2. nodeep preset (-DMAXINFO_WITH_DEEP=OFF, -march=x86-64-v3): the libraries, maxinfo and
-#      test_cli, the CliCommon tests, install, and examples/ built against it with default flags,
+#      test_cli_common, the CliCommon tests, install, and examples/ built against it with default flags,
 #      plain and under ASan; then its Debian package (scripts/package.sh: cpack -G DEB, unpacked,
 #      its maxinfo run and examples/ built against it);
 #   3. sanitize preset (ASan + UBSan, fail hard): build the test binaries that do not link
-#      libtorch and run each once (the unit and theory labels, and test_deep: MuJoCo envs);
-#   4. scripts/fuzz.sh: every libFuzzer target of fuzz/ for MAXINFO_FUZZ_SECONDS (default 30) s.
+#      libtorch and run each once, two at a time (the unit and theory labels, and test_deep:
+#      MuJoCo envs);
+#   4. scripts/fuzz.sh: every libFuzzer target of fuzz/ for MAXINFO_FUZZ_SECONDS (default 30) s,
+#      two at a time.
 # A failing phase fails the script; the phases after it still run (a test phase is skipped when
 # its build failed), and a breakdown of each phase's seconds is printed at the end.
 # Extra arguments go to the ci phase's ctest.
@@ -39,11 +42,16 @@ skip() { names+=("$1") secs+=(0) results+=("skipped: its build failed"); }
 # The test binaries without libtorch (tests/*/CMakeLists.txt): the unit and theory labels, and
 # test_deep (label deep: environments on MuJoCo). test_cli and test_tabular also build the maxinfo
 # binaries they run.
-sanitize_tests=(core/test_core gp/test_gp bandits/test_bandits cli/test_cli tabular/test_tabular
-                bandits/test_bandits_theory tabular/test_tabular_theory deep/test_deep)
+# Longest first: test_sanitize runs two at a time, each binary as the previous one ends.
+sanitize_tests=(cli/test_cli bandits/test_bandits_theory tabular/test_tabular_theory gp/test_gp
+                bandits/test_bandits tabular/test_tabular core/test_core deep/test_deep
+                cli/test_cli_common)
 build_ci() { cmake --preset ci > /dev/null && cmake --build --preset ci; }
+# Two tests at a time, except those that time signals and kills against a reference run
+# (RUN_SERIAL: maxinfo_add_test's SERIAL in tests/CMakeLists.txt), which run alone.
 test_ci() {
-  ctest --test-dir build/ci -L 'unit|theory|deep|python' -LE cluster --output-on-failure --timeout 900 "$@"
+  ctest --test-dir build/ci -j2 -L 'unit|theory|deep|python' -LE cluster --output-on-failure \
+    --timeout 900 "$@"
 }
 # The cluster label runs against the Slurm of scripts/slurm.sh, stopped again however ctest ends.
 test_cluster() {
@@ -62,14 +70,19 @@ test_cluster() {
   return $rc
 }
 # The deep label on torch's own products (deep/nets/gemm.hpp): the path taken where oneDNN is absent.
+# Only SAC's two learning checks on the gym pendulum (most of the deep label's time) are left to
+# the oneDNN run: whether SAC learns does not depend on which library multiplies, and that the two
+# paths' products agree is test_deep_nets' DeepNetsGemm, which runs here too.
 test_torch_products() {
-  MAXINFO_SGEMM=torch ctest --test-dir build/ci -L deep -LE cluster --output-on-failure --timeout 900
+  MAXINFO_SGEMM=torch ctest --test-dir build/ci -j2 -L deep -LE cluster --output-on-failure \
+    --timeout 900 -E '^Trainer\.Sac(ReachesMinus300OnGymPendulum|WithAVanishingLearningRate)'
 }
-# Without deep/: the libraries, the maxinfo binary and test_cli (its CliCommon tests check that the
-# deep commands say they are not built); every other test already ran on the same sources in the
-# ci build. Then the install and examples/ against it (scripts/consumer.sh).
+# Without deep/: the libraries, the maxinfo binary and test_cli_common (its CliCommon tests check
+# that the deep commands say they are not built); every other test already ran on the same sources
+# in the ci build. Then the install and examples/ against it (scripts/consumer.sh).
 build_nodeep() {
-  cmake --preset nodeep > /dev/null && cmake --build --preset nodeep --target maxinfo test_cli
+  cmake --preset nodeep > /dev/null &&
+    cmake --build --preset nodeep --target maxinfo test_cli_common
 }
 test_nodeep() {
   ctest --test-dir build/nodeep -R '^CliCommon\.' --output-on-failure --timeout 900 &&
@@ -83,21 +96,26 @@ build_sanitize() {
 # Each binary runs once, from its build folder as ctest would, rather than one process per test
 # through ctest: a suite's shared setup (GpSampleTheory runs two whole bandit experiments) then
 # runs once instead of once per test (through ctest, each of its 10 tests took over 8 minutes here).
+# Two binaries run at a time (xargs -P 2), each reporting as it ends; a failure prints its output.
+sanitize_one() {
+  local t="$1" start log
+  log="build/sanitize/logs/${t//\//_}.log"
+  start=$(date +%s)
+  if (cd "build/sanitize/tests/$(dirname "$t")" &&
+      ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1" \
+      UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
+      timeout 1800 "./$(basename "$t")" --gtest_brief=1) > "$log" 2>&1; then
+    echo "-- $t: passed ($(($(date +%s) - start)) s)"
+  else
+    echo "-- $t: FAILED ($(($(date +%s) - start)) s); its output:"
+    cat "$log"
+    return 1
+  fi
+}
 test_sanitize() {
-  local t rc=0 start
-  for t in "${sanitize_tests[@]}"; do
-    start=$(date +%s)
-    if (cd "build/sanitize/tests/$(dirname "$t")" &&
-        ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1" \
-        UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
-        timeout 1800 "./$(basename "$t")" --gtest_brief=1); then
-      echo "-- $t: passed ($(($(date +%s) - start)) s)"
-    else
-      echo "-- $t: FAILED ($(($(date +%s) - start)) s)"
-      rc=1
-    fi
-  done
-  return $rc
+  mkdir -p build/sanitize/logs
+  export -f sanitize_one
+  printf '%s\n' "${sanitize_tests[@]}" | xargs -P 2 -I{} bash -c 'sanitize_one "$1"' _ {}
 }
 
 if phase "ci build" build_ci; then

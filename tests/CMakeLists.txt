@@ -1,11 +1,14 @@
 include(GoogleTest)
 
-# maxinfo_add_test(NAME LABEL label SOURCES ... LIBS ...): one GoogleTest binary, labelled for ctest.
+# maxinfo_add_test(NAME LABEL label [SERIAL] SOURCES ... LIBS ...): one GoogleTest binary,
+# labelled for ctest. SERIAL: its tests time signals and kills against a reference run, so
+# `ctest -j` runs none of them beside another test (RUN_SERIAL).
 function(maxinfo_add_test name)
-  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} RUN_SERIAL ${T_SERIAL}
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(core)

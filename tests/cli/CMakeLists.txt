@@ -1,11 +1,17 @@
-maxinfo_add_test(test_cli LABEL unit
+maxinfo_add_test(test_cli LABEL unit SERIAL
   SOURCES test_cli_gp.cpp test_cli_bandit.cpp test_cli_reliability.cpp test_cli_faults.cpp
           test_cli_sweep.cpp test_cli_sweep_hostile.cpp test_cli_registered.cpp test_cli_labels.cpp
           test_cli_values.cpp
   LIBS maxinfo::core maxinfo_experiments nlohmann_json::nlohmann_json GTest::gmock)
-target_compile_definitions(test_cli PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
-                                           MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_cli maxinfo)
+# test_cli_common (label unit): what every command shares, the one CLI test the build without
+# deep/ runs (scripts/test.sh builds only it and maxinfo there).
+maxinfo_add_test(test_cli_common LABEL unit SOURCES test_cli_common.cpp
+  LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
+foreach(t test_cli test_cli_common)
+  target_compile_definitions(${t} PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
+                                          MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${t} maxinfo)
+endforeach()
 # The CLI with one more policy (round_robin_policy.cpp), bandit problem and tabular environment
 # (registered_problems.cpp) registered from test files: adding one is one file and one
 # registration call.
@@ -18,14 +24,16 @@ target_compile_definitions(test_cli PRIVATE
 add_dependencies(test_cli maxinfo-test-policy)
 # Built without deep/, the tests of deep commands check the "not built" error instead; the
 # sanitizer build configures deep/ but does not build maxinfo-deep (no libtorch under ASan).
-target_compile_definitions(test_cli PRIVATE
+foreach(t test_cli test_cli_common)
+  target_compile_definitions(${t} PRIVATE
   MAXINFO_TEST_WITH_DEEP=$<IF:$<BOOL:${MAXINFO_WITH_DEEP}>,1,0>
   MAXINFO_TEST_DEEP_BINARY=$<IF:$<AND:$<BOOL:${MAXINFO_WITH_DEEP}>,$<NOT:$<BOOL:${MAXINFO_SANITIZE}>>>,1,0>)
+endforeach()
 if(NOT MAXINFO_WITH_DEEP)
   return()
 endif()
 # test_cli_deep (label deep): `maxinfo deep` end to end (trains small networks with libtorch).
-maxinfo_add_test(test_cli_deep LABEL deep
+maxinfo_add_test(test_cli_deep LABEL deep SERIAL
   SOURCES test_cli_deep.cpp
   LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
 # The deep CLI with one more agent (uniform_random_agent.cpp) and task (short_pendulum_env.cpp)
@@ -40,7 +48,7 @@ target_compile_definitions(test_cli_deep PRIVATE MAXINFO_BINARY="$<TARGET_FILE:m
   MAXINFO_TEST_AGENT_BINARY="$<TARGET_FILE:maxinfo-deep-test-agent>")
 add_dependencies(test_cli_deep maxinfo maxinfo-deep-test-agent)
 # test_cli_deep_reliability (label deep): resume checks, a full disk, kills during plots.
-maxinfo_add_test(test_cli_deep_reliability LABEL deep
+maxinfo_add_test(test_cli_deep_reliability LABEL deep SERIAL
   SOURCES test_cli_deep_reliability.cpp
   LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(test_cli_deep_reliability PRIVATE

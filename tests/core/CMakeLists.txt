@@ -3,4 +3,4 @@ maxinfo_add_test(test_core LABEL unit
           test_csv.cpp test_parallel.cpp test_temperature.cpp test_statistics.cpp test_options.cpp
   LIBS maxinfo::core GTest::gmock)
 # Stop signals in a binary of their own: each test installs the process's handlers.
-maxinfo_add_test(test_signals LABEL unit SOURCES test_signals.cpp LIBS maxinfo::core)
+maxinfo_add_test(test_signals LABEL unit SERIAL SOURCES test_signals.cpp LIBS maxinfo::core)
