@@ -367,7 +367,7 @@ std::vector<PolicyInfo> policy_registry();
 /// default `policies` list; part of `maxinfo bandit`'s config.
 YAML::Node policy_defaults();
 
-/// The policies `policies: default` runs: the seven for kernel problems; the MaxInfo
+/// The policies `policies: default` runs: seven for kernel problems; the MaxInfo
 /// rules, the index policies and the classic baselines for independent arms.
 std::vector<std::string> default_policies(ProblemKind kind);
 

@@ -32,7 +32,7 @@ struct BanditSettings {
   int continuous_evaluations = 300;           // continuous mode: DIRECT-L budget per step
 };
 
-/// Every key `maxinfo bandit` accepts, with its default (the built-in experiment).
+/// Every key `maxinfo bandit` accepts, with its default (the built-in experiment).
 YAML::Node bandit_defaults();
 /// Reads and validates a resolved config; errors name the key, the value and what is allowed.
 BanditSettings parse_bandit_settings(const core::Config& cfg);

@@ -102,7 +102,7 @@ void add_common_options(CLI::App& app, CommonOptions& options) {
   app.add_option("--set", options.sets, "Override one config key, e.g. --set seed=3 (repeatable)");
   app.add_option("--out", options.out, "Output folder (default: results/<command>-<UTC time>)")
       ->check(non_empty_validator("--out", "a folder"));
-  // A command's --env (added before these) reads an empty value as "not given": refuse it.
+  // A command's --env (registered before these) reads an empty value as "not given": refuse it.
   if (CLI::Option* env = app.get_option_no_throw("--env"))
     env->check(non_empty_validator("--env", "an environment name"));
   add_seed_option(app, options.seed, "Master seed; every random stream is derived from it",

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The experiments of docs/deep.md (issue 5 §6): 5 seeds each of sac and maxinfosac on
+# The experiments of docs/deep.md: 5 seeds each of sac and maxinfosac on
 # pendulum-swingup and cartpole-swingup_sparse, 10k agent steps, evaluation every 1000 steps,
 # then the combined plots. About 70 minutes on 2 cores (two runs at a time).
 # Usage: scripts/deep_experiments.sh [BINARY] [OUT]   (ctest label `slow`; not run in CI)

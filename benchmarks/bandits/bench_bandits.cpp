@@ -1,4 +1,4 @@
-// Google Benchmark program for bandits/ (issue 3 §7): the per-step cost of every kernel policy
+// Google Benchmark program for bandits/: the per-step cost of every kernel policy
 // at K = 1000 arms as the number of observations n grows, for both GP representations (arm
 // space, O(K²) per step; data, O(nK + n²) per step), and the per-step cost of the
 // independent-arm policies at K = 9 and K = 100.

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Wall time and peak RSS of the default `maxinfo bandit` run (the README's main job: gp-sample,
 # RBF, d = 2, K = 500, T = 2000, 20 replicates, 7 policies) on 1 and 2 threads.
-# Issue 3 §7 target: under 60 s on 2 cores. Results: docs/performance.md.
+# Target: under 60 s on 2 cores. Results: docs/performance.md.
 #
 # Usage: benchmarks/bandits/default_run.sh [MAXINFO_BINARY]   (default build/release/bin/maxinfo)
 # The run folders go to $BENCH_OUT (default: a fresh mktemp -d) and are left there.

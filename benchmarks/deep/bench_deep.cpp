@@ -1,4 +1,4 @@
-// Google Benchmark program for deep/ on CPU (issue 5 §7): a 256×256×256 float32 torch::mm as the
+// Google Benchmark program for deep/ on CPU: a 256×256×256 float32 torch::mm as the
 // reference rate, gradient updates per second of every agent (sac, maxinfosac, eps-maxinfosac,
 // sac-intrinsic) through the public make_agent/update API at 1 and 2 torch threads, the achieved
 // GFLOP/s of each update against an analytic count of its matrix products, and environment steps

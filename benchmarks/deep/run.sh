@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The deep module's CPU benchmarks (issue 5 §7) in one invocation: builds bench_deep (release
+# The deep module's CPU benchmarks in one invocation: builds bench_deep (release
 # preset), runs it with OPENBLAS_NUM_THREADS=1 and =2 (libtorch's Debian build calls OpenBLAS for
 # its matrix products, and OpenBLAS keeps its own thread pool, which torch::set_num_threads does
 # not size), runs sac_update.py (the same SAC update in PyTorch Python) and prints a summary.

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """SAC gradient updates per second in PyTorch Python, CleanRL style (sac_continuous_action.py),
-as the reference for bench_deep's BM_Update/sac (issue 5 §7).
+as the reference for bench_deep's BM_Update/sac.
 
 Same problem as the C++ benchmark: obs dim 17, act dim 6 (cheetah-run), batch 256, twin critic
 and tanh-Gaussian actor with hidden [256, 256] ReLU, log-std clipped to [-10, 2], Adam 3e-4 for

@@ -1,4 +1,4 @@
-"""Python-driven policy loops against the same loop in C++ (issue 16 §3), side by side in one run.
+"""Python-driven policy loops against the same loop in C++, side by side in one run.
 
 1. GP-UCB on 1000 arms in [0, 1]^2, 1000 steps, stepped from Python (select/observe) and by the
    module's C++ loop (Policy._run_loop); target: Python within 1.5x of C++.

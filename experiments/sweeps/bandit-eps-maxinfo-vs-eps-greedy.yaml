@@ -1,4 +1,4 @@
-# The question issue 3 left open: does eps-maxinfo (explore at the arm of largest posterior
+# The open question: does eps-maxinfo (explore at the arm of largest posterior
 # variance) beat eps-greedy (explore at a uniform arm) on the same schedule eps_t = t^(-1/3)?
 # R_T and simple regret, paired over replicates (paired.csv: same problem draw for both), on
 # gp-sample at d = 1, 2, 4, 6 (K = 500 random arms, T = 2000), and in continuous mode on

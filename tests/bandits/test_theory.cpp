@@ -101,7 +101,7 @@ double information_gathered(const TheoryRun& run, const std::string& label, std:
 TEST_P(GpSampleTheory, EpsMaxInfoGathersMoreInformationThanEpsGreedyPaired) {
   // Same ε schedule, same exploration fraction; ε-MaxInfo spends its exploration steps where the
   // gain is largest, so its I(y_T; f) is larger in every pairing (paired t test, p < 0.05).
-  // The issue also expected a lower R_T; measured here it is not (see docs/bandits.md): the
+  // A lower R_T was also expected; measured here it is not (see docs/bandits.md): the
   // exploration cost Σ ε_t Δ(x_t) dominates R_T and is about the same for both rules.
   const TheoryRun& r = run();
   std::vector<double> maxinfo, greedy;

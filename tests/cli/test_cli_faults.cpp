@@ -1,4 +1,4 @@
-// Fault injection for every writer (issue 14 §5): each command on a full tmpfs, on a read-only
+// Fault injection for every writer: each command on a full tmpfs, on a read-only
 // filesystem, and under SIGINT, SIGTERM and SIGKILL at several moments. The promise each time:
 // a clear error and exit code, no truncated file under a final name, no temporary left by a
 // signal that can be caught, and a rerun with --force that completes (and clears what a

@@ -211,7 +211,7 @@ TEST(CliGp, RefusesANonEmptyFolderWithoutForce) {
 TEST(CliGp, APlotFailureExitsOneAndKeepsTheFinishedCsvs) {
   TempDir dir("gp-fail");
   // Without gnuplot on the PATH the plot step fails after the fit: exit 1, and the CSVs the
-  // fit finished stay (issue 14: a later failure never deletes a complete CSV).
+  // fit finished stay (a later failure never deletes a complete CSV).
   const CommandOutput r =
       run_maxinfo_env("PATH=/nonexistent", "gp --quiet --out " + dir.str("run"));
   EXPECT_EQ(r.exit_code, 1);

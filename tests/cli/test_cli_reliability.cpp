@@ -1,6 +1,6 @@
-// Issue 14's promises for the commands without libtorch: a failed or interrupted plot keeps the
-// finished CSVs, overflowing inputs are refused, and --force replaces only a run's own files,
-// and only once the new run has succeeded.
+// The reliability promises (docs/reliability.md) for the commands without libtorch: a failed or
+// interrupted plot keeps the finished CSVs, overflowing inputs are refused, and --force replaces
+// only a run's own files, and only once the new run has succeeded.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -96,7 +96,7 @@ TEST(CliReliability, ForceRefusesAFolderThatIsNotARunFolderAndTouchesNothing) {
     EXPECT_THAT(r.output, HasSubstr("is not a maxinfo run folder"));
     EXPECT_EQ(read_file(mine / "thesis.tex"), "precious");
   }
-  // --out . from inside it, as the issue's reproduction.
+  // --out . from inside it: the same folder named as `.`.
   const CommandOutput dot =
       run_shell("cd " + mine.string() + " && " + MAXINFO_BINARY + " " + kTiny + "--force --out .");
   EXPECT_EQ(dot.exit_code, 2) << dot.output;

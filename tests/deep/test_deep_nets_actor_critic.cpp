@@ -1,4 +1,5 @@
-// Tanh-Gaussian log-probabilities, the actor, the twin critic and Polyak targets (issue 5 §2, §5).
+// Tanh-Gaussian log-probabilities, the actor, the twin critic and Polyak targets
+// (docs/theory.md §5.2).
 #include <ATen/CPUGeneratorImpl.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>

@@ -1,4 +1,4 @@
-// Replay buffer (ring, seeded sampling, checkpoints) and running normaliser (issue 5 §2, §5).
+// Replay buffer (ring, seeded sampling, checkpoints) and running normaliser (docs/theory.md §5.3).
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 

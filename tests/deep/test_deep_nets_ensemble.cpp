@@ -1,4 +1,4 @@
-// The batched dynamics ensemble and its information gain (issue 5 §2, §5; docs/theory.md §1).
+// The batched dynamics ensemble and its information gain (docs/theory.md §1.5, §5.3).
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
