@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "experiments/plot.hpp"
@@ -161,38 +162,33 @@ std::string band_plot(const BanditReport& r, int mean_col, int se_col) {
 
 }  // namespace
 
-BanditReport make_report(const bandits::BanditSettings& settings,
+namespace {
+
+// The plots' title: problem, arm count (or arm type), horizon and replicates.
+std::string report_title(const bandits::BanditSettings& settings,
                          const bandits::BanditResults& results) {
-  BanditReport r;
-  r.horizon = results.horizon;
-  r.title = settings.problem.name + ", K = " +
-            (settings.problem.kind() == bandits::ProblemKind::independent
-                 ? std::to_string(settings.problem.arm_count)
-                 : std::to_string(
-                       settings.problem.arms_type == "random" ? settings.problem.arm_count : -1)) +
-            ", T = " + std::to_string(results.horizon) + ", " +
-            std::to_string(settings.replicates) + " replicates";
+  std::string title;
+  title = settings.problem.name + ", K = " +
+          (settings.problem.kind() == bandits::ProblemKind::independent
+               ? std::to_string(settings.problem.arm_count)
+               : std::to_string(settings.problem.arms_type == "random" ? settings.problem.arm_count
+                                                                       : -1)) +
+          ", T = " + std::to_string(results.horizon) + ", " + std::to_string(settings.replicates) +
+          " replicates";
   if (settings.problem.kind() == bandits::ProblemKind::kernel &&
       settings.problem.arms_type != "random") {
-    r.title = settings.problem.name + " (" + settings.problem.arms_type +
-              " arms), T = " + std::to_string(results.horizon) + ", " +
-              std::to_string(settings.replicates) + " replicates";
+    title = settings.problem.name + " (" + settings.problem.arms_type +
+            " arms), T = " + std::to_string(results.horizon) + ", " +
+            std::to_string(settings.replicates) + " replicates";
   }
-  r.curves = policy_curves(results);
-  r.summary = bandits::summarize(results, settings.seed);
-  // A non-finite regret must not reach a plot or the summary table silently.
-  for (const bandits::PolicySummary& p : r.summary) {
-    for (const auto& [name, v] : {std::pair<const char*, double>{"R_T", p.final_regret_mean},
-                                  {"simple regret", p.simple_regret_mean}}) {
-      if (!std::isfinite(v))
-        fail("policy " + p.label + ": " + name + " is not finite (" + core::format_double(v) +
-             "); the rewards overflowed, so steps.csv is kept but no summary or plot is drawn");
-    }
-  }
+  return title;
+}
 
-  const std::int64_t T = results.horizon;
+// The ε-MaxInfo bound O(T^{1−α} polylog + T^{2α}) (docs/theory.md §2) for the first eps-maxinfo
+// policy with a power schedule, if any.
+std::optional<ReferenceCurve> eps_maxinfo_reference(const bandits::BanditSettings& settings,
+                                                    std::int64_t T) {
   for (const auto& spec : settings.policies) {
-    // The ε-MaxInfo bound O(T^{1−α} polylog + T^{2α}) (docs/theory.md §2) for a power schedule.
     if (spec.name != "eps-maxinfo") continue;
     // The schedule the policy runs with (its typed options; no second default here).
     const auto* options = spec.options_as<bandits::EpsilonOptions>();
@@ -204,9 +200,14 @@ BanditReport make_report(const bandits::BanditSettings& settings,
           << ")";
     ReferenceCurve ref{title.str(), spec.label, {}};
     for (std::int64_t t = 1; t <= T; ++t) ref.shape.push_back(std::pow(double(t), b));
-    r.references.push_back(std::move(ref));
-    break;
+    return ref;
   }
+  return std::nullopt;
+}
+
+// The GP-UCB bound sqrt(t β_t γ_t) for the first gp-ucb policy on a finite kernel problem.
+std::optional<ReferenceCurve> gp_ucb_reference(const bandits::BanditSettings& settings,
+                                               std::int64_t T) {
   for (const auto& spec : settings.policies) {
     if (spec.name != "gp-ucb" || settings.problem.kind() != bandits::ProblemKind::kernel ||
         settings.problem.continuous())
@@ -226,9 +227,33 @@ BanditReport make_report(const bandits::BanditSettings& settings,
                               : options->beta;
       ref.shape.push_back(std::sqrt(double(t) * beta * g.upper_bound(static_cast<std::size_t>(t))));
     }
-    r.references.push_back(std::move(ref));
-    break;
+    return ref;
   }
+  return std::nullopt;
+}
+
+}  // namespace
+
+BanditReport make_report(const bandits::BanditSettings& settings,
+                         const bandits::BanditResults& results) {
+  BanditReport r;
+  r.horizon = results.horizon;
+  r.title = report_title(settings, results);
+  r.curves = policy_curves(results);
+  r.summary = bandits::summarize(results, settings.seed);
+  // A non-finite regret must not reach a plot or the summary table silently.
+  for (const bandits::PolicySummary& p : r.summary) {
+    for (const auto& [name, v] : {std::pair<const char*, double>{"R_T", p.final_regret_mean},
+                                  {"simple regret", p.simple_regret_mean}}) {
+      if (!std::isfinite(v))
+        fail("policy " + p.label + ": " + name + " is not finite (" + core::format_double(v) +
+             "); the rewards overflowed, so steps.csv is kept but no summary or plot is drawn");
+    }
+  }
+
+  for (auto reference : {eps_maxinfo_reference(settings, results.horizon),
+                         gp_ucb_reference(settings, results.horizon)})
+    if (reference) r.references.push_back(std::move(*reference));
   return r;
 }
 
@@ -312,16 +337,11 @@ void write_report_csvs(const core::RunFolder& folder, const BanditReport& report
   }
 }
 
-void render_bandit_plots(const core::RunFolder& folder, const BanditReport& r) {
-  folder.write_text("curves.dat", curves_dat(r));
-  std::vector<std::string> ref_titles;
-  const std::string refs = references_dat(r, ref_titles);
-  folder.write_text("references.dat", refs);
+namespace {
 
-  render_plot(folder, "regret",
-              plot_header("Cumulative regret (mean ± s.e.): " + r.title, "R_t") +
-                  "set key top left\n" + band_plot(r, 2, 3));
-
+// regret_loglog: each policy's cumulative regret with its fitted exponent, and the references.
+void render_loglog(const core::RunFolder& folder, const BanditReport& r,
+                   const std::vector<std::string>& ref_titles) {
   std::ostringstream ll;
   ll << plot_header("Cumulative regret, log-log, fitted exponent b on [T/10, T]: " + r.title, "R_t")
      << "set logscale xy\nset format y '10^{%L}'\nset format x '10^{%L}'\n"
@@ -351,13 +371,10 @@ void render_bandit_plots(const core::RunFolder& folder, const BanditReport& r) {
   }
   ll << "\n";
   if (drawn > 0) render_plot(folder, "regret_loglog", ll.str());
+}
 
-  render_plot(
-      folder, "simple_regret",
-      plot_header("Simple regret at argmax of the posterior mean: " + r.title, "f(x*) - f(x_rec)") +
-          "set key top right\n" + band_plot(r, 4, 5));
-
-  // Exploration parameters: one panel per parameter that some policy has.
+// exploration: one panel per exploration parameter (ε_t, τ_t, λ_t) that some policy has.
+void render_exploration(const core::RunFolder& folder, const BanditReport& r) {
   struct Param {
     const char* name;
     int column;
@@ -397,12 +414,29 @@ void render_bandit_plots(const core::RunFolder& folder, const BanditReport& r) {
   }
 }
 
-BanditReport read_report(const std::filesystem::path& dir) {
-  BanditReport r;
-  const std::string steps_file = (dir / "steps.csv").string();
-  if (!std::filesystem::exists(steps_file)) {
-    usage_fail("'" + dir.string() + "' has no steps.csv: is it a `maxinfo bandit` run folder?");
-  }
+}  // namespace
+
+void render_bandit_plots(const core::RunFolder& folder, const BanditReport& r) {
+  folder.write_text("curves.dat", curves_dat(r));
+  std::vector<std::string> ref_titles;
+  const std::string refs = references_dat(r, ref_titles);
+  folder.write_text("references.dat", refs);
+  render_plot(folder, "regret",
+              plot_header("Cumulative regret (mean ± s.e.): " + r.title, "R_t") +
+                  "set key top left\n" + band_plot(r, 2, 3));
+  render_loglog(folder, r, ref_titles);
+  render_plot(
+      folder, "simple_regret",
+      plot_header("Simple regret at argmax of the posterior mean: " + r.title, "f(x*) - f(x_rec)") +
+          "set key top right\n" + band_plot(r, 4, 5));
+  render_exploration(folder, r);
+}
+
+namespace {
+
+// steps.csv back into the run's traces: policies in first-seen order, replicates by number;
+// every run must have t = 1, 2, ... and the same length.
+bandits::BanditResults read_step_traces(const std::string& steps_file) {
   const core::CsvTable steps = core::read_csv(steps_file);
   const std::size_t cp = steps.column("policy"), cr = steps.column("replicate"),
                     ct = steps.column("t"), creg = steps.column("regret"),
@@ -443,26 +477,24 @@ BanditReport read_report(const std::filesystem::path& dir) {
     for (const auto& tr : v)
       if (static_cast<std::int64_t>(tr.regret.size()) != results.horizon)
         usage_fail(steps_file + ": the runs have different lengths");
-  r.horizon = results.horizon;
-  r.curves = policy_curves(results);
-  // The summary's timing column comes from the run; everything else is recomputed identically.
-  std::uint64_t seed = 0;
-  const auto cfg_path = dir / "config.yaml";
-  if (std::filesystem::exists(cfg_path)) {
-    const YAML::Node cfg = YAML::LoadFile(cfg_path.string());
-    if (cfg["seed"]) seed = cfg["seed"].as<std::uint64_t>();
-  }
-  r.summary = bandits::summarize(results, seed);
-  const std::string summary_file = (dir / "summary.csv").string();
+  return results;
+}
+
+// The run's own microseconds per step from its summary.csv (the one column not recomputed).
+void read_step_timing(const std::string& summary_file,
+                      std::vector<bandits::PolicySummary>& summary) {
   if (std::filesystem::exists(summary_file)) {
     const core::CsvTable sum = core::read_csv(summary_file);
     const std::size_t sp = sum.column("policy"), su = sum.column("us_per_step");
     for (std::size_t i = 0; i < sum.rows.size(); ++i)
-      for (auto& s : r.summary)
+      for (auto& s : summary)
         if (s.label == sum.rows[i][sp])
           s.microseconds_per_step = parse_or_nan(sum, i, su, summary_file);
   }
-  const std::string ref_file = (dir / "references.csv").string();
+}
+
+// references.csv: each reference curve's title, policy and shape.
+void read_references(const std::string& ref_file, BanditReport& r) {
   if (std::filesystem::exists(ref_file)) {
     const core::CsvTable refs = core::read_csv(ref_file);
     const std::size_t cn = refs.column("reference"), cpol = refs.column("policy"),
@@ -473,6 +505,29 @@ BanditReport read_report(const std::filesystem::path& dir) {
       r.references.back().shape.push_back(core::parse_double_field(refs, i, cs, ref_file));
     }
   }
+}
+
+}  // namespace
+
+BanditReport read_report(const std::filesystem::path& dir) {
+  BanditReport r;
+  const std::string steps_file = (dir / "steps.csv").string();
+  if (!std::filesystem::exists(steps_file)) {
+    usage_fail("'" + dir.string() + "' has no steps.csv: is it a `maxinfo bandit` run folder?");
+  }
+  const bandits::BanditResults results = read_step_traces(steps_file);
+  r.horizon = results.horizon;
+  r.curves = policy_curves(results);
+  // The summary's timing column comes from the run; everything else is recomputed identically.
+  std::uint64_t seed = 0;
+  const auto cfg_path = dir / "config.yaml";
+  if (std::filesystem::exists(cfg_path)) {
+    const YAML::Node cfg = YAML::LoadFile(cfg_path.string());
+    if (cfg["seed"]) seed = cfg["seed"].as<std::uint64_t>();
+  }
+  r.summary = bandits::summarize(results, seed);
+  read_step_timing((dir / "summary.csv").string(), r.summary);
+  read_references((dir / "references.csv").string(), r);
   r.title = dir.filename().string();
   if (std::filesystem::exists(cfg_path)) {
     const YAML::Node cfg = YAML::LoadFile(cfg_path.string());

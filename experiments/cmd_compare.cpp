@@ -37,8 +37,11 @@ struct CompareOptions {
 
 // compare is a sweep run here, in this process, then collected: the same expansion, cells and
 // report as `maxinfo sweep plan|run|collect` on a sweep file with this base, grid and seeds.
-int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
-  // The base config, and which experiment it is for.
+namespace {
+
+// The --base file (a map of config keys, without its 'experiment' key) and the experiment's
+// name: --experiment, else the file's 'experiment', else bandit.
+std::pair<YAML::Node, std::string> read_compare_base(const CompareOptions& o) {
   YAML::Node base = core::load_yaml_file(o.base, "--base file");
   if (!base.IsDefined() || base.IsNull()) base = YAML::Node(YAML::NodeType::Map);
   if (!base.IsMap()) usage_fail("--base '" + o.base + "': expected a YAML map of config keys");
@@ -53,9 +56,12 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
     base.remove("experiment");
   }
   if (name.empty()) name = "bandit";
-  const Experiment& experiment = find_experiment(registry, name);
-  if (experiment.handoff) experiment.handoff();
+  return {base, name};
+}
 
+// The sweep compare runs: the base, --set, one axis per --vary, the seeds (--seed or --seeds).
+SweepSpec compare_spec(const CompareOptions& o, const YAML::Node& base, const std::string& name,
+                       const Experiment& experiment) {
   SweepSpec spec;
   spec.origin = "compare";
   spec.vary_flag = "--vary";
@@ -74,6 +80,16 @@ int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
       usage_fail("--seeds: seed " + s + " is listed twice");
     spec.seeds.push_back(v);
   }
+  return spec;
+}
+
+}  // namespace
+
+int run_compare(const CompareOptions& o, const ExperimentRegistry& registry) {
+  const auto [base, name] = read_compare_base(o);
+  const Experiment& experiment = find_experiment(registry, name);
+  if (experiment.handoff) experiment.handoff();
+  SweepSpec spec = compare_spec(o, base, name, experiment);
   const SweepPlan plan = expand_sweep(std::move(spec), experiment.defaults());
   if (plan.variants.size() > 200)
     usage_fail("compare: " + std::to_string(plan.variants.size()) +

@@ -238,21 +238,15 @@ std::string posterior_map_body(const Dataset& d, const std::string& kernel_text)
 }
 
 // Fits, predicts and writes every output of `maxinfo gp` into the (new, empty) run folder.
-void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, const core::Config& cfg,
-                  const Dataset& data, const Eigen::MatrixXd& grid, gp::KernelType type,
-                  bool builtin) {
-  const auto restarts = cfg.get<int>("restarts");  // validated by run_gp
+namespace {
+
+// The fit from a data-scaled initial guess: ℓ = 0.3·range, s² = var(y), σ_n² = noise_init·var(y),
+// m = mean(y); restarts, seed and noise fitting from cfg (validated by run_gp).
+gp::FitResult fit_gp(const CommonOptions& opts, const core::Config& cfg, const Dataset& data,
+                     gp::KernelType type) {
+  const auto restarts = cfg.get<int>("restarts");
   const auto max_evals = cfg.get<int>("max_evaluations");
   const double noise_init = cfg.get<double>("noise_init");
-  folder.write_text("config.yaml", cfg.to_yaml_string());
-  if (builtin) {
-    core::AtomicFile file(folder.path() / "data.csv");
-    core::CsvWriter csv(file.stream(), {data.x_names[0], data.y_name});
-    for (Eigen::Index i = 0; i < data.y.size(); ++i) csv.write(data.X(i, 0), data.y[i]);
-    file.commit();
-  }
-
-  // Data-scaled initial guess: ℓ = 0.3·range, s² = var(y), σ_n² = noise_init·var(y), m = mean(y).
   const Eigen::VectorXd range =
       (data.X.colwise().maxCoeff() - data.X.colwise().minCoeff()).transpose();
   const double mean_y = stable_mean(data.y);
@@ -267,16 +261,14 @@ void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, cons
   fit_options.optimizer.max_evaluations = max_evals;
   core::Progress progress("fit", restarts + 1, opts.quiet);
   fit_options.on_start_done = [&](int, int) { progress.advance(); };
-  const gp::FitResult fit = gp::fit_hyperparameters(initial, data.X, data.y, fit_options);
+  gp::FitResult fit = gp::fit_hyperparameters(initial, data.X, data.y, fit_options);
   progress.finish();
+  return fit;
+}
 
-  gp::GaussianProcess model(fit.hyperparameters);
-  model.fit(data.X, data.y);
-  const gp::Prediction at_data = model.predict(data.X);
-  const gp::Prediction at_grid = model.predict(grid);
-  write_posterior_csv(folder, "posterior_data.csv", data, data.X, at_data, &data.y);
-  write_posterior_csv(folder, "posterior_grid.csv", data, grid, at_grid, nullptr);
-
+// summary.json: the fitted hyperparameters, the fit's starts and any bound it ended on.
+nlohmann::json gp_summary(const Dataset& data, const gp::FitResult& fit,
+                          const gp::GaussianProcess& model, const gp::Prediction& at_data) {
   const gp::Kernel& k = fit.hyperparameters.kernel;
   nlohmann::json summary;
   summary["kernel"] = gp::kernel_type_name(k.type());
@@ -313,16 +305,13 @@ void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, cons
                     {"starts", starts},
                     {"standardised_by", fit.target_scale},
                     {"at_bounds", at_bounds}};
-  folder.write_text("summary.json", summary.dump(2) + "\n");
+  return summary;
+}
 
-  if (data.X.cols() == 1) render_plot(folder, "posterior", posterior_plot_body(data, k.describe()));
-  if (data.X.cols() == 2)
-    render_plot(folder, "posterior", posterior_map_body(data, k.describe()), 1200, 540);
-  folder.write_meta({{"command", "gp"},
-                     {"complete", true},
-                     {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}},
-                     {"threads", opts.threads == 0 ? core::default_threads() : opts.threads}});
-
+// The fit on stdout; a warning on stderr when it ended on a bound of its search box.
+void print_gp_fit(const core::RunFolder& folder, const core::Config& cfg, const Dataset& data,
+                  const gp::FitResult& fit, bool builtin) {
+  const gp::Kernel& k = fit.hyperparameters.kernel;
   std::cout << "GP fit on " << data.y.size() << " points in " << data.X.cols() << "-D ("
             << (builtin ? "built-in synthetic data" : cfg.get<std::string>("data")) << ")\n"
             << "  kernel                   " << k.describe() << "\n"
@@ -337,6 +326,37 @@ void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, cons
                      "): the box, not the data, set that value; summary.json lists it under "
                      "fit.at_bounds\n";
   }
+}
+
+}  // namespace
+
+void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, const core::Config& cfg,
+                  const Dataset& data, const Eigen::MatrixXd& grid, gp::KernelType type,
+                  bool builtin) {
+  folder.write_text("config.yaml", cfg.to_yaml_string());
+  if (builtin) {
+    core::AtomicFile file(folder.path() / "data.csv");
+    core::CsvWriter csv(file.stream(), {data.x_names[0], data.y_name});
+    for (Eigen::Index i = 0; i < data.y.size(); ++i) csv.write(data.X(i, 0), data.y[i]);
+    file.commit();
+  }
+  const gp::FitResult fit = fit_gp(opts, cfg, data, type);
+  gp::GaussianProcess model(fit.hyperparameters);
+  model.fit(data.X, data.y);
+  const gp::Prediction at_data = model.predict(data.X);
+  const gp::Prediction at_grid = model.predict(grid);
+  write_posterior_csv(folder, "posterior_data.csv", data, data.X, at_data, &data.y);
+  write_posterior_csv(folder, "posterior_grid.csv", data, grid, at_grid, nullptr);
+  folder.write_text("summary.json", gp_summary(data, fit, model, at_data).dump(2) + "\n");
+  const std::string kernel = fit.hyperparameters.kernel.describe();
+  if (data.X.cols() == 1) render_plot(folder, "posterior", posterior_plot_body(data, kernel));
+  if (data.X.cols() == 2)
+    render_plot(folder, "posterior", posterior_map_body(data, kernel), 1200, 540);
+  folder.write_meta({{"command", "gp"},
+                     {"complete", true},
+                     {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}},
+                     {"threads", opts.threads == 0 ? core::default_threads() : opts.threads}});
+  print_gp_fit(folder, cfg, data, fit, builtin);
 }
 
 int run_gp(const CommonOptions& opts, const YAML::Node& flags) {

@@ -415,6 +415,132 @@ struct RunOptions {
   bool quiet = false;
 };
 
+// The local backend's state: the cells still to run, those running here (pid -> cell), those
+// another process holds (a second sweep run, a sweep cell, the cells of a killed sweep run:
+// waited for, not failed; once it lets go, a done cell counts and any other is run here).
+struct LocalSweepRun {
+  const RunOptions& o;
+  fs::path dir;
+  const SweepPlan& plan;
+  std::size_t cpus, jobs;
+  core::Progress& progress;
+  std::string binary = self_binary().string();
+  std::deque<std::size_t> queue{};
+  std::map<int, std::size_t> children{};  // pid -> cell
+  std::vector<std::size_t> elsewhere{}, failed{};
+  std::map<std::size_t, int> killed_by{};  // cells ended by a signal: its number
+  std::size_t run_elsewhere = 0;
+  int stop = 0;
+
+  // Whether cell id has its result.
+  bool is_done(std::size_t id) const {
+    return cell_folder_state(dir, plan.cells[id]) == CellFolderState::done;
+  }
+  // Waits for cell id, which another process holds (said once).
+  void wait_elsewhere(std::size_t id) {
+    if (std::find(elsewhere.begin(), elsewhere.end(), id) != elsewhere.end()) return;
+    elsewhere.push_back(id);
+    if (!o.quiet)
+      std::cerr << "cell " << id << ": running elsewhere (another process holds "
+                << (dir / "state" / (std::to_string(id) + ".lock")).string()
+                << "); waiting for it\n";
+  }
+  // Cells another process let go of: counted when done, queued again otherwise.
+  void recheck_elsewhere() {
+    for (auto it = elsewhere.begin(); stop == 0 && it != elsewhere.end();) {
+      if (cell_locked_elsewhere(dir, *it)) {
+        ++it;
+        continue;
+      }
+      if (is_done(*it)) {
+        ++run_elsewhere;
+        progress.advance();
+      } else {
+        queue.push_front(*it);
+      }
+      it = elsewhere.erase(it);
+    }
+  }
+  // Starts queued cells up to `jobs` at a time, each a `maxinfo sweep cell` with its own log.
+  void start_cells() {
+    while (stop == 0 && !queue.empty() && children.size() < jobs) {
+      const std::size_t id = queue.front();
+      queue.pop_front();
+      if (cell_locked_elsewhere(dir, id)) {
+        wait_elsewhere(id);
+        continue;
+      }
+      const fs::path log = dir / "logs" / ("cell-" + std::to_string(id) + ".log");
+      const int pid = spawn_logged({binary, "sweep", "cell", dir.string(), std::to_string(id),
+                                    "--threads", std::to_string(cpus), "--quiet"},
+                                   log);
+      children[pid] = id;
+    }
+  }
+  // Reaps one ended cell, or sleeps a moment when none has ended.
+  void reap_one() {
+    int status = 0;
+    const pid_t pid = children.empty() ? 0 : ::waitpid(-1, &status, WNOHANG);
+    if (pid <= 0) {
+      // ~100 wakeups per second while cells run here; 10 while only waiting for others
+      std::this_thread::sleep_for(std::chrono::milliseconds(children.empty() ? 100 : 10));
+      return;
+    }
+    const auto it = children.find(pid);
+    if (it == children.end()) return;
+    const std::size_t id = it->second;
+    children.erase(it);
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (!ok && stop == 0) {
+      // refused because another process took the cell first: its outcome is that process's
+      if (is_done(id)) {
+        ++run_elsewhere;
+      } else if (cell_locked_elsewhere(dir, id)) {
+        wait_elsewhere(id);
+        return;
+      } else {
+        failed.push_back(id);
+        // a cell killed (SIGKILL, the OOM killer, a crash) recorded no reason of its own
+        if (WIFSIGNALED(status)) killed_by[id] = WTERMSIG(status);
+      }
+    }
+    progress.advance();
+  }
+  // Runs until every cell has ended; a signal to this process is passed on to every running
+  // cell (a deep cell checkpoints), and the run stops once they have.
+  void run() {
+    core::GracefulStop graceful;
+    while (!queue.empty() || !children.empty() || !elsewhere.empty()) {
+      if (stop == 0 && core::stop_signal() != 0) {
+        stop = core::stop_signal();
+        for (const auto& [pid, cell] : children) ::kill(pid, stop);
+      }
+      if (stop != 0 && children.empty()) break;
+      recheck_elsewhere();
+      start_cells();
+      reap_one();
+    }
+  }
+  // The error listing the failed cells with the reason each recorded (state/ID.failed).
+  Error failed_cells_error(std::size_t unfinished) const {
+    std::vector<std::size_t> ids = failed;
+    std::sort(ids.begin(), ids.end());
+    std::string list, reasons;
+    for (std::size_t id : ids) {
+      list += (list.empty() ? "" : ", ") + std::to_string(id);
+      // the reason the cell recorded, also when its log could not take it
+      const auto killed = killed_by.find(id);
+      const std::string why = killed != killed_by.end()
+                                  ? "killed by signal " + std::to_string(killed->second)
+                                  : first_line(failure_file(dir, id));
+      if (!why.empty()) reasons += "\n  cell " + std::to_string(id) + ": " + why;
+    }
+    return Error(std::to_string(ids.size()) + " of " + std::to_string(unfinished) +
+                 " cells failed (" + list + "); their logs: " + (dir / "logs").string() +
+                 "/cell-ID.log. Rerun them with maxinfo sweep run " + dir.string() + reasons);
+  }
+};
+
 int run_local(const RunOptions& o) {
   const fs::path dir = fs::absolute(o.dir);
   const SweepPlan plan = read_plan(dir);
@@ -434,119 +560,23 @@ int run_local(const RunOptions& o) {
     fs::create_directories(dir / "logs", ec);
     if (ec) throw_write_error("to the sweep folder: cannot create", dir / "logs", ec.value());
   }
-  const std::string binary = self_binary().string();
   core::Progress progress("sweep run", static_cast<std::int64_t>(unfinished.size()), o.quiet);
-  std::map<int, std::size_t> children;  // pid -> cell
-  std::vector<std::size_t> failed;
-  std::map<std::size_t, int> killed_by;  // cells ended by a signal: its number
-  std::deque<std::size_t> queue(unfinished.begin(), unfinished.end());
-  // Cells another process runs (a second sweep run, a sweep cell, the cells of a killed sweep
-  // run): waited for, not failed; once it lets go, a done cell counts and any other is run here.
-  std::vector<std::size_t> elsewhere;
-  std::size_t run_elsewhere = 0;
-  auto wait_elsewhere = [&](std::size_t id) {
-    if (std::find(elsewhere.begin(), elsewhere.end(), id) != elsewhere.end()) return;
-    elsewhere.push_back(id);
-    if (!o.quiet)
-      std::cerr << "cell " << id << ": running elsewhere (another process holds "
-                << (dir / "state" / (std::to_string(id) + ".lock")).string()
-                << "); waiting for it\n";
-  };
-  auto is_done = [&](std::size_t id) {
-    return cell_folder_state(dir, plan.cells[id]) == CellFolderState::done;
-  };
-  int stop = 0;
-  {
-    // A signal to this process is passed on to every running cell (a deep cell checkpoints),
-    // and the run stops once they have.
-    core::GracefulStop graceful;
-    while (!queue.empty() || !children.empty() || !elsewhere.empty()) {
-      if (stop == 0 && core::stop_signal() != 0) {
-        stop = core::stop_signal();
-        for (const auto& [pid, cell] : children) ::kill(pid, stop);
-      }
-      if (stop != 0 && children.empty()) break;
-      for (auto it = elsewhere.begin(); stop == 0 && it != elsewhere.end();) {
-        if (cell_locked_elsewhere(dir, *it)) {
-          ++it;
-          continue;
-        }
-        if (is_done(*it)) {
-          ++run_elsewhere;
-          progress.advance();
-        } else {
-          queue.push_front(*it);
-        }
-        it = elsewhere.erase(it);
-      }
-      while (stop == 0 && !queue.empty() && children.size() < jobs) {
-        const std::size_t id = queue.front();
-        queue.pop_front();
-        if (cell_locked_elsewhere(dir, id)) {
-          wait_elsewhere(id);
-          continue;
-        }
-        const fs::path log = dir / "logs" / ("cell-" + std::to_string(id) + ".log");
-        const int pid = spawn_logged({binary, "sweep", "cell", dir.string(), std::to_string(id),
-                                      "--threads", std::to_string(cpus), "--quiet"},
-                                     log);
-        children[pid] = id;
-      }
-      int status = 0;
-      const pid_t pid = children.empty() ? 0 : ::waitpid(-1, &status, WNOHANG);
-      if (pid <= 0) {
-        // ~100 wakeups per second while cells run here; 10 while only waiting for others
-        std::this_thread::sleep_for(std::chrono::milliseconds(children.empty() ? 100 : 10));
-        continue;
-      }
-      const auto it = children.find(pid);
-      if (it == children.end()) continue;
-      const std::size_t id = it->second;
-      children.erase(it);
-      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-      if (!ok && stop == 0) {
-        // refused because another process took the cell first: its outcome is that process's
-        if (is_done(id)) {
-          ++run_elsewhere;
-        } else if (cell_locked_elsewhere(dir, id)) {
-          wait_elsewhere(id);
-          continue;
-        } else {
-          failed.push_back(id);
-          // a cell killed (SIGKILL, the OOM killer, a crash) recorded no reason of its own
-          if (WIFSIGNALED(status)) killed_by[id] = WTERMSIG(status);
-        }
-      }
-      progress.advance();
-    }
-  }
+  LocalSweepRun run{
+      .o = o, .dir = dir, .plan = plan, .cpus = cpus, .jobs = jobs, .progress = progress};
+  run.queue.assign(unfinished.begin(), unfinished.end());
+  run.run();
   progress.finish();
-  if (stop != 0)
-    throw Interrupted("sweep run stopped by signal " + std::to_string(stop) +
+  if (run.stop != 0)
+    throw Interrupted("sweep run stopped by signal " + std::to_string(run.stop) +
                           "; the running cells were passed it. Continue with maxinfo sweep run " +
                           dir.string(),
-                      stop);
-  if (!failed.empty()) {
-    std::sort(failed.begin(), failed.end());
-    std::string list, reasons;
-    for (std::size_t id : failed) {
-      list += (list.empty() ? "" : ", ") + std::to_string(id);
-      // the reason the cell recorded (state/ID.failed), also when its log could not take it
-      const auto killed = killed_by.find(id);
-      const std::string why = killed != killed_by.end()
-                                  ? "killed by signal " + std::to_string(killed->second)
-                                  : first_line(failure_file(dir, id));
-      if (!why.empty()) reasons += "\n  cell " + std::to_string(id) + ": " + why;
-    }
-    throw Error(std::to_string(failed.size()) + " of " + std::to_string(unfinished.size()) +
-                " cells failed (" + list + "); their logs: " + (dir / "logs").string() +
-                "/cell-ID.log. Rerun them with maxinfo sweep run " + dir.string() + reasons);
-  }
+                      run.stop);
+  if (!run.failed.empty()) throw run.failed_cells_error(unfinished.size());
   if (!o.quiet)
     std::cout << "all " << plan.cells.size() << " cells done; collect with maxinfo sweep collect "
               << dir.string() << "\n";
-  if (!o.quiet && run_elsewhere > 0)
-    std::cout << "(" << run_elsewhere << " of them were run by another process)\n";
+  if (!o.quiet && run.run_elsewhere > 0)
+    std::cout << "(" << run.run_elsewhere << " of them were run by another process)\n";
   return 0;
 }
 
@@ -601,6 +631,23 @@ std::string submit_cells(const fs::path& dir, const std::vector<std::size_t>& ce
   return job;
 }
 
+// Writes DIR/slurm/sweep.sbatch (executable) and creates DIR/slurm/logs for the tasks' logs.
+void write_job_script(const fs::path& dir, const std::string& script) {
+  std::error_code ec;
+  fs::create_directories(dir / "slurm" / "logs", ec);
+  if (ec)
+    throw_write_error("to the sweep folder: cannot create", dir / "slurm" / "logs", ec.value());
+  const fs::path file = dir / "slurm" / "sweep.sbatch";
+  const int fd = ::open((file.string() + ".tmp").c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw_write_error("the job script", file, errno);
+  ::close(fd);
+  core::AtomicFile f(file);
+  f.stream() << script;
+  f.commit();
+  fs::permissions(file, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
+  if (ec) throw_write_error("the job script", file, ec.value());
+}
+
 int run_submit(const SubmitOptions& o) {
   const fs::path dir = fs::absolute(o.dir);
   const SweepPlan plan = read_plan(dir);
@@ -624,21 +671,7 @@ int run_submit(const SubmitOptions& o) {
   s.extra = o.sbatch_args;
   // every value is checked (one token each) before anything is written
   const std::string script = sbatch_script(s, self_binary(), dir);
-  {
-    std::error_code ec;
-    fs::create_directories(dir / "slurm" / "logs", ec);
-    if (ec)
-      throw_write_error("to the sweep folder: cannot create", dir / "slurm" / "logs", ec.value());
-    const fs::path file = dir / "slurm" / "sweep.sbatch";
-    const int fd = ::open((file.string() + ".tmp").c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) throw_write_error("the job script", file, errno);
-    ::close(fd);
-    core::AtomicFile f(file);
-    f.stream() << script;
-    f.commit();
-    fs::permissions(file, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add, ec);
-    if (ec) throw_write_error("the job script", file, ec.value());
-  }
+  write_job_script(dir, script);
   std::vector<std::size_t> unfinished;
   for (const SweepCell& c : plan.cells)
     if (cell_folder_state(dir, c) != CellFolderState::done) unfinished.push_back(c.id);
@@ -779,6 +812,132 @@ int run_collect(const CollectOptions& o) {
 
 }  // namespace
 
+namespace {
+
+// `maxinfo sweep plan`.
+void add_sweep_plan(CLI::App& sweep, CommandRunner& runner, const ExperimentRegistry& registry,
+                    const std::vector<std::string>& command_line) {
+  auto o = std::make_shared<PlanOptions>();
+  o->command_line = command_line;
+  auto* cmd = sweep.add_subcommand(
+      "plan", "Expand a sweep file into DIR: sweep.yaml, one folder per cell, a CPU estimate");
+  cmd->add_option("FILE", o->file, "Sweep file (YAML)")
+      ->required()
+      ->check(regular_file_validator("sweep file"));
+  cmd->add_option("--out", o->out, "The sweep folder")
+      ->required()
+      ->check(non_empty_validator("--out", "a folder"));
+  cmd->add_flag("--force", o->force, "Replace a sweep folder planned from another file");
+  cmd->add_flag("--quiet", o->quiet, "No hints");
+  cmd->callback(
+      [o, &runner, &registry] { runner = [o, &registry] { return run_plan(*o, registry); }; });
+}
+
+// `maxinfo sweep run`.
+void add_sweep_run(CLI::App& sweep, CommandRunner& runner, const ExperimentRegistry& /*registry*/,
+                   const std::vector<std::string>& /*command_line*/) {
+  auto o = std::make_shared<RunOptions>();
+  auto* cmd = sweep.add_subcommand(
+      "run", "Run the cells here as separate processes, N at a time (done cells are skipped)");
+  cmd->add_option("DIR", o->dir, "The sweep folder (from sweep plan)")->required();
+  cmd->add_option("--jobs,-j", o->jobs,
+                  "Cells at a time (default: cores / resources.cpus, at least 1)")
+      ->check(CLI::Range(std::size_t{1}, kMaxThreads));
+  cmd->add_flag("--quiet", o->quiet, "No progress output");
+  cmd->callback([o, &runner] { runner = [o] { return run_local(*o); }; });
+}
+
+// `maxinfo sweep cell`.
+void add_sweep_cell(CLI::App& sweep, CommandRunner& runner, const ExperimentRegistry& registry,
+                    const std::vector<std::string>& /*command_line*/) {
+  auto o = std::make_shared<CellOptions>();
+  auto* cmd = sweep.add_subcommand(
+      "cell", "Run one cell in this process (what each Slurm task and sweep run call)");
+  cmd->add_option("DIR", o->dir, "The sweep folder")->required();
+  cmd->add_option("ID", o->id, "The cell id (0-based, as in sweep status)")->required();
+  add_threads_option(*cmd, o->threads, "Worker threads (default: resources.cpus)")
+      ->each([o](const std::string&) { o->threads_given = true; });
+  cmd->add_flag("--quiet", o->quiet, "No progress output");
+  cmd->callback(
+      [o, &runner, &registry] { runner = [o, &registry] { return run_cell(*o, registry); }; });
+}
+
+// `maxinfo sweep submit`.
+void add_sweep_submit(CLI::App& sweep, CommandRunner& runner,
+                      const ExperimentRegistry& /*registry*/,
+                      const std::vector<std::string>& /*command_line*/) {
+  auto o = std::make_shared<SubmitOptions>();
+  auto* cmd = sweep.add_subcommand(
+      "submit", "Write DIR/slurm/sweep.sbatch (a job array, one task per cell) and sbatch it");
+  cmd->add_option("DIR", o->dir, "The sweep folder")->required();
+  cmd->add_option("--partition", o->partition, "Slurm partition (default: the site's)")
+      ->each([](const std::string& v) { check_sbatch_token(v, "--partition"); });
+  cmd->add_option("--account", o->account, "Slurm account (default: the site's)")
+      ->each([](const std::string& v) { check_sbatch_token(v, "--account"); });
+  cmd->add_option("--time", o->time, "Time limit per cell (default: resources.time)")
+      ->each([](const std::string& v) { check_slurm_time(v, "--time"); });
+  cmd->add_option("--cpus-per-task", o->cpus_text, "CPUs per cell (default: resources.cpus)")
+      ->each([o](const std::string& v) { o->cpus = parse_cpus(v, "--cpus-per-task"); });
+  cmd->add_option("--mem", o->mem, "Memory per cell, e.g. 4G (default: resources.mem)")
+      ->each([](const std::string& v) { check_slurm_memory(v, "--mem"); });
+  cmd->add_option("--max-running", o->max_running_text, "At most K cells at once (%K)")
+      ->each([o](const std::string& v) { o->max_running = parse_cpus(v, "--max-running"); });
+  cmd->add_option("--sbatch-arg", o->sbatch_args,
+                  "Another #SBATCH line, e.g. --sbatch-arg=--qos=short (repeatable; one token "
+                  "each)")
+      ->each([](const std::string& v) { check_sbatch_token(v, "--sbatch-arg"); });
+  cmd->add_flag("--dry-run", o->dry_run, "Write the script only");
+  cmd->add_flag("--force", o->force, "Submit again although the sweep was submitted");
+  cmd->callback([o, &runner] { runner = [o] { return run_submit(*o); }; });
+}
+
+// `maxinfo sweep status`.
+void add_sweep_status(CLI::App& sweep, CommandRunner& runner,
+                      const ExperimentRegistry& /*registry*/,
+                      const std::vector<std::string>& /*command_line*/) {
+  auto* cmd = sweep.add_subcommand(
+      "status", "Cells by state (pending, running, done, failed, missing), with counts");
+  auto dir = std::make_shared<std::string>();
+  auto all = std::make_shared<bool>(false);
+  cmd->add_option("DIR", *dir, "The sweep folder")->required();
+  cmd->add_flag("--all", *all, "List done cells too (listed anyway up to 20 cells)");
+  cmd->callback([dir, all, &runner] { runner = [dir, all] { return run_status(*dir, *all); }; });
+}
+
+// `maxinfo sweep resubmit`.
+void add_sweep_resubmit(CLI::App& sweep, CommandRunner& runner,
+                        const ExperimentRegistry& /*registry*/,
+                        const std::vector<std::string>& /*command_line*/) {
+  auto o = std::make_shared<SubmitOptions>();
+  auto* cmd = sweep.add_subcommand("resubmit",
+                                   "Submit the failed and/or missing cells again (default: both)");
+  cmd->add_option("DIR", o->dir, "The sweep folder")->required();
+  cmd->add_flag("--failed", o->failed, "Only the failed cells");
+  cmd->add_flag("--missing", o->missing, "Only the missing cells (never started)");
+  cmd->add_option("--max-running", o->max_running_text, "At most K at once (default: as submitted)")
+      ->each([o](const std::string& v) { o->max_running = parse_cpus(v, "--max-running"); });
+  cmd->add_flag("--dry-run", o->dry_run, "Say what would be submitted");
+  cmd->callback([o, &runner] { runner = [o] { return run_resubmit(*o); }; });
+}
+
+// `maxinfo sweep collect`.
+void add_sweep_collect(CLI::App& sweep, CommandRunner& runner,
+                       const ExperimentRegistry& /*registry*/,
+                       const std::vector<std::string>& command_line) {
+  auto o = std::make_shared<CollectOptions>();
+  o->command_line = command_line;
+  auto* cmd = sweep.add_subcommand(
+      "collect", "Pool the done cells into compare's report (works on a partial sweep)");
+  cmd->add_option("DIR", o->dir, "The sweep folder")->required();
+  cmd->add_option("--out", o->out, "Report folder (default: DIR/report)")
+      ->check(non_empty_validator("--out", "a folder"));
+  cmd->add_flag("--force", o->force, "Overwrite a non-empty --out that is a run folder");
+  cmd->add_flag("--quiet", o->quiet, "No ranking table");
+  cmd->callback([o, &runner] { runner = [o] { return run_collect(*o); }; });
+}
+
+}  // namespace
+
 void add_sweep_command(CLI::App& app, CommandRunner& runner, const ExperimentRegistry& registry,
                        const std::vector<std::string>& command_line) {
   auto* sweep = app.add_subcommand(
@@ -794,104 +953,13 @@ void add_sweep_command(CLI::App& app, CommandRunner& runner, const ExperimentReg
       "  maxinfo sweep run runs/smoke            # here, --jobs N at a time\n"
       "  maxinfo sweep submit runs/smoke --partition gpu --time 02:00:00   # Slurm job array\n"
       "  maxinfo sweep status runs/smoke; maxinfo sweep collect runs/smoke");
-  {
-    auto o = std::make_shared<PlanOptions>();
-    o->command_line = command_line;
-    auto* cmd = sweep->add_subcommand(
-        "plan", "Expand a sweep file into DIR: sweep.yaml, one folder per cell, a CPU estimate");
-    cmd->add_option("FILE", o->file, "Sweep file (YAML)")
-        ->required()
-        ->check(regular_file_validator("sweep file"));
-    cmd->add_option("--out", o->out, "The sweep folder")
-        ->required()
-        ->check(non_empty_validator("--out", "a folder"));
-    cmd->add_flag("--force", o->force, "Replace a sweep folder planned from another file");
-    cmd->add_flag("--quiet", o->quiet, "No hints");
-    cmd->callback(
-        [o, &runner, &registry] { runner = [o, &registry] { return run_plan(*o, registry); }; });
-  }
-  {
-    auto o = std::make_shared<RunOptions>();
-    auto* cmd = sweep->add_subcommand(
-        "run", "Run the cells here as separate processes, N at a time (done cells are skipped)");
-    cmd->add_option("DIR", o->dir, "The sweep folder (from sweep plan)")->required();
-    cmd->add_option("--jobs,-j", o->jobs,
-                    "Cells at a time (default: cores / resources.cpus, at least 1)")
-        ->check(CLI::Range(std::size_t{1}, kMaxThreads));
-    cmd->add_flag("--quiet", o->quiet, "No progress output");
-    cmd->callback([o, &runner] { runner = [o] { return run_local(*o); }; });
-  }
-  {
-    auto o = std::make_shared<CellOptions>();
-    auto* cmd = sweep->add_subcommand(
-        "cell", "Run one cell in this process (what each Slurm task and sweep run call)");
-    cmd->add_option("DIR", o->dir, "The sweep folder")->required();
-    cmd->add_option("ID", o->id, "The cell id (0-based, as in sweep status)")->required();
-    add_threads_option(*cmd, o->threads, "Worker threads (default: resources.cpus)")
-        ->each([o](const std::string&) { o->threads_given = true; });
-    cmd->add_flag("--quiet", o->quiet, "No progress output");
-    cmd->callback(
-        [o, &runner, &registry] { runner = [o, &registry] { return run_cell(*o, registry); }; });
-  }
-  {
-    auto o = std::make_shared<SubmitOptions>();
-    auto* cmd = sweep->add_subcommand(
-        "submit", "Write DIR/slurm/sweep.sbatch (a job array, one task per cell) and sbatch it");
-    cmd->add_option("DIR", o->dir, "The sweep folder")->required();
-    cmd->add_option("--partition", o->partition, "Slurm partition (default: the site's)")
-        ->each([](const std::string& v) { check_sbatch_token(v, "--partition"); });
-    cmd->add_option("--account", o->account, "Slurm account (default: the site's)")
-        ->each([](const std::string& v) { check_sbatch_token(v, "--account"); });
-    cmd->add_option("--time", o->time, "Time limit per cell (default: resources.time)")
-        ->each([](const std::string& v) { check_slurm_time(v, "--time"); });
-    cmd->add_option("--cpus-per-task", o->cpus_text, "CPUs per cell (default: resources.cpus)")
-        ->each([o](const std::string& v) { o->cpus = parse_cpus(v, "--cpus-per-task"); });
-    cmd->add_option("--mem", o->mem, "Memory per cell, e.g. 4G (default: resources.mem)")
-        ->each([](const std::string& v) { check_slurm_memory(v, "--mem"); });
-    cmd->add_option("--max-running", o->max_running_text, "At most K cells at once (%K)")
-        ->each([o](const std::string& v) { o->max_running = parse_cpus(v, "--max-running"); });
-    cmd->add_option("--sbatch-arg", o->sbatch_args,
-                    "Another #SBATCH line, e.g. --sbatch-arg=--qos=short (repeatable; one token "
-                    "each)")
-        ->each([](const std::string& v) { check_sbatch_token(v, "--sbatch-arg"); });
-    cmd->add_flag("--dry-run", o->dry_run, "Write the script only");
-    cmd->add_flag("--force", o->force, "Submit again although the sweep was submitted");
-    cmd->callback([o, &runner] { runner = [o] { return run_submit(*o); }; });
-  }
-  {
-    auto* cmd = sweep->add_subcommand(
-        "status", "Cells by state (pending, running, done, failed, missing), with counts");
-    auto dir = std::make_shared<std::string>();
-    auto all = std::make_shared<bool>(false);
-    cmd->add_option("DIR", *dir, "The sweep folder")->required();
-    cmd->add_flag("--all", *all, "List done cells too (listed anyway up to 20 cells)");
-    cmd->callback([dir, all, &runner] { runner = [dir, all] { return run_status(*dir, *all); }; });
-  }
-  {
-    auto o = std::make_shared<SubmitOptions>();
-    auto* cmd = sweep->add_subcommand(
-        "resubmit", "Submit the failed and/or missing cells again (default: both)");
-    cmd->add_option("DIR", o->dir, "The sweep folder")->required();
-    cmd->add_flag("--failed", o->failed, "Only the failed cells");
-    cmd->add_flag("--missing", o->missing, "Only the missing cells (never started)");
-    cmd->add_option("--max-running", o->max_running_text,
-                    "At most K at once (default: as submitted)")
-        ->each([o](const std::string& v) { o->max_running = parse_cpus(v, "--max-running"); });
-    cmd->add_flag("--dry-run", o->dry_run, "Say what would be submitted");
-    cmd->callback([o, &runner] { runner = [o] { return run_resubmit(*o); }; });
-  }
-  {
-    auto o = std::make_shared<CollectOptions>();
-    o->command_line = command_line;
-    auto* cmd = sweep->add_subcommand(
-        "collect", "Pool the done cells into compare's report (works on a partial sweep)");
-    cmd->add_option("DIR", o->dir, "The sweep folder")->required();
-    cmd->add_option("--out", o->out, "Report folder (default: DIR/report)")
-        ->check(non_empty_validator("--out", "a folder"));
-    cmd->add_flag("--force", o->force, "Overwrite a non-empty --out that is a run folder");
-    cmd->add_flag("--quiet", o->quiet, "No ranking table");
-    cmd->callback([o, &runner] { runner = [o] { return run_collect(*o); }; });
-  }
+  add_sweep_plan(*sweep, runner, registry, command_line);
+  add_sweep_run(*sweep, runner, registry, command_line);
+  add_sweep_cell(*sweep, runner, registry, command_line);
+  add_sweep_submit(*sweep, runner, registry, command_line);
+  add_sweep_status(*sweep, runner, registry, command_line);
+  add_sweep_resubmit(*sweep, runner, registry, command_line);
+  add_sweep_collect(*sweep, runner, registry, command_line);
 }
 
 }  // namespace maxinfo::experiments

@@ -141,15 +141,11 @@ std::vector<std::pair<std::int64_t, double>> coverage_fraction(const fs::path& d
   return out;
 }
 
-void render_deep_plots(const core::RunFolder& out, const std::vector<DeepRun>& runs) {
-  if (runs.empty()) fail("render_deep_plots: no runs");
-  const std::vector<std::string> agents = agent_order(runs);
-  std::set<std::string> envs;
-  for (const DeepRun& r : runs) envs.insert(r.env);
-  std::string env_title;
-  for (const std::string& e : envs) env_title += (env_title.empty() ? "" : ", ") + e;
+namespace {
 
-  // Learning curves.
+// learning_curve.csv/.dat and the learning-curve plot: mean ± s.e. over seeds per agent.
+void render_learning_curves(const core::RunFolder& out, const std::vector<DeepRun>& runs,
+                            const std::vector<std::string>& agents, const std::string& env_title) {
   const std::vector<MethodCurve> curves = learning_curves(runs);
   {
     core::AtomicFile f(out.path() / "learning_curve.csv");
@@ -171,39 +167,44 @@ void render_deep_plots(const core::RunFolder& out, const std::vector<DeepRun>& r
               "set ylabel 'evaluation return (mean ± s.e.)'\nset title " +
                   gnuplot_quote("learning curves: " + env_title) + " noenhanced\n" +
                   band_plot("learning_curve.dat", curves.size(), titles));
+}
 
-  // Temperatures of the first run of each agent: every column that is one.
-  {
-    std::ostringstream dat, body;
-    std::vector<std::string> series;
-    for (const std::string& agent : agents) {
-      const DeepRun& r = *std::find_if(runs.begin(), runs.end(),
-                                       [&](const DeepRun& x) { return x.agent == agent; });
-      const core::CsvTable t = core::read_csv(r.dir / "train.csv");
-      for (const std::string name : {"alpha", "beta", "lambda", "epsilon", "intrinsic_alpha"}) {
-        if (std::find(t.header.begin(), t.header.end(), name) == t.header.end()) continue;
-        if (t.rows.empty()) continue;  // a run shorter than log_every has no train.csv rows
-        const std::size_t cs = t.column("step"), cv = t.column(name);
-        dat << "# " << gnuplot_line(agent) << " " << name << "\n";
-        for (std::size_t i = 0; i < t.rows.size(); ++i)
-          dat << t.rows[i][cs] << " " << core::parse_double_field(t, i, cv, t.source) << "\n";
-        dat << "\n\n";
-        series.push_back(agent + ": " + name);
-      }
+// temperatures.dat and its plot: every temperature or exploration-weight column of the first run
+// of each agent.
+void render_temperatures(const core::RunFolder& out, const std::vector<DeepRun>& runs,
+                         const std::vector<std::string>& agents, const std::string& env_title) {
+  std::ostringstream dat, body;
+  std::vector<std::string> series;
+  for (const std::string& agent : agents) {
+    const DeepRun& r =
+        *std::find_if(runs.begin(), runs.end(), [&](const DeepRun& x) { return x.agent == agent; });
+    const core::CsvTable t = core::read_csv(r.dir / "train.csv");
+    for (const std::string name : {"alpha", "beta", "lambda", "epsilon", "intrinsic_alpha"}) {
+      if (std::find(t.header.begin(), t.header.end(), name) == t.header.end()) continue;
+      if (t.rows.empty()) continue;  // a run shorter than log_every has no train.csv rows
+      const std::size_t cs = t.column("step"), cv = t.column(name);
+      dat << "# " << gnuplot_line(agent) << " " << name << "\n";
+      for (std::size_t i = 0; i < t.rows.size(); ++i)
+        dat << t.rows[i][cs] << " " << core::parse_double_field(t, i, cv, t.source) << "\n";
+      dat << "\n\n";
+      series.push_back(agent + ": " + name);
     }
-    out.write_text("temperatures.dat", dat.str());
-    body << "set key outside right top noenhanced\nset grid\nset logscale y\n"
-            "set xlabel 'agent steps'\nset ylabel 'value (log scale)'\nset title "
-         << gnuplot_quote("temperatures and exploration weights: " + env_title)
-         << " noenhanced\nplot ";
-    for (std::size_t i = 0; i < series.size(); ++i)
-      body << (i ? ", \\\n     " : "") << "'temperatures.dat' index " << i
-           << " using 1:2 with lines linewidth 2 title " << gnuplot_quote(series[i]);
-    body << "\n";
-    if (!series.empty()) render_plot(out, "temperatures", body.str(), 1100, 600);
   }
+  out.write_text("temperatures.dat", dat.str());
+  body << "set key outside right top noenhanced\nset grid\nset logscale y\n"
+          "set xlabel 'agent steps'\nset ylabel 'value (log scale)'\nset title "
+       << gnuplot_quote("temperatures and exploration weights: " + env_title)
+       << " noenhanced\nplot ";
+  for (std::size_t i = 0; i < series.size(); ++i)
+    body << (i ? ", \\\n     " : "") << "'temperatures.dat' index " << i
+         << " using 1:2 with lines linewidth 2 title " << gnuplot_quote(series[i]);
+  body << "\n";
+  if (!series.empty()) render_plot(out, "temperatures", body.str(), 1100, 600);
+}
 
-  // Pendulum coverage (paper Fig. 4): states by training phase, and the visited fraction.
+// Pendulum coverage (paper Fig. 4): states by training phase, and the visited fraction.
+void render_coverage(const core::RunFolder& out, const std::vector<DeepRun>& runs,
+                     const std::vector<std::string>& agents) {
   std::vector<const DeepRun*> pend;
   for (const DeepRun& r : runs)
     if (fs::exists(r.dir / "states.csv")) pend.push_back(&r);
@@ -251,6 +252,20 @@ void render_deep_plots(const core::RunFolder& out, const std::vector<DeepRun>& r
           "set key bottom right noenhanced\nset grid\nset title 'coverage'\n"
        << band_plot("coverage.dat", panel_agents.size(), panel_agents) << "unset multiplot\n";
   render_plot(out, "coverage", body.str(), 500 * static_cast<int>(panels), 480);
+}
+
+}  // namespace
+
+void render_deep_plots(const core::RunFolder& out, const std::vector<DeepRun>& runs) {
+  if (runs.empty()) fail("render_deep_plots: no runs");
+  const std::vector<std::string> agents = agent_order(runs);
+  std::set<std::string> envs;
+  for (const DeepRun& r : runs) envs.insert(r.env);
+  std::string env_title;
+  for (const std::string& e : envs) env_title += (env_title.empty() ? "" : ", ") + e;
+  render_learning_curves(out, runs, agents, env_title);
+  render_temperatures(out, runs, agents, env_title);
+  render_coverage(out, runs, agents);
 }
 
 }  // namespace maxinfo::experiments

@@ -8,8 +8,67 @@
 
 #include "experiments/commands.hpp"
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/registry.hpp"
 #include "maxinfo/core/run_folder.hpp"
 #include "maxinfo/core/signals.hpp"
+
+namespace {
+
+using namespace maxinfo;
+
+// CLI11 answers an unknown first word with "A subcommand is required": say what is wrong, in
+// the registries' wording (the closest command suggested). Returns whether the word is known.
+bool known_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return true;
+  const std::string word = argv[1];
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->check_name(word)) return true;
+    names.push_back(sub->get_name());
+  }
+  std::cerr << "error: " << core::unknown_name_message("command", word, names)
+            << "\nRun 'maxinfo --help' for what each does.\n";
+  return false;
+}
+
+// Parses the command line: -1 when a command is to run, else the exit code (help, version:
+// 0; bad usage: 2).
+int parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints CLI11's message and usage
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  }
+  return -1;
+}
+
+// Runs the parsed command, mapping what it throws to the exit codes.
+int run_command(const experiments::CommandRunner& runner) {
+  try {
+    return runner ? runner() : 2;
+  } catch (const Interrupted& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 128 + e.signal_number();
+  } catch (const UsageError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace maxinfo;
@@ -42,46 +101,7 @@ int main(int argc, char** argv) {
       experiments::bandit_experiment(), experiments::tabular_experiment(), std::move(deep)};
   experiments::add_compare_command(app, runner, registry, command_line);
   experiments::add_sweep_command(app, runner, registry, command_line);
-  // CLI11 answers an unknown first word with "A subcommand is required"; say what is wrong.
-  if (argc >= 2 && argv[1][0] != '-') {
-    const std::string word = argv[1];
-    std::string names;
-    bool known = false;
-    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
-      known = known || sub->check_name(word);
-      names += (names.empty() ? "" : ", ") + sub->get_name();
-    }
-    if (!known) {
-      std::cerr << "error: unknown command '" << word << "'; commands: " << names
-                << "\nRun 'maxinfo --help' for what each does.\n";
-      return 2;
-    }
-  }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);  // prints CLI11's message and usage
-    return 2;
-  } catch (const UsageError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  }
-  try {
-    return runner ? runner() : 2;
-  } catch (const Interrupted& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 128 + e.signal_number();
-  } catch (const UsageError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  if (!known_command(app, argc, argv)) return 2;
+  if (const int code = parse_command_line(app, argc, argv); code >= 0) return code;
+  return run_command(runner);
 }

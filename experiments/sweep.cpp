@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "experiments/plot.hpp"
+#include "experiments/sweep_report.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
@@ -160,32 +161,6 @@ std::size_t plain_index(const std::string& text, const std::string& where) {
   return static_cast<std::size_t>(*core::parse_uint64(text));
 }
 
-// Pooled count, mean and sum of squared deviations (Chan et al.'s parallel update).
-struct Pool {
-  double n = 0.0, mean = 0.0, ss = 0.0;
-  std::size_t cells = 0;
-  void add(double n_b, double mean_b, double se_b) {
-    // a cell's sample variance is se² n, its sum of squares (n − 1) se² n
-    const double ss_b = n_b > 1.0 && std::isfinite(se_b) ? (n_b - 1.0) * se_b * se_b * n_b : 0.0;
-    ++cells;
-    if (n == 0.0) {
-      n = n_b;
-      mean = mean_b;
-      ss = ss_b;
-      return;
-    }
-    const double total = n + n_b, d = mean_b - mean;
-    mean += d * n_b / total;
-    ss += ss_b + d * d * n * n_b / total;
-    n = total;
-  }
-  double se() const { return n > 1.0 ? std::sqrt(ss / (n - 1.0) / n) : 0.0; }
-};
-
-double json_number(const nlohmann::json& v) {
-  return v.is_number() ? v.get<double>() : std::nan("");
-}
-
 // Why j is not a cell result as write_cell_result writes it ("" when it is one): every field
 // collect reads is present with its type, each score's mean is a finite number, and a curve's
 // lists have one entry per x. NaN is written as null, so null stands for it where allowed.
@@ -247,7 +222,8 @@ std::string result_problem(const nlohmann::json& j) {
   return "";
 }
 
-// The cell result in file, validated; problem says why it cannot be used ("" when it can).
+}  // namespace
+
 nlohmann::json read_cell_result(const fs::path& file, std::string& problem) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) {
@@ -276,8 +252,6 @@ nlohmann::json read_cell_result(const fs::path& file, std::string& problem) {
   problem = result_problem(j);
   return problem.empty() ? j : nlohmann::json(nullptr);
 }
-
-}  // namespace
 
 std::uint64_t parse_seed_text(const std::string& s, const std::string& where) {
   // plain decimal digits only: no sign (so "-1" is never 2^64 - 1), no 0x, no exponent
@@ -314,10 +288,10 @@ SweepAxis parse_vary_option(const std::string& text) {
   return a;
 }
 
-SweepSpec read_sweep_file(const fs::path& file) {
-  SweepSpec spec;
-  spec.origin = "sweep file '" + file.string() + "'";
-  const YAML::Node doc = core::load_yaml_file(file.string(), "sweep file");
+namespace {
+
+// The sweep file's top-level keys are known ones; its command names an experiment.
+void read_sweep_command(const YAML::Node& doc, SweepSpec& spec) {
   if (!doc.IsMap()) usage_fail(spec.origin + ": expected a map (command, vary, seeds, ...)");
   static const std::vector<std::string> allowed = {
       "command", "config", "base",       "vary",      "zip",
@@ -340,7 +314,10 @@ SweepSpec read_sweep_file(const fs::path& file) {
   spec.experiment = experiment_of_command(spec.command, spec.origin);
   if (spec.command == "tabular") spec.command = "tabular run";
   if (spec.command == "deep") spec.command = "deep train";
+}
 
+// The base layers: the file named by 'config' (relative to the sweep file), then 'base'.
+void read_sweep_base(const YAML::Node& doc, const fs::path& file, SweepSpec& spec) {
   auto add_layer = [&](YAML::Node node, const std::string& origin) {
     if (node.IsNull()) return;
     if (!node.IsMap()) usage_fail(origin + ": expected a map of config keys");
@@ -360,7 +337,10 @@ SweepSpec read_sweep_file(const fs::path& file) {
     add_layer(core::load_yaml_file(p.string(), "config file"), "file '" + p.string() + "'");
   }
   if (const YAML::Node b = doc["base"]) add_layer(b, spec.origin + " key 'base'");
+}
 
+// The grid: one axis per 'vary' key, and one zipped axis of the 'zip' keys.
+void read_sweep_axes(const YAML::Node& doc, SweepSpec& spec) {
   if (const YAML::Node v = doc["vary"]) {
     if (!v.IsMap()) usage_fail(spec.origin + ": key 'vary': expected a map KEY: [V1, V2, ...]");
     for (const auto& kv : v) {
@@ -394,7 +374,10 @@ SweepSpec read_sweep_file(const fs::path& file) {
     spec.axes.push_back(std::move(a));
   }
   check_axes(spec.axes, spec.origin);
+}
 
+// The variants' labels, the seeds (listed, or a count from the base's seed), the resources.
+void read_sweep_labels_and_seeds(const YAML::Node& doc, SweepSpec& spec) {
   if (const YAML::Node l = doc["labels"]) {
     if (!l.IsSequence() || l.size() == 0)
       usage_fail(spec.origin + ": key 'labels': expected a list of names, one per variant");
@@ -433,6 +416,10 @@ SweepSpec read_sweep_file(const fs::path& file) {
                  (octal_looking ? core::kPlainDecimalNote : ""));
     spec.replicates = n;
   }
+}
+
+// Slurm's resources per cell: cpus, mem, time.
+void read_sweep_resources(const YAML::Node& doc, SweepSpec& spec) {
   if (const YAML::Node res = doc["resources"]) {
     if (!res.IsMap()) usage_fail(spec.origin + ": key 'resources': expected {cpus, mem, time}");
     for (const auto& kv : res) {
@@ -449,6 +436,19 @@ SweepSpec read_sweep_file(const fs::path& file) {
       }
     }
   }
+}
+
+}  // namespace
+
+SweepSpec read_sweep_file(const fs::path& file) {
+  SweepSpec spec;
+  spec.origin = "sweep file '" + file.string() + "'";
+  const YAML::Node doc = core::load_yaml_file(file.string(), "sweep file");
+  read_sweep_command(doc, spec);
+  read_sweep_base(doc, file, spec);
+  read_sweep_axes(doc, spec);
+  read_sweep_labels_and_seeds(doc, spec);
+  read_sweep_resources(doc, spec);
   return spec;
 }
 
@@ -504,11 +504,12 @@ std::string check_slurm_time(const std::string& text, const std::string& where) 
   return text;
 }
 
-SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults) {
-  check_axes(spec.axes, spec.origin);
-  SweepPlan plan;
-  // The cell count is checked before anything is built: each factor against the limit, so the
-  // product can neither allocate a huge plan nor wrap round to a small one.
+namespace {
+
+// The number of grid points, refused (naming each axis) when the grid times the seeds is over
+// kMaxSweepCells: each factor is checked against the limit before any product, so the count can
+// neither allocate a huge plan nor wrap round to a small one.
+std::size_t grid_size(const SweepSpec& spec) {
   const std::size_t n_seeds =
       spec.seeds.empty() ? static_cast<std::size_t>(std::max<std::int64_t>(1, spec.replicates))
                          : spec.seeds.size();
@@ -520,21 +521,25 @@ SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults) {
     else
       n *= a.points.size();
   }
-  if (too_many || n > kMaxSweepCells / n_seeds) {
-    std::string grid;
-    for (std::size_t k = 0; k < spec.axes.size(); ++k) {
-      if (k == 6) {
-        grid += " x ... (" + std::to_string(spec.axes.size() - 6) + " more keys)";
-        break;
-      }
-      const SweepAxis& a = spec.axes[k];
-      grid += (k ? " x " : "") + a.keys.front() + (a.keys.size() > 1 ? " (zip)" : "") + " (" +
-              std::to_string(a.points.size()) + " values)";
+  if (!too_many && n <= kMaxSweepCells / n_seeds) return n;
+  std::string grid;
+  for (std::size_t k = 0; k < spec.axes.size(); ++k) {
+    if (k == 6) {
+      grid += " x ... (" + std::to_string(spec.axes.size() - 6) + " more keys)";
+      break;
     }
-    usage_fail(spec.origin + ": the grid " + grid + " x " + std::to_string(n_seeds) +
-               " seeds is more than " + std::to_string(kMaxSweepCells) + " cells; at most " +
-               std::to_string(kMaxSweepCells) + " cells (Slurm's default MaxArraySize is 1001)");
+    const SweepAxis& a = spec.axes[k];
+    grid += (k ? " x " : "") + a.keys.front() + (a.keys.size() > 1 ? " (zip)" : "") + " (" +
+            std::to_string(a.points.size()) + " values)";
   }
+  usage_fail(spec.origin + ": the grid " + grid + " x " + std::to_string(n_seeds) +
+             " seeds is more than " + std::to_string(kMaxSweepCells) + " cells; at most " +
+             std::to_string(kMaxSweepCells) + " cells (Slurm's default MaxArraySize is 1001)");
+}
+
+// The grid's variants in order (the last axis fastest), labelled KEY=VALUE, ... or by 'labels'.
+std::vector<SweepVariant> grid_variants(const SweepSpec& spec, std::size_t n) {
+  std::vector<SweepVariant> variants;
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t rest = i;
     SweepVariant v;
@@ -546,16 +551,19 @@ SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults) {
         v.sets.insert(v.sets.begin(), a.keys[j] + "=" + point[j]);
     }
     for (const auto& s : v.sets) v.label += (v.label.empty() ? "" : ", ") + s;
-    plan.variants.push_back(std::move(v));
+    variants.push_back(std::move(v));
   }
   if (!spec.labels.empty()) {
-    if (spec.labels.size() != plan.variants.size())
+    if (spec.labels.size() != variants.size())
       usage_fail(spec.origin + ": key 'labels' has " + std::to_string(spec.labels.size()) +
-                 " names for " + std::to_string(plan.variants.size()) + " variants");
-    for (std::size_t i = 0; i < plan.variants.size(); ++i) plan.variants[i].label = spec.labels[i];
+                 " names for " + std::to_string(variants.size()) + " variants");
+    for (std::size_t i = 0; i < variants.size(); ++i) variants[i].label = spec.labels[i];
   }
-  // Every variant resolves (unknown keys, wrong types) before anything runs; its seed is the
-  // base's unless the spec lists seeds.
+  return variants;
+}
+
+// The cells' seeds: the listed ones, or `replicates` seeds from the base's seed on.
+std::vector<std::uint64_t> sweep_seeds(const SweepSpec& spec, const YAML::Node& defaults) {
   std::vector<std::uint64_t> seeds = spec.seeds;
   if (seeds.empty()) {
     core::Config cfg{YAML::Clone(defaults)};
@@ -569,18 +577,32 @@ SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults) {
                  "would wrap round to 0); give a smaller seed or list the seeds with seeds: [..]");
     for (std::int64_t k = 0; k < r; ++k) seeds.push_back(base_seed + static_cast<std::uint64_t>(k));
   }
-  // Every value of every axis is checked once, set in turn on one resolved base: no varied key
-  // lies inside another (check_axes), so whether a cell's sets apply depends on each set alone,
-  // and a grid of 1000 cells costs its 2 x 32 values, not 1000 resolved configs.
-  {
-    core::Config cfg{YAML::Clone(defaults)};
-    apply_base(cfg, spec);
-    for (const SweepAxis& a : spec.axes)
-      for (const std::vector<std::string>& point : a.points)
-        for (std::size_t j = 0; j < a.keys.size(); ++j)
-          cfg.set(a.keys[j] + "=" + point[j],
-                  spec.vary_flag.empty() ? spec.origin + " vary" : spec.vary_flag);
-  }
+  return seeds;
+}
+
+// Every value of every axis is checked once, set in turn on one resolved base: no varied key
+// lies inside another (check_axes), so whether a cell's sets apply depends on each set alone,
+// and a grid of 1000 cells costs its 2 x 32 values, not 1000 resolved configs.
+void check_axis_values(const SweepSpec& spec, const YAML::Node& defaults) {
+  core::Config cfg{YAML::Clone(defaults)};
+  apply_base(cfg, spec);
+  for (const SweepAxis& a : spec.axes)
+    for (const std::vector<std::string>& point : a.points)
+      for (std::size_t j = 0; j < a.keys.size(); ++j)
+        cfg.set(a.keys[j] + "=" + point[j],
+                spec.vary_flag.empty() ? spec.origin + " vary" : spec.vary_flag);
+}
+
+}  // namespace
+
+SweepPlan expand_sweep(SweepSpec spec, const YAML::Node& defaults) {
+  check_axes(spec.axes, spec.origin);
+  SweepPlan plan;
+  plan.variants = grid_variants(spec, grid_size(spec));
+  // Every variant resolves (unknown keys, wrong types) before anything runs; its seed is the
+  // base's unless the spec lists seeds.
+  const std::vector<std::uint64_t> seeds = sweep_seeds(spec, defaults);
+  check_axis_values(spec, defaults);
   const std::size_t n_cells = plan.variants.size() * seeds.size();
   if (n_cells > kMaxSweepCells)
     usage_fail(spec.origin + ": " + std::to_string(plan.variants.size()) + " variants x " +
@@ -662,6 +684,69 @@ YAML::Node plan_to_yaml(const SweepPlan& plan) {
   return y;
 }
 
+namespace {
+
+// sweep.yaml's spec: command, base layers, sets, axes, seeds and resources (checked again).
+SweepSpec spec_from_plan_yaml(const YAML::Node& y, const fs::path& file) {
+  SweepSpec spec;
+  spec.command = y["command"].Scalar();
+  spec.experiment = y["experiment"].Scalar();
+  spec.origin = y["origin"].Scalar();
+  for (const YAML::Node& l : y["base"])
+    spec.base.push_back({YAML::Clone(l["config"]), l["origin"].Scalar()});
+  for (const YAML::Node& s : y["sets"]) spec.sets.push_back(s.Scalar());
+  for (const YAML::Node& a : y["axes"]) {
+    SweepAxis axis;
+    for (const YAML::Node& k : a["keys"]) axis.keys.push_back(k.Scalar());
+    for (const YAML::Node& p : a["points"]) {
+      std::vector<std::string> point;
+      for (const YAML::Node& v : p) point.push_back(v.Scalar());
+      axis.points.push_back(std::move(point));
+    }
+    spec.axes.push_back(std::move(axis));
+  }
+  for (const YAML::Node& s : y["seeds"])
+    spec.seeds.push_back(parse_seed_text(s.Scalar(), file.string() + " key 'seeds'"));
+  spec.resources.cpus =
+      parse_cpus(y["resources"]["cpus"].Scalar(), file.string() + " key 'resources.cpus'");
+  if (!y["resources"]["time"].Scalar().empty())
+    check_slurm_time(y["resources"]["time"].Scalar(), file.string() + " key 'resources.time'");
+  if (!y["resources"]["mem"].Scalar().empty())
+    check_slurm_memory(y["resources"]["mem"].Scalar(), file.string() + " key 'resources.mem'");
+  spec.resources.mem = y["resources"]["mem"].Scalar();
+  spec.resources.time = y["resources"]["time"].Scalar();
+  return spec;
+}
+
+// sweep.yaml's variants and cells; a cell whose id, variant or folder is not the plan's is
+// refused, so a damaged file never points a cell (which a rerun clears) anywhere else.
+void grid_from_plan_yaml(const YAML::Node& y, const fs::path& file, SweepPlan& plan) {
+  for (const YAML::Node& v : y["variants"]) {
+    SweepVariant variant{v["label"].Scalar(), {}};
+    for (const YAML::Node& s : v["sets"]) variant.sets.push_back(s.Scalar());
+    plan.variants.push_back(std::move(variant));
+  }
+  const std::size_t n_cells = y["cells"].size();
+  if (n_cells == 0 || n_cells > kMaxSweepCells || plan.variants.empty())
+    usage_fail(file.string() + ": damaged sweep.yaml: it lists " + std::to_string(n_cells) +
+               " cells and " + std::to_string(plan.variants.size()) +
+               " variants (a plan has 1 to " + std::to_string(kMaxSweepCells) +
+               " cells); plan it again with maxinfo sweep plan FILE --out DIR --force");
+  for (const YAML::Node& c : y["cells"]) {
+    const std::string where = file.string() + " cell " + std::to_string(plan.cells.size());
+    const std::size_t id = plain_index(c["id"].Scalar(), where + " key 'id'");
+    const std::size_t variant = plain_index(c["variant"].Scalar(), where + " key 'variant'");
+    plan.cells.push_back({id, variant, parse_seed_text(c["seed"].Scalar(), where + " key 'seed'"),
+                          c["folder"].Scalar()});
+    if (id != plan.cells.size() - 1 || variant >= plan.variants.size() ||
+        plan.cells.back().folder != cell_folder_name(id, n_cells))
+      usage_fail(file.string() + ": cell " + std::to_string(plan.cells.size() - 1) +
+                 " is inconsistent (id, variant or folder)");
+  }
+}
+
+}  // namespace
+
 SweepPlan read_plan(const fs::path& dir) {
   const fs::path file = dir / "sweep.yaml";
   if (!fs::exists(file))
@@ -673,56 +758,8 @@ SweepPlan read_plan(const fs::path& dir) {
   try {
     if (!y["format"] || y["format"].Scalar() != "maxinfo sweep 1")
       usage_fail(file.string() + ": not a sweep.yaml this maxinfo wrote (format)");
-    plan.spec.command = y["command"].Scalar();
-    plan.spec.experiment = y["experiment"].Scalar();
-    plan.spec.origin = y["origin"].Scalar();
-    for (const YAML::Node& l : y["base"])
-      plan.spec.base.push_back({YAML::Clone(l["config"]), l["origin"].Scalar()});
-    for (const YAML::Node& s : y["sets"]) plan.spec.sets.push_back(s.Scalar());
-    for (const YAML::Node& a : y["axes"]) {
-      SweepAxis axis;
-      for (const YAML::Node& k : a["keys"]) axis.keys.push_back(k.Scalar());
-      for (const YAML::Node& p : a["points"]) {
-        std::vector<std::string> point;
-        for (const YAML::Node& v : p) point.push_back(v.Scalar());
-        axis.points.push_back(std::move(point));
-      }
-      plan.spec.axes.push_back(std::move(axis));
-    }
-    for (const YAML::Node& s : y["seeds"])
-      plan.spec.seeds.push_back(parse_seed_text(s.Scalar(), file.string() + " key 'seeds'"));
-    plan.spec.resources.cpus =
-        parse_cpus(y["resources"]["cpus"].Scalar(), file.string() + " key 'resources.cpus'");
-    if (!y["resources"]["time"].Scalar().empty())
-      check_slurm_time(y["resources"]["time"].Scalar(), file.string() + " key 'resources.time'");
-    if (!y["resources"]["mem"].Scalar().empty())
-      check_slurm_memory(y["resources"]["mem"].Scalar(), file.string() + " key 'resources.mem'");
-    plan.spec.resources.mem = y["resources"]["mem"].Scalar();
-    plan.spec.resources.time = y["resources"]["time"].Scalar();
-    for (const YAML::Node& v : y["variants"]) {
-      SweepVariant variant{v["label"].Scalar(), {}};
-      for (const YAML::Node& s : v["sets"]) variant.sets.push_back(s.Scalar());
-      plan.variants.push_back(std::move(variant));
-    }
-    const std::size_t n_cells = y["cells"].size();
-    if (n_cells == 0 || n_cells > kMaxSweepCells || plan.variants.empty())
-      usage_fail(file.string() + ": damaged sweep.yaml: it lists " + std::to_string(n_cells) +
-                 " cells and " + std::to_string(plan.variants.size()) +
-                 " variants (a plan has 1 to " + std::to_string(kMaxSweepCells) +
-                 " cells); plan it again with maxinfo sweep plan FILE --out DIR --force");
-    for (const YAML::Node& c : y["cells"]) {
-      const std::string where = file.string() + " cell " + std::to_string(plan.cells.size());
-      const std::size_t id = plain_index(c["id"].Scalar(), where + " key 'id'");
-      const std::size_t variant = plain_index(c["variant"].Scalar(), where + " key 'variant'");
-      plan.cells.push_back({id, variant, parse_seed_text(c["seed"].Scalar(), where + " key 'seed'"),
-                            c["folder"].Scalar()});
-      // the folder is the one plan gives this id: a sweep.yaml never points a cell (which a
-      // rerun clears) anywhere else
-      if (id != plan.cells.size() - 1 || variant >= plan.variants.size() ||
-          plan.cells.back().folder != cell_folder_name(id, n_cells))
-        usage_fail(file.string() + ": cell " + std::to_string(plan.cells.size() - 1) +
-                   " is inconsistent (id, variant or folder)");
-    }
+    plan.spec = spec_from_plan_yaml(y, file);
+    grid_from_plan_yaml(y, file, plan);
   } catch (const YAML::Exception& e) {
     usage_fail(file.string() + ": damaged sweep.yaml (" + e.msg + ")");
   } catch (const std::logic_error& e) {
@@ -831,344 +868,6 @@ bool run_cell_here(const fs::path& sweep_dir, const SweepPlan& plan, const Sweep
   }
   write_cell_result(dir, out);
   return true;
-}
-
-CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
-                             const core::RunFolder& report, bool quiet) {
-  struct MethodPools {
-    std::string method;
-    Pool score;
-    std::map<double, Pool> curve;
-    std::map<std::string, Pool> metrics;  // per-replicate values (R_T, simple_regret, ...)
-  };
-  std::vector<std::vector<MethodPools>> pools(plan.variants.size());
-  // paired[v][(metric, a, b)]: differences a − b of replicate r of the same cell (same draw)
-  std::vector<std::map<std::tuple<std::string, std::size_t, std::size_t>, Pool>> paired(
-      plan.variants.size());
-  std::vector<std::size_t> planned(plan.variants.size(), 0), done(plan.variants.size(), 0);
-  std::string x_label = "x", y_label = "value", metric = "score";
-  bool higher_is_better = false, labelled = false;
-  CollectSummary sum;
-  sum.cells_planned = plan.cells.size();
-  core::AtomicFile cells_file(report.path() / "cells.csv");
-  core::CsvWriter cells_csv(cells_file.stream(), {"cell", "variant", "seed", "folder", "done"});
-  for (const SweepCell& cell : plan.cells) {
-    ++planned[cell.variant];
-    const fs::path file = sweep_dir / cell.folder / kCellResultFile;
-    // A result that is not one write_cell_result wrote (empty, damaged, a non-finite mean) is
-    // an unfinished cell: it is left out, and said so.
-    std::string problem;
-    const nlohmann::json j = read_cell_result(file, problem);
-    const bool is_done = problem.empty();
-    cells_csv.write(cell.id, plan.variants[cell.variant].label, std::to_string(cell.seed),
-                    cell.folder, is_done);
-    if (!is_done) {
-      if (problem != "missing")
-        std::cerr << "note: cell " << cell.id << " is left out: " << file.string() << ": "
-                  << problem << " (rerun the cell: maxinfo sweep cell " << sweep_dir.string() << " "
-                  << cell.id << ")\n";
-      continue;
-    }
-    if (!labelled) {
-      x_label = j.value("x_label", x_label);
-      y_label = j.value("y_label", y_label);
-      metric = j.value("metric", metric);
-      higher_is_better = j.value("higher_is_better", false);
-      labelled = true;
-    }
-    ++done[cell.variant];
-    ++sum.cells_done;
-    auto& methods = pools[cell.variant];
-    auto find = [&](const std::string& m) -> MethodPools& {
-      for (MethodPools& p : methods)
-        if (p.method == m) return p;
-      methods.push_back({m, {}, {}, {}});
-      return methods.back();
-    };
-    std::vector<std::pair<std::size_t, const nlohmann::json*>> replicate_values;
-    for (const auto& s : j.at("scores")) {
-      MethodPools& p = find(s.at("method").get<std::string>());
-      p.score.add(s.at("n").get<double>(), json_number(s.at("mean")), json_number(s.at("se")));
-      if (s.contains("per_replicate")) {
-        replicate_values.push_back(
-            {static_cast<std::size_t>(&p - methods.data()), &s.at("per_replicate")});
-        for (const auto& [metric, values] : s.at("per_replicate").items())
-          for (const auto& v : values)
-            if (std::isfinite(json_number(v))) p.metrics[metric].add(1.0, json_number(v), 0.0);
-      }
-    }
-    for (std::size_t a = 0; a < replicate_values.size(); ++a)
-      for (std::size_t b = a + 1; b < replicate_values.size(); ++b)
-        for (const auto& [metric, va] : replicate_values[a].second->items()) {
-          if (!replicate_values[b].second->contains(metric)) continue;
-          const auto& vb = replicate_values[b].second->at(metric);
-          if (va.size() != vb.size()) continue;
-          Pool& d =
-              paired[cell.variant][{metric, replicate_values[a].first, replicate_values[b].first}];
-          for (std::size_t r = 0; r < va.size(); ++r) {
-            const double diff = json_number(va[r]) - json_number(vb[r]);
-            if (std::isfinite(diff)) d.add(1.0, diff, 0.0);
-          }
-        }
-    for (const auto& c : j.at("curves")) {
-      MethodPools& p = find(c.at("method").get<std::string>());
-      const double n = c.at("n").get<double>();
-      const auto& xs = c.at("x");
-      const auto& ms = c.at("mean");
-      const auto& ses = c.at("se");
-      for (std::size_t k = 0; k < xs.size(); ++k)
-        p.curve[json_number(xs[k])].add(n, json_number(ms[k]), json_number(ses[k]));
-    }
-  }
-  cells_file.commit();
-
-  struct Row {
-    std::size_t variant;
-    const MethodPools* pools;
-    double lower, upper;
-  };
-  std::vector<Row> rows;
-  for (std::size_t v = 0; v < pools.size(); ++v)
-    for (const MethodPools& p : pools[v]) {
-      const double se = p.score.se();
-      const double half =
-          p.score.n >= 2.0 ? core::student_t_quantile(0.975, p.score.n - 1.0) * se : 0.0;
-      rows.push_back({v, &p, p.score.mean - half, p.score.mean + half});
-    }
-  std::vector<std::size_t> order(rows.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return higher_is_better ? rows[a].pools->score.mean > rows[b].pools->score.mean
-                            : rows[a].pools->score.mean < rows[b].pools->score.mean;
-  });
-  {
-    core::AtomicFile file(report.path() / "compare.csv");
-    core::CsvWriter csv(file.stream(),
-                        {"rank", "variant", "method", metric + "_mean", metric + "_se", "ci_lower",
-                         "ci_upper", "replicates", "cells", "cells_planned"});
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      const Row& r = rows[order[k]];
-      csv.write(k + 1, plan.variants[r.variant].label, r.pools->method, r.pools->score.mean,
-                r.pools->score.se(), r.lower, r.upper, static_cast<std::int64_t>(r.pools->score.n),
-                r.pools->score.cells, planned[r.variant]);
-    }
-    file.commit();
-  }
-  std::ostringstream dat;
-  std::vector<std::string> titles;
-  {
-    core::AtomicFile file(report.path() / "curves.csv");
-    core::CsvWriter csv(file.stream(), {"variant", "method", "x", "mean", "se", "n"});
-    for (const Row& r : rows) {
-      const std::string& label = plan.variants[r.variant].label;
-      dat << "# " << gnuplot_line(label + " | " + r.pools->method) << "\n";  // one line
-      for (const auto& [x, p] : r.pools->curve) {
-        csv.write(label, r.pools->method, x, p.mean, p.se(), static_cast<std::int64_t>(p.n));
-        dat << core::format_double(x) << " " << core::format_double(p.mean) << " "
-            << core::format_double(p.se()) << "\n";
-      }
-      dat << "\n\n";
-      titles.push_back(label + " | " + r.pools->method);
-    }
-    file.commit();
-  }
-  struct PairRow {
-    std::size_t variant;
-    std::string metric, a, b;
-    double n, mean, se, t, p;
-  };
-  std::vector<PairRow> pair_rows;
-  for (std::size_t v = 0; v < paired.size(); ++v)
-    for (const auto& [key, d] : paired[v]) {
-      const auto& [metric, a, b] = key;
-      const double se = d.se();
-      double t = std::nan(""), p = std::nan("");
-      if (d.n >= 2.0) {
-        if (se > 0.0) {
-          t = d.mean / se;
-          p = 2.0 * (1.0 - core::student_t_cdf(std::abs(t), d.n - 1.0));
-        } else {
-          p = d.mean == 0.0 ? 1.0 : 0.0;
-        }
-      }
-      pair_rows.push_back(
-          {v, metric, pools[v][a].method, pools[v][b].method, d.n, d.mean, se, t, p});
-    }
-  {
-    core::AtomicFile file(report.path() / "metrics.csv");
-    core::CsvWriter csv(file.stream(), {"variant", "method", "metric", "n", "mean", "se"});
-    for (const Row& r : rows)
-      for (const auto& [metric, p] : r.pools->metrics)
-        csv.write(plan.variants[r.variant].label, r.pools->method, metric,
-                  static_cast<std::int64_t>(p.n), p.mean, p.se());
-    file.commit();
-  }
-  {
-    core::AtomicFile file(report.path() / "paired.csv");
-    core::CsvWriter csv(file.stream(), {"variant", "metric", "method_a", "method_b", "pairs",
-                                        "mean_difference", "se", "t", "p_two_sided"});
-    for (const PairRow& r : pair_rows)
-      csv.write(plan.variants[r.variant].label, r.metric, r.a, r.b, static_cast<std::int64_t>(r.n),
-                r.mean, r.se, r.t, r.p);
-    file.commit();
-  }
-  // summary.md: the same tables as markdown, for docs (a table in docs/ comes from a command)
-  {
-    auto md = [](double v, int p) {
-      if (std::isnan(v)) return std::string("–");
-      std::ostringstream o;
-      o << std::fixed << std::setprecision(p) << v;
-      return o.str();
-    };
-    std::ostringstream m;
-    m << "Ranking by " << metric
-      << (higher_is_better ? " (higher is better)" : " (lower is better)")
-      << ", mean ± s.e. over replicates × seeds, " << sum.cells_done << " of " << sum.cells_planned
-      << " cells:\n\n| rank | variant | method | " << metric
-      << " | 95% interval | replicates | cells |\n|---|---|---|---|---|---|---|\n";
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      const Row& r = rows[order[k]];
-      m << "| " << k + 1 << " | " << plan.variants[r.variant].label << " | " << r.pools->method
-        << " | " << md(r.pools->score.mean, 2) << " ± " << md(r.pools->score.se(), 2) << " | ["
-        << md(r.lower, 2) << ", " << md(r.upper, 2) << "] | "
-        << static_cast<std::int64_t>(r.pools->score.n) << " | " << r.pools->score.cells << "/"
-        << planned[r.variant] << " |\n";
-    }
-    // the curves at up to 6 evenly spaced x of the longest curve
-    std::vector<double> xs;
-    for (const Row& r : rows)
-      if (r.pools->curve.size() > xs.size()) {
-        xs.clear();
-        for (const auto& [x, p] : r.pools->curve) xs.push_back(x);
-      }
-    if (!xs.empty()) {
-      // every stride-th point counted back from the last (eval every 1000 to 10000: 2000, 4000,
-      // ..., 10000), at most 6
-      std::vector<double> picks;
-      const std::size_t stride = (xs.size() + 5) / 6;
-      for (std::size_t k = xs.size(); k >= stride && picks.size() < 6; k -= stride)
-        picks.insert(picks.begin(), xs[k - 1]);
-      m << "\n" << y_label << " (mean ± s.e.) at " << x_label << ":\n\n| variant | method |";
-      for (double x : picks) m << " " << core::format_double(x) << " |";
-      m << "\n|---|---|";
-      for (std::size_t i = 0; i < picks.size(); ++i) m << "---|";
-      m << "\n";
-      for (const Row& r : rows) {
-        m << "| " << plan.variants[r.variant].label << " | " << r.pools->method << " |";
-        for (double x : picks) {
-          const auto it = r.pools->curve.find(x);
-          m << " "
-            << (it == r.pools->curve.end()
-                    ? std::string("–")
-                    : md(it->second.mean, 1) + " ± " + md(it->second.se(), 1))
-            << " |";
-        }
-        m << "\n";
-      }
-    }
-    std::vector<std::string> metric_names;
-    for (const Row& r : rows)
-      for (const auto& [metric, p] : r.pools->metrics)
-        if (std::find(metric_names.begin(), metric_names.end(), metric) == metric_names.end())
-          metric_names.push_back(metric);
-    if (!metric_names.empty()) {
-      m << "\nPer-replicate values (mean ± s.e. over replicates × seeds):\n\n| variant | method |";
-      for (const auto& name : metric_names) m << " " << name << " |";
-      m << "\n|---|---|";
-      for (std::size_t i = 0; i < metric_names.size(); ++i) m << "---|";
-      m << "\n";
-      for (const Row& r : rows) {
-        m << "| " << plan.variants[r.variant].label << " | " << r.pools->method << " |";
-        for (const auto& name : metric_names) {
-          const auto it = r.pools->metrics.find(name);
-          const int digits = it != r.pools->metrics.end() && std::abs(it->second.mean) < 10 ? 4 : 1;
-          m << " "
-            << (it == r.pools->metrics.end()
-                    ? std::string("–")
-                    : md(it->second.mean, digits) + " ± " + md(it->second.se(), digits))
-            << " |";
-        }
-        m << "\n";
-      }
-    }
-    if (!pair_rows.empty()) {
-      m << "\nPaired differences a − b over the same replicates × seeds:\n\n"
-           "| variant | metric | a − b | mean difference | t | p (two-sided) | pairs |\n"
-           "|---|---|---|---|---|---|---|\n";
-      for (const PairRow& r : pair_rows) {
-        std::ostringstream p;
-        p << std::setprecision(2) << r.p;
-        m << "| " << plan.variants[r.variant].label << " | " << r.metric << " | " << r.a << " − "
-          << r.b << " | " << md(r.mean, 4) << " ± " << md(r.se, 4) << " | " << md(r.t, 2) << " | "
-          << p.str() << " | " << static_cast<std::int64_t>(r.n) << " |\n";
-      }
-    }
-    report.write_text("summary.md", m.str());
-  }
-  // the plot last: an interrupted drawing leaves every table in place, and the pictures are
-  // redrawn from comparison.gp
-  if (!rows.empty()) {
-    report.write_text("comparison.dat", dat.str());
-    std::ostringstream body;
-    body << "set key outside right top box noenhanced\nset grid\nset xlabel "
-         << gnuplot_quote(x_label) << "\nset ylabel " << gnuplot_quote(y_label) << "\nset title "
-         << gnuplot_quote(plan.spec.command + ": mean ± s.e. over replicates and seeds (" +
-                          std::to_string(sum.cells_done) + " of " +
-                          std::to_string(sum.cells_planned) + " cells)")
-         << " noenhanced\n";
-    BandStyle style;
-    style.data = "comparison.dat";
-    style.opacity = 0.15;
-    body << mean_se_bands(style, titles);
-    render_plot(report, "comparison", body.str(), 1300, 650);
-  }
-  if (quiet) return sum;
-  auto fixed = [](double v, int p) {
-    if (std::isnan(v)) return std::string("-");
-    std::ostringstream s;
-    s << std::fixed << std::setprecision(p) << v;
-    return s.str();
-  };
-  std::size_t wv = 7, wm = 6;
-  for (const Row& r : rows) {
-    wv = std::max(wv, plan.variants[r.variant].label.size());
-    wm = std::max(wm, r.pools->method.size());
-  }
-  std::cout << "Ranking by " << metric
-            << (higher_is_better ? " (higher is better" : " (lower is better")
-            << "; 95% t intervals over replicates and seeds)\n"
-            << std::left << std::setw(6) << "rank" << std::setw(static_cast<int>(wv) + 2)
-            << "variant" << std::setw(static_cast<int>(wm) + 2) << "method" << std::right
-            << std::setw(22) << (metric + " (mean +- se)") << std::setw(24) << "95% interval"
-            << std::setw(8) << "cells"
-            << "\n";
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    const Row& r = rows[order[k]];
-    std::cout << std::left << std::setw(6) << k + 1 << std::setw(static_cast<int>(wv) + 2)
-              << plan.variants[r.variant].label << std::setw(static_cast<int>(wm) + 2)
-              << r.pools->method << std::right << std::setw(21)
-              << (fixed(r.pools->score.mean, 2) + " +- " + fixed(r.pools->score.se(), 2))
-              << std::setw(24) << ("[" + fixed(r.lower, 2) + ", " + fixed(r.upper, 2) + "]")
-              << std::setw(8)
-              << (std::to_string(r.pools->score.cells) + "/" + std::to_string(planned[r.variant]))
-              << "\n";
-  }
-  if (!pair_rows.empty()) {
-    std::cout << "Paired differences a - b over replicates x seeds (same problem draw; "
-                 "paired.csv)\n";
-    for (const PairRow& r : pair_rows) {
-      std::ostringstream p;
-      p << std::setprecision(3) << r.p;
-      std::cout << "  " << plan.variants[r.variant].label << "  " << r.metric << ": " << r.a
-                << " - " << r.b << " = " << fixed(r.mean, 4) << " +- " << fixed(r.se, 4)
-                << "  (t = " << fixed(r.t, 2) << ", p = " << p.str() << ", "
-                << static_cast<std::int64_t>(r.n) << " pairs)\n";
-    }
-  }
-  if (sum.cells_done < sum.cells_planned)
-    std::cout << "partial: " << sum.cells_done << " of " << sum.cells_planned
-              << " cells are done; the cells column says how many each row holds\n";
-  return sum;
 }
 
 }  // namespace maxinfo::experiments

@@ -125,10 +125,14 @@ TEST(CliCommon, PathsThatAreNotFilesOrLoopAreNamedAndExitTwo) {
 TEST(CliCommon, AnUnknownCommandIsNamedWithTheCommands) {
   const CommandOutput r = run_maxinfo("frobnicate");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("error: unknown command 'frobnicate'; commands: "));
+  EXPECT_THAT(r.output, HasSubstr("error: unknown command 'frobnicate'; known: "));
   for (const char* c : {"bandit", "tabular", "gp", "compare", "plot", "list", "deep"})
     EXPECT_THAT(r.output, HasSubstr(c)) << c;
   EXPECT_THAT(r.output, ::testing::Not(HasSubstr("A subcommand is required")));
+  const CommandOutput typo = run_maxinfo("bandt --quiet");
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_THAT(typo.output, HasSubstr("error: unknown command 'bandt'; did you mean 'bandit'? "
+                                     "known: "));
   const CommandOutput none = run_maxinfo("");
   EXPECT_EQ(none.exit_code, 2);  // no command at all: CLI11's usage, still exit 2
 }
