@@ -1,6 +1,7 @@
 // Every bandit policy, top to bottom: the rules (one small class each, choosing from a Domain so
 // that each is written once for arm sets and the box), then one registry entry per policy (its
-// description, the parse of its typed options, its maker) and the registry functions.
+// description, the parse of its typed options, its maker) and the registry functions, on one
+// core::Registry.
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -10,6 +11,7 @@
 #include "maxinfo/core/argmax.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/registry.hpp"
 #include "maxinfo/core/schedule.hpp"
 #include "maxinfo/core/temperature.hpp"
 
@@ -580,18 +582,28 @@ const char* kTunerDefault = "{initial: 1.0, learning_rate: 0.01, optimizer: adam
 
 std::vector<PolicyParam> boltzmann_params(bool maxinfo) {
   std::vector<PolicyParam> p = {
-      {"tau", kTauDefault,
-       "temperature tau_t: a schedule, or 'auto' (dual descent to entropy_target)"},
-      {"entropy_target", kEntropyDefault,
-       "with tau: auto, the target entropy is log(K) times this schedule"},
-      {"tau_tuner", kTunerDefault, "with tau: auto, the dual-descent settings for log tau"},
+      {.name = "tau",
+       .default_yaml = kTauDefault,
+       .description = "temperature tau_t: a schedule, or 'auto' (dual descent to entropy_target)"},
+      {.name = "entropy_target",
+       .default_yaml = kEntropyDefault,
+       .description = "with tau: auto, the target entropy is log(K) times this schedule"},
+      {.name = "tau_tuner",
+       .default_yaml = kTunerDefault,
+       .description = "with tau: auto, the dual-descent settings for log tau"},
   };
   if (maxinfo) {
-    p.push_back({"lambda", "same",
-                 "information weight lambda_t: 'same' (= tau_t, paper eq. 7: exp(mu/tau + I)), a "
-                 "schedule, or 'auto' (dual descent on log lambda against a Polyak policy)"});
-    p.push_back({"lambda_tuner", kTunerDefault, "with lambda: auto, the dual-descent settings"});
-    p.push_back({"polyak", "0.005", "with lambda: auto, the Polyak rate of the target logits"});
+    p.push_back({.name = "lambda",
+                 .default_yaml = "same",
+                 .description = "information weight lambda_t: 'same' (= tau_t, paper eq. 7: "
+                                "exp(mu/tau + I)), a schedule, or 'auto' (dual descent on log "
+                                "lambda against a Polyak policy)"});
+    p.push_back({.name = "lambda_tuner",
+                 .default_yaml = kTunerDefault,
+                 .description = "with lambda: auto, the dual-descent settings"});
+    p.push_back({.name = "polyak",
+                 .default_yaml = "0.005",
+                 .description = "with lambda: auto, the Polyak rate of the target logits"});
   }
   return p;
 }
@@ -599,8 +611,18 @@ std::vector<PolicyParam> boltzmann_params(bool maxinfo) {
 // A function, not a namespace-scope vector: a policy registered from another file's static
 // initialiser builds the built-in entries first, possibly before such a vector is constructed.
 std::vector<PolicyParam> confidence_params() {
-  return {{"beta", "srinivas", "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
-          {"delta", "0.1", "confidence level delta in (0, 1) of the Srinivas schedule"}};
+  return {{.name = "beta",
+           .default_yaml = "srinivas",
+           .description = "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
+          {.name = "delta",
+           .default_yaml = "0.1",
+           .description = "confidence level delta in (0, 1) of the Srinivas schedule"}};
+}
+
+std::vector<PolicyParam> epsilon_params() {
+  return {{.name = "epsilon",
+           .default_yaml = kEpsilonDefault,
+           .description = "exploration rate eps_t (a schedule)"}};
 }
 
 // Auto-tuned temperatures follow an entropy over a fixed candidate set.
@@ -668,84 +690,107 @@ auto plain_maker() {
   return [](const NoOptions&, const BanditInstance&) { return std::make_unique<P>(); };
 }
 
-std::deque<PolicyEntry> builtin_policies() {
-  std::deque<PolicyEntry> e;
-  e.push_back(policy_entry<NoOptions>({"greedy", "argmax mu_{t-1}(x)", "", true, true, true, {}},
+std::vector<PolicyEntry> builtin_policies() {
+  std::vector<PolicyEntry> e;
+  e.push_back(policy_entry<NoOptions>({.name = "greedy",
+                                       .rule = "argmax mu_{t-1}(x)",
+                                       .kernel_problems = true,
+                                       .independent_problems = true,
+                                       .continuous = true},
                                       parse_nothing, plain_maker<Greedy>()));
   e.push_back(policy_entry<EpsilonOptions>(
-      {"eps-greedy",
-       "with prob. eps_t a uniform random arm, else greedy",
-       "Auer et al. 2002",
-       true,
-       true,
-       true,
-       {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
+      {.name = "eps-greedy",
+       .rule = "with prob. eps_t a uniform random arm, else greedy",
+       .citation = "Auer et al. 2002",
+       .kernel_problems = true,
+       .independent_problems = true,
+       .continuous = true,
+       .params = epsilon_params()},
       parse_epsilon, [](const EpsilonOptions& o, const BanditInstance&) {
         return std::make_unique<EpsGreedy>(o);
       }));
   e.push_back(policy_entry<EpsilonOptions>(
-      {"eps-maxinfo",
-       "with prob. eps_t argmax_x I(y_x; f | D) (= max variance), else greedy",
-       "Sukhija et al. 2025 (MaxInfoRL)",
-       true,
-       true,
-       true,
-       {{"epsilon", kEpsilonDefault, "exploration rate eps_t (a schedule)"}}},
+      {.name = "eps-maxinfo",
+       .rule = "with prob. eps_t argmax_x I(y_x; f | D) (= max variance), else greedy",
+       .citation = "Sukhija et al. 2025 (MaxInfoRL)",
+       .kernel_problems = true,
+       .independent_problems = true,
+       .continuous = true,
+       .params = epsilon_params()},
       parse_epsilon, [](const EpsilonOptions& o, const BanditInstance&) {
         return std::make_unique<EpsMaxInfo>(o);
       }));
   e.push_back(policy_entry<BoltzmannOptions>(
-      {"boltzmann", "sample x with prob. proportional to exp(mu(x) / tau_t)",
-       "Cesa-Bianchi et al. 2017", true, true, true, boltzmann_params(false)},
+      {.name = "boltzmann",
+       .rule = "sample x with prob. proportional to exp(mu(x) / tau_t)",
+       .citation = "Cesa-Bianchi et al. 2017",
+       .kernel_problems = true,
+       .independent_problems = true,
+       .continuous = true,
+       .params = boltzmann_params(false)},
       parse_boltzmann, [](const BoltzmannOptions& o, const BanditInstance&) {
         return std::make_unique<Boltzmann>(o);
       }));
   e.push_back(policy_entry<BoltzmannMaxInfoOptions>(
-      {"boltzmann-maxinfo",
-       "sample x with prob. proportional to exp((mu(x) + lambda_t I(x)) / tau_t)",
-       "Sukhija et al. 2025 (MaxInfoRL), eq. 7", true, true, true, boltzmann_params(true)},
+      {.name = "boltzmann-maxinfo",
+       .rule = "sample x with prob. proportional to exp((mu(x) + lambda_t I(x)) / tau_t)",
+       .citation = "Sukhija et al. 2025 (MaxInfoRL), eq. 7",
+       .kernel_problems = true,
+       .independent_problems = true,
+       .continuous = true,
+       .params = boltzmann_params(true)},
       parse_boltzmann_maxinfo, [](const BoltzmannMaxInfoOptions& o, const BanditInstance&) {
         return std::make_unique<Boltzmann>(o);
       }));
   e.push_back(policy_entry<ConfidenceOptions>(
-      {"gp-ucb", "argmax mu + sqrt(beta_t) sigma", "Srinivas et al. 2010, Thm 1", true, false, true,
-       confidence_params()},
+      {.name = "gp-ucb",
+       .rule = "argmax mu + sqrt(beta_t) sigma",
+       .citation = "Srinivas et al. 2010, Thm 1",
+       .kernel_problems = true,
+       .independent_problems = false,
+       .continuous = true,
+       .params = confidence_params()},
       parse_confidence, [](const ConfidenceOptions& o, const BanditInstance&) {
         return std::make_unique<GpUcb>(o);
       }));
+  e.push_back(policy_entry<NoOptions>(
+      {.name = "gp-ts",
+       .rule = "argmax of one joint posterior sample (pathwise conditioning)",
+       .citation = "Russo & Van Roy 2014; Wilson et al. 2020",
+       .kernel_problems = true,
+       .independent_problems = false,
+       .continuous = true},
+      parse_nothing, plain_maker<Thompson>()));
   e.push_back(
-      policy_entry<NoOptions>({"gp-ts",
-                               "argmax of one joint posterior sample (pathwise conditioning)",
-                               "Russo & Van Roy 2014; Wilson et al. 2020",
-                               true,
-                               false,
-                               true,
-                               {}},
-                              parse_nothing, plain_maker<Thompson>()));
-  e.push_back(policy_entry<NoOptions>({"max-variance",
-                                       "argmax sigma_{t-1}(x) (pure information; linear regret)",
-                                       "",
-                                       true,
-                                       true,
-                                       true,
-                                       {}},
-                                      parse_nothing, plain_maker<MaxVariance>()));
+      policy_entry<NoOptions>({.name = "max-variance",
+                               .rule = "argmax sigma_{t-1}(x) (pure information; linear regret)",
+                               .kernel_problems = true,
+                               .independent_problems = true,
+                               .continuous = true},
+                              parse_nothing, plain_maker<MaxVariance>()));
   e.push_back(policy_entry<ConfidenceOptions>(
-      {"ids",
-       "information-directed sampling: the distribution on two arms minimising "
-       "(expected gap)^2 / (expected gain), gaps from the UCB/LCB bounds",
-       "Russo & Van Roy 2014; Kirschner & Krause 2018", true, true, false, confidence_params()},
+      {.name = "ids",
+       .rule = "information-directed sampling: the distribution on two arms minimising "
+               "(expected gap)^2 / (expected gain), gaps from the UCB/LCB bounds",
+       .citation = "Russo & Van Roy 2014; Kirschner & Krause 2018",
+       .kernel_problems = true,
+       .independent_problems = true,
+       .continuous = false,
+       .params = confidence_params()},
       parse_confidence, [](const ConfidenceOptions& o, const BanditInstance&) {
         return std::make_unique<InformationDirected>(o);
       }));
   e.push_back(policy_entry<Ucb1Options>(
-      {"ucb1",
-       "pull each arm once, then argmax mean_i + scale sqrt(2 ln t / N_i)",
-       "Auer et al. 2002",
-       false,
-       true,
-       false,
-       {{"scale", "auto", "'auto' = 1 for Bernoulli arms, the noise sd for Gaussian arms"}}},
+      {.name = "ucb1",
+       .rule = "pull each arm once, then argmax mean_i + scale sqrt(2 ln t / N_i)",
+       .citation = "Auer et al. 2002",
+       .kernel_problems = false,
+       .independent_problems = true,
+       .continuous = false,
+       .params = {{.name = "scale",
+                   .default_yaml = "auto",
+                   .description =
+                       "'auto' = 1 for Bernoulli arms, the noise sd for Gaussian arms"}}},
       [](const core::OptionsReader& r, const PolicyContext&) {
         Ucb1Options o;
         if (!r.is("scale", "auto")) o.scale = r.positive("scale");
@@ -757,13 +802,15 @@ std::deque<PolicyEntry> builtin_policies() {
         return std::make_unique<Ucb1>(o);
       }));
   e.push_back(policy_entry<KlUcbOptions>(
-      {"kl-ucb",
-       "argmax max{q : N_i kl(mean_i, q) <= ln t + c ln ln t}",
-       "Garivier & Cappe 2011",
-       false,
-       true,
-       false,
-       {{"c", "0.0", "coefficient of ln ln t (0 is the usual practical choice)"}}},
+      {.name = "kl-ucb",
+       .rule = "argmax max{q : N_i kl(mean_i, q) <= ln t + c ln ln t}",
+       .citation = "Garivier & Cappe 2011",
+       .kernel_problems = false,
+       .independent_problems = true,
+       .continuous = false,
+       .params = {{.name = "c",
+                   .default_yaml = "0.0",
+                   .description = "coefficient of ln ln t (0 is the usual practical choice)"}}},
       [](const core::OptionsReader& r, const PolicyContext&) {
         KlUcbOptions o;
         o.c = r.number(
@@ -771,23 +818,25 @@ std::deque<PolicyEntry> builtin_policies() {
         return o;
       },
       [](const KlUcbOptions& o, const BanditInstance&) { return std::make_unique<KlUcb>(o); }));
-  e.push_back(
-      policy_entry<NoOptions>({"ts",
-                               "argmax of a posterior draw (Beta(1,1) or Gaussian prior per arm)",
-                               "Thompson 1933; Agrawal & Goyal 2012",
-                               false,
-                               true,
-                               false,
-                               {}},
-                              parse_nothing, plain_maker<Thompson>()));
+  e.push_back(policy_entry<NoOptions>(
+      {.name = "ts",
+       .rule = "argmax of a posterior draw (Beta(1,1) or Gaussian prior per arm)",
+       .citation = "Thompson 1933; Agrawal & Goyal 2012",
+       .kernel_problems = false,
+       .independent_problems = true,
+       .continuous = false},
+      parse_nothing, plain_maker<Thompson>()));
   e.push_back(policy_entry<BoltzmannGumbelOptions>(
-      {"boltzmann-gumbel",
-       "argmax mean_i + C / sqrt(N_i) Z_i, Z_i ~ Gumbel(0, 1)",
-       "Cesa-Bianchi et al. 2017",
-       false,
-       true,
-       false,
-       {{"C", "auto", "'auto' = the noise sd (0.5 for Bernoulli arms), or a positive number"}}},
+      {.name = "boltzmann-gumbel",
+       .rule = "argmax mean_i + C / sqrt(N_i) Z_i, Z_i ~ Gumbel(0, 1)",
+       .citation = "Cesa-Bianchi et al. 2017",
+       .kernel_problems = false,
+       .independent_problems = true,
+       .continuous = false,
+       .params = {{.name = "C",
+                   .default_yaml = "auto",
+                   .description = "'auto' = the noise sd (0.5 for Bernoulli arms), or a positive "
+                                  "number"}}},
       [](const core::OptionsReader& r, const PolicyContext&) {
         BoltzmannGumbelOptions o;
         if (!r.is("C", "auto")) o.C = r.positive("C");
@@ -800,9 +849,14 @@ std::deque<PolicyEntry> builtin_policies() {
   return e;
 }
 
-// Entries live in a deque: PolicySpec keeps pointers to them across later registrations.
-std::deque<PolicyEntry>& registry() {
-  static std::deque<PolicyEntry> entries = builtin_policies();
+// Built in on first use (a function-local static), so a policy registered from another file's
+// static initialiser finds the built-in entries in place whatever the initialisation order. A
+// Registry keeps its entries in a deque: PolicySpec keeps pointers to them across later
+// registrations.
+core::Registry<PolicyEntry>& registry() {
+  static core::Registry<PolicyEntry> entries(
+      "policy", [](const PolicyEntry& e) -> const std::string& { return e.info.name; },
+      builtin_policies());
   return entries;
 }
 
@@ -811,9 +865,10 @@ bool applies(const PolicyInfo& p, ProblemKind kind, bool continuous) {
   return kind == ProblemKind::kernel ? p.kernel_problems : p.independent_problems;
 }
 
-std::string policy_names(ProblemKind kind, bool continuous) {
+// The policies that run on this problem, for the refusals of one that does not.
+std::string applicable_policies(ProblemKind kind, bool continuous) {
   std::string s;
-  for (const PolicyEntry& e : registry())
+  for (const PolicyEntry& e : registry().entries())
     if (applies(e.info, kind, continuous)) s += (s.empty() ? "" : ", ") + e.info.name;
   return s;
 }
@@ -821,33 +876,29 @@ std::string policy_names(ProblemKind kind, bool continuous) {
 }  // namespace
 
 bool register_policy(PolicyEntry entry) {
-  if (entry.info.name.empty() || !entry.parse || !entry.make)
-    fail("register_policy: an entry needs a name, a parse and a make function");
-  if (find_policy(entry.info.name) != nullptr)
-    fail("register_policy: a policy named '" + entry.info.name + "' is already registered");
-  registry().push_back(std::move(entry));
+  if (!entry.parse || !entry.make)
+    fail("registering a policy: '" + entry.info.name + "' needs a parse and a make function");
+  registry().add(std::move(entry));
   return true;
 }
 
 const std::deque<PolicyEntry>& policy_entries() {
-  return registry();
+  return registry().entries();
 }
 
 const PolicyEntry* find_policy(const std::string& name) {
-  for (const PolicyEntry& e : registry())
-    if (e.info.name == name) return &e;
-  return nullptr;
+  return registry().find(name);
 }
 
 std::vector<PolicyInfo> policy_registry() {
   std::vector<PolicyInfo> out;
-  for (const PolicyEntry& e : registry()) out.push_back(e.info);
+  for (const PolicyEntry& e : registry().entries()) out.push_back(e.info);
   return out;
 }
 
 YAML::Node policy_defaults() {
   std::string text = "policies: !open default\npolicy:\n";
-  for (const PolicyEntry& e : registry()) {
+  for (const PolicyEntry& e : registry().entries()) {
     const PolicyInfo& p = e.info;
     if (p.params.empty()) {
       text += "  " + p.name + ": {}\n";
@@ -876,9 +927,9 @@ std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind
   }
   if (!list.IsSequence() || list.size() == 0) {
     usage_fail(
-        "config key 'policies': expected 'default' or a non-empty list of policy names; "
-        "valid: " +
-        policy_names(kind, continuous));
+        "config key 'policies': expected 'default' or a non-empty list of policy names, got " +
+        core::describe_yaml(list) +
+        "; the policies for this problem: " + applicable_policies(kind, continuous));
   }
   const PolicyContext context{kind, continuous};
   std::vector<PolicySpec> specs;
@@ -898,22 +949,20 @@ std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind
                  "map {name: NAME, label: LABEL, PARAM: VALUE...}, got " +
                  core::describe_yaml(entry));
     }
-    spec.entry = find_policy(spec.name);
-    if (spec.entry == nullptr) {
-      usage_fail("config key 'policies[" + std::to_string(i) + "]': unknown policy '" + spec.name +
-                 "'; valid: " + policy_names(kind, continuous));
-    }
+    const std::string key = "config key 'policies[" + std::to_string(i) + "]'";
+    spec.entry = &registry().get(spec.name, key + ": ");
     const PolicyInfo& info = spec.entry->info;
     if (!applies(info, kind, false)) {
-      usage_fail("policy '" + spec.name + "' does not apply to " +
+      usage_fail(key + ": policy '" + spec.name + "' does not apply to " +
                  (kind == ProblemKind::kernel ? "kernel problems (it needs independent arms)"
                                               : "independent arms (it needs a kernel problem)") +
-                 "; valid here: " + policy_names(kind, continuous));
+                 "; the policies for this problem: " + applicable_policies(kind, continuous));
     }
     if (continuous && !info.continuous) {
-      usage_fail("policy '" + spec.name +
-                 "' has no continuous mode (it needs a fixed arm set); valid here: " +
-                 policy_names(kind, continuous));
+      usage_fail(key + ": policy '" + spec.name +
+                 "' has no continuous mode (it needs a fixed arm set); the policies for this "
+                 "problem: " +
+                 applicable_policies(kind, continuous));
     }
     spec.label = spec.name;
     spec.params = YAML::Clone(cfg.node("policy." + spec.name));
@@ -926,10 +975,10 @@ std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind
           continue;
         }
         if (!spec.params[k]) {
-          std::string valid = "name, label";
-          for (const PolicyParam& p : info.params) valid += ", " + p.name;
-          usage_fail("config key 'policies[" + std::to_string(i) + "]." + k + "': " + spec.name +
-                     " has no parameter '" + k + "'; valid: " + valid);
+          std::vector<std::string> known = {"name", "label"};
+          for (const PolicyParam& p : info.params) known.push_back(p.name);
+          usage_fail("config key 'policies[" + std::to_string(i) + "]." + k +
+                     "': " + core::unknown_name_message(spec.name + " parameter", k, known));
         }
         spec.params[k] = YAML::Clone(kv.second);
       }

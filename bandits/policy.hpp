@@ -312,16 +312,17 @@ class BoltzmannGumbel final : public Policy {
 
 /// One tunable parameter of a policy: its name, default (YAML text) and meaning.
 struct PolicyParam {
-  std::string name, default_yaml, description;
+  std::string name{}, default_yaml{}, description{};
 };
 
-/// A registry entry's description, printed by `maxinfo list policies`.
+/// A registry entry's description, printed by `maxinfo list policies`. Written with designated
+/// initialisers; the `{}` initialisers let an entry leave out a citation or its parameters.
 struct PolicyInfo {
-  std::string name, rule, citation;
+  std::string name{}, rule{}, citation{};
   bool kernel_problems = true;       // runs on gp-sample, rkhs and the test functions
   bool independent_problems = true;  // runs on gaussian-arms and bernoulli-arms
   bool continuous = true;            // runs on the box (arms.type: continuous)
-  std::vector<PolicyParam> params;
+  std::vector<PolicyParam> params{};
 };
 
 /// Where a policy is about to run, for parse-time checks.
@@ -355,7 +356,8 @@ PolicyEntry policy_entry(PolicyInfo info, Parse parse, Make make) {
 }
 
 /// Adds a policy to the registry (e.g. from a program's or a test's start-up); a name already
-/// registered throws Error. Returns true, so `static const bool r = register_policy(...)` works.
+/// registered, or an entry without a parse or make function, throws Error (the program's
+/// mistake: exit 1). Returns true, so `static const bool r = register_policy(...)` works.
 bool register_policy(PolicyEntry entry);
 /// Every registered policy, built-in ones first, in a stable order.
 const std::deque<PolicyEntry>& policy_entries();
@@ -386,8 +388,8 @@ struct PolicySpec {
 };
 
 /// Reads `policies` (each entry a name, or {name, label, params...}) against `policy.<name>`;
-/// unknown names and parameters, duplicate labels, invalid values and policies that do not apply
-/// to the problem (kind, or the continuous box) throw UsageError naming them and what is valid.
+/// unknown names and parameters (the registry's wording), duplicate labels, invalid values and
+/// policies that do not apply to the problem (kind, or the continuous box) throw UsageError.
 std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind,
                                        bool continuous = false);
 

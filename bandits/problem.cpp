@@ -1,5 +1,6 @@
 #include "maxinfo/bandits/problem.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "maxinfo/bandits/test_functions.hpp"
@@ -7,6 +8,7 @@
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/options.hpp"
+#include "maxinfo/core/registry.hpp"
 #include "maxinfo/core/rng.hpp"
 
 namespace maxinfo::bandits {
@@ -18,30 +20,36 @@ using core::format_double;
 constexpr std::int64_t kMaxIndependentArms = 1'000'000;
 constexpr std::int64_t kMaxRkhsCenters = 10'000;
 
-// Every problem: the four families, with the test functions (built-in and registered) between
-// the GP families and the independent arms.
+constexpr ProblemFamily kFamilies[] = {
+    {.name = "gp-sample",
+     .description = "f drawn from the GP prior on the arm set (the theory's own setting)",
+     .kind = ProblemKind::kernel},
+    {.name = "rkhs",
+     .description = "f = sum_j a_j k(., z_j) on random centres, scaled to problem.rkhs_norm",
+     .kind = ProblemKind::kernel},
+    {.name = "gaussian-arms",
+     .description = "independent arms, Gaussian rewards N(mean, noise_sd^2)",
+     .kind = ProblemKind::independent},
+    {.name = "bernoulli-arms",
+     .description = "independent arms, Bernoulli(mean) rewards",
+     .kind = ProblemKind::independent},
+};
+
+// Every problem: the families, with the test functions (built-in and registered) between the
+// kernel families and the independent arms.
 std::vector<std::pair<std::string, std::string>> problem_table() {
-  std::vector<std::pair<std::string, std::string>> table = {
-      {"gp-sample", "f drawn from the GP prior on the arm set (the theory's own setting)"},
-      {"rkhs", "f = sum_j a_j k(., z_j) on random centres, scaled to problem.rkhs_norm"},
-  };
+  std::vector<std::pair<std::string, std::string>> table;
+  for (const ProblemFamily& f : kFamilies)
+    if (f.kind == ProblemKind::kernel) table.emplace_back(f.name, f.description);
   for (const std::string& name : test_function_names())
     table.emplace_back(name, test_function(name).description);
-  table.emplace_back("gaussian-arms", "independent arms, Gaussian rewards N(mean, noise_sd^2)");
-  table.emplace_back("bernoulli-arms", "independent arms, Bernoulli(mean) rewards");
+  for (const ProblemFamily& f : kFamilies)
+    if (f.kind == ProblemKind::independent) table.emplace_back(f.name, f.description);
   return table;
 }
 
 bool is_test_function(const std::string& name) {
-  for (const auto& n : test_function_names())
-    if (n == name) return true;
-  return false;
-}
-
-std::string problem_names() {
-  std::string s;
-  for (const auto& [name, _] : problem_table()) s += (s.empty() ? "" : ", ") + name;
-  return s;
+  return find_test_function(name) != nullptr;
 }
 
 // Arm coordinates from a CSV file: a header row, then one arm per row, every field a finite number.
@@ -85,9 +93,14 @@ Eigen::MatrixXd jittered_cholesky(const Eigen::MatrixXd& K) {
 
 }  // namespace
 
+std::span<const ProblemFamily> problem_families() {
+  return kFamilies;
+}
+
 ProblemKind ProblemSettings::kind() const {
-  return (name == "gaussian-arms" || name == "bernoulli-arms") ? ProblemKind::independent
-                                                               : ProblemKind::kernel;
+  for (const ProblemFamily& f : kFamilies)
+    if (f.name == name) return f.kind;
+  return ProblemKind::kernel;  // a test function
 }
 
 RewardNoise ProblemSettings::noise() const {
@@ -123,15 +136,18 @@ ProblemSettings parse_problem(const core::Config& cfg) {
   const core::OptionsReader problem(cfg.root()["problem"], "problem"),
       arms(cfg.root()["arms"], "arms");
   s.name = cfg.get<std::string>("problem.name");
-  bool known = false;
-  for (const auto& [name, _] : problem_table()) known = known || name == s.name;
-  if (!known) problem.refuse("name", "a known problem; valid: " + problem_names());
+  std::vector<std::string> names;
+  for (const auto& [name, _] : problem_table()) names.push_back(name);
+  if (std::find(names.begin(), names.end(), s.name) == names.end())
+    usage_fail("config key 'problem.name': " +
+               core::unknown_name_message("problem", s.name, names));
   s.noise_sd = problem.number(
       "noise_sd", [](double x) { return x >= 0; }, "a number >= 0");
   s.arms_type = cfg.get<std::string>("arms.type");
-  if (s.arms_type != "random" && s.arms_type != "grid" && s.arms_type != "file" &&
-      s.arms_type != "continuous") {
-    arms.refuse("type", "one of the valid types: random, grid, file, continuous");
+  const std::vector<std::string> arm_types = {"random", "grid", "file", "continuous"};
+  if (std::find(arm_types.begin(), arm_types.end(), s.arms_type) == arm_types.end()) {
+    usage_fail("config key 'arms.type': " +
+               core::unknown_name_message("arms type", s.arms_type, arm_types));
   }
   s.arm_count = cfg.get<std::int64_t>("arms.count");
   s.grid_per_axis = cfg.get<std::int64_t>("arms.per_axis");
@@ -258,9 +274,12 @@ ProblemSettings parse_problem(const core::Config& cfg) {
     }
   }
   if (s.continuous() && !is_test_function(s.name)) {
+    std::string functions;
+    for (const std::string& name : test_function_names())
+      functions += (functions.empty() ? "" : ", ") + name;
     arms.refuse("type", "a finite arm set for " + s.name +
-                            " (the continuous mode needs a test function with a known maximum: "
-                            "branin, hartmann3, hartmann6, ackley)");
+                            " (the continuous mode needs a test function with a known maximum: " +
+                            functions + ")");
   }
   return s;
 }

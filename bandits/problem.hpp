@@ -4,7 +4,9 @@
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "maxinfo/core/config.hpp"
@@ -43,6 +45,16 @@ struct ProblemSettings {
   /// Whether the arms are the whole unit cube (arms.type = continuous).
   bool continuous() const { return arms_type == "continuous"; }
 };
+
+/// A built-in problem family (every other problem is a test function): its `problem.name`, its
+/// kind and one line for `maxinfo list problems`.
+struct ProblemFamily {
+  std::string_view name, description;
+  ProblemKind kind = ProblemKind::kernel;
+};
+/// gp-sample, rkhs, gaussian-arms and bernoulli-arms: the one list of the family names, which no
+/// test function may take.
+std::span<const ProblemFamily> problem_families();
 
 /// The config keys of `problem` and `arms` with their defaults (part of `maxinfo bandit`'s config).
 YAML::Node problem_defaults();

@@ -1,12 +1,13 @@
 #include "maxinfo/bandits/test_functions.hpp"
 
 #include <cmath>
-#include <deque>
 #include <numbers>
-#include <sstream>
+#include <vector>
 
+#include "maxinfo/bandits/problem.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/registry.hpp"
 
 namespace maxinfo::bandits {
 namespace {
@@ -129,64 +130,83 @@ Eigen::VectorXd TestFunction::maximiser(int d) const {
 
 namespace {
 
-// Every entry; a deque, so a registration never moves the entries found before it.
-std::deque<TestFunction>& entries() {
-  // max_value: the supremum found by polishing the published optimum (pattern search to 1e-13),
-  // rounded UP in the 14th digit so that no point of the cube exceeds it; the published
-  // minimisers are rounded, so their values sit just below it.
-  static std::deque<TestFunction> all = {
-      {"branin", 2, -5.0 / (4.0 * kPi), &branin,
-       [](int) -> Eigen::VectorXd { return Eigen::Vector2d((kPi + 5.0) / 15.0, 2.275 / 15.0); },
-       "negated Branin-Hoo rescaled to [0,1]^2 (max -0.397887)"},
-      {"hartmann3", 3, 3.8627797873327, &hartmann3,
-       [](int) -> Eigen::VectorXd { return Eigen::Vector3d(0.114614, 0.555649, 0.852547); },
-       "negated Hartmann-3 on [0,1]^3 (max 3.86278)"},
-      {"hartmann6", 6, 3.3223680114156, &hartmann6,
-       [](int) -> Eigen::VectorXd {
+// The built-in four, in the order `maxinfo list problems` prints them. max_value: the supremum
+// found by polishing the published optimum (pattern search to 1e-13), rounded UP in the 14th
+// digit so that no point of the cube exceeds it; the published minimisers are rounded, so their
+// values sit just below it.
+std::vector<TestFunction> builtin_test_functions() {
+  return {
+      {.name = "branin",
+       .dim = 2,
+       .max_value = -5.0 / (4.0 * kPi),
+       .fn = &branin,
+       .argmax = [](int) -> Eigen::VectorXd {
+         return Eigen::Vector2d((kPi + 5.0) / 15.0, 2.275 / 15.0);
+       },
+       .description = "negated Branin-Hoo rescaled to [0,1]^2 (max -0.397887)"},
+      {.name = "hartmann3",
+       .dim = 3,
+       .max_value = 3.8627797873327,
+       .fn = &hartmann3,
+       .argmax = [](int) -> Eigen::VectorXd {
+         return Eigen::Vector3d(0.114614, 0.555649, 0.852547);
+       },
+       .description = "negated Hartmann-3 on [0,1]^3 (max 3.86278)"},
+      {.name = "hartmann6",
+       .dim = 6,
+       .max_value = 3.3223680114156,
+       .fn = &hartmann6,
+       .argmax = [](int) -> Eigen::VectorXd {
          Eigen::VectorXd x(6);
          x << 0.20169, 0.150011, 0.476874, 0.275332, 0.311652, 0.6573;
          return x;
        },
-       "negated Hartmann-6 on [0,1]^6 (max 3.32237)"},
-      {"ackley", 0, 0.0, &ackley,
-       [](int d) -> Eigen::VectorXd { return Eigen::VectorXd::Constant(d, 0.5); },
-       "negated Ackley rescaled to [0,1]^d (max 0)"},
+       .description = "negated Hartmann-6 on [0,1]^6 (max 3.32237)"},
+      {.name = "ackley",
+       .dim = 0,
+       .max_value = 0.0,
+       .fn = &ackley,
+       .argmax = [](int d) -> Eigen::VectorXd { return Eigen::VectorXd::Constant(d, 0.5); },
+       .description = "negated Ackley rescaled to [0,1]^d (max 0)"},
   };
-  return all;
 }
 
-// The problem families of bandits/problem.cpp, which no test function may be named as.
-constexpr const char* kFamilies[] = {"gp-sample", "rkhs", "gaussian-arms", "bernoulli-arms"};
+// Built in on first use (a function-local static), so a test function registered from another
+// file's static initialiser finds the built-in four in place whatever the initialisation order.
+core::Registry<TestFunction>& registry() {
+  static core::Registry<TestFunction> all(
+      "test function", [](const TestFunction& f) -> const std::string& { return f.name; },
+      builtin_test_functions());
+  return all;
+}
 
 }  // namespace
 
 bool register_test_function(TestFunction f) {
-  if (f.fn == nullptr) throw UsageError("register_test_function: '" + f.name + "' has no fn");
-  if (f.dim < 0) throw UsageError("register_test_function: '" + f.name + "' has dim < 0");
-  bool taken = false;
-  for (const char* family : kFamilies) taken = taken || f.name == family;
-  for (const TestFunction& e : entries()) taken = taken || e.name == f.name;
-  if (taken) {
-    throw UsageError("register_test_function: a problem named '" + f.name +
-                     "' is already registered");
+  // A bad entry is the program's mistake, as a duplicate is in the Registry: Error (exit 1).
+  if (f.fn == nullptr) fail("registering a test function: '" + f.name + "' has no fn");
+  if (f.dim < 0) fail("registering a test function: '" + f.name + "' has dim < 0");
+  // Test functions and the problem families share `problem.name`: a family's name is taken.
+  for (const ProblemFamily& family : problem_families()) {
+    if (f.name == family.name) {
+      fail("registering a test function: a problem family named '" + f.name +
+           "' is already registered");
+    }
   }
-  entries().push_back(std::move(f));
+  registry().add(std::move(f));
   return true;
 }
 
 std::vector<std::string> test_function_names() {
-  std::vector<std::string> names;
-  for (const TestFunction& e : entries()) names.push_back(e.name);
-  return names;
+  return registry().names();
+}
+
+const TestFunction* find_test_function(const std::string& name) {
+  return registry().find(name);
 }
 
 TestFunction test_function(const std::string& name) {
-  for (const TestFunction& e : entries())
-    if (e.name == name) return e;
-  std::ostringstream msg;
-  msg << "unknown test function '" << name << "'; valid names:";
-  for (const std::string& valid : test_function_names()) msg << ' ' << valid;
-  throw UsageError(msg.str());
+  return registry().get(name);
 }
 
 }  // namespace maxinfo::bandits

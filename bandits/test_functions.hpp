@@ -22,7 +22,7 @@ struct TestFunction {
   using ValueFn = double (*)(const Eigen::Ref<const Eigen::VectorXd>&);
 
   /// The registry name, e.g. "branin".
-  std::string name;
+  std::string name{};
   int dim = 0;             // 0 = any dimension d >= 1
   double max_value = 0.0;  // sup over [0,1]^d (never below the value at maximiser())
   /// The raw function behind value() (no dimension or domain check).
@@ -31,7 +31,7 @@ struct TestFunction {
   using MaximiserFn = Eigen::VectorXd (*)(int d);
   MaximiserFn argmax = nullptr;
   /// One line for `maxinfo list problems`.
-  std::string description;
+  std::string description{};
 
   /// f(u) for u in [0,1]^d; throws UsageError on a wrong dimension or u outside the cube.
   double value(const Eigen::Ref<const Eigen::VectorXd>& u) const;
@@ -43,12 +43,16 @@ struct TestFunction {
 
 /// Adds an objective as a bandit problem: `problem.name: NAME` then runs on random, grid or file
 /// arms and in the continuous mode, with its regret against max_value (call it from a static
-/// initialiser of its file). UsageError when the name is taken (test functions and the problem
-/// families share one namespace), fn is null, or dim < 0. Returns true.
+/// initialiser of its file). Error (the program's mistake: exit 1) when the name is empty or
+/// taken (test functions and the problem families share one namespace), fn is null, or dim < 0.
+/// Returns true.
 bool register_test_function(TestFunction f);
 /// The registry entry of a test function ("branin", "hartmann3", "hartmann6", "ackley" or a
-/// registered one); an unknown name throws UsageError listing the valid ones.
+/// registered one); an unknown name throws core::Registry's UsageError ("unknown test function
+/// 'x'; did you mean 'y'? known: ...").
 TestFunction test_function(const std::string& name);
+/// The registry entry of a test function, or nullptr when no test function has that name.
+const TestFunction* find_test_function(const std::string& name);
 /// Every registered name: the built-in four first, then in registration order.
 std::vector<std::string> test_function_names();
 

@@ -142,13 +142,33 @@ TEST(BanditPolicies, IndexPoliciesPullEveryArmFirstThenUseTheirIndex) {
 }
 
 TEST(BanditPolicies, RegistryErrorsListWhatIsValid) {
+  // an unknown name or parameter: core::Registry's one wording, the closest name suggested
   EXPECT_THAT(usage_message({"policies=[gp-ucb, nope]"}),
-              HasSubstr("unknown policy 'nope'; valid: greedy, eps-greedy, eps-maxinfo"));
-  EXPECT_THAT(usage_message({"policies=[ucb1]"}), HasSubstr("does not apply to kernel problems"));
+              HasSubstr("config key 'policies[1]': unknown policy 'nope'; known: greedy, "
+                        "eps-greedy, eps-maxinfo, boltzmann, boltzmann-maxinfo, gp-ucb"));
+  EXPECT_THAT(usage_message({"policies=[eps-maxinf]"}),
+              HasSubstr("config key 'policies[0]': unknown policy 'eps-maxinf'; did you mean "
+                        "'eps-maxinfo'? known: greedy, eps-greedy"));
+  EXPECT_EQ(usage_message({"policies=[{name: eps-maxinfo, alfa: 1}]"}),
+            "config key 'policies[0].alfa': unknown eps-maxinfo parameter 'alfa'; known: name, "
+            "label, epsilon");
+  EXPECT_EQ(usage_message({"policies=[{name: eps-maxinfo, epsilom: 0.1}]"}),
+            "config key 'policies[0].epsilom': unknown eps-maxinfo parameter 'epsilom'; did you "
+            "mean 'epsilon'? known: name, label, epsilon");
+  EXPECT_THAT(usage_message({"policies=[ucb1]"}),
+              HasSubstr("config key 'policies[0]': policy 'ucb1' does not apply to kernel "
+                        "problems (it needs independent arms); the policies for this problem: "
+                        "greedy, eps-greedy, eps-maxinfo, boltzmann, boltzmann-maxinfo, gp-ucb, "
+                        "gp-ts, max-variance, ids"));
   EXPECT_THAT(usage_message({"problem.name=gaussian-arms", "policies=[gp-ts]"}),
               HasSubstr("does not apply to independent arms"));
-  EXPECT_THAT(usage_message({"policies=[{name: eps-maxinfo, alfa: 1}]"}),
-              HasSubstr("eps-maxinfo has no parameter 'alfa'; valid: name, label, epsilon"));
+  EXPECT_THAT(usage_message({"problem.name=branin", "arms.type=continuous", "policies=[ids]"}),
+              HasSubstr("policy 'ids' has no continuous mode (it needs a fixed arm set); the "
+                        "policies for this problem: greedy, eps-greedy, eps-maxinfo, boltzmann, "
+                        "boltzmann-maxinfo, gp-ucb, gp-ts, max-variance"));
+  EXPECT_THAT(usage_message({"policies=[]"}),
+              HasSubstr("config key 'policies': expected 'default' or a non-empty list of policy "
+                        "names, got"));
   EXPECT_THAT(usage_message({"policies=[greedy, greedy]"}), HasSubstr("appears twice"));
   EXPECT_THAT(usage_message({"policy.eps-greedy.epsilon=1.5", "policies=[eps-greedy]"}),
               HasSubstr("config key 'policy.eps-greedy.epsilon': schedule 'constant' (value = "
@@ -177,6 +197,35 @@ TEST(BanditPolicies, RegistryErrorsListWhatIsValid) {
   const BanditSettings s = settings_with({"policy.eps-maxinfo.epsilon.alpha=0.25"});
   EXPECT_DOUBLE_EQ(s.policies[0].params["epsilon"]["alpha"].as<double>(), 0.25);
   EXPECT_EQ(s.policies[0].params["epsilon"]["type"].as<std::string>(), "power");
+}
+
+// A duplicate or incomplete registration is the program's mistake: core::Registry's Error (exit 1),
+// never a UsageError (exit 2), and the registry is unchanged.
+TEST(BanditPolicies, ADuplicateOrIncompleteRegistrationIsAnError) {
+  const std::size_t before = policy_entries().size();
+  const auto program_error = [](PolicyEntry entry) {
+    try {
+      register_policy(std::move(entry));
+    } catch (const UsageError& e) {
+      return std::string("a UsageError: ") + e.what();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  ASSERT_NE(find_policy("greedy"), nullptr);
+  EXPECT_EQ(program_error(*find_policy("greedy")),
+            "registering a policy: a policy named 'greedy' is already registered");
+  PolicyEntry no_make = *find_policy("gp-ucb");
+  no_make.info.name = "gp-ucb-without-make";
+  no_make.make = nullptr;
+  EXPECT_EQ(program_error(no_make),
+            "registering a policy: 'gp-ucb-without-make' needs a parse and a make function");
+  PolicyEntry unnamed = *find_policy("gp-ucb");
+  unnamed.info.name = "";
+  EXPECT_EQ(program_error(unnamed), "registering a policy: the entry has no name");
+  EXPECT_EQ(policy_entries().size(), before);
+  EXPECT_EQ(find_policy("gp-ucb-without-make"), nullptr);
 }
 
 }  // namespace

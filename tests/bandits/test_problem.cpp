@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "maxinfo/bandits/problem.hpp"
 #include "maxinfo/core/error.hpp"
@@ -129,10 +131,12 @@ TEST(BanditProblem, ArdLengthscaleListsAsDocumentedAtDimensionTwo) {
 }
 
 TEST(BanditProblem, BadInputNamesKeyValueAndRange) {
-  EXPECT_THAT(
-      usage_message({"problem.name=banana"}),
-      HasSubstr(
-          "config key 'problem.name': expected a known problem; valid: gp-sample, rkhs, branin"));
+  EXPECT_THAT(usage_message({"problem.name=banana"}),
+              HasSubstr("config key 'problem.name': unknown problem 'banana'; known: gp-sample, "
+                        "rkhs, branin, hartmann3, hartmann6, ackley, gaussian-arms, "
+                        "bernoulli-arms"));
+  EXPECT_THAT(usage_message({"problem.name=hartman6"}),
+              HasSubstr("unknown problem 'hartman6'; did you mean 'hartmann6'?"));
   EXPECT_THAT(
       usage_message({"arms.count=1"}),
       HasSubstr(
@@ -149,9 +153,32 @@ TEST(BanditProblem, BadInputNamesKeyValueAndRange) {
               HasSubstr("hartmann6 is 6-dimensional"));
   EXPECT_THAT(usage_message({"problem.name=bernoulli-arms", "problem.means=[0.5, 1.5]"}),
               HasSubstr("Bernoulli means must lie in [0, 1]"));
-  EXPECT_THAT(usage_message({"arms.type=lattice"}),
-              HasSubstr("valid types: random, grid, file, continuous"));
+  EXPECT_EQ(usage_message({"arms.type=lattice"}),
+            "config key 'arms.type': unknown arms type 'lattice'; known: random, grid, file, "
+            "continuous");
+  EXPECT_THAT(usage_message({"problem.name=rkhs", "arms.type=continuous"}),
+              HasSubstr("the continuous mode needs a test function with a known maximum: "
+                        "branin, hartmann3, hartmann6, ackley"));
   EXPECT_THAT(usage_message({"problem.noise_sd=0"}), HasSubstr("the problem is noise-free"));
+}
+
+// The problem families are one list: `maxinfo list problems` prints them around the test
+// functions, and each gives the kind its settings report.
+TEST(BanditProblem, TheFamiliesAreOneListAroundTheTestFunctions) {
+  std::vector<std::string> families;
+  for (const ProblemFamily& f : problem_families()) families.emplace_back(f.name);
+  EXPECT_EQ(families,
+            (std::vector<std::string>{"gp-sample", "rkhs", "gaussian-arms", "bernoulli-arms"}));
+  std::vector<std::string> listed;
+  for (const auto& [name, _] : list_problems()) listed.push_back(name);
+  EXPECT_EQ(listed,
+            (std::vector<std::string>{"gp-sample", "rkhs", "branin", "hartmann3", "hartmann6",
+                                      "ackley", "gaussian-arms", "bernoulli-arms"}));
+  for (const ProblemFamily& f : problem_families()) {
+    ProblemSettings s;
+    s.name = std::string(f.name);
+    EXPECT_EQ(s.kind(), f.kind) << f.name;
+  }
 }
 
 }  // namespace

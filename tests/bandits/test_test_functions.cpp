@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/rng.hpp"
@@ -100,9 +102,19 @@ TEST(TestFunctions, RegistryRejectsBadNamesAndDimensions) {
     test_function("rosenbrock");
     FAIL() << "no throw";
   } catch (const UsageError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("rosenbrock"));
-    EXPECT_THAT(e.what(), HasSubstr("branin hartmann3 hartmann6 ackley"));
+    EXPECT_THAT(e.what(), HasSubstr("unknown test function 'rosenbrock'; known: branin, "
+                                    "hartmann3, hartmann6, ackley"));
   }
+  try {
+    test_function("hartman3");
+    FAIL() << "no throw";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("unknown test function 'hartman3'; did you mean "
+                                    "'hartmann3'? known: branin, hartmann3"));
+  }
+  EXPECT_EQ(find_test_function("rosenbrock"), nullptr);
+  ASSERT_NE(find_test_function("ackley"), nullptr);
+  EXPECT_EQ(find_test_function("ackley")->dim, 0);
   try {
     test_function("hartmann6").value(Eigen::VectorXd::Constant(3, 0.5));
     FAIL() << "no throw";
@@ -125,18 +137,40 @@ TEST(TestFunctions, RegistryRejectsBadNamesAndDimensions) {
 }
 
 // register_test_function refuses a name that a test function or a problem family already has, and
-// an entry without a value function; the built-in four keep their order.
+// an entry without a value function: the program's mistake, so Error (exit 1) and never UsageError
+// (exit 2), as core::Registry refuses a duplicate. The built-in four keep their order.
 TEST(TestFunctions, RegistrationRefusesTakenNamesAndEntriesWithoutAFunction) {
-  for (const char* name : {"branin", "gp-sample", "rkhs", "gaussian-arms", "bernoulli-arms"}) {
+  const auto program_error = [](TestFunction f) {
     try {
-      register_test_function({name, 2, 0.0, &branin, nullptr, "again"});
-      FAIL() << name << " was registered twice";
+      register_test_function(std::move(f));
     } catch (const UsageError& e) {
-      EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("already registered")) << name;
+      return std::string("a UsageError: ") + e.what();
+    } catch (const Error& e) {
+      return std::string(e.what());
     }
+    return std::string("(no error)");
+  };
+  const auto entry = [](const char* name, int dim, TestFunction::ValueFn fn) {
+    return TestFunction{.name = name,
+                        .dim = dim,
+                        .max_value = 0.0,
+                        .fn = fn,
+                        .argmax = nullptr,
+                        .description = "again"};
+  };
+  EXPECT_EQ(program_error(entry("branin", 2, &branin)),
+            "registering a test function: a test function named 'branin' is already registered");
+  for (const char* family : {"gp-sample", "rkhs", "gaussian-arms", "bernoulli-arms"}) {
+    EXPECT_EQ(program_error(entry(family, 2, &branin)),
+              "registering a test function: a problem family named '" + std::string(family) +
+                  "' is already registered");
   }
-  EXPECT_THROW(register_test_function({"no-fn", 2, 0.0, nullptr, nullptr, ""}), UsageError);
-  EXPECT_THROW(register_test_function({"bad-dim", -1, 0.0, &branin, nullptr, ""}), UsageError);
+  EXPECT_EQ(program_error(entry("no-fn", 2, nullptr)),
+            "registering a test function: 'no-fn' has no fn");
+  EXPECT_EQ(program_error(entry("bad-dim", -1, &branin)),
+            "registering a test function: 'bad-dim' has dim < 0");
+  EXPECT_EQ(program_error(entry("", 2, &branin)),
+            "registering a test function: the entry has no name");
   const std::vector<std::string> names = test_function_names();
   ASSERT_GE(names.size(), 4u);
   EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 4),
