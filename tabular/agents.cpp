@@ -10,6 +10,7 @@
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/options.hpp"
+#include "maxinfo/core/registry.hpp"
 #include "maxinfo/core/schedule.hpp"
 #include "maxinfo/core/temperature.hpp"
 #include "maxinfo/tabular/dirichlet.hpp"
@@ -531,52 +532,68 @@ AgentSpec parse_ucbvi(const core::OptionsReader& r, const YAML::Node& params) {
   return spec_of("ucbvi", YAML::Clone(params), o);
 }
 
+// The built-in agents, in the order `maxinfo tabular --help` and list_agents show them.
 std::vector<AgentEntry> builtin_agents() {
   return {
-      {{"q-learning",
-        "Q-learning with epsilon-greedy actions; epsilon ~ = constant 0.1 (per episode)",
-        "epsilon: ~          # schedule over episodes; ~ = {type: constant, value: 0.1}\n"
-        "learning_rate: 0.1\ninitial_q: 0\n"},
-       parse_q_learning},
-      {{"soft-q",
-        "soft (Boltzmann) Q-learning: pi ~ exp(Q/alpha), soft TD target; alpha ~ = constant 0.05",
-        "alpha: ~            # schedule over episodes; ~ = {type: constant, value: "
-        "0.05}\nlearning_rate: 0.1\n"},
-       parse_soft_q},
-      {{"maxinfo-soft",
-        "MaxInfo soft agent: posterior-mean model, bonus = Dirichlet + reward information gain, "
-        "soft VI each "
-        "episode with pi ~ exp((Q + beta I)/alpha); beta scheduled (~ = constant 1) or auto-tuned",
-        std::string("alpha: 0.01\nbeta: ~             # schedule over episodes; ~ = {type: "
-                    "constant, value: 1}\n"
-                    "beta_auto: false    # true: dual descent on log beta (MaxInfoSAC's rule)\n"
-                    "beta_initial: 1\nbeta_learning_rate: 0.05\npolyak: 0.05        # target "
-                    "policy averaging rate per episode\n") +
-            kModel},
-       parse_maxinfo_soft},
-      {{"eps-maxinfo",
-        "epsilon-MaxInfo: w.p. epsilon act with the policy planned for the information gain "
-        "alone, else the "
-        "extrinsic one; epsilon ~ = linear 1 -> 0.1 over 75% of the steps",
-        std::string("alpha: 0.01\nepsilon: ~          # schedule over steps; ~ = {type: linear, "
-                    "start: 1, end: 0.1, fraction: 0.75}\n"
-                    "hold: 1             # steps an explore decision is held (step-switch k)\n") +
-            kModel},
-       parse_eps_maxinfo},
-      {{"psrl",
-        "posterior sampling (Osband et al. 2013): plan greedily in one posterior draw per episode",
-        kModel},
-       parse_psrl},
-      {{"ucbvi",
-        "UCBVI-CH style optimism: empirical model + Hoeffding bonus scale * H * sqrt(L / n)",
-        std::string("bonus_scale: 0.1\ndelta: 0.1\n") + kModel},
-       parse_ucbvi},
+      {.info = {.name = "q-learning",
+                .description = "Q-learning with epsilon-greedy actions; epsilon ~ = constant 0.1 "
+                               "(per episode)",
+                .defaults_yaml = "epsilon: ~          # schedule over episodes; ~ = {type: "
+                                 "constant, value: 0.1}\n"
+                                 "learning_rate: 0.1\ninitial_q: 0\n"},
+       .parse = parse_q_learning},
+      {.info = {.name = "soft-q",
+                .description = "soft (Boltzmann) Q-learning: pi ~ exp(Q/alpha), soft TD target; "
+                               "alpha ~ = constant 0.05",
+                .defaults_yaml = "alpha: ~            # schedule over episodes; ~ = {type: "
+                                 "constant, value: 0.05}\nlearning_rate: 0.1\n"},
+       .parse = parse_soft_q},
+      {.info = {.name = "maxinfo-soft",
+                .description = "MaxInfo soft agent: posterior-mean model, bonus = Dirichlet + "
+                               "reward information gain, soft VI each episode with pi ~ "
+                               "exp((Q + beta I)/alpha); beta scheduled (~ = constant 1) or "
+                               "auto-tuned",
+                .defaults_yaml =
+                    std::string(
+                        "alpha: 0.01\nbeta: ~             # schedule over episodes; ~ = "
+                        "{type: constant, value: 1}\n"
+                        "beta_auto: false    # true: dual descent on log beta "
+                        "(MaxInfoSAC's rule)\n"
+                        "beta_initial: 1\nbeta_learning_rate: 0.05\n"
+                        "polyak: 0.05        # target policy averaging rate per episode\n") +
+                    kModel},
+       .parse = parse_maxinfo_soft},
+      {.info = {.name = "eps-maxinfo",
+                .description = "epsilon-MaxInfo: w.p. epsilon act with the policy planned for the "
+                               "information gain alone, else the extrinsic one; epsilon ~ = "
+                               "linear 1 -> 0.1 over 75% of the steps",
+                .defaults_yaml =
+                    std::string("alpha: 0.01\nepsilon: ~          # schedule over steps; ~ = "
+                                "{type: linear, start: 1, end: 0.1, fraction: 0.75}\n"
+                                "hold: 1             # steps an explore decision is held "
+                                "(step-switch k)\n") +
+                    kModel},
+       .parse = parse_eps_maxinfo},
+      {.info = {.name = "psrl",
+                .description = "posterior sampling (Osband et al. 2013): plan greedily in one "
+                               "posterior draw per episode",
+                .defaults_yaml = kModel},
+       .parse = parse_psrl},
+      {.info = {.name = "ucbvi",
+                .description = "UCBVI-CH style optimism: empirical model + Hoeffding bonus scale "
+                               "* H * sqrt(L / n)",
+                .defaults_yaml = std::string("bonus_scale: 0.1\ndelta: 0.1\n") + kModel},
+       .parse = parse_ucbvi},
   };
 }
 
-std::vector<AgentEntry>& registry() {
-  static std::vector<AgentEntry> entries = builtin_agents();
-  return entries;
+// The one registry; a function-local static, so it is filled before any static registration
+// (another file's `register_agent` at start-up) reaches it, whatever the initialisation order.
+core::Registry<AgentEntry>& mutable_registry() {
+  static core::Registry<AgentEntry> r(
+      "agent", [](const AgentEntry& e) -> const std::string& { return e.info.name; },
+      builtin_agents());
+  return r;
 }
 
 }  // namespace
@@ -606,19 +623,20 @@ std::unique_ptr<Agent> make_agent(const UcbviOptions& o, const AgentContext& c) 
   return std::make_unique<Ucbvi>(o, c);
 }
 
+const core::Registry<AgentEntry>& agent_registry() {
+  return mutable_registry();
+}
+
 bool register_agent(AgentEntry entry) {
-  if (entry.info.name.empty() || !entry.parse)
-    fail("register_agent: an entry needs a name and a parse function");
-  for (const AgentEntry& e : registry())
-    if (e.info.name == entry.info.name)
-      fail("register_agent: an agent named '" + entry.info.name + "' is already registered");
-  registry().push_back(std::move(entry));
+  // The registry checks the name (empty or taken); a missing parse is the same kind of mistake.
+  if (!entry.parse) fail("registering an agent: '" + entry.info.name + "' has no parse function");
+  mutable_registry().add(std::move(entry));
   return true;
 }
 
 std::vector<AgentInfo> list_agents() {
   std::vector<AgentInfo> out;
-  for (const AgentEntry& e : registry()) out.push_back(e.info);
+  for (const AgentEntry& e : agent_registry().entries()) out.push_back(e.info);
   return out;
 }
 
@@ -629,12 +647,8 @@ YAML::Node agent_defaults() {
 }
 
 AgentSpec parse_agent(const std::string& name, const YAML::Node& params) {
-  std::string allowed;
-  for (const AgentEntry& e : registry()) {
-    if (e.info.name == name) return e.parse(core::OptionsReader(params, "agent." + name), params);
-    allowed += (allowed.empty() ? "" : ", ") + e.info.name;
-  }
-  usage_fail("config key 'agents': unknown agent '" + name + "'; allowed: " + allowed);
+  const AgentEntry& e = agent_registry().get(name, "config key 'agents': ");
+  return e.parse(core::OptionsReader(params, "agent." + name), params);
 }
 
 std::unique_ptr<Agent> make_agent(const std::string& name, const YAML::Node& params,

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "maxinfo/core/options.hpp"
+#include "maxinfo/core/registry.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/core/schedule.hpp"
 #include "maxinfo/tabular/mdp.hpp"
@@ -134,12 +135,16 @@ struct AgentEntry {
   std::function<AgentSpec(const core::OptionsReader&, const YAML::Node& params)> parse;
 };
 
-/// Adds an agent to the registry (at start-up); a name already registered throws Error.
-/// Returns true, so `static const bool r = register_agent(...)` works.
+/// Every agent's entry, the built-in six first, then the registered ones in registration order.
+const core::Registry<AgentEntry>& agent_registry();
+
+/// Adds an agent to the registry (at start-up); an empty or taken name, or no parse, throws
+/// Error. Returns true, so `static const bool r = register_agent(...)` works.
 bool register_agent(AgentEntry entry);
 
-/// Parses agent `name`'s parameter map; an unknown name or a bad value throws UsageError naming
-/// agent.NAME.KEY, the value and what is allowed.
+/// Parses agent `name`'s parameter map; an unknown name throws the registry's UsageError
+/// ("config key 'agents': unknown agent 'X'; did you mean 'Y'? known: ..."), a bad value one
+/// naming agent.NAME.KEY, the value and what is allowed.
 AgentSpec parse_agent(const std::string& name, const YAML::Node& params);
 
 /// parse_agent(name, params).make(context).

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <functional>
 #include <random>
 
+#include <yaml-cpp/yaml.h>
+
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
+#include "maxinfo/core/registry.hpp"
 #include "maxinfo/tabular/soft_bellman.hpp"
 
 namespace maxinfo::tabular {
@@ -17,10 +20,14 @@ std::int64_t pick(std::int64_t v, std::int64_t def) {
   return v == 0 ? def : v;
 }
 
-// Refuses a value out of range as core::OptionsReader does: key (env.K, or gamma), the value and
-// what is allowed.
+// Refuses a value out of range through core::OptionsReader::refuse, so its message is the one
+// every option reader gives: "config key 'KEY': expected ALLOWED, got 'VALUE'" (key env.K or
+// gamma). The values arrive typed (EnvParams), hence the one-key map to refuse from.
 void need(bool ok, const std::string& key, const std::string& value, const std::string& allowed) {
-  if (!ok) usage_fail("config key '" + key + "': expected " + allowed + ", got '" + value + "'");
+  if (ok) return;
+  YAML::Node values(YAML::NodeType::Map);
+  values[key] = value;
+  core::OptionsReader(values, "").refuse(key, allowed);
 }
 
 void require_size(std::int64_t n, std::int64_t lo, std::int64_t hi, const std::string& env) {
@@ -281,77 +288,83 @@ void build_gridworld(const EnvParams& p, Environment& e) {
   e.description = "gridworld size=" + std::to_string(n) + " slip=" + core::format_double(slip);
 }
 
-// Every entry; a deque, so a registration never moves the entries found before it.
-std::deque<EnvironmentEntry>& entries() {
-  static std::deque<EnvironmentEntry> all = [] {
-    const std::vector<EnvInfo> infos = {
-        {"riverswim",
-         "RiverSwim, Osband, Russo & Van Roy 2013 (TabulaRL): r(s0,left)=0.005, r(end,right)=1",
-         {{"size", "6"}, {"horizon", "20"}}},
-        {"riverswim-sl",
-         "RiverSwim, Strehl & Littman 2008 numbers: r(s0,left)=5, 10000 when right at the end "
-         "stays",
-         {{"size", "6"}, {"horizon", "20"}}},
-        {"deepsea",
-         "bsuite DeepSea(N), deterministic: N x N grid, move cost 0.01/N, +1 at (N-1,N-1), N steps",
-         {{"size", "10"}, {"mapping_seed", "42"}, {"randomize_actions", "true"}, {"horizon", "N"}}},
-        {"chain",
-         "rlberry Chain(L): the move fails (goes the other way) w.p. fail_prob; r(s0)=0.05, "
-         "r(end)=1",
-         {{"size", "5"}, {"fail_prob", "0.1"}, {"horizon", "20"}}},
-        {"garnet",
-         "random Garnet(S, A, branching): successors uniform, probabilities a random partition, r "
-         "~ "
-         "U(0,1)",
-         {{"size", "50"}, {"actions", "4"}, {"branching", "3"}, {"seed", "0"}, {"horizon", "20"}}},
-        {"gridworld",
-         "size x size grid from (0,0), 4 moves, +1 on entering the absorbing goal (size-1,size-1)",
-         {{"size", "6"}, {"slip", "0"}, {"horizon", "3*size"}}},
-    };
-    const std::vector<std::function<void(const EnvParams&, Environment&)>> builders = {
-        build_riverswim, build_riverswim, build_deepsea,
-        build_chain,     build_garnet,    build_gridworld};
-    std::deque<EnvironmentEntry> d;
-    for (std::size_t i = 0; i < infos.size(); ++i) d.push_back({infos[i], builders[i]});
-    return d;
-  }();
-  return all;
+// The built-in environments, in the order `maxinfo tabular --help` and list_environments show.
+std::vector<EnvironmentEntry> builtin_environments() {
+  return {
+      {.info = {.name = "riverswim",
+                .description = "RiverSwim, Osband, Russo & Van Roy 2013 (TabulaRL): "
+                               "r(s0,left)=0.005, r(end,right)=1",
+                .params = {{"size", "6"}, {"horizon", "20"}}},
+       .build = build_riverswim},
+      {.info = {.name = "riverswim-sl",
+                .description = "RiverSwim, Strehl & Littman 2008 numbers: r(s0,left)=5, 10000 "
+                               "when right at the end stays",
+                .params = {{"size", "6"}, {"horizon", "20"}}},
+       .build = build_riverswim},
+      {.info = {.name = "deepsea",
+                .description = "bsuite DeepSea(N), deterministic: N x N grid, move cost 0.01/N, "
+                               "+1 at (N-1,N-1), N steps",
+                .params = {{"size", "10"},
+                           {"mapping_seed", "42"},
+                           {"randomize_actions", "true"},
+                           {"horizon", "N"}}},
+       .build = build_deepsea},
+      {.info = {.name = "chain",
+                .description = "rlberry Chain(L): the move fails (goes the other way) w.p. "
+                               "fail_prob; r(s0)=0.05, r(end)=1",
+                .params = {{"size", "5"}, {"fail_prob", "0.1"}, {"horizon", "20"}}},
+       .build = build_chain},
+      {.info = {.name = "garnet",
+                .description = "random Garnet(S, A, branching): successors uniform, "
+                               "probabilities a random partition, r ~ U(0,1)",
+                .params = {{"size", "50"},
+                           {"actions", "4"},
+                           {"branching", "3"},
+                           {"seed", "0"},
+                           {"horizon", "20"}}},
+       .build = build_garnet},
+      {.info = {.name = "gridworld",
+                .description = "size x size grid from (0,0), 4 moves, +1 on entering the "
+                               "absorbing goal (size-1,size-1)",
+                .params = {{"size", "6"}, {"slip", "0"}, {"horizon", "3*size"}}},
+       .build = build_gridworld},
+  };
+}
+
+// The one registry; a function-local static, so it is filled before any static registration
+// (another file's `register_environment` at start-up) reaches it, whatever the order.
+core::Registry<EnvironmentEntry>& mutable_registry() {
+  static core::Registry<EnvironmentEntry> r(
+      "environment", [](const EnvironmentEntry& e) -> const std::string& { return e.info.name; },
+      builtin_environments());
+  return r;
 }
 
 }  // namespace
 
+const core::Registry<EnvironmentEntry>& environment_registry() {
+  return mutable_registry();
+}
+
 bool register_environment(EnvironmentEntry entry) {
-  if (!entry.build)
-    usage_fail("register_environment: environment '" + entry.info.name + "' has no build");
-  for (const EnvironmentEntry& e : entries())
-    if (e.info.name == entry.info.name)
-      usage_fail("register_environment: an environment named '" + entry.info.name +
-                 "' is already registered");
-  entries().push_back(std::move(entry));
+  // The registry checks the name (empty or taken); a missing build is the same kind of mistake.
+  if (!entry.build) fail("registering an environment: '" + entry.info.name + "' has no build");
+  mutable_registry().add(std::move(entry));
   return true;
 }
 
 std::vector<EnvInfo> list_environments() {
   std::vector<EnvInfo> infos;
-  for (const EnvironmentEntry& e : entries()) infos.push_back(e.info);
+  for (const EnvironmentEntry& e : environment_registry().entries()) infos.push_back(e.info);
   return infos;
 }
 
 Environment make_environment(const EnvParams& p) {
   need(p.gamma >= 0.0 && p.gamma < 1.0, "gamma", core::format_double(p.gamma), "0 <= gamma < 1");
-  const EnvironmentEntry* entry = nullptr;
-  std::string known;
-  for (const EnvironmentEntry& x : entries()) {
-    if (x.info.name == p.name) entry = &x;
-    known += (known.empty() ? "" : ", ") + x.info.name;
-  }
-  if (entry == nullptr) {
-    usage_fail("config key 'env.name': expected a known environment (unknown environment '" +
-               p.name + "'; allowed: " + known + "), got '" + p.name + "'");
-  }
+  const EnvironmentEntry& entry = environment_registry().get(p.name, "config key 'env.name': ");
   Environment e;
   e.name = p.name;
-  entry->build(p, e);
+  entry.build(p, e);
   need(e.horizon >= 1, "env.horizon", std::to_string(e.horizon), "horizon >= 1 (0 = default)");
   if (e.terminal.empty()) e.terminal.assign(static_cast<std::size_t>(e.mdp.num_states), 0);
   if (e.bad_action.empty())

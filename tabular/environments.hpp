@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "maxinfo/core/registry.hpp"
 #include "maxinfo/tabular/mdp.hpp"
 
 namespace maxinfo::tabular {
@@ -68,16 +69,21 @@ struct EnvironmentEntry {
   std::function<void(const EnvParams& params, Environment& e)> build;
 };
 
-/// Adds an environment (call it from a static initialiser of its file); UsageError when the
-/// name is taken. Returns true, so `const bool registered = register_environment(...)` reads well.
+/// Every environment's entry, the built-in six first, then the registered ones in order.
+const core::Registry<EnvironmentEntry>& environment_registry();
+
+/// Adds an environment (call it from a static initialiser of its file); an empty or taken name,
+/// or no build, throws Error. Returns true, so `const bool registered = register_environment(...)`
+/// reads well.
 bool register_environment(EnvironmentEntry entry);
 
 /// Every registered environment with its parameters: the built-in six first.
 std::vector<EnvInfo> list_environments();
 
 /// Builds a registered environment, then checks its horizon and fills the default terminal and
-/// bad-action flags and the optimal return; an unknown name or a bad parameter throws UsageError
-/// naming the config key (env.NAME), the value and what is allowed.
+/// bad-action flags and the optimal return; an unknown name throws the registry's UsageError
+/// ("config key 'env.name': unknown environment 'X'; did you mean 'Y'? known: ..."), a bad
+/// parameter one naming the config key (env.KEY), the value and what is allowed.
 Environment make_environment(const EnvParams& params);
 
 /// bsuite's DeepSea action mapping: numpy RandomState(seed).binomial(1, 0.5, [N, N]) row-major,

@@ -244,6 +244,39 @@ TEST(CliTabular, BadConfigIsNamedAndHelpListsEnvsAndAgents) {
     EXPECT_THAT(h.output, HasSubstr(n));
 }
 
+// An integer option given a fraction is refused with its key, value and range (hold 2.5 once ran
+// as 2); a misspelt agent or environment is refused with the closest name and every known one.
+TEST(CliTabular, AFractionalHoldAndMisspeltNamesAreRefusedWithTheKeyOrTheClosestName) {
+  TempDir dir("tab-names");
+  const std::string run = "tabular run --quiet --episodes 3 --replicates 1 ";
+  const CommandOutput hold = run_maxinfo(
+      run + "--agents eps-maxinfo --set agent.eps-maxinfo.hold=2.5 --out " + dir.str("x"));
+  EXPECT_EQ(hold.exit_code, 2) << hold.output;
+  EXPECT_THAT(hold.output, HasSubstr("config key 'agent.eps-maxinfo.hold': expected an integer in "
+                                     "[1, 1000000000000], got '2.5'"));
+  const CommandOutput sweeps = run_maxinfo(
+      run + "--agents psrl --set agent.psrl.plan_max_sweeps=10.5 --out " + dir.str("x"));
+  EXPECT_EQ(sweeps.exit_code, 2) << sweeps.output;
+  EXPECT_THAT(sweeps.output, HasSubstr("config key 'agent.psrl.plan_max_sweeps': expected an "
+                                       "integer in [1, 1000000000], got '10.5'"));
+  const CommandOutput agent = run_maxinfo(run + "--agents q-learning,psrll --out " + dir.str("x"));
+  EXPECT_EQ(agent.exit_code, 2) << agent.output;
+  EXPECT_THAT(agent.output, HasSubstr("config key 'agents': unknown agent 'psrll'; did you mean "
+                                      "'psrl'? known: q-learning, soft-q, maxinfo-soft, "
+                                      "eps-maxinfo, psrl, ucbvi"));
+  const CommandOutput env =
+      run_maxinfo(run + "--env gridwrold --agents q-learning --out " + dir.str("x"));
+  EXPECT_EQ(env.exit_code, 2) << env.output;
+  EXPECT_THAT(env.output, HasSubstr("config key 'env.name': unknown environment 'gridwrold'; did "
+                                    "you mean 'gridworld'? known: riverswim, riverswim-sl, "
+                                    "deepsea, chain, garnet, gridworld"));
+  const CommandOutput check =
+      run_maxinfo("tabular check --quiet --env deepse --out " + dir.str("x"));
+  EXPECT_EQ(check.exit_code, 2) << check.output;
+  EXPECT_THAT(check.output, HasSubstr("unknown environment 'deepse'; did you mean 'deepsea'?"));
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
+}
+
 TEST(CliTabular, ZeroSizeOrHorizonIsRefusedNotTakenAsTheDefault) {
   TempDir dir("tab-zero");
   for (const char* key : {"env.size", "env.horizon"}) {

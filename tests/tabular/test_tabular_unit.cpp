@@ -49,6 +49,18 @@ std::string error_of(const std::function<void()>& f) {
   return "(no UsageError)";
 }
 
+// The message of the Error (not UsageError) f throws: a program's mistake, exit 1.
+std::string program_error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const UsageError& e) {
+    return std::string("(a UsageError: ") + e.what() + ")";
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no Error)";
+}
+
 TEST(Mdp, BuilderMergesDuplicatesAndValidates) {
   MdpBuilder b(2, 1, 0.5);
   b.add_transition(0, 0, 1, 0.25);
@@ -90,22 +102,51 @@ TEST(Mdp, ValidationErrorsNameTheProblem) {
               HasSubstr("'initial' sums to 0.5"));
 }
 
-// register_environment refuses a taken name and an entry without a builder; the built-in six are
-// listed first, in their order.
-TEST(Environments, RegistrationRefusesTakenNamesAndEntriesWithoutABuilder) {
+// register_environment and register_agent refuse a taken name, an empty one and an entry
+// without a builder or parser as the program's mistake (Error, exit 1, never UsageError), and
+// leave the registry as it was; the built-in six are listed first, in their order.
+TEST(Registries, ATakenOrEmptyNameOrNoBuilderOrParserIsTheProgramsError) {
+  const std::size_t envs_before = list_environments().size();
+  const auto noop = [](const EnvParams&, Environment&) {};
   EXPECT_THAT(
-      error_of([] {
-        register_environment({{"deepsea", "again", {}}, [](const EnvParams&, Environment&) {}});
+      program_error_of([&] {
+        register_environment(
+            {.info = {.name = "deepsea", .description = "again", .params = {}}, .build = noop});
       }),
-      HasSubstr("'deepsea' is already registered"));
-  EXPECT_THAT(error_of([] {
-                register_environment({{"no-build", "none", {}}, nullptr});
+      HasSubstr("environment named 'deepsea' is already registered"));
+  EXPECT_THAT(program_error_of([&] {
+                register_environment(
+                    {.info = {.name = "", .description = "none", .params = {}}, .build = noop});
               }),
-              HasSubstr("has no build"));
+              HasSubstr("the entry has no name"));
+  EXPECT_EQ(
+      program_error_of([] {
+        register_environment(
+            {.info = {.name = "no-build", .description = "none", .params = {}}, .build = nullptr});
+      }),
+      "registering an environment: 'no-build' has no build");
+  EXPECT_EQ(list_environments().size(), envs_before);
   const std::vector<EnvInfo> envs = list_environments();
   ASSERT_GE(envs.size(), 6u);
   const char* builtin[] = {"riverswim", "riverswim-sl", "deepsea", "chain", "garnet", "gridworld"};
   for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(envs[i].name, builtin[i]);
+  EXPECT_EQ(environment_registry().names().size(), envs.size());
+
+  const std::size_t agents_before = list_agents().size();
+  const auto parse = [](const core::OptionsReader&, const YAML::Node&) { return AgentSpec{}; };
+  EXPECT_THAT(
+      program_error_of([&] {
+        register_agent({.info = {.name = "psrl", .description = "again", .defaults_yaml = ""},
+                        .parse = parse});
+      }),
+      HasSubstr("agent named 'psrl' is already registered"));
+  EXPECT_EQ(
+      program_error_of([] {
+        register_agent({.info = {.name = "no-parse", .description = "none", .defaults_yaml = ""},
+                        .parse = nullptr});
+      }),
+      "registering an agent: 'no-parse' has no parse function");
+  EXPECT_EQ(list_agents().size(), agents_before);
 }
 
 TEST(Mdp, YamlRoundTripAndCsvTriplets) {
@@ -473,8 +514,14 @@ TEST(Environments, AllBuildAndBadParametersAreNamed) {
   }
   EnvParams p;
   p.name = "nope";
+  // the registry's one wording for an unknown name, with the closest name when one is near
+  EXPECT_EQ(error_of([&] { make_environment(p); }),
+            "config key 'env.name': unknown environment 'nope'; known: riverswim, riverswim-sl, "
+            "deepsea, chain, garnet, gridworld");
+  p.name = "deepse";
   EXPECT_THAT(error_of([&] { make_environment(p); }),
-              HasSubstr("unknown environment 'nope'; allowed: riverswim"));
+              HasSubstr("config key 'env.name': unknown environment 'deepse'; did you mean "
+                        "'deepsea'? known: riverswim, "));
   p.name = "garnet";
   p.size = 5;
   p.branching = 6;
@@ -584,8 +631,12 @@ TEST(Agents, SameSeedSameRunAndBadParamsAreNamed) {
   bad["beta"] = YAML::Load("{type: wobble}");
   EXPECT_THAT(error_of([&] { make_agent("maxinfo-soft", bad, c); }),
               HasSubstr("agent.maxinfo-soft.beta"));
-  EXPECT_THAT(error_of([&] { make_agent("sarsa", defaults["psrl"], c); }),
-              HasSubstr("unknown agent 'sarsa'"));
+  EXPECT_EQ(error_of([&] { make_agent("sarsa", defaults["psrl"], c); }),
+            "config key 'agents': unknown agent 'sarsa'; known: q-learning, soft-q, maxinfo-soft, "
+            "eps-maxinfo, psrl, ucbvi");
+  EXPECT_THAT(error_of([&] { parse_agent("maxinfo_soft", defaults["maxinfo-soft"]); }),
+              HasSubstr("config key 'agents': unknown agent 'maxinfo_soft'; did you mean "
+                        "'maxinfo-soft'? known: q-learning, "));
 }
 
 // Integer options are read as integers: 2.5 or 1e3 is refused with the key, never truncated
