@@ -11,6 +11,7 @@
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/options.hpp"
+#include "maxinfo/core/registry.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/tabular/agents.hpp"
 #include "maxinfo/tabular/checks.hpp"
@@ -353,17 +354,26 @@ void bind_tabular(py::module_& m) {
           else if (k == "gamma")
             p.gamma = r.number(k);
           else
-            throw UsageError("env." + k +
-                             ": unknown; valid: size, actions, branching, fail_prob, "
-                             "slip, mapping_seed, randomize_actions, seed, horizon, gamma");
+            // the registries' one wording for an unknown name, the closest key suggested
+            usage_fail("config key 'env': " +
+                       core::unknown_name_message(
+                           "key", k,
+                           {"size", "actions", "branching", "fail_prob", "slip", "mapping_seed",
+                            "randomize_actions", "seed", "horizon", "gamma"}));
         }
         const tab::Environment e = tab::make_environment(p);
-        YAML::Node params = YAML::Clone(tab::agent_defaults()[agent]);
-        if (!params.IsDefined()) params = YAML::Node(YAML::NodeType::Map);
+        const YAML::Node defaults = tab::agent_defaults()[agent];
+        YAML::Node params =
+            defaults.IsDefined() ? YAML::Clone(defaults) : YAML::Node(YAML::NodeType::Map);
+        std::vector<std::string> known;
+        if (defaults.IsDefined())
+          for (auto kv : defaults) known.push_back(kv.first.Scalar());
         for (auto kv : options) {
           const std::string k = py::str(kv.first);
-          if (!params[k].IsDefined() && tab::agent_defaults()[agent].IsDefined())
-            throw UsageError("agent." + agent + "." + k + ": unknown parameter");
+          // an unknown agent is left to parse_agent, which names it
+          if (defaults.IsDefined() && !defaults[k].IsDefined())
+            usage_fail("config key 'agent." + agent +
+                       "': " + core::unknown_name_message("key", k, known));
           params[k] = to_yaml(kv.second, "agent." + agent + "." + k);
         }
         const tab::AgentSpec spec = tab::parse_agent(agent, params);

@@ -105,6 +105,23 @@ def test_bad_solver_input_raises_value_error():
         tabular.run_agent("riverswim", "sarsa", 5)
 
 
+def test_misspelt_names_and_keys_raise_with_the_closest_one():
+    # the CLI's one wording for an unknown name: the closest name, then every known one
+    with pytest.raises(ValueError, match="unknown agent 'psrll'; did you mean 'psrl'"):
+        tabular.run_agent("riverswim", "psrll", 5)
+    with pytest.raises(ValueError, match="unknown environment 'deepse'; did you mean 'deepsea'"):
+        tabular.make_environment("deepse")
+    with pytest.raises(ValueError, match="config key 'env': unknown key 'sizee'; did you mean "
+                                         r"'size'\? known: size, actions"):
+        tabular.run_agent("riverswim", "psrl", 5, env_params={"sizee": 3})
+    with pytest.raises(ValueError, match="config key 'agent.psrl': unknown key 'priorr'; did you "
+                                         "mean 'prior'"):
+        tabular.run_agent("riverswim", "psrl", 5, options={"priorr": 1})
+    with pytest.raises(ValueError, match="config key 'agent.eps-maxinfo.hold': expected an "
+                                         r"integer in \[1, 1000000000000\], got '2.5'"):
+        tabular.run_agent("riverswim", "eps-maxinfo", 5, options={"hold": 2.5})
+
+
 def test_check_theorem_gives_the_cli_checks(cli, tmp_path):
     cli("tabular", "check", "--quiet", "--env", "riverswim", "--out", tmp_path / "c")
     rows = read_csv(tmp_path / "c" / "checks.csv")
