@@ -20,15 +20,14 @@ const bool sphere = mb::register_test_function(
      "-||u - 0.3||^2 on [0,1]^d (a test-only problem, max 0)"});
 
 // pymdptoolbox's two-state MDP (tabular::two_state_example) with episodes of env.horizon steps.
-const bool two_state =
-    mt::register_environment({{"two-state",
-                               "pymdptoolbox's small() MDP: 2 states, 2 actions (a test-only env)",
-                               {{"horizon", "10"}}},
-                              [](const mt::EnvParams& p, mt::Environment& e) {
-                                e.mdp = mt::two_state_example(p.gamma);
-                                e.horizon = p.horizon == 0 ? 10 : p.horizon;
-                                e.description =
-                                    "two-state gamma=" + maxinfo::core::format_double(p.gamma);
-                              }});
+const bool two_state = mt::register_environment(
+    {.info = {.name = "two-state",
+              .description = "pymdptoolbox's small() MDP: 2 states, 2 actions (a test-only env)",
+              .params = {{"horizon", "10"}}},
+     .build = [](const mt::EnvParams& p, mt::Environment& e) {
+       e.mdp = mt::two_state_example(p.gamma);
+       e.horizon = p.horizon == 0 ? 10 : p.horizon;
+       e.description = "two-state gamma=" + maxinfo::core::format_double(p.gamma);
+     }});
 
 }  // namespace

@@ -83,7 +83,8 @@ TEST(CliRegistered, AnEnvironmentRegisteredFromATestFileRunsAndPassesTheTheoremC
   const CommandOutput shipped =
       run_maxinfo("tabular run --quiet --env two-state --out " + dir.str("x"));
   EXPECT_EQ(shipped.exit_code, 2);
-  EXPECT_THAT(shipped.output, HasSubstr("unknown environment 'two-state'; allowed: riverswim"));
+  EXPECT_THAT(shipped.output, HasSubstr("config key 'env.name': unknown environment 'two-state'; "
+                                        "known: riverswim"));
 }
 
 }  // namespace
