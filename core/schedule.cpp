@@ -8,6 +8,7 @@
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/registry.hpp"
 
 namespace maxinfo::core {
 
@@ -29,70 +30,6 @@ YAML::Node yaml_number(double v) {
   if (std::isinf(v)) return YAML::Node(v > 0 ? ".inf" : "-.inf");
   return YAML::Node(format_double(v));
 }
-
-// Reads the parameters of one schedule map, checking keys and values so errors name them.
-class Params {
- public:
-  Params(const YAML::Node& node, std::string type, std::vector<std::string> allowed)
-      : node_(node), type_(std::move(type)) {
-    if (!node_.IsMap()) return;
-    for (const auto& kv : node_) {
-      const std::string key = kv.first.Scalar();
-      if (key == "type") continue;
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        throw UsageError("schedule '" + type_ + "': unknown parameter '" + key +
-                         "'; allowed: " + (allowed.empty() ? "(none)" : join(allowed)));
-      }
-    }
-  }
-
-  // The parameter as a finite double (or +inf if allow_inf), checked by `ok` whose rule is
-  // spelled out in `range` for the error message.
-  double number(const std::string& key, std::optional<double> fallback,
-                const std::function<bool(double)>& ok, const std::string& range,
-                bool allow_inf = false) const {
-    const YAML::Node v = node_.IsMap() ? node_[key] : YAML::Node();
-    if (!v.IsDefined() || v.IsNull()) {
-      if (fallback) return *fallback;
-      throw UsageError("schedule '" + type_ + "': missing required parameter '" + key + "' (" +
-                       range + ")");
-    }
-    const std::optional<double> x = v.IsScalar() ? parse_double(v.Scalar()) : std::nullopt;
-    if (!x) {
-      throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
-                       " is not a number; allowed: " + range);
-    }
-    const bool finite_enough = std::isfinite(*x) || (allow_inf && *x > 0);
-    if (!finite_enough || !ok(*x)) {
-      throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
-                       " is out of range; allowed: " + range);
-    }
-    return *x;
-  }
-
-  // The parameter as an integer checked by `ok`.
-  std::int64_t integer(const std::string& key, const std::function<bool(std::int64_t)>& ok,
-                       const std::string& range) const {
-    const YAML::Node v = node_.IsMap() ? node_[key] : YAML::Node();
-    if (!v.IsDefined() || v.IsNull()) {
-      throw UsageError("schedule '" + type_ + "': missing required parameter '" + key + "' (" +
-                       range + ")");
-    }
-    const std::optional<std::int64_t> x =
-        v.IsScalar() ? parse_int64(v.Scalar()) : std::optional<std::int64_t>();
-    // 010 would be ten here but eight to yaml-cpp and C: refused, saying how to write it.
-    const bool decimal = !v.IsScalar() || !is_non_decimal_integer(v.Scalar());
-    if (!x || !ok(*x) || !decimal) {
-      throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
-                       " is invalid; allowed: " + range + (decimal ? "" : kPlainDecimalNote));
-    }
-    return *x;
-  }
-
- private:
-  YAML::Node node_;
-  std::string type_;
-};
 
 void check_step(std::int64_t t) {
   if (t < 1) fail("schedule: step t must be >= 1, got " + std::to_string(t));
@@ -209,69 +146,124 @@ class ExploreFirst final : public Schedule {
   std::int64_t steps_;
 };
 
-struct Entry {
-  ScheduleInfo info;
-  std::function<std::unique_ptr<Schedule>(const Params&)> make;
-};
-
 std::vector<std::string> param_names(const ScheduleInfo& info) {
   std::vector<std::string> names;
   for (const auto& p : info.params) names.push_back(p.first);
   return names;
 }
 
-const std::vector<Entry>& registry() {
-  static const std::vector<Entry> entries = [] {
-    const auto nonneg = [](double x) { return x >= 0; };
-    const auto positive = [](double x) { return x > 0; };
-    std::vector<Entry> e;
-    e.push_back(
-        {{"constant", "the same value at every step", {{"value", ""}}}, [](const Params& p) {
-           return std::make_unique<Constant>(p.number(
-               "value", std::nullopt, [](double x) { return x >= 0; }, "a finite number >= 0"));
-         }});
-    e.push_back({{"power",
-                  "min(cap, c * t^-alpha); the paper's default eps_t with c = 1, alpha = 1/3",
-                  {{"c", "1"}, {"alpha", "0.3333333333333333"}, {"cap", "1"}}},
-                 [=](const Params& p) {
-                   const double c = p.number("c", 1.0, positive, "c > 0, finite");
-                   const double alpha = p.number("alpha", 1.0 / 3.0, nonneg, "alpha >= 0, finite");
-                   const double cap =
-                       p.number("cap", 1.0, positive, "cap > 0 (.inf for none)", true);
-                   return std::make_unique<Power>(c, alpha, cap);
-                 }});
-    e.push_back({{"inverse-log", "c / log(t + e)", {{"c", "1"}}}, [=](const Params& p) {
-                   return std::make_unique<InverseLog>(
-                       p.number("c", 1.0, positive, "c > 0, finite"));
-                 }});
-    e.push_back({{"linear",
-                  "from start at t = 1 to end at t = fraction * horizon, then held at end",
-                  {{"start", "1"}, {"end", "0.1"}, {"fraction", "0.75"}}},
-                 [=](const Params& p) {
-                   const double start = p.number("start", 1.0, nonneg, "start >= 0, finite");
-                   const double end = p.number("end", 0.1, nonneg, "end >= 0, finite");
-                   const double frac = p.number(
-                       "fraction", 0.75, [](double x) { return x > 0 && x <= 1; },
-                       "0 < fraction <= 1");
-                   return std::make_unique<Linear>(start, end, frac);
-                 }});
-    e.push_back(
-        {{"explore-first", "1 for t <= steps, then 0", {{"steps", ""}}}, [](const Params& p) {
-           return std::make_unique<ExploreFirst>(p.integer(
-               "steps", [](std::int64_t s) { return s >= 0; }, "an integer >= 0"));
-         }});
-    return e;
-  }();
-  return entries;
+// The built-in types, in the order `maxinfo list schedules` shows them.
+std::vector<ScheduleEntry> builtin_schedules() {
+  const auto nonneg = [](double x) { return x >= 0; };
+  const auto positive = [](double x) { return x > 0; };
+  std::vector<ScheduleEntry> e;
+  e.push_back(
+      {.info = {"constant", "the same value at every step", {{"value", ""}}},
+       .make = [](const ScheduleParams& p) {
+         return std::make_unique<Constant>(p.number(
+             "value", std::nullopt, [](double x) { return x >= 0; }, "a finite number >= 0"));
+       }});
+  e.push_back({.info = {"power",
+                        "min(cap, c * t^-alpha); the paper's default eps_t with c = 1, alpha = 1/3",
+                        {{"c", "1"}, {"alpha", "0.3333333333333333"}, {"cap", "1"}}},
+               .make = [=](const ScheduleParams& p) {
+                 const double c = p.number("c", 1.0, positive, "c > 0, finite");
+                 const double alpha = p.number("alpha", 1.0 / 3.0, nonneg, "alpha >= 0, finite");
+                 const double cap = p.number("cap", 1.0, positive, "cap > 0 (.inf for none)", true);
+                 return std::make_unique<Power>(c, alpha, cap);
+               }});
+  e.push_back({.info = {"inverse-log", "c / log(t + e)", {{"c", "1"}}},
+               .make = [=](const ScheduleParams& p) {
+                 return std::make_unique<InverseLog>(p.number("c", 1.0, positive, "c > 0, finite"));
+               }});
+  e.push_back({.info = {"linear",
+                        "from start at t = 1 to end at t = fraction * horizon, then held at end",
+                        {{"start", "1"}, {"end", "0.1"}, {"fraction", "0.75"}}},
+               .make = [=](const ScheduleParams& p) {
+                 const double start = p.number("start", 1.0, nonneg, "start >= 0, finite");
+                 const double end = p.number("end", 0.1, nonneg, "end >= 0, finite");
+                 const double frac = p.number(
+                     "fraction", 0.75, [](double x) { return x > 0 && x <= 1; },
+                     "0 < fraction <= 1");
+                 return std::make_unique<Linear>(start, end, frac);
+               }});
+  e.push_back({.info = {"explore-first", "1 for t <= steps, then 0", {{"steps", ""}}},
+               .make = [](const ScheduleParams& p) {
+                 return std::make_unique<ExploreFirst>(p.integer(
+                     "steps", [](std::int64_t s) { return s >= 0; }, "an integer >= 0"));
+               }});
+  return e;
 }
 
-std::string valid_types() {
-  std::vector<std::string> names;
-  for (const auto& e : registry()) names.push_back(e.info.name);
-  return join(names);
+// Every type; a function-local static, so registrations from other files' static initialisers
+// find it built whatever the initialisation order.
+Registry<ScheduleEntry>& registry() {
+  static Registry<ScheduleEntry> r(
+      "schedule", [](const ScheduleEntry& e) -> const std::string& { return e.info.name; },
+      builtin_schedules());
+  return r;
+}
+
+std::string known_types() {
+  return join(registry().names());
 }
 
 }  // namespace
+
+ScheduleParams::ScheduleParams(const YAML::Node& node, std::string type,
+                               const std::vector<std::string>& allowed)
+    : node_(node), type_(std::move(type)) {
+  if (!node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.Scalar();
+    if (key == "type") continue;
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      throw UsageError("schedule '" + type_ + "': unknown parameter '" + key +
+                       "'; allowed: " + (allowed.empty() ? "(none)" : join(allowed)));
+    }
+  }
+}
+
+double ScheduleParams::number(const std::string& key, std::optional<double> fallback,
+                              const std::function<bool(double)>& ok, const std::string& range,
+                              bool allow_inf) const {
+  const YAML::Node v = node_.IsMap() ? node_[key] : YAML::Node();
+  if (!v.IsDefined() || v.IsNull()) {
+    if (fallback) return *fallback;
+    throw UsageError("schedule '" + type_ + "': missing required parameter '" + key + "' (" +
+                     range + ")");
+  }
+  const std::optional<double> x = v.IsScalar() ? parse_double(v.Scalar()) : std::nullopt;
+  if (!x) {
+    throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
+                     " is not a number; allowed: " + range);
+  }
+  const bool finite_enough = std::isfinite(*x) || (allow_inf && *x > 0);
+  if (!finite_enough || !ok(*x)) {
+    throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
+                     " is out of range; allowed: " + range);
+  }
+  return *x;
+}
+
+std::int64_t ScheduleParams::integer(const std::string& key,
+                                     const std::function<bool(std::int64_t)>& ok,
+                                     const std::string& range) const {
+  const YAML::Node v = node_.IsMap() ? node_[key] : YAML::Node();
+  if (!v.IsDefined() || v.IsNull()) {
+    throw UsageError("schedule '" + type_ + "': missing required parameter '" + key + "' (" +
+                     range + ")");
+  }
+  const std::optional<std::int64_t> x =
+      v.IsScalar() ? parse_int64(v.Scalar()) : std::optional<std::int64_t>();
+  // 010 would be ten here but eight to yaml-cpp and C: refused, saying how to write it.
+  const bool decimal = !v.IsScalar() || !is_non_decimal_integer(v.Scalar());
+  if (!x || !ok(*x) || !decimal) {
+    throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
+                     " is invalid; allowed: " + range + (decimal ? "" : kPlainDecimalNote));
+  }
+  return *x;
+}
 
 std::unique_ptr<Schedule> make_schedule(const YAML::Node& node) {
   if (node.IsDefined() && node.IsScalar()) {
@@ -288,17 +280,15 @@ std::unique_ptr<Schedule> make_schedule(const YAML::Node& node) {
   }
   if (!node.IsDefined() || !node.IsMap()) {
     throw UsageError("schedule: expected a number or a map {type: NAME, ...}, got " +
-                     describe_yaml(node) + "; valid types: " + valid_types());
+                     describe_yaml(node) + "; known: " + known_types());
   }
   const YAML::Node type = node["type"];
   if (!type.IsDefined() || !type.IsScalar()) {
     throw UsageError("schedule: missing 'type' (got " + describe_yaml(type) +
-                     "); valid types: " + valid_types());
+                     "); known: " + known_types());
   }
-  for (const auto& e : registry()) {
-    if (e.info.name == type.Scalar()) return e.make(Params(node, e.info.name, param_names(e.info)));
-  }
-  throw UsageError("schedule: unknown type '" + type.Scalar() + "'; valid types: " + valid_types());
+  const ScheduleEntry& e = registry().get(type.Scalar());
+  return e.make(ScheduleParams(node, e.info.name, param_names(e.info)));
 }
 
 std::unique_ptr<Schedule> power_schedule(double c, double alpha) {
@@ -347,9 +337,15 @@ std::unique_ptr<Schedule> make_probability_schedule(const YAML::Node& node,
   return s;
 }
 
+bool register_schedule(ScheduleEntry entry) {
+  if (!entry.make) fail("registering a schedule: '" + entry.info.name + "' has no make");
+  registry().add(std::move(entry));
+  return true;
+}
+
 std::vector<ScheduleInfo> list_schedules() {
   std::vector<ScheduleInfo> out;
-  for (const auto& e : registry()) out.push_back(e.info);
+  for (const ScheduleEntry& e : registry().entries()) out.push_back(e.info);
   return out;
 }
 

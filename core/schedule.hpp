@@ -1,7 +1,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,13 +45,45 @@ std::unique_ptr<Schedule> constant_schedule(double value);
 // From start to end linearly over `fraction` of the horizon, then end (the `linear` type).
 std::unique_ptr<Schedule> linear_schedule(double start, double end, double fraction);
 
-// One registry entry, for `maxinfo list schedules`.
+// What `maxinfo list schedules` says of a schedule type.
 struct ScheduleInfo {
   std::string name, description;
   std::vector<std::pair<std::string, std::string>> params;  // name, default ("" = required)
 };
 
-// Every schedule type, with its parameters and their defaults.
+// The parameters of one {type: NAME, ...} map, read for a ScheduleEntry's make: every refusal is
+// a UsageError naming the schedule, the parameter, its value and what is allowed.
+class ScheduleParams {
+ public:
+  // node: the map (anything else: every parameter is missing); type: the schedule's name;
+  // allowed: its parameter names (UsageError on any other key but `type`).
+  ScheduleParams(const YAML::Node& node, std::string type, const std::vector<std::string>& allowed);
+  // The parameter as a finite double (or +inf when allow_inf), checked by ok, whose rule range
+  // spells out; missing or null: fallback, or a UsageError when there is none.
+  double number(const std::string& key, std::optional<double> fallback,
+                const std::function<bool(double)>& ok, const std::string& range,
+                bool allow_inf = false) const;
+  // The parameter as a decimal integer checked by ok (required).
+  std::int64_t integer(const std::string& key, const std::function<bool(std::int64_t)>& ok,
+                       const std::string& range) const;
+
+ private:
+  YAML::Node node_;
+  std::string type_;
+};
+
+// One schedule type: what it is, and how its parameters build it.
+struct ScheduleEntry {
+  ScheduleInfo info{};  // info.params: the only keys its map may hold besides `type`
+  std::function<std::unique_ptr<Schedule>(const ScheduleParams&)> make{};
+};
+
+// Adds a schedule type to the one registry make_schedule reads (the five built-ins come first);
+// Error (a program's mistake) on an empty or taken name or an empty make. Returns true, so
+// `const bool registered = register_schedule({...});` at namespace scope registers at start-up.
+bool register_schedule(ScheduleEntry entry);
+
+// Every schedule type, with its parameters and their defaults, in registration order.
 std::vector<ScheduleInfo> list_schedules();
 
 // step-switch(k): the explore decision is drawn once per block of k steps and held within it,

@@ -3,10 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "maxinfo/core/config.hpp"
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/options.hpp"
 
 namespace {
 
@@ -28,6 +31,41 @@ std::string error_of(const std::string& yaml) {
   }
   return "";
 }
+
+// A schedule type that lives only in this test: `high` for the first `steps` steps, then `low`.
+class StepDown final : public maxinfo::core::Schedule {
+ public:
+  StepDown(double high, double low, std::int64_t steps) : high_(high), low_(low), steps_(steps) {}
+  double value(std::int64_t t, std::int64_t) const override { return t <= steps_ ? high_ : low_; }
+  std::string name() const override { return "test-step-down"; }
+  YAML::Node to_yaml() const override {
+    YAML::Node n;
+    n["type"] = name();
+    n["high"] = high_;
+    n["low"] = low_;
+    n["steps"] = steps_;
+    return n;
+  }
+  double supremum() const override { return std::max(high_, low_); }
+
+ private:
+  double high_, low_;
+  std::int64_t steps_;
+};
+
+// Registered at start-up, as a researcher's own file would.
+const bool registered = maxinfo::core::register_schedule(
+    {.info = {"test-step-down",
+              "high for t <= steps, then low (a test-only schedule)",
+              {{"high", "1"}, {"low", "0"}, {"steps", ""}}},
+     .make = [](const maxinfo::core::ScheduleParams& p) {
+       const auto nonneg = [](double x) { return x >= 0; };
+       return std::make_unique<StepDown>(
+           p.number("high", 1.0, nonneg, "high >= 0, finite"),
+           p.number("low", 0.0, nonneg, "low >= 0, finite"),
+           p.integer(
+               "steps", [](std::int64_t s) { return s >= 0; }, "an integer >= 0"));
+     }});
 
 TEST(Schedule, ConstantFromMapAndBareNumber) {
   EXPECT_DOUBLE_EQ(from("{type: constant, value: 0.25}")->value(17, 100), 0.25);
@@ -92,13 +130,64 @@ TEST(Schedule, RoundTripsThroughYaml) {
 TEST(Schedule, ListHasEveryType) {
   std::vector<std::string> names;
   for (const auto& info : maxinfo::core::list_schedules()) names.push_back(info.name);
-  EXPECT_THAT(
-      names, ::testing::ElementsAre("constant", "power", "inverse-log", "linear", "explore-first"));
+  EXPECT_THAT(names, ::testing::ElementsAre("constant", "power", "inverse-log", "linear",
+                                            "explore-first", "test-step-down"));
+}
+
+// A registered type is listed, read from a config like a built-in (its parameters checked, its
+// values bounded for a probability), and a second registration of a name is the program's Error.
+TEST(Schedule, ARegisteredTypeIsUsedFromAConfig) {
+  ASSERT_TRUE(registered);
+  maxinfo::core::Config cfg(
+      YAML::Load("agent: {epsilon: !open {type: linear, start: 1.0, end: 0.1, fraction: 0.75}}"));
+  cfg.set("agent.epsilon={type: test-step-down, high: 0.5, low: 0.05, steps: 10}");
+  const maxinfo::core::OptionsReader r(cfg.node("agent"), "agent");
+  const auto s = r.probability_schedule("epsilon");
+  EXPECT_EQ(s->name(), "test-step-down");
+  EXPECT_DOUBLE_EQ(s->value(10, 100), 0.5);
+  EXPECT_DOUBLE_EQ(s->value(11, 100), 0.05);
+  EXPECT_EQ(make_schedule(s->to_yaml())->value(11, 100), 0.05);
+
+  cfg.set("agent.epsilon={type: test-step-down, high: 2, steps: 10}");
+  try {
+    maxinfo::core::OptionsReader(cfg.node("agent"), "agent").probability_schedule("epsilon");
+    FAIL() << "a probability above 1 accepted";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("config key 'agent.epsilon': schedule 'test-step-down' ("));
+  }
+  EXPECT_THAT(error_of("{type: test-step-down}"),
+              HasSubstr("schedule 'test-step-down': missing required parameter 'steps'"));
+  EXPECT_THAT(error_of("{type: test-step-down, steps: 1, c: 2}"),
+              HasSubstr("unknown parameter 'c'; allowed: high, low, steps"));
+
+  auto error_of_registering = [](maxinfo::core::ScheduleEntry e) {
+    try {
+      maxinfo::core::register_schedule(std::move(e));
+    } catch (const UsageError&) {
+      return std::string("UsageError");
+    } catch (const maxinfo::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error_of_registering({.info = {"power", "again", {}},
+                                  .make =
+                                      [](const maxinfo::core::ScheduleParams&) {
+                                        return maxinfo::core::constant_schedule(0.5);
+                                      }}),
+            "registering a schedule: a schedule named 'power' is already registered");
+  EXPECT_EQ(error_of_registering({.info = {"no-make", "none", {}}, .make = nullptr}),
+            "registering a schedule: 'no-make' has no make");
 }
 
 TEST(Schedule, BadInputsNameKeyAndValue) {
-  EXPECT_THAT(error_of("{type: cosine}"), HasSubstr("cosine"));
-  EXPECT_THAT(error_of("{type: cosine}"), HasSubstr("power"));  // lists the valid types
+  // the one wording of an unknown name (core::Registry): the closest type when it is a typo
+  EXPECT_EQ(error_of("{type: cosine}"),
+            "unknown schedule 'cosine'; known: constant, power, inverse-log, linear, "
+            "explore-first, test-step-down");
+  EXPECT_EQ(error_of("lienar"),
+            "unknown schedule 'lienar'; did you mean 'linear'? known: constant, power, "
+            "inverse-log, linear, explore-first, test-step-down");
   EXPECT_THAT(error_of("{type: power, alhpa: 0.3}"), HasSubstr("alhpa"));
   EXPECT_THAT(error_of("{type: power, alhpa: 0.3}"), HasSubstr("alpha"));  // the allowed ones
   EXPECT_THAT(error_of("{type: power, alpha: -0.5}"), HasSubstr("alpha = -0.5"));
@@ -137,6 +226,9 @@ TEST(Schedule, ProbabilitySchedulesRefuseAnyValueAboveOneAtParseTime) {
   EXPECT_THAT(probability_error("2"),
               HasSubstr("config key 'agent.x.epsilon': schedule 'constant' (value = 2) reaches 2"));
   EXPECT_THAT(probability_error("{type: constant, value: 1.5}"), HasSubstr("[0, 1]"));
+  EXPECT_THAT(probability_error("{type: powr}"),
+              HasSubstr("config key 'agent.x.epsilon': unknown schedule 'powr'; did you mean "
+                        "'power'? known: constant, power,"));
   EXPECT_THAT(probability_error("{type: power, c: 3, cap: 2}"),
               HasSubstr("schedule 'power' (c = 3, alpha = 0.3333333333333333, cap = 2) reaches 2"));
   EXPECT_THAT(probability_error("{type: power, c: 2, cap: .inf}"), HasSubstr("reaches 2"));
