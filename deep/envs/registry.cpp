@@ -1,10 +1,11 @@
 #include "maxinfo/deep/envs/registry.hpp"
 
-#include <deque>
 #include <functional>
 #include <utility>
+#include <vector>
 
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/registry.hpp"
 #include "maxinfo/deep/envs/classic_control.hpp"
 #include "maxinfo/deep/envs/dm_control_tasks.hpp"
 
@@ -13,86 +14,99 @@ namespace {
 
 using Entry = EnvironmentEntry;
 
-// Every entry; a deque, so a registration never moves the entries found before it.
-std::deque<Entry>& entries() {
-  static std::deque<Entry> kEntries = {
-      {{"pendulum", "", 1, true},
-       [](ModelPtr, std::string) {
-         return std::make_unique<TimeLimit>(std::make_unique<GymPendulum>(), 200);
-       }},
-      {{"mountaincar-continuous", "", 1, false},
-       [](ModelPtr, std::string) {
-         return std::make_unique<TimeLimit>(std::make_unique<GymMountainCar>(), 999);
-       }},
-      {{"pendulum-swingup", "pendulum.xml", 2, true},
-       [](ModelPtr m, std::string f) {
-         return std::make_unique<PendulumSwingup>(std::move(m), std::move(f));
-       }},
-      {{"cartpole-balance", "cartpole.xml", 2, false},
-       [](ModelPtr m, std::string f) {
-         return std::make_unique<Cartpole>(std::move(m), std::move(f), false, false);
-       }},
-      {{"cartpole-balance_sparse", "cartpole.xml", 2, false},
-       [](ModelPtr m, std::string f) {
-         return std::make_unique<Cartpole>(std::move(m), std::move(f), false, true);
-       }},
-      {{"cartpole-swingup", "cartpole.xml", 2, false},
-       [](ModelPtr m, std::string f) {
-         return std::make_unique<Cartpole>(std::move(m), std::move(f), true, false);
-       }},
-      {{"cartpole-swingup_sparse", "cartpole.xml", 2, false},
-       [](ModelPtr m, std::string f) {
-         return std::make_unique<Cartpole>(std::move(m), std::move(f), true, true);
-       }},
-      {{"point_mass-easy", "point_mass.xml", 2, false},
-       [](ModelPtr m, std::string f) {
-         return std::make_unique<PointMass>(std::move(m), std::move(f));
-       }},
-      {{"reacher-easy", "reacher.xml", 2, false},
-       [](ModelPtr m, std::string f) {
-         return std::make_unique<Reacher>(std::move(m), std::move(f), "reacher-easy", 0.05);
-       }},
-      {{"reacher-hard", "reacher.xml", 2, false},
-       [](ModelPtr m, std::string f) {
-         return std::make_unique<Reacher>(std::move(m), std::move(f), "reacher-hard", 0.015);
-       }},
-      {{"cheetah-run", "cheetah.xml", 2, false},
-       [](ModelPtr m, std::string f) {
-         return std::make_unique<CheetahRun>(std::move(m), std::move(f));
-       }},
+// The built-in tasks: gym classic control first, then the dm_control-style MuJoCo tasks.
+std::vector<Entry> builtin_entries() {
+  return {
+      {.info = {.name = "pendulum", .default_action_repeat = 1, .logs_pendulum_states = true},
+       .make =
+           [](ModelPtr, std::string) {
+             return std::make_unique<TimeLimit>(std::make_unique<GymPendulum>(), 200);
+           }},
+      {.info = {.name = "mountaincar-continuous", .default_action_repeat = 1},
+       .make =
+           [](ModelPtr, std::string) {
+             return std::make_unique<TimeLimit>(std::make_unique<GymMountainCar>(), 999);
+           }},
+      {.info = {.name = "pendulum-swingup",
+                .asset = "pendulum.xml",
+                .default_action_repeat = 2,
+                .logs_pendulum_states = true},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<PendulumSwingup>(std::move(m), std::move(f));
+           }},
+      {.info = {.name = "cartpole-balance", .asset = "cartpole.xml", .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Cartpole>(std::move(m), std::move(f), false, false);
+           }},
+      {.info = {.name = "cartpole-balance_sparse",
+                .asset = "cartpole.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Cartpole>(std::move(m), std::move(f), false, true);
+           }},
+      {.info = {.name = "cartpole-swingup", .asset = "cartpole.xml", .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Cartpole>(std::move(m), std::move(f), true, false);
+           }},
+      {.info = {.name = "cartpole-swingup_sparse",
+                .asset = "cartpole.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Cartpole>(std::move(m), std::move(f), true, true);
+           }},
+      {.info = {.name = "point_mass-easy", .asset = "point_mass.xml", .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<PointMass>(std::move(m), std::move(f));
+           }},
+      {.info = {.name = "reacher-easy", .asset = "reacher.xml", .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Reacher>(std::move(m), std::move(f), "reacher-easy", 0.05);
+           }},
+      {.info = {.name = "reacher-hard", .asset = "reacher.xml", .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Reacher>(std::move(m), std::move(f), "reacher-hard", 0.015);
+           }},
+      {.info = {.name = "cheetah-run", .asset = "cheetah.xml", .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<CheetahRun>(std::move(m), std::move(f));
+           }},
   };
-  return kEntries;
+}
+
+// Every task; a function-local static, so registrations from other files' static initialisers
+// find it built whatever the initialisation order.
+core::Registry<Entry>& registry() {
+  static core::Registry<Entry> r(
+      "environment", [](const Entry& e) -> const std::string& { return e.info.name; },
+      builtin_entries());
+  return r;
+}
+
+// The task called name; UsageError in the Registry's wording, naming the config key.
+const Entry& find_entry(const std::string& name) {
+  return registry().get(name, "config key 'env.name': ");
 }
 
 }  // namespace
 
 bool register_environment(EnvironmentEntry entry) {
-  if (!entry.make) usage_fail("register_environment: task '" + entry.info.name + "' has no make");
-  for (const Entry& e : entries())
-    if (e.info.name == entry.info.name)
-      usage_fail("register_environment: a task named '" + entry.info.name +
-                 "' is already registered");
-  entries().push_back(std::move(entry));
+  if (!entry.make) fail("registering an environment: '" + entry.info.name + "' has no make");
+  registry().add(std::move(entry));
   return true;
 }
 
 std::vector<std::string> environment_names() {
-  std::vector<std::string> names;
-  for (const Entry& e : entries()) names.push_back(e.info.name);
-  return names;
+  return registry().names();
 }
-
-namespace {
-
-const Entry& find_entry(const std::string& name) {
-  for (const Entry& e : entries())
-    if (e.info.name == name) return e;
-  std::string known;
-  for (const Entry& e : entries()) known += (known.empty() ? "" : ", ") + e.info.name;
-  usage_fail("env.name = '" + name + "' is unknown; known: " + known);
-}
-
-}  // namespace
 
 const EnvironmentInfo& environment_info(const std::string& name) {
   return find_entry(name).info;

@@ -10,7 +10,8 @@ namespace {
 namespace md = maxinfo::deep;
 
 const bool registered = md::register_environment(
-    {{"pendulum-short", "", 1, true}, [](md::ModelPtr, std::string) {
+    {.info = {.name = "pendulum-short", .default_action_repeat = 1, .logs_pendulum_states = true},
+     .make = [](md::ModelPtr, std::string) {
        return std::make_unique<md::TimeLimit>(std::make_unique<md::GymPendulum>(), 50);
      }});
 
