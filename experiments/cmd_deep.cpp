@@ -361,8 +361,10 @@ Experiment deep_experiment() {
     return train_all(cfg, std::nullopt, core::RunFolder::open_existing(dir), true, ctx, {});
   };
   e.estimate_cpu_seconds = [](const core::Config& cfg) {
-    // agent steps/s on one core (docs/deep.md): sac about 90, the ensemble agents about 28
-    const double rate = cfg.get<std::string>("agent.name") == "sac" ? 90.0 : 28.0;
+    // agent steps/s on one core, as the agent's entry gives it (docs/deep.md)
+    const deep::AgentEntry* agent = deep::find_agent(cfg.get<std::string>("agent.name"));
+    const double rate =
+        agent != nullptr ? agent->info.steps_per_second : deep::AgentInfo{}.steps_per_second;
     return static_cast<double>(cfg.get<std::int64_t>("steps")) *
            static_cast<double>(replicates_of(cfg)) / rate;
   };

@@ -7,18 +7,22 @@
 
 #include <torch/torch.h>
 
+#include "maxinfo/deep/agents/eps_maxinfosac.hpp"
+
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/schedule.hpp"
 #include "maxinfo/deep/agents/archive.hpp"
 #include "maxinfo/deep/agents/information_bonus.hpp"
-#include "maxinfo/deep/agents/registry.hpp"
 #include "maxinfo/deep/agents/side_by_side.hpp"
 
 namespace maxinfo::deep {
 namespace {
 
+constexpr char kName[] = "eps-maxinfosac";
+
 class EpsMaxInfoSac : public Agent {
  public:
-  EpsMaxInfoSac(const AgentOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
+  EpsMaxInfoSac(const EpsMaxInfoSacOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
                 c10::Device device, std::uint64_t seed, int threads)
       : extrinsic_(obs_dim, act_dim, o.sac, device, seed),
         intrinsic_(obs_dim, act_dim, o.sac, device, core::splitmix64(seed + 2)),
@@ -29,7 +33,7 @@ class EpsMaxInfoSac : public Agent {
     ensemble_ = Ensemble(o.ensemble, device);
   }
 
-  std::string name() const override { return "eps-maxinfosac"; }
+  std::string name() const override { return kName; }
 
   Eigen::VectorXd act(const Eigen::VectorXd& obs, std::int64_t step,
                       std::int64_t horizon) override {
@@ -121,10 +125,39 @@ class EpsMaxInfoSac : public Agent {
 
 }  // namespace
 
-std::unique_ptr<Agent> make_eps_maxinfosac(const AgentOptions& options, std::int64_t obs_dim,
-                                           std::int64_t act_dim, c10::Device device,
-                                           std::uint64_t seed, int threads) {
-  return std::make_unique<EpsMaxInfoSac>(options, obs_dim, act_dim, device, seed, threads);
+EpsMaxInfoSacOptions parse_eps_maxinfosac_options(const YAML::Node& agent) {
+  EpsMaxInfoSacOptions o;
+  const core::OptionsReader r(agent, "agent");
+  o.sac = parse_sac_settings(agent);
+  o.ensemble = parse_ensemble_options(agent);
+  o.epsilon = r.probability_schedule("epsilon");
+  o.hold_steps = r.integer("hold_steps", 1);
+  return o;
+}
+
+AgentSpec agent_spec(EpsMaxInfoSacOptions options) {
+  return {kName, [o = std::move(options)](std::int64_t obs_dim, std::int64_t act_dim,
+                                          c10::Device device, std::uint64_t seed, int threads) {
+            EpsMaxInfoSacOptions sized = o;
+            sized.ensemble.obs_dim = obs_dim;
+            sized.ensemble.act_dim = act_dim;
+            return std::make_unique<EpsMaxInfoSac>(sized, obs_dim, act_dim, device, seed, threads);
+          }};
+}
+
+AgentEntry eps_maxinfosac_entry() {
+  const YAML::Node defaults = join_defaults({sac_defaults(), ensemble_defaults(), YAML::Load(R"(
+epsilon: !open {type: linear, start: 1.0, end: 0.1, fraction: 0.75}   # explore probability
+hold_steps: 1           # env steps each explore decision is held (k)
+)")});
+  return {.info = {.name = kName,
+                   .description = "two SAC learners (extrinsic, intrinsic on IG) on one buffer; "
+                                  "explore with prob epsilon(t), held for hold_steps",
+                   .keys = keys_of(defaults)},
+          .defaults = defaults,
+          .parse = [](const YAML::Node& agent) {
+            return agent_spec(parse_eps_maxinfosac_options(agent)).make;
+          }};
 }
 
 }  // namespace maxinfo::deep

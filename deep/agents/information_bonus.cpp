@@ -19,6 +19,11 @@ EnsembleOptions parse_ensemble_options(const YAML::Node& agent) {
   return o;
 }
 
+YAML::Node ensemble_defaults() {
+  return YAML::Load(
+      "ensemble: {members: 5, hidden: [256, 256], learning_rate: 0.0003, noise_std: 0.001}");
+}
+
 InformationBonus::InformationBonus(EnsembleOptions ensemble, c10::Device device, std::uint64_t seed,
                                    std::optional<core::DualTemperatureOptions> tuning,
                                    double weight, const TanhGaussianActor& actor, double tau,

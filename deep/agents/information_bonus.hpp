@@ -26,6 +26,10 @@ namespace maxinfo::deep {
 // the maker sets them from the environment).
 EnsembleOptions parse_ensemble_options(const YAML::Node& agent);
 
+// The agent block's ensemble key with EnsembleOptions's defaults, as YAML; every agent with a
+// dynamics ensemble reads it.
+YAML::Node ensemble_defaults();
+
 // β · standardised ensemble information gain, as an ExplorationBonus of a SacLearner.
 class InformationBonus : public ExplorationBonus {
  public:

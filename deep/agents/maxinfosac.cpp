@@ -7,20 +7,33 @@
 
 #include <torch/torch.h>
 
+#include "maxinfo/deep/agents/maxinfosac.hpp"
+
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/deep/agents/bonus_sac_agent.hpp"
-#include "maxinfo/deep/agents/registry.hpp"
 
 namespace maxinfo::deep {
 namespace {
 
+constexpr char kName[] = "maxinfosac";
+
+// β's dual descent, or none (β stays at beta_initial).
+std::optional<core::DualTemperatureOptions> beta_tuning(const MaxInfoSacOptions& o) {
+  if (!o.tune_beta) return std::nullopt;
+  core::DualTemperatureOptions t;
+  t.initial = o.beta_initial;
+  t.learning_rate = o.beta_learning_rate;
+  return t;
+}
+
 class MaxInfoSac : public BonusSacAgent {
  public:
-  MaxInfoSac(const AgentOptions& o, std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
-             std::uint64_t seed, int threads)
-      : BonusSacAgent(o.sac, o.ensemble, obs_dim, act_dim, device, seed, o.beta_tuning,
+  MaxInfoSac(const MaxInfoSacOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
+             c10::Device device, std::uint64_t seed, int threads)
+      : BonusSacAgent(o.sac, o.ensemble, obs_dim, act_dim, device, seed, beta_tuning(o),
                       o.beta_initial, threads) {}
 
-  std::string name() const override { return "maxinfosac"; }
+  std::string name() const override { return kName; }
 
   std::vector<double> update(const TransitionBatch& batch, bool want_metrics) override {
     const double beta = bonus_.beta();
@@ -46,10 +59,40 @@ class MaxInfoSac : public BonusSacAgent {
 
 }  // namespace
 
-std::unique_ptr<Agent> make_maxinfosac(const AgentOptions& options, std::int64_t obs_dim,
-                                       std::int64_t act_dim, c10::Device device, std::uint64_t seed,
-                                       int threads) {
-  return std::make_unique<MaxInfoSac>(options, obs_dim, act_dim, device, seed, threads);
+MaxInfoSacOptions parse_maxinfosac_options(const YAML::Node& agent) {
+  MaxInfoSacOptions o;
+  o.sac = parse_sac_settings(agent);
+  o.ensemble = parse_ensemble_options(agent);
+  const core::OptionsReader b(agent["beta"], "agent.beta");
+  o.beta_initial = b.positive("initial");
+  o.tune_beta = b.flag("tune");
+  if (o.tune_beta) o.beta_learning_rate = b.positive("learning_rate");
+  return o;
+}
+
+AgentSpec agent_spec(MaxInfoSacOptions options) {
+  return {kName, [o = std::move(options)](std::int64_t obs_dim, std::int64_t act_dim,
+                                          c10::Device device, std::uint64_t seed, int threads) {
+            MaxInfoSacOptions sized = o;
+            sized.ensemble.obs_dim = obs_dim;
+            sized.ensemble.act_dim = act_dim;
+            return std::make_unique<MaxInfoSac>(sized, obs_dim, act_dim, device, seed, threads);
+          }};
+}
+
+AgentEntry maxinfosac_entry() {
+  const YAML::Node defaults = join_defaults(
+      {sac_defaults(), ensemble_defaults(),
+       YAML::Load("beta: {initial: 1.0, tune: true, learning_rate: 0.0003}   # information "
+                  "weight; tune = dual descent against a target actor")});
+  return {.info = {.name = kName,
+                   .description = "SAC + beta * ensemble information gain in critic target and "
+                                  "actor loss, beta auto-tuned",
+                   .keys = keys_of(defaults)},
+          .defaults = defaults,
+          .parse = [](const YAML::Node& agent) {
+            return agent_spec(parse_maxinfosac_options(agent)).make;
+          }};
 }
 
 }  // namespace maxinfo::deep

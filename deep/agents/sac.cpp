@@ -34,6 +34,40 @@ SacSettings parse_sac_settings(const YAML::Node& agent) {
   return s;
 }
 
+namespace {
+constexpr char kName[] = "sac";
+}  // namespace
+
+YAML::Node sac_defaults() {
+  return YAML::Load(R"(
+hidden: [256, 256]      # actor and critic hidden widths (ReLU)
+learning_rate: 0.0003   # Adam: actor, critic, alpha
+gamma: 0.99
+tau: 0.005              # Polyak rate of the target critic (and of maxinfosac's target actor)
+alpha: {initial: 1.0, tune: true}   # entropy temperature; tune = dual descent to target_entropy
+target_entropy: auto    # auto = -|A|
+)");
+}
+
+AgentSpec agent_spec(SacSettings settings) {
+  return {kName, [s = std::move(settings)](std::int64_t obs_dim, std::int64_t act_dim,
+                                           c10::Device device, std::uint64_t seed, int) {
+            return std::make_unique<Sac>(s, obs_dim, act_dim, device, seed);
+          }};
+}
+
+AgentEntry sac_entry() {
+  const YAML::Node defaults = sac_defaults();
+  return {
+      .info = {.name = "sac",
+               .description =
+                   "soft actor-critic: twin critics, tanh-Gaussian actor, auto-tuned alpha",
+               .keys = keys_of(defaults),
+               .steps_per_second = 90.0},
+      .defaults = defaults,
+      .parse = [](const YAML::Node& agent) { return agent_spec(parse_sac_settings(agent)).make; }};
+}
+
 SacLearner::SacLearner(std::int64_t obs_dim, std::int64_t act_dim, SacSettings settings,
                        c10::Device device, std::uint64_t seed)
     : settings_(std::move(settings)),

@@ -18,13 +18,15 @@
 
 #include "maxinfo/core/temperature.hpp"
 #include "maxinfo/deep/agents/agent.hpp"
+#include "maxinfo/deep/agents/registry.hpp"
 #include "maxinfo/deep/nets/fused_adam.hpp"
 #include "maxinfo/deep/nets/tanh_gaussian_actor.hpp"
 #include "maxinfo/deep/nets/twin_critic.hpp"
 
 namespace maxinfo::deep {
 
-// SAC's settings; the defaults are the official code's (jaxrl dmc_small / SB3).
+// SAC's settings, and the sac agent's options; the defaults are the official code's (jaxrl
+// dmc_small / SB3), and sac_defaults() spells them as config keys.
 struct SacSettings {
   std::vector<std::int64_t> hidden{256, 256};  // actor and critic hidden widths (ReLU)
   double learning_rate = 3e-4;                 // Adam, actor, critic and α
@@ -39,6 +41,10 @@ struct SacSettings {
 // Reads agent.{hidden, learning_rate, gamma, tau, alpha: {initial, tune}, target_entropy: auto|x};
 // bad values throw UsageError naming the key.
 SacSettings parse_sac_settings(const YAML::Node& agent);
+
+// The agent block's SAC keys with SacSettings's defaults, as YAML; every SAC-family agent's
+// entry reads them.
+YAML::Node sac_defaults();
 
 // A term added to SAC's soft value: b̄(s', a') in the critic target and b(s, a) in the actor loss.
 class ExplorationBonus {
@@ -125,5 +131,11 @@ class Sac : public Agent {
  private:
   SacLearner learner_;
 };
+
+// Plain SAC of typed settings as a spec, for deep::RunSettings::agent (built in code).
+AgentSpec agent_spec(SacSettings settings);
+
+// The sac agent's registry entry (registry.cpp lists it among the built-ins).
+AgentEntry sac_entry();
 
 }  // namespace maxinfo::deep

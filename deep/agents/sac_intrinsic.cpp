@@ -4,20 +4,24 @@
 
 #include <torch/torch.h>
 
+#include "maxinfo/deep/agents/sac_intrinsic.hpp"
+
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/deep/agents/bonus_sac_agent.hpp"
-#include "maxinfo/deep/agents/registry.hpp"
 
 namespace maxinfo::deep {
 namespace {
 
+constexpr char kName[] = "sac-intrinsic";
+
 class SacIntrinsic : public BonusSacAgent {
  public:
-  SacIntrinsic(const AgentOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
+  SacIntrinsic(const SacIntrinsicOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
                c10::Device device, std::uint64_t seed, int threads)
       : BonusSacAgent(o.sac, o.ensemble, obs_dim, act_dim, device, seed, std::nullopt, o.lambda,
                       threads) {}
 
-  std::string name() const override { return "sac-intrinsic"; }
+  std::string name() const override { return kName; }
 
   std::vector<double> update(const TransitionBatch& batch, bool want_metrics) override {
     torch::Tensor ensemble_loss;
@@ -37,16 +41,41 @@ class SacIntrinsic : public BonusSacAgent {
     return {"critic_loss", "actor_loss", "alpha",     "lambda",
             "entropy",     "q_mean",     "info_gain", "ensemble_mse"};
   }
-
- private:
 };
 
 }  // namespace
 
-std::unique_ptr<Agent> make_sac_intrinsic(const AgentOptions& options, std::int64_t obs_dim,
-                                          std::int64_t act_dim, c10::Device device,
-                                          std::uint64_t seed, int threads) {
-  return std::make_unique<SacIntrinsic>(options, obs_dim, act_dim, device, seed, threads);
+SacIntrinsicOptions parse_sac_intrinsic_options(const YAML::Node& agent) {
+  SacIntrinsicOptions o;
+  const core::OptionsReader r(agent, "agent");
+  o.sac = parse_sac_settings(agent);
+  o.ensemble = parse_ensemble_options(agent);
+  o.lambda = r.number(
+      "lambda", [](double x) { return x >= 0; }, "a number >= 0");
+  return o;
+}
+
+AgentSpec agent_spec(SacIntrinsicOptions options) {
+  return {kName, [o = std::move(options)](std::int64_t obs_dim, std::int64_t act_dim,
+                                          c10::Device device, std::uint64_t seed, int threads) {
+            SacIntrinsicOptions sized = o;
+            sized.ensemble.obs_dim = obs_dim;
+            sized.ensemble.act_dim = act_dim;
+            return std::make_unique<SacIntrinsic>(sized, obs_dim, act_dim, device, seed, threads);
+          }};
+}
+
+AgentEntry sac_intrinsic_entry() {
+  const YAML::Node defaults =
+      join_defaults({sac_defaults(), ensemble_defaults(),
+                     YAML::Load("lambda: 1.0             # the fixed information weight")});
+  return {.info = {.name = kName,
+                   .description = "SAC + a fixed lambda * ensemble information gain (no tuning)",
+                   .keys = keys_of(defaults)},
+          .defaults = defaults,
+          .parse = [](const YAML::Node& agent) {
+            return agent_spec(parse_sac_intrinsic_options(agent)).make;
+          }};
 }
 
 }  // namespace maxinfo::deep

@@ -19,6 +19,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "maxinfo/core/config.hpp"
+#include "maxinfo/deep/agents/maxinfosac.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
 
 namespace maxinfo::deep {
@@ -72,7 +73,7 @@ struct RunSettings {
   std::int64_t eval_episodes = 5;         // deterministic episodes per evaluation, >= 1
   std::int64_t log_every = 1000;          // agent steps between train.csv rows, >= 1
   std::int64_t checkpoint_every = 10000;  // checkpoint at the first episode end past each multiple
-  AgentSpec agent = agent_spec(AgentOptions{});  // the parsed agent (parse_agent, agent_spec)
+  AgentSpec agent = agent_spec(MaxInfoSacOptions{});  // the parsed agent (parse_agent, agent_spec)
   // The resolved config as sorted "key: value" lines without steps: what a resumed checkpoint
   // must have been written with. Empty: not checked (settings built in code).
   std::string identity;

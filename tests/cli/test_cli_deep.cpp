@@ -130,8 +130,10 @@ TEST(CliDeep, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
     std::string args, message;
   };
   const std::vector<Case> cases = {
-      {"--agent nope", "agent.name = 'nope' is unknown; known: sac, maxinfosac"},
-      {"--env nope", "env.name = 'nope' is unknown; known: pendulum"},
+      {"--agent nope", "config key 'agent.name': unknown agent 'nope'; known: sac, maxinfosac"},
+      {"--agent maxinfosca",
+       "config key 'agent.name': unknown agent 'maxinfosca'; did you mean 'maxinfosac'? known: "},
+      {"--env nope", "config key 'env.name': unknown environment 'nope'; known: pendulum"},
       {"--steps 0", "config key 'steps': expected a positive integer, got '0'"},
       {"--set agent.gamma=1", "config key 'agent.gamma': expected 0 <= gamma < 1, got '1'"},
       {"--set agent.typo=1", "typo"},
@@ -201,7 +203,7 @@ TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) 
   EXPECT_THAT(list.output, HasSubstr("scale: 1.0"));
   const CommandOutput help = run_shell(binary + " deep train --help");
   EXPECT_THAT(help.output, HasSubstr("sac-intrinsic | uniform-random (default maxinfosac)"));
-  EXPECT_THAT(help.output, HasSubstr(",hold_steps,scale}"));
+  EXPECT_THAT(help.output, HasSubstr(",hold_steps,lambda,scale}"));
   TempDir dir("deep-registered");
   const CommandOutput run = run_shell(binary + " " + kSmall +
                                       "--agent uniform-random --set agent.scale=0.25 --steps 400 "

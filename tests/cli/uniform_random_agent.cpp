@@ -51,9 +51,11 @@ class UniformRandom final : public md::Agent {
 };
 
 const bool registered = md::register_agent(
-    {{"uniform-random", "uniform random actions on [-scale, scale] (a test-only agent)", {"scale"}},
-     YAML::Load("scale: 1.0   # uniform-random: the action range"),
-     [](const YAML::Node& agent) -> md::AgentMaker {
+    {.info = {.name = "uniform-random",
+              .description = "uniform random actions on [-scale, scale] (a test-only agent)",
+              .keys = {"scale"}},
+     .defaults = YAML::Load("scale: 1.0   # uniform-random: the action range"),
+     .parse = [](const YAML::Node& agent) -> md::AgentMaker {
        const double scale =
            core::OptionsReader(agent, "agent")
                .number(

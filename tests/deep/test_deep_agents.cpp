@@ -15,8 +15,11 @@
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/core/statistics.hpp"
+#include "maxinfo/deep/agents/eps_maxinfosac.hpp"
+#include "maxinfo/deep/agents/maxinfosac.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
 #include "maxinfo/deep/agents/sac.hpp"
+#include "maxinfo/deep/agents/sac_intrinsic.hpp"
 #include "maxinfo/deep/train/trainer.hpp"
 
 namespace maxinfo::deep {
@@ -154,46 +157,109 @@ TEST(EpsMaxInfoSac, ExploresWithProbabilityEpsilonAndHoldsEachDecisionForKSteps)
 }
 
 // Typed options make the agent the parsed block makes (the same updates, bit for bit), a changed
-// option reaches it, and the registry refuses a taken name and lists what is known.
+// option reaches it, and the registry refuses a taken name (the program's Error) and an unknown
+// one (core::Registry's one wording, naming the config key).
 TEST(AgentRegistry, TypedOptionsMakeTheParsedAgentAndNamesAreChecked) {
   torch::set_num_threads(1);
+  const c10::Device cpu(c10::kCPU);
   const TransitionBatch batch = random_batch(32, 3, 1, 11);
-  const AgentOptions typed = parse_agent_options(tiny_agent("sac-intrinsic"));
+  const SacIntrinsicOptions typed = parse_sac_intrinsic_options(tiny_agent("sac-intrinsic"));
   EXPECT_EQ(typed.ensemble.obs_dim, 0);  // sized by the maker, from the environment
-  auto parsed = make_agent(tiny_agent("sac-intrinsic"), 3, 1, c10::Device(c10::kCPU), 4);
-  auto built = agent_spec(typed).make(3, 1, c10::Device(c10::kCPU), 4, 1);
-  AgentOptions other = typed;
+  auto parsed = make_agent(tiny_agent("sac-intrinsic"), 3, 1, cpu, 4);
+  auto built = agent_spec(typed).make(3, 1, cpu, 4, 1);
+  SacIntrinsicOptions other = typed;
   other.lambda = 2.5;
-  auto changed = make_agent(other, 3, 1, c10::Device(c10::kCPU), 4);
+  auto changed = agent_spec(other).make(3, 1, cpu, 4, 1);
   for (int i = 0; i < 5; ++i) {
     const std::vector<double> a = parsed->update(batch, true), b = built->update(batch, true);
     EXPECT_EQ(a, b) << "update " << i;
     EXPECT_EQ(metrics_of(*changed, batch, "lambda")[0], 2.5);
   }
+  const auto no_maker = [](const YAML::Node&) { return AgentMaker(); };
   try {
-    register_agent({{"sac", "a second sac", {}}, YAML::Node(), [](const YAML::Node&) {
-                      return AgentMaker();
-                    }});
+    register_agent({.info = {.name = "sac", .description = "a second sac"}, .parse = no_maker});
     FAIL() << "a taken name was registered";
   } catch (const UsageError& e) {
+    FAIL() << "a taken name is the program's mistake, not a UsageError: " << e.what();
+  } catch (const Error& e) {
     EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr("'sac' is already registered"));
   }
+  EXPECT_THROW(register_agent({.info = {.name = "no-parse"}}), Error);
   YAML::Node unknown = tiny_agent("sac");
-  unknown["name"] = "nope";
-  EXPECT_THROW(parse_agent(unknown), UsageError);
-  EXPECT_THROW(parse_agent_options(unknown), UsageError);
+  unknown["name"] = "maxinfosca";
+  try {
+    parse_agent(unknown);
+    FAIL() << "an unknown agent was parsed";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(),
+                 "config key 'agent.name': unknown agent 'maxinfosca'; did you mean "
+                 "'maxinfosac'? known: sac, maxinfosac, eps-maxinfosac, sac-intrinsic");
+  }
   EXPECT_EQ(agent_infos().size(), 4u);  // this binary registers none of its own
   // An agent without keys of its own (null defaults) registers, and is made through its entry.
-  EXPECT_TRUE(register_agent(
-      {{"sac-again", "sac under another name", {}}, YAML::Node(), [](const YAML::Node& agent) {
-         YAML::Node as_sac = YAML::Clone(agent);
-         as_sac["name"] = "sac";
-         return agent_spec(parse_agent_options(as_sac)).make;
-       }}));
+  EXPECT_TRUE(register_agent({.info = {.name = "sac-again", .description = "sac, renamed"},
+                              .parse = [](const YAML::Node& agent) {
+                                return agent_spec(parse_sac_settings(agent)).make;
+                              }}));
   YAML::Node again = tiny_agent("sac");
   again["name"] = "sac-again";
-  EXPECT_EQ(parse_agent(again).make(3, 1, c10::Device(c10::kCPU), 4, 1)->name(), "sac");
+  EXPECT_EQ(parse_agent(again).make(3, 1, cpu, 4, 1)->name(), "sac");
   EXPECT_EQ(agent_defaults().size(), tiny_agent("sac").size());  // no key was added
+}
+
+void expect_sac_settings_eq(const SacSettings& a, const SacSettings& b) {
+  EXPECT_EQ(a.hidden, b.hidden);
+  EXPECT_EQ(a.learning_rate, b.learning_rate);
+  EXPECT_EQ(a.gamma, b.gamma);
+  EXPECT_EQ(a.tau, b.tau);
+  EXPECT_EQ(a.initial_alpha, b.initial_alpha);
+  EXPECT_EQ(a.tune_alpha, b.tune_alpha);
+  EXPECT_EQ(a.target_entropy_auto, b.target_entropy_auto);
+}
+
+void expect_ensemble_eq(const EnsembleOptions& a, const EnsembleOptions& b) {
+  EXPECT_EQ(a.members, b.members);
+  EXPECT_EQ(a.hidden, b.hidden);
+  EXPECT_EQ(a.learning_rate, b.learning_rate);
+  EXPECT_EQ(a.noise_std, b.noise_std);
+}
+
+// Each agent's options struct is the one visible statement of its defaults: parsing the
+// config's default agent block gives the struct's defaults, and each entry lists its own keys.
+TEST(AgentRegistry, EachAgentsStructDefaultsAreItsConfigDefaults) {
+  const YAML::Node defaults = agent_defaults();
+  EXPECT_EQ(defaults["name"].as<std::string>(), "maxinfosac");
+  expect_sac_settings_eq(parse_sac_settings(defaults), SacSettings{});
+
+  const MaxInfoSacOptions m = parse_maxinfosac_options(defaults), m0;
+  expect_sac_settings_eq(m.sac, m0.sac);
+  expect_ensemble_eq(m.ensemble, m0.ensemble);
+  EXPECT_EQ(m.beta_initial, m0.beta_initial);
+  EXPECT_EQ(m.tune_beta, m0.tune_beta);
+  EXPECT_EQ(m.beta_learning_rate, m0.beta_learning_rate);
+
+  const EpsMaxInfoSacOptions e = parse_eps_maxinfosac_options(defaults), e0;
+  expect_sac_settings_eq(e.sac, e0.sac);
+  expect_ensemble_eq(e.ensemble, e0.ensemble);
+  EXPECT_EQ(YAML::Dump(e.epsilon->to_yaml()), YAML::Dump(e0.epsilon->to_yaml()));
+  EXPECT_EQ(e.hold_steps, e0.hold_steps);
+
+  const SacIntrinsicOptions i = parse_sac_intrinsic_options(defaults), i0;
+  expect_sac_settings_eq(i.sac, i0.sac);
+  expect_ensemble_eq(i.ensemble, i0.ensemble);
+  EXPECT_EQ(i.lambda, i0.lambda);
+
+  const std::vector<std::string> sac_keys = {"hidden", "learning_rate", "gamma",
+                                             "tau",    "alpha",         "target_entropy"};
+  auto keys = [&](std::vector<std::string> own) {
+    std::vector<std::string> k = sac_keys;
+    k.insert(k.end(), own.begin(), own.end());
+    return k;
+  };
+  EXPECT_EQ(find_agent("sac")->info.keys, sac_keys);
+  EXPECT_EQ(find_agent("maxinfosac")->info.keys, keys({"ensemble", "beta"}));
+  EXPECT_EQ(find_agent("eps-maxinfosac")->info.keys, keys({"ensemble", "epsilon", "hold_steps"}));
+  EXPECT_EQ(find_agent("sac-intrinsic")->info.keys, keys({"ensemble", "lambda"}));
 }
 
 TEST(InformationBonus, BetaIsTunedInMaxInfoSacAndLambdaStaysFixed) {

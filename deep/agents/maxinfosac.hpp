@@ -1,0 +1,31 @@
+#pragma once
+
+// MaxInfoSAC's options and registry entry (the agent itself: maxinfosac.cpp).
+
+#include <yaml-cpp/yaml.h>
+
+#include "maxinfo/deep/agents/registry.hpp"
+#include "maxinfo/deep/agents/sac.hpp"
+#include "maxinfo/deep/nets/ensemble.hpp"
+
+namespace maxinfo::deep {
+
+// Every option of maxinfosac; the defaults are the official code's (agent.* keys in brackets).
+struct MaxInfoSacOptions {
+  SacSettings sac;            // the SAC learner [hidden, learning_rate, gamma, tau, alpha, ...]
+  EnsembleOptions ensemble;   // the dynamics ensemble [ensemble]; the maker sets its dims
+  double beta_initial = 1.0;  // β at the start, > 0 [beta.initial]
+  bool tune_beta = true;      // dual descent on β against a target actor [beta.tune]
+  double beta_learning_rate = 3e-4;  // Adam step size of log β when tuned [beta.learning_rate]
+};
+
+// Reads maxinfosac's keys from the resolved agent block; UsageError naming a bad key.
+MaxInfoSacOptions parse_maxinfosac_options(const YAML::Node& agent);
+
+// MaxInfoSAC of typed options as a spec, for deep::RunSettings::agent (built in code).
+AgentSpec agent_spec(MaxInfoSacOptions options);
+
+// maxinfosac's registry entry (registry.cpp lists it among the built-ins).
+AgentEntry maxinfosac_entry();
+
+}  // namespace maxinfo::deep
