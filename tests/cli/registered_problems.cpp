@@ -14,10 +14,15 @@ namespace mt = maxinfo::tabular;
 
 // f(u) = -||u - 0.3||^2 on [0,1]^d, any d: maximum 0 at u = (0.3, ..., 0.3).
 const bool sphere = mb::register_test_function(
-    {"sphere", 0, 0.0,
-     [](const Eigen::Ref<const Eigen::VectorXd>& u) { return -(u.array() - 0.3).square().sum(); },
-     [](int d) -> Eigen::VectorXd { return Eigen::VectorXd::Constant(d, 0.3); },
-     "-||u - 0.3||^2 on [0,1]^d (a test-only problem, max 0)"});
+    {.name = "sphere",
+     .dim = 0,
+     .max_value = 0.0,
+     .fn =
+         [](const Eigen::Ref<const Eigen::VectorXd>& u) {
+           return -(u.array() - 0.3).square().sum();
+         },
+     .argmax = [](int d) -> Eigen::VectorXd { return Eigen::VectorXd::Constant(d, 0.3); },
+     .description = "-||u - 0.3||^2 on [0,1]^d (a test-only problem, max 0)"});
 
 // pymdptoolbox's two-state MDP (tabular::two_state_example) with episodes of env.horizon steps.
 const bool two_state = mt::register_environment(

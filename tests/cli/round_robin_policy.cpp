@@ -31,13 +31,13 @@ class RoundRobin final : public mb::Policy {
 };
 
 const bool registered = mb::register_policy(mb::policy_entry<RoundRobinOptions>(
-    {"round-robin",
-     "arm (t - 1 + offset) mod K",
-     "a test-only policy",
-     true,
-     true,
-     false,
-     {{"offset", "0", "the arm played at t = 1"}}},
+    {.name = "round-robin",
+     .rule = "arm (t - 1 + offset) mod K",
+     .citation = "a test-only policy",
+     .kernel_problems = true,
+     .independent_problems = true,
+     .continuous = false,
+     .params = {{.name = "offset", .default_yaml = "0", .description = "the arm played at t = 1"}}},
     [](const maxinfo::core::OptionsReader& r, const mb::PolicyContext&) {
       RoundRobinOptions o;
       o.offset = r.integer("offset", 0);

@@ -55,12 +55,22 @@ TEST(CliBandit, ThreadCountDoesNotChangeResultsAndFoldersAreProtected) {
   EXPECT_EQ(run_maxinfo(args + "--force --out " + dir.str("a")).exit_code, 0);
 }
 
+// A misspelt policy on the command line is a usage error (exit 2) that suggests the closest name.
+TEST(CliBandit, AMisspeltPolicySuggestsTheClosestName) {
+  TempDir dir("bandit-misspelt");
+  const CommandOutput r = run_maxinfo("bandit --policies eps-maxinf --out " + dir.str("x"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("unknown policy 'eps-maxinf'; did you mean 'eps-maxinfo'?"));
+  EXPECT_FALSE(fs::exists(dir.path() / "x"));
+}
+
 TEST(CliBandit, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
   TempDir dir("bandit-bad");
   const CommandOutput unknown =
       run_maxinfo("bandit --policies gp-ucb,banana --out " + dir.str("x"));
   EXPECT_EQ(unknown.exit_code, 2);
-  EXPECT_THAT(unknown.output, HasSubstr("unknown policy 'banana'; valid: greedy"));
+  EXPECT_THAT(unknown.output,
+              HasSubstr("config key 'policies[1]': unknown policy 'banana'; known: greedy"));
   const CommandOutput horizon = run_maxinfo("bandit -T 0 --out " + dir.str("x"));
   EXPECT_EQ(horizon.exit_code, 2);
   EXPECT_THAT(horizon.output,

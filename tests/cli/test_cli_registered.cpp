@@ -56,7 +56,7 @@ TEST(CliRegistered, ATestFunctionRegisteredFromATestFileIsABanditProblem) {
   const CommandOutput shipped =
       run_maxinfo("bandit --quiet --set problem.name=sphere --out " + dir.str("x"));
   EXPECT_EQ(shipped.exit_code, 2);
-  EXPECT_THAT(shipped.output, HasSubstr("expected a known problem; valid: gp-sample"));
+  EXPECT_THAT(shipped.output, HasSubstr("unknown problem 'sphere'; known: gp-sample"));
   EXPECT_FALSE(fs::exists(dir.path() / "x"));
 }
 
