@@ -30,6 +30,11 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 }  // namespace
 
+std::string indefinite_article(std::string_view noun) {
+  return !noun.empty() && std::string_view("aeiouAEIOU").find(noun.front()) != noun.npos ? "an"
+                                                                                         : "a";
+}
+
 std::string closest_name(std::string_view name, const std::vector<std::string>& known) {
   // Names longer than this are not typos of a registered name; the cap bounds the work.
   if (name.empty() || name.size() > 256) return "";

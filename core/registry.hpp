@@ -30,6 +30,9 @@ std::string closest_name(std::string_view name, const std::vector<std::string>& 
 std::string unknown_name_message(std::string_view kind, std::string_view name,
                                  const std::vector<std::string>& known);
 
+// "an" before a vowel ("an agent", "an environment"), else "a".
+std::string indefinite_article(std::string_view noun);
+
 // Entries of one kind, by name, in registration order. Not thread-safe: register before threads
 // start (at program start or in main).
 template <class Entry>
@@ -46,10 +49,10 @@ class Registry {
   // The reference stays valid for the registry's life (entries are never moved).
   const Entry& add(Entry entry) {
     const std::string& name = name_of_(entry);
-    if (name.empty()) fail("registering a " + kind_ + ": the entry has no name");
+    const std::string a_kind = indefinite_article(kind_) + " " + kind_;
+    if (name.empty()) fail("registering " + a_kind + ": the entry has no name");
     if (find(name) != nullptr)
-      fail("registering a " + kind_ + ": a " + kind_ + " named '" + name +
-           "' is already registered");
+      fail("registering " + a_kind + ": " + a_kind + " named '" + name + "' is already registered");
     entries_.push_back(std::move(entry));
     return entries_.back();
   }

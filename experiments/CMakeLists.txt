@@ -28,9 +28,6 @@ if(MAXINFO_WITH_DEEP)
   target_link_libraries(maxinfo-deep PRIVATE maxinfo_experiments_deep)
   set_target_properties(maxinfo-deep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   install(TARGETS maxinfo-deep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
-  # Whoever builds or tests maxinfo gets both; the sanitizer build (no libtorch under ASan) runs
-  # only the commands without it.
-  if(NOT MAXINFO_SANITIZE)
-    add_dependencies(maxinfo maxinfo-deep)
-  endif()
+  # `all` builds both; the target maxinfo alone does not build maxinfo-deep (the demo runs a
+  # bandit and compiles no libtorch unit), and a deep command then says which target to build.
 endif()

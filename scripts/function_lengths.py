@@ -7,8 +7,12 @@ layout (a signature at column 0, the body closed by a '}' at column 0).
   usage: scripts/function_lengths.py [--limit 60] [--allow FILE] FILE...
 Exit 0 when every function keeps to its limit; 1 (listing each one over) otherwise."""
 import argparse
+import os
 import re
 import sys
+
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def functions(path):
@@ -49,7 +53,7 @@ def main():
                 allowed[(f, name)] = int(n)
     over = []
     for path in a.files:
-        short = path.split("/", 1)[1] if path.startswith("./") else path
+        short = os.path.relpath(path, ROOT) if os.path.isabs(path) else os.path.normpath(path)
         for first, n, name in functions(path):
             limit = max(a.limit, allowed.get((short, name), 0))
             if n > limit:

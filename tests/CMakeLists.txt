@@ -23,3 +23,13 @@ endif()
 if(MAXINFO_PYTHON)
   add_subdirectory(python)
 endif()
+# code.function_lengths (label unit): no function of experiments/ over 60 lines, except those
+# listed in scripts/long_functions.txt at their present length (a list that only shrinks).
+find_program(MAXINFO_PYTHON3 python3)
+if(MAXINFO_PYTHON3)
+  file(GLOB _cli_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/experiments/*.cpp)
+  add_test(NAME code.function_lengths
+           COMMAND ${MAXINFO_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/function_lengths.py --limit 60
+                   --allow ${PROJECT_SOURCE_DIR}/scripts/long_functions.txt ${_cli_sources})
+  set_tests_properties(code.function_lengths PROPERTIES LABELS unit)
+endif()

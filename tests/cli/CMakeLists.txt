@@ -11,6 +11,10 @@ foreach(t test_cli test_cli_common)
   target_compile_definitions(${t} PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
                                           MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${t} maxinfo)
+  # their deep commands go through maxinfo to maxinfo-deep (not in the sanitizer build)
+  if(MAXINFO_WITH_DEEP AND NOT MAXINFO_SANITIZE)
+    add_dependencies(${t} maxinfo-deep)
+  endif()
 endforeach()
 # The CLI with one more policy (round_robin_policy.cpp), bandit problem and tabular environment
 # (registered_problems.cpp) registered from test files: adding one is one file and one
@@ -46,7 +50,7 @@ target_compile_definitions(test_cli_deep PRIVATE MAXINFO_BINARY="$<TARGET_FILE:m
                                                 MAXINFO_DEEP_BINARY="$<TARGET_FILE:maxinfo-deep>"
                                                 MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MAXINFO_TEST_AGENT_BINARY="$<TARGET_FILE:maxinfo-deep-test-agent>")
-add_dependencies(test_cli_deep maxinfo maxinfo-deep-test-agent)
+add_dependencies(test_cli_deep maxinfo maxinfo-deep maxinfo-deep-test-agent)
 # test_cli_deep_reliability (label deep): resume checks, a full disk, kills during plots.
 maxinfo_add_test(test_cli_deep_reliability LABEL deep SERIAL
   SOURCES test_cli_deep_reliability.cpp

@@ -93,6 +93,19 @@ TEST(Registry, ADuplicateOrUnnamedEntryIsAnErrorAndChangesNothing) {
   EXPECT_EQ(error_of({.name = "", .id = 9}), "registering a policy: the entry has no name");
   EXPECT_EQ(r.entries().size(), 3u);
   EXPECT_EQ(r.get("gp-ucb").id, 3);
+  core::Registry<Named> agents("agent", [](const Named& n) -> const std::string& { return n.name; },
+                               {{.name = "sac"}});
+  EXPECT_THROW(
+      {
+        try {
+          agents.add({.name = "sac"});
+        } catch (const Error& e) {
+          EXPECT_STREQ(e.what(),
+                       "registering an agent: an agent named 'sac' is already registered");
+          throw;
+        }
+      },
+      Error);
   // built-ins that repeat a name fail the same way
   EXPECT_THROW(
       core::Registry<Named>("policy", [](const Named& n) -> const std::string& { return n.name; },
