@@ -20,6 +20,9 @@ using core::format_double;
 constexpr std::int64_t kMaxIndependentArms = 1'000'000;
 constexpr std::int64_t kMaxRkhsCenters = 10'000;
 
+// The one list of the families: problem_table, ProblemSettings::kind and register_test_function
+// (through problem_families) all read it. constexpr, so a test function registered from another
+// file's static initialiser finds it in place.
 constexpr ProblemFamily kFamilies[] = {
     {.name = "gp-sample",
      .description = "f drawn from the GP prior on the arm set (the theory's own setting)",

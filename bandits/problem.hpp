@@ -52,8 +52,7 @@ struct ProblemFamily {
   std::string_view name, description;
   ProblemKind kind = ProblemKind::kernel;
 };
-/// gp-sample, rkhs, gaussian-arms and bernoulli-arms: the one list of the family names, which no
-/// test function may take.
+/// The families gp-sample, rkhs, gaussian-arms and bernoulli-arms (names no test function takes).
 std::span<const ProblemFamily> problem_families();
 
 /// The config keys of `problem` and `arms` with their defaults (part of `maxinfo bandit`'s config).
