@@ -1,5 +1,8 @@
 // `maxinfo list`: print what the registries hold, with parameters and defaults.
 #include <iostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "experiments/commands.hpp"
 #include "maxinfo/bandits/policy.hpp"
@@ -11,7 +14,35 @@
 namespace maxinfo::experiments {
 namespace {
 
-int list_schedules() {
+// A markdown table cell: '|' escaped, newlines as spaces.
+std::string cell(const std::string& text) {
+  std::string out;
+  for (char c : text)
+    out += c == '|' ? std::string("\\|") : c == '\n' ? std::string(" ") : std::string(1, c);
+  return out;
+}
+
+// A schedule's or policy's parameters as "`name` (default), ..."; "—" when it has none.
+template <class Params, class Describe>
+std::string parameter_cell(const Params& params, Describe describe) {
+  std::string out;
+  for (const auto& p : params) out += (out.empty() ? "" : ", ") + describe(p);
+  return out.empty() ? "—" : out;
+}
+
+int list_schedules(bool markdown) {
+  if (markdown) {
+    std::cout << "| type | value at t | parameters (default) |\n|---|---|---|\n";
+    for (const core::ScheduleInfo& s : core::list_schedules())
+      std::cout << "| `" << s.name << "` | " << cell(s.description) << " | "
+                << parameter_cell(s.params,
+                                  [](const auto& p) {
+                                    return "`" + p.first + "` (" +
+                                           (p.second.empty() ? "required" : p.second) + ")";
+                                  })
+                << " |\n";
+    return 0;
+  }
   for (const core::ScheduleInfo& s : core::list_schedules()) {
     std::cout << s.name << "\n    " << s.description << "\n";
     for (const auto& [param, def] : s.params) {
@@ -22,36 +53,78 @@ int list_schedules() {
   return 0;
 }
 
-int list_kernels() {
-  std::cout << "rbf        k = s² exp(−r²/2)\n"
-               "matern12   k = s² exp(−r)\n"
-               "matern32   k = s² (1 + √3 r) exp(−√3 r)\n"
-               "matern52   k = s² (1 + √5 r + 5r²/3) exp(−√5 r)\n"
-               "  r = ‖(x − x')/ℓ‖ with one lengthscale ℓ per input dimension (ARD)\n";
+// The kernels: name and g(r), k = s² g(r).
+const std::vector<std::pair<std::string, std::string>>& kernel_shapes() {
+  static const std::vector<std::pair<std::string, std::string>> shapes = {
+      {"rbf", "exp(−r²/2)"},
+      {"matern12", "exp(−r)"},
+      {"matern32", "(1 + √3 r) exp(−√3 r)"},
+      {"matern52", "(1 + √5 r + 5r²/3) exp(−√5 r)"}};
+  return shapes;
+}
+
+int list_kernels(bool markdown) {
+  if (markdown) {
+    std::cout << "| name | g(r) |\n|---|---|\n";
+    for (const auto& [name, g] : kernel_shapes())
+      std::cout << "| `" << name << "` | " << g << " |\n";
+    return 0;
+  }
+  for (const auto& [name, g] : kernel_shapes()) {
+    std::string padded = name;
+    padded.resize(11, ' ');
+    std::cout << padded << "k = s² " << g << "\n";
+  }
+  std::cout << "  r = ‖(x − x')/ℓ‖ with one lengthscale ℓ per input dimension (ARD)\n";
   return 0;
 }
 
-int list_policies() {
+// Where a policy runs, in words.
+std::string policy_scope(const bandits::PolicyInfo& p) {
+  std::string where = p.kernel_problems && p.independent_problems ? "all problems"
+                      : p.kernel_problems                         ? "kernel problems"
+                                                                  : "independent arms";
+  if (p.kernel_problems && !p.continuous) where += ", not the continuous mode";
+  return where;
+}
+
+// A parameter's default as printed: a schedule's `!open ` tag dropped.
+std::string shown_default(const bandits::PolicyParam& q) {
+  return q.default_yaml.rfind("!open ", 0) == 0 ? q.default_yaml.substr(6) : q.default_yaml;
+}
+
+int list_policies(bool markdown) {
+  if (markdown) {
+    std::cout << "| name | rule | runs on | parameters (default) | citation |\n"
+                 "|---|---|---|---|---|\n";
+    for (const bandits::PolicyInfo& p : bandits::policy_registry())
+      std::cout << "| `" << p.name << "` | " << cell(p.rule) << " | " << policy_scope(p) << " | "
+                << parameter_cell(p.params,
+                                  [](const bandits::PolicyParam& q) {
+                                    return "`" + q.name + "` (" + cell(shown_default(q)) + ")";
+                                  })
+                << " | " << (p.citation.empty() ? "—" : cell(p.citation)) << " |\n";
+    return 0;
+  }
   for (const bandits::PolicyInfo& p : bandits::policy_registry()) {
-    std::string where = p.kernel_problems && p.independent_problems ? "all problems"
-                        : p.kernel_problems                         ? "kernel problems"
-                                                                    : "independent arms";
-    if (p.kernel_problems && !p.continuous) where += ", not the continuous mode";
-    std::cout << p.name << "    [" << where << "]" << (p.citation.empty() ? "" : "  " + p.citation)
-              << "\n    " << p.rule << "\n";
-    for (const bandits::PolicyParam& q : p.params) {
-      std::string def = q.default_yaml;
-      if (def.rfind("!open ", 0) == 0) def = def.substr(6);
-      std::cout << "    " << q.name << " (default " << def << ")\n        " << q.description
-                << "\n";
-    }
+    std::cout << p.name << "    [" << policy_scope(p) << "]"
+              << (p.citation.empty() ? "" : "  " + p.citation) << "\n    " << p.rule << "\n";
+    for (const bandits::PolicyParam& q : p.params)
+      std::cout << "    " << q.name << " (default " << shown_default(q) << ")\n        "
+                << q.description << "\n";
   }
   std::cout << "Set a parameter with --set policy.NAME.PARAM=VALUE; schedules are listed by "
                "'maxinfo list schedules'.\n";
   return 0;
 }
 
-int list_problems() {
+int list_problems(bool markdown) {
+  if (markdown) {
+    std::cout << "| name | what it is |\n|---|---|\n";
+    for (const auto& [name, description] : bandits::list_problems())
+      std::cout << "| `" << name << "` | " << cell(description) << " |\n";
+    return 0;
+  }
   for (const auto& [name, description] : bandits::list_problems())
     std::cout << name << "\n    " << description << "\n";
   return 0;
@@ -64,16 +137,26 @@ void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list
       "list",
       "List what the registries hold: kernels, schedules, policies, problems, envs, agents");
   auto what = std::make_shared<std::string>();
+  auto markdown = std::make_shared<bool>(false);
   cmd->add_option("what", *what, "kernels, schedules, policies, problems, envs or agents")
       ->required()
       ->check(CLI::IsMember({"kernels", "schedules", "policies", "problems", "envs", "agents"}));
-  cmd->callback([what, list_deep, &runner] {
-    runner = [what, list_deep] {
-      if (*what == "kernels") return list_kernels();
-      if (*what == "policies") return list_policies();
-      if (*what == "problems") return list_problems();
-      if (*what == "envs" || *what == "agents") return list_deep(*what);
-      return list_schedules();
+  cmd->add_flag("--markdown", *markdown,
+                "A markdown table (kernels, schedules, policies, problems): the tables of docs/ "
+                "are this output (scripts/docs_tables.py)");
+  cmd->callback([what, markdown, list_deep, &runner] {
+    runner = [what, markdown, list_deep] {
+      if (*what == "kernels") return list_kernels(*markdown);
+      if (*what == "policies") return list_policies(*markdown);
+      if (*what == "problems") return list_problems(*markdown);
+      if (*what == "envs" || *what == "agents") {
+        if (*markdown)
+          usage_fail("list " + *what +
+                     " --markdown: --markdown lists kernels, schedules, policies and problems; " +
+                     *what + " list as text");
+        return list_deep(*what);
+      }
+      return list_schedules(*markdown);
     };
   });
 }
