@@ -14,8 +14,8 @@ namespace {
 
 using Entry = EnvironmentEntry;
 
-// The built-in tasks: gym classic control first, then the dm_control-style MuJoCo tasks.
-std::vector<Entry> builtin_entries() {
+// The gym classic-control tasks, in their gym TimeLimit.
+std::vector<Entry> classic_control_entries() {
   return {
       {.info = {.name = "pendulum", .default_action_repeat = 1, .logs_pendulum_states = true},
        .make =
@@ -27,6 +27,12 @@ std::vector<Entry> builtin_entries() {
            [](ModelPtr, std::string) {
              return std::make_unique<TimeLimit>(std::make_unique<GymMountainCar>(), 999);
            }},
+  };
+}
+
+// The dm_control-style MuJoCo tasks, each on its MJCF from the asset folder (or env.model).
+std::vector<Entry> mujoco_entries() {
+  return {
       {.info = {.name = "pendulum-swingup",
                 .asset = "pendulum.xml",
                 .default_action_repeat = 2,
@@ -80,6 +86,13 @@ std::vector<Entry> builtin_entries() {
              return std::make_unique<CheetahRun>(std::move(m), std::move(f));
            }},
   };
+}
+
+// The built-in tasks: gym classic control first, then the MuJoCo tasks.
+std::vector<Entry> builtin_entries() {
+  std::vector<Entry> all = classic_control_entries();
+  for (Entry& e : mujoco_entries()) all.push_back(std::move(e));
+  return all;
 }
 
 // Every task; a function-local static, so registrations from other files' static initialisers
