@@ -14,6 +14,9 @@
 
 namespace maxinfo::testing {
 
+// A small `maxinfo bandit` run (T = 100, 3 replicates, 60 arms) that tests extend with flags.
+inline const std::string kSmallBandit = "bandit --quiet -T 100 -R 3 --set arms.count=60 ";
+
 struct CommandOutput {
   int exit_code = -1;
   std::string output;  // stdout and stderr together

@@ -14,12 +14,10 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-const std::string kSmall = "bandit --quiet -T 100 -R 3 --set arms.count=60 ";
-
 TEST(CliBandit, SmallRunWritesTidyCsvSummaryPlotsAndMeta) {
   TempDir dir("bandit-small");
   const CommandOutput r =
-      run_maxinfo(kSmall + "--policies eps-maxinfo,gp-ucb --out " + dir.str("run"));
+      run_maxinfo(kSmallBandit + "--policies eps-maxinfo,gp-ucb --out " + dir.str("run"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("eps-maxinfo"));
   EXPECT_THAT(r.output, HasSubstr("exponent b"));
@@ -45,7 +43,7 @@ TEST(CliBandit, SmallRunWritesTidyCsvSummaryPlotsAndMeta) {
 
 TEST(CliBandit, ThreadCountDoesNotChangeResultsAndFoldersAreProtected) {
   TempDir dir("bandit-threads");
-  const std::string args = kSmall + "--policies gp-ts,boltzmann-maxinfo ";
+  const std::string args = kSmallBandit + "--policies gp-ts,boltzmann-maxinfo ";
   ASSERT_EQ(run_maxinfo(args + "--threads 1 --out " + dir.str("a")).exit_code, 0);
   ASSERT_EQ(run_maxinfo(args + "--threads 2 --out " + dir.str("b")).exit_code, 0);
   EXPECT_EQ(read_file(dir.path() / "a" / "steps.csv"), read_file(dir.path() / "b" / "steps.csv"));
@@ -90,7 +88,8 @@ TEST(CliBandit, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
 
 TEST(CliBandit, PlotRedrawsFromTheCsvs) {
   TempDir dir("bandit-plot");
-  ASSERT_EQ(run_maxinfo(kSmall + "--policies eps-greedy --out " + dir.str("run")).exit_code, 0);
+  ASSERT_EQ(run_maxinfo(kSmallBandit + "--policies eps-greedy --out " + dir.str("run")).exit_code,
+            0);
   const fs::path run = dir.path() / "run";
   const std::string summary = read_file(run / "summary.csv");
   fs::remove(run / "regret.png");

@@ -14,31 +14,29 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-const std::string kSmall = "bandit --quiet -T 100 -R 3 --set arms.count=60 ";
-
 TEST(CliCommon, SeedsAndThreadsOutOfRangeAreRefusedWithTheRange) {
   TempDir dir("common-seed");
   const std::string range = "[0, 18446744073709551615]";
   for (const std::string& arg :
        {std::string("--seed -1"), std::string("--seed=-1"),
         std::string("--seed 18446744073709551616"), std::string("--seed 1.5")}) {
-    const CommandOutput r = run_maxinfo(kSmall + arg + " --out " + dir.str("x"));
+    const CommandOutput r = run_maxinfo(kSmallBandit + arg + " --out " + dir.str("x"));
     EXPECT_EQ(r.exit_code, 2) << arg << ": " << r.output;
     EXPECT_THAT(r.output, HasSubstr("--seed")) << arg;
     EXPECT_THAT(r.output, HasSubstr(range)) << arg;
   }
-  const CommandOutput threads = run_maxinfo(kSmall + "--threads -1 --out " + dir.str("x"));
+  const CommandOutput threads = run_maxinfo(kSmallBandit + "--threads -1 --out " + dir.str("x"));
   EXPECT_EQ(threads.exit_code, 2) << threads.output;
   EXPECT_THAT(threads.output, HasSubstr("--threads"));
   EXPECT_THAT(threads.output, HasSubstr("'-1' is not allowed; expected an integer in [0, 4096]"));
   // the same range for the config key, from --set and from a file
-  const CommandOutput set = run_maxinfo(kSmall + "--set seed=-1 --out " + dir.str("x"));
+  const CommandOutput set = run_maxinfo(kSmallBandit + "--set seed=-1 --out " + dir.str("x"));
   EXPECT_EQ(set.exit_code, 2) << set.output;
   EXPECT_THAT(set.output,
               HasSubstr("config key 'seed': expected an integer in " + range + ", got '-1'"));
   std::ofstream(dir.path() / "seed.yaml") << "seed: -1\n";
   const CommandOutput file =
-      run_maxinfo(kSmall + "--config " + dir.str("seed.yaml") + " --out " + dir.str("x"));
+      run_maxinfo(kSmallBandit + "--config " + dir.str("seed.yaml") + " --out " + dir.str("x"));
   EXPECT_EQ(file.exit_code, 2) << file.output;
   EXPECT_THAT(file.output, HasSubstr("config key 'seed': expected an integer in " + range));
   // compare's own --seed and --threads use the same checks
@@ -49,8 +47,8 @@ TEST(CliCommon, SeedsAndThreadsOutOfRangeAreRefusedWithTheRange) {
   EXPECT_THAT(cmp.output, HasSubstr(range));
   EXPECT_FALSE(fs::exists(dir.path() / "x"));
   // the largest seed is accepted and recorded as given
-  const CommandOutput big =
-      run_maxinfo(kSmall + "--policies greedy --seed 18446744073709551615 --out " + dir.str("ok"));
+  const CommandOutput big = run_maxinfo(
+      kSmallBandit + "--policies greedy --seed 18446744073709551615 --out " + dir.str("ok"));
   ASSERT_EQ(big.exit_code, 0) << big.output;
   EXPECT_THAT(read_file(dir.path() / "ok/config.yaml"), HasSubstr("seed: 18446744073709551615"));
 }
@@ -59,19 +57,19 @@ TEST(CliCommon, DuplicateConfigKeysAreRefusedWithFileAndLine) {
   TempDir dir("common-dup");
   std::ofstream(dir.path() / "dup.yaml") << "horizon: 20\nreplicates: 2\nhorizon: 30\n";
   const CommandOutput r =
-      run_maxinfo(kSmall + "--config " + dir.str("dup.yaml") + " --out " + dir.str("x"));
+      run_maxinfo(kSmallBandit + "--config " + dir.str("dup.yaml") + " --out " + dir.str("x"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("duplicate key 'horizon' at " + dir.str("dup.yaml") + ":3"));
   EXPECT_THAT(r.output, HasSubstr("first given at " + dir.str("dup.yaml") + ":1"));
   std::ofstream(dir.path() / "nested.yaml")
       << "problem:\n  dim: 1\n  noise_sd: 0.1\n  noise_sd: 0.2\n";
   const CommandOutput n =
-      run_maxinfo(kSmall + "--config " + dir.str("nested.yaml") + " --out " + dir.str("x"));
+      run_maxinfo(kSmallBandit + "--config " + dir.str("nested.yaml") + " --out " + dir.str("x"));
   EXPECT_EQ(n.exit_code, 2) << n.output;
   EXPECT_THAT(n.output,
               HasSubstr("duplicate key 'problem.noise_sd' at " + dir.str("nested.yaml") + ":4"));
   const CommandOutput set =
-      run_maxinfo(kSmall + "--set 'problem={dim: 1, dim: 2}' --out " + dir.str("x"));
+      run_maxinfo(kSmallBandit + "--set 'problem={dim: 1, dim: 2}' --out " + dir.str("x"));
   EXPECT_EQ(set.exit_code, 2) << set.output;
   EXPECT_THAT(set.output, HasSubstr("duplicate key 'dim'"));
   // compare's --base goes through the same loader
@@ -115,7 +113,7 @@ TEST(CliCommon, PathsThatAreNotFilesOrLoopAreNamedAndExitTwo) {
   r = run_maxinfo("bandit --config " + dir.str("loop"));
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("too many levels of symbolic links (a symlink loop)"));
-  r = run_maxinfo(kSmall + "--out " + dir.str("loop") + "/x");
+  r = run_maxinfo(kSmallBandit + "--out " + dir.str("loop") + "/x");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("output folder '" + dir.str("loop") + "/x'"));
   EXPECT_THAT(r.output, HasSubstr("too many levels of symbolic links (a symlink loop)"));
@@ -138,14 +136,18 @@ TEST(CliCommon, AnUnknownCommandIsNamedWithTheCommands) {
 }
 
 // Built with -DMAXINFO_WITH_DEEP=OFF, the deep commands exist and say they are not built; with
-// deep, `maxinfo deep --help` reaches maxinfo-deep.
+// deep, `maxinfo deep --help` reaches maxinfo-deep; with deep configured but maxinfo-deep not
+// built (the sanitizer build, or the target maxinfo built alone), they name the target to build.
 TEST(CliCommon, DeepCommandsSayWhetherTheyAreBuilt) {
-#if MAXINFO_TEST_WITH_DEEP && !MAXINFO_TEST_DEEP_BINARY
-  GTEST_SKIP() << "deep/ is configured but maxinfo-deep is not built here (the sanitizer build)";
-#endif
   const CommandOutput help = run_maxinfo("deep train --help");
   const CommandOutput envs = run_maxinfo("list envs");
-#if MAXINFO_TEST_WITH_DEEP
+#if MAXINFO_TEST_WITH_DEEP && !MAXINFO_TEST_DEEP_BINARY
+  for (const CommandOutput* r : {&help, &envs}) {
+    EXPECT_EQ(r->exit_code, 1) << r->output;
+    EXPECT_THAT(r->output, HasSubstr("lives in the maxinfo-deep binary"));
+    EXPECT_THAT(r->output, HasSubstr("(build the maxinfo-deep target)"));
+  }
+#elif MAXINFO_TEST_WITH_DEEP
   EXPECT_EQ(help.exit_code, 0) << help.output;
   EXPECT_THAT(help.output, HasSubstr("--agent"));
   EXPECT_EQ(envs.exit_code, 0) << envs.output;
