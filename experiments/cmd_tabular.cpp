@@ -198,10 +198,6 @@ std::string agent_help() {
 
 // ---------- run ----------
 
-struct RunSlot {
-  tab::EpisodeLog log;
-};
-
 std::string curve_plot(const std::vector<std::string>& agents, int value_col, int se_col,
                        const std::string& ylabel, const std::string& title, bool log_y) {
   std::ostringstream s;
@@ -218,60 +214,65 @@ std::string curve_plot(const std::vector<std::string>& agents, int value_col, in
   return s.str();
 }
 
-// Runs a config whose agents are already parsed (run_command parses before a folder exists).
-ExperimentOutput run_tabular_parsed(const core::Config& cfg,
-                                    const std::vector<tab::AgentSpec>& specs,
-                                    const core::RunFolder& folder, const RunContext& ctx) {
-  std::vector<std::string> agents;
-  for (const tab::AgentSpec& a : specs) agents.push_back(a.name);
+// A config written for another experiment (`maxinfo compare` reads `experiment`) is refused.
+void require_tabular_experiment(const core::Config& cfg) {
   if (const auto e = cfg.get<std::string>("experiment"); e != "tabular") {
     usage_fail("config key 'experiment' = '" + e + "': this config is for `maxinfo " + e +
                "`, not `maxinfo tabular run`");
   }
-  const tab::Environment env = tab::make_environment(env_params(cfg));
-  const std::int64_t episodes = positive(cfg, "episodes"), replicates = positive(cfg, "replicates");
-  const auto seed = cfg.get<std::uint64_t>("seed");
-  const tab::AgentContext actx{env.mdp.num_states, env.mdp.num_actions, env.horizon, episodes,
-                               env.mdp.gamma};
-  folder.write_text("config.yaml", resolved_yaml(cfg, specs));
+}
 
-  const std::size_t n_tasks = agents.size() * static_cast<std::size_t>(replicates);
-  std::vector<RunSlot> slots(n_tasks);
+// Every agent over every replicate (tabular::run_experiment's streams), with a progress bar;
+// logs[agent][replicate].
+std::vector<std::vector<tab::EpisodeLog>> run_cells(const tab::Environment& env,
+                                                    const std::vector<tab::AgentSpec>& specs,
+                                                    const tab::ExperimentOptions& options,
+                                                    const RunContext& ctx) {
   core::Progress progress(ctx.label.empty() ? "tabular run" : ctx.label,
-                          static_cast<std::int64_t>(n_tasks), ctx.quiet);
-  core::parallel_for(n_tasks, ctx.threads, [&](std::size_t i) {
-    const std::size_t ai = i % agents.size();
-    const auto rep = static_cast<std::uint64_t>(i / agents.size());
-    auto agent = specs[ai].make(actx);
-    core::Rng env_rng =
-        core::make_rng(seed, {rep, ai, core::stream_id(core::StreamPurpose::noise)});
-    core::Rng agent_rng =
-        core::make_rng(seed, {rep, ai, core::stream_id(core::StreamPurpose::policy)});
-    slots[i].log = tab::run_episodes(env, *agent, episodes, env_rng, agent_rng);
-    progress.advance();
-  });
+                          static_cast<std::int64_t>(specs.size()) * options.replicates, ctx.quiet);
+  tab::ExperimentOptions with_progress = options;
+  with_progress.cell_done = [&progress] { progress.advance(); };
+  auto logs = tab::run_experiment(env, specs, with_progress);
   progress.finish();
+  return logs;
+}
 
-  // tidy CSV, one row per agent × replicate × episode
-  {
-    core::AtomicFile f(folder.path() / "episodes.csv");
-    core::CsvWriter csv(f.stream(),
-                        {"agent", "replicate", "episode", "return", "regret", "cumulative_regret",
-                         "states_visited", "bad_episode", "information_weight"});
-    for (std::size_t ai = 0; ai < agents.size(); ++ai)
-      for (std::int64_t r = 0; r < replicates; ++r) {
-        const tab::EpisodeLog& log = slots[static_cast<std::size_t>(r) * agents.size() + ai].log;
-        double cum = 0.0;
-        for (std::size_t e = 0; e < log.returns.size(); ++e) {
-          cum += log.regrets[e];
-          csv.write(agents[ai], r, static_cast<std::int64_t>(e + 1), log.returns[e], log.regrets[e],
-                    cum, log.states_visited[e], static_cast<int>(log.bad[e]),
-                    log.information_weight[e]);
-        }
+// episodes.csv: the tidy table, one row per agent × replicate × episode.
+void write_episodes_csv(const core::RunFolder& folder, const std::vector<std::string>& agents,
+                        const std::vector<std::vector<tab::EpisodeLog>>& logs) {
+  core::AtomicFile f(folder.path() / "episodes.csv");
+  core::CsvWriter csv(f.stream(),
+                      {"agent", "replicate", "episode", "return", "regret", "cumulative_regret",
+                       "states_visited", "bad_episode", "information_weight"});
+  for (std::size_t ai = 0; ai < agents.size(); ++ai)
+    for (std::size_t r = 0; r < logs[ai].size(); ++r) {
+      const tab::EpisodeLog& log = logs[ai][r];
+      double cum = 0.0;
+      for (std::size_t e = 0; e < log.returns.size(); ++e) {
+        cum += log.regrets[e];
+        csv.write(agents[ai], static_cast<std::int64_t>(r), static_cast<std::int64_t>(e + 1),
+                  log.returns[e], log.regrets[e], cum, log.states_visited[e],
+                  static_cast<int>(log.bad[e]), log.information_weight[e]);
       }
-    f.commit();
-  }
+    }
+  f.commit();
+}
 
+// One agent's block of curves.dat: per episode its regret and coverage, mean and se.
+void write_curve_block(std::ostringstream& dat, const tab::AgentSummary& a) {
+  for (std::size_t k = 0; k < a.cumulative_regret_mean.size(); ++k) {
+    dat << k + 1 << ' ' << core::format_double(a.cumulative_regret_mean[k]) << ' '
+        << core::format_double(a.cumulative_regret_se[k]) << ' '
+        << core::format_double(a.states_visited_mean[k]) << ' '
+        << core::format_double(a.states_visited_se[k]) << '\n';
+  }
+  dat << "\n\n";  // a gnuplot index block per agent
+}
+
+// The summaries as summary.csv and curves.dat, and as the run's output (curves and scores).
+ExperimentOutput write_summaries(const core::RunFolder& folder, const tab::Environment& env,
+                                 const std::vector<tab::AgentSummary>& summaries,
+                                 std::int64_t replicates, std::int64_t episodes) {
   ExperimentOutput out;
   out.x_label = "episode";
   out.y_label = "cumulative regret";
@@ -282,21 +283,10 @@ ExperimentOutput run_tabular_parsed(const core::Config& cfg,
       sf.stream(), {"agent", "replicates", "episodes", "final_cumulative_regret_mean",
                     "final_cumulative_regret_se", "ci95_lower", "ci95_upper", "states_visited_mean",
                     "total_states", "first_solved_episode_mean", "solved_fraction"});
-  std::vector<std::vector<tab::EpisodeLog>> logs(agents.size());
-  for (std::int64_t r = 0; r < replicates; ++r)
-    for (std::size_t ai = 0; ai < agents.size(); ++ai)
-      logs[ai].push_back(std::move(slots[static_cast<std::size_t>(r) * agents.size() + ai].log));
-  for (const tab::AgentSummary& a : tab::summarize(agents, logs)) {
+  for (const tab::AgentSummary& a : summaries) {
     MethodCurve curve{a.agent, {}, a.cumulative_regret_mean, a.cumulative_regret_se};
-    for (std::int64_t e = 0; e < episodes; ++e) {
-      const auto k = static_cast<std::size_t>(e);
-      curve.x.push_back(static_cast<double>(e + 1));
-      dat << e + 1 << ' ' << core::format_double(a.cumulative_regret_mean[k]) << ' '
-          << core::format_double(a.cumulative_regret_se[k]) << ' '
-          << core::format_double(a.states_visited_mean[k]) << ' '
-          << core::format_double(a.states_visited_se[k]) << '\n';
-    }
-    dat << "\n\n";  // a gnuplot index block per agent
+    for (std::int64_t e = 0; e < episodes; ++e) curve.x.push_back(static_cast<double>(e + 1));
+    write_curve_block(dat, a);
     const core::MeanInterval& mi = a.final_regret_interval;
     summary.write(a.agent, replicates, episodes, mi.mean, mi.se, mi.lower, mi.upper,
                   a.states_visited_final_mean, env.mdp.num_states,
@@ -309,20 +299,47 @@ ExperimentOutput run_tabular_parsed(const core::Config& cfg,
   }
   sf.commit();
   folder.write_text("curves.dat", dat.str());
+  return out;
+}
+
+// regret.png/.svg and coverage.png/.svg from curves.dat.
+void render_run_plots(const core::RunFolder& folder, const std::vector<std::string>& agents,
+                      const tab::Environment& env) {
   render_plot(folder, "regret",
               curve_plot(agents, 2, 3, "cumulative regret (mean ± se)", env.description, false));
   render_plot(folder, "coverage",
               curve_plot(agents, 4, 5,
                          "distinct states visited (of " + std::to_string(env.mdp.num_states) + ")",
                          env.description, false));
-  folder.write_meta(
-      {{"command", "tabular run"},
-       {"complete", true},
-       {"seeds",
-        {{"master", seed}, {"streams", "derive_seed(master, {replicate, agent index, purpose})"}}},
-       {"environment", env.description},
-       {"optimal_return", env.optimal_return},
-       {"threads", ctx.threads == 0 ? core::default_threads() : ctx.threads}});
+}
+
+// Runs a config whose agents are already parsed (run_command parses before a folder exists).
+ExperimentOutput run_tabular_parsed(const core::Config& cfg,
+                                    const std::vector<tab::AgentSpec>& specs,
+                                    const core::RunFolder& folder, const RunContext& ctx) {
+  std::vector<std::string> agents;
+  for (const tab::AgentSpec& a : specs) agents.push_back(a.name);
+  require_tabular_experiment(cfg);
+  const tab::Environment env = tab::make_environment(env_params(cfg));
+  tab::ExperimentOptions options;
+  options.episodes = positive(cfg, "episodes");
+  options.replicates = positive(cfg, "replicates");
+  options.seed = cfg.get<std::uint64_t>("seed");
+  options.threads = ctx.threads;
+  folder.write_text("config.yaml", resolved_yaml(cfg, specs));
+  const std::vector<std::vector<tab::EpisodeLog>> logs = run_cells(env, specs, options, ctx);
+  write_episodes_csv(folder, agents, logs);
+  ExperimentOutput out = write_summaries(folder, env, tab::summarize(agents, logs),
+                                         options.replicates, options.episodes);
+  render_run_plots(folder, agents, env);
+  folder.write_meta({{"command", "tabular run"},
+                     {"complete", true},
+                     {"seeds",
+                      {{"master", options.seed},
+                       {"streams", "derive_seed(master, {replicate, agent index, purpose})"}}},
+                     {"environment", env.description},
+                     {"optimal_return", env.optimal_return},
+                     {"threads", ctx.threads == 0 ? core::default_threads() : ctx.threads}});
   return out;
 }
 
@@ -352,13 +369,8 @@ int run_command(const CommonOptions& opts, const YAML::Node& flags) {
 
 // ---------- sweep ----------
 
-int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
-  const core::Config cfg = load_config(run_defaults(), opts, flags);
-  const std::vector<tab::AgentSpec> specs = agent_specs(cfg);  // parsed once, here
-  std::vector<std::string> agents;
-  for (const tab::AgentSpec& a : specs) agents.push_back(a.name);
-  const std::int64_t episodes = positive(cfg, "episodes"), replicates = positive(cfg, "replicates");
-  const auto seed = cfg.get<std::uint64_t>("seed");
+// sweep.sizes: the DeepSea sizes N, integers in [1, 2000], at least one.
+std::vector<std::int64_t> sweep_sizes(const core::Config& cfg) {
   const auto sizes_d = cfg.get<std::vector<double>>("sweep.sizes");
   const core::OptionsReader sweep(cfg.root()["sweep"], "sweep");
   std::vector<std::int64_t> sizes;
@@ -369,6 +381,12 @@ int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
     sizes.push_back(static_cast<std::int64_t>(d));
   }
   if (sizes.empty()) sweep.refuse("sizes", "a non-empty list of sizes");
+  return sizes;
+}
+
+// One DeepSea per size, the other env.* keys as the config gives them (env.name is ignored).
+std::vector<tab::Environment> sweep_environments(const core::Config& cfg,
+                                                 const std::vector<std::int64_t>& sizes) {
   tab::EnvParams ep = env_params(cfg);
   ep.name = "deepsea";
   std::vector<tab::Environment> envs;
@@ -376,86 +394,138 @@ int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
     ep.size = n;
     envs.push_back(tab::make_environment(ep));
   }
+  return envs;
+}
+
+// The sweep's grid: cell i is (size i / per_size, replicate, agent i % agents), its own streams
+// derive_seed(master, {N, replicate, agent index, purpose}).
+struct SweepGrid {
+  std::vector<std::int64_t> sizes;
+  std::vector<tab::Environment> envs;
+  std::size_t agents = 0, per_size = 0;  // per_size = agents × replicates
+  std::int64_t episodes = 0, replicates = 0;
+  std::uint64_t seed = 0;
+};
+
+// The episodes cell (size si) runs: the criterion is decided by episode 2^N + 100, so nothing
+// later can change it.
+std::int64_t sweep_budget(const SweepGrid& g, std::size_t si) {
+  const double cap =
+      std::ldexp(1.0, static_cast<int>(std::min<std::int64_t>(g.sizes[si], 60))) + 100.0;
+  return std::min<std::int64_t>(g.episodes, static_cast<std::int64_t>(std::min(cap, 9e18)));
+}
+
+// Per cell: the first solved episode (0 unless bsuite's criterion holds) and the episodes run.
+struct SweepResults {
+  std::vector<std::int64_t> first, ran;
+};
+
+SweepResults run_sweep_cells(const SweepGrid& g, const std::vector<tab::AgentSpec>& specs,
+                             const CommonOptions& opts) {
+  const std::size_t n_tasks = g.per_size * g.sizes.size();
+  SweepResults res{std::vector<std::int64_t>(n_tasks, 0), std::vector<std::int64_t>(n_tasks, 0)};
+  core::Progress progress("deepsea sweep", static_cast<std::int64_t>(n_tasks), opts.quiet);
+  core::parallel_for(n_tasks, opts.threads, [&](std::size_t i) {
+    const std::size_t si = i / g.per_size, ai = i % g.agents;
+    const auto rep = static_cast<std::uint64_t>((i % g.per_size) / g.agents);
+    const tab::Environment& env = g.envs[si];
+    const std::int64_t budget = sweep_budget(g, si);
+    const tab::AgentContext actx{env.mdp.num_states, 2, env.horizon, budget, env.mdp.gamma};
+    auto agent = specs[ai].make(actx);
+    const auto n = static_cast<std::uint64_t>(g.sizes[si]);
+    core::Rng er =
+        core::make_rng(g.seed, {n, rep, ai, core::stream_id(core::StreamPurpose::noise)});
+    core::Rng ar =
+        core::make_rng(g.seed, {n, rep, ai, core::stream_id(core::StreamPurpose::policy)});
+    const tab::EpisodeLog log = tab::run_episodes(env, *agent, budget, er, ar);
+    res.first[i] =
+        tab::deepsea_solved(log.bad, g.sizes[si]) ? tab::first_solved_episode(log.bad) : 0;
+    res.ran[i] = budget;
+    progress.advance();
+  });
+  progress.finish();
+  return res;
+}
+
+// sweep.csv, summary.csv (the largest N each agent solves) and curves.dat (the fraction solved
+// per size), with the table on stdout. A size counts as solved when half the replicates solve it.
+void write_sweep_results(const core::RunFolder& folder, const SweepGrid& g,
+                         const std::vector<std::string>& agents, const SweepResults& res) {
+  core::AtomicFile f(folder.path() / "sweep.csv");
+  core::CsvWriter csv(
+      f.stream(), {"agent", "size", "replicate", "episodes_run", "solved", "first_solved_episode"});
+  std::ostringstream dat;
+  core::AtomicFile sf(folder.path() / "summary.csv");
+  core::CsvWriter summary(sf.stream(),
+                          {"agent", "largest_size_solved", "sizes_solved", "sizes_tried", "score"});
+  std::cout
+      << "DeepSea sweep (bsuite criterion: bad-episode running mean < 0.9 before episode 2^N + "
+         "100;\n"
+         "a size counts as solved by an agent when at least half of its replicates solve it)\n";
+  for (std::size_t ai = 0; ai < agents.size(); ++ai) {
+    std::int64_t largest = 0, count = 0;
+    for (std::size_t si = 0; si < g.sizes.size(); ++si) {
+      std::int64_t ok = 0;
+      for (std::int64_t r = 0; r < g.replicates; ++r) {
+        const std::size_t i = si * g.per_size + static_cast<std::size_t>(r) * agents.size() + ai;
+        csv.write(agents[ai], g.sizes[si], r, res.ran[i], res.first[i] > 0, res.first[i]);
+        ok += res.first[i] > 0 ? 1 : 0;
+      }
+      const double frac = static_cast<double>(ok) / static_cast<double>(g.replicates);
+      dat << g.sizes[si] << ' ' << core::format_double(frac) << '\n';
+      if (2 * ok >= g.replicates) {
+        largest = std::max(largest, g.sizes[si]);
+        ++count;
+      }
+    }
+    dat << "\n\n";
+    summary.write(agents[ai], largest, count, static_cast<std::int64_t>(g.sizes.size()),
+                  static_cast<double>(count) / static_cast<double>(g.sizes.size()));
+    std::cout << "  " << std::left << std::setw(14) << agents[ai] << "largest N solved: " << largest
+              << "  (" << count << " of " << g.sizes.size() << " sizes)\n";
+  }
+  f.commit();
+  sf.commit();
+  folder.write_text("curves.dat", dat.str());
+}
+
+// sweep.png/.svg: the fraction of replicates solved against N, a line per agent.
+std::string sweep_plot(const std::vector<std::string>& agents) {
+  std::ostringstream plot;
+  plot << "set key bottom left box opaque\nset grid\nset xlabel 'DeepSea size N'\nset ylabel "
+          "'fraction of replicates solved'\n"
+       << "set yrange [-0.05:1.05]\nset title 'bsuite DeepSea sweep'\nplot ";
+  for (std::size_t i = 0; i < agents.size(); ++i)
+    plot << (i ? ", " : "") << "'curves.dat' index " << i
+         << " using 1:2 with linespoints linewidth 2 title " << gnuplot_quote(agents[i])
+         << " noenhanced";
+  plot << "\n";
+  return plot.str();
+}
+
+int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
+  const core::Config cfg = load_config(run_defaults(), opts, flags);
+  const std::vector<tab::AgentSpec> specs = agent_specs(cfg);  // parsed once, here
+  std::vector<std::string> agents;
+  for (const tab::AgentSpec& a : specs) agents.push_back(a.name);
+  SweepGrid g;
+  g.episodes = positive(cfg, "episodes");
+  g.replicates = positive(cfg, "replicates");
+  g.seed = cfg.get<std::uint64_t>("seed");
+  g.sizes = sweep_sizes(cfg);
+  g.envs = sweep_environments(cfg, g.sizes);
+  g.agents = agents.size();
+  g.per_size = agents.size() * static_cast<std::size_t>(g.replicates);
   core::RunFolder folder = create_run_folder(opts, "tabular-sweep");
   run_in_folder(folder, [&] {
     folder.write_text("config.yaml", resolved_yaml(cfg, specs));
-    const std::size_t per_size = agents.size() * static_cast<std::size_t>(replicates);
-    const std::size_t n_tasks = per_size * sizes.size();
-    std::vector<std::int64_t> first(n_tasks, 0), ran(n_tasks, 0);
-    core::Progress progress("deepsea sweep", static_cast<std::int64_t>(n_tasks), opts.quiet);
-    core::parallel_for(n_tasks, opts.threads, [&](std::size_t i) {
-      const std::size_t si = i / per_size, ai = i % agents.size();
-      const auto rep = static_cast<std::uint64_t>((i % per_size) / agents.size());
-      const tab::Environment& env = envs[si];
-      // the criterion is decided by episode 2^N + 100, so nothing later can change it
-      const double cap =
-          std::ldexp(1.0, static_cast<int>(std::min<std::int64_t>(sizes[si], 60))) + 100.0;
-      const std::int64_t budget =
-          std::min<std::int64_t>(episodes, static_cast<std::int64_t>(std::min(cap, 9e18)));
-      const tab::AgentContext actx{env.mdp.num_states, 2, env.horizon, budget, env.mdp.gamma};
-      auto agent = specs[ai].make(actx);
-      const auto n = static_cast<std::uint64_t>(sizes[si]);
-      core::Rng er =
-          core::make_rng(seed, {n, rep, ai, core::stream_id(core::StreamPurpose::noise)});
-      core::Rng ar =
-          core::make_rng(seed, {n, rep, ai, core::stream_id(core::StreamPurpose::policy)});
-      const tab::EpisodeLog log = tab::run_episodes(env, *agent, budget, er, ar);
-      first[i] = tab::deepsea_solved(log.bad, sizes[si]) ? tab::first_solved_episode(log.bad) : 0;
-      ran[i] = budget;
-      progress.advance();
-    });
-    progress.finish();
-    core::AtomicFile f(folder.path() / "sweep.csv");
-    core::CsvWriter csv(f.stream(), {"agent", "size", "replicate", "episodes_run", "solved",
-                                     "first_solved_episode"});
-    std::ostringstream dat;
-    core::AtomicFile sf(folder.path() / "summary.csv");
-    core::CsvWriter summary(
-        sf.stream(), {"agent", "largest_size_solved", "sizes_solved", "sizes_tried", "score"});
-    std::cout
-        << "DeepSea sweep (bsuite criterion: bad-episode running mean < 0.9 before episode 2^N + "
-           "100;\n"
-           "a size counts as solved by an agent when at least half of its replicates solve it)\n";
-    for (std::size_t ai = 0; ai < agents.size(); ++ai) {
-      std::int64_t largest = 0, count = 0;
-      for (std::size_t si = 0; si < sizes.size(); ++si) {
-        std::int64_t ok = 0;
-        for (std::int64_t r = 0; r < replicates; ++r) {
-          const std::size_t i = si * per_size + static_cast<std::size_t>(r) * agents.size() + ai;
-          csv.write(agents[ai], sizes[si], r, ran[i], first[i] > 0, first[i]);
-          ok += first[i] > 0 ? 1 : 0;
-        }
-        const double frac = static_cast<double>(ok) / static_cast<double>(replicates);
-        dat << sizes[si] << ' ' << core::format_double(frac) << '\n';
-        if (2 * ok >= replicates) {
-          largest = std::max(largest, sizes[si]);
-          ++count;
-        }
-      }
-      dat << "\n\n";
-      summary.write(agents[ai], largest, count, static_cast<std::int64_t>(sizes.size()),
-                    static_cast<double>(count) / static_cast<double>(sizes.size()));
-      std::cout << "  " << std::left << std::setw(14) << agents[ai]
-                << "largest N solved: " << largest << "  (" << count << " of " << sizes.size()
-                << " sizes)\n";
-    }
-    f.commit();
-    sf.commit();
-    folder.write_text("curves.dat", dat.str());
-    std::ostringstream plot;
-    plot << "set key bottom left box opaque\nset grid\nset xlabel 'DeepSea size N'\nset ylabel "
-            "'fraction of replicates solved'\n"
-         << "set yrange [-0.05:1.05]\nset title 'bsuite DeepSea sweep'\nplot ";
-    for (std::size_t i = 0; i < agents.size(); ++i)
-      plot << (i ? ", " : "") << "'curves.dat' index " << i
-           << " using 1:2 with linespoints linewidth 2 title " << gnuplot_quote(agents[i])
-           << " noenhanced";
-    plot << "\n";
-    render_plot(folder, "sweep", plot.str());
+    const SweepResults res = run_sweep_cells(g, specs, opts);
+    write_sweep_results(folder, g, agents, res);
+    render_plot(folder, "sweep", sweep_plot(agents));
     folder.write_meta({{"command", "tabular sweep"},
                        {"complete", true},
                        {"seeds",
-                        {{"master", seed},
+                        {{"master", g.seed},
                          {"streams", "derive_seed(master, {N, replicate, agent index, purpose})"}}},
                        {"threads", opts.threads == 0 ? core::default_threads() : opts.threads}});
     std::cout << "  results       " << folder.target().string() << "\n";
@@ -510,10 +580,8 @@ std::string ran_config_yaml(const core::Config& cfg, const tab::SparseMdp& mdp) 
   return ran.to_yaml_string();
 }
 
-int check_command(const CommonOptions& opts, const YAML::Node& flags) {
-  const core::Config cfg = load_config(check_defaults(), opts, flags);
-  std::string what;
-  const tab::SparseMdp mdp = config_mdp(cfg, what);
+// check's options from its config keys (alpha > 0, beta >= 0, the bonus draws, the Q pairs).
+tab::CheckOptions check_options(const core::Config& cfg) {
   tab::CheckOptions o;
   const core::OptionsReader r(cfg.root(), "");
   o.params = {r.positive("alpha"), non_negative(r, "beta")};
@@ -523,67 +591,94 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
   if (pairs > std::numeric_limits<int>::max()) r.refuse("pairs", "a positive integer below 2^31");
   o.pairs = static_cast<int>(pairs);
   o.seed = cfg.get<std::uint64_t>("seed");
+  return o;
+}
+
+// The convergence trace runs value iteration to 1e-10 (at most kMaxTraceIterations steps):
+// say up front when γ makes that long, with the work it asks for, rather than leave the user
+// waiting without a figure.
+void note_long_trace(const tab::SparseMdp& mdp, bool quiet) {
+  const double iters = std::log(1e-10) / std::log(std::max(mdp.gamma, 1e-300));
+  if (!(iters > 1e6) || quiet) return;
+  const double steps = std::min(iters, static_cast<double>(tab::kMaxTraceIterations));
+  std::cerr << "note: gamma = " << core::format_double(mdp.gamma) << " makes value iteration "
+            << "take about " << core::format_double(std::round(steps)) << " iterations (at most "
+            << tab::kMaxTraceIterations << " are run), about "
+            << core::format_double(steps * static_cast<double>(mdp.num_transitions()))
+            << " transition updates; convergence.csv is thinned\n";
+}
+
+// The checks' table on stdout and as checks.csv.
+void report_checks(const core::RunFolder& folder, const tab::CheckReport& rep) {
+  std::cout << "  " << std::left << std::setw(28) << "check" << std::setw(14) << "measured"
+            << std::setw(14) << "bound"
+            << "result   quantity\n";
+  core::AtomicFile f(folder.path() / "checks.csv");
+  core::CsvWriter csv(f.stream(), {"check", "quantity", "measured", "bound", "pass", "note"});
+  for (const tab::CheckRow& r : rep.rows) {
+    std::ostringstream m, b;
+    m << std::setprecision(6) << r.measured;
+    b << std::setprecision(6) << r.bound;
+    std::cout << "  " << std::setw(28) << r.check << std::setw(14) << m.str() << std::setw(14)
+              << b.str() << (r.pass ? "PASS     " : "FAIL     ") << r.quantity
+              << (r.note.empty() ? "" : "  (" + r.note + ")") << "\n";
+    csv.write(r.check, r.quantity, r.measured, r.bound, r.pass, r.note);
+  }
+  f.commit();
+}
+
+// convergence.csv: ||Q_k - Q*|| against k beside e_0 gamma^k. Thinned, not truncated: at most
+// ~kMaxConvergenceRows rows at evenly spaced k, the first and the last iteration always among
+// them (γ near 1 takes millions of iterations).
+void write_convergence_csv(const core::RunFolder& folder, const tab::CheckReport& rep, double gamma,
+                           bool quiet) {
+  core::AtomicFile ef(folder.path() / "convergence.csv");
+  core::CsvWriter ecsv(ef.stream(), {"k", "error", "gamma_k_reference"});
+  constexpr std::size_t kMaxConvergenceRows = 5000;
+  const std::size_t n_errors = rep.vi_errors.size();
+  const std::size_t stride =
+      std::max<std::size_t>(1, (n_errors + kMaxConvergenceRows - 1) / kMaxConvergenceRows);
+  for (std::size_t k = 0; k < n_errors; ++k) {
+    if (k % stride != 0 && k + 1 != n_errors) continue;
+    ecsv.write(static_cast<std::int64_t>(k), rep.vi_errors[k],
+               rep.vi_errors.front() * std::pow(gamma, static_cast<double>(k)));
+  }
+  if (stride > 1 && !quiet)
+    std::cerr << "convergence.csv: every " << stride << "th of " << n_errors
+              << " iterations (thinned to stay plottable)\n";
+  ef.commit();
+}
+
+// convergence.png/.svg from convergence.csv, on a log axis.
+std::string convergence_plot(const std::string& what) {
+  std::ostringstream plot;
+  plot << "set datafile separator ','\nset key top right box opaque\nset grid\nset logscale "
+          "y\nset format y '10^{%T}'\n"
+       << "set xlabel 'iteration k'\nset ylabel '||Q_k - Q*||_inf'\n"
+       << "set title " << gnuplot_quote("soft value iteration: " + what) << " noenhanced\n"
+       << "plot 'convergence.csv' skip 1 using 1:($2 > 0 ? $2 : 1/0) with lines linewidth 2 "
+          "title '||Q_k - Q*||', \\\n"
+       << "     '' skip 1 using 1:3 with lines dashtype 2 linewidth 2 title 'e_0 gamma^k'\n";
+  return plot.str();
+}
+
+int check_command(const CommonOptions& opts, const YAML::Node& flags) {
+  const core::Config cfg = load_config(check_defaults(), opts, flags);
+  std::string what;
+  const tab::SparseMdp mdp = config_mdp(cfg, what);
+  const tab::CheckOptions o = check_options(cfg);
   // the checks' bonus is a Dirichlet gain over S successors, at most log S nats
   refuse_soft_overflow(cfg, mdp, std::log(static_cast<double>(mdp.num_states)), o.params, false);
-  // The convergence trace runs value iteration to 1e-10 (at most kMaxTraceIterations steps):
-  // say up front when γ makes that long, with the work it asks for, rather than leave the user
-  // waiting without a figure.
-  if (const double iters = std::log(1e-10) / std::log(std::max(mdp.gamma, 1e-300));
-      iters > 1e6 && !opts.quiet) {
-    const double steps = std::min(iters, static_cast<double>(tab::kMaxTraceIterations));
-    std::cerr << "note: gamma = " << core::format_double(mdp.gamma) << " makes value iteration "
-              << "take about " << core::format_double(std::round(steps)) << " iterations (at most "
-              << tab::kMaxTraceIterations << " are run), about "
-              << core::format_double(steps * static_cast<double>(mdp.num_transitions()))
-              << " transition updates; convergence.csv is thinned\n";
-  }
+  note_long_trace(mdp, opts.quiet);
   core::RunFolder folder = create_run_folder(opts, "tabular-check");
   return run_in_folder(folder, [&] {
     folder.write_text("config.yaml", ran_config_yaml(cfg, mdp));
     const tab::CheckReport rep = tab::run_theory_checks(mdp, o);
     std::cout << "Theorem 3.1 checks on " << what << ", alpha=" << o.params.alpha
               << ", beta=" << o.params.beta << "\n";
-    std::cout << "  " << std::left << std::setw(28) << "check" << std::setw(14) << "measured"
-              << std::setw(14) << "bound"
-              << "result   quantity\n";
-    core::AtomicFile f(folder.path() / "checks.csv");
-    core::CsvWriter csv(f.stream(), {"check", "quantity", "measured", "bound", "pass", "note"});
-    for (const tab::CheckRow& r : rep.rows) {
-      std::ostringstream m, b;
-      m << std::setprecision(6) << r.measured;
-      b << std::setprecision(6) << r.bound;
-      std::cout << "  " << std::setw(28) << r.check << std::setw(14) << m.str() << std::setw(14)
-                << b.str() << (r.pass ? "PASS     " : "FAIL     ") << r.quantity
-                << (r.note.empty() ? "" : "  (" + r.note + ")") << "\n";
-      csv.write(r.check, r.quantity, r.measured, r.bound, r.pass, r.note);
-    }
-    f.commit();
-    core::AtomicFile ef(folder.path() / "convergence.csv");
-    core::CsvWriter ecsv(ef.stream(), {"k", "error", "gamma_k_reference"});
-    // Thinned, not truncated: at most ~kMaxConvergenceRows rows at evenly spaced k, the first
-    // and the last iteration always among them (γ near 1 takes millions of iterations).
-    constexpr std::size_t kMaxConvergenceRows = 5000;
-    const std::size_t n_errors = rep.vi_errors.size();
-    const std::size_t stride =
-        std::max<std::size_t>(1, (n_errors + kMaxConvergenceRows - 1) / kMaxConvergenceRows);
-    for (std::size_t k = 0; k < n_errors; ++k) {
-      if (k % stride != 0 && k + 1 != n_errors) continue;
-      ecsv.write(static_cast<std::int64_t>(k), rep.vi_errors[k],
-                 rep.vi_errors.front() * std::pow(mdp.gamma, static_cast<double>(k)));
-    }
-    if (stride > 1 && !opts.quiet)
-      std::cerr << "convergence.csv: every " << stride << "th of " << n_errors
-                << " iterations (thinned to stay plottable)\n";
-    ef.commit();
-    std::ostringstream plot;
-    plot << "set datafile separator ','\nset key top right box opaque\nset grid\nset logscale "
-            "y\nset format y '10^{%T}'\n"
-         << "set xlabel 'iteration k'\nset ylabel '||Q_k - Q*||_inf'\n"
-         << "set title " << gnuplot_quote("soft value iteration: " + what) << " noenhanced\n"
-         << "plot 'convergence.csv' skip 1 using 1:($2 > 0 ? $2 : 1/0) with lines linewidth 2 "
-            "title '||Q_k - Q*||', \\\n"
-         << "     '' skip 1 using 1:3 with lines dashtype 2 linewidth 2 title 'e_0 gamma^k'\n";
-    render_plot(folder, "convergence", plot.str());
+    report_checks(folder, rep);
+    write_convergence_csv(folder, rep, mdp.gamma, opts.quiet);
+    render_plot(folder, "convergence", convergence_plot(what));
     folder.write_meta({{"command", "tabular check"},
                        {"complete", true},
                        {"seeds", {{"master", o.seed}}},
@@ -594,54 +689,72 @@ int check_command(const CommonOptions& opts, const YAML::Node& flags) {
   });
 }
 
+// q.csv, v.csv and policy.csv of a solution.
+void write_solution(const core::RunFolder& folder, const tab::SparseMdp& mdp, const tab::QTable& q,
+                    const Eigen::VectorXd& v, const tab::Policy& pi) {
+  {
+    core::AtomicFile f(folder.path() / "q.csv");
+    core::CsvWriter csv(f.stream(), {"state", "action", "q"});
+    for (tab::Index st = 0; st < mdp.num_states; ++st)
+      for (tab::Index a = 0; a < mdp.num_actions; ++a) csv.write(st, a, q(st, a));
+    f.commit();
+  }
+  {
+    core::AtomicFile f(folder.path() / "v.csv");
+    core::CsvWriter csv(f.stream(), {"state", "v"});
+    for (tab::Index st = 0; st < mdp.num_states; ++st) csv.write(st, v(st));
+    f.commit();
+  }
+  {
+    core::AtomicFile f(folder.path() / "policy.csv");
+    core::CsvWriter csv(f.stream(), {"state", "action", "probability"});
+    for (tab::Index st = 0; st < mdp.num_states; ++st)
+      for (tab::Index a = 0; a < mdp.num_actions; ++a) csv.write(st, a, pi(st, a));
+    f.commit();
+  }
+}
+
+// solve's inputs from its config keys: alpha >= 0 (0 = hard-optimal), beta >= 0, the tolerance
+// and the bonus file (empty = I = 0).
+struct SolveInputs {
+  tab::SoftParams params;
+  tab::IterationOptions iteration;
+  std::string bonus_file;
+  tab::QTable bonus;
+};
+
+SolveInputs solve_inputs(const core::Config& cfg, const tab::SparseMdp& mdp) {
+  const core::OptionsReader r(cfg.root(), "");
+  SolveInputs in;
+  in.params = {r.number(
+                   "alpha", [](double a) { return a >= 0; }, "a number >= 0 (0 = hard-optimal)"),
+               non_negative(r, "beta")};
+  in.iteration.tolerance = r.positive("tolerance");
+  in.bonus_file = cfg.get<std::string>("bonus");
+  if (!in.bonus_file.empty())
+    in.bonus = tab::load_bonus_csv(in.bonus_file, mdp.num_states, mdp.num_actions);
+  return in;
+}
+
 int solve_command(const CommonOptions& opts, const YAML::Node& flags) {
   const core::Config cfg = load_config(solve_defaults(), opts, flags);
   std::string what;
   const tab::SparseMdp mdp = config_mdp(cfg, what);
-  const core::OptionsReader r(cfg.root(), "");
-  const tab::SoftParams params{
-      r.number(
-          "alpha", [](double a) { return a >= 0; }, "a number >= 0 (0 = hard-optimal)"),
-      non_negative(r, "beta")};
-  tab::IterationOptions iteration;
-  iteration.tolerance = r.positive("tolerance");
-  const std::string bonus_file = cfg.get<std::string>("bonus");
-  const tab::QTable bonus = bonus_file.empty()
-                                ? tab::QTable()
-                                : tab::load_bonus_csv(bonus_file, mdp.num_states, mdp.num_actions);
-  refuse_soft_overflow(cfg, mdp, bonus.size() == 0 ? 0.0 : bonus.maxCoeff(), params, true);
+  const SolveInputs in = solve_inputs(cfg, mdp);
+  const tab::SoftParams& params = in.params;
+  refuse_soft_overflow(cfg, mdp, in.bonus.size() == 0 ? 0.0 : in.bonus.maxCoeff(), params, true);
   core::RunFolder folder = create_run_folder(opts, "tabular-solve");
   return run_in_folder(folder, [&] {
     folder.write_text("config.yaml", ran_config_yaml(cfg, mdp));
-    const tab::IterationResult vi = tab::soft_value_iteration(mdp, bonus, params, iteration);
+    const tab::IterationResult vi = tab::soft_value_iteration(mdp, in.bonus, params, in.iteration);
     if (!vi.converged) {
       fail("soft value iteration did not reach tolerance " +
-           core::format_double(iteration.tolerance) + " within " +
-           std::to_string(iteration.max_iterations) + " iterations (gamma = " +
+           core::format_double(in.iteration.tolerance) + " within " +
+           std::to_string(in.iteration.max_iterations) + " iterations (gamma = " +
            core::format_double(mdp.gamma) + "); raise --set tolerance=...");
     }
-    const Eigen::VectorXd v = tab::soft_state_value(vi.q, bonus, params);
-    const tab::Policy pi = tab::soft_improvement(vi.q, bonus, params);
-    {
-      core::AtomicFile f(folder.path() / "q.csv");
-      core::CsvWriter csv(f.stream(), {"state", "action", "q"});
-      for (tab::Index st = 0; st < mdp.num_states; ++st)
-        for (tab::Index a = 0; a < mdp.num_actions; ++a) csv.write(st, a, vi.q(st, a));
-      f.commit();
-    }
-    {
-      core::AtomicFile f(folder.path() / "v.csv");
-      core::CsvWriter csv(f.stream(), {"state", "v"});
-      for (tab::Index st = 0; st < mdp.num_states; ++st) csv.write(st, v(st));
-      f.commit();
-    }
-    {
-      core::AtomicFile f(folder.path() / "policy.csv");
-      core::CsvWriter csv(f.stream(), {"state", "action", "probability"});
-      for (tab::Index st = 0; st < mdp.num_states; ++st)
-        for (tab::Index a = 0; a < mdp.num_actions; ++a) csv.write(st, a, pi(st, a));
-      f.commit();
-    }
+    const Eigen::VectorXd v = tab::soft_state_value(vi.q, in.bonus, params);
+    write_solution(folder, mdp, vi.q, v, tab::soft_improvement(vi.q, in.bonus, params));
     const double start_value = mdp.initial.dot(v);
     folder.write_meta({{"command", "tabular solve"},
                        {"complete", true},
@@ -649,9 +762,9 @@ int solve_command(const CommonOptions& opts, const YAML::Node& flags) {
                        {"initial_state_value", start_value}});
     std::cout << (params.alpha > 0.0 ? "soft-optimal" : "hard-optimal") << " solution of " << what
               << ", alpha=" << params.alpha << ", beta=" << params.beta
-              << (bonus_file.empty() ? " (no bonus)" : ", bonus " + bonus_file) << "\n"
+              << (in.bonus_file.empty() ? " (no bonus)" : ", bonus " + in.bonus_file) << "\n"
               << "  value iteration: " << vi.iterations << " iterations to "
-              << core::format_double(iteration.tolerance) << "; initial-state value "
+              << core::format_double(in.iteration.tolerance) << "; initial-state value "
               << core::format_double(start_value) << "\n"
               << "results: " << folder.target().string() << " (q.csv, v.csv, policy.csv)\n";
     return 0;
@@ -713,6 +826,119 @@ struct MdpFlags {
   }
 };
 
+// `tabular check`: its flags, help and runner.
+void add_check_subcommand(CLI::App& tab_cmd, CommandRunner& runner,
+                          const std::vector<std::string>& command_line) {
+  auto* cmd = tab_cmd.add_subcommand(
+      "check", "Verify the soft Bellman theory checks 1-6 on an env or MDP file");
+  auto common = std::make_shared<CommonOptions>();
+  common->command_line = command_line;
+  MdpFlags mdp;
+  mdp.add(*cmd, "Entropy temperature alpha > 0 (default 0.1)",
+          "Information weight beta >= 0 (default 0.5)");
+  add_common_options(*cmd, *common);
+  cmd->footer(
+      "Prints each check, its measured value and bound, PASS or FAIL; exits 1 on any FAIL.\n"
+      "Writes checks.csv, convergence.csv and convergence.png/.svg (||Q_k - Q*|| against k on a "
+      "log\n"
+      "axis beside e_0 gamma^k) into --out (default results/tabular-check-<UTC time>).\n"
+      "Config keys: seed mdp gamma alpha beta bonus_samples prior pairs env.* (see 'maxinfo "
+      "tabular --help').\n"
+      "Example: maxinfo tabular check --env riverswim --alpha 0.05 --beta 1 --out runs/check1");
+  cmd->callback([=, &runner] {
+    const YAML::Node flags = mdp.overrides();
+    runner = [common, flags] { return check_command(*common, flags); };
+  });
+}
+
+// `tabular solve`: its flags, help and runner.
+void add_solve_subcommand(CLI::App& tab_cmd, CommandRunner& runner,
+                          const std::vector<std::string>& command_line) {
+  auto* cmd = tab_cmd.add_subcommand(
+      "solve", "Write the soft-optimal (or, at alpha 0, hard-optimal) Q, V and pi as CSVs");
+  auto common = std::make_shared<CommonOptions>();
+  common->command_line = command_line;
+  MdpFlags mdp;
+  mdp.add(*cmd, "Entropy temperature alpha >= 0 (default 0.1; 0 = hard-optimal)",
+          "Information weight beta >= 0 on the bonus (default 1)");
+  auto bonus = std::make_shared<std::string>();
+  cmd->add_option("--bonus", *bonus, "CSV state,action,bonus of I(s,a) >= 0 (default: I = 0)")
+      ->check(regular_file_validator("bonus file"));
+  add_common_options(*cmd, *common);
+  cmd->footer(
+      "Solves Q* = T* Q* by soft value iteration, with T* Q = r + gamma P V and\n"
+      "V(s) = alpha log sum_a exp((Q(s,a) + beta I(s,a)) / alpha) (the hard max at alpha 0),\n"
+      "pi(a|s) proportional to exp((Q + beta I) / alpha) (uniform over the argmax at alpha 0).\n"
+      "Writes q.csv (state,action,q), v.csv (state,v) and policy.csv (state,action,probability)\n"
+      "into --out (default results/tabular-solve-<UTC time>). Theory: docs/theory.md section 4.\n"
+      "Config keys: mdp gamma alpha beta bonus tolerance env.* (see 'maxinfo tabular --help').\n"
+      "Example: maxinfo tabular solve --env riverswim --alpha 0 --out runs/riverswim-optimal");
+  cmd->callback([=, &runner] {
+    YAML::Node flags = mdp.overrides();
+    if (!bonus->empty()) flags["bonus"] = *bonus;
+    runner = [common, flags] { return solve_command(*common, flags); };
+  });
+}
+
+// The help footer of `tabular run` or `tabular sweep`.
+std::string run_footer(bool sweep) {
+  return sweep ? "Writes sweep.csv (agent, size, replicate, solved, first_solved_episode), "
+                 "summary.csv\n"
+                 "(largest N solved per agent) and sweep.png/.svg.\n"
+                 "Example: maxinfo tabular sweep --agents maxinfo-soft,psrl,q-learning --sizes "
+                 "4,8,12 "
+                 "--episodes 2000"
+               : "Writes episodes.csv (agent, replicate, episode, return, regret, "
+                 "cumulative_regret,\n"
+                 "states_visited, bad_episode, information_weight), summary.csv, regret.png/.svg "
+                 "and\n"
+                 "coverage.png/.svg, config.yaml, meta.json.\n"
+                 "Example: maxinfo tabular run --env deepsea --set env.size=20 --agents "
+                 "maxinfo-soft,psrl "
+                 "--episodes 1000 --replicates 5";
+}
+
+// `tabular run` or, with sweep, `tabular sweep`: they share their flags (sweep has --sizes
+// instead of --env).
+void add_run_subcommand(CLI::App& tab_cmd, CommandRunner& runner,
+                        const std::vector<std::string>& command_line, bool sweep) {
+  auto* cmd = tab_cmd.add_subcommand(
+      sweep ? "sweep" : "run",
+      sweep ? "bsuite DeepSea sweep over N: the largest N each agent solves"
+            : "Episodic exploration run: regret, coverage, summary and plots");
+  auto common = std::make_shared<CommonOptions>();
+  common->command_line = command_line;
+  auto env = std::make_shared<std::string>();
+  auto agents = std::make_shared<std::vector<std::string>>();
+  auto sizes = std::make_shared<std::vector<std::int64_t>>();
+  auto episodes = std::make_shared<std::string>();
+  auto replicates = std::make_shared<std::string>();
+  if (!sweep) cmd->add_option("--env", *env, "Built-in environment (default: deepsea)");
+  if (sweep)
+    cmd->add_option("--sizes", *sizes, "DeepSea sizes N, comma-separated (default 4,6,8,10,12)")
+        ->delimiter(',');
+  cmd->add_option("--agents", *agents, "Agents, comma-separated (default: all six)")
+      ->delimiter(',');
+  // Kept as text and checked with their config keys, so -1 is refused like any bad value.
+  CLI::Option* episodes_opt =
+      cmd->add_option("--episodes", *episodes, "Episodes per run (default 500)");
+  CLI::Option* replicates_opt =
+      cmd->add_option("--replicates", *replicates, "Independent replicates per agent (default 5)");
+  add_common_options(*cmd, *common);
+  cmd->footer(run_footer(sweep));
+  cmd->callback([=, &runner] {
+    YAML::Node flags(YAML::NodeType::Map);
+    if (!env->empty()) flags["env"]["name"] = *env;
+    if (!agents->empty()) flags["agents"] = *agents;
+    if (!sizes->empty()) flags["sweep"]["sizes"] = *sizes;
+    if (episodes_opt->count() > 0) flags["episodes"] = *episodes;
+    if (replicates_opt->count() > 0) flags["replicates"] = *replicates;
+    runner = [common, flags, sweep] {
+      return sweep ? sweep_command(*common, flags) : run_command(*common, flags);
+    };
+  });
+}
+
 }  // namespace
 
 void add_tabular_command(CLI::App& app, CommandRunner& runner,
@@ -722,107 +948,9 @@ void add_tabular_command(CLI::App& app, CommandRunner& runner,
       "Tabular MDPs: Theorem 3.1 checks, soft-optimal solutions, exploration runs, DeepSea sweep");
   tab_cmd->require_subcommand(1);
   tab_cmd->footer(env_help() + agent_help() + "Docs: docs/tabular.md");
-
-  // check
-  {
-    auto* cmd = tab_cmd->add_subcommand(
-        "check", "Verify the soft Bellman theory checks 1-6 on an env or MDP file");
-    auto common = std::make_shared<CommonOptions>();
-    common->command_line = command_line;
-    MdpFlags mdp;
-    mdp.add(*cmd, "Entropy temperature alpha > 0 (default 0.1)",
-            "Information weight beta >= 0 (default 0.5)");
-    add_common_options(*cmd, *common);
-    cmd->footer(
-        "Prints each check, its measured value and bound, PASS or FAIL; exits 1 on any FAIL.\n"
-        "Writes checks.csv, convergence.csv and convergence.png/.svg (||Q_k - Q*|| against k on a "
-        "log\n"
-        "axis beside e_0 gamma^k) into --out (default results/tabular-check-<UTC time>).\n"
-        "Config keys: seed mdp gamma alpha beta bonus_samples prior pairs env.* (see 'maxinfo "
-        "tabular --help').\n"
-        "Example: maxinfo tabular check --env riverswim --alpha 0.05 --beta 1 --out runs/check1");
-    cmd->callback([=, &runner] {
-      const YAML::Node flags = mdp.overrides();
-      runner = [common, flags] { return check_command(*common, flags); };
-    });
-  }
-  // solve
-  {
-    auto* cmd = tab_cmd->add_subcommand(
-        "solve", "Write the soft-optimal (or, at alpha 0, hard-optimal) Q, V and pi as CSVs");
-    auto common = std::make_shared<CommonOptions>();
-    common->command_line = command_line;
-    MdpFlags mdp;
-    mdp.add(*cmd, "Entropy temperature alpha >= 0 (default 0.1; 0 = hard-optimal)",
-            "Information weight beta >= 0 on the bonus (default 1)");
-    auto bonus = std::make_shared<std::string>();
-    cmd->add_option("--bonus", *bonus, "CSV state,action,bonus of I(s,a) >= 0 (default: I = 0)")
-        ->check(regular_file_validator("bonus file"));
-    add_common_options(*cmd, *common);
-    cmd->footer(
-        "Solves Q* = T* Q* by soft value iteration, with T* Q = r + gamma P V and\n"
-        "V(s) = alpha log sum_a exp((Q(s,a) + beta I(s,a)) / alpha) (the hard max at alpha 0),\n"
-        "pi(a|s) proportional to exp((Q + beta I) / alpha) (uniform over the argmax at alpha 0).\n"
-        "Writes q.csv (state,action,q), v.csv (state,v) and policy.csv (state,action,probability)\n"
-        "into --out (default results/tabular-solve-<UTC time>). Theory: docs/theory.md section 4.\n"
-        "Config keys: mdp gamma alpha beta bonus tolerance env.* (see 'maxinfo tabular --help').\n"
-        "Example: maxinfo tabular solve --env riverswim --alpha 0 --out runs/riverswim-optimal");
-    cmd->callback([=, &runner] {
-      YAML::Node flags = mdp.overrides();
-      if (!bonus->empty()) flags["bonus"] = *bonus;
-      runner = [common, flags] { return solve_command(*common, flags); };
-    });
-  }
-  // run and sweep share their flags
-  for (const bool sweep : {false, true}) {
-    auto* cmd = tab_cmd->add_subcommand(
-        sweep ? "sweep" : "run",
-        sweep ? "bsuite DeepSea sweep over N: the largest N each agent solves"
-              : "Episodic exploration run: regret, coverage, summary and plots");
-    auto common = std::make_shared<CommonOptions>();
-    common->command_line = command_line;
-    auto env = std::make_shared<std::string>();
-    auto agents = std::make_shared<std::vector<std::string>>();
-    auto sizes = std::make_shared<std::vector<std::int64_t>>();
-    auto episodes = std::make_shared<std::string>();
-    auto replicates = std::make_shared<std::string>();
-    if (!sweep) cmd->add_option("--env", *env, "Built-in environment (default: deepsea)");
-    if (sweep)
-      cmd->add_option("--sizes", *sizes, "DeepSea sizes N, comma-separated (default 4,6,8,10,12)")
-          ->delimiter(',');
-    cmd->add_option("--agents", *agents, "Agents, comma-separated (default: all six)")
-        ->delimiter(',');
-    // Kept as text and checked with their config keys, so -1 is refused like any bad value.
-    CLI::Option* episodes_opt =
-        cmd->add_option("--episodes", *episodes, "Episodes per run (default 500)");
-    CLI::Option* replicates_opt = cmd->add_option("--replicates", *replicates,
-                                                  "Independent replicates per agent (default 5)");
-    add_common_options(*cmd, *common);
-    cmd->footer(
-        sweep
-            ? "Writes sweep.csv (agent, size, replicate, solved, first_solved_episode), "
-              "summary.csv\n"
-              "(largest N solved per agent) and sweep.png/.svg.\n"
-              "Example: maxinfo tabular sweep --agents maxinfo-soft,psrl,q-learning --sizes 4,8,12 "
-              "--episodes 2000"
-            : "Writes episodes.csv (agent, replicate, episode, return, regret, cumulative_regret,\n"
-              "states_visited, bad_episode, information_weight), summary.csv, regret.png/.svg and\n"
-              "coverage.png/.svg, config.yaml, meta.json.\n"
-              "Example: maxinfo tabular run --env deepsea --set env.size=20 --agents "
-              "maxinfo-soft,psrl "
-              "--episodes 1000 --replicates 5");
-    cmd->callback([=, &runner] {
-      YAML::Node flags(YAML::NodeType::Map);
-      if (!env->empty()) flags["env"]["name"] = *env;
-      if (!agents->empty()) flags["agents"] = *agents;
-      if (!sizes->empty()) flags["sweep"]["sizes"] = *sizes;
-      if (episodes_opt->count() > 0) flags["episodes"] = *episodes;
-      if (replicates_opt->count() > 0) flags["replicates"] = *replicates;
-      runner = [common, flags, sweep] {
-        return sweep ? sweep_command(*common, flags) : run_command(*common, flags);
-      };
-    });
-  }
+  add_check_subcommand(*tab_cmd, runner, command_line);
+  add_solve_subcommand(*tab_cmd, runner, command_line);
+  for (const bool sweep : {false, true}) add_run_subcommand(*tab_cmd, runner, command_line, sweep);
 }
 
 }  // namespace maxinfo::experiments

@@ -1,8 +1,10 @@
 #include "maxinfo/tabular/experiment.hpp"
 
 #include <cmath>
+#include <memory>
 
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/parallel.hpp"
 
 namespace maxinfo::tabular {
 
@@ -45,6 +47,43 @@ EpisodeLog run_episodes(const Environment& env, Agent& agent, std::int64_t episo
     if (stop_after > 0 && e >= stop_after) break;
   }
   return log;
+}
+
+CellStreams cell_streams(std::uint64_t seed, std::uint64_t replicate, std::uint64_t agent_index) {
+  return {
+      core::make_rng(seed, {replicate, agent_index, core::stream_id(core::StreamPurpose::noise)}),
+      core::make_rng(seed, {replicate, agent_index, core::stream_id(core::StreamPurpose::policy)})};
+}
+
+EpisodeLog run_cell(const Environment& env, const AgentSpec& agent, std::int64_t episodes,
+                    std::uint64_t seed, std::uint64_t replicate, std::uint64_t agent_index) {
+  const AgentContext context{env.mdp.num_states, env.mdp.num_actions, env.horizon, episodes,
+                             env.mdp.gamma};
+  const std::unique_ptr<Agent> a = agent.make(context);
+  CellStreams streams = cell_streams(seed, replicate, agent_index);
+  return run_episodes(env, *a, episodes, streams.env, streams.agent);
+}
+
+std::vector<std::vector<EpisodeLog>> run_experiment(const Environment& env,
+                                                    const std::vector<AgentSpec>& agents,
+                                                    const ExperimentOptions& options) {
+  if (options.episodes < 1)
+    usage_fail("config key 'episodes': expected a positive integer, got '" +
+               std::to_string(options.episodes) + "'");
+  if (options.replicates < 1)
+    usage_fail("config key 'replicates': expected a positive integer, got '" +
+               std::to_string(options.replicates) + "'");
+  const std::size_t n_agents = agents.size();
+  const auto replicates = static_cast<std::size_t>(options.replicates);
+  std::vector<std::vector<EpisodeLog>> logs(n_agents, std::vector<EpisodeLog>(replicates));
+  // Cell i is (replicate i / n_agents, agent i % n_agents): each writes its own slot, so the
+  // logs are the same whatever the thread count or order.
+  core::parallel_for(n_agents * replicates, options.threads, [&](std::size_t i) {
+    const std::size_t ai = i % n_agents, rep = i / n_agents;
+    logs[ai][rep] = run_cell(env, agents[ai], options.episodes, options.seed, rep, ai);
+    if (options.cell_done) options.cell_done();
+  });
+  return logs;
 }
 
 std::int64_t first_solved_episode(const std::vector<std::uint8_t>& bad) {

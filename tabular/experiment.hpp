@@ -2,7 +2,9 @@
 // state coverage, and bsuite's DeepSea "solved" criterion.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,37 @@ struct EpisodeLog {
 /// `stop_after` when positive (the logs are then shorter).
 EpisodeLog run_episodes(const Environment& env, Agent& agent, std::int64_t episodes,
                         core::Rng& env_rng, core::Rng& agent_rng, std::int64_t stop_after = 0);
+
+/// The two random streams of cell (replicate, agent index) of a run under the master `seed`:
+/// env drives the dynamics, derive_seed(seed, {replicate, agent index, noise}), and agent the
+/// agent, derive_seed(seed, {replicate, agent index, policy}) (docs/tabular.md). The one recipe
+/// of `maxinfo tabular run`, run_experiment and Python's tabular.run_agent.
+struct CellStreams {
+  core::Rng env, agent;
+};
+CellStreams cell_streams(std::uint64_t seed, std::uint64_t replicate, std::uint64_t agent_index);
+
+/// Cell (replicate, agent_index) of a run: a fresh agent from `agent` for env and `episodes`
+/// (AgentContext of env's S, A, horizon and γ), run for `episodes` episodes on cell_streams.
+EpisodeLog run_cell(const Environment& env, const AgentSpec& agent, std::int64_t episodes,
+                    std::uint64_t seed, std::uint64_t replicate, std::uint64_t agent_index);
+
+/// What run_experiment runs: every agent over `replicates` replicates of `episodes` episodes.
+struct ExperimentOptions {
+  std::int64_t episodes = 1;
+  std::int64_t replicates = 1;
+  std::uint64_t seed = 0;   // the master seed of cell_streams
+  std::size_t threads = 0;  // cells in parallel (0 = all cores); the logs do not depend on it
+  /// Called (from the worker threads) once per finished cell, e.g. a progress bar's advance.
+  std::function<void()> cell_done;
+};
+
+/// Runs run_cell(env, agents[i], episodes, seed, r, i) for every replicate r and agent index i,
+/// in parallel; returns logs[i][r]. Episodes or replicates below 1 throw UsageError naming the
+/// config key.
+std::vector<std::vector<EpisodeLog>> run_experiment(const Environment& env,
+                                                    const std::vector<AgentSpec>& agents,
+                                                    const ExperimentOptions& options);
 
 /// The first episode e (1-based) at which the running fraction of bad episodes drops below 0.9,
 /// or 0 if it never does: bsuite's DeepSea learning time.

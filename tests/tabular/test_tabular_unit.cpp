@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -577,6 +578,59 @@ TEST(Experiment, SolvedCriterionIsBsuites) {
   std::vector<std::uint8_t> late(200, 1);
   late.resize(2000, 0);
   EXPECT_FALSE(deepsea_solved(late, 6));  // first below 0.9 at 223 > 2^6 + 100 = 164
+}
+
+// run_experiment's cell (replicate r, agent index i) is run_episodes on a fresh agent with the
+// documented streams: derive_seed(seed, {r, i, noise = 2}) for the env and {r, i, policy = 3}
+// for the agent (`maxinfo tabular run` and Python's run_agent share them through run_cell).
+// Written out here, not through cell_streams, so that a changed recipe fails.
+TEST(Experiment, RunExperimentCellsUseTheDocumentedStreams) {
+  EnvParams p;
+  p.name = "riverswim";  // stochastic dynamics: another stream gives other returns
+  const Environment env = make_environment(p);
+  const YAML::Node defaults = agent_defaults();
+  // q-learning twice: the agent index alone must give the two their own streams
+  const std::vector<std::string> names = {"maxinfo-soft", "q-learning", "ucbvi", "q-learning"};
+  std::vector<AgentSpec> specs;
+  for (const std::string& n : names) specs.push_back(parse_agent(n, defaults[n]));
+  ExperimentOptions o;
+  o.episodes = 12;
+  o.replicates = 3;
+  o.seed = 9;
+  o.threads = 2;
+  std::atomic<int> cells{0};
+  o.cell_done = [&cells] { ++cells; };
+  const std::vector<std::vector<EpisodeLog>> logs = run_experiment(env, specs, o);
+  EXPECT_EQ(cells.load(), 12);
+  ASSERT_EQ(logs.size(), specs.size());
+  const AgentContext c{env.mdp.num_states, env.mdp.num_actions, env.horizon, 12, env.mdp.gamma};
+  for (std::uint64_t i = 0; i < specs.size(); ++i) {
+    ASSERT_EQ(logs[i].size(), 3u);
+    for (std::uint64_t r = 0; r < 3; ++r) {
+      auto agent = specs[i].make(c);
+      core::Rng er = core::make_rng(9, {r, i, 2}), ar = core::make_rng(9, {r, i, 3});
+      const EpisodeLog want = run_episodes(env, *agent, 12, er, ar);
+      const EpisodeLog& got = logs[i][r];
+      const std::string cell = names[i] + " replicate " + std::to_string(r);
+      EXPECT_EQ(got.returns, want.returns) << cell;
+      EXPECT_EQ(got.regrets, want.regrets) << cell;
+      EXPECT_EQ(got.bad, want.bad) << cell;
+      EXPECT_EQ(got.states_visited, want.states_visited) << cell;
+      EXPECT_EQ(got.information_weight, want.information_weight) << cell;
+      EXPECT_EQ(run_cell(env, specs[i], 12, 9, r, i).returns, want.returns) << cell;
+    }
+  }
+  // the streams differ per cell (q-learning at indices 1 and 3; replicates 0 and 1) ...
+  EXPECT_NE(logs[1][0].returns, logs[3][0].returns);
+  EXPECT_NE(logs[1][0].returns, logs[1][1].returns);
+  // ... and the logs do not depend on the thread count
+  o.threads = 1;
+  const std::vector<std::vector<EpisodeLog>> serial = run_experiment(env, specs, o);
+  for (std::size_t i = 0; i < specs.size(); ++i)
+    for (std::size_t r = 0; r < 3; ++r) EXPECT_EQ(serial[i][r].returns, logs[i][r].returns);
+  o.replicates = 0;
+  EXPECT_EQ(error_of([&] { run_experiment(env, specs, o); }),
+            "config key 'replicates': expected a positive integer, got '0'");
 }
 
 TEST(Agents, SameSeedSameRunAndBadParamsAreNamed) {
