@@ -8,6 +8,7 @@
 #include "maxinfo/bandits/policy.hpp"
 #include "maxinfo/bandits/problem.hpp"
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/core/schedule.hpp"
 #include "maxinfo/gp/kernel.hpp"
 
@@ -16,10 +17,7 @@ namespace {
 
 // A markdown table cell: '|' escaped, newlines as spaces.
 std::string cell(const std::string& text) {
-  std::string out;
-  for (char c : text)
-    out += c == '|' ? std::string("\\|") : c == '\n' ? std::string(" ") : std::string(1, c);
-  return out;
+  return core::markdown_cell(text);
 }
 
 // A schedule's or policy's parameters as "`name` (default), ..."; "—" when it has none.
@@ -142,20 +140,13 @@ void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list
       ->required()
       ->check(CLI::IsMember({"kernels", "schedules", "policies", "problems", "envs", "agents"}));
   cmd->add_flag("--markdown", *markdown,
-                "A markdown table (kernels, schedules, policies, problems): the tables of docs/ "
-                "are this output (scripts/docs_tables.py)");
+                "Markdown tables: the tables of docs/ are this output (scripts/docs_tables.py)");
   cmd->callback([what, markdown, list_deep, &runner] {
     runner = [what, markdown, list_deep] {
       if (*what == "kernels") return list_kernels(*markdown);
       if (*what == "policies") return list_policies(*markdown);
       if (*what == "problems") return list_problems(*markdown);
-      if (*what == "envs" || *what == "agents") {
-        if (*markdown)
-          usage_fail("list " + *what +
-                     " --markdown: --markdown lists kernels, schedules, policies and problems; " +
-                     *what + " list as text");
-        return list_deep(*what);
-      }
+      if (*what == "envs" || *what == "agents") return list_deep(*what, *markdown);
       return list_schedules(*markdown);
     };
   });

@@ -17,9 +17,9 @@ using CommandRunner = std::function<int()>;
 /// command_line (the process's arguments) goes into the run's meta.json.
 void add_gp_command(CLI::App& app, CommandRunner& runner,
                     const std::vector<std::string>& command_line);
-/// Prints `maxinfo list envs` or `maxinfo list agents` (the deep registries); returns the exit
-/// code.
-using DeepTopicLister = std::function<int(const std::string& what)>;
+/// Prints `maxinfo list envs` or `maxinfo list agents` (the deep registries), as text or as
+/// markdown tables; returns the exit code.
+using DeepTopicLister = std::function<int(const std::string& what, bool markdown)>;
 /// `maxinfo list`: what the registries hold (kernels, schedules, policies, problems, and through
 /// list_deep envs and agents).
 void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list_deep);
@@ -51,6 +51,8 @@ void add_deep_command(CLI::App& app, CommandRunner& runner,
 Experiment deep_experiment();
 /// `maxinfo list envs|agents` from the deep registries.
 int list_deep_topic(const std::string& what);
+/// `maxinfo list envs|agents --markdown`: the tables of docs/deep.md (experiments/deep_list.cpp).
+int list_deep_markdown(const std::string& what);
 
 // The `maxinfo` binary is built without libtorch, which costs about 0.8 s and 166 MB to load:
 // whatever needs the deep module re-runs the same command line in maxinfo-deep (the full CLI,

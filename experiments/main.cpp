@@ -84,12 +84,14 @@ int main(int argc, char** argv) {
   experiments::add_gp_command(app, runner, command_line);
   experiments::add_tabular_command(app, runner, command_line);
 #if MAXINFO_WITH_DEEP
-  experiments::add_list_command(app, runner, experiments::list_deep_topic);
+  experiments::add_list_command(app, runner, [](const std::string& what, bool markdown) {
+    return markdown ? experiments::list_deep_markdown(what) : experiments::list_deep_topic(what);
+  });
   experiments::add_bandit_command(app, runner, command_line);
   experiments::add_deep_command(app, runner, command_line);
   experiments::Experiment deep = experiments::deep_experiment();
 #else
-  experiments::add_list_command(app, runner, [&command_line](const std::string&) -> int {
+  experiments::add_list_command(app, runner, [&command_line](const std::string&, bool) -> int {
     experiments::run_in_deep_binary(command_line);
   });
   experiments::add_bandit_command(app, runner, command_line);

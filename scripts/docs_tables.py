@@ -5,7 +5,7 @@
 and this script writes them again from the code (--write) or fails when a committed table and
 the code disagree (--check, what the test docs.generated_tables runs).
 
-  usage: scripts/docs_tables.py (--check | --write) MAXINFO_BINARY [DOC.md ...]
+  usage: scripts/docs_tables.py (--check | --write) [--without-deep] MAXINFO_BINARY [DOC.md ...]
 Default docs: every docs/*.md. Exit 0 when every table matches (or was written); 1 otherwise."""
 import argparse
 import difflib
@@ -36,6 +36,9 @@ def main():
     mode.add_argument("--check", action="store_true", help="fail when a table differs")
     mode.add_argument("--write", action="store_true", help="write every table again")
     ap.add_argument("binary", help="the maxinfo binary to run")
+    ap.add_argument("--without-deep", action="store_true",
+                    help="leave the deep registries' tables (list envs|agents) unchecked: a build "
+                         "without the deep module has no maxinfo-deep to print them")
     ap.add_argument("docs", nargs="*")
     a = ap.parse_args()
     docs = a.docs or sorted(glob.glob(os.path.join(ROOT, "docs", "*.md")))
@@ -45,6 +48,8 @@ def main():
 
         def replace(m):
             nonlocal tables
+            if a.without_deep and re.match(r"maxinfo list (envs|agents)\b", m.group(2)):
+                return m.group(0)
             tables += 1
             fresh = render(a.binary, m.group(2))
             if fresh != m.group(3):

@@ -125,14 +125,23 @@ class EpsMaxInfoSac : public Agent {
 
 }  // namespace
 
+const core::OptionSchema<EpsMaxInfoSacOptions>& eps_maxinfosac_options() {
+  static const core::OptionSchema<EpsMaxInfoSacOptions> schema = [] {
+    core::OptionSchema<EpsMaxInfoSacOptions> s;
+    s.include(sac_options(), &EpsMaxInfoSacOptions::sac)
+        .include(ensemble_options(), &EpsMaxInfoSacOptions::ensemble)
+        .probability_schedule("epsilon", &EpsMaxInfoSacOptions::epsilon,
+                              "!open {type: linear, start: 1.0, end: 0.1, fraction: 0.75}",
+                              "eps-maxinfosac's probability of an explore block at step t")
+        .integer("hold_steps", &EpsMaxInfoSacOptions::hold_steps, "1",
+                 "eps-maxinfosac's k: env steps each explore decision is held", 1);
+    return s;
+  }();
+  return schema;
+}
+
 EpsMaxInfoSacOptions parse_eps_maxinfosac_options(const YAML::Node& agent) {
-  EpsMaxInfoSacOptions o;
-  const core::OptionsReader r(agent, "agent");
-  o.sac = parse_sac_settings(agent);
-  o.ensemble = parse_ensemble_options(agent);
-  o.epsilon = r.probability_schedule("epsilon");
-  o.hold_steps = r.integer("hold_steps", 1);
-  return o;
+  return eps_maxinfosac_options().parse(agent, "agent");
 }
 
 AgentSpec agent_spec(EpsMaxInfoSacOptions options) {
@@ -146,15 +155,10 @@ AgentSpec agent_spec(EpsMaxInfoSacOptions options) {
 }
 
 AgentEntry eps_maxinfosac_entry() {
-  const YAML::Node defaults = join_defaults({sac_defaults(), ensemble_defaults(), YAML::Load(R"(
-epsilon: !open {type: linear, start: 1.0, end: 0.1, fraction: 0.75}   # explore probability
-hold_steps: 1           # env steps each explore decision is held (k)
-)")});
   return {.info = {.name = kName,
                    .description = "two SAC learners (extrinsic, intrinsic on IG) on one buffer; "
-                                  "explore with prob epsilon(t), held for hold_steps",
-                   .keys = keys_of(defaults)},
-          .defaults = defaults,
+                                  "explore with prob epsilon(t), held for hold_steps"},
+          .options = eps_maxinfosac_options().docs(),
           .parse = [](const YAML::Node& agent) {
             return agent_spec(parse_eps_maxinfosac_options(agent)).make;
           }};

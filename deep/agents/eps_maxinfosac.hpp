@@ -25,6 +25,9 @@ struct EpsMaxInfoSacOptions {
   std::int64_t hold_steps = 1;  // env steps each explore decision is held (k), >= 1 [hold_steps]
 };
 
+// eps-maxinfosac's keys of the agent block, declared once: SAC's, the ensemble's, epsilon, hold.
+const core::OptionSchema<EpsMaxInfoSacOptions>& eps_maxinfosac_options();
+
 // Reads eps-maxinfosac's keys from the resolved agent block; UsageError naming a bad key.
 EpsMaxInfoSacOptions parse_eps_maxinfosac_options(const YAML::Node& agent);
 

@@ -4,24 +4,26 @@
 
 #include <tuple>
 
-#include "maxinfo/core/options.hpp"
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/deep/agents/archive.hpp"
 
 namespace maxinfo::deep {
 
-EnsembleOptions parse_ensemble_options(const YAML::Node& agent) {
-  const core::OptionsReader e(agent["ensemble"], "agent.ensemble");
-  EnsembleOptions o;
-  o.members = e.integer("members", 2);
-  o.hidden = e.positive_integers("hidden", "a list of positive layer widths, e.g. [256, 256]");
-  o.learning_rate = e.positive("learning_rate");
-  o.noise_std = e.positive("noise_std");
-  return o;
-}
-
-YAML::Node ensemble_defaults() {
-  return YAML::Load(
-      "ensemble: {members: 5, hidden: [256, 256], learning_rate: 0.0003, noise_std: 0.001}");
+const core::OptionSchema<EnsembleOptions>& ensemble_options() {
+  static const core::OptionSchema<EnsembleOptions> schema = [] {
+    core::OptionSchema<EnsembleOptions> s;
+    s.integer("ensemble.members", &EnsembleOptions::members, "5",
+              "dynamics models E; the information gain is their disagreement", 2)
+        .positive_integers("ensemble.hidden", &EnsembleOptions::hidden, "[256, 256]",
+                           "hidden widths of every member (SiLU)",
+                           "a list of positive layer widths, e.g. [256, 256]")
+        .positive("ensemble.learning_rate", &EnsembleOptions::learning_rate, "0.0003",
+                  "Adam step size of the ensemble")
+        .positive("ensemble.noise_std", &EnsembleOptions::noise_std, "0.001",
+                  "observation noise sigma_n of the gain, in normalised output units");
+    return s;
+  }();
+  return schema;
 }
 
 InformationBonus::InformationBonus(EnsembleOptions ensemble, c10::Device device, std::uint64_t seed,

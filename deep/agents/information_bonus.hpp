@@ -22,13 +22,10 @@
 
 namespace maxinfo::deep {
 
-// Reads agent.ensemble.{members, hidden, learning_rate, noise_std} (obs_dim, act_dim left 0:
-// the maker sets them from the environment).
-EnsembleOptions parse_ensemble_options(const YAML::Node& agent);
-
-// The agent block's ensemble key with EnsembleOptions's defaults, as YAML; every agent with a
-// dynamics ensemble reads it.
-YAML::Node ensemble_defaults();
+// The agent block's ensemble.{members, hidden, learning_rate, noise_std}, declared once; every
+// agent with a dynamics ensemble includes them (obs_dim, act_dim are left 0: the maker sets them
+// from the environment).
+const core::OptionSchema<EnsembleOptions>& ensemble_options();
 
 // β · standardised ensemble information gain, as an ExplorationBonus of a SacLearner.
 class InformationBonus : public ExplorationBonus {

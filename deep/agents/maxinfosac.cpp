@@ -59,15 +59,29 @@ class MaxInfoSac : public BonusSacAgent {
 
 }  // namespace
 
+const core::OptionSchema<MaxInfoSacOptions>& maxinfosac_options() {
+  static const core::OptionSchema<MaxInfoSacOptions> schema = [] {
+    core::OptionSchema<MaxInfoSacOptions> s;
+    s.include(sac_options(), &MaxInfoSacOptions::sac)
+        .include(ensemble_options(), &MaxInfoSacOptions::ensemble)
+        .positive("beta.initial", &MaxInfoSacOptions::beta_initial, "1.0",
+                  "maxinfosac's information weight beta at the start")
+        .flag("beta.tune", &MaxInfoSacOptions::tune_beta, "true",
+              "tune beta by dual descent against a target actor; false keeps beta.initial")
+        .option({.key = "beta.learning_rate",
+                 .accepts = "a number > 0",
+                 .default_yaml = "0.0003",
+                 .doc = "Adam step size of log beta (read only with beta.tune)"},
+                [](const core::OptionsReader& r, const std::string& k, MaxInfoSacOptions& o) {
+                  if (o.tune_beta) o.beta_learning_rate = r.positive(k);
+                });
+    return s;
+  }();
+  return schema;
+}
+
 MaxInfoSacOptions parse_maxinfosac_options(const YAML::Node& agent) {
-  MaxInfoSacOptions o;
-  o.sac = parse_sac_settings(agent);
-  o.ensemble = parse_ensemble_options(agent);
-  const core::OptionsReader b(agent["beta"], "agent.beta");
-  o.beta_initial = b.positive("initial");
-  o.tune_beta = b.flag("tune");
-  if (o.tune_beta) o.beta_learning_rate = b.positive("learning_rate");
-  return o;
+  return maxinfosac_options().parse(agent, "agent");
 }
 
 AgentSpec agent_spec(MaxInfoSacOptions options) {
@@ -81,15 +95,10 @@ AgentSpec agent_spec(MaxInfoSacOptions options) {
 }
 
 AgentEntry maxinfosac_entry() {
-  const YAML::Node defaults = join_defaults(
-      {sac_defaults(), ensemble_defaults(),
-       YAML::Load("beta: {initial: 1.0, tune: true, learning_rate: 0.0003}   # information "
-                  "weight; tune = dual descent against a target actor")});
   return {.info = {.name = kName,
                    .description = "SAC + beta * ensemble information gain in critic target and "
-                                  "actor loss, beta auto-tuned",
-                   .keys = keys_of(defaults)},
-          .defaults = defaults,
+                                  "actor loss, beta auto-tuned"},
+          .options = maxinfosac_options().docs(),
           .parse = [](const YAML::Node& agent) {
             return agent_spec(parse_maxinfosac_options(agent)).make;
           }};

@@ -19,6 +19,9 @@ struct MaxInfoSacOptions {
   double beta_learning_rate = 3e-4;  // Adam step size of log β when tuned [beta.learning_rate]
 };
 
+// maxinfosac's keys of the agent block, declared once: SAC's, the ensemble's and beta's.
+const core::OptionSchema<MaxInfoSacOptions>& maxinfosac_options();
+
 // Reads maxinfosac's keys from the resolved agent block; UsageError naming a bad key.
 MaxInfoSacOptions parse_maxinfosac_options(const YAML::Node& agent);
 

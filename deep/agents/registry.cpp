@@ -13,16 +13,16 @@ namespace maxinfo::deep {
 
 namespace {
 
-// Whether an entry brings keys of its own (a null or undefined node brings none).
-bool has_defaults(const AgentEntry& e) {
-  return e.defaults.IsDefined() && !e.defaults.IsNull();
-}
-
-// The checks core::Registry does not know: a parse, and defaults that are keys.
+// The checks core::Registry does not know: a parse, and options that make one map of defaults;
+// the entry's keys come from its options.
 AgentEntry checked(AgentEntry entry) {
   if (!entry.parse) fail("registering an agent: '" + entry.info.name + "' has no parse");
-  if (has_defaults(entry) && !entry.defaults.IsMap())
-    fail("registering an agent: '" + entry.info.name + "': defaults must be a map of keys");
+  try {
+    core::defaults_of(entry.options);
+  } catch (const Error& e) {
+    fail("registering an agent: '" + entry.info.name + "': " + e.what());
+  }
+  entry.info.keys = core::top_level_keys(entry.options);
   return entry;
 }
 
@@ -39,22 +39,6 @@ core::Registry<AgentEntry>& registry() {
 
 }  // namespace
 
-YAML::Node join_defaults(const std::vector<YAML::Node>& parts) {
-  YAML::Node out(YAML::NodeType::Map);
-  for (const YAML::Node& part : parts)
-    for (const auto& kv : part) {
-      const std::string key = kv.first.Scalar();
-      if (!out[key]) out[key] = YAML::Clone(kv.second);
-    }
-  return out;
-}
-
-std::vector<std::string> keys_of(const YAML::Node& defaults) {
-  std::vector<std::string> keys;
-  for (const auto& kv : defaults) keys.push_back(kv.first.Scalar());
-  return keys;
-}
-
 bool register_agent(AgentEntry entry) {
   registry().add(checked(std::move(entry)));
   return true;
@@ -70,11 +54,17 @@ std::vector<AgentInfo> agent_infos() {
   return infos;
 }
 
+std::vector<core::OptionDoc> agent_options() {
+  std::vector<core::OptionDoc> all = {{.key = "name",
+                                       .accepts = "a registered agent (maxinfo list agents)",
+                                       .default_yaml = "maxinfosac",  // the official code's agent
+                                       .doc = "the agent to train"}};
+  for (const AgentEntry& e : registry().entries()) all = core::join_options(all, e.options);
+  return all;
+}
+
 YAML::Node agent_defaults() {
-  std::vector<YAML::Node> parts = {YAML::Load("name: maxinfosac")};  // the official code's agent
-  for (const AgentEntry& e : registry().entries())
-    if (has_defaults(e)) parts.push_back(e.defaults);
-  return join_defaults(parts);
+  return core::defaults_of(agent_options());
 }
 
 AgentSpec parse_agent(const YAML::Node& agent) {

@@ -16,6 +16,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/deep/agents/agent.hpp"
 
 namespace maxinfo::deep {
@@ -41,27 +42,21 @@ struct AgentSpec {
   AgentMaker make;
 };
 
-// One registry entry: what the agent is, its keys' defaults, and one parse of the resolved
+// One registry entry: what the agent is, the options it reads, and one parse of the resolved
 // agent block (UsageError naming a bad key) into a maker.
 struct AgentEntry {
-  AgentInfo info;
-  // The keys this agent reads with their defaults (a map), or null. A key another agent
-  // registered first (the SAC keys, ensemble) keeps that agent's default in agent_defaults().
-  YAML::Node defaults{};
+  AgentInfo info;  // its keys are filled in from options on registration
+  // The agent.* options it reads: its core::OptionSchema's docs(), the schema its parse uses. A
+  // key another agent registered first (the SAC keys, ensemble) keeps that agent's default and
+  // doc in agent_defaults() and agent_options().
+  std::vector<core::OptionDoc> options{};
   std::function<AgentMaker(const YAML::Node& agent)> parse{};
 };
 
-// The maps' keys with their values, in order (a key already taken keeps the first value): an
-// entry's defaults from shared blocks (sac_defaults(), ensemble_defaults()) and its own.
-YAML::Node join_defaults(const std::vector<YAML::Node>& parts);
-
-// The keys of a defaults map, in order: an AgentInfo's keys.
-std::vector<std::string> keys_of(const YAML::Node& defaults);
-
 // Adds an agent (call it from a static initialiser of the agent's file:
-// `const bool registered = register_agent({.info = {...}, .defaults = ..., .parse = ...});`).
-// Error (a program's mistake) when the name is empty or taken, parse is empty or defaults is not
-// a map. Returns true.
+// `const bool registered = register_agent({.info = {...}, .options = ..., .parse = ...});`).
+// Error (a program's mistake) when the name is empty or taken, parse is empty or an option is
+// declared both as a value and as a map. Returns true.
 bool register_agent(AgentEntry entry);
 
 // The entry named name, or nullptr.
@@ -70,8 +65,11 @@ const AgentEntry* find_agent(const std::string& name);
 // Every registered agent: the built-in four first, then in registration order.
 std::vector<AgentInfo> agent_infos();
 
-// The agent block's keys with their defaults: name (maxinfosac), then every registered agent's
-// keys in registration order, as YAML.
+// Every agent.* option once: name (maxinfosac), then every registered agent's options in
+// registration order, the first declaration of a key kept.
+std::vector<core::OptionDoc> agent_options();
+
+// The agent block's keys with their defaults (core::defaults_of(agent_options())), as YAML.
 YAML::Node agent_defaults();
 
 // Parses the resolved agent block once through its entry (building nothing); UsageError

@@ -12,42 +12,45 @@
 
 namespace maxinfo::deep {
 
+const core::OptionSchema<SacSettings>& sac_options() {
+  static const core::OptionSchema<SacSettings> schema = [] {
+    core::OptionSchema<SacSettings> s;
+    s.positive_integers("hidden", &SacSettings::hidden, "[256, 256]",
+                        "actor and critic hidden widths (ReLU, orthogonal init as jaxrl)",
+                        "a list of positive layer widths, e.g. [256, 256]")
+        .positive("learning_rate", &SacSettings::learning_rate, "0.0003",
+                  "Adam step size of the actor, the critics and alpha")
+        .number("gamma", &SacSettings::gamma, "0.99", "discount", "0 <= gamma < 1",
+                [](double g) { return g >= 0 && g < 1; })
+        .number("tau", &SacSettings::tau, "0.005",
+                "Polyak rate of the target critic (and of maxinfosac's target actor)",
+                "0 < tau <= 1", [](double t) { return t > 0 && t <= 1; })
+        .positive("alpha.initial", &SacSettings::initial_alpha, "1.0",
+                  "entropy temperature alpha at the start")
+        .flag("alpha.tune", &SacSettings::tune_alpha, "true",
+              "tune alpha by dual descent to target_entropy; false keeps alpha.initial")
+        .option({.key = "target_entropy",
+                 .accepts = "'auto' or a finite number",
+                 .default_yaml = "auto",
+                 .doc = "the entropy alpha is tuned to; auto = -|A|"},
+                [](const core::OptionsReader& r, const std::string& k, SacSettings& o) {
+                  o.target_entropy_auto = r.is(k, "auto");
+                  if (!o.target_entropy_auto)
+                    o.target_entropy = r.number(
+                        k, [](double) { return true; }, "'auto' or a finite number");
+                });
+    return s;
+  }();
+  return schema;
+}
+
 SacSettings parse_sac_settings(const YAML::Node& agent) {
-  SacSettings s;
-  const core::OptionsReader r(agent, "agent"), alpha(agent["alpha"], "agent.alpha");
-  s.hidden = r.positive_integers("hidden", "a list of positive layer widths, e.g. [256, 256]");
-  s.learning_rate = r.positive("learning_rate");
-  s.gamma = r.number(
-      "gamma", [](double g) { return g >= 0 && g < 1; }, "0 <= gamma < 1");
-  s.tau = r.number(
-      "tau", [](double t) { return t > 0 && t <= 1; }, "0 < tau <= 1");
-  s.initial_alpha = alpha.positive("initial");
-  s.tune_alpha = alpha.flag("tune");
-  const YAML::Node h = agent["target_entropy"];
-  if (h && h.IsScalar() && h.as<std::string>() == "auto") {
-    s.target_entropy_auto = true;
-  } else {
-    s.target_entropy_auto = false;
-    s.target_entropy = r.number(
-        "target_entropy", [](double) { return true; }, "'auto' or a finite number");
-  }
-  return s;
+  return sac_options().parse(agent, "agent");
 }
 
 namespace {
 constexpr char kName[] = "sac";
 }  // namespace
-
-YAML::Node sac_defaults() {
-  return YAML::Load(R"(
-hidden: [256, 256]      # actor and critic hidden widths (ReLU)
-learning_rate: 0.0003   # Adam: actor, critic, alpha
-gamma: 0.99
-tau: 0.005              # Polyak rate of the target critic (and of maxinfosac's target actor)
-alpha: {initial: 1.0, tune: true}   # entropy temperature; tune = dual descent to target_entropy
-target_entropy: auto    # auto = -|A|
-)");
-}
 
 AgentSpec agent_spec(SacSettings settings) {
   return {kName, [s = std::move(settings)](std::int64_t obs_dim, std::int64_t act_dim,
@@ -57,14 +60,12 @@ AgentSpec agent_spec(SacSettings settings) {
 }
 
 AgentEntry sac_entry() {
-  const YAML::Node defaults = sac_defaults();
   return {
       .info = {.name = "sac",
                .description =
                    "soft actor-critic: twin critics, tanh-Gaussian actor, auto-tuned alpha",
-               .keys = keys_of(defaults),
                .steps_per_second = 90.0},
-      .defaults = defaults,
+      .options = sac_options().docs(),
       .parse = [](const YAML::Node& agent) { return agent_spec(parse_sac_settings(agent)).make; }};
 }
 

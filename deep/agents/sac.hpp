@@ -16,6 +16,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "maxinfo/core/option_schema.hpp"
+
 #include "maxinfo/core/temperature.hpp"
 #include "maxinfo/deep/agents/agent.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
@@ -26,7 +28,7 @@
 namespace maxinfo::deep {
 
 // SAC's settings, and the sac agent's options; the defaults are the official code's (jaxrl
-// dmc_small / SB3), and sac_defaults() spells them as config keys.
+// dmc_small / SB3), and sac_options() declares them as config keys.
 struct SacSettings {
   std::vector<std::int64_t> hidden{256, 256};  // actor and critic hidden widths (ReLU)
   double learning_rate = 3e-4;                 // Adam, actor, critic and α
@@ -38,13 +40,12 @@ struct SacSettings {
   bool target_entropy_auto = true;             // H̄ = −|A|
 };
 
-// Reads agent.{hidden, learning_rate, gamma, tau, alpha: {initial, tune}, target_entropy: auto|x};
-// bad values throw UsageError naming the key.
-SacSettings parse_sac_settings(const YAML::Node& agent);
+// SAC's keys of the agent block, declared once (hidden, learning_rate, gamma, tau,
+// alpha: {initial, tune}, target_entropy: auto|x); every SAC-family agent's schema includes them.
+const core::OptionSchema<SacSettings>& sac_options();
 
-// The agent block's SAC keys with SacSettings's defaults, as YAML; every SAC-family agent's
-// entry reads them.
-YAML::Node sac_defaults();
+// sac_options().parse(agent, "agent"): bad values throw UsageError naming the key.
+SacSettings parse_sac_settings(const YAML::Node& agent);
 
 // A term added to SAC's soft value: b̄(s', a') in the critic target and b(s, a) in the actor loss.
 class ExplorationBonus {

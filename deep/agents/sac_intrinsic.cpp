@@ -45,14 +45,21 @@ class SacIntrinsic : public BonusSacAgent {
 
 }  // namespace
 
+const core::OptionSchema<SacIntrinsicOptions>& sac_intrinsic_options() {
+  static const core::OptionSchema<SacIntrinsicOptions> schema = [] {
+    core::OptionSchema<SacIntrinsicOptions> s;
+    s.include(sac_options(), &SacIntrinsicOptions::sac)
+        .include(ensemble_options(), &SacIntrinsicOptions::ensemble)
+        .number("lambda", &SacIntrinsicOptions::lambda, "1.0",
+                "sac-intrinsic's fixed information weight", "a number >= 0",
+                [](double x) { return x >= 0; });
+    return s;
+  }();
+  return schema;
+}
+
 SacIntrinsicOptions parse_sac_intrinsic_options(const YAML::Node& agent) {
-  SacIntrinsicOptions o;
-  const core::OptionsReader r(agent, "agent");
-  o.sac = parse_sac_settings(agent);
-  o.ensemble = parse_ensemble_options(agent);
-  o.lambda = r.number(
-      "lambda", [](double x) { return x >= 0; }, "a number >= 0");
-  return o;
+  return sac_intrinsic_options().parse(agent, "agent");
 }
 
 AgentSpec agent_spec(SacIntrinsicOptions options) {
@@ -66,13 +73,9 @@ AgentSpec agent_spec(SacIntrinsicOptions options) {
 }
 
 AgentEntry sac_intrinsic_entry() {
-  const YAML::Node defaults =
-      join_defaults({sac_defaults(), ensemble_defaults(),
-                     YAML::Load("lambda: 1.0             # the fixed information weight")});
   return {.info = {.name = kName,
-                   .description = "SAC + a fixed lambda * ensemble information gain (no tuning)",
-                   .keys = keys_of(defaults)},
-          .defaults = defaults,
+                   .description = "SAC + a fixed lambda * ensemble information gain (no tuning)"},
+          .options = sac_intrinsic_options().docs(),
           .parse = [](const YAML::Node& agent) {
             return agent_spec(parse_sac_intrinsic_options(agent)).make;
           }};

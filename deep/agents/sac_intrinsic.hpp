@@ -18,6 +18,9 @@ struct SacIntrinsicOptions {
   double lambda = 1.0;       // the fixed information weight, >= 0 [lambda]
 };
 
+// sac-intrinsic's keys of the agent block, declared once: SAC's, the ensemble's and lambda.
+const core::OptionSchema<SacIntrinsicOptions>& sac_intrinsic_options();
+
 // Reads sac-intrinsic's keys from the resolved agent block; UsageError naming a bad key.
 SacIntrinsicOptions parse_sac_intrinsic_options(const YAML::Node& agent);
 

@@ -17,12 +17,19 @@ using Entry = EnvironmentEntry;
 // The gym classic-control tasks, in their gym TimeLimit.
 std::vector<Entry> classic_control_entries() {
   return {
-      {.info = {.name = "pendulum", .default_action_repeat = 1, .logs_pendulum_states = true},
+      {.info = {.name = "pendulum",
+                .source = "gym Pendulum-v1 (200 steps)",
+                .reward = "−(θ² + .1 θ̇² + .001 u²)",
+                .default_action_repeat = 1,
+                .logs_pendulum_states = true},
        .make =
            [](ModelPtr, std::string) {
              return std::make_unique<TimeLimit>(std::make_unique<GymPendulum>(), 200);
            }},
-      {.info = {.name = "mountaincar-continuous", .default_action_repeat = 1},
+      {.info = {.name = "mountaincar-continuous",
+                .source = "gym MountainCarContinuous-v0 (999 steps)",
+                .reward = "100 at the goal − .1 u²",
+                .default_action_repeat = 1},
        .make =
            [](ModelPtr, std::string) {
              return std::make_unique<TimeLimit>(std::make_unique<GymMountainCar>(), 999);
@@ -34,6 +41,8 @@ std::vector<Entry> classic_control_entries() {
 std::vector<Entry> mujoco_entries() {
   return {
       {.info = {.name = "pendulum-swingup",
+                .source = "dm_control pendulum swingup",
+                .reward = "1 iff the pole is within 8° of upright",
                 .asset = "pendulum.xml",
                 .default_action_repeat = 2,
                 .logs_pendulum_states = true},
@@ -41,46 +50,74 @@ std::vector<Entry> mujoco_entries() {
            [](ModelPtr m, std::string f) {
              return std::make_unique<PendulumSwingup>(std::move(m), std::move(f));
            }},
-      {.info = {.name = "cartpole-balance", .asset = "cartpole.xml", .default_action_repeat = 2},
+      {.info = {.name = "cartpole-balance",
+                .source = "dm_control cartpole balance",
+                .reward = "upright · centered · (4 + small_control)/5 · small_velocity",
+                .asset = "cartpole.xml",
+                .default_action_repeat = 2},
        .make =
            [](ModelPtr m, std::string f) {
              return std::make_unique<Cartpole>(std::move(m), std::move(f), false, false);
            }},
       {.info = {.name = "cartpole-balance_sparse",
+                .source = "dm_control cartpole balance_sparse",
+                .reward = "1 iff |x| ≤ .25 and cos θ ≥ .995",
                 .asset = "cartpole.xml",
                 .default_action_repeat = 2},
        .make =
            [](ModelPtr m, std::string f) {
              return std::make_unique<Cartpole>(std::move(m), std::move(f), false, true);
            }},
-      {.info = {.name = "cartpole-swingup", .asset = "cartpole.xml", .default_action_repeat = 2},
+      {.info = {.name = "cartpole-swingup",
+                .source = "dm_control cartpole swingup",
+                .reward = "upright · centered · (4 + small_control)/5 · small_velocity",
+                .asset = "cartpole.xml",
+                .default_action_repeat = 2},
        .make =
            [](ModelPtr m, std::string f) {
              return std::make_unique<Cartpole>(std::move(m), std::move(f), true, false);
            }},
       {.info = {.name = "cartpole-swingup_sparse",
+                .source = "dm_control cartpole swingup_sparse",
+                .reward = "1 iff |x| ≤ .25 and cos θ ≥ .995",
                 .asset = "cartpole.xml",
                 .default_action_repeat = 2},
        .make =
            [](ModelPtr m, std::string f) {
              return std::make_unique<Cartpole>(std::move(m), std::move(f), true, true);
            }},
-      {.info = {.name = "point_mass-easy", .asset = "point_mass.xml", .default_action_repeat = 2},
+      {.info = {.name = "point_mass-easy",
+                .source = "dm_control point_mass easy",
+                .reward = "tolerance(‖mass − target‖, .015) · small control",
+                .asset = "point_mass.xml",
+                .default_action_repeat = 2},
        .make =
            [](ModelPtr m, std::string f) {
              return std::make_unique<PointMass>(std::move(m), std::move(f));
            }},
-      {.info = {.name = "reacher-easy", .asset = "reacher.xml", .default_action_repeat = 2},
+      {.info = {.name = "reacher-easy",
+                .source = "dm_control reacher easy",
+                .reward = "1 iff the finger is within target + finger radius (target .05)",
+                .asset = "reacher.xml",
+                .default_action_repeat = 2},
        .make =
            [](ModelPtr m, std::string f) {
              return std::make_unique<Reacher>(std::move(m), std::move(f), "reacher-easy", 0.05);
            }},
-      {.info = {.name = "reacher-hard", .asset = "reacher.xml", .default_action_repeat = 2},
+      {.info = {.name = "reacher-hard",
+                .source = "dm_control reacher hard",
+                .reward = "1 iff the finger is within target + finger radius (target .015)",
+                .asset = "reacher.xml",
+                .default_action_repeat = 2},
        .make =
            [](ModelPtr m, std::string f) {
              return std::make_unique<Reacher>(std::move(m), std::move(f), "reacher-hard", 0.015);
            }},
-      {.info = {.name = "cheetah-run", .asset = "cheetah.xml", .default_action_repeat = 2},
+      {.info = {.name = "cheetah-run",
+                .source = "dm_control cheetah run",
+                .reward = "clip(v_torso / 10, 0, 1)",
+                .asset = "cheetah.xml",
+                .default_action_repeat = 2},
        .make =
            [](ModelPtr m, std::string f) {
              return std::make_unique<CheetahRun>(std::move(m), std::move(f));

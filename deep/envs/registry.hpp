@@ -16,7 +16,9 @@ namespace maxinfo::deep {
 struct EnvironmentInfo {
   // The name make_environment() accepts.
   std::string name{};
-  std::string asset{};                // its default MJCF file in the asset folder; empty: gym task
+  std::string source{};  // what it reproduces ("dm_control cartpole swingup", "gym Pendulum-v1")
+  std::string reward{};  // the reward per step, in one line (`maxinfo list envs`, docs/deep.md)
+  std::string asset{};   // its default MJCF file in the asset folder; empty: gym task
   int default_action_repeat = 2;      // env.action_repeat 0 means this (dm_control tasks 2, gym 1)
   bool logs_pendulum_states = false;  // (θ, θ̇) go to states.csv for the coverage plot
 };

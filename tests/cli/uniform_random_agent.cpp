@@ -6,7 +6,7 @@
 
 #include <memory>
 
-#include "maxinfo/core/options.hpp"
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/deep/agents/archive.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
@@ -50,16 +50,27 @@ class UniformRandom final : public md::Agent {
   core::Rng rng_;
 };
 
+// Its options, declared once: the parse, the defaults and the docs row come from here.
+struct UniformRandomOptions {
+  double scale = 1.0;
+};
+
+const core::OptionSchema<UniformRandomOptions>& uniform_random_options() {
+  static const core::OptionSchema<UniformRandomOptions> schema = [] {
+    core::OptionSchema<UniformRandomOptions> s;
+    s.number("scale", &UniformRandomOptions::scale, "1.0", "uniform-random: the action range",
+             "0 < scale <= 1", [](double x) { return x > 0 && x <= 1; });
+    return s;
+  }();
+  return schema;
+}
+
 const bool registered = md::register_agent(
     {.info = {.name = "uniform-random",
-              .description = "uniform random actions on [-scale, scale] (a test-only agent)",
-              .keys = {"scale"}},
-     .defaults = YAML::Load("scale: 1.0   # uniform-random: the action range"),
+              .description = "uniform random actions on [-scale, scale] (a test-only agent)"},
+     .options = uniform_random_options().docs(),
      .parse = [](const YAML::Node& agent) -> md::AgentMaker {
-       const double scale =
-           core::OptionsReader(agent, "agent")
-               .number(
-                   "scale", [](double s) { return s > 0 && s <= 1; }, "0 < scale <= 1");
+       const double scale = uniform_random_options().parse(agent, "agent").scale;
        return [scale](std::int64_t, std::int64_t act_dim, c10::Device, std::uint64_t seed, int) {
          return std::make_unique<UniformRandom>(scale, act_dim, seed);
        };
