@@ -65,7 +65,8 @@ std::size_t parse_cell_id(const SweepPlan& plan, const std::string& text) {
       !text.empty() && text.size() <= 9 &&
       std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
   if (plan.cells.empty()) usage_fail("cell '" + text + "': the sweep has no cells");
-  const std::size_t id = digits ? std::stoul(text) : plan.cells.size();
+  const std::size_t id =
+      digits ? static_cast<std::size_t>(*core::parse_uint64(text)) : plan.cells.size();
   if (id >= plan.cells.size())
     usage_fail("cell '" + text + "': expected an id in [0, " +
                std::to_string(plan.cells.size() - 1) + "] (the sweep has " +

@@ -16,6 +16,12 @@ foreach(t test_cli test_cli_common)
     add_dependencies(${t} maxinfo-deep)
   endif()
 endforeach()
+# test_sweep_file (label unit): the sweep-file reader's integer refusals, read_sweep_file on its
+# own and through `maxinfo sweep plan`.
+maxinfo_add_test(test_sweep_file LABEL unit SOURCES test_sweep_file.cpp
+  LIBS maxinfo_experiments GTest::gmock)
+target_compile_definitions(test_sweep_file PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>")
+add_dependencies(test_sweep_file maxinfo)
 # The CLI with one more policy (round_robin_policy.cpp), bandit problem and tabular environment
 # (registered_problems.cpp) registered from test files: adding one is one file and one
 # registration call.
