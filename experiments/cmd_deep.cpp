@@ -111,83 +111,66 @@ deep::TrainSummary train_seed(const core::Config& cfg, const deep::RunSettings& 
   return s;
 }
 
-// Trains every replicate of base under top; resume continues unfinished seeds and skips done
-// ones. parsed: base's settings when the caller has parsed them (validate), else parsed here.
-ExperimentOutput train_all(const core::Config& base, std::optional<deep::RunSettings> parsed,
-                           const core::RunFolder& top, bool resume, const RunContext& ctx,
-                           const std::vector<std::string>& command_line) {
+// Says on stderr which matrix products the run uses (they differ in speed, not in results).
+void note_sgemm_path(const core::Config& base) {
+  const std::string path = deep::sgemm_path(deep::choose_device(base.get<std::string>("device")));
+  std::cerr << "matrix products: " << path
+            << (path == "onednn"  ? " (oneDNN's dnnl_sgemm; MAXINFO_SGEMM=torch for torch::mm)"
+                : path == "torch" ? " (torch::mm; oneDNN's dnnl_sgemm is the default where present)"
+                                  : "")
+            << "\n";
+}
+
+// Trains (or, on resume, continues or skips) replicate r of base: seed seed0 + r in its folder.
+// parsed: base's settings when the caller has parsed them (validate).
+void train_replicate(const core::Config& base, const std::optional<deep::RunSettings>& parsed,
+                     const core::RunFolder& top, std::int64_t r, bool resume, const RunContext& ctx,
+                     const std::vector<std::string>& command_line) {
   const std::int64_t replicates = replicates_of(base);
-  const auto seed0 = base.get<std::uint64_t>("seed");
-  if (!ctx.quiet) {
-    const std::string path = deep::sgemm_path(deep::choose_device(base.get<std::string>("device")));
-    std::cerr << "matrix products: " << path
-              << (path == "onednn" ? " (oneDNN's dnnl_sgemm; MAXINFO_SGEMM=torch for torch::mm)"
-                  : path == "torch"
-                      ? " (torch::mm; oneDNN's dnnl_sgemm is the default where present)"
-                      : "")
-              << "\n";
+  const std::uint64_t seed = base.get<std::uint64_t>("seed") + static_cast<std::uint64_t>(r);
+  core::Config cfg = base;
+  cfg.set("seed=" + std::to_string(seed));
+  cfg.set("replicates=1");
+  // One seed's settings: base's own when it is that seed's config, else its config parsed once.
+  auto settings = [&] {
+    return replicates == 1 && parsed ? *parsed : deep::parse_run_settings(cfg);
+  };
+  const fs::path dir = seed_folder(top.path(), replicates, seed);
+  if (replicates > 1) fs::create_directories(dir);
+  // The top folder's config.yaml is what --resume reads: in place before the first seed.
+  if (r == 0 && replicates > 1 && !resume) top.write_text("config.yaml", base.to_yaml_string());
+  if (resume && seed_complete(dir)) {
+    if (!ctx.quiet) std::cerr << "seed " << seed << ": complete, skipped\n";
+    return;
   }
-  std::vector<DeepRun> runs;
-  for (std::int64_t r = 0; r < replicates; ++r) {
-    const std::uint64_t seed = seed0 + static_cast<std::uint64_t>(r);
-    core::Config cfg = base;
-    cfg.set("seed=" + std::to_string(seed));
-    cfg.set("replicates=1");
-    // One seed's settings: base's own when it is that seed's config, else its config parsed once.
-    auto settings = [&] {
-      return replicates == 1 && parsed ? *parsed : deep::parse_run_settings(cfg);
-    };
-    const fs::path dir = seed_folder(top.path(), replicates, seed);
-    if (replicates > 1) fs::create_directories(dir);
-    // The top folder's config.yaml is what --resume reads: in place before the first seed.
-    if (r == 0 && replicates > 1 && !resume) top.write_text("config.yaml", base.to_yaml_string());
-    if (resume && seed_complete(dir)) {
-      if (!ctx.quiet) std::cerr << "seed " << seed << ": complete, skipped\n";
-    } else {
-      const bool has_checkpoint = fs::exists(dir / "checkpoint.pt");
-      if (resume && !has_checkpoint && !ctx.quiet)
-        std::cerr << "seed " << seed << ": no checkpoint yet, starting it from step 0\n";
-      if (!ctx.quiet && replicates > 1)
-        std::cerr << "[seed " << seed << ", " << r + 1 << "/" << replicates << "]\n";
-      train_seed(cfg, settings(), dir, resume && has_checkpoint, ctx, command_line);
+  const bool has_checkpoint = fs::exists(dir / "checkpoint.pt");
+  if (resume && !has_checkpoint && !ctx.quiet)
+    std::cerr << "seed " << seed << ": no checkpoint yet, starting it from step 0\n";
+  if (!ctx.quiet && replicates > 1)
+    std::cerr << "[seed " << seed << ", " << r + 1 << "/" << replicates << "]\n";
+  train_seed(cfg, settings(), dir, resume && has_checkpoint, ctx, command_line);
+}
+
+// A run's final evaluation return: the mean over the episodes of its last evaluation step.
+double final_eval_return(const DeepRun& run) {
+  const core::CsvTable t = core::read_csv(run.dir / "eval.csv");
+  const std::size_t cs = t.column("step"), cr = t.column("return");
+  double last_step = -1;
+  std::vector<double> last;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const double step = core::parse_double_field(t, i, cs, t.source);
+    if (step > last_step) {
+      last_step = step;
+      last.clear();
     }
-    runs.push_back(read_deep_run(dir));
+    last.push_back(core::parse_double_field(t, i, cr, t.source));
   }
-  if (replicates > 1) {
-    render_deep_plots(top, runs);
-    top.write_meta({{"command", "deep train"}, {"complete", true}, {"replicates", replicates}});
-  }
-  ExperimentOutput out;
-  out.x_label = "agent steps";
-  out.y_label = "evaluation return";
-  out.metric_name = "final evaluation return";
-  out.higher_is_better = true;
-  out.curves = learning_curves(runs);
-  std::vector<double> finals;
-  for (const DeepRun& r : runs) {
-    const core::CsvTable t = core::read_csv(r.dir / "eval.csv");
-    const std::size_t cs = t.column("step"), cr = t.column("return");
-    double last_step = -1;
-    std::vector<double> last;
-    for (std::size_t i = 0; i < t.rows.size(); ++i) {
-      const double step = core::parse_double_field(t, i, cs, t.source);
-      if (step > last_step) {
-        last_step = step;
-        last.clear();
-      }
-      last.push_back(core::parse_double_field(t, i, cr, t.source));
-    }
-    finals.push_back(core::mean(last));
-  }
-  const auto agent = base.get<std::string>("agent.name");
-  if (finals.size() > 1) {
-    const core::MeanInterval mi = core::mean_interval(finals);
-    out.scores.push_back({agent, mi.mean, mi.se, mi.lower, mi.upper, mi.n, {}});
-  } else {
-    out.scores.push_back({agent, finals[0], 0.0, finals[0], finals[0], 1, {}});
-  }
-  out.scores.back().per_replicate["final_return"] = finals;
-  // pendulum tasks log coverage.csv: the visited fraction of the (θ, θ̇) grid at the end
+  return core::mean(last);
+}
+
+// Pendulum tasks log coverage.csv: the visited fraction of the (θ, θ̇) grid at the end, per run;
+// empty unless every run has one.
+std::vector<double> final_coverage(const std::vector<DeepRun>& runs) {
   std::vector<double> coverage;
   for (const DeepRun& r : runs) {
     if (!fs::exists(r.dir / "coverage.csv")) break;
@@ -196,8 +179,52 @@ ExperimentOutput train_all(const core::Config& base, std::optional<deep::RunSett
     coverage.push_back(
         core::parse_double_field(t, t.rows.size() - 1, t.column("visited_fraction"), t.source));
   }
-  if (coverage.size() == runs.size()) out.scores.back().per_replicate["final_coverage"] = coverage;
+  if (coverage.size() != runs.size()) coverage.clear();
+  return coverage;
+}
+
+// The runs as an experiment's output: learning curves and the agent's final return (mean and
+// interval over the seeds), with each seed's final return and coverage.
+ExperimentOutput deep_output(const core::Config& base, const std::vector<DeepRun>& runs) {
+  ExperimentOutput out;
+  out.x_label = "agent steps";
+  out.y_label = "evaluation return";
+  out.metric_name = "final evaluation return";
+  out.higher_is_better = true;
+  out.curves = learning_curves(runs);
+  std::vector<double> finals;
+  for (const DeepRun& r : runs) finals.push_back(final_eval_return(r));
+  const auto agent = base.get<std::string>("agent.name");
+  if (finals.size() > 1) {
+    const core::MeanInterval mi = core::mean_interval(finals);
+    out.scores.push_back({agent, mi.mean, mi.se, mi.lower, mi.upper, mi.n, {}});
+  } else {
+    out.scores.push_back({agent, finals[0], 0.0, finals[0], finals[0], 1, {}});
+  }
+  out.scores.back().per_replicate["final_return"] = finals;
+  const std::vector<double> coverage = final_coverage(runs);
+  if (!coverage.empty()) out.scores.back().per_replicate["final_coverage"] = coverage;
   return out;
+}
+
+// Trains every replicate of base under top; resume continues unfinished seeds and skips done
+// ones. parsed: base's settings when the caller has parsed them (validate), else parsed here.
+ExperimentOutput train_all(const core::Config& base, std::optional<deep::RunSettings> parsed,
+                           const core::RunFolder& top, bool resume, const RunContext& ctx,
+                           const std::vector<std::string>& command_line) {
+  const std::int64_t replicates = replicates_of(base);
+  if (!ctx.quiet) note_sgemm_path(base);
+  std::vector<DeepRun> runs;
+  for (std::int64_t r = 0; r < replicates; ++r) {
+    train_replicate(base, parsed, top, r, resume, ctx, command_line);
+    const std::uint64_t seed = base.get<std::uint64_t>("seed") + static_cast<std::uint64_t>(r);
+    runs.push_back(read_deep_run(seed_folder(top.path(), replicates, seed)));
+  }
+  if (replicates > 1) {
+    render_deep_plots(top, runs);
+    top.write_meta({{"command", "deep train"}, {"complete", true}, {"replicates", replicates}});
+  }
+  return deep_output(base, runs);
 }
 
 // Parses cfg's settings once, failing before any folder exists when the config cannot run (bad
@@ -371,70 +398,85 @@ Experiment deep_experiment() {
   return e;
 }
 
+namespace {
+
+// The help footer of `deep train`: its files, --threads and the config keys.
+std::string train_footer() {
+  return "Writes config.yaml, train.csv (losses, alpha, beta, information gain, entropy, steps/s\n"
+         "every log_every steps), eval.csv (deterministic returns every eval.every steps),\n"
+         "episodes.csv, states.csv (pendulum tasks), checkpoint.pt (atomic, at the first episode "
+         "end\n"
+         "after every checkpoint_every steps), learning_curve.png, temperatures.png, coverage.png\n"
+         "(pendulum tasks) and meta.json. --threads: compute threads (default: all cores;\n"
+         "eps-maxinfosac trains its two learners side by side, maxinfosac and sac-intrinsic\n"
+         "compute the ensemble's gradient beside the SAC step; results do not depend on it).\n"
+         "Config keys: seed device steps batch_size buffer_size random_steps replicates\n"
+         "eval.every eval.episodes log_every checkpoint_every env.{name,model,action_repeat,\n"
+         "action_cost} agent.{" +
+         agent_keys() +
+         "}.\n"
+         "Example: maxinfo deep train --env pendulum-swingup --agent maxinfosac --steps 50000 "
+         "--seed 0 --out runs/mis0";
+}
+
+// `deep train`: its flags, help and runner.
+void add_train_subcommand(CLI::App& deep_cmd, CommandRunner& runner,
+                          const std::vector<std::string>& command_line) {
+  auto* cmd = deep_cmd.add_subcommand("train", "Train an agent; evaluate, log, checkpoint");
+  auto common = std::make_shared<CommonOptions>();
+  common->command_line = command_line;
+  auto env = std::make_shared<std::string>();
+  auto agent = std::make_shared<std::string>();
+  auto device = std::make_shared<std::string>();
+  auto resume = std::make_shared<std::string>();
+  auto steps = std::make_shared<std::int64_t>(-1);
+  cmd->add_option("--env", *env, "Task (default pendulum-swingup): " + env_list());
+  std::string agent_names;
+  for (const deep::AgentInfo& a : deep::agent_infos())
+    agent_names += (agent_names.empty() ? "" : " | ") + a.name;
+  cmd->add_option("--agent", *agent, agent_names + " (default maxinfosac)");
+  cmd->add_option("--steps", *steps, "Agent steps, after action repeat (default 50000)");
+  cmd->add_option("--device", *device, "cpu (default) | cuda | cuda:N");
+  cmd->add_option("--resume", *resume,
+                  "Continue a stopped run folder from its last checkpoint (its config.yaml "
+                  "is used as saved)");
+  add_common_options(*cmd, *common);
+  cmd->footer(train_footer());
+  cmd->callback([=, &runner] {
+    YAML::Node flags(YAML::NodeType::Map);
+    if (!env->empty()) flags["env"]["name"] = *env;
+    if (!agent->empty()) flags["agent"]["name"] = *agent;
+    if (!device->empty()) flags["device"] = *device;
+    if (*steps != -1) flags["steps"] = *steps;
+    runner = [common, flags, resume] { return train_command(*common, flags, *resume); };
+  });
+}
+
+// `deep eval`: its flags and runner.
+void add_eval_subcommand(CLI::App& deep_cmd, CommandRunner& runner) {
+  auto* cmd = deep_cmd.add_subcommand("eval", "Evaluate a run's checkpoint deterministically");
+  auto run = std::make_shared<std::string>();
+  auto episodes = std::make_shared<std::int64_t>(10);
+  auto seed = std::make_shared<std::uint64_t>(12345);
+  auto threads = std::make_shared<std::size_t>(0);
+  cmd->add_option("--run", *run, "A deep train run folder")->required();
+  cmd->add_option("--episodes", *episodes, "Episodes (default 10)");
+  add_seed_option(*cmd, *seed, "Seed of the evaluation episodes (default 12345)");
+  add_threads_option(*cmd, *threads, "Compute threads (default: all cores)");
+  cmd->callback(
+      [=, &runner] { runner = [=] { return eval_command(*run, *episodes, *seed, *threads); }; });
+}
+
+}  // namespace
+
 void add_deep_command(CLI::App& app, CommandRunner& runner,
                       const std::vector<std::string>& command_line) {
   auto* deep_cmd = app.add_subcommand("deep", kDeepCommandDescription);
   deep_cmd->require_subcommand(1);
   deep_cmd->footer("Environments: " + env_list() + "\nAgents:\n" + agent_list() +
                    "Docs: docs/deep.md");
-  {
-    auto* cmd = deep_cmd->add_subcommand("train", "Train an agent; evaluate, log, checkpoint");
-    auto common = std::make_shared<CommonOptions>();
-    common->command_line = command_line;
-    auto env = std::make_shared<std::string>();
-    auto agent = std::make_shared<std::string>();
-    auto device = std::make_shared<std::string>();
-    auto resume = std::make_shared<std::string>();
-    auto steps = std::make_shared<std::int64_t>(-1);
-    cmd->add_option("--env", *env, "Task (default pendulum-swingup): " + env_list());
-    std::string agent_names;
-    for (const deep::AgentInfo& a : deep::agent_infos())
-      agent_names += (agent_names.empty() ? "" : " | ") + a.name;
-    cmd->add_option("--agent", *agent, agent_names + " (default maxinfosac)");
-    cmd->add_option("--steps", *steps, "Agent steps, after action repeat (default 50000)");
-    cmd->add_option("--device", *device, "cpu (default) | cuda | cuda:N");
-    cmd->add_option("--resume", *resume,
-                    "Continue a stopped run folder from its last checkpoint (its config.yaml "
-                    "is used as saved)");
-    add_common_options(*cmd, *common);
-    cmd->footer(
-        "Writes config.yaml, train.csv (losses, alpha, beta, information gain, entropy, steps/s\n"
-        "every log_every steps), eval.csv (deterministic returns every eval.every steps),\n"
-        "episodes.csv, states.csv (pendulum tasks), checkpoint.pt (atomic, at the first episode "
-        "end\n"
-        "after every checkpoint_every steps), learning_curve.png, temperatures.png, coverage.png\n"
-        "(pendulum tasks) and meta.json. --threads: compute threads (default: all cores;\n"
-        "eps-maxinfosac trains its two learners side by side, maxinfosac and sac-intrinsic\n"
-        "compute the ensemble's gradient beside the SAC step; results do not depend on it).\n"
-        "Config keys: seed device steps batch_size buffer_size random_steps replicates\n"
-        "eval.every eval.episodes log_every checkpoint_every env.{name,model,action_repeat,\n"
-        "action_cost} agent.{" +
-        agent_keys() +
-        "}.\n"
-        "Example: maxinfo deep train --env pendulum-swingup --agent maxinfosac --steps 50000 "
-        "--seed 0 --out runs/mis0");
-    cmd->callback([=, &runner] {
-      YAML::Node flags(YAML::NodeType::Map);
-      if (!env->empty()) flags["env"]["name"] = *env;
-      if (!agent->empty()) flags["agent"]["name"] = *agent;
-      if (!device->empty()) flags["device"] = *device;
-      if (*steps != -1) flags["steps"] = *steps;
-      runner = [common, flags, resume] { return train_command(*common, flags, *resume); };
-    });
-  }
-  {
-    auto* cmd = deep_cmd->add_subcommand("eval", "Evaluate a run's checkpoint deterministically");
-    auto run = std::make_shared<std::string>();
-    auto episodes = std::make_shared<std::int64_t>(10);
-    auto seed = std::make_shared<std::uint64_t>(12345);
-    auto threads = std::make_shared<std::size_t>(0);
-    cmd->add_option("--run", *run, "A deep train run folder")->required();
-    cmd->add_option("--episodes", *episodes, "Episodes (default 10)");
-    add_seed_option(*cmd, *seed, "Seed of the evaluation episodes (default 12345)");
-    add_threads_option(*cmd, *threads, "Compute threads (default: all cores)");
-    cmd->callback(
-        [=, &runner] { runner = [=] { return eval_command(*run, *episodes, *seed, *threads); }; });
-  }
+  add_train_subcommand(*deep_cmd, runner, command_line);
+  add_eval_subcommand(*deep_cmd, runner);
 }
 
 }  // namespace maxinfo::experiments

@@ -134,6 +134,73 @@ py::dict solution(const tab::QTable& q, const tab::QTable& bonus, tab::SoftParam
   return d;
 }
 
+// run_agent's env_params: the EnvParams keys and gamma, each as its type (numpy scalars
+// included) through the config's reader, so a float for an integer key, say, is refused naming
+// the key, the value and what is allowed. 0 or a negative probability is the env's default, as
+// in make_environment's keywords (the CLI's env.* keys spell that default ~ instead).
+tab::EnvParams run_env_params(const std::string& env_name, const py::dict& env) {
+  tab::EnvParams p;
+  p.name = env_name;
+  const YAML::Node values = to_yaml(env, "env");
+  const core::OptionsReader r(values, "env");
+  auto seed_of = [&](const std::string& k) {
+    const YAML::Node v = values[k];
+    const auto x = v.IsScalar() ? core::parse_uint64(v.Scalar()) : std::nullopt;
+    if (!x) r.refuse(k, "a non-negative integer");
+    return *x;
+  };
+  for (auto kv : values) {
+    const std::string k = kv.first.Scalar();
+    if (k == "size")
+      p.size = r.integer(k, 0);
+    else if (k == "actions")
+      p.actions = r.integer(k, 0);
+    else if (k == "branching")
+      p.branching = r.integer(k, 0);
+    else if (k == "fail_prob")
+      p.fail_prob = r.number(k);
+    else if (k == "slip")
+      p.slip = r.number(k);
+    else if (k == "mapping_seed")
+      p.mapping_seed = seed_of(k);
+    else if (k == "randomize_actions")
+      p.randomize_actions = r.flag(k);
+    else if (k == "seed")
+      p.seed = seed_of(k);
+    else if (k == "horizon")
+      p.horizon = r.integer(k, 0);
+    else if (k == "gamma")
+      p.gamma = r.number(k);
+    else
+      // the registries' one wording for an unknown name, the closest key suggested
+      usage_fail("config key 'env': " +
+                 core::unknown_name_message(
+                     "key", k,
+                     {"size", "actions", "branching", "fail_prob", "slip", "mapping_seed",
+                      "randomize_actions", "seed", "horizon", "gamma"}));
+  }
+  return p;
+}
+
+// run_agent's agent: its defaults with `options` over them; a key the agent does not have is
+// refused with the closest one (an unknown agent is left to parse_agent, which names it).
+tab::AgentSpec run_agent_spec(const std::string& agent, const py::dict& options) {
+  const YAML::Node defaults = tab::agent_defaults()[agent];
+  YAML::Node params =
+      defaults.IsDefined() ? YAML::Clone(defaults) : YAML::Node(YAML::NodeType::Map);
+  std::vector<std::string> known;
+  if (defaults.IsDefined())
+    for (auto kv : defaults) known.push_back(kv.first.Scalar());
+  for (auto kv : options) {
+    const std::string k = py::str(kv.first);
+    if (defaults.IsDefined() && !defaults[k].IsDefined())
+      usage_fail("config key 'agent." + agent +
+                 "': " + core::unknown_name_message("key", k, known));
+    params[k] = to_yaml(kv.second, "agent." + agent + "." + k);
+  }
+  return tab::parse_agent(agent, params);
+}
+
 }  // namespace
 
 void bind_tabular(py::module_& m) {
@@ -319,75 +386,13 @@ void bind_tabular(py::module_& m) {
          std::uint64_t seed, std::uint64_t replicate, std::uint64_t agent_index, py::dict env,
          py::dict options) {
         if (episodes < 1) throw UsageError("episodes: expected an integer >= 1");
-        tab::EnvParams p;
-        p.name = env_name;
-        // The values as YAML (numpy scalars included) through the config's reader: a float for
-        // an integer key, say, is refused naming the key, the value and what is allowed.
-        const YAML::Node values = to_yaml(env, "env");
-        const core::OptionsReader r(values, "env");
-        auto seed_of = [&](const std::string& k) {
-          const YAML::Node v = values[k];
-          const auto x = v.IsScalar() ? core::parse_uint64(v.Scalar()) : std::nullopt;
-          if (!x) r.refuse(k, "a non-negative integer");
-          return *x;
-        };
-        for (auto kv : values) {
-          const std::string k = kv.first.Scalar();
-          if (k == "size")
-            p.size = r.integer(k, 0);
-          else if (k == "actions")
-            p.actions = r.integer(k, 0);
-          else if (k == "branching")
-            p.branching = r.integer(k, 0);
-          else if (k == "fail_prob")
-            p.fail_prob = r.number(k);
-          else if (k == "slip")
-            p.slip = r.number(k);
-          else if (k == "mapping_seed")
-            p.mapping_seed = seed_of(k);
-          else if (k == "randomize_actions")
-            p.randomize_actions = r.flag(k);
-          else if (k == "seed")
-            p.seed = seed_of(k);
-          else if (k == "horizon")
-            p.horizon = r.integer(k, 0);
-          else if (k == "gamma")
-            p.gamma = r.number(k);
-          else
-            // the registries' one wording for an unknown name, the closest key suggested
-            usage_fail("config key 'env': " +
-                       core::unknown_name_message(
-                           "key", k,
-                           {"size", "actions", "branching", "fail_prob", "slip", "mapping_seed",
-                            "randomize_actions", "seed", "horizon", "gamma"}));
-        }
-        const tab::Environment e = tab::make_environment(p);
-        const YAML::Node defaults = tab::agent_defaults()[agent];
-        YAML::Node params =
-            defaults.IsDefined() ? YAML::Clone(defaults) : YAML::Node(YAML::NodeType::Map);
-        std::vector<std::string> known;
-        if (defaults.IsDefined())
-          for (auto kv : defaults) known.push_back(kv.first.Scalar());
-        for (auto kv : options) {
-          const std::string k = py::str(kv.first);
-          // an unknown agent is left to parse_agent, which names it
-          if (defaults.IsDefined() && !defaults[k].IsDefined())
-            usage_fail("config key 'agent." + agent +
-                       "': " + core::unknown_name_message("key", k, known));
-          params[k] = to_yaml(kv.second, "agent." + agent + "." + k);
-        }
-        const tab::AgentSpec spec = tab::parse_agent(agent, params);
-        const tab::AgentContext ctx{e.mdp.num_states, e.mdp.num_actions, e.horizon, episodes,
-                                    e.mdp.gamma};
-        auto a = spec.make(ctx);
-        // `maxinfo tabular run`'s streams for (replicate, agent index).
-        core::Rng env_rng = core::make_rng(
-            seed, {replicate, agent_index, core::stream_id(core::StreamPurpose::noise)});
-        core::Rng agent_rng = core::make_rng(
-            seed, {replicate, agent_index, core::stream_id(core::StreamPurpose::policy)});
+        const tab::Environment e = tab::make_environment(run_env_params(env_name, env));
+        const tab::AgentSpec spec = run_agent_spec(agent, options);
         std::atomic<bool> stop{false};
+        // tabular::run_cell: the cell `maxinfo tabular run` (run_experiment) runs for
+        // (replicate, agent index), its streams included.
         const tab::EpisodeLog log = run_interruptible(
-            stop, [&] { return tab::run_episodes(e, *a, episodes, env_rng, agent_rng); });
+            stop, [&] { return tab::run_cell(e, spec, episodes, seed, replicate, agent_index); });
         py::dict d;
         d["returns"] = log.returns;
         d["regrets"] = log.regrets;
