@@ -52,6 +52,8 @@ add_executable(maxinfo-deep-test-agent ${PROJECT_SOURCE_DIR}/experiments/main.cp
                                        uniform_random_agent.cpp short_pendulum_env.cpp)
 target_compile_definitions(maxinfo-deep-test-agent PRIVATE MAXINFO_WITH_DEEP=1)
 target_link_libraries(maxinfo-deep-test-agent PRIVATE maxinfo_experiments_deep)
+maxinfo_use_torch_pch(maxinfo-deep-test-agent
+                      SKIP ${PROJECT_SOURCE_DIR}/experiments/main.cpp short_pendulum_env.cpp)
 target_compile_definitions(test_cli_deep PRIVATE MAXINFO_BINARY="$<TARGET_FILE:maxinfo>"
                                                 MAXINFO_DEEP_BINARY="$<TARGET_FILE:maxinfo-deep>"
                                                 MAXINFO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -9,10 +9,12 @@ maxinfo_add_test(test_deep_nets LABEL deep SERIAL
   SOURCES test_deep_nets_actor_critic.cpp test_deep_nets_buffers.cpp test_deep_nets_ensemble.cpp
           test_deep_nets_gemm.cpp test_deep_nets_signals.cpp
   LIBS maxinfo::deep_nets)
+maxinfo_use_torch_pch(test_deep_nets)
 # test_deep_agents (label deep): the agents, the trainer, checkpoints and resume.
 maxinfo_add_test(test_deep_agents LABEL deep
   SOURCES test_deep_agents.cpp
   LIBS maxinfo::deep_train GTest::gmock)
+maxinfo_use_torch_pch(test_deep_agents)
 # deep_experiments (label slow, not in CI): the docs/deep.md experiments end to end (~70 min).
 add_test(NAME deep_experiments
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/deep_experiments.sh $<TARGET_FILE:maxinfo>
