@@ -23,7 +23,7 @@ std::vector<std::string> parts_of(const std::string& key) {
 
 }  // namespace
 
-YAML::Node defaults_of(const std::vector<OptionDoc>& docs) {
+YAML::Node defaults_of(const std::vector<OptionDoc>& docs, NestedStyle nested_style) {
   YAML::Node root(YAML::NodeType::Map);
   for (const OptionDoc& d : docs) {
     const std::vector<std::string> parts = parts_of(d.key);
@@ -31,7 +31,7 @@ YAML::Node defaults_of(const std::vector<OptionDoc>& docs) {
     for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
       if (!map[parts[i]]) {
         YAML::Node nested(YAML::NodeType::Map);
-        nested.SetStyle(YAML::EmitterStyle::Flow);
+        if (nested_style == NestedStyle::flow) nested.SetStyle(YAML::EmitterStyle::Flow);
         map[parts[i]] = nested;
       }
       if (!map[parts[i]].IsMap())

@@ -27,10 +27,13 @@ struct OptionDoc {
   std::string doc{};           // one line: what it does
 };
 
+/// How defaults_of writes a nested map: on one line (`alpha: {initial: 1.0, tune: true}`, an
+/// agent's option groups) or a block of its own lines (a config's sections, `env:`).
+enum class NestedStyle { flow, block };
+
 /// The defaults of docs as one map, in declaration order: a dotted key goes into a nested map
-/// (written in flow style, `alpha: {initial: 1.0, tune: true}`); the first of two equal keys
-/// keeps its default.
-YAML::Node defaults_of(const std::vector<OptionDoc>& docs);
+/// written in `nested` style; the first of two equal keys keeps its default.
+YAML::Node defaults_of(const std::vector<OptionDoc>& docs, NestedStyle nested = NestedStyle::flow);
 
 /// docs followed by those of more whose keys docs lacks (the shared options declared once).
 std::vector<OptionDoc> join_options(std::vector<OptionDoc> docs,
@@ -89,6 +92,25 @@ class OptionSchema {
     return option({key, integer_range_text(lo, hi), default_yaml, doc},
                   [member, lo, hi](const OptionsReader& r, const std::string& k, T& out) {
                     out.*member = static_cast<M>(r.integer(k, lo, hi));
+                  });
+  }
+
+  /// A plain decimal integer in [0, 2^64 - 1]: a seed.
+  OptionSchema& seed(const std::string& key, std::uint64_t T::*member,
+                     const std::string& default_yaml, const std::string& doc) {
+    return option({key, "an integer in [0, 2^64 - 1]", default_yaml, doc},
+                  [member](const OptionsReader& r, const std::string& k, T& out) {
+                    out.*member = r.unsigned_integer(k);
+                  });
+  }
+
+  /// Any scalar, as text (a name, a path); what it accepts is said by `accepts`.
+  OptionSchema& text(const std::string& key, std::string T::*member,
+                     const std::string& default_yaml, const std::string& doc,
+                     const std::string& accepts = "a string") {
+    return option({key, accepts, default_yaml, doc},
+                  [member](const OptionsReader& r, const std::string& k, T& out) {
+                    out.*member = r.text(k);
                   });
   }
 
@@ -160,7 +182,9 @@ class OptionSchema {
   }
 
   /// The options' defaults as one map (defaults_of).
-  YAML::Node defaults() const { return defaults_of(docs()); }
+  YAML::Node defaults(NestedStyle nested = NestedStyle::flow) const {
+    return defaults_of(docs(), nested);
+  }
 
   /// A declared option: its doc row and its read.
   struct Row {

@@ -67,6 +67,23 @@ std::int64_t OptionsReader::integer(const std::string& key, std::int64_t lo,
   return *x;
 }
 
+std::uint64_t OptionsReader::unsigned_integer(const std::string& key) const {
+  const std::string what =
+      "an integer in [0, " + std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]";
+  const YAML::Node v = node_[key];
+  const bool scalar = v.IsDefined() && v.IsScalar();
+  if (scalar && is_non_decimal_integer(v.Scalar())) refuse(key, what + kPlainDecimalNote);
+  const auto x = scalar ? parse_uint64(v.Scalar()) : std::nullopt;
+  if (!x) refuse(key, what);
+  return *x;
+}
+
+std::string OptionsReader::text(const std::string& key) const {
+  const YAML::Node v = node_[key];
+  if (!v.IsDefined() || !v.IsScalar()) refuse(key, "a string");
+  return v.Scalar();
+}
+
 bool OptionsReader::flag(const std::string& key) const {
   try {
     const YAML::Node v = node_[key];

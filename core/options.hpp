@@ -41,6 +41,10 @@ class OptionsReader {
   /// >= lo" when hi is the largest int64).
   std::int64_t integer(const std::string& key, std::int64_t lo,
                        std::int64_t hi = std::numeric_limits<std::int64_t>::max()) const;
+  /// A plain decimal integer in [0, 2^64 - 1] (a seed), refused in core::Config's words.
+  std::uint64_t unsigned_integer(const std::string& key) const;
+  /// A scalar, as its text ("expected a string" otherwise).
+  std::string text(const std::string& key) const;
   /// true or false.
   bool flag(const std::string& key) const;
   /// A non-empty list of positive integers (e.g. layer widths), refused as "expected WHAT".

@@ -14,6 +14,7 @@
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"
 #include "experiments/deep_report.hpp"
+#include "experiments/key_tables.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/statistics.hpp"
@@ -31,6 +32,11 @@ namespace {
 YAML::Node deep_config_defaults() {
   return deep::deep_defaults();
 }
+
+const bool key_table_registered = register_key_table(
+    {.name = "deep",
+     .description = "maxinfo deep train: the run's keys and every agent's agent.* keys",
+     .keys = deep::deep_config_keys});
 
 std::int64_t replicates_of(const core::Config& cfg) {
   const auto r = cfg.get<std::int64_t>("replicates");

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "experiments/commands.hpp"
+#include "experiments/key_tables.hpp"
 #include "maxinfo/bandits/policy.hpp"
 #include "maxinfo/bandits/problem.hpp"
 #include "maxinfo/core/error.hpp"
@@ -130,19 +131,38 @@ int list_problems(bool markdown) {
 
 }  // namespace
 
-void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list_deep) {
+void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list_deep,
+                      bool has_deep) {
+  // Whether the deep module's tables live in maxinfo-deep beside this binary (maxinfo built
+  // without libtorch): the list of tables is then that binary's, which holds every one.
+  const bool deep_elsewhere = MAXINFO_DEEP_BUILT && !has_deep;
   auto* cmd = app.add_subcommand(
       "list",
-      "List what the registries hold: kernels, schedules, policies, problems, envs, agents");
+      "List what the registries hold: kernels, schedules, policies, problems, envs, agents, and "
+      "each command's config keys (keys NAME)");
   auto what = std::make_shared<std::string>();
+  auto table = std::make_shared<std::string>();
   auto markdown = std::make_shared<bool>(false);
-  cmd->add_option("what", *what, "kernels, schedules, policies, problems, envs or agents")
+  cmd->add_option("what", *what, "kernels, schedules, policies, problems, envs, agents or keys")
       ->required()
-      ->check(CLI::IsMember({"kernels", "schedules", "policies", "problems", "envs", "agents"}));
+      ->check(CLI::IsMember(
+          {"kernels", "schedules", "policies", "problems", "envs", "agents", "keys"}));
+  cmd->add_option("name", *table,
+                  "with keys: whose config keys (bandit, tabular-run, deep, ...; none: the list)");
   cmd->add_flag("--markdown", *markdown,
                 "Markdown tables: the tables of docs/ are this output (scripts/docs_tables.py)");
-  cmd->callback([what, markdown, list_deep, &runner] {
-    runner = [what, markdown, list_deep] {
+  cmd->callback([what, table, markdown, list_deep, deep_elsewhere, &runner] {
+    if (!table->empty() && *what != "keys")
+      usage_fail("list " + *what + ": only 'list keys' takes a name, got '" + *table + "'");
+    runner = [what, table, markdown, list_deep, deep_elsewhere] {
+      if (*what == "keys") {
+        if (table->empty())
+          return deep_elsewhere ? list_deep("keys", *markdown) : print_key_table_names();
+        // A table this binary lacks may be the deep module's: maxinfo hands it to maxinfo-deep,
+        // whose lister prints it or refuses the name.
+        if (find_key_table(*table) == nullptr) return list_deep("keys " + *table, *markdown);
+        return print_key_table(*table, *markdown);
+      }
       if (*what == "kernels") return list_kernels(*markdown);
       if (*what == "policies") return list_policies(*markdown);
       if (*what == "problems") return list_problems(*markdown);

@@ -20,9 +20,11 @@ void add_gp_command(CLI::App& app, CommandRunner& runner,
 /// Prints `maxinfo list envs` or `maxinfo list agents` (the deep registries), as text or as
 /// markdown tables; returns the exit code.
 using DeepTopicLister = std::function<int(const std::string& what, bool markdown)>;
-/// `maxinfo list`: what the registries hold (kernels, schedules, policies, problems, and through
-/// list_deep envs and agents).
-void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list_deep);
+/// `maxinfo list`: what the registries hold (kernels, schedules, policies, problems, each
+/// command's config keys, and through list_deep envs, agents and the deep module's keys);
+/// has_deep: this binary links the deep module.
+void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list_deep,
+                      bool has_deep);
 /// `maxinfo bandit`: replicated bandit experiments with regret CSVs, a summary and plots.
 void add_bandit_command(CLI::App& app, CommandRunner& runner,
                         const std::vector<std::string>& command_line);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "experiments/commands.hpp"
+#include "experiments/key_tables.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/registry.hpp"
 #include "maxinfo/core/run_folder.hpp"
@@ -84,16 +85,26 @@ int main(int argc, char** argv) {
   experiments::add_gp_command(app, runner, command_line);
   experiments::add_tabular_command(app, runner, command_line);
 #if MAXINFO_WITH_DEEP
-  experiments::add_list_command(app, runner, [](const std::string& what, bool markdown) {
-    return markdown ? experiments::list_deep_markdown(what) : experiments::list_deep_topic(what);
-  });
+  experiments::add_list_command(
+      app, runner,
+      [](const std::string& what, bool markdown) {
+        if (what == "keys") return experiments::print_key_table_names();
+        if (what.rfind("keys ", 0) == 0)
+          return experiments::print_key_table(what.substr(5), markdown);
+        return markdown ? experiments::list_deep_markdown(what)
+                        : experiments::list_deep_topic(what);
+      },
+      true);
   experiments::add_bandit_command(app, runner, command_line);
   experiments::add_deep_command(app, runner, command_line);
   experiments::Experiment deep = experiments::deep_experiment();
 #else
-  experiments::add_list_command(app, runner, [&command_line](const std::string&, bool) -> int {
-    experiments::run_in_deep_binary(command_line);
-  });
+  experiments::add_list_command(
+      app, runner,
+      [&command_line](const std::string&, bool) -> int {
+        experiments::run_in_deep_binary(command_line);
+      },
+      false);
   experiments::add_bandit_command(app, runner, command_line);
   experiments::add_deep_handoff_command(app, runner, command_line);
   experiments::Experiment deep = experiments::deep_handoff_experiment(command_line);

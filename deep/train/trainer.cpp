@@ -33,27 +33,88 @@
 namespace maxinfo::deep {
 namespace fs = std::filesystem;
 
+const core::OptionSchema<RunSettings>& run_options() {
+  static const core::OptionSchema<RunSettings> schema = [] {
+    using S = RunSettings;
+    core::OptionSchema<S> s;
+    s.seed("seed", &S::seed, "0", "master seed: networks, replay sampling, episodes, evaluation")
+        .text("device", &S::device, "cpu",
+              "where the networks run (cuda needs a libtorch built with it)", "cpu, cuda or cuda:N")
+        .text("env.name", &S::env_name, "pendulum-swingup", "the task (maxinfo list envs)",
+              "a registered task")
+        .text("env.model", &S::env_model, "\"\"",
+              "a user MJCF for the task (with the task's joint, actuator and body names)",
+              "a file path, or empty")
+        .option({.key = "env.action_repeat",
+                 .accepts = "a non-negative integer",
+                 .default_yaml = "0",
+                 .doc = "env steps per agent step; 0 = the task's default (2 on MuJoCo tasks, 1 "
+                        "on gym tasks)"},
+                [](const core::OptionsReader& r, const std::string& k, S& o) {
+                  const std::int64_t repeat = r.integer(k, 0);
+                  o.action_repeat = repeat == 0 ? environment_info(o.env_name).default_action_repeat
+                                                : static_cast<int>(repeat);
+                })
+        .number("env.action_cost", &S::action_cost, "0.0",
+                "r <- r - K ||a||_2 on every physics step", "a number >= 0",
+                [](double x) { return x >= 0; })
+        .integer("steps", &S::steps, "50000", "agent steps (after action repeat)", 1)
+        .integer("batch_size", &S::batch_size, "256", "transitions per update", 1)
+        .option({.key = "buffer_size",
+                 .accepts = "a positive integer",
+                 .default_yaml = "1000000",
+                 .doc = "replay capacity (capped at steps); uniform sampling with replacement"},
+                [](const core::OptionsReader& r, const std::string& k, S& o) {
+                  o.buffer_size = std::min(r.integer(k, 1), o.steps);
+                })
+        .integer("random_steps", &S::random_steps, "0",
+                 "uniform random actions for the first steps (the official JAX code: 0)", 0)
+        .integer("eval.every", &S::eval_every, "10000",
+                 "agent steps between deterministic evaluations (and one at the end)", 1)
+        .integer("eval.episodes", &S::eval_episodes, "5",
+                 "episodes per evaluation (tanh of the mean action, seeded per evaluation)", 1)
+        .integer("log_every", &S::log_every, "1000", "agent steps between train.csv rows", 1)
+        .integer("checkpoint_every", &S::checkpoint_every, "10000",
+                 "a checkpoint at the first episode end after each multiple", 1);
+    return s;
+  }();
+  return schema;
+}
+
+namespace {
+
+// The keys read by `maxinfo deep train` itself rather than by one run's settings.
+core::OptionDoc experiment_key() {
+  return {.key = "experiment",
+          .accepts = "deep",
+          .default_yaml = "deep",
+          .doc = "which experiment the config is for (maxinfo compare reads it)"};
+}
+core::OptionDoc replicates_key() {
+  return {.key = "replicates",
+          .accepts = "a positive integer",
+          .default_yaml = "1",
+          .doc = "maxinfo deep train: seeds seed .. seed + R - 1, each into OUT/seed-S when R > 1"};
+}
+
+}  // namespace
+
+std::vector<core::OptionDoc> deep_config_keys() {
+  std::vector<core::OptionDoc> keys = {experiment_key()};
+  for (const core::OptionDoc& d : run_options().docs()) keys.push_back(d);
+  keys.push_back(replicates_key());
+  for (core::OptionDoc d : agent_options()) {
+    d.key = "agent." + d.key;
+    keys.push_back(d);
+  }
+  return keys;
+}
+
 YAML::Node deep_defaults() {
-  YAML::Node n = YAML::Load(R"(
-experiment: deep       # which experiment a config is for (maxinfo compare reads it)
-seed: 0                # master seed: networks, replay sampling, episodes, evaluation
-device: cpu            # cpu | cuda | cuda:N
-env:
-  name: pendulum-swingup   # see `maxinfo list envs`
-  model: ""                # a user MJCF for the task (needs the task's joint/actuator names)
-  action_repeat: 0         # 0 = the task's default: 2 on MuJoCo tasks, 1 on gym tasks
-  action_cost: 0.0         # r <- r - K ||a||_2 per physics step
-steps: 50000           # agent steps (after action repeat)
-batch_size: 256
-buffer_size: 1000000   # capped at steps
-random_steps: 0        # uniform random actions for the first steps (the official JAX code: 0)
-eval:
-  every: 10000         # agent steps between evaluations (and one at the end)
-  episodes: 5          # deterministic episodes per evaluation
-log_every: 1000        # agent steps between train.csv rows
-checkpoint_every: 10000   # a checkpoint at the first episode end after each multiple
-replicates: 1          # maxinfo deep train: seeds seed .. seed+replicates-1, each in OUT/seed-S when > 1
-)");
+  std::vector<core::OptionDoc> run = {experiment_key()};
+  for (const core::OptionDoc& d : run_options().docs()) run.push_back(d);
+  run.push_back(replicates_key());
+  YAML::Node n = core::defaults_of(run, core::NestedStyle::block);
   n["agent"] = agent_defaults();
   return n;
 }
@@ -68,26 +129,7 @@ constexpr const char* kCheckpoint = "checkpoint.pt";
 
 // The loop's settings of cfg, checked; the agent, identity and environment are left to the caller.
 RunSettings read_loop_settings(const core::Config& cfg) {
-  RunSettings s;
-  const YAML::Node& r = cfg.root();
-  s.seed = cfg.get<std::uint64_t>("seed");
-  s.device = cfg.get<std::string>("device");
-  s.env_name = cfg.get<std::string>("env.name");
-  s.env_model = cfg.get<std::string>("env.model");
-  const core::OptionsReader top(r, ""), env(r["env"], "env"), eval(r["eval"], "eval");
-  const std::int64_t repeat = env.integer("action_repeat", 0);
-  s.action_repeat =
-      repeat == 0 ? environment_info(s.env_name).default_action_repeat : static_cast<int>(repeat);
-  s.action_cost = env.number(
-      "action_cost", [](double x) { return x >= 0; }, "a number >= 0");
-  s.steps = top.integer("steps", 1);
-  s.batch_size = top.integer("batch_size", 1);
-  s.buffer_size = std::min(top.integer("buffer_size", 1), s.steps);
-  s.random_steps = top.integer("random_steps", 0);
-  s.eval_every = eval.integer("every", 1);
-  s.eval_episodes = eval.integer("episodes", 1);
-  s.log_every = top.integer("log_every", 1);
-  s.checkpoint_every = top.integer("checkpoint_every", 1);
+  RunSettings s = run_options().parse(cfg.root(), "");
   // One update holds about (critics + actor + targets + ensemble members) × batch × width
   // activations and as many gradients; refuse a batch whose estimate exceeds this machine's
   // memory up front, instead of dying in the allocator mid-run.

@@ -24,8 +24,18 @@
 
 namespace maxinfo::deep {
 
-// Every key of a deep run's config with its default.
+struct RunSettings;
+
+// The loop's keys of a deep run's config, declared once (seed, device, env.*, steps, replay,
+// eval.*, logging, checkpoints); parse_run_settings reads them through it.
+const core::OptionSchema<RunSettings>& run_options();
+
+// Every key of a deep run's config with its default: experiment, run_options(), replicates, and
+// the agent block (agent_defaults()).
 YAML::Node deep_defaults();
+
+// The same keys as doc rows, dotted from the config's root (`maxinfo list keys deep`).
+std::vector<core::OptionDoc> deep_config_keys();
 
 // Whether the task's registry entry logs the pendulum's (θ, θ̇) to states.csv for coverage.
 bool logs_pendulum_states(const std::string& env_name);
