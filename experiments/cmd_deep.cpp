@@ -33,10 +33,21 @@ YAML::Node deep_config_defaults() {
   return deep::deep_defaults();
 }
 
-const bool key_table_registered = register_key_table(
-    {.name = "deep",
-     .description = "maxinfo deep train: the run's keys and every agent's agent.* keys",
-     .keys = deep::deep_config_keys});
+// The run's keys, and one row pointing to the agents' own (listed with the agents that read them).
+std::vector<core::OptionDoc> deep_table_keys() {
+  std::vector<core::OptionDoc> keys = deep::deep_run_keys();
+  keys.push_back({.key = "agent.*",
+                  .accepts = "the agent's keys (maxinfo list agents)",
+                  .default_yaml = "maxinfosac's",
+                  .doc = "agent.name picks the agent; its keys and defaults are listed with it"});
+  return keys;
+}
+
+const bool key_table_registered =
+    register_key_table({.name = "deep",
+                        .description = "maxinfo deep train: the run's keys (agent.*: maxinfo "
+                                       "list agents)",
+                        .keys = deep_table_keys});
 
 std::int64_t replicates_of(const core::Config& cfg) {
   const auto r = cfg.get<std::int64_t>("replicates");

@@ -99,22 +99,15 @@ core::OptionDoc replicates_key() {
 
 }  // namespace
 
-std::vector<core::OptionDoc> deep_config_keys() {
+std::vector<core::OptionDoc> deep_run_keys() {
   std::vector<core::OptionDoc> keys = {experiment_key()};
   for (const core::OptionDoc& d : run_options().docs()) keys.push_back(d);
   keys.push_back(replicates_key());
-  for (core::OptionDoc d : agent_options()) {
-    d.key = "agent." + d.key;
-    keys.push_back(d);
-  }
   return keys;
 }
 
 YAML::Node deep_defaults() {
-  std::vector<core::OptionDoc> run = {experiment_key()};
-  for (const core::OptionDoc& d : run_options().docs()) run.push_back(d);
-  run.push_back(replicates_key());
-  YAML::Node n = core::defaults_of(run, core::NestedStyle::block);
+  YAML::Node n = core::defaults_of(deep_run_keys(), core::NestedStyle::block);
   n["agent"] = agent_defaults();
   return n;
 }

@@ -30,12 +30,13 @@ struct RunSettings;
 // eval.*, logging, checkpoints); parse_run_settings reads them through it.
 const core::OptionSchema<RunSettings>& run_options();
 
-// Every key of a deep run's config with its default: experiment, run_options(), replicates, and
-// the agent block (agent_defaults()).
-YAML::Node deep_defaults();
+// The run's keys of a deep config as doc rows, dotted from its root: experiment, run_options()
+// and replicates (`maxinfo list keys deep`; the agent block's are agent_options()).
+std::vector<core::OptionDoc> deep_run_keys();
 
-// The same keys as doc rows, dotted from the config's root (`maxinfo list keys deep`).
-std::vector<core::OptionDoc> deep_config_keys();
+// Every key of a deep run's config with its default: deep_run_keys(), then the agent block
+// (agent_defaults()).
+YAML::Node deep_defaults();
 
 // Whether the task's registry entry logs the pendulum's (θ, θ̇) to states.csv for coverage.
 bool logs_pendulum_states(const std::string& env_name);

@@ -262,6 +262,53 @@ TEST(AgentRegistry, EachAgentsStructDefaultsAreItsConfigDefaults) {
   EXPECT_EQ(find_agent("sac-intrinsic")->info.keys, keys({"ensemble", "lambda"}));
 }
 
+// The dotted leaf keys of a defaults map ("alpha.initial"; a schedule node is one leaf).
+void leaf_keys(const YAML::Node& map, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& kv : map) {
+    const std::string key = prefix + kv.first.Scalar();
+    if (kv.second.IsMap() && kv.second.Tag() != "!open")
+      leaf_keys(kv.second, key + ".", out);
+    else
+      out.push_back(key);
+  }
+}
+
+// One declaration: the docs rows (maxinfo list keys deep, list agents) are exactly the keys of
+// the config's defaults, in its order, and the run's keys parse to RunSettings' own defaults
+// where the struct's are the config's (buffer_size is capped at steps; the repeat resolved).
+TEST(RunOptions, TheDocRowsAreTheDefaultsKeysAndParseToTheStructsDefaults) {
+  std::vector<std::string> from_defaults, from_docs;
+  leaf_keys(deep_defaults(), "", from_defaults);
+  for (const core::OptionDoc& d : deep_run_keys()) from_docs.push_back(d.key);
+  for (const core::OptionDoc& d : agent_options()) from_docs.push_back("agent." + d.key);
+  EXPECT_EQ(from_defaults, from_docs);
+
+  const RunSettings s = run_options().parse(deep_defaults(), ""), s0;
+  EXPECT_EQ(s.seed, s0.seed);
+  EXPECT_EQ(s.device, s0.device);
+  EXPECT_EQ(s.env_name, s0.env_name);
+  EXPECT_EQ(s.env_model, s0.env_model);
+  EXPECT_EQ(s.action_repeat, 2);  // 0 = pendulum-swingup's own
+  EXPECT_EQ(s.action_cost, s0.action_cost);
+  EXPECT_EQ(s.steps, s0.steps);
+  EXPECT_EQ(s.batch_size, s0.batch_size);
+  EXPECT_EQ(s.buffer_size, s0.steps);  // 1000000 capped at steps
+  EXPECT_EQ(s.random_steps, s0.random_steps);
+  EXPECT_EQ(s.eval_every, s0.eval_every);
+  EXPECT_EQ(s.eval_episodes, s0.eval_episodes);
+  EXPECT_EQ(s.log_every, s0.log_every);
+  EXPECT_EQ(s.checkpoint_every, s0.checkpoint_every);
+
+  YAML::Node bad = deep_defaults();
+  bad["eval"]["episodes"] = "2.5";
+  try {
+    run_options().parse(bad, "");
+    FAIL() << "eval.episodes = 2.5 was read";
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "config key 'eval.episodes': expected a positive integer, got '2.5'");
+  }
+}
+
 TEST(InformationBonus, BetaIsTunedInMaxInfoSacAndLambdaStaysFixed) {
   torch::set_num_threads(1);
   const TransitionBatch batch = random_batch(32, 3, 1, 10);
