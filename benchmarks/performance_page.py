@@ -39,24 +39,31 @@ SELF = "python3 benchmarks/performance_page.py"
 # Helpers: formatting, loading Google Benchmark output, the machine.
 
 def fmt(x, digits=3):
-    """x with `digits` significant digits, thin-space thousands, no exponent below 10^7."""
+    """x with `digits` significant digits (integers below 10 000 in full), k and M above."""
     if x is None:
         return "–"
     if x == 0:
         return "0"
-    a = abs(x)
-    if a >= 1e7:
-        m = f"{x:.{digits - 1}e}"
-        mant, exp = m.split("e")
-        return f"{mant}·10^{int(exp)}"
-    decimals = max(0, digits - 1 - int(_floor_log10(a)))
-    s = f"{x:,.{decimals}f}".replace(",", " ")
-    return s
+    suffix = ""
+    if abs(x) >= 1e6:
+        x, suffix = x / 1e6, " M"
+    elif abs(x) >= 1e4:
+        x, suffix = x / 1e3, " k"
+    decimals = max(0, digits - 1 - int(_floor_log10(abs(x))))
+    return f"{x:,.{decimals}f}".replace(",", " ") + suffix
 
 
 def _floor_log10(a):
     import math
     return math.floor(math.log10(a))
+
+
+def dur(seconds):
+    """seconds with the unit that keeps the figure under 1000 where it can."""
+    for unit, scale in (("ns", 1e-9), ("µs", 1e-6), ("ms", 1e-3)):
+        if abs(seconds) < 1000 * scale:
+            return f"{fmt(seconds / scale)} {unit}"
+    return f"{fmt(seconds)} s"
 
 
 def pct(x):
@@ -80,10 +87,13 @@ def gb_runs(gb):
     """name -> run of a Google Benchmark JSON: the median aggregate where repetitions were
     asked for, else the single run."""
     runs = gb["benchmarks"]
-    medians = {r["run_name"]: r for r in runs if r.get("aggregate_name") == "median"}
+
+    def key(name):  # a benchmark's own MinTime shows in its name; the page leaves it out
+        return re.sub(r"/min_time:[0-9.]+", "", name)
+    medians = {key(r["run_name"]): r for r in runs if r.get("aggregate_name") == "median"}
     if medians:
         return medians
-    return {r["name"]: r for r in runs if r.get("run_type") == "iteration"}
+    return {key(r["name"]): r for r in runs if r.get("run_type") == "iteration"}
 
 
 def secs(run, which="cpu_time"):
@@ -200,10 +210,18 @@ def display(argv, env=None):
             return f"{k}={one(v)}" if os.path.isabs(v) else shlex.quote(a)
         if a.startswith(tmp):
             return "$T/" + os.path.basename(a.rstrip(os.sep))
-        if os.path.isabs(a):
+        if os.path.isabs(a) and not a.startswith("/usr/"):
             return relpath(a)
         return shlex.quote(a)
-    return " ".join([f"{k}={one(v)}" for k, v in (env or {}).items()] + [one(a) for a in argv])
+    def val(v):  # a shell substitution stays as written
+        v = str(v)
+        return v if v.startswith("$(") else one(v)
+    return " ".join([f"{k}={val(v)}" for k, v in (env or {}).items()] + [one(a) for a in argv])
+
+
+def scrub(text):
+    """text without the temporary folders of the run that printed it."""
+    return re.sub(re.escape(tempfile.gettempdir()) + r"/[^/\s]+", "$T", text)
 
 
 def write_result(name, obj):
@@ -346,8 +364,8 @@ def render_gp(r):
     for n in (100, 1000, 4000):
         inc, add, ref = (g[f"BM_IncrementalAdd/{n}"], g[f"BM_GpAddOnly/{n}"],
                          g[f"BM_FullRefit/{n}"])
-        rows.append([n, f"{fmt(secs(inc) * 1e6)} µs", f"{fmt(secs(add) * 1e6)} µs",
-                     f"{fmt(secs(ref) * 1e3)} ms", f"{secs(ref) / secs(inc):.0f}×",
+        rows.append([n, dur(secs(inc)), dur(secs(add)),
+                     dur(secs(ref)), f"{secs(ref) / secs(inc):.0f}×",
                      f"{inc['cache_bytes'] / 1e6:.2f} MB", f"{add['L_bytes'] / 1e6:.3f} MB",
                      fmt(inc["total_GB_per_s"]), pct(inc["total_GB_per_s"] / dram)])
     out.append(table(["n", "add + sync", "GP add only", "full refit", "refit / add",
@@ -357,7 +375,7 @@ def render_gp(r):
     rows = []
     for n in (100, 1000, 4000):
         pr, cr = g[f"BM_PredictArms/{n}"], g[f"BM_CacheRead/{n}"]
-        rows.append([n, f"{fmt(secs(pr) * 1e3)} ms", f"{fmt(secs(cr) * 1e6)} µs",
+        rows.append([n, dur(secs(pr)), dur(secs(cr)),
                      fmt(secs(pr) / secs(cr), 2)])
     out.append(table(["n", "`gp.predict(arms)`, from scratch (O(n²K))",
                       "`BM_CacheRead`: argmax μ + √β σ from the cache (O(K))", "ratio"], rows))
@@ -376,21 +394,21 @@ def render_gp(r):
             "(numpy's generator), so its regret is of another instance. The bound rows divide the "
             "bytes the cache loop streams (cache + L, "
             f"{step_bytes / 1e6:.2f} MB per step on average) by the read rates measured above.", ""]
-    rows = [["`BM_GpUcbLoop/cache`", f"**{fmt(tc * 1e3)} ms**", "1",
+    rows = [["`BM_GpUcbLoop/cache`", f"**{dur(tc)}**", "1",
              fmt(cache["cumulative_regret"], 6), int(cache["distinct_arms"])],
-            ["`BM_GpUcbLoop/refit` (ours, refitting)", f"{fmt(secs(refit) * 1e3)} ms",
+            ["`BM_GpUcbLoop/refit` (ours, refitting)", dur(secs(refit)),
              f"**{secs(refit) / tc:.0f}×**", fmt(refit["cumulative_regret"], 6),
              int(refit["distinct_arms"])]]
     if "cpu_s" in sk:
-        rows.append([f"scikit-learn {sk['version']}, refitting", f"{fmt(sk['cpu_s'] * 1e3)} ms",
+        rows.append([f"scikit-learn {sk['version']}, refitting", dur(sk['cpu_s']),
                      f"**{sk['cpu_s'] / tc:.0f}×**", fmt(sk["cumulative_regret"], 6),
                      sk["distinct_arms"]])
     else:
         rows.append(["scikit-learn, refitting", "not measured: " + sk.get("missing", ""), "", "",
                      ""])
-    rows.append(["bound: bytes / DRAM read rate", f"{fmt(total_bytes / dram / 1e6)} ms",
+    rows.append(["bound: bytes / DRAM read rate", dur(total_bytes / dram / 1e9),
                  f"{total_bytes / dram / 1e9 / tc:.2f}×", "", ""])
-    rows.append(["bound: bytes / 8 MiB read rate", f"{fmt(total_bytes / l3 / 1e6)} ms",
+    rows.append(["bound: bytes / 8 MiB read rate", dur(total_bytes / l3 / 1e9),
                  f"{total_bytes / l3 / 1e9 / tc:.2f}×", "", ""])
     out.append(table(["loop", "time", "÷ cache loop", "cumulative regret", "distinct arms"],
                      rows))
@@ -398,7 +416,7 @@ def render_gp(r):
     out += ["", f"- Both of our loops agreed on {int(same)} of the 1000 steps "
                 f"(`steps_same_as_cache`)." if same is not None else "",
             f"- Target, under 0.5 s on one core: **{'met' if tc < 0.5 else 'missed'}** "
-            f"({fmt(tc * 1e3)} ms).",
+            f"({dur(tc)}).",
             f"- Target, at least 25× faster than our refitting loop: "
             f"**{'met' if secs(refit) / tc >= 25 else 'missed'}** ({secs(refit) / tc:.0f}×).",
             f"- The cache loop streams at {pct(total_bytes / l3 / 1e9 / tc)} of the 8 MiB read "
@@ -543,12 +561,10 @@ def render_bandits(r):
             "`run_policy` ÷ T) adds the trace, `recommend()` and the belief's construction, and is "
             "what summary.csv reports as time per step. The runner uses another policy stream, so "
             "trajectory-dependent rules can come out cheaper there.", "", "ns per step:", ""]
-    pols = sorted({k.split("/")[4] for k in g if k.startswith("BM_IndependentStep/")},
-                  key=lambda s: ["ucb1", "kl-ucb", "ts", "boltzmann-gumbel", "eps-greedy",
-                                 "eps-maxinfo", "boltzmann", "boltzmann-maxinfo",
-                                 "greedy"].index(s) if s in ["ucb1", "kl-ucb", "ts",
-                                 "boltzmann-gumbel", "eps-greedy", "eps-maxinfo", "boltzmann",
-                                 "boltzmann-maxinfo", "greedy"] else 99)
+    order = ["ucb1", "kl-ucb", "ts", "boltzmann-gumbel", "eps-greedy", "eps-maxinfo",
+             "boltzmann", "boltzmann-maxinfo", "greedy"]
+    pols = sorted({k.split("/")[3] for k in g if k.startswith("BM_IndependentStep/")},
+                  key=lambda s: (order.index(s) if s in order else len(order), s))
     rows, miss9, miss100 = [], [], []
     for pol in pols:
         row = [pol]
@@ -592,7 +608,7 @@ def run_bandit_default(build, a):
                          r".*\n.*meta.json\): *([\d.]+) s", out):
         runs.append({"threads": int(m[1]), "wall_s": float(m[2]), "peak_rss_kb": int(m[3]),
                      "user_s": float(m[4]), "sys_s": float(m[5]), "run_seconds": float(m[6])})
-    summary = out.split("summary (2 threads):\n", 1)[-1].split("run folders:")[0].rstrip()
+    summary = scrub(out.split("summary (2 threads):\n", 1)[-1].split("run folders:")[0].rstrip())
     write_result("bandit_default", {
         "page": {"command": display(["benchmarks/bandits/default_run.sh", exe],
                                     {"BENCH_OUT": "$(mktemp -d)"}),
@@ -621,7 +637,7 @@ def render_bandit_default(r):
             "- The wall time beyond the simulation is writing steps.csv and the other CSVs and "
             "drawing the plots. Each running (policy, replicate) holds its own 500 × 500 "
             "covariance (2 MB); `maxinfo` does not link libtorch (the deep commands are in "
-            "`maxinfo-deep`).", "", "The summary it printed (2 threads):", "", "```", r["summary"],
+            "`maxinfo-deep`).", "", "The summary it printed (2 threads):", "", "```", scrub(r["summary"]),
             "```"]
     return "\n".join(out)
 
@@ -758,9 +774,9 @@ def render_deep(r):
         ours = max(tuned[f"BM_Update/sac/torch:{t_}/task:{k_}/real_time"]["updates_per_s"]
                    for t_, k_ in ((1, 1), (1, 2), (2, 1))
                    if f"BM_Update/sac/torch:{t_}/task:{k_}/real_time" in tuned)
-        rows.append([f"PyTorch-Python SAC (best: torch {t}, OpenBLAS {ob})", "", "0.582",
-                     fmt(u), fmt(u * 0.582), f"{u * 0.582 / dnnl:.2f}", f"{u * 0.582 / mm:.2f}",
-                     ""])
+        fl = sac1["GFLOP_per_update"]
+        rows.append([f"PyTorch-Python SAC (best: torch {t}, OpenBLAS {ob})", "", f"{fl:.3f}",
+                     fmt(u), fmt(u * fl), f"{u * fl / dnnl:.2f}", f"{u * fl / mm:.2f}", ""])
     out.append(table(["agent", "threads", "GFLOP / update", "updates/s", "GFLOP/s",
                       "÷ dnnl_sgemm", "÷ torch::mm", "time ÷ (sac time × FLOP ratio)"], rows,
                      "ll" + "r" * 6))
@@ -772,28 +788,23 @@ def render_deep(r):
     else:
         lines.append("- PyTorch-Python was not measured: /usr/bin/python3 cannot import torch "
                      "(`scripts/setup.sh --bench`).")
-    for agent in ("sac", "maxinfosac"):
-        k = f"BM_Update/{agent}/torch:1/task:1/real_time"
-        if k in tuned and k in tmm:
-            lines.append(f"- **oneDNN products against torch's** ({agent}, torch 1, task 1): "
-                         f"{fmt(tuned[k]['updates_per_s'])} vs {fmt(tmm[k]['updates_per_s'])} "
-                         f"updates/s, {tuned[k]['updates_per_s'] / tmm[k]['updates_per_s']:.2f}×.")
-    for agent in ("sac", "maxinfosac"):
-        k = f"BM_Update/{agent}/torch:1/task:1/real_time"
-        if k in ob1 and k in tuned:
-            lines.append(f"- **Allocator** ({agent}): {fmt(ob1[k]['updates_per_s'])} updates/s "
-                         f"with glibc's default, {fmt(tuned[k]['updates_per_s'])} tuned "
-                         f"({tuned[k]['updates_per_s'] / ob1[k]['updates_per_s']:.2f}×): by "
-                         "default every free of the ensemble's multi-MB temporaries goes back to "
-                         "the kernel and the next update page-faults on it.")
-    for agent in ("sac", "maxinfosac"):
-        k = f"BM_Update/{agent}/torch:1/task:1/real_time"
-        if k in ob1 and k in ob2:
-            lines.append(f"- **OpenBLAS 1 against 2 threads** ({agent}, default allocator): "
-                         f"{fmt(ob1[k]['updates_per_s'])} vs {fmt(ob2[k]['updates_per_s'])} "
-                         "updates/s. The products are small (256 rows); `configure_cpu_runtime` "
-                         "sets one OpenBLAS thread, and the oneDNN products are pinned to one "
-                         "thread, so results never depend on the thread count.")
+    def pair(left, right, what, why):
+        parts = []
+        for agent in ("sac", "maxinfosac"):
+            k = f"BM_Update/{agent}/torch:1/task:1/real_time"
+            if k in left and k in right:
+                x, y = left[k]["updates_per_s"], right[k]["updates_per_s"]
+                parts.append(f"{agent} {fmt(x)} against {fmt(y)} updates/s ({x / y:.2f}×)")
+        if parts:
+            lines.append(f"- **{what}** (torch 1, task 1): " + "; ".join(parts) + ". " + why)
+    pair(tuned, tmm, "oneDNN products against torch::mm/bmm", "Both are one thread per product.")
+    pair(tuned, ob1, "Allocator tuned against glibc's default",
+         "By default every free of the ensemble's multi-MB temporaries goes back to the kernel, "
+         "and the next update page-faults on it.")
+    pair(ob1, ob2, "OpenBLAS 1 thread against 2 (default allocator)",
+         "The products are small (256 rows); `configure_cpu_runtime` sets one OpenBLAS thread "
+         "and the oneDNN products are pinned to one thread, so results never depend on the "
+         "thread count.")
     if sac1:
         lines.append("- The second core pays only where there is independent work "
                      "(`task 2`): SAC's update is a chain of dependent steps.")
@@ -844,7 +855,9 @@ def run_python(build, a):
     write_result("python", {
         "page": {"command": display(argv, {"PYTHONPATH": relpath(pp)}), "machine": machine_info(),
                  "build": build_info(pybuild),
-                 "versions": {"Python": sys.version.split()[0]}},
+                 "versions": {"Python": subprocess.run(
+                     ["/usr/bin/python3", "-c", "import platform; print(platform.python_version())"],
+                     capture_output=True, text=True, check=False).stdout.strip()}},
         "gp_ucb": {"python_ms": float(gp[1]), "cpp_ms": float(gp[2]), "ratio": float(gp[3])},
         "greedy": {"python_us": float(gr[1]), "cpp_us": float(gr[2]), "overhead_us": float(gr[3])},
         "stdout": out.splitlines()})
@@ -897,7 +910,7 @@ def run_sweeps(build, a):
     exe = os.path.join(build, "bin", "maxinfo")
     argv = ["bash", "benchmarks/sweeps/sweep_bench.sh", exe]
     out = run_cmd(nice() + argv)
-    lines = out.splitlines()
+    lines = scrub(out).splitlines()
     head = re.search(r"\((maxinfo [^)]*\)?[^)]*)\); (\d+) cores", lines[0])
     lines[0] = f"maxinfo: {relpath(exe)} ({head[1] if head else ''}); {head[2] if head else '?'} cores"
     # the rates of the estimate: one run each on one thread, CPU seconds.
@@ -917,7 +930,7 @@ def run_sweeps(build, a):
                        "cpu_s": c["user_s"] + c["sys_s"], "policy_steps": 2 * 200},
         "tabular": {"command": "/usr/bin/time " + display(t_argv).replace(t, "$T"),
                     "cpu_s": tab["user_s"] + tab["sys_s"],
-                    "work": tabular_work(tab_cfg, tab["stdout"]), "stdout": tab["stdout"]},
+                    "work": tabular_work(tab_cfg, tab["stdout"]), "stdout": scrub(tab["stdout"])},
     }
     write_result("sweeps", {"page": {"command": display(argv), "machine": machine_info(),
                                      "build": build_info(build)},
@@ -1161,7 +1174,8 @@ def render():
            "noisy, so each table carries a ratio against an anchor measured in the same run "
            "(the memory bound, the sgemm rate, scikit-learn, PyTorch-Python, the C++ loop, the "
            "machine's own scaling); compare those ratios, not absolute figures across sections "
-           "or machines. Earlier figures: `git log -p docs/performance.md benchmarks/results`.", "",
+           "or machines. In the commands, `$T` is a fresh temporary folder. Earlier figures: "
+           "`git log -p docs/performance.md benchmarks/results`.", "",
            "Two notes on every build here: the `release` preset compiles for `-march=x86-64-v3` "
            "(AVX2 + FMA), not `-march=native` (docs/architecture.md says why), so Eigen does not "
            "use a CPU's AVX-512; and Debian's Google Benchmark prints `Library was built as "
