@@ -19,8 +19,10 @@ inline std::size_t default_threads() {
 }
 
 // Runs task(i) for every i in [0, n_tasks) on up to `threads` threads (0 = default_threads()),
-// each thread claiming the next index from a shared counter so uneven tasks balance. Results are
-// deterministic when task i writes only to its own slot i and draws from its own RNG stream.
+// each thread claiming the next index from a shared counter so uneven tasks balance.
+// Contract: results are identical for any thread count when task i writes only to its own slot
+// i and draws from its own RNG stream (Rng.ParallelStreamsMatchAcrossThreadCounts,
+// Likelihood.FitIsIdenticalForAnyThreadCount, Trainer.ResultsDoNotDependOnTheThreadCount).
 // The first exception thrown by a task is rethrown here after all threads have joined; once a
 // task has failed, indices not yet claimed are skipped.
 template <class F>

@@ -23,6 +23,9 @@ std::uint64_t splitmix64(std::uint64_t x);
 
 // A seed for the stream named by stream_ids under master; order-sensitive, so that
 // (replicate, policy, purpose) tuples give independent streams whatever the thread order.
+// Contract: a stream's draws depend only on (master, stream_ids), never on which thread or in
+// which order it is drawn; every run's results rest on this (Rng.DeriveSeedIsDeterministic,
+// Rng.DeriveSeedIsOrderAndLengthSensitive, Rng.ParallelStreamsMatchAcrossThreadCounts).
 std::uint64_t derive_seed(std::uint64_t master, std::initializer_list<std::uint64_t> stream_ids);
 
 // An engine seeded with derive_seed(master, stream_ids).

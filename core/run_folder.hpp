@@ -13,6 +13,9 @@ namespace maxinfo::core {
 
 // A run's results folder. Every file is written under a temporary name and renamed, so an
 // interrupted run never leaves a truncated result behind.
+// Contract: no partial file is ever left under a result's name, and an existing folder is
+// replaced only with force and only once the new run succeeded (RunFolderTest.*,
+// CliReliability.ForceReplacesOnlyTheRunsOwnFilesAndOnlyAfterTheNewRunSucceeded).
 class RunFolder {
  public:
   // Creates dir (and parents). A non-empty existing folder is refused unless force; with force

@@ -3,10 +3,10 @@
 // The deep module's matrix products. On the CPU in float32 they go to oneDNN's dnnl_sgemm, found
 // at run time in libdnnl.so.2 (which Debian's libtorch already loads): it has AVX-512 kernels
 // where the CPU does, about twice the rate of the OpenBLAS Haswell kernels torch::mm reaches here
-// (docs/performance.md, Deep). Each call runs on one OpenMP thread, so results never depend on the
-// thread count. Elsewhere (another device or dtype, oneDNN absent, or switched off) the same
-// functions use torch's own products. The layers are autograd functions whose backward computes
-// only the gradients that are needed.
+// (docs/performance.md, Deep). Each call runs on one OpenMP thread. Elsewhere (another device or
+// dtype, oneDNN absent, or switched off) the same functions use torch's own products. The layers
+// are autograd functions whose backward computes only the gradients that are needed.
+// Contract: results never depend on the thread count (Trainer.ResultsDoNotDependOnTheThreadCount).
 
 #include <torch/torch.h>
 
