@@ -70,12 +70,14 @@ test_cluster() {
   return $rc
 }
 # The deep label on torch's own products (deep/nets/gemm.hpp): the path taken where oneDNN is absent.
-# Only SAC's two learning checks on the gym pendulum (most of the deep label's time) are left to
-# the oneDNN run: whether SAC learns does not depend on which library multiplies, and that the two
-# paths' products agree is test_deep_nets' DeepNetsGemm, which runs here too.
+# Left to the oneDNN run: SAC's two learning checks on the gym pendulum (most of the deep label's
+# time; whether SAC learns does not depend on which library multiplies, and that the two paths'
+# products agree is test_deep_nets' DeepNetsGemm, which runs here too), and the CLI's
+# random-moment signal test (90 s), whose product-level counterpart
+# DeepNetsSignals.AStopSignalDuringProductsChangesNoNumberAndNoHeap runs here on torch's path.
 test_torch_products() {
   MAXINFO_SGEMM=torch ctest --test-dir build/ci -j2 -L deep -LE cluster --output-on-failure \
-    --timeout 900 -E '^Trainer\.Sac(ReachesMinus300OnGymPendulum|WithAVanishingLearningRate)'
+    --timeout 900 -E '^(Trainer\.Sac(ReachesMinus300OnGymPendulum|WithAVanishingLearningRate)|CliDeepReliability\.StopSignalsAtRandomMoments)'
 }
 # Without deep/: the libraries, the maxinfo binary and test_cli_common (its CliCommon tests check
 # that the deep commands say they are not built); every other test already ran on the same sources
@@ -97,17 +99,24 @@ build_sanitize() {
 # through ctest: a suite's shared setup (GpSampleTheory runs two whole bandit experiments) then
 # runs once instead of once per test (through ctest, each of its 10 tests took over 8 minutes here).
 # Two binaries run at a time (xargs -P 2), each reporting as it ends; a failure prints its output.
+# An item BINARY@K/N runs the K-th of N gtest shards of BINARY (the longest, test_cli, is split
+# in two so that neither lane waits on it alone).
 sanitize_one() {
-  local t="$1" start log
-  log="build/sanitize/logs/${t//\//_}.log"
+  local item="$1" t shard="" start log
+  t="${item%@*}"
+  [ "$t" != "$item" ] && shard="${item##*@}"
+  log="build/sanitize/logs/${item//[\/@]/_}.log"
   start=$(date +%s)
   if (cd "build/sanitize/tests/$(dirname "$t")" &&
+      if [ -n "$shard" ]; then
+        export GTEST_SHARD_INDEX="${shard%/*}" GTEST_TOTAL_SHARDS="${shard#*/}"
+      fi &&
       ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1" \
       UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1" \
       timeout 1800 "./$(basename "$t")" --gtest_brief=1) > "$log" 2>&1; then
-    echo "-- $t: passed ($(($(date +%s) - start)) s)"
+    echo "-- $item: passed ($(($(date +%s) - start)) s)"
   else
-    echo "-- $t: FAILED ($(($(date +%s) - start)) s); its output:"
+    echo "-- $item: FAILED ($(($(date +%s) - start)) s); its output:"
     cat "$log"
     return 1
   fi
@@ -115,7 +124,11 @@ sanitize_one() {
 test_sanitize() {
   mkdir -p build/sanitize/logs
   export -f sanitize_one
-  printf '%s\n' "${sanitize_tests[@]}" | xargs -P 2 -I{} bash -c 'sanitize_one "$1"' _ {}
+  local items=()
+  for t in "${sanitize_tests[@]}"; do
+    if [ "$t" = cli/test_cli ]; then items+=("$t@0/2" "$t@1/2"); else items+=("$t"); fi
+  done
+  printf '%s\n' "${items[@]}" | xargs -P 2 -I{} bash -c 'sanitize_one "$1"' _ {}
 }
 
 if phase "ci build" build_ci; then
