@@ -890,16 +890,21 @@ def render_python(r):
 
 def code_rates():
     """The rates `sweep plan` multiplies by, read from the sources that hold them."""
-    def grab(path, pattern):
+    def grab(path, pattern, after=""):
         text = open(os.path.join(ROOT, path), encoding="utf-8").read()
+        text = text[text.find(after):] if after and after in text else text
         m = re.search(pattern, text, re.S)
         if not m:
             sys.exit(f"performance_page: the rate /{pattern}/ is no longer in {path}; update "
                      "code_rates() in benchmarks/performance_page.py")
         return float(m[1])
     return {
-        "bandit_finite_s": grab("experiments/cmd_bandit.cpp", r":\s*([0-9.e-]+)\s*\*\s*std::max\(1\.0, arms / 500\.0\)"),
-        "bandit_continuous_s": grab("experiments/cmd_bandit.cpp", r"== \"continuous\"\s*\?\s*([0-9.e-]+)"),
+        # the bandit estimate: `per_step = <continuous> ? C : F * std::max(1.0, arms / 500.0)`
+        "bandit_finite_s": grab("experiments/cmd_bandit.cpp",
+                                r"([0-9.]+e-?[0-9]+)\s*\*\s*std::max\(1\.0,\s*arms\s*/\s*500\.0\)",
+                                "double per_step"),
+        "bandit_continuous_s": grab("experiments/cmd_bandit.cpp",
+                                    r"continuous[^?;]*\?\s*([0-9.]+e-?[0-9]+)", "double per_step"),
         "tabular_s": grab("experiments/cmd_tabular.cpp", r"return ([0-9.e-]+) \* horizon"),
         "deep_sac": grab("deep/agents/sac.cpp", r"\.steps_per_second = ([0-9.]+)"),
         "deep_default": grab("deep/agents/registry.hpp", r"double steps_per_second = ([0-9.]+);"),
