@@ -4,14 +4,19 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"
+#include "experiments/key_tables.hpp"
 #include "experiments/plot.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/core/parallel.hpp"
 #include "maxinfo/core/progress.hpp"
@@ -21,24 +26,133 @@
 namespace maxinfo::experiments {
 namespace {
 
-// Every key `maxinfo gp` accepts, with its default.
-YAML::Node gp_defaults() {
-  return YAML::Load(R"(
-seed: 0
-data: ""            # CSV file with a header row; "" = the built-in synthetic 1-D data set
-x: []               # input columns; [] = every column except y
-y: y                # target column
-kernel: matern52    # rbf | matern12 | matern32 | matern52 (ARD lengthscales)
-fit_noise: true     # false keeps the noise variance at noise_init * var(y)
-noise_init: 0.1     # initial noise variance as a fraction of var(y)
-restarts: 5         # random L-BFGS starts beside the data-scaled initial guess
-max_evaluations: 200
-grid_points: 0      # points per axis of the prediction grid; 0 = 200 (1-D), 50 (2-D), fewer beyond
-synthetic:
-  n: 60             # points in the built-in data set
-  noise_sd: 0.2     # its observation noise
-)");
+// The most points a fit takes: its n x n kernel matrix and Cholesky factor, 16 n² bytes.
+constexpr std::int64_t kMaxGpPoints = 20000;
+
+// One run's settings: every key of its config, parsed by gp_options().
+struct GpSettings {
+  std::uint64_t seed = 0;
+  std::string data;            // CSV file; "" = the built-in synthetic 1-D data set
+  std::vector<std::string> x;  // input columns (with data); [] = every column except y
+  std::string y = "y";         // target column (with data)
+  gp::KernelType kernel = gp::KernelType::matern52;
+  bool fit_noise = true;            // false holds the noise variance at noise_init * var(y)
+  double noise_init = 0.1;          // initial noise variance as a fraction of var(y), > 0
+  int restarts = 5;                 // random L-BFGS starts beside the initial guess, in [0, 1000]
+  int max_evaluations = 200;        // per L-BFGS start, in [1, 10^6]
+  std::int64_t grid_points = 0;     // per axis of the prediction grid; 0 = automatic, else >= 2
+  std::int64_t synthetic_n = 60;    // points of the built-in data set, in [2, kMaxGpPoints]
+  double synthetic_noise_sd = 0.2;  // its observation noise sd, >= 0
+  bool builtin() const { return data.empty(); }
+};
+
+// x: a list of column names, read only with data (the built-in set has its own columns).
+void read_columns(const core::OptionsReader& r, const std::string& k, GpSettings& o) {
+  if (o.builtin()) return;
+  const YAML::Node v = r.node(k);
+  if (!v.IsDefined() || !v.IsSequence()) r.refuse(k, "a list of column names");
+  o.x.clear();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].IsScalar()) {
+      usage_fail("config key '" + r.dotted(k) + "[" + std::to_string(i) +
+                 "]': expected a string, got " + core::describe_yaml(v[i]));
+    }
+    o.x.push_back(v[i].Scalar());
+  }
 }
+
+// grid_points: 0 (automatic) or a plain decimal integer >= 2.
+void read_grid_points(const core::OptionsReader& r, const std::string& k, GpSettings& o) {
+  const std::string what = "0 (automatic) or an integer >= 2";
+  const YAML::Node v = r.node(k);
+  const bool scalar = v.IsDefined() && v.IsScalar();
+  if (scalar && core::is_non_decimal_integer(v.Scalar()))
+    r.refuse(k, what + core::kPlainDecimalNote);
+  const auto n = scalar ? core::parse_int64(v.Scalar()) : std::nullopt;
+  if (!n || (*n != 0 && *n < 2)) r.refuse(k, what);
+  o.grid_points = *n;
+}
+
+// The keys of the data: where it comes from and, per source, its columns or its size.
+core::OptionSchema<GpSettings>& add_data_options(core::OptionSchema<GpSettings>& s) {
+  using S = GpSettings;
+  return s
+      .text("data", &S::data, "\"\"",
+            "CSV file with a header row; \"\" = the built-in synthetic 1-D data set",
+            "a file path, or empty")
+      .option({.key = "x",
+               .accepts = "a list of column names",
+               .default_yaml = "[]",
+               .doc = "input columns of data; [] = every column except y"},
+              read_columns)
+      .option({.key = "y",
+               .accepts = "a column name",
+               .default_yaml = "y",
+               .doc = "target column of data"},
+              [](const core::OptionsReader& r, const std::string& k, S& o) {
+                if (!o.builtin()) o.y = r.text(k);
+              })
+      .option({.key = "kernel",
+               .accepts = "rbf, matern12, matern32 or matern52",
+               .default_yaml = "matern52",
+               .doc = "the covariance family, with ARD lengthscales (maxinfo list kernels)"},
+              [](const core::OptionsReader& r, const std::string& k, S& o) {
+                try {
+                  o.kernel = gp::parse_kernel_type(r.text(k));
+                } catch (const UsageError& e) {
+                  usage_fail("config key '" + r.dotted(k) + "': " + e.what());
+                }
+              });
+}
+
+// Every key `maxinfo gp` accepts, declared once: the parse, the defaults (config.yaml keeps its
+// block layout) and `maxinfo list keys gp` come from it. synthetic.* are read only without data.
+const core::OptionSchema<GpSettings>& gp_options() {
+  static const core::OptionSchema<GpSettings> schema = [] {
+    using S = GpSettings;
+    core::OptionSchema<S> s;
+    s.seed("seed", &S::seed, "0",
+           "master seed: the built-in data set and the random L-BFGS starts");
+    add_data_options(s)
+        .flag("fit_noise", &S::fit_noise, "true",
+              "false keeps the noise variance at noise_init * var(y)")
+        .positive("noise_init", &S::noise_init, "0.1",
+                  "initial noise variance as a fraction of var(y)")
+        .integer("restarts", &S::restarts, "5",
+                 "random L-BFGS starts beside the data-scaled initial guess", 0, 1000)
+        .integer("max_evaluations", &S::max_evaluations, "200",
+                 "likelihood evaluations per L-BFGS start", 1, 1000000)
+        .option({.key = "grid_points",
+                 .accepts = "0 (automatic) or an integer >= 2",
+                 .default_yaml = "0",
+                 .doc = "points per axis of the prediction grid (at most 10^6 in all); 0 = 200 "
+                        "(1-D), 50 (2-D), floor(20000^(1/d)) beyond"},
+                read_grid_points)
+        .option({.key = "synthetic.n",
+                 .accepts = core::integer_range_text(2, kMaxGpPoints),
+                 .default_yaml = "60",
+                 .doc = "points in the built-in data set (used without data)"},
+                [](const core::OptionsReader& r, const std::string& k, S& o) {
+                  if (o.builtin()) o.synthetic_n = r.integer(k, 2, kMaxGpPoints);
+                })
+        .option({.key = "synthetic.noise_sd",
+                 .accepts = "a number >= 0",
+                 .default_yaml = "0.2",
+                 .doc = "the observation noise sd of the built-in data set (used without data)"},
+                [](const core::OptionsReader& r, const std::string& k, S& o) {
+                  if (o.builtin())
+                    o.synthetic_noise_sd = r.number(
+                        k, [](double v) { return v >= 0; }, "a number >= 0");
+                });
+    return s;
+  }();
+  return schema;
+}
+
+const bool key_table_registered = register_key_table(
+    {.name = "gp",
+     .description = "maxinfo gp: the data, the kernel, the fit and the prediction grid",
+     .keys = [] { return gp_options().docs(); }});
 
 struct Dataset {
   Eigen::MatrixXd X;
@@ -48,17 +162,11 @@ struct Dataset {
 };
 
 // f(x) = sin(3x) + 0.3x on [0, 4] with Gaussian noise: smooth, not periodic, easy to eyeball.
-// The most points a fit takes: its n x n kernel matrix and Cholesky factor, 16 n² bytes.
-constexpr std::int64_t kMaxGpPoints = 20000;
-
-Dataset synthetic_data(const core::Config& cfg) {
+Dataset synthetic_data(const GpSettings& s) {
   // An exact GP holds n x n kernel matrices: 20000 points already take about 6 GB.
-  const auto n = cfg.get_integer("synthetic.n", 2, kMaxGpPoints);
-  const double sd = core::OptionsReader(cfg.root()["synthetic"], "synthetic")
-                        .number(
-                            "noise_sd", [](double x) { return x >= 0; }, "a number >= 0");
-  core::Rng rng = core::make_rng(cfg.get<std::uint64_t>("seed"),
-                                 {core::stream_id(core::StreamPurpose::problem)});
+  const std::int64_t n = s.synthetic_n;
+  const double sd = s.synthetic_noise_sd;
+  core::Rng rng = core::make_rng(s.seed, {core::stream_id(core::StreamPurpose::problem)});
   Dataset d{Eigen::MatrixXd(n, 1), Eigen::VectorXd(n), {"x"}, "y"};
   for (Eigen::Index i = 0; i < n; ++i) {
     const double x = 4.0 * core::uniform01(rng);
@@ -68,13 +176,13 @@ Dataset synthetic_data(const core::Config& cfg) {
   return d;
 }
 
-Dataset csv_data(const core::Config& cfg) {
-  const std::string file = cfg.get<std::string>("data");
+Dataset csv_data(const GpSettings& s) {
+  const std::string& file = s.data;
   const core::CsvTable table = core::read_csv(file);
   Dataset d;
-  d.y_name = cfg.get<std::string>("y");
+  d.y_name = s.y;
   const std::size_t ycol = table.column(d.y_name);
-  d.x_names = cfg.get<std::vector<std::string>>("x");
+  d.x_names = s.x;
   if (d.x_names.empty()) {
     for (const std::string& h : table.header)
       if (h != d.y_name) d.x_names.push_back(h);
@@ -143,7 +251,8 @@ void check_columns(const Dataset& d, const std::string& source) {
   }
 }
 
-// A regular grid spanning the data (5% margin per side).
+// A regular grid spanning the data (5% margin per side); per_axis_setting is grid_points, read
+// by gp_options() (0 or >= 2).
 Eigen::MatrixXd prediction_grid(const Eigen::MatrixXd& X, std::int64_t per_axis_setting) {
   const auto d = X.cols();
   std::int64_t per_axis = per_axis_setting;
@@ -152,10 +261,6 @@ Eigen::MatrixXd prediction_grid(const Eigen::MatrixXd& X, std::int64_t per_axis_
                : d == 2 ? 50
                         : std::max<std::int64_t>(
                               2, static_cast<std::int64_t>(std::floor(std::pow(2e4, 1.0 / d))));
-  }
-  if (per_axis < 2) {
-    throw UsageError("config key 'grid_points': expected 0 (automatic) or an integer >= 2, got '" +
-                     std::to_string(per_axis) + "'");
   }
   const double total = std::pow(static_cast<double>(per_axis), static_cast<double>(d));
   if (total > 1e6) {
@@ -241,23 +346,22 @@ std::string posterior_map_body(const Dataset& d, const std::string& kernel_text)
 namespace {
 
 // The fit from a data-scaled initial guess: ℓ = 0.3·range, s² = var(y), σ_n² = noise_init·var(y),
-// m = mean(y); restarts, seed and noise fitting from cfg (validated by run_gp).
-gp::FitResult fit_gp(const CommonOptions& opts, const core::Config& cfg, const Dataset& data,
-                     gp::KernelType type) {
-  const auto restarts = cfg.get<int>("restarts");
-  const auto max_evals = cfg.get<int>("max_evaluations");
-  const double noise_init = cfg.get<double>("noise_init");
+// m = mean(y); restarts, seed and noise fitting from the settings.
+gp::FitResult fit_gp(const CommonOptions& opts, const GpSettings& s, const Dataset& data) {
+  const int restarts = s.restarts;
+  const int max_evals = s.max_evaluations;
+  const double noise_init = s.noise_init;
   const Eigen::VectorXd range =
       (data.X.colwise().maxCoeff() - data.X.colwise().minCoeff()).transpose();
   const double mean_y = stable_mean(data.y);
   const double var_y = std::max((data.y.array() - mean_y).square().mean(), 1e-12);
   Eigen::VectorXd ls = (0.3 * range.array()).max(1e-3);
-  const gp::Hyperparameters initial{gp::Kernel(type, ls, var_y), noise_init * var_y, mean_y};
+  const gp::Hyperparameters initial{gp::Kernel(s.kernel, ls, var_y), noise_init * var_y, mean_y};
   gp::FitOptions fit_options;
   fit_options.restarts = restarts;
   fit_options.threads = opts.threads;
-  fit_options.seed = cfg.get<std::uint64_t>("seed");
-  fit_options.fit_noise = cfg.get<bool>("fit_noise");
+  fit_options.seed = s.seed;
+  fit_options.fit_noise = s.fit_noise;
   fit_options.optimizer.max_evaluations = max_evals;
   core::Progress progress("fit", restarts + 1, opts.quiet);
   fit_options.on_start_done = [&](int, int) { progress.advance(); };
@@ -309,11 +413,11 @@ nlohmann::json gp_summary(const Dataset& data, const gp::FitResult& fit,
 }
 
 // The fit on stdout; a warning on stderr when it ended on a bound of its search box.
-void print_gp_fit(const core::RunFolder& folder, const core::Config& cfg, const Dataset& data,
-                  const gp::FitResult& fit, bool builtin) {
+void print_gp_fit(const core::RunFolder& folder, const GpSettings& s, const Dataset& data,
+                  const gp::FitResult& fit) {
   const gp::Kernel& k = fit.hyperparameters.kernel;
   std::cout << "GP fit on " << data.y.size() << " points in " << data.X.cols() << "-D ("
-            << (builtin ? "built-in synthetic data" : cfg.get<std::string>("data")) << ")\n"
+            << (s.builtin() ? "built-in synthetic data" : s.data) << ")\n"
             << "  kernel                   " << k.describe() << "\n"
             << "  noise variance           " << fit.hyperparameters.noise_variance << "\n"
             << "  log marginal likelihood  " << fit.log_likelihood << "\n"
@@ -331,16 +435,15 @@ void print_gp_fit(const core::RunFolder& folder, const core::Config& cfg, const 
 }  // namespace
 
 void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, const core::Config& cfg,
-                  const Dataset& data, const Eigen::MatrixXd& grid, gp::KernelType type,
-                  bool builtin) {
+                  const GpSettings& s, const Dataset& data, const Eigen::MatrixXd& grid) {
   folder.write_text("config.yaml", cfg.to_yaml_string());
-  if (builtin) {
+  if (s.builtin()) {
     core::AtomicFile file(folder.path() / "data.csv");
     core::CsvWriter csv(file.stream(), {data.x_names[0], data.y_name});
     for (Eigen::Index i = 0; i < data.y.size(); ++i) csv.write(data.X(i, 0), data.y[i]);
     file.commit();
   }
-  const gp::FitResult fit = fit_gp(opts, cfg, data, type);
+  const gp::FitResult fit = fit_gp(opts, s, data);
   gp::GaussianProcess model(fit.hyperparameters);
   model.fit(data.X, data.y);
   const gp::Prediction at_data = model.predict(data.X);
@@ -354,17 +457,17 @@ void write_gp_run(const core::RunFolder& folder, const CommonOptions& opts, cons
     render_plot(folder, "posterior", posterior_map_body(data, kernel), 1200, 540);
   folder.write_meta({{"command", "gp"},
                      {"complete", true},
-                     {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}},
+                     {"seeds", {{"master", s.seed}}},
                      {"threads", opts.threads == 0 ? core::default_threads() : opts.threads}});
-  print_gp_fit(folder, cfg, data, fit, builtin);
+  print_gp_fit(folder, s, data, fit);
 }
 
 int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
-  const core::Config cfg = load_config(gp_defaults(), opts, flags);
-
-  const bool builtin = cfg.get<std::string>("data").empty();
-  const Dataset data = builtin ? synthetic_data(cfg) : csv_data(cfg);
-  check_columns(data, builtin ? "the built-in data" : "'" + cfg.get<std::string>("data") + "'");
+  const core::Config cfg =
+      load_config(gp_options().defaults(core::NestedStyle::block), opts, flags);
+  const GpSettings s = gp_options().parse(cfg.root(), "");  // every key, before the folder exists
+  const Dataset data = s.builtin() ? synthetic_data(s) : csv_data(s);
+  check_columns(data, s.builtin() ? "the built-in data" : "'" + s.data + "'");
   if (data.y.size() > kMaxGpPoints) {
     throw UsageError("config key 'data': " + std::to_string(data.y.size()) +
                      " points; an exact GP needs about " +
@@ -373,15 +476,28 @@ int run_gp(const CommonOptions& opts, const YAML::Node& flags) {
                      " GB for its n x n matrices, and the limit is " +
                      std::to_string(kMaxGpPoints) + " points (subsample the data)");
   }
-  const gp::KernelType type = gp::parse_kernel_type(cfg.get<std::string>("kernel"));
-  cfg.get_integer("restarts", 0, 1000);  // each start is one L-BFGS run
-  cfg.get_integer("max_evaluations", 1, 1000000);
-  core::OptionsReader(cfg.root(), "").positive("noise_init");  // checked before the folder exists
-  const Eigen::MatrixXd grid = prediction_grid(data.X, cfg.get<std::int64_t>("grid_points"));
+  const Eigen::MatrixXd grid = prediction_grid(data.X, s.grid_points);
 
   core::RunFolder folder = create_run_folder(opts, "gp");
-  run_in_folder(folder, [&] { write_gp_run(folder, opts, cfg, data, grid, type, builtin); });
+  run_in_folder(folder, [&] { write_gp_run(folder, opts, cfg, s, data, grid); });
   return 0;
+}
+
+}  // namespace
+
+namespace {
+
+// The help footer's key list: the declared keys, two spaces in, wrapped at 81 columns.
+std::string gp_key_list() {
+  std::string out, line = " ";
+  for (const core::OptionDoc& d : gp_options().docs()) {
+    if (line.size() + 1 + d.key.size() > 81) {
+      out += line + "\n";
+      line = " ";
+    }
+    line += " " + d.key;
+  }
+  return out + line;
 }
 
 }  // namespace
@@ -392,9 +508,9 @@ void add_gp_command(CLI::App& app, CommandRunner& runner,
       "gp", "Fit GP hyperparameters to a CSV; write the posterior, summary.json and a plot");
   cmd->footer(
       "Without --data it runs on a built-in synthetic 1-D data set.\n"
-      "Config keys (--config FILE.yaml, or --set KEY=VALUE, e.g. --set synthetic.n=200):\n"
-      "  seed data x y kernel fit_noise noise_init restarts max_evaluations grid_points\n"
-      "  synthetic.n synthetic.noise_sd      (docs/gp.md explains each)\n"
+      "Config keys (--config FILE.yaml, or --set KEY=VALUE, e.g. --set synthetic.n=200):\n" +
+      gp_key_list() +
+      "      (maxinfo list keys gp and docs/gp.md explain each)\n"
       "Writes: summary.json (hyperparameters, log marginal likelihood, each L-BFGS start's\n"
       "status), posterior_data.csv, posterior_grid.csv, posterior.png/.svg (the mean ± 2σ band\n"
       "for 1-D data, mean and sd maps for 2-D data), config.yaml, meta.json.\n"

@@ -1,13 +1,21 @@
-// End-to-end: `maxinfo gp` as a user runs it.
+// End-to-end: `maxinfo gp` as a user runs it; and, in process, its keys' declaration
+// (gp_options in cmd_gp.cpp) against its parse.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "cli_helpers.hpp"
 #include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
+// The command's option schema and settings are file-local to cmd_gp.cpp (a command declares its
+// keys in its own file); its unit tests below compile that file in to reach them.
+#include "experiments/cmd_gp.cpp"  // NOLINT(bugprone-suspicious-include)
 
 namespace maxinfo::testing {
 namespace {
@@ -232,6 +240,159 @@ TEST(CliGp, HelpExplainsAndListWorks) {
     EXPECT_THAT(r.output, HasSubstr(name));
   }
   EXPECT_EQ(run_maxinfo("").exit_code, 2);  // a subcommand is required
+}
+
+// ---- the declaration of `maxinfo gp`'s keys (gp_options()) against its parse ----
+
+using experiments::gp_options;
+using experiments::GpSettings;
+
+YAML::Node gp_defaults_node() {
+  return gp_options().defaults(core::NestedStyle::block);
+}
+
+// The message of the UsageError that parsing block throws ("" when it parses).
+std::string gp_refusal(const YAML::Node& block) {
+  try {
+    gp_options().parse(block, "");
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_same_settings(const GpSettings& a, const GpSettings& b) {
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.data, b.data);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.kernel, b.kernel);
+  EXPECT_EQ(a.fit_noise, b.fit_noise);
+  EXPECT_EQ(a.noise_init, b.noise_init);
+  EXPECT_EQ(a.restarts, b.restarts);
+  EXPECT_EQ(a.max_evaluations, b.max_evaluations);
+  EXPECT_EQ(a.grid_points, b.grid_points);
+  EXPECT_EQ(a.synthetic_n, b.synthetic_n);
+  EXPECT_EQ(a.synthetic_noise_sd, b.synthetic_noise_sd);
+}
+
+TEST(CliGpOptions, ParsingTheDeclaredDefaultsGivesTheSettingsOwnInitialValues) {
+  // Parsed from a start whose every member differs, so that a key the parse skips shows too.
+  GpSettings other;
+  other.x = {"q"};
+  other.y = "q";
+  other.synthetic_n = 3;
+  other.synthetic_noise_sd = 3.0;
+  GpSettings builtin = gp_options().parse(gp_defaults_node(), "");
+  expect_same_settings(builtin, GpSettings{});
+  // With data, x and y are read (and synthetic.* are not: they keep the start's values).
+  YAML::Node with_data = gp_defaults_node();
+  with_data["data"] = "points.csv";
+  const GpSettings csv = gp_options().parse(with_data, "", other);
+  EXPECT_EQ(csv.x, GpSettings{}.x);
+  EXPECT_EQ(csv.y, GpSettings{}.y);
+  EXPECT_EQ(csv.synthetic_n, 3);
+  EXPECT_EQ(csv.restarts, GpSettings{}.restarts);
+}
+
+TEST(CliGpOptions, TheDefaultsKeepTheConfigYamlLayout) {
+  // config.yaml as `maxinfo gp` has always written it: the nested keys as a block of their own.
+  EXPECT_EQ(core::Config(gp_defaults_node()).to_yaml_string(),
+            "seed: 0\ndata: \"\"\nx: []\ny: y\nkernel: matern52\nfit_noise: true\n"
+            "noise_init: 0.1\nrestarts: 5\nmax_evaluations: 200\ngrid_points: 0\n"
+            "synthetic:\n  n: 60\n  noise_sd: 0.2\n");
+}
+
+TEST(CliGpOptions, EachKeyReadsIntoItsOwnMember) {
+  YAML::Node b = YAML::Load(
+      "{seed: 18446744073709551615, data: p.csv, x: [a, b], y: t, kernel: rbf, fit_noise: false,"
+      " noise_init: 0.25, restarts: 7, max_evaluations: 33, grid_points: 9,"
+      " synthetic: {n: 11, noise_sd: 0.5}}");
+  const GpSettings s = gp_options().parse(b, "");
+  EXPECT_EQ(s.seed, 18446744073709551615u);
+  EXPECT_EQ(s.data, "p.csv");
+  EXPECT_EQ(s.x, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(s.y, "t");
+  EXPECT_EQ(s.kernel, gp::KernelType::rbf);
+  EXPECT_FALSE(s.fit_noise);
+  EXPECT_EQ(s.noise_init, 0.25);
+  EXPECT_EQ(s.restarts, 7);
+  EXPECT_EQ(s.max_evaluations, 33);
+  EXPECT_EQ(s.grid_points, 9);
+  EXPECT_EQ(s.synthetic_n, GpSettings{}.synthetic_n);  // with data, synthetic.* are not read
+  b["data"] = "";
+  const GpSettings builtin = gp_options().parse(b, "");
+  EXPECT_EQ(builtin.synthetic_n, 11);
+  EXPECT_EQ(builtin.synthetic_noise_sd, 0.5);
+  EXPECT_EQ(builtin.y, GpSettings{}.y);  // without data, x and y are not read
+}
+
+TEST(CliGpOptions, ABadValueIsRefusedNamingTheFullKeyAndWhatItAccepts) {
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"restarts", "2.5", "config key 'restarts': expected an integer in [0, 1000], got '2.5'"},
+      {"restarts", "1001", "config key 'restarts': expected an integer in [0, 1000], got '1001'"},
+      {"max_evaluations", "0",
+       "config key 'max_evaluations': expected an integer in [1, 1000000], got '0'"},
+      {"noise_init", "0", "config key 'noise_init': expected a number > 0, got '0'"},
+      {"grid_points", "1",
+       "config key 'grid_points': expected 0 (automatic) or an integer >= 2, got '1'"},
+      {"grid_points", "2.5",
+       "config key 'grid_points': expected 0 (automatic) or an integer >= 2, got '2.5'"},
+      {"grid_points", "0x10",
+       "config key 'grid_points': expected 0 (automatic) or an integer >= 2"
+       " written in plain decimal"},
+      {"fit_noise", "maybe", "config key 'fit_noise': expected true or false, got 'maybe'"},
+      {"seed", "-1",
+       "config key 'seed': expected an integer in [0, 18446744073709551615], got '-1'"},
+      {"kernel", "cubic",
+       "config key 'kernel': unknown kernel 'cubic'; valid kernels: rbf, matern12, matern32, "
+       "matern52"},
+      {"synthetic.n", "1", "config key 'synthetic.n': expected an integer in [2, 20000], got '1'"},
+      {"synthetic.noise_sd", "-1",
+       "config key 'synthetic.noise_sd': expected a number >= 0, got '-1'"},
+  };
+  for (const auto& [key, value, message] : cases) {
+    YAML::Node b = gp_defaults_node();
+    const auto dot = key.find('.');
+    if (dot == std::string::npos)
+      b[key] = value;
+    else
+      b[key.substr(0, dot)][key.substr(dot + 1)] = value;
+    EXPECT_THAT(gp_refusal(b), HasSubstr(message)) << key << "=" << value;
+  }
+  YAML::Node columns = gp_defaults_node();
+  columns["data"] = "p.csv";
+  columns["x"] = YAML::Load("[a, [b]]");
+  EXPECT_EQ(gp_refusal(columns), "config key 'x[1]': expected a string, got a list");
+  columns["data"] = "";  // without data the columns are not read
+  EXPECT_EQ(gp_refusal(columns), "");
+}
+
+TEST(CliGpOptions, TheKeyTableIsTheDeclaration) {
+  const experiments::KeyTable* table = experiments::find_key_table("gp");
+  ASSERT_NE(table, nullptr);
+  std::vector<std::string> keys, declared;
+  for (const core::OptionDoc& d : table->keys()) keys.push_back(d.key);
+  for (const core::OptionDoc& d : gp_options().docs()) declared.push_back(d.key);
+  EXPECT_EQ(keys, declared);
+  EXPECT_EQ(keys.size(), 12u);
+  const CommandOutput md = run_maxinfo("list keys gp --markdown");
+  ASSERT_EQ(md.exit_code, 0) << md.output;
+  EXPECT_THAT(md.output, HasSubstr("| `synthetic.noise_sd` | 0.2 | a number >= 0 |"));
+  EXPECT_THAT(md.output, HasSubstr("| `restarts` | 5 | an integer in [0, 1000] |"));
+  EXPECT_THAT(run_maxinfo("gp --help").output, HasSubstr("maxinfo list keys gp"));
+}
+
+TEST(CliGp, EveryValueIsCheckedBeforeTheRunFolderExists) {
+  TempDir dir("gp-early");
+  // fit_noise was once read only inside the fit, after the folder and data.csv were written.
+  for (const char* set : {"fit_noise=maybe", "max_evaluations=2.5", "seed=abc"}) {
+    const CommandOutput r =
+        run_maxinfo(std::string("gp --quiet --set ") + set + " --out " + dir.str("o"));
+    EXPECT_EQ(r.exit_code, 2) << set << ": " << r.output;
+    EXPECT_THAT(r.output, HasSubstr("config key '")) << set;
+    EXPECT_FALSE(fs::exists(dir.path() / "o")) << set;
+  }
 }
 
 }  // namespace
