@@ -3,12 +3,22 @@ include(GoogleTest)
 # maxinfo_add_test(NAME LABEL label [SERIAL] SOURCES ... LIBS ...): one GoogleTest binary,
 # labelled for ctest. SERIAL: its tests time signals and kills against a reference run, so
 # `ctest -j` runs none of them beside another test (RUN_SERIAL).
+# SERIAL: every test of the binary runs alone (RUN_SERIAL); SERIAL_TESTS "FILTER": only the tests
+# the gtest filter matches (those that time signals or kills against a reference run), the rest
+# two at a time.
 function(maxinfo_add_test name)
-  cmake_parse_arguments(T "SERIAL" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "LABEL;SERIAL_TESTS" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} RUN_SERIAL ${T_SERIAL}
-                       DISCOVERY_TIMEOUT 60)
+  if(T_SERIAL_TESTS)
+    gtest_discover_tests(${name} TEST_FILTER "${T_SERIAL_TESTS}"
+                         PROPERTIES LABELS ${T_LABEL} RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} TEST_FILTER "-${T_SERIAL_TESTS}"
+                         PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} RUN_SERIAL ${T_SERIAL}
+                         DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 add_subdirectory(core)

@@ -1,4 +1,5 @@
-maxinfo_add_test(test_cli LABEL unit SERIAL
+maxinfo_add_test(test_cli LABEL unit
+  SERIAL_TESTS "CliFaults.*:CliReliability.*:*Signal*:*Interrupt*:*Held*:*Kill*"
   SOURCES test_cli_gp.cpp test_cli_bandit.cpp test_cli_reliability.cpp test_cli_faults.cpp
           test_cli_sweep.cpp test_cli_sweep_hostile.cpp test_cli_registered.cpp test_cli_labels.cpp
           test_cli_values.cpp test_sweep_report.cpp
@@ -43,7 +44,7 @@ if(NOT MAXINFO_WITH_DEEP)
   return()
 endif()
 # test_cli_deep (label deep): `maxinfo deep` end to end (trains small networks with libtorch).
-maxinfo_add_test(test_cli_deep LABEL deep SERIAL
+maxinfo_add_test(test_cli_deep LABEL deep SERIAL_TESTS "*Kill*:*Signal*:*Sigterm*"
   SOURCES test_cli_deep.cpp
   LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
 # The deep CLI with one more agent (uniform_random_agent.cpp) and task (short_pendulum_env.cpp)
@@ -60,7 +61,7 @@ target_compile_definitions(test_cli_deep PRIVATE MAXINFO_BINARY="$<TARGET_FILE:m
   MAXINFO_TEST_AGENT_BINARY="$<TARGET_FILE:maxinfo-deep-test-agent>")
 add_dependencies(test_cli_deep maxinfo maxinfo-deep maxinfo-deep-test-agent)
 # test_cli_deep_reliability (label deep): resume checks, a full disk, kills during plots.
-maxinfo_add_test(test_cli_deep_reliability LABEL deep SERIAL
+maxinfo_add_test(test_cli_deep_reliability LABEL deep SERIAL_TESTS "*Kill*:*Signal*:*Sigterm*"
   SOURCES test_cli_deep_reliability.cpp
   LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(test_cli_deep_reliability PRIVATE

@@ -5,7 +5,7 @@ maxinfo_add_test(test_deep LABEL deep
 target_compile_definitions(test_deep PRIVATE
   MAXINFO_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/deep/assets")
 # test_deep_nets (label deep): libtorch networks, replay buffer, normalisers, dynamics ensemble.
-maxinfo_add_test(test_deep_nets LABEL deep SERIAL
+maxinfo_add_test(test_deep_nets LABEL deep SERIAL_TESTS "DeepNetsSignals.*"
   SOURCES test_deep_nets_actor_critic.cpp test_deep_nets_buffers.cpp test_deep_nets_ensemble.cpp
           test_deep_nets_gemm.cpp test_deep_nets_signals.cpp
   LIBS maxinfo::deep_nets)
