@@ -13,10 +13,12 @@
 
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"
+#include "experiments/key_tables.hpp"
 #include "experiments/plot.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/core/parallel.hpp"
 #include "maxinfo/core/progress.hpp"
@@ -29,137 +31,269 @@ namespace {
 
 namespace tab = maxinfo::tabular;
 
-// The env block shared by every tabular subcommand.
-constexpr const char* kEnvDefaults = R"(
-env:
-  name: deepsea        # riverswim | riverswim-sl | deepsea | chain | garnet | gridworld
-  size: ~              # ~ = the env's default (riverswim 6, deepsea 10, chain 5, garnet 50, gridworld 6)
-  actions: ~           # garnet: actions (~ = 4)
-  branching: ~         # garnet: successors per (s, a) (~ = 3)
-  fail_prob: 0.1       # chain: the move goes the other way with this probability
-  slip: 0              # gridworld: a uniformly random move with this probability
-  mapping_seed: 42     # deepsea: bsuite's action-mapping seed (its sweep uses 42)
-  randomize_actions: true  # deepsea: false = action 1 is right everywhere (debug)
-  seed: 0              # garnet: the draw
-  horizon: ~           # episode length; ~ = the env's default
-)";
+// ---------- the keys, each declared once ----------
 
-// Every key `maxinfo tabular run` (and compare's "tabular") accepts, with its default.
-YAML::Node run_defaults() {
-  YAML::Node n = YAML::Load(std::string(R"(
-experiment: tabular    # which experiment a config is for (maxinfo compare reads it)
-seed: 0
-gamma: 0.99            # the agents' planning / TD discount and the env's gamma
-episodes: 500
-replicates: 5
-agents: [q-learning, soft-q, maxinfo-soft, eps-maxinfo, psrl, ucbvi]
-sweep:
-  sizes: [4, 6, 8, 10, 12]   # DeepSea N of `tabular sweep`; each runs min(episodes, 2^N + 100) episodes
-)") + kEnvDefaults);
-  n["agent"] = tab::agent_defaults();
-  return n;
-}
+// The keys `maxinfo tabular run` and `sweep` (and compare's "tabular" experiment) read beside
+// sweep.sizes, env.* and agent.*.
+struct RunSettings {
+  std::string experiment = "tabular";
+  std::uint64_t seed = 0;
+  double gamma = 0.99;
+  std::int64_t episodes = 500, replicates = 5;
+  std::vector<std::string> agents = {"q-learning",  "soft-q", "maxinfo-soft",
+                                     "eps-maxinfo", "psrl",   "ucbvi"};
+};
 
-// Every key `maxinfo tabular check` accepts.
-YAML::Node check_defaults() {
-  return YAML::Load(std::string(R"(
-seed: 0
-mdp: ""               # an MDP file (docs/tabular.md); "" = the built-in env below
-gamma: ~              # the env's discount; ~ = 0.9 (an MDP file gives its own: a gamma set here must equal it)
-alpha: 0.1            # entropy temperature, > 0
-beta: 0.5             # information weight, >= 0
-bonus_samples: 10     # I(s,a) = the Dirichlet gain after this many seeded draws per (s, a)
-prior: 1              # that posterior's Dirichlet prior per successor
-pairs: 50             # random Q pairs for the contraction check
-)") + kEnvDefaults);
-}
-
-// Every key `maxinfo tabular solve` accepts.
-YAML::Node solve_defaults() {
-  return YAML::Load(std::string(R"(
-mdp: ""               # an MDP file (docs/tabular.md); "" = the built-in env below
-gamma: ~              # the env's discount; ~ = 0.9 (an MDP file gives its own: a gamma set here must equal it)
-alpha: 0.1            # entropy temperature, >= 0 (0 = the hard-optimal Q, V and greedy pi)
-beta: 1.0             # information weight, >= 0, on the bonus
-bonus: ""             # a CSV state,action,bonus of I(s, a) >= 0 (unlisted pairs 0); "" = I = 0
-tolerance: 1e-10      # value iteration stops once the bound on ||Q_k - Q*|| is below this
-)") + kEnvDefaults);
-}
-
-// An env key that is ~ (the env's own default, which EnvParams spells 0) or a positive integer;
-// 0 is no hidden "default" here, it is refused like any other value out of range.
-std::int64_t positive_or_default(const core::Config& cfg, const std::string& key) {
-  const YAML::Node n = cfg.node(key);
-  if (n.IsNull()) return 0;
-  // Plain decimal only, as everywhere: 010 is not read as 10 (nor as octal 8).
-  const bool non_decimal = n.IsScalar() && core::is_non_decimal_integer(n.Scalar());
-  const auto v = n.IsScalar() && !non_decimal ? core::parse_int64(n.Scalar()) : std::nullopt;
-  if (!v || *v < 1) {
-    throw UsageError("config key '" + key + "': expected a positive integer" +
-                     (non_decimal ? core::kPlainDecimalNote : "") +
-                     " (or ~ for the env's default), got " + core::describe_yaml(n));
+// A list of strings, refused in core::Config's words.
+std::vector<std::string> string_list(const core::OptionsReader& r, const std::string& key) {
+  const YAML::Node n = r.node(key);
+  if (!n.IsSequence()) r.refuse(key, "a list of strings");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (!n[i].IsScalar())
+      usage_fail("config key '" + r.dotted(key) + "[" + std::to_string(i) +
+                 "]': expected a string, got " + core::describe_yaml(n[i]));
+    out.push_back(n[i].Scalar());
   }
-  return *v;
+  return out;
+}
+
+// `agents`: at least one, each once, each a registered agent.
+void read_agents(const core::OptionsReader& r, const std::string& key, RunSettings& s) {
+  s.agents = string_list(r, key);
+  if (s.agents.empty()) throw UsageError("config key 'agents': give at least one agent");
+  std::set<std::string> seen;
+  const YAML::Node blocks = r.node("agent");  // const: lookups must not add keys
+  for (const std::string& n : s.agents) {
+    if (!seen.insert(n).second)
+      throw UsageError("config key 'agents': '" + n + "' is listed twice");
+    if (!blocks[n].IsDefined()) tab::parse_agent(n, YAML::Node());  // the unknown-agent message
+  }
+}
+
+// A discount, 0 <= gamma < 1.
+bool is_discount(double g) {
+  return g >= 0 && g < 1;
+}
+
+const core::OptionSchema<RunSettings>& run_options() {
+  static const core::OptionSchema<RunSettings> schema = [] {
+    using S = RunSettings;
+    core::OptionSchema<S> s;
+    s.text("experiment", &S::experiment, "tabular",
+           "which experiment a config is for (maxinfo compare reads it)", "tabular")
+        .seed("seed", &S::seed, "0", "master seed of every replicate's env and agent streams")
+        .number("gamma", &S::gamma, "0.99",
+                "the agents' planning / TD discount and the env's gamma", "0 <= gamma < 1",
+                is_discount)
+        .integer("episodes", &S::episodes, "500", "episodes per replicate", 1)
+        .integer("replicates", &S::replicates, "5", "independent replicates per agent", 1)
+        .option({.key = "agents",
+                 .accepts = "a non-empty list of agents (maxinfo list tabular-agents), each once",
+                 .default_yaml = "[q-learning, soft-q, maxinfo-soft, eps-maxinfo, psrl, ucbvi]",
+                 .doc = "the agents run, in this order"},
+                read_agents);
+    return s;
+  }();
+  return schema;
+}
+
+// The key only `tabular sweep` reads.
+struct SweepSettings {
+  std::vector<std::int64_t> sizes = {4, 6, 8, 10, 12};
+};
+
+// sweep.sizes: the DeepSea sizes N, integers in [1, 2000], at least one.
+void read_sweep_sizes(const core::OptionsReader& r, const std::string& key, SweepSettings& s) {
+  const YAML::Node n = r.node(key);
+  if (!n.IsSequence()) r.refuse(key, "a list of numbers");
+  s.sizes.clear();
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const auto d = n[i].IsScalar() ? core::parse_double(n[i].Scalar()) : std::nullopt;
+    if (!d)
+      usage_fail("config key '" + r.dotted(key) + "[" + std::to_string(i) +
+                 "]': expected a number, got " + core::describe_yaml(n[i]));
+    if (*d != std::floor(*d) || *d < 1 || *d > 2000)
+      r.refuse(key, "a list of integers in [1, 2000] (" + core::format_double(*d) + " is not one)");
+    s.sizes.push_back(static_cast<std::int64_t>(*d));
+  }
+  if (s.sizes.empty()) r.refuse(key, "a non-empty list of sizes");
+}
+
+const core::OptionSchema<SweepSettings>& sweep_options() {
+  static const core::OptionSchema<SweepSettings> schema = [] {
+    core::OptionSchema<SweepSettings> s;
+    s.option({.key = "sweep.sizes",
+              .accepts = "a non-empty list of integers in [1, 2000]",
+              .default_yaml = "[4, 6, 8, 10, 12]",
+              .doc = "DeepSea N of `tabular sweep`; each runs min(episodes, 2^N + 100) episodes"},
+             read_sweep_sizes);
+    return s;
+  }();
+  return schema;
 }
 
 // The discount `check` and `solve` give a built-in env when gamma is ~.
 constexpr double kCheckGamma = 0.9;
 
-// The config's gamma, a number in [0, 1); ~ reads as `fallback` where the command has one.
-double config_gamma(const core::Config& cfg, std::optional<double> fallback) {
-  const core::OptionsReader r(cfg.root(), "");
-  if (!r.has("gamma") && fallback) return *fallback;
-  return r.number(
-      "gamma", [](double g) { return g >= 0 && g < 1; }, "0 <= gamma < 1");
+// check's and solve's gamma: ~ (nullopt) or a discount.
+template <class T>
+void optional_gamma(core::OptionSchema<T>& s, std::optional<double> T::*member) {
+  s.option({.key = "gamma",
+            .accepts = "~ or 0 <= gamma < 1",
+            .default_yaml = "~",
+            .doc = "the env's discount; ~ = 0.9 (an MDP file gives its own: a gamma set here must "
+                   "equal it)"},
+           [member](const core::OptionsReader& r, const std::string& k, T& o) {
+             o.*member = r.has(k) ? std::optional(r.number(k, is_discount, "0 <= gamma < 1"))
+                                  : std::nullopt;
+           });
 }
 
-tab::EnvParams env_params(const core::Config& cfg,
-                          std::optional<double> gamma_fallback = std::nullopt) {
-  tab::EnvParams p;
-  p.name = cfg.get<std::string>("env.name");
-  p.size = positive_or_default(cfg, "env.size");
-  p.actions = positive_or_default(cfg, "env.actions");
-  p.branching = positive_or_default(cfg, "env.branching");
-  const core::OptionsReader env(cfg.root()["env"], "env");
-  p.fail_prob = env.number(
-      "fail_prob", [](double x) { return x >= 0 && x <= 1; }, "0 <= fail_prob <= 1");
-  p.slip = env.number(
-      "slip", [](double x) { return x >= 0 && x <= 1; }, "0 <= slip <= 1");
-  p.mapping_seed = cfg.get<std::uint64_t>("env.mapping_seed");
-  p.randomize_actions = cfg.get<bool>("env.randomize_actions");
-  p.seed = cfg.get<std::uint64_t>("env.seed");
-  p.horizon = positive_or_default(cfg, "env.horizon");
-  p.gamma = config_gamma(cfg, gamma_fallback);
+// The keys `maxinfo tabular check` reads beside env.*.
+struct CheckSettings {
+  std::uint64_t seed = 0;
+  std::string mdp;
+  std::optional<double> gamma;
+  double alpha = 0.1, beta = 0.5;
+  std::int64_t bonus_samples = 10;
+  double prior = 1.0;
+  std::int64_t pairs = 50;
+};
+
+// `mdp`: check's and solve's MDP file.
+template <class T>
+void mdp_file(core::OptionSchema<T>& s) {
+  s.text("mdp", &T::mdp, "\"\"", "an MDP file (docs/tabular.md); \"\" = the built-in env below",
+         "a file path, or empty");
+}
+
+const core::OptionSchema<CheckSettings>& check_options() {
+  static const core::OptionSchema<CheckSettings> schema = [] {
+    using S = CheckSettings;
+    core::OptionSchema<S> s;
+    s.seed("seed", &S::seed, "0", "the seed of the bonus draws and the random Q pairs");
+    mdp_file(s);
+    optional_gamma(s, &S::gamma);
+    s.positive("alpha", &S::alpha, "0.1", "entropy temperature")
+        .number("beta", &S::beta, "0.5", "information weight", "a number >= 0",
+                [](double b) { return b >= 0; })
+        .integer("bonus_samples", &S::bonus_samples, "10",
+                 "I(s,a) = the Dirichlet gain after this many seeded draws per (s, a)", 0)
+        .positive("prior", &S::prior, "1", "that posterior's Dirichlet prior per successor")
+        .option({.key = "pairs",
+                 .accepts = "a positive integer below 2^31",
+                 .default_yaml = "50",
+                 .doc = "random Q pairs for the contraction check"},
+                [](const core::OptionsReader& r, const std::string& k, S& o) {
+                  o.pairs = r.integer(k, 1);
+                  if (o.pairs > std::numeric_limits<int>::max())
+                    r.refuse(k, "a positive integer below 2^31");
+                });
+    return s;
+  }();
+  return schema;
+}
+
+// The keys `maxinfo tabular solve` reads beside env.*.
+struct SolveSettings {
+  std::string mdp;
+  std::optional<double> gamma;
+  double alpha = 0.1, beta = 1.0;
+  std::string bonus;
+  double tolerance = 1e-10;
+};
+
+const core::OptionSchema<SolveSettings>& solve_options() {
+  static const core::OptionSchema<SolveSettings> schema = [] {
+    using S = SolveSettings;
+    core::OptionSchema<S> s;
+    mdp_file(s);
+    optional_gamma(s, &S::gamma);
+    s.number("alpha", &S::alpha, "0.1",
+             "entropy temperature (0 = the hard-optimal Q, V and greedy pi)",
+             "a number >= 0 (0 = hard-optimal)", [](double a) { return a >= 0; })
+        .number("beta", &S::beta, "1.0", "information weight on the bonus", "a number >= 0",
+                [](double b) { return b >= 0; })
+        .text("bonus", &S::bonus, "\"\"",
+              "a CSV state,action,bonus of I(s, a) >= 0 (unlisted pairs 0); \"\" = I = 0",
+              "a file path, or empty")
+        .positive("tolerance", &S::tolerance, "1e-10",
+                  "value iteration stops once the bound on ||Q_k - Q*|| is below this");
+    return s;
+  }();
+  return schema;
+}
+
+// rows with prefix in front of each key ("env." + "size").
+std::vector<core::OptionDoc> prefixed(std::vector<core::OptionDoc> rows,
+                                      const std::string& prefix) {
+  for (core::OptionDoc& d : rows) d.key = prefix + d.key;
+  return rows;
+}
+
+// first's rows, then the env.* keys: a command's keys.
+template <class... Parts>
+std::vector<core::OptionDoc> with_env(std::vector<core::OptionDoc> first, const Parts&... more) {
+  (first.insert(first.end(), more.begin(), more.end()), ...);
+  const std::vector<core::OptionDoc> env = prefixed(tab::env_options().docs(), "env.");
+  first.insert(first.end(), env.begin(), env.end());
+  return first;
+}
+
+// Every key of `maxinfo tabular run` and `sweep`, in the order of its defaults (config.yaml's).
+std::vector<core::OptionDoc> run_keys() {
+  std::vector<core::OptionDoc> keys = with_env(run_options().docs(), sweep_options().docs());
+  for (const tab::AgentInfo& a : tab::list_agents())
+    for (const core::OptionDoc& d : prefixed(a.options, "agent." + a.name + ".")) keys.push_back(d);
+  return keys;
+}
+
+std::vector<core::OptionDoc> check_keys() {
+  return with_env(check_options().docs());
+}
+
+std::vector<core::OptionDoc> solve_keys() {
+  return with_env(solve_options().docs());
+}
+
+const bool key_tables_registered =
+    register_key_table({.name = "tabular-run",
+                        .description = "maxinfo tabular run and sweep: the run's keys, "
+                                       "sweep.sizes, env.* and every agent's agent.NAME.* keys",
+                        .keys = run_keys}) &&
+    register_key_table({.name = "tabular-check",
+                        .description = "maxinfo tabular check: the checks' keys and env.*",
+                        .keys = check_keys}) &&
+    register_key_table({.name = "tabular-solve",
+                        .description = "maxinfo tabular solve: the solver's keys and env.*",
+                        .keys = solve_keys});
+
+// Every key `maxinfo tabular run` (and compare's "tabular") accepts, with its default.
+YAML::Node run_defaults() {
+  return core::defaults_of(run_keys(), core::NestedStyle::block);
+}
+
+YAML::Node check_defaults() {
+  return core::defaults_of(check_keys(), core::NestedStyle::block);
+}
+
+YAML::Node solve_defaults() {
+  return core::defaults_of(solve_keys(), core::NestedStyle::block);
+}
+
+// The env.* keys of cfg with the discount gamma.
+tab::EnvParams env_params(const core::Config& cfg, double gamma) {
+  tab::EnvParams p = tab::env_options().parse(cfg.node("env"), "env");
+  p.gamma = gamma;
   return p;
 }
 
-std::vector<std::string> agent_names(const core::Config& cfg) {
-  const auto names = cfg.get<std::vector<std::string>>("agents");
-  if (names.empty()) throw UsageError("config key 'agents': give at least one agent");
-  std::set<std::string> seen;
-  for (const std::string& n : names) {
-    if (!seen.insert(n).second)
-      throw UsageError("config key 'agents': '" + n + "' is listed twice");
-    if (!cfg.root()["agent"][n].IsDefined())
-      tab::parse_agent(n, YAML::Node());  // throws the unknown-agent message
-  }
-  return names;
-}
-
-double non_negative(const core::OptionsReader& r, const std::string& key) {
-  return r.number(
-      key, [](double x) { return x >= 0; }, "a number >= 0");
-}
-
-std::int64_t positive(const core::Config& cfg, const std::string& key) {
-  return cfg.get_integer(key, 1, std::numeric_limits<std::int64_t>::max());
-}
-
 // The agents of `agents`, each parsed once from its agent.NAME block.
-std::vector<tab::AgentSpec> agent_specs(const core::Config& cfg) {
+std::vector<tab::AgentSpec> agent_specs(const core::Config& cfg, const RunSettings& s) {
   std::vector<tab::AgentSpec> specs;
-  for (const std::string& a : agent_names(cfg))
-    specs.push_back(tab::parse_agent(a, cfg.root()["agent"][a]));
+  const YAML::Node blocks = cfg.node("agent");
+  for (const std::string& a : s.agents) specs.push_back(tab::parse_agent(a, blocks[a]));
   return specs;
 }
 
@@ -189,9 +323,10 @@ std::string agent_help() {
   o << "Agents (--agents a,b; parameters agent.NAME.KEY, defaults shown):\n";
   for (const tab::AgentInfo& a : tab::list_agents()) {
     o << "  " << a.name << ": " << a.description << "\n";
-    std::istringstream lines(a.defaults_yaml);
-    std::string line;
-    while (std::getline(lines, line)) o << "      " << line << "\n";
+    for (const core::OptionDoc& d : a.options) {
+      const std::string setting = d.key + ": " + d.default_yaml;
+      o << "      " << std::left << std::setw(20) << setting << " # " << d.doc << "\n";
+    }
   }
   return o.str();
 }
@@ -215,8 +350,8 @@ std::string curve_plot(const std::vector<std::string>& agents, int value_col, in
 }
 
 // A config written for another experiment (`maxinfo compare` reads `experiment`) is refused.
-void require_tabular_experiment(const core::Config& cfg) {
-  if (const auto e = cfg.get<std::string>("experiment"); e != "tabular") {
+void require_tabular_experiment(const RunSettings& s) {
+  if (const std::string& e = s.experiment; e != "tabular") {
     usage_fail("config key 'experiment' = '" + e + "': this config is for `maxinfo " + e +
                "`, not `maxinfo tabular run`");
   }
@@ -319,12 +454,13 @@ ExperimentOutput run_tabular_parsed(const core::Config& cfg,
                                     const core::RunFolder& folder, const RunContext& ctx) {
   std::vector<std::string> agents;
   for (const tab::AgentSpec& a : specs) agents.push_back(a.name);
-  require_tabular_experiment(cfg);
-  const tab::Environment env = tab::make_environment(env_params(cfg));
+  const RunSettings s = run_options().parse(cfg.root(), "");
+  require_tabular_experiment(s);
+  const tab::Environment env = tab::make_environment(env_params(cfg, s.gamma));
   tab::ExperimentOptions options;
-  options.episodes = positive(cfg, "episodes");
-  options.replicates = positive(cfg, "replicates");
-  options.seed = cfg.get<std::uint64_t>("seed");
+  options.episodes = s.episodes;
+  options.replicates = s.replicates;
+  options.seed = s.seed;
   options.threads = ctx.threads;
   folder.write_text("config.yaml", resolved_yaml(cfg, specs));
   const std::vector<std::vector<tab::EpisodeLog>> logs = run_cells(env, specs, options, ctx);
@@ -346,22 +482,20 @@ ExperimentOutput run_tabular_parsed(const core::Config& cfg,
 int run_command(const CommonOptions& opts, const YAML::Node& flags) {
   const core::Config cfg = load_config(run_defaults(), opts, flags);
   // validate before a folder exists, so bad input leaves nothing behind
-  const tab::Environment env = tab::make_environment(env_params(cfg));
-  const std::vector<tab::AgentSpec> agents = agent_specs(cfg);  // parsed once, here
-  positive(cfg, "episodes");
-  positive(cfg, "replicates");
+  const RunSettings s = run_options().parse(cfg.root(), "");
+  const tab::Environment env = tab::make_environment(env_params(cfg, s.gamma));
+  const std::vector<tab::AgentSpec> agents = agent_specs(cfg, s);  // parsed once, here
   core::RunFolder folder = create_run_folder(opts, "tabular-run");
   run_in_folder(folder, [&] {
     const ExperimentOutput out =
         run_tabular_parsed(cfg, agents, folder, {opts.threads, opts.quiet, ""});
-    std::cout << env.description << ", " << cfg.get<std::int64_t>("episodes") << " episodes x "
-              << cfg.get<std::int64_t>("replicates") << " replicates (optimal return per episode "
-              << env.optimal_return << ")\n";
+    std::cout << env.description << ", " << s.episodes << " episodes x " << s.replicates
+              << " replicates (optimal return per episode " << env.optimal_return << ")\n";
     std::cout << "  " << std::left << std::setw(14) << "agent"
               << "cumulative regret (mean, 95% interval)\n";
-    for (const MethodScore& s : out.scores)
-      std::cout << "  " << std::setw(14) << s.method << s.mean << "  [" << s.lower << ", "
-                << s.upper << "]\n";
+    for (const MethodScore& m : out.scores)
+      std::cout << "  " << std::setw(14) << m.method << m.mean << "  [" << m.lower << ", "
+                << m.upper << "]\n";
     std::cout << "  results       " << folder.target().string() << "\n";
   });
   return 0;
@@ -369,25 +503,10 @@ int run_command(const CommonOptions& opts, const YAML::Node& flags) {
 
 // ---------- sweep ----------
 
-// sweep.sizes: the DeepSea sizes N, integers in [1, 2000], at least one.
-std::vector<std::int64_t> sweep_sizes(const core::Config& cfg) {
-  const auto sizes_d = cfg.get<std::vector<double>>("sweep.sizes");
-  const core::OptionsReader sweep(cfg.root()["sweep"], "sweep");
-  std::vector<std::int64_t> sizes;
-  for (double d : sizes_d) {
-    if (d != std::floor(d) || d < 1 || d > 2000)
-      sweep.refuse("sizes",
-                   "a list of integers in [1, 2000] (" + core::format_double(d) + " is not one)");
-    sizes.push_back(static_cast<std::int64_t>(d));
-  }
-  if (sizes.empty()) sweep.refuse("sizes", "a non-empty list of sizes");
-  return sizes;
-}
-
 // One DeepSea per size, the other env.* keys as the config gives them (env.name is ignored).
-std::vector<tab::Environment> sweep_environments(const core::Config& cfg,
+std::vector<tab::Environment> sweep_environments(const core::Config& cfg, double gamma,
                                                  const std::vector<std::int64_t>& sizes) {
-  tab::EnvParams ep = env_params(cfg);
+  tab::EnvParams ep = env_params(cfg, gamma);
   ep.name = "deepsea";
   std::vector<tab::Environment> envs;
   for (std::int64_t n : sizes) {
@@ -505,15 +624,16 @@ std::string sweep_plot(const std::vector<std::string>& agents) {
 
 int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
   const core::Config cfg = load_config(run_defaults(), opts, flags);
-  const std::vector<tab::AgentSpec> specs = agent_specs(cfg);  // parsed once, here
+  const RunSettings s = run_options().parse(cfg.root(), "");
+  const std::vector<tab::AgentSpec> specs = agent_specs(cfg, s);  // parsed once, here
   std::vector<std::string> agents;
   for (const tab::AgentSpec& a : specs) agents.push_back(a.name);
   SweepGrid g;
-  g.episodes = positive(cfg, "episodes");
-  g.replicates = positive(cfg, "replicates");
-  g.seed = cfg.get<std::uint64_t>("seed");
-  g.sizes = sweep_sizes(cfg);
-  g.envs = sweep_environments(cfg, g.sizes);
+  g.episodes = s.episodes;
+  g.replicates = s.replicates;
+  g.seed = s.seed;
+  g.sizes = sweep_options().parse(cfg.root(), "").sizes;
+  g.envs = sweep_environments(cfg, s.gamma, g.sizes);
   g.agents = agents.size();
   g.per_size = agents.size() * static_cast<std::size_t>(g.replicates);
   core::RunFolder folder = create_run_folder(opts, "tabular-sweep");
@@ -537,17 +657,16 @@ int sweep_command(const CommonOptions& opts, const YAML::Node& flags) {
 
 // The MDP a check or solve config names: its file, else the built-in env; `what` describes it.
 // A file's discount is its own: a gamma set beside it must be that one, else it is refused.
-tab::SparseMdp config_mdp(const core::Config& cfg, std::string& what) {
-  const std::string file = cfg.get<std::string>("mdp");
+tab::SparseMdp config_mdp(const core::Config& cfg, const std::string& file,
+                          std::optional<double> gamma, std::string& what) {
   if (file.empty()) {
-    const tab::Environment env = tab::make_environment(env_params(cfg, kCheckGamma));
+    const tab::Environment env =
+        tab::make_environment(env_params(cfg, gamma.value_or(kCheckGamma)));
     what = env.description + " gamma=" + core::format_double(env.mdp.gamma);
     return env.mdp;
   }
-  const bool gamma_set = core::OptionsReader(cfg.root(), "").has("gamma");
-  const double gamma = gamma_set ? config_gamma(cfg, std::nullopt) : 0.0;
   tab::SparseMdp mdp = tab::load_mdp_file(file);
-  if (gamma_set && gamma != mdp.gamma) {
+  if (gamma && *gamma != mdp.gamma) {
     usage_fail("config key 'gamma' = '" + cfg.node("gamma").Scalar() + "': the MDP file '" + file +
                "' gives its own discount, gamma: " + core::format_double(mdp.gamma) +
                "; change it in the file, or leave gamma unset");
@@ -561,13 +680,13 @@ tab::SparseMdp config_mdp(const core::Config& cfg, std::string& what) {
 // behind the largest term of the bound: the rewards (the MDP file or the env), beta or the bonus
 // file, or alpha. `bonus_key` is false where there is no bonus file (check's bonus is computed).
 void refuse_soft_overflow(const core::Config& cfg, const tab::SparseMdp& mdp, double max_bonus,
-                          tab::SoftParams p, bool bonus_key) {
+                          tab::SoftParams p, bool bonus_key, bool from_file) {
   const std::string why = tab::soft_value_overflow(mdp, max_bonus, p);
   if (why.empty()) return;
   const tab::SoftValueBound b = tab::soft_value_bound(mdp, max_bonus, p);
   std::string key = "alpha";
   if (b.max_reward >= b.bonus_term && b.max_reward >= b.entropy_term)
-    key = cfg.get<std::string>("mdp").empty() ? "env.name" : "mdp";
+    key = from_file ? "mdp" : "env.name";
   else if (b.bonus_term >= b.entropy_term)
     key = bonus_key && max_bonus > p.beta ? "bonus" : "beta";
   usage_fail("config key '" + key + "' = '" + cfg.node(key).Scalar() + "': " + why);
@@ -580,17 +699,14 @@ std::string ran_config_yaml(const core::Config& cfg, const tab::SparseMdp& mdp) 
   return ran.to_yaml_string();
 }
 
-// check's options from its config keys (alpha > 0, beta >= 0, the bonus draws, the Q pairs).
-tab::CheckOptions check_options(const core::Config& cfg) {
+// check's options from its settings (alpha > 0, beta >= 0, the bonus draws, the Q pairs).
+tab::CheckOptions check_options_of(const CheckSettings& s) {
   tab::CheckOptions o;
-  const core::OptionsReader r(cfg.root(), "");
-  o.params = {r.positive("alpha"), non_negative(r, "beta")};
-  o.bonus_samples = r.integer("bonus_samples", 0);
-  o.prior = r.positive("prior");
-  const std::int64_t pairs = r.integer("pairs", 1);
-  if (pairs > std::numeric_limits<int>::max()) r.refuse("pairs", "a positive integer below 2^31");
-  o.pairs = static_cast<int>(pairs);
-  o.seed = cfg.get<std::uint64_t>("seed");
+  o.params = {s.alpha, s.beta};
+  o.bonus_samples = s.bonus_samples;
+  o.prior = s.prior;
+  o.pairs = static_cast<int>(s.pairs);
+  o.seed = s.seed;
   return o;
 }
 
@@ -664,11 +780,13 @@ std::string convergence_plot(const std::string& what) {
 
 int check_command(const CommonOptions& opts, const YAML::Node& flags) {
   const core::Config cfg = load_config(check_defaults(), opts, flags);
+  const CheckSettings s = check_options().parse(cfg.root(), "");
   std::string what;
-  const tab::SparseMdp mdp = config_mdp(cfg, what);
-  const tab::CheckOptions o = check_options(cfg);
+  const tab::SparseMdp mdp = config_mdp(cfg, s.mdp, s.gamma, what);
+  const tab::CheckOptions o = check_options_of(s);
   // the checks' bonus is a Dirichlet gain over S successors, at most log S nats
-  refuse_soft_overflow(cfg, mdp, std::log(static_cast<double>(mdp.num_states)), o.params, false);
+  refuse_soft_overflow(cfg, mdp, std::log(static_cast<double>(mdp.num_states)), o.params, false,
+                       !s.mdp.empty());
   note_long_trace(mdp, opts.quiet);
   core::RunFolder folder = create_run_folder(opts, "tabular-check");
   return run_in_folder(folder, [&] {
@@ -723,14 +841,11 @@ struct SolveInputs {
   tab::QTable bonus;
 };
 
-SolveInputs solve_inputs(const core::Config& cfg, const tab::SparseMdp& mdp) {
-  const core::OptionsReader r(cfg.root(), "");
+SolveInputs solve_inputs(const SolveSettings& s, const tab::SparseMdp& mdp) {
   SolveInputs in;
-  in.params = {r.number(
-                   "alpha", [](double a) { return a >= 0; }, "a number >= 0 (0 = hard-optimal)"),
-               non_negative(r, "beta")};
-  in.iteration.tolerance = r.positive("tolerance");
-  in.bonus_file = cfg.get<std::string>("bonus");
+  in.params = {s.alpha, s.beta};
+  in.iteration.tolerance = s.tolerance;
+  in.bonus_file = s.bonus;
   if (!in.bonus_file.empty())
     in.bonus = tab::load_bonus_csv(in.bonus_file, mdp.num_states, mdp.num_actions);
   return in;
@@ -738,11 +853,13 @@ SolveInputs solve_inputs(const core::Config& cfg, const tab::SparseMdp& mdp) {
 
 int solve_command(const CommonOptions& opts, const YAML::Node& flags) {
   const core::Config cfg = load_config(solve_defaults(), opts, flags);
+  const SolveSettings s = solve_options().parse(cfg.root(), "");
   std::string what;
-  const tab::SparseMdp mdp = config_mdp(cfg, what);
-  const SolveInputs in = solve_inputs(cfg, mdp);
+  const tab::SparseMdp mdp = config_mdp(cfg, s.mdp, s.gamma, what);
+  const SolveInputs in = solve_inputs(s, mdp);
   const tab::SoftParams& params = in.params;
-  refuse_soft_overflow(cfg, mdp, in.bonus.size() == 0 ? 0.0 : in.bonus.maxCoeff(), params, true);
+  refuse_soft_overflow(cfg, mdp, in.bonus.size() == 0 ? 0.0 : in.bonus.maxCoeff(), params, true,
+                       !s.mdp.empty());
   core::RunFolder folder = create_run_folder(opts, "tabular-solve");
   return run_in_folder(folder, [&] {
     folder.write_text("config.yaml", ran_config_yaml(cfg, mdp));
@@ -778,18 +895,19 @@ Experiment tabular_experiment() {
           "episodic tabular exploration (maxinfo tabular run): cumulative regret per agent",
           run_defaults,
           [](const core::Config& cfg, const core::RunFolder& folder, const RunContext& ctx) {
-            return run_tabular_parsed(cfg, agent_specs(cfg), folder, ctx);
+            return run_tabular_parsed(cfg, agent_specs(cfg, run_options().parse(cfg.root(), "")),
+                                      folder, ctx);
           },
           {},
           {},
           [](const core::Config& cfg) {
             // 53 µs per agent-episode of the default DeepSea run (0.8 s for 6 agents x 5
             // replicates x 500 episodes, one thread, docs/performance.md), scaled by horizon.
+            const RunSettings s = run_options().parse(cfg.root(), "");
             const double horizon =
-                static_cast<double>(tab::make_environment(env_params(cfg)).horizon);
-            return 5.3e-6 * horizon * static_cast<double>(agent_names(cfg).size()) *
-                   static_cast<double>(cfg.get<std::int64_t>("replicates")) *
-                   static_cast<double>(cfg.get<std::int64_t>("episodes"));
+                static_cast<double>(tab::make_environment(env_params(cfg, s.gamma)).horizon);
+            return 5.3e-6 * horizon * static_cast<double>(s.agents.size()) *
+                   static_cast<double>(s.replicates) * static_cast<double>(s.episodes);
           }};
 }
 

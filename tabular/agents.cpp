@@ -9,6 +9,7 @@
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/core/registry.hpp"
 #include "maxinfo/core/schedule.hpp"
@@ -428,13 +429,6 @@ class Ucbvi final : public ModelBasedAgent {
   double scale_, delta_;
 };
 
-constexpr const char* kModel =
-    "prior: 0.001         # Dirichlet concentration per successor state (small: sharp models)\n"
-    "reward_kappa: 1      # reward prior N(0, reward_noise^2 / reward_kappa)\n"
-    "reward_noise: 0.3    # reward noise sd assumed by the posterior\n"
-    "plan_tolerance: 1.0e-6  # soft value iteration stops at this sup-norm step\n"
-    "plan_max_sweeps: 5000\n";
-
 }  // namespace
 
 namespace {
@@ -442,28 +436,6 @@ namespace {
 void check_context(const AgentContext& c) {
   if (c.num_states < 1 || c.num_actions < 1 || c.horizon < 1 || c.episodes < 1)
     usage_fail("make_agent: the context needs positive sizes, horizon and episodes");
-}
-
-// A number in [lo, hi] (lo excluded when lo_open), else "config key 'KEY': expected ALLOWED,
-// got 'V'".
-double in_range(const core::OptionsReader& r, const char* key, double lo, double hi, bool lo_open,
-                const char* allowed) {
-  return r.number(
-      key, [=](double v) { return (lo_open ? v > lo : v >= lo) && v <= hi; }, allowed);
-}
-
-ModelOptions parse_model(const core::OptionsReader& r) {
-  ModelOptions o;
-  o.prior =
-      in_range(r, "prior", 0.0, 1e6, true, "prior > 0 (Dirichlet concentration per successor)");
-  o.reward_kappa = in_range(r, "reward_kappa", 0.0, 1e12, true,
-                            "reward_kappa > 0 (prior precision in pseudo-samples)");
-  o.reward_noise =
-      in_range(r, "reward_noise", 0.0, 1e12, true, "reward_noise > 0 (reward noise sd)");
-  o.plan_tolerance = in_range(r, "plan_tolerance", 0.0, 1.0, true, "0 < plan_tolerance <= 1");
-  // integers through the integer reader: 2.5 or 1e3 is refused, never truncated
-  o.plan_max_sweeps = r.integer("plan_max_sweeps", 1, 1'000'000'000);
-  return o;
 }
 
 // The params as they ran: a ~ schedule becomes the default it stands for.
@@ -479,111 +451,106 @@ AgentSpec spec_of(const std::string& name, YAML::Node resolved, Options o) {
   return {name, std::move(resolved), [o](const AgentContext& c) { return make_agent(o, c); }};
 }
 
-AgentSpec parse_q_learning(const core::OptionsReader& r, const YAML::Node& params) {
-  QLearningOptions o;
-  o.epsilon = r.probability_schedule("epsilon", kQLearningEpsilon);
-  o.learning_rate = in_range(r, "learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1");
-  o.initial_q = in_range(r, "initial_q", -1e12, 1e12, false, "a finite number");
-  return spec_of("q-learning", resolve(params, "epsilon", o.epsilon), o);
+// A schedule option whose ~ (null, the default) stands for `fallback`; `probability`: its values
+// must lie in [0, 1].
+template <class T>
+void default_schedule(core::OptionSchema<T>& s, const std::string& key,
+                      std::shared_ptr<const core::Schedule> T::*member, const char* fallback,
+                      const std::string& over, bool probability) {
+  s.option(
+      {.key = key,
+       .accepts = probability ? "a schedule of values in [0, 1]" : "a schedule",
+       .default_yaml = "~",
+       .doc = "schedule over " + over + "; ~ = " + fallback},
+      [member, fallback, probability](const core::OptionsReader& r, const std::string& k, T& o) {
+        o.*member = probability ? r.probability_schedule(k, fallback) : r.schedule(k, fallback);
+      });
 }
 
-AgentSpec parse_soft_q(const core::OptionsReader& r, const YAML::Node& params) {
-  SoftQOptions o;
-  o.alpha = r.schedule("alpha", kSoftQAlpha);
-  o.learning_rate = in_range(r, "learning_rate", 0.0, 1.0, true, "0 < learning_rate <= 1");
-  return spec_of("soft-q", resolve(params, "alpha", o.alpha), o);
+// A number in (lo, hi] (or [lo, hi] when closed), refused as "expected ACCEPTS".
+std::function<bool(double)> within(double lo, double hi, bool closed = false) {
+  return [=](double v) { return (closed ? v >= lo : v > lo) && v <= hi; };
 }
 
-AgentSpec parse_maxinfo_soft(const core::OptionsReader& r, const YAML::Node& params) {
-  MaxInfoSoftOptions o;
-  o.model = parse_model(r);
-  o.alpha = in_range(r, "alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)");
-  o.beta = r.schedule("beta", kMaxInfoBeta);
-  o.beta_auto = r.flag("beta_auto");
-  o.polyak = in_range(r, "polyak", 0.0, 1.0, true, "0 < polyak <= 1");
-  if (o.beta_auto) {
-    o.beta_initial = in_range(r, "beta_initial", 0.0, 1e12, true, "beta_initial > 0");
-    o.beta_learning_rate =
-        in_range(r, "beta_learning_rate", 0.0, 1e3, true, "beta_learning_rate > 0");
-  }
-  return spec_of("maxinfo-soft", resolve(params, "beta", o.beta), o);
+// The agents that plan: alpha, their temperature (0: hard max).
+template <class T>
+void planner_alpha(core::OptionSchema<T>& s) {
+  s.number("alpha", &T::alpha, "0.01", "entropy temperature of the planned policy (0: hard max)",
+           "alpha >= 0 (0 = hard max)", within(0.0, 1e6, true));
 }
 
-AgentSpec parse_eps_maxinfo(const core::OptionsReader& r, const YAML::Node& params) {
-  EpsMaxInfoOptions o;
-  o.model = parse_model(r);
-  o.alpha = in_range(r, "alpha", 0.0, 1e6, false, "alpha >= 0 (0 = hard max)");
-  o.epsilon = r.probability_schedule("epsilon", kEpsMaxInfoEpsilon);
-  o.hold = r.integer("hold", 1, 1'000'000'000'000);
-  return spec_of("eps-maxinfo", resolve(params, "epsilon", o.epsilon), o);
-}
-
-AgentSpec parse_psrl(const core::OptionsReader& r, const YAML::Node& params) {
-  PsrlOptions o;
-  o.model = parse_model(r);
-  return spec_of("psrl", YAML::Clone(params), o);
-}
-
-AgentSpec parse_ucbvi(const core::OptionsReader& r, const YAML::Node& params) {
-  UcbviOptions o;
-  o.model = parse_model(r);
-  o.bonus_scale = in_range(r, "bonus_scale", 0.0, 1e12, false, "bonus_scale >= 0");
-  o.delta = in_range(r, "delta", 0.0, 1.0, true, "0 < delta <= 1");
-  return spec_of("ucbvi", YAML::Clone(params), o);
+// Reads agent.NAME with its schema into a spec; resolve_key names its ~ schedule, if any.
+template <class Options>
+AgentSpec parse_with(const core::OptionSchema<Options>& schema, const std::string& name,
+                     const YAML::Node& params, const char* resolve_key,
+                     std::shared_ptr<const core::Schedule> Options::*schedule) {
+  const Options o = schema.parse(params, "agent." + name);
+  YAML::Node resolved =
+      resolve_key == nullptr ? YAML::Clone(params) : resolve(params, resolve_key, o.*schedule);
+  return spec_of(name, std::move(resolved), o);
 }
 
 // The built-in agents, in the order `maxinfo tabular --help` and list_agents show them.
 std::vector<AgentEntry> builtin_agents() {
+  using Q = QLearningOptions;
+  using S = SoftQOptions;
+  using M = MaxInfoSoftOptions;
+  using E = EpsMaxInfoOptions;
+  using P = PsrlOptions;
+  using U = UcbviOptions;
   return {
       {.info = {.name = "q-learning",
                 .description = "Q-learning with epsilon-greedy actions; epsilon ~ = constant 0.1 "
                                "(per episode)",
-                .defaults_yaml = "epsilon: ~          # schedule over episodes; ~ = {type: "
-                                 "constant, value: 0.1}\n"
-                                 "learning_rate: 0.1\ninitial_q: 0\n"},
-       .parse = parse_q_learning},
+                .options = q_learning_options().docs()},
+       .parse =
+           [](const core::OptionsReader&, const YAML::Node& params) {
+             return parse_with(q_learning_options(), "q-learning", params, "epsilon", &Q::epsilon);
+           }},
       {.info = {.name = "soft-q",
                 .description = "soft (Boltzmann) Q-learning: pi ~ exp(Q/alpha), soft TD target; "
                                "alpha ~ = constant 0.05",
-                .defaults_yaml = "alpha: ~            # schedule over episodes; ~ = {type: "
-                                 "constant, value: 0.05}\nlearning_rate: 0.1\n"},
-       .parse = parse_soft_q},
+                .options = soft_q_options().docs()},
+       .parse =
+           [](const core::OptionsReader&, const YAML::Node& params) {
+             return parse_with(soft_q_options(), "soft-q", params, "alpha", &S::alpha);
+           }},
       {.info = {.name = "maxinfo-soft",
                 .description = "MaxInfo soft agent: posterior-mean model, bonus = Dirichlet + "
                                "reward information gain, soft VI each episode with pi ~ "
                                "exp((Q + beta I)/alpha); beta scheduled (~ = constant 1) or "
                                "auto-tuned",
-                .defaults_yaml =
-                    std::string(
-                        "alpha: 0.01\nbeta: ~             # schedule over episodes; ~ = "
-                        "{type: constant, value: 1}\n"
-                        "beta_auto: false    # true: dual descent on log beta "
-                        "(MaxInfoSAC's rule)\n"
-                        "beta_initial: 1\nbeta_learning_rate: 0.05\n"
-                        "polyak: 0.05        # target policy averaging rate per episode\n") +
-                    kModel},
-       .parse = parse_maxinfo_soft},
+                .options = maxinfo_soft_options().docs()},
+       .parse =
+           [](const core::OptionsReader&, const YAML::Node& params) {
+             return parse_with(maxinfo_soft_options(), "maxinfo-soft", params, "beta", &M::beta);
+           }},
       {.info = {.name = "eps-maxinfo",
                 .description = "epsilon-MaxInfo: w.p. epsilon act with the policy planned for the "
                                "information gain alone, else the extrinsic one; epsilon ~ = "
                                "linear 1 -> 0.1 over 75% of the steps",
-                .defaults_yaml =
-                    std::string("alpha: 0.01\nepsilon: ~          # schedule over steps; ~ = "
-                                "{type: linear, start: 1, end: 0.1, fraction: 0.75}\n"
-                                "hold: 1             # steps an explore decision is held "
-                                "(step-switch k)\n") +
-                    kModel},
-       .parse = parse_eps_maxinfo},
+                .options = eps_maxinfo_options().docs()},
+       .parse =
+           [](const core::OptionsReader&, const YAML::Node& params) {
+             return parse_with(eps_maxinfo_options(), "eps-maxinfo", params, "epsilon",
+                               &E::epsilon);
+           }},
       {.info = {.name = "psrl",
                 .description = "posterior sampling (Osband et al. 2013): plan greedily in one "
                                "posterior draw per episode",
-                .defaults_yaml = kModel},
-       .parse = parse_psrl},
+                .options = psrl_options().docs()},
+       .parse =
+           [](const core::OptionsReader&, const YAML::Node& params) {
+             return parse_with<P>(psrl_options(), "psrl", params, nullptr, nullptr);
+           }},
       {.info = {.name = "ucbvi",
                 .description = "UCBVI-CH style optimism: empirical model + Hoeffding bonus scale "
                                "* H * sqrt(L / n)",
-                .defaults_yaml = std::string("bonus_scale: 0.1\ndelta: 0.1\n") + kModel},
-       .parse = parse_ucbvi},
+                .options = ucbvi_options().docs()},
+       .parse =
+           [](const core::OptionsReader&, const YAML::Node& params) {
+             return parse_with<U>(ucbvi_options(), "ucbvi", params, nullptr, nullptr);
+           }},
   };
 }
 
@@ -597,6 +564,122 @@ core::Registry<AgentEntry>& mutable_registry() {
 }
 
 }  // namespace
+
+const core::OptionSchema<ModelOptions>& model_options() {
+  static const core::OptionSchema<ModelOptions> schema = [] {
+    using O = ModelOptions;
+    core::OptionSchema<O> s;
+    s.number("prior", &O::prior, "0.001",
+             "Dirichlet concentration per successor state (small: sharp models)",
+             "prior > 0 (Dirichlet concentration per successor)", within(0.0, 1e6))
+        .number("reward_kappa", &O::reward_kappa, "1",
+                "reward prior N(0, reward_noise^2 / reward_kappa)",
+                "reward_kappa > 0 (prior precision in pseudo-samples)", within(0.0, 1e12))
+        .number("reward_noise", &O::reward_noise, "0.3", "reward noise sd assumed by the posterior",
+                "reward_noise > 0 (reward noise sd)", within(0.0, 1e12))
+        .number("plan_tolerance", &O::plan_tolerance, "1.0e-6",
+                "soft value iteration stops at this sup-norm step", "0 < plan_tolerance <= 1",
+                within(0.0, 1.0))
+        // integers through the integer reader: 2.5 or 1e3 is refused, never truncated
+        .integer("plan_max_sweeps", &O::plan_max_sweeps, "5000",
+                 "at most this many soft value iteration sweeps per plan", 1, 1'000'000'000);
+    return s;
+  }();
+  return schema;
+}
+
+const core::OptionSchema<QLearningOptions>& q_learning_options() {
+  static const core::OptionSchema<QLearningOptions> schema = [] {
+    using O = QLearningOptions;
+    core::OptionSchema<O> s;
+    default_schedule(s, "epsilon", &O::epsilon, kQLearningEpsilon, "episodes", true);
+    s.number("learning_rate", &O::learning_rate, "0.1", "TD step size", "0 < learning_rate <= 1",
+             within(0.0, 1.0))
+        .number("initial_q", &O::initial_q, "0", "every Q(s, a) at the start", "a finite number",
+                within(-1e12, 1e12, true));
+    return s;
+  }();
+  return schema;
+}
+
+const core::OptionSchema<SoftQOptions>& soft_q_options() {
+  static const core::OptionSchema<SoftQOptions> schema = [] {
+    using O = SoftQOptions;
+    core::OptionSchema<O> s;
+    default_schedule(s, "alpha", &O::alpha, kSoftQAlpha, "episodes (its values must stay > 0)",
+                     false);
+    s.number("learning_rate", &O::learning_rate, "0.1", "TD step size", "0 < learning_rate <= 1",
+             within(0.0, 1.0));
+    return s;
+  }();
+  return schema;
+}
+
+const core::OptionSchema<MaxInfoSoftOptions>& maxinfo_soft_options() {
+  static const core::OptionSchema<MaxInfoSoftOptions> schema = [] {
+    using O = MaxInfoSoftOptions;
+    core::OptionSchema<O> s;
+    planner_alpha(s);
+    default_schedule(s, "beta", &O::beta, kMaxInfoBeta, "episodes", false);
+    s.flag("beta_auto", &O::beta_auto, "false",
+           "true: dual descent on log beta (MaxInfoSAC's rule)");
+    // the tuner's settings, read only with beta_auto (declared before them)
+    const auto tuner_option = [&s](const char* key, double O::*member, const char* def, double hi,
+                                   const char* doc) {
+      const std::string accepts = std::string(key) + " > 0";
+      s.option({.key = key, .accepts = accepts, .default_yaml = def, .doc = doc},
+               [member, accepts, hi](const core::OptionsReader& r, const std::string& k, O& o) {
+                 if (o.beta_auto) o.*member = r.number(k, within(0.0, hi), accepts);
+               });
+    };
+    tuner_option("beta_initial", &O::beta_initial, "1", 1e12, "with beta_auto: the first beta");
+    tuner_option("beta_learning_rate", &O::beta_learning_rate, "0.05", 1e3,
+                 "with beta_auto: the tuner's step size on log beta");
+    s.number("polyak", &O::polyak, "0.05", "target policy averaging rate per episode",
+             "0 < polyak <= 1", within(0.0, 1.0))
+        .include(model_options(), &O::model);
+    return s;
+  }();
+  return schema;
+}
+
+const core::OptionSchema<EpsMaxInfoOptions>& eps_maxinfo_options() {
+  static const core::OptionSchema<EpsMaxInfoOptions> schema = [] {
+    using O = EpsMaxInfoOptions;
+    core::OptionSchema<O> s;
+    planner_alpha(s);
+    default_schedule(s, "epsilon", &O::epsilon, kEpsMaxInfoEpsilon, "steps", true);
+    s.integer("hold", &O::hold, "1", "steps an explore decision is held (step-switch k)", 1,
+              1'000'000'000'000)
+        .include(model_options(), &O::model);
+    return s;
+  }();
+  return schema;
+}
+
+const core::OptionSchema<PsrlOptions>& psrl_options() {
+  static const core::OptionSchema<PsrlOptions> schema = [] {
+    core::OptionSchema<PsrlOptions> s;
+    s.include(model_options(), &PsrlOptions::model);
+    return s;
+  }();
+  return schema;
+}
+
+const core::OptionSchema<UcbviOptions>& ucbvi_options() {
+  static const core::OptionSchema<UcbviOptions> schema = [] {
+    using O = UcbviOptions;
+    core::OptionSchema<O> s;
+    s.number("bonus_scale", &O::bonus_scale, "0.1", "the Hoeffding bonus's factor",
+             "bonus_scale >= 0", within(0.0, 1e12, true))
+        .number("delta", &O::delta, "0.1",
+                "the bonus's confidence level, in L = log(5 S A T / delta)", "0 < delta <= 1",
+                within(0.0, 1.0))
+        .include(model_options(), &O::model);
+    return s;
+  }();
+  return schema;
+}
 
 std::unique_ptr<Agent> make_agent(const QLearningOptions& o, const AgentContext& c) {
   check_context(c);
@@ -642,7 +725,7 @@ std::vector<AgentInfo> list_agents() {
 
 YAML::Node agent_defaults() {
   YAML::Node n(YAML::NodeType::Map);
-  for (const AgentInfo& a : list_agents()) n[a.name] = YAML::Load(a.defaults_yaml);
+  for (const AgentInfo& a : list_agents()) n[a.name] = core::defaults_of(a.options);
   return n;
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/core/registry.hpp"
 #include "maxinfo/core/rng.hpp"
@@ -108,16 +109,35 @@ std::unique_ptr<Agent> make_agent(const PsrlOptions& options, const AgentContext
 /// As above.
 std::unique_ptr<Agent> make_agent(const UcbviOptions& options, const AgentContext& context);
 
-/// One registry entry: name, one-line description, and its parameters as YAML with defaults.
+/// The options of each built-in agent, declared once: key, default, what it accepts, one line of
+/// doc and the read. The parse, agent_defaults(), --help and `maxinfo list tabular-agents` come
+/// from these. A schedule option defaults to ~ (null): the schedule its doc names.
+const core::OptionSchema<ModelOptions>& model_options();
+/// As above.
+const core::OptionSchema<QLearningOptions>& q_learning_options();
+/// As above.
+const core::OptionSchema<SoftQOptions>& soft_q_options();
+/// As above.
+const core::OptionSchema<MaxInfoSoftOptions>& maxinfo_soft_options();
+/// As above.
+const core::OptionSchema<EpsMaxInfoOptions>& eps_maxinfo_options();
+/// As above.
+const core::OptionSchema<PsrlOptions>& psrl_options();
+/// As above.
+const core::OptionSchema<UcbviOptions>& ucbvi_options();
+
+/// One registry entry's metadata: name, one-line description, and its parameters (the doc rows
+/// of its option schema: key, default, what it accepts, what it does), in parse order.
 struct AgentInfo {
-  std::string name, description, defaults_yaml;
+  std::string name{}, description{};
+  std::vector<core::OptionDoc> options{};
 };
 
 /// Every agent, in registry order.
 std::vector<AgentInfo> list_agents();
 
-/// {agent name: {param: default}} for the config defaults; schedule params default to ~ (null),
-/// which means the schedule named in the agent's description.
+/// {agent name: {param: default}} for the config defaults, from each entry's options; schedule
+/// params default to ~ (null), which means the schedule named in the option's doc.
 YAML::Node agent_defaults();
 
 /// An agent chosen for a run: its options parsed once, the params that ran (every ~ schedule
@@ -128,8 +148,9 @@ struct AgentSpec {
   std::function<std::unique_ptr<Agent>(const AgentContext&)> make;
 };
 
-/// A registry entry: the description and defaults, and one parse of agent.NAME into a spec
-/// (its maker holds the typed options). parse(reader, params) reads with the reader it is given.
+/// A registry entry: the description and options, and one parse of agent.NAME into a spec (its
+/// maker holds the typed options). parse(reader, params) reads with the reader it is given; the
+/// built-in agents parse params with their schema (the same keys as info.options).
 struct AgentEntry {
   AgentInfo info;
   std::function<AgentSpec(const core::OptionsReader&, const YAML::Node& params)> parse;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <random>
 
 #include <yaml-cpp/yaml.h>
@@ -288,6 +289,37 @@ void build_gridworld(const EnvParams& p, Environment& e) {
   e.description = "gridworld size=" + std::to_string(n) + " slip=" + core::format_double(slip);
 }
 
+// An env key that is ~ (the env's own default, which EnvParams spells 0) or a positive integer;
+// 0 is no hidden "default" here, it is refused like any other value out of range.
+void positive_or_default(core::OptionSchema<EnvParams>& s, const std::string& key,
+                         std::int64_t EnvParams::*member, const std::string& doc) {
+  s.option({.key = key,
+            .accepts = "a positive integer (or ~ for the env's default)",
+            .default_yaml = "~",
+            .doc = doc},
+           [member](const core::OptionsReader& r, const std::string& k, EnvParams& p) {
+             const YAML::Node n = r.node(k);
+             if (n.IsNull()) {
+               p.*member = 0;
+               return;
+             }
+             // Plain decimal only, as everywhere: 010 is not read as 10 (nor as octal 8).
+             const bool non_decimal = n.IsScalar() && core::is_non_decimal_integer(n.Scalar());
+             const auto v =
+                 n.IsScalar() && !non_decimal ? core::parse_int64(n.Scalar()) : std::nullopt;
+             if (!v || *v < 1)
+               r.refuse(k, std::string("a positive integer") +
+                               (non_decimal ? core::kPlainDecimalNote : "") +
+                               " (or ~ for the env's default)");
+             p.*member = *v;
+           });
+}
+
+// A probability, in [0, 1].
+std::function<bool(double)> probability() {
+  return [](double x) { return x >= 0 && x <= 1; };
+}
+
 // The built-in environments, in the order `maxinfo tabular --help` and list_environments show.
 std::vector<EnvironmentEntry> builtin_environments() {
   return {
@@ -341,6 +373,35 @@ core::Registry<EnvironmentEntry>& mutable_registry() {
 }
 
 }  // namespace
+
+const core::OptionSchema<EnvParams>& env_options() {
+  static const core::OptionSchema<EnvParams> schema = [] {
+    using P = EnvParams;
+    core::OptionSchema<P> s;
+    s.text("name", &P::name, "deepsea",
+           "the environment: riverswim | riverswim-sl | deepsea | chain | garnet | gridworld, or "
+           "a registered one",
+           "a registered environment");
+    positive_or_default(s, "size", &P::size,
+                        "~ = the env's default (riverswim 6, deepsea 10, chain 5, garnet 50, "
+                        "gridworld 6)");
+    positive_or_default(s, "actions", &P::actions, "garnet: actions (~ = 4)");
+    positive_or_default(s, "branching", &P::branching, "garnet: successors per (s, a) (~ = 3)");
+    s.number("fail_prob", &P::fail_prob, "0.1",
+             "chain: the move goes the other way with this probability", "0 <= fail_prob <= 1",
+             probability())
+        .number("slip", &P::slip, "0", "gridworld: a uniformly random move with this probability",
+                "0 <= slip <= 1", probability())
+        .seed("mapping_seed", &P::mapping_seed, "42",
+              "deepsea: bsuite's action-mapping seed (its sweep uses 42)")
+        .flag("randomize_actions", &P::randomize_actions, "true",
+              "deepsea: false = action 1 is right everywhere (debug)")
+        .seed("seed", &P::seed, "0", "garnet: the draw");
+    positive_or_default(s, "horizon", &P::horizon, "episode length; ~ = the env's default");
+    return s;
+  }();
+  return schema;
+}
 
 const core::Registry<EnvironmentEntry>& environment_registry() {
   return mutable_registry();

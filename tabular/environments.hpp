@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/core/registry.hpp"
 #include "maxinfo/tabular/mdp.hpp"
 
@@ -28,6 +29,13 @@ struct EnvParams {
   std::int64_t horizon = 0;         // episode length (default per env)
   double gamma = 0.99;              // the MDP's discount, for planning and the checks
 };
+
+/// The env.* keys of a config (every environment shares them), declared once: name, then each
+/// parameter with its default (~ for the env's own), what it accepts and its doc. parse(env
+/// block, "env") reads them into EnvParams (gamma, a top-level key, is left as it is); a ~ size,
+/// actions, branching or horizon reads as 0, the env's default, and a 0 is refused like any
+/// value below 1. `maxinfo list keys tabular-run` and Python's env keys come from it.
+const core::OptionSchema<EnvParams>& env_options();
 
 /// The memory a tabular run may plan for (8 GiB): make_environment refuses an env whose
 /// estimated_run_bytes exceed it before allocating anything.

@@ -10,6 +10,7 @@
 #include "convert.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/core/registry.hpp"
 #include "maxinfo/core/rng.hpp"
@@ -134,6 +135,16 @@ py::dict solution(const tab::QTable& q, const tab::QTable& bonus, tab::SoftParam
   return d;
 }
 
+// The keys run_agent's env_params takes: the declared env.* keys (tabular::env_options) but the
+// name, which is run_agent's `env` argument, then gamma.
+std::vector<std::string> env_keys() {
+  std::vector<std::string> keys;
+  for (const core::OptionDoc& d : tab::env_options().docs())
+    if (d.key != "name") keys.push_back(d.key);
+  keys.push_back("gamma");
+  return keys;
+}
+
 // run_agent's env_params: the EnvParams keys and gamma, each as its type (numpy scalars
 // included) through the config's reader, so a float for an integer key, say, is refused naming
 // the key, the value and what is allowed. 0 or a negative probability is the env's default, as
@@ -173,11 +184,7 @@ tab::EnvParams run_env_params(const std::string& env_name, const py::dict& env) 
       p.gamma = r.number(k);
     else
       // the registries' one wording for an unknown name, the closest key suggested
-      usage_fail("config key 'env': " +
-                 core::unknown_name_message(
-                     "key", k,
-                     {"size", "actions", "branching", "fail_prob", "slip", "mapping_seed",
-                      "randomize_actions", "seed", "horizon", "gamma"}));
+      usage_fail("config key 'env': " + core::unknown_name_message("key", k, env_keys()));
   }
   return p;
 }
@@ -374,7 +381,7 @@ void bind_tabular(py::module_& m) {
           py::dict d;
           d["name"] = a.name;
           d["description"] = a.description;
-          d["params"] = from_yaml(YAML::Load(a.defaults_yaml));
+          d["params"] = from_yaml(core::defaults_of(a.options));
           l.append(d);
         }
         return l;

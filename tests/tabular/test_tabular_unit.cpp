@@ -135,16 +135,13 @@ TEST(Registries, ATakenOrEmptyNameOrNoBuilderOrParserIsTheProgramsError) {
 
   const std::size_t agents_before = list_agents().size();
   const auto parse = [](const core::OptionsReader&, const YAML::Node&) { return AgentSpec{}; };
-  EXPECT_THAT(
-      program_error_of([&] {
-        register_agent({.info = {.name = "psrl", .description = "again", .defaults_yaml = ""},
-                        .parse = parse});
-      }),
-      HasSubstr("agent named 'psrl' is already registered"));
+  EXPECT_THAT(program_error_of([&] {
+                register_agent({.info = {.name = "psrl", .description = "again"}, .parse = parse});
+              }),
+              HasSubstr("agent named 'psrl' is already registered"));
   EXPECT_EQ(
       program_error_of([] {
-        register_agent({.info = {.name = "no-parse", .description = "none", .defaults_yaml = ""},
-                        .parse = nullptr});
+        register_agent({.info = {.name = "no-parse", .description = "none"}, .parse = nullptr});
       }),
       "registering an agent: 'no-parse' has no parse function");
   EXPECT_EQ(list_agents().size(), agents_before);
