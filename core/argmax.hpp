@@ -1,7 +1,7 @@
 #pragma once
 // argmax with random tie-breaking, shared by the bandit policies and the tabular agents. Inline:
 // it is the inner loop of every greedy step, and a call across libraries made the greedy steps
-// of bench_bandits up to a third slower (docs/performance.md).
+// of bench_bandits measurably slower (git history of docs/performance.md).
 
 #include <cstddef>
 

@@ -3,7 +3,8 @@
 // Adam (Kingma and Ba 2015) with torch.optim.Adam's exact update rule (bias-corrected moments,
 // eps added to sqrt(v̂)), but one fused pass per parameter over raw memory on the CPU instead of
 // seven dispatched tensor operations: for SAC's small networks the dispatch and the extra passes
-// cost about a tenth of an update (docs/performance.md, Deep). Other devices use tensor ops.
+// were a measurable share of an update (git history of docs/performance.md). Other devices use
+// tensor ops.
 
 #include <torch/serialize/input-archive.h>
 #include <torch/serialize/output-archive.h>
