@@ -122,11 +122,7 @@ YAML::Node OptionsReader::with_fallback(const std::string& key, const char* fall
 
 std::shared_ptr<const Schedule> OptionsReader::schedule(const std::string& key,
                                                         const char* fallback) const {
-  try {
-    return make_schedule(with_fallback(key, fallback));
-  } catch (const UsageError& e) {
-    usage_fail("config key '" + dotted(key) + "': " + e.what());
-  }
+  return make_schedule(with_fallback(key, fallback), dotted(key));
 }
 
 std::shared_ptr<const Schedule> OptionsReader::probability_schedule(const std::string& key,

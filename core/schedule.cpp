@@ -8,6 +8,7 @@
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/registry.hpp"
 
 namespace maxinfo::core {
@@ -18,11 +19,6 @@ std::string join(const std::vector<std::string>& items) {
   std::string out;
   for (const auto& s : items) out += (out.empty() ? "" : ", ") + s;
   return out;
-}
-
-// A parameter value as the user wrote it, for "key = value" in messages.
-std::string shown(const YAML::Node& n) {
-  return n.IsScalar() ? n.Scalar() : describe_yaml(n);
 }
 
 // A number for to_yaml: YAML's own spelling for infinity, else the shortest round-trip text.
@@ -211,17 +207,28 @@ std::string known_types() {
 }  // namespace
 
 ScheduleParams::ScheduleParams(const YAML::Node& node, std::string type,
-                               const std::vector<std::string>& allowed)
-    : node_(node), type_(std::move(type)) {
+                               const std::vector<std::string>& allowed, std::string where)
+    : node_(node), type_(std::move(type)), where_(std::move(where)) {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
     if (key == "type") continue;
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      throw UsageError("schedule '" + type_ + "': unknown parameter '" + key +
-                       "'; allowed: " + (allowed.empty() ? "(none)" : join(allowed)));
+      usage_fail("config key '" + where_ + "': schedule '" + type_ +
+                 "': " + unknown_name_message("parameter", key, allowed));
     }
   }
+}
+
+void ScheduleParams::refuse(const std::string& key, const std::string& range) const {
+  // The map's reader: a missing map reads every parameter as missing.
+  const OptionsReader r(node_.IsMap() ? node_ : YAML::Node(YAML::NodeType::Map), where_);
+  r.refuse(key, range + " (schedule '" + type_ + "')");
+}
+
+void ScheduleParams::missing(const std::string& key, const std::string& range) const {
+  usage_fail("config key '" + where_ + "." + key + "': schedule '" + type_ + "' needs it (" +
+             range + ")");
 }
 
 double ScheduleParams::number(const std::string& key, std::optional<double> fallback,
@@ -230,19 +237,11 @@ double ScheduleParams::number(const std::string& key, std::optional<double> fall
   const YAML::Node v = node_.IsMap() ? node_[key] : YAML::Node();
   if (!v.IsDefined() || v.IsNull()) {
     if (fallback) return *fallback;
-    throw UsageError("schedule '" + type_ + "': missing required parameter '" + key + "' (" +
-                     range + ")");
+    missing(key, range);
   }
   const std::optional<double> x = v.IsScalar() ? parse_double(v.Scalar()) : std::nullopt;
-  if (!x) {
-    throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
-                     " is not a number; allowed: " + range);
-  }
-  const bool finite_enough = std::isfinite(*x) || (allow_inf && *x > 0);
-  if (!finite_enough || !ok(*x)) {
-    throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
-                     " is out of range; allowed: " + range);
-  }
+  const bool finite_enough = x && (std::isfinite(*x) || (allow_inf && *x > 0));
+  if (!finite_enough || !ok(*x)) refuse(key, range);
   return *x;
 }
 
@@ -250,45 +249,41 @@ std::int64_t ScheduleParams::integer(const std::string& key,
                                      const std::function<bool(std::int64_t)>& ok,
                                      const std::string& range) const {
   const YAML::Node v = node_.IsMap() ? node_[key] : YAML::Node();
-  if (!v.IsDefined() || v.IsNull()) {
-    throw UsageError("schedule '" + type_ + "': missing required parameter '" + key + "' (" +
-                     range + ")");
-  }
-  const std::optional<std::int64_t> x =
-      v.IsScalar() ? parse_int64(v.Scalar()) : std::optional<std::int64_t>();
+  if (!v.IsDefined() || v.IsNull()) missing(key, range);
   // 010 would be ten here but eight to yaml-cpp and C: refused, saying how to write it.
-  const bool decimal = !v.IsScalar() || !is_non_decimal_integer(v.Scalar());
-  if (!x || !ok(*x) || !decimal) {
-    throw UsageError("schedule '" + type_ + "': " + key + " = " + shown(v) +
-                     " is invalid; allowed: " + range + (decimal ? "" : kPlainDecimalNote));
-  }
+  if (v.IsDefined() && v.IsScalar() && is_non_decimal_integer(v.Scalar()))
+    refuse(key, range + kPlainDecimalNote);
+  const std::optional<std::int64_t> x =
+      v.IsDefined() && v.IsScalar() ? parse_int64(v.Scalar()) : std::optional<std::int64_t>();
+  if (!x || !ok(*x)) refuse(key, range);
   return *x;
 }
 
-std::unique_ptr<Schedule> make_schedule(const YAML::Node& node) {
+std::unique_ptr<Schedule> make_schedule(const YAML::Node& node, const std::string& where) {
   if (node.IsDefined() && node.IsScalar()) {
     // A bare number is a constant; a bare word is a type with its default parameters.
     if (parse_double(node.Scalar())) {
       YAML::Node c;
       c["type"] = "constant";
       c["value"] = node.Scalar();
-      return make_schedule(c);
+      return make_schedule(c, where);
     }
     YAML::Node t;
     t["type"] = node.Scalar();
-    return make_schedule(t);
+    return make_schedule(t, where);
   }
+  const std::string lead = "config key '" + where + "': ";
   if (!node.IsDefined() || !node.IsMap()) {
-    throw UsageError("schedule: expected a number or a map {type: NAME, ...}, got " +
-                     describe_yaml(node) + "; known: " + known_types());
+    usage_fail(lead + "expected a schedule, a number or a map {type: NAME, ...}, got " +
+               describe_yaml(node) + "; known: " + known_types());
   }
   const YAML::Node type = node["type"];
   if (!type.IsDefined() || !type.IsScalar()) {
-    throw UsageError("schedule: missing 'type' (got " + describe_yaml(type) +
-                     "); known: " + known_types());
+    usage_fail(lead + "a schedule needs 'type' (got " + describe_yaml(type) +
+               "); known: " + known_types());
   }
-  const ScheduleEntry& e = registry().get(type.Scalar());
-  return e.make(ScheduleParams(node, e.info.name, param_names(e.info)));
+  const ScheduleEntry& e = registry().get(type.Scalar(), lead);
+  return e.make(ScheduleParams(node, e.info.name, param_names(e.info), where));
 }
 
 std::unique_ptr<Schedule> power_schedule(double c, double alpha) {
@@ -317,12 +312,7 @@ std::unique_ptr<Schedule> constant_schedule(double value) {
 
 std::unique_ptr<Schedule> make_probability_schedule(const YAML::Node& node,
                                                     const std::string& key) {
-  std::unique_ptr<Schedule> s;
-  try {
-    s = make_schedule(node);
-  } catch (const UsageError& e) {
-    throw UsageError("config key '" + key + "': " + e.what());
-  }
+  std::unique_ptr<Schedule> s = make_schedule(node, key);
   const double top = s->supremum();
   if (!(top <= 1.0)) {
     std::string params;

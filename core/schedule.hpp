@@ -29,8 +29,10 @@ class Schedule {
 };
 
 // Builds a schedule from {type: NAME, params...} or a bare number (a constant); bad input
-// throws UsageError naming the key, the value and what is allowed.
-std::unique_ptr<Schedule> make_schedule(const YAML::Node& node);
+// throws UsageError "config key 'WHERE[.PARAM]': ..." naming the key, the value and what is
+// allowed, in core::OptionsReader's words (where: the node's dotted config key).
+std::unique_ptr<Schedule> make_schedule(const YAML::Node& node,
+                                        const std::string& where = "schedule");
 
 // Builds a schedule of probabilities (an exploration rate epsilon): make_schedule's checks, and
 // every value it can produce, at any step and horizon, must lie in [0, 1]. Every error, at parse
@@ -51,13 +53,16 @@ struct ScheduleInfo {
   std::vector<std::pair<std::string, std::string>> params;  // name, default ("" = required)
 };
 
-// The parameters of one {type: NAME, ...} map, read for a ScheduleEntry's make: every refusal is
-// a UsageError naming the schedule, the parameter, its value and what is allowed.
+// The parameters of one {type: NAME, ...} map, read for a ScheduleEntry's make through
+// core::OptionsReader: every refusal is a UsageError "config key 'WHERE.PARAM': expected RANGE,
+// got 'VALUE'", naming the schedule's type too.
 class ScheduleParams {
  public:
   // node: the map (anything else: every parameter is missing); type: the schedule's name;
-  // allowed: its parameter names (UsageError on any other key but `type`).
-  ScheduleParams(const YAML::Node& node, std::string type, const std::vector<std::string>& allowed);
+  // allowed: its parameter names (UsageError on any other key but `type`, in the registries'
+  // wording); where: the node's dotted config key.
+  ScheduleParams(const YAML::Node& node, std::string type, const std::vector<std::string>& allowed,
+                 std::string where = "schedule");
   // The parameter as a finite double (or +inf when allow_inf), checked by ok, whose rule range
   // spells out; missing or null: fallback, or a UsageError when there is none.
   double number(const std::string& key, std::optional<double> fallback,
@@ -68,8 +73,14 @@ class ScheduleParams {
                        const std::string& range) const;
 
  private:
+  // Throws "config key 'WHERE.KEY': expected RANGE (schedule TYPE), got 'VALUE'".
+  [[noreturn]] void refuse(const std::string& key, const std::string& range) const;
+  // Throws "config key 'WHERE.KEY': schedule TYPE needs it (RANGE)".
+  [[noreturn]] void missing(const std::string& key, const std::string& range) const;
+
   YAML::Node node_;
   std::string type_;
+  std::string where_;
 };
 
 // One schedule type: what it is, and how its parameters build it.

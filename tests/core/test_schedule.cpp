@@ -155,10 +155,11 @@ TEST(Schedule, ARegisteredTypeIsUsedFromAConfig) {
   } catch (const UsageError& e) {
     EXPECT_THAT(e.what(), HasSubstr("config key 'agent.epsilon': schedule 'test-step-down' ("));
   }
-  EXPECT_THAT(error_of("{type: test-step-down}"),
-              HasSubstr("schedule 'test-step-down': missing required parameter 'steps'"));
-  EXPECT_THAT(error_of("{type: test-step-down, steps: 1, c: 2}"),
-              HasSubstr("unknown parameter 'c'; allowed: high, low, steps"));
+  EXPECT_EQ(error_of("{type: test-step-down}"),
+            "config key 'schedule.steps': schedule 'test-step-down' needs it (an integer >= 0)");
+  EXPECT_EQ(error_of("{type: test-step-down, steps: 1, c: 2}"),
+            "config key 'schedule': schedule 'test-step-down': unknown parameter 'c'; known: high, "
+            "low, steps");
 
   auto error_of_registering = [](maxinfo::core::ScheduleEntry e) {
     try {
@@ -183,26 +184,33 @@ TEST(Schedule, ARegisteredTypeIsUsedFromAConfig) {
 TEST(Schedule, BadInputsNameKeyAndValue) {
   // the one wording of an unknown name (core::Registry): the closest type when it is a typo
   EXPECT_EQ(error_of("{type: cosine}"),
-            "unknown schedule 'cosine'; known: constant, power, inverse-log, linear, "
-            "explore-first, test-step-down");
-  EXPECT_EQ(error_of("lienar"),
-            "unknown schedule 'lienar'; did you mean 'linear'? known: constant, power, "
+            "config key 'schedule': unknown schedule 'cosine'; known: constant, power, "
             "inverse-log, linear, explore-first, test-step-down");
+  EXPECT_EQ(error_of("lienar"),
+            "config key 'schedule': unknown schedule 'lienar'; did you mean 'linear'? known: "
+            "constant, power, inverse-log, linear, explore-first, test-step-down");
   EXPECT_THAT(error_of("{type: power, alhpa: 0.3}"), HasSubstr("alhpa"));
   EXPECT_THAT(error_of("{type: power, alhpa: 0.3}"), HasSubstr("alpha"));  // the allowed ones
-  EXPECT_THAT(error_of("{type: power, alpha: -0.5}"), HasSubstr("alpha = -0.5"));
-  EXPECT_THAT(error_of("{type: power, alpha: -0.5}"), HasSubstr(">= 0"));
-  EXPECT_THAT(error_of("{type: power, c: 0}"), HasSubstr("c = 0"));
-  EXPECT_THAT(error_of("{type: power, c: .nan}"), HasSubstr("c = .nan"));
-  EXPECT_THAT(error_of("{type: inverse-log, c: -1}"), HasSubstr("c = -1"));
-  EXPECT_THAT(error_of("{type: linear, fraction: 1.5}"), HasSubstr("fraction = 1.5"));
-  EXPECT_THAT(error_of("{type: linear, fraction: 0}"), HasSubstr("fraction = 0"));
-  EXPECT_THAT(error_of("{type: linear, start: abc}"), HasSubstr("start = abc"));
-  EXPECT_THAT(error_of("{type: explore-first, steps: -1}"), HasSubstr("steps = -1"));
-  EXPECT_THAT(error_of("{type: explore-first, steps: 2.5}"), HasSubstr("steps = 2.5"));
-  EXPECT_THAT(error_of("{type: explore-first}"), HasSubstr("steps"));
+  // a bad parameter in core::OptionsReader's words, naming the full key and the schedule
+  EXPECT_EQ(error_of("{type: power, alpha: -0.5}"),
+            "config key 'schedule.alpha': expected alpha >= 0, finite (schedule 'power'), got "
+            "'-0.5'");
+  EXPECT_THAT(error_of("{type: power, c: 0}"), HasSubstr("'schedule.c': expected c > 0"));
+  EXPECT_THAT(error_of("{type: power, c: 0}"), HasSubstr("got '0'"));
+  EXPECT_THAT(error_of("{type: power, c: .nan}"), HasSubstr("got '.nan'"));
+  EXPECT_THAT(error_of("{type: inverse-log, c: -1}"),
+              HasSubstr("(schedule 'inverse-log'), got '-1'"));
+  EXPECT_THAT(error_of("{type: linear, fraction: 1.5}"), HasSubstr("'schedule.fraction'"));
+  EXPECT_THAT(error_of("{type: linear, fraction: 1.5}"), HasSubstr("got '1.5'"));
+  EXPECT_THAT(error_of("{type: linear, fraction: 0}"), HasSubstr("got '0'"));
+  EXPECT_THAT(error_of("{type: linear, start: abc}"), HasSubstr("'schedule.start'"));
+  EXPECT_THAT(error_of("{type: linear, start: abc}"), HasSubstr("got 'abc'"));
+  EXPECT_THAT(error_of("{type: explore-first, steps: -1}"), HasSubstr("got '-1'"));
+  EXPECT_THAT(error_of("{type: explore-first, steps: 2.5}"), HasSubstr("got '2.5'"));
+  EXPECT_THAT(error_of("{type: explore-first, steps: 010}"), HasSubstr("plain decimal"));
+  EXPECT_THAT(error_of("{type: explore-first}"), HasSubstr("'schedule.steps'"));
   EXPECT_THAT(error_of("{c: 1}"), HasSubstr("type"));
-  EXPECT_THAT(error_of("[1, 2]"), HasSubstr("expected a number or a map"));
+  EXPECT_THAT(error_of("[1, 2]"), HasSubstr("expected a schedule, a number or a map"));
   try {
     ExploreDecision d(from("0.5"), 0);
     FAIL() << "hold_k = 0 accepted";
@@ -239,7 +247,8 @@ TEST(Schedule, ProbabilitySchedulesRefuseAnyValueAboveOneAtParseTime) {
   EXPECT_THAT(probability_error("{type: linear, start: 0.5, end: 1.2}"), HasSubstr("reaches 1.2"));
   // make_schedule's own errors get the key too
   EXPECT_THAT(probability_error("{type: power, c: 0}"),
-              HasSubstr("config key 'agent.x.epsilon': schedule 'power': c = 0"));
+              HasSubstr("config key 'agent.x.epsilon.c': expected c > 0, finite (schedule "
+                        "'power'), got '0'"));
   // probabilities at the edges, and schedules capped to 1, pass
   for (const char* ok :
        {"0", "1", "{type: power, c: 5}", "{type: power, c: 0.5, alpha: 0}",
