@@ -17,6 +17,7 @@
 #include "experiments/key_tables.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/statistics.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
@@ -49,11 +50,21 @@ const bool key_table_registered =
                                        "list agents)",
                         .keys = deep_table_keys});
 
+// The config's top-level keys (seed, steps, replicates, ...), read as deep::run_options() reads
+// them, where no parsed deep::RunSettings is at hand (a saved config, the base of replicates).
+core::OptionsReader run_keys(const core::Config& cfg) {
+  return core::OptionsReader(cfg.root(), "");
+}
+
+// agent.name, as its registry's parse reads it.
+std::string agent_name(const core::Config& cfg) {
+  return core::OptionsReader(cfg.root()["agent"], "agent").text("name");
+}
+
 std::int64_t replicates_of(const core::Config& cfg) {
-  const auto r = cfg.get<std::int64_t>("replicates");
-  if (r < 1) usage_fail("replicates = " + std::to_string(r) + ": expected an integer >= 1");
+  const std::int64_t r = run_keys(cfg).integer("replicates", 1);
   // Replicate r trains seed + r: refuse a range that would wrap past 2^64 - 1 to seed 0.
-  const auto seed = cfg.get<std::uint64_t>("seed");
+  const std::uint64_t seed = run_keys(cfg).unsigned_integer("seed");
   if (seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(r - 1)) {
     usage_fail("seed = " + std::to_string(seed) + ": with replicates = " + std::to_string(r) +
                " the seeds seed, ..., seed + " + std::to_string(r - 1) +
@@ -100,13 +111,12 @@ deep::TrainSummary train_seed(const core::Config& cfg, const deep::RunSettings& 
                               const std::vector<std::string>& command_line) {
   core::RunFolder folder = core::RunFolder::open_existing(dir);
   folder.set_command_line(command_line);
-  nlohmann::json meta = {{"command", "deep train"},
-                         {"complete", false},
-                         {"seeds", {{"master", cfg.get<std::uint64_t>("seed")}}}};
+  nlohmann::json meta = {
+      {"command", "deep train"}, {"complete", false}, {"seeds", {{"master", settings.seed}}}};
   deep::TrainSummary s;
   const nlohmann::json old = read_meta(dir);
   if (resume && old.value("training_complete", false) &&
-      old.value("steps", std::int64_t{-1}) == cfg.get<std::int64_t>("steps")) {
+      old.value("steps", std::int64_t{-1}) == settings.steps) {
     meta = old;
     s.steps_done = old.value("steps", std::int64_t{0});
   } else {
@@ -130,7 +140,7 @@ deep::TrainSummary train_seed(const core::Config& cfg, const deep::RunSettings& 
 
 // Says on stderr which matrix products the run uses (they differ in speed, not in results).
 void note_sgemm_path(const core::Config& base) {
-  const std::string path = deep::sgemm_path(deep::choose_device(base.get<std::string>("device")));
+  const std::string path = deep::sgemm_path(deep::choose_device(run_keys(base).text("device")));
   std::cerr << "matrix products: " << path
             << (path == "onednn"  ? " (oneDNN's dnnl_sgemm; MAXINFO_SGEMM=torch for torch::mm)"
                 : path == "torch" ? " (torch::mm; oneDNN's dnnl_sgemm is the default where present)"
@@ -144,7 +154,8 @@ void train_replicate(const core::Config& base, const std::optional<deep::RunSett
                      const core::RunFolder& top, std::int64_t r, bool resume, const RunContext& ctx,
                      const std::vector<std::string>& command_line) {
   const std::int64_t replicates = replicates_of(base);
-  const std::uint64_t seed = base.get<std::uint64_t>("seed") + static_cast<std::uint64_t>(r);
+  const std::uint64_t seed =
+      run_keys(base).unsigned_integer("seed") + static_cast<std::uint64_t>(r);
   core::Config cfg = base;
   cfg.set("seed=" + std::to_string(seed));
   cfg.set("replicates=1");
@@ -211,7 +222,7 @@ ExperimentOutput deep_output(const core::Config& base, const std::vector<DeepRun
   out.curves = learning_curves(runs);
   std::vector<double> finals;
   for (const DeepRun& r : runs) finals.push_back(final_eval_return(r));
-  const auto agent = base.get<std::string>("agent.name");
+  const std::string agent = agent_name(base);
   if (finals.size() > 1) {
     const core::MeanInterval mi = core::mean_interval(finals);
     out.scores.push_back({agent, mi.mean, mi.se, mi.lower, mi.upper, mi.n, {}});
@@ -234,7 +245,8 @@ ExperimentOutput train_all(const core::Config& base, std::optional<deep::RunSett
   std::vector<DeepRun> runs;
   for (std::int64_t r = 0; r < replicates; ++r) {
     train_replicate(base, parsed, top, r, resume, ctx, command_line);
-    const std::uint64_t seed = base.get<std::uint64_t>("seed") + static_cast<std::uint64_t>(r);
+    const std::uint64_t seed =
+        run_keys(base).unsigned_integer("seed") + static_cast<std::uint64_t>(r);
     runs.push_back(read_deep_run(seed_folder(top.path(), replicates, seed)));
   }
   if (replicates > 1) {
@@ -247,7 +259,7 @@ ExperimentOutput train_all(const core::Config& base, std::optional<deep::RunSett
 // Parses cfg's settings once, failing before any folder exists when the config cannot run (bad
 // env, agent or key values).
 deep::RunSettings validate(const core::Config& cfg) {
-  if (const auto e = cfg.get<std::string>("experiment"); e != "deep") {
+  if (const std::string e = run_keys(cfg).text("experiment"); e != "deep") {
     usage_fail("config key 'experiment' = '" + e + "': this config is for `maxinfo " + e +
                "`, not `maxinfo deep train`");
   }
@@ -287,8 +299,8 @@ int train_command(const CommonOptions& opts, const YAML::Node& flags, const std:
   }
   const core::Config cfg = load_config(deep_config_defaults(), opts, flags);
   const deep::RunSettings settings = validate(cfg);
-  core::RunFolder top = create_run_folder(
-      opts, "deep-" + cfg.get<std::string>("agent.name") + "-" + cfg.get<std::string>("env.name"));
+  core::RunFolder top =
+      create_run_folder(opts, "deep-" + settings.agent.name + "-" + settings.env_name);
   // A fresh run removes its folder when it fails before its first checkpoint (or a finished
   // CSV); after one, the folder stays so that --resume can continue it.
   try {
@@ -406,10 +418,10 @@ Experiment deep_experiment() {
   };
   e.estimate_cpu_seconds = [](const core::Config& cfg) {
     // agent steps/s on one core, as the agent's entry gives it (docs/deep.md)
-    const deep::AgentEntry* agent = deep::find_agent(cfg.get<std::string>("agent.name"));
+    const deep::AgentEntry* agent = deep::find_agent(agent_name(cfg));
     const double rate =
         agent != nullptr ? agent->info.steps_per_second : deep::AgentInfo{}.steps_per_second;
-    return static_cast<double>(cfg.get<std::int64_t>("steps")) *
+    return static_cast<double>(run_keys(cfg).integer("steps", 1)) *
            static_cast<double>(replicates_of(cfg)) / rate;
   };
   return e;

@@ -9,6 +9,7 @@
 
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
 
 namespace maxinfo::experiments {
 namespace fs = std::filesystem;
@@ -100,8 +101,7 @@ std::vector<std::uint64_t> sweep_seeds(const SweepSpec& spec, const YAML::Node& 
   if (seeds.empty()) {
     core::Config cfg{YAML::Clone(defaults)};
     apply_base(cfg, spec);
-    // get<T> stays: a seed spans [0, 2^64 - 1], past OptionsReader::integer's int64.
-    const auto base_seed = cfg.get<std::uint64_t>("seed");
+    const std::uint64_t base_seed = core::OptionsReader(cfg.root(), "").unsigned_integer("seed");
     const std::int64_t r = std::max<std::int64_t>(1, spec.replicates);
     if (base_seed > std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(r - 1))
       usage_fail(spec.origin + ": key 'replicates' = '" + std::to_string(r) + "' from seed " +

@@ -6,6 +6,7 @@
 
 #include "convert.hpp"
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/run_folder.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
@@ -19,10 +20,11 @@ namespace {
 std::string train(py::handle config, const std::string& out, bool force, int threads) {
   core::Config cfg(deep::deep_defaults());
   merge_config(cfg, config);
-  if (const auto e = cfg.get<std::string>("experiment"); e != "deep")
+  const core::OptionsReader keys(cfg.root(), "");  // the top-level keys, as the CLI reads them
+  if (const std::string e = keys.text("experiment"); e != "deep")
     throw UsageError("config key 'experiment' = '" + e + "': this config is for `maxinfo " + e +
                      "`, not maxinfo.deep.train");
-  if (cfg.get<std::int64_t>("replicates") != 1)
+  if (keys.integer("replicates", 1) != 1)
     throw UsageError(
         "config key 'replicates': maxinfo.deep.train runs one seed (set seed and "
         "call it per seed), `maxinfo deep train` runs several");
