@@ -131,11 +131,7 @@ std::shared_ptr<const Schedule> OptionsReader::probability_schedule(const std::s
 }
 
 DualTemperatureOptions OptionsReader::tuner(const std::string& key) const {
-  try {
-    return dual_temperature_options(node_[key]);
-  } catch (const UsageError& e) {
-    usage_fail("config key '" + dotted(key) + "': " + e.what());
-  }
+  return dual_temperature_options(node_[key], dotted(key));
 }
 
 }  // namespace maxinfo::core

@@ -57,7 +57,7 @@ class OptionsReader {
   /// A schedule of probabilities (core::make_probability_schedule), with the same fallback.
   std::shared_ptr<const Schedule> probability_schedule(const std::string& key,
                                                        const char* fallback = nullptr) const;
-  /// Dual-descent settings (core::dual_temperature_options), errors prefixed like schedule's.
+  /// Dual-descent settings (core::dual_temperature_options), refusals naming KEY.FIELD.
   DualTemperatureOptions tuner(const std::string& key) const;
   /// Throws "config key 'KEY': expected WHAT, got 'V'" for this option.
   [[noreturn]] void refuse(const std::string& key, const std::string& what) const;

@@ -4,8 +4,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "maxinfo/core/config.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "maxinfo/core/options.hpp"
+#include "maxinfo/core/registry.hpp"
 
 namespace maxinfo::core {
 namespace {
@@ -15,14 +18,6 @@ void require(bool ok, const std::string& key, double value, const std::string& r
     throw UsageError("temperature '" + key + "' = " + format_double(value) +
                      " is out of range; allowed: " + range);
   }
-}
-
-double read_number(const YAML::Node& v, const std::string& key) {
-  const std::optional<double> x = v.IsScalar() ? parse_double(v.Scalar()) : std::nullopt;
-  if (!x)
-    throw UsageError("temperature '" + key + "': '" + (v.IsScalar() ? v.Scalar() : "?") +
-                     "' is not a number");
-  return *x;
 }
 
 void validate(const DualTemperatureOptions& o) {
@@ -39,36 +34,37 @@ void validate(const DualTemperatureOptions& o) {
 
 }  // namespace
 
-DualTemperatureOptions dual_temperature_options(const YAML::Node& node) {
+DualTemperatureOptions dual_temperature_options(const YAML::Node& node, const std::string& where) {
   DualTemperatureOptions o;
   if (!node.IsDefined() || node.IsNull()) return o;
-  if (!node.IsMap())
-    throw UsageError("temperature settings must be a map {initial, learning_rate, optimizer, ...}");
-  for (const auto& kv : node) {
-    const std::string key = kv.first.Scalar();
-    const YAML::Node& v = kv.second;
-    if (key == "initial")
-      o.initial = read_number(v, key);
-    else if (key == "learning_rate")
-      o.learning_rate = read_number(v, key);
-    else if (key == "beta1")
-      o.beta1 = read_number(v, key);
-    else if (key == "beta2")
-      o.beta2 = read_number(v, key);
-    else if (key == "epsilon")
-      o.epsilon = read_number(v, key);
-    else if (key == "optimizer") {
-      const std::string name = v.IsScalar() ? v.Scalar() : "";
-      if (name == "adam")
-        o.optimizer = DualOptimizer::adam;
-      else if (name == "sgd")
-        o.optimizer = DualOptimizer::sgd;
-      else
-        throw UsageError("temperature 'optimizer' = '" + name + "'; allowed: adam, sgd");
-    } else {
-      throw UsageError("temperature: unknown key '" + key +
-                       "'; allowed: initial, learning_rate, optimizer, beta1, beta2, epsilon");
-    }
+  if (!node.IsMap()) {
+    usage_fail("config key '" + where +
+               "': expected a map {initial, learning_rate, optimizer, beta1, beta2, epsilon}, "
+               "got " +
+               describe_yaml(node));
+  }
+  const std::vector<std::string> keys = {"initial", "learning_rate", "optimizer",
+                                         "beta1",   "beta2",         "epsilon"};
+  for (const auto& kv : node)
+    if (std::find(keys.begin(), keys.end(), kv.first.Scalar()) == keys.end())
+      usage_fail("config key '" + where +
+                 "': " + unknown_name_message("key", kv.first.Scalar(), keys));
+  // Every key is optional: an absent one keeps DualTemperatureOptions' default.
+  const OptionsReader r(node, where);
+  const auto positive = [](double x) { return x > 0; };
+  const auto unit = [](double x) { return x >= 0 && x < 1; };
+  if (r.has("initial")) o.initial = r.number("initial", positive, "a number > 0");
+  if (r.has("learning_rate")) o.learning_rate = r.number("learning_rate", positive, "a number > 0");
+  if (r.has("beta1")) o.beta1 = r.number("beta1", unit, "a number in [0, 1)");
+  if (r.has("beta2")) o.beta2 = r.number("beta2", unit, "a number in [0, 1)");
+  if (r.has("epsilon")) o.epsilon = r.number("epsilon", positive, "a number > 0");
+  if (r.has("optimizer")) {
+    if (r.is("optimizer", "adam"))
+      o.optimizer = DualOptimizer::adam;
+    else if (r.is("optimizer", "sgd"))
+      o.optimizer = DualOptimizer::sgd;
+    else
+      r.refuse("optimizer", "adam or sgd");
   }
   validate(o);
   return o;

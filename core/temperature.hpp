@@ -27,9 +27,11 @@ struct DualTemperatureOptions {
   double min_log = -30.0, max_log = 30.0;  // log T is kept finite; reaching a bound is reported
 };
 
-/// Reads {initial, learning_rate, optimizer: adam|sgd, beta1, beta2, epsilon} (every key optional);
-/// an unknown key or a bad value throws UsageError naming it and the allowed range.
-DualTemperatureOptions dual_temperature_options(const YAML::Node& node);
+/// Reads {initial, learning_rate, optimizer: adam|sgd, beta1, beta2, epsilon} (every key optional)
+/// through core::OptionsReader; an unknown key or a bad value throws UsageError
+/// "config key 'WHERE.KEY': expected ..., got 'V'" (where: the node's dotted config key).
+DualTemperatureOptions dual_temperature_options(const YAML::Node& node,
+                                                const std::string& where = "tuner");
 
 /// A positive temperature T = exp(θ) tuned by dual descent on θ = log T.
 class DualTemperature {

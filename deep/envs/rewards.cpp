@@ -4,8 +4,10 @@
 #include <cmath>
 #include <numbers>
 #include <utility>
+#include <vector>
 
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/registry.hpp"
 
 namespace maxinfo::deep {
 namespace {
@@ -24,12 +26,12 @@ constexpr std::array<std::pair<Sigmoid, const char*>, 8> kSigmoids{{
 }  // namespace
 
 Sigmoid sigmoid_from_name(std::string_view text) {
-  std::string names;
+  std::vector<std::string> names;
   for (const auto& [s, n] : kSigmoids) {
     if (text == n) return s;
-    names += names.empty() ? n : std::string(", ") + n;
+    names.emplace_back(n);
   }
-  usage_fail("sigmoid '" + std::string(text) + "' is unknown; known: " + names);
+  usage_fail(core::unknown_name_message("sigmoid", text, names));
 }
 
 std::string sigmoid_name(Sigmoid s) {

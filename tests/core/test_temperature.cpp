@@ -83,14 +83,22 @@ TEST(DualTemperature, OptionsFromYamlAreValidated) {
   EXPECT_EQ(o.learning_rate, 0.001);
   EXPECT_EQ(o.optimizer, DualOptimizer::sgd);
   EXPECT_EQ(dual_temperature_options(YAML::Node()).optimizer, DualOptimizer::adam);
-  EXPECT_THAT([] { dual_temperature_options(YAML::Load("{initial: -1}")); },
-              ::testing::ThrowsMessage<UsageError>(HasSubstr("'initial' = -1")));
-  EXPECT_THAT([] { dual_temperature_options(YAML::Load("{lr: 0.1}")); },
-              ::testing::ThrowsMessage<UsageError>(HasSubstr("unknown key 'lr'")));
+  // core::OptionsReader's words, naming the full key
+  EXPECT_THAT([] { dual_temperature_options(YAML::Load("{initial: -1}"), "policy.b.tau_tuner"); },
+              ::testing::ThrowsMessage<UsageError>(::testing::StrEq(
+                  "config key 'policy.b.tau_tuner.initial': expected a number > 0, got '-1'")));
+  EXPECT_THAT(
+      [] { dual_temperature_options(YAML::Load("{lr: 0.1}")); },
+      ::testing::ThrowsMessage<UsageError>(HasSubstr("config key 'tuner': unknown key 'lr'")));
   EXPECT_THAT([] { dual_temperature_options(YAML::Load("{optimizer: rmsprop}")); },
-              ::testing::ThrowsMessage<UsageError>(HasSubstr("allowed: adam, sgd")));
+              ::testing::ThrowsMessage<UsageError>(
+                  HasSubstr("'tuner.optimizer': expected adam or sgd, got 'rmsprop'")));
   EXPECT_THAT([] { dual_temperature_options(YAML::Load("{learning_rate: abc}")); },
-              ::testing::ThrowsMessage<UsageError>(HasSubstr("not a number")));
+              ::testing::ThrowsMessage<UsageError>(HasSubstr("got 'abc'")));
+  EXPECT_THAT([] { dual_temperature_options(YAML::Load("{beta1: 1}")); },
+              ::testing::ThrowsMessage<UsageError>(HasSubstr("expected a number in [0, 1)")));
+  EXPECT_THAT([] { dual_temperature_options(YAML::Load("0.5")); },
+              ::testing::ThrowsMessage<UsageError>(HasSubstr("expected a map")));
 }
 
 TEST(Polyak, MatchesTheClosedForm) {
