@@ -12,6 +12,7 @@
 #include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/core/schedule.hpp"
 #include "maxinfo/gp/kernel.hpp"
+#include "maxinfo/tabular/agents.hpp"
 
 namespace maxinfo::experiments {
 namespace {
@@ -129,6 +130,30 @@ int list_problems(bool markdown) {
   return 0;
 }
 
+// The tabular agents (tabular::agent_registry), each with its options (their schema's rows).
+int list_tabular_agents(bool markdown) {
+  if (markdown) {
+    std::cout << "| agent | how it acts | parameters (default) |\n|---|---|---|\n";
+    for (const tabular::AgentInfo& a : tabular::list_agents())
+      std::cout << "| `" << a.name << "` | " << cell(a.description) << " | "
+                << parameter_cell(a.options,
+                                  [](const core::OptionDoc& d) {
+                                    return "`" + d.key + "` (" + cell(d.default_yaml) + ")";
+                                  })
+                << " |\n";
+    return 0;
+  }
+  for (const tabular::AgentInfo& a : tabular::list_agents()) {
+    std::cout << a.name << "\n    " << a.description << "\n";
+    for (const core::OptionDoc& d : a.options)
+      std::cout << "    " << d.key << " (default " << d.default_yaml << "; " << d.accepts
+                << ")\n        " << d.doc << "\n";
+  }
+  std::cout << "Set a parameter with --set agent.NAME.PARAM=VALUE (maxinfo tabular run); "
+               "schedules are listed by 'maxinfo list schedules'.\n";
+  return 0;
+}
+
 }  // namespace
 
 void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list_deep,
@@ -138,15 +163,16 @@ void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list
   const bool deep_elsewhere = MAXINFO_DEEP_BUILT && !has_deep;
   auto* cmd = app.add_subcommand(
       "list",
-      "List what the registries hold: kernels, schedules, policies, problems, envs, agents, and "
-      "each command's config keys (keys NAME)");
+      "List what the registries hold: kernels, schedules, policies, problems, envs, agents, "
+      "tabular-agents, and each command's config keys (keys NAME)");
   auto what = std::make_shared<std::string>();
   auto table = std::make_shared<std::string>();
   auto markdown = std::make_shared<bool>(false);
-  cmd->add_option("what", *what, "kernels, schedules, policies, problems, envs, agents or keys")
+  cmd->add_option("what", *what,
+                  "kernels, schedules, policies, problems, envs, agents, tabular-agents or keys")
       ->required()
-      ->check(CLI::IsMember(
-          {"kernels", "schedules", "policies", "problems", "envs", "agents", "keys"}));
+      ->check(CLI::IsMember({"kernels", "schedules", "policies", "problems", "envs", "agents",
+                             "tabular-agents", "keys"}));
   cmd->add_option("name", *table,
                   "with keys: whose config keys (bandit, tabular-run, deep, ...; none: the list)");
   cmd->add_flag("--markdown", *markdown,
@@ -166,6 +192,7 @@ void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list
       if (*what == "kernels") return list_kernels(*markdown);
       if (*what == "policies") return list_policies(*markdown);
       if (*what == "problems") return list_problems(*markdown);
+      if (*what == "tabular-agents") return list_tabular_agents(*markdown);
       if (*what == "envs" || *what == "agents") return list_deep(*what, *markdown);
       return list_schedules(*markdown);
     };

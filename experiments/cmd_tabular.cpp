@@ -944,6 +944,14 @@ struct MdpFlags {
   }
 };
 
+// The help's line of a command's keys, from their declaration: "Config keys: seed mdp ... env.*".
+template <class T>
+std::string keys_line(const core::OptionSchema<T>& schema, const std::string& table) {
+  std::string line = "Config keys:";
+  for (const std::string& k : core::top_level_keys(schema.docs())) line += " " + k;
+  return line + " env.* ('maxinfo list keys " + table + "'; env.*: 'maxinfo tabular --help').\n";
+}
+
 // `tabular check`: its flags, help and runner.
 void add_check_subcommand(CLI::App& tab_cmd, CommandRunner& runner,
                           const std::vector<std::string>& command_line) {
@@ -956,12 +964,12 @@ void add_check_subcommand(CLI::App& tab_cmd, CommandRunner& runner,
           "Information weight beta >= 0 (default 0.5)");
   add_common_options(*cmd, *common);
   cmd->footer(
-      "Prints each check, its measured value and bound, PASS or FAIL; exits 1 on any FAIL.\n"
-      "Writes checks.csv, convergence.csv and convergence.png/.svg (||Q_k - Q*|| against k on a "
-      "log\n"
-      "axis beside e_0 gamma^k) into --out (default results/tabular-check-<UTC time>).\n"
-      "Config keys: seed mdp gamma alpha beta bonus_samples prior pairs env.* (see 'maxinfo "
-      "tabular --help').\n"
+      std::string(
+          "Prints each check, its measured value and bound, PASS or FAIL; exits 1 on any FAIL.\n"
+          "Writes checks.csv, convergence.csv and convergence.png/.svg (||Q_k - Q*|| against k on "
+          "a log\naxis beside e_0 gamma^k) into --out (default results/tabular-check-<UTC "
+          "time>).\n") +
+      keys_line(check_options(), "tabular-check") +
       "Example: maxinfo tabular check --env riverswim --alpha 0.05 --beta 1 --out runs/check1");
   cmd->callback([=, &runner] {
     const YAML::Node flags = mdp.overrides();
@@ -984,12 +992,16 @@ void add_solve_subcommand(CLI::App& tab_cmd, CommandRunner& runner,
       ->check(regular_file_validator("bonus file"));
   add_common_options(*cmd, *common);
   cmd->footer(
-      "Solves Q* = T* Q* by soft value iteration, with T* Q = r + gamma P V and\n"
-      "V(s) = alpha log sum_a exp((Q(s,a) + beta I(s,a)) / alpha) (the hard max at alpha 0),\n"
-      "pi(a|s) proportional to exp((Q + beta I) / alpha) (uniform over the argmax at alpha 0).\n"
-      "Writes q.csv (state,action,q), v.csv (state,v) and policy.csv (state,action,probability)\n"
-      "into --out (default results/tabular-solve-<UTC time>). Theory: docs/theory.md section 4.\n"
-      "Config keys: mdp gamma alpha beta bonus tolerance env.* (see 'maxinfo tabular --help').\n"
+      std::string(
+          "Solves Q* = T* Q* by soft value iteration, with T* Q = r + gamma P V and\n"
+          "V(s) = alpha log sum_a exp((Q(s,a) + beta I(s,a)) / alpha) (the hard max at alpha 0),\n"
+          "pi(a|s) proportional to exp((Q + beta I) / alpha) (uniform over the argmax at alpha "
+          "0).\n"
+          "Writes q.csv (state,action,q), v.csv (state,v) and policy.csv "
+          "(state,action,probability)\n"
+          "into --out (default results/tabular-solve-<UTC time>). Theory: docs/theory.md section "
+          "4.\n") +
+      keys_line(solve_options(), "tabular-solve") +
       "Example: maxinfo tabular solve --env riverswim --alpha 0 --out runs/riverswim-optimal");
   cmd->callback([=, &runner] {
     YAML::Node flags = mdp.overrides();
