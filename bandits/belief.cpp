@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/information_gain.hpp"
@@ -12,31 +13,121 @@
 
 namespace maxinfo::bandits {
 
+namespace {
+
+// What the `model` keys say, each value checked on its own; parse_model resolves the `problem`
+// keywords against the problem.
+struct ModelOptions {
+  ModelSettings m;
+  std::optional<gp::KernelType> kernel;  // nullopt: problem
+  LengthscaleOption lengthscale;
+  double outputscale = 1.0;
+  std::optional<double> noise_sd;  // nullopt: problem
+  double prior_mean = 0.0;
+};
+
+const core::OptionSchema<ModelOptions>& model_options() {
+  static const core::OptionSchema<ModelOptions> schema = [] {
+    using O = ModelOptions;
+    using R = core::OptionsReader;
+    using K = std::string;
+    const std::string kernels = "problem, rbf, matern12, matern32 or matern52";
+    core::OptionSchema<O> s;
+    s.option({.key = "model.kernel",
+              .accepts = kernels,
+              .default_yaml = "problem",
+              .doc = "problem = the generating kernel of gp-sample/rkhs (the theory's setting), "
+                     "or rbf with `model.lengthscale` for the test functions; or a kernel of "
+                     "its own"},
+             [](const R& r, const K& k, O& o) {
+               o.kernel.reset();
+               if (r.is(k, "problem")) return;
+               try {
+                 o.kernel = gp::parse_kernel_type(r.text(k));
+               } catch (const UsageError& e) {
+                 usage_fail("config key '" + r.dotted(k) + "': " + e.what());
+               }
+             })
+        .option({.key = "model.lengthscale",
+                 .accepts = "a number > 0, or a list of d of them",
+                 .default_yaml = "!open 0.2",
+                 .doc = "the model's lengthscale (one, or one per axis) unless `model.kernel` is "
+                        "problem on gp-sample/rkhs"},
+                [](const R& r, const K& k, O& o) { o.lengthscale = read_lengthscale(r, k); })
+        .option({.key = "model.outputscale",
+                 .accepts = "a number > 0",
+                 .default_yaml = "1.0",
+                 .doc = "the model's s², likewise"},
+                [](const R& r, const K& k, O& o) { o.outputscale = r.positive(k); })
+        .option({.key = "model.noise_sd",
+                 .accepts = "problem, or a number > 0",
+                 .default_yaml = "problem",
+                 .doc = "problem = `problem.noise_sd` (0.5 for bernoulli-arms; an error if the "
+                        "problem is noise-free)"},
+                [](const R& r, const K& k, O& o) {
+                  o.noise_sd.reset();
+                  if (r.is(k, "problem")) return;
+                  o.noise_sd = r.number(
+                      k, [](double x) { return x > 0; }, "'problem' or a number > 0");
+                })
+        .number("model.prior_mean", &O::prior_mean, "0.0", "the GP's constant prior mean",
+                "a number", {});
+    s.option({.key = "model.refit_every",
+              .accepts = "a non-negative integer",
+              .default_yaml = "0",
+              .doc = "refit the hyperparameters by marginal likelihood every k observations; 0 "
+                     "= never"},
+             [](const R& r, const K& k, O& o) { o.m.refit_every = r.integer(k, 0); })
+        .option({.key = "model.refit_restarts",
+                 .accepts = core::integer_range_text(0, 1000),
+                 .default_yaml = "2",
+                 .doc = "random L-BFGS starts per refit, besides the current hyperparameters"},
+                [](const R& r, const K& k, O& o) {
+                  o.m.refit_restarts = static_cast<int>(r.integer(k, 0, 1000));
+                })
+        .option({.key = "model.representation",
+                 .accepts = "auto, arms or data",
+                 .default_yaml = "auto",
+                 .doc = "arms: the K × K posterior, O(K²) per step; data: O(nK + n²) per step; "
+                        "auto picks the cheaper (see The model)"},
+                [](const R& r, const K& k, O& o) {
+                  o.m.representation = r.text(k);
+                  if (o.m.representation != "auto" && o.m.representation != "arms" &&
+                      o.m.representation != "data")
+                    r.refuse(k, "auto, arms or data");
+                })
+        .option({.key = "model.arm_prior_mean",
+                 .accepts = "a number",
+                 .default_yaml = "0.5",
+                 .doc = "independent Gaussian arms: the prior mean m0"},
+                [](const R& r, const K& k, O& o) { o.m.arm_prior_mean = r.number(k); })
+        .option({.key = "model.arm_prior_count",
+                 .accepts = "a number > 0",
+                 .default_yaml = "1.0",
+                 .doc = "independent Gaussian arms: the pseudo-count κ, prior N(m0, σ²/κ)"},
+                [](const R& r, const K& k, O& o) { o.m.arm_prior_count = r.positive(k); });
+    return s;
+  }();
+  return schema;
+}
+
+}  // namespace
+
+std::vector<core::OptionDoc> model_keys() {
+  return model_options().docs();
+}
+
 YAML::Node model_defaults() {
-  return YAML::Load(R"(
-model:
-  kernel: problem     # problem = gp-sample's / rkhs's generating kernel (the theory's setting; rbf
-                      # with the lengthscale below for other problems) | rbf | matern12 | matern32 | matern52
-  lengthscale: !open 0.2   # the model's lengthscale (a number or a list of d) unless kernel is 'problem'
-  outputscale: 1.0
-  noise_sd: problem   # problem = problem.noise_sd, or a positive number
-  prior_mean: 0.0     # the GP's constant prior mean
-  refit_every: 0      # refit hyperparameters by marginal likelihood every k observations; 0 = never
-  refit_restarts: 2   # random L-BFGS starts per refit (beside the current ones), 0..1000
-  representation: auto  # auto | arms (K x K posterior, O(K^2) per step) | data (O(nK + n^2) per step)
-  arm_prior_mean: 0.5   # independent Gaussian arms: prior mean m0 ...
-  arm_prior_count: 1.0  # ... and pseudo-count kappa (prior N(m0, sigma^2 / kappa))
-)");
+  return core::defaults_of(model_keys(), core::NestedStyle::block);
 }
 
 ModelSettings parse_model(const core::Config& cfg, const ProblemSettings& problem) {
-  ModelSettings m;
+  const ModelOptions o = model_options().parse(cfg.root(), "");
+  ModelSettings m = o.m;
   const core::OptionsReader r(cfg.root()["model"], "model");
-  // Noise.
   double noise_sd = problem.noise_sd;
-  if (!r.is("noise_sd", "problem")) {
-    noise_sd = r.number(
-        "noise_sd", [](double x) { return x > 0; }, "'problem' or a number > 0");
+  if (o.noise_sd) {
+    noise_sd = *o.noise_sd;
   } else if (problem.noise() == RewardNoise::bernoulli) {
     noise_sd = 0.5;  // a Bernoulli reward is 1/2-subgaussian
   } else if (!(noise_sd > 0)) {
@@ -45,40 +136,17 @@ ModelSettings parse_model(const core::Config& cfg, const ProblemSettings& proble
              "needs a positive noise");
   }
   m.arm_noise_sd = noise_sd;
-  m.arm_prior_mean = r.number("arm_prior_mean");
-  m.arm_prior_count = r.positive("arm_prior_count");
-  m.refit_every = r.integer("refit_every", 0);  // 0 = never refit
-  m.refit_restarts = static_cast<int>(r.integer("refit_restarts", 0, 1000));
-  m.representation = cfg.get<std::string>("model.representation");
-  if (m.representation != "auto" && m.representation != "arms" && m.representation != "data")
-    r.refuse("representation", "auto, arms or data");
-  const double prior_mean = r.number("prior_mean");
   if (problem.kind() == ProblemKind::independent) return m;
 
-  const std::string kernel_text = cfg.get<std::string>("model.kernel");
   const bool generating = problem.name == "gp-sample" || problem.name == "rkhs";
-  if (kernel_text == "problem" && generating) {
-    m.gp = {problem.kernel, noise_sd * noise_sd, prior_mean};
+  if (!o.kernel && generating) {
+    m.gp = {problem.kernel, noise_sd * noise_sd, o.prior_mean};
     return m;
   }
-  const gp::KernelType type =
-      kernel_text == "problem" ? gp::KernelType::rbf : gp::parse_kernel_type(kernel_text);
-  Eigen::VectorXd ls(problem.dim);
-  if (cfg.node("model.lengthscale").IsSequence()) {
-    const auto v = cfg.get<std::vector<double>>("model.lengthscale");
-    if (static_cast<int>(v.size()) != problem.dim) {
-      r.refuse("lengthscale", "one lengthscale per dimension (the problem has d = " +
-                                  std::to_string(problem.dim) + "), or one number");
-    }
-    for (int j = 0; j < problem.dim; ++j) {
-      if (!(v[j] > 0) || !std::isfinite(v[j]))
-        r.refuse("lengthscale", "a number > 0, or a list of them");
-      ls[j] = v[j];
-    }
-  } else {
-    ls.setConstant(r.positive("lengthscale"));
-  }
-  m.gp = {gp::Kernel(type, ls, r.positive("outputscale")), noise_sd * noise_sd, prior_mean};
+  const Eigen::VectorXd ls = lengthscales_of(o.lengthscale, problem.dim, r, "lengthscale",
+                                             "the problem has d = " + std::to_string(problem.dim));
+  m.gp = {gp::Kernel(o.kernel.value_or(gp::KernelType::rbf), ls, o.outputscale),
+          noise_sd * noise_sd, o.prior_mean};
   return m;
 }
 

@@ -57,6 +57,9 @@ struct ModelSettings {
   double arm_noise_sd = 0.1;     // σ the independent Gaussian posterior assumes
 };
 
+/// The config keys of `model`, dotted from the config's root ("model.noise_sd"), each declared
+/// once: parse_model reads them through the same declaration.
+std::vector<core::OptionDoc> model_keys();
 /// The config keys of `model` with their defaults.
 YAML::Node model_defaults();
 /// Reads `model`; "problem" values take the problem's kernel and noise (the theory's setting).

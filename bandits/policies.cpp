@@ -896,8 +896,17 @@ std::vector<PolicyInfo> policy_registry() {
   return out;
 }
 
+core::OptionDoc policies_key() {
+  return {.key = "policies",
+          .accepts =
+              "default, or a non-empty list of NAME or {name: NAME, label: LABEL, PARAM: "
+              "VALUE...}",
+          .default_yaml = "!open default",
+          .doc = "the policies to run: `default` (per problem kind, below) or a list (below)"};
+}
+
 YAML::Node policy_defaults() {
-  std::string text = "policies: !open default\npolicy:\n";
+  std::string text = "policies: " + policies_key().default_yaml + "\npolicy:\n";
   for (const PolicyEntry& e : registry().entries()) {
     const PolicyInfo& p = e.info;
     if (p.params.empty()) {

@@ -19,6 +19,7 @@
 #include "maxinfo/bandits/domain.hpp"
 #include "maxinfo/bandits/problem.hpp"
 #include "maxinfo/core/config.hpp"
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/core/schedule.hpp"
@@ -365,6 +366,8 @@ const std::deque<PolicyEntry>& policy_entries();
 const PolicyEntry* find_policy(const std::string& name);
 /// Every policy's description, in registry order.
 std::vector<PolicyInfo> policy_registry();
+/// The `policies` key: what it accepts and its default (`default`), for the config's key table.
+core::OptionDoc policies_key();
 /// `policy: {NAME: {PARAM: default}}` for every policy (schedules as !open nodes), and the
 /// default `policies` list; part of `maxinfo bandit`'s config.
 YAML::Node policy_defaults();

@@ -110,139 +110,269 @@ RewardNoise ProblemSettings::noise() const {
   return name == "bernoulli-arms" ? RewardNoise::bernoulli : RewardNoise::gaussian;
 }
 
+namespace {
+
+// What the `problem` and `arms` keys say, each value checked on its own; parse_problem then
+// checks them against each other (the dimension a test function fixes, the means only
+// independent arms take, the arm counts each arm type allows).
+struct ProblemOptions {
+  ProblemSettings s;
+  int dim = 0;  // problem.dim; 0 = auto
+  gp::KernelType kernel = gp::KernelType::rbf;
+  LengthscaleOption lengthscale;
+  double outputscale = 1.0;
+};
+
+// A plain decimal integer; its range is worded by the cross-checks (arms.count: "at least 2
+// arms", "at most 20000 arms (...)"), which depend on the problem and the arm type.
+std::int64_t plain_integer(const core::OptionsReader& r, const std::string& key) {
+  const YAML::Node v = r.node(key);
+  const bool scalar = v.IsDefined() && v.IsScalar();
+  if (scalar && core::is_non_decimal_integer(v.Scalar()))
+    r.refuse(key, std::string("an integer") + core::kPlainDecimalNote);
+  const auto x = scalar ? core::parse_int64(v.Scalar()) : std::nullopt;
+  if (!x) r.refuse(key, "an integer");
+  return *x;
+}
+
+// A list of numbers; an entry that is no number is refused as KEY[i].
+std::vector<double> numbers(const core::OptionsReader& r, const std::string& key) {
+  const YAML::Node v = r.node(key);
+  if (!v.IsDefined() || !v.IsSequence()) r.refuse(key, "a list of numbers");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const YAML::Node e = v[i];
+    const auto x = e.IsScalar() ? core::parse_double(e.Scalar()) : std::nullopt;
+    if (!x) {
+      usage_fail("config key '" + r.dotted(key) + "[" + std::to_string(i) +
+                 "]': expected a number, got " + core::describe_yaml(e));
+    }
+    out.push_back(*x);
+  }
+  return out;
+}
+
+// One of a fixed set of words (problem.name, arms.type), refused in the registries' wording.
+std::string one_of(const core::OptionsReader& r, const std::string& key, const std::string& what,
+                   const std::vector<std::string>& names) {
+  const std::string name = r.text(key);
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    usage_fail("config key '" + r.dotted(key) +
+               "': " + core::unknown_name_message(what, name, names));
+  return name;
+}
+
+std::vector<std::string> problem_names() {
+  std::vector<std::string> names;
+  for (const auto& [name, _] : problem_table()) names.push_back(name);
+  return names;
+}
+
+// "gp-sample, rkhs, ..., gaussian-arms or bernoulli-arms".
+std::string problem_names_text() {
+  const std::vector<std::string> names = problem_names();
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    text += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return text;
+}
+
+// problem.dim: auto (0) or an integer in [1, 50].
+int read_dim(const core::OptionsReader& r, const std::string& key) {
+  if (r.is(key, "auto")) return 0;
+  const std::string text = r.node(key).IsScalar() ? r.node(key).Scalar() : std::string();
+  if (core::is_non_decimal_integer(text))
+    r.refuse(key, std::string("'auto' or an integer in [1, 50]") + core::kPlainDecimalNote);
+  const auto d = core::parse_int64(text);
+  if (!d || *d < 1 || *d > 50) r.refuse(key, "'auto' or an integer in [1, 50]");
+  return static_cast<int>(*d);
+}
+
+const core::OptionSchema<ProblemOptions>& problem_options() {
+  static const core::OptionSchema<ProblemOptions> schema = [] {
+    using O = ProblemOptions;
+    using R = core::OptionsReader;
+    using K = std::string;
+    core::OptionSchema<O> s;
+    s.option(
+         {.key = "problem.name",
+          .accepts = problem_names_text(),
+          .default_yaml = "gp-sample",
+          .doc = "the problem: what f is and how it is observed (see Problems)"},
+         [](const R& r, const K& k, O& o) { o.s.name = one_of(r, k, "problem", problem_names()); })
+        .option({.key = "problem.dim",
+                 .accepts = "auto, or an integer in [1, 50]",
+                 .default_yaml = "auto",
+                 .doc = "auto = 2 for gp-sample, rkhs and ackley, the function's own dimension "
+                        "otherwise"},
+                [](const R& r, const K& k, O& o) { o.dim = read_dim(r, k); })
+        .option({.key = "problem.noise_sd",
+                 .accepts = "a number >= 0",
+                 .default_yaml = "0.1",
+                 .doc = "σ_n of the Gaussian observation noise"},
+                [](const R& r, const K& k, O& o) {
+                  o.s.noise_sd = r.number(
+                      k, [](double x) { return x >= 0; }, "a number >= 0");
+                })
+        .option({.key = "problem.kernel",
+                 .accepts = "rbf, matern12, matern32 or matern52",
+                 .default_yaml = "rbf",
+                 .doc = "the generating kernel of gp-sample and rkhs"},
+                [](const R& r, const K& k, O& o) {
+                  try {
+                    o.kernel = gp::parse_kernel_type(r.text(k));
+                  } catch (const UsageError& e) {
+                    usage_fail("config key '" + r.dotted(k) + "': " + e.what());
+                  }
+                })
+        .option({.key = "problem.lengthscale",
+                 .accepts = "a number > 0, or a list of d of them",
+                 .default_yaml = "!open 0.2",
+                 .doc = "of the generating kernel: one for every axis, or one per axis (ARD)"},
+                [](const R& r, const K& k, O& o) { o.lengthscale = read_lengthscale(r, k); })
+        .option({.key = "problem.outputscale",
+                 .accepts = "a number > 0",
+                 .default_yaml = "1.0",
+                 .doc = "s² of the generating kernel"},
+                [](const R& r, const K& k, O& o) { o.outputscale = r.positive(k); })
+        .option({.key = "problem.rkhs_norm",
+                 .accepts = "a number > 0",
+                 .default_yaml = "1.0",
+                 .doc = "rkhs: ‖f‖_k"},
+                [](const R& r, const K& k, O& o) { o.s.rkhs_norm = r.positive(k); })
+        .option({.key = "problem.rkhs_centers",
+                 .accepts = core::integer_range_text(1, kMaxRkhsCenters),
+                 .default_yaml = "20",
+                 .doc = "rkhs: the number of centres z_j (their c × c Gram matrix is built)"},
+                [](const R& r, const K& k, O& o) {
+                  o.s.rkhs_centers = r.integer(k, 1, kMaxRkhsCenters);
+                })
+        .option({.key = "problem.means",
+                 .accepts = "a list of numbers (in [0, 1] for bernoulli-arms)",
+                 .default_yaml = "[]",
+                 .doc = "independent arms: the means; [] = `arms.count` means drawn from U[0,1] "
+                        "per replicate"},
+                [](const R& r, const K& k, O& o) { o.s.arm_means = numbers(r, k); })
+        .option(
+            {.key = "arms.type",
+             .accepts = "random, grid, file or continuous",
+             .default_yaml = "random",
+             .doc = "random points in [0,1]^d, a grid, a file, or continuous: the whole box "
+                    "(test functions; policies maximise over it); see Problems"},
+            [](const R& r, const K& k, O& o) {
+              o.s.arms_type = one_of(r, k, "arms type", {"random", "grid", "file", "continuous"});
+            })
+        .option({.key = "arms.count",
+                 .accepts = "an integer >= 2: at most 20000 random arms, 1000000 independent arms",
+                 .default_yaml = "500",
+                 .doc = "K for random arms, and for independent arms without means (refused "
+                        "before any arm is built)"},
+                [](const R& r, const K& k, O& o) { o.s.arm_count = plain_integer(r, k); })
+        .option({.key = "arms.per_axis",
+                 .accepts = "an integer >= 2 (per_axis^d <= 20000 arms)",
+                 .default_yaml = "20",
+                 .doc = "grid arms: points per axis"},
+                [](const R& r, const K& k, O& o) { o.s.grid_per_axis = plain_integer(r, k); })
+        .option({.key = "arms.file",
+                 .accepts = "a file path, or empty",
+                 .default_yaml = "\"\"",
+                 .doc = "file arms: a CSV with a header row, one arm's coordinates per row"},
+                [](const R& r, const K& k, O& o) { o.s.arms_file = r.text(k); });
+    return s;
+  }();
+  return schema;
+}
+
+}  // namespace
+LengthscaleOption read_lengthscale(const core::OptionsReader& r, const std::string& key) {
+  LengthscaleOption l;
+  l.list = r.node(key).IsSequence();
+  if (l.list) {
+    l.values = numbers(r, key);
+  } else {
+    const YAML::Node v = r.node(key);
+    const auto x = v.IsScalar() ? core::parse_double(v.Scalar()) : std::nullopt;
+    l.values = {x ? *x : std::nan("")};
+  }
+  for (double x : l.values)
+    if (!(x > 0) || !std::isfinite(x)) r.refuse(key, "a number > 0, or a list of them");
+  return l;
+}
+
+Eigen::VectorXd lengthscales_of(const LengthscaleOption& l, int d, const core::OptionsReader& r,
+                                const std::string& key, const std::string& why) {
+  if (!l.list) return Eigen::VectorXd::Constant(d, l.values.front());
+  if (static_cast<int>(l.values.size()) != d)
+    r.refuse(key, "one lengthscale per dimension (" + why + "), or one number");
+  return Eigen::Map<const Eigen::VectorXd>(l.values.data(), d);
+}
+
+std::vector<core::OptionDoc> problem_keys() {
+  return problem_options().docs();
+}
+
 YAML::Node problem_defaults() {
-  return YAML::Load(R"(
-problem:
-  name: gp-sample     # gp-sample | rkhs | branin | hartmann3 | hartmann6 | ackley | gaussian-arms | bernoulli-arms
-  dim: auto           # auto = 2 for gp-sample, rkhs and ackley, the function's own otherwise
-  noise_sd: 0.1       # observation noise sigma_n (gaussian problems), >= 0
-  kernel: rbf         # the generating kernel of gp-sample and rkhs: rbf | matern12 | matern32 | matern52
-  lengthscale: !open 0.2   # a number, or a list of d numbers (ARD)
-  outputscale: 1.0
-  rkhs_norm: 1.0      # rkhs: the RKHS norm of f
-  rkhs_centers: 20    # rkhs: number of kernel centres
-  means: []           # gaussian-arms / bernoulli-arms: the arm means; [] = arms.count means ~ U[0,1]
-arms:
-  type: random        # random | grid | file | continuous (test functions; policies maximise over the box)
-  count: 500          # random arms (and independent arms without means)
-  per_axis: 20        # grid arms: points per axis (per_axis^d arms)
-  file: ""            # file arms: CSV with a header row, one arm's coordinates per row
-)");
+  return core::defaults_of(problem_keys(), core::NestedStyle::block);
 }
 
 std::vector<std::pair<std::string, std::string>> list_problems() {
   return problem_table();
 }
 
-ProblemSettings parse_problem(const core::Config& cfg) {
-  ProblemSettings s;
-  const core::OptionsReader problem(cfg.root()["problem"], "problem"),
-      arms(cfg.root()["arms"], "arms");
-  s.name = cfg.get<std::string>("problem.name");
-  std::vector<std::string> names;
-  for (const auto& [name, _] : problem_table()) names.push_back(name);
-  if (std::find(names.begin(), names.end(), s.name) == names.end())
-    usage_fail("config key 'problem.name': " +
-               core::unknown_name_message("problem", s.name, names));
-  s.noise_sd = problem.number(
-      "noise_sd", [](double x) { return x >= 0; }, "a number >= 0");
-  s.arms_type = cfg.get<std::string>("arms.type");
-  const std::vector<std::string> arm_types = {"random", "grid", "file", "continuous"};
-  if (std::find(arm_types.begin(), arm_types.end(), s.arms_type) == arm_types.end()) {
-    usage_fail("config key 'arms.type': " +
-               core::unknown_name_message("arms type", s.arms_type, arm_types));
-  }
-  s.arm_count = cfg.get<std::int64_t>("arms.count");
-  s.grid_per_axis = cfg.get<std::int64_t>("arms.per_axis");
-  s.arms_file = cfg.get<std::string>("arms.file");
+namespace {
 
-  // Dimension: fixed by a test function, else problem.dim (auto = 2).
-  const std::string dim_text = cfg.node("problem.dim").Scalar();
-  int requested = 0;
-  if (!problem.is("dim", "auto")) {
-    const auto d = core::parse_int64(dim_text);
-    if (core::is_non_decimal_integer(dim_text)) {
-      problem.refuse("dim",
-                     std::string("'auto' or an integer in [1, 50]") + core::kPlainDecimalNote);
-    }
-    if (!d || *d < 1 || *d > 50) problem.refuse("dim", "'auto' or an integer in [1, 50]");
-    requested = static_cast<int>(*d);
+// The dimension: fixed by a test function, else problem.dim (auto = 2).
+int resolve_dim(const ProblemOptions& o, const core::OptionsReader& problem) {
+  const std::string& name = o.s.name;
+  if (!is_test_function(name)) return o.dim != 0 ? o.dim : 2;
+  const TestFunction tf = test_function(name);
+  if (tf.dim != 0 && o.dim != 0 && o.dim != tf.dim) {
+    problem.refuse("dim", "auto or " + std::to_string(tf.dim) + " (" + name + " is " +
+                              std::to_string(tf.dim) + "-dimensional)");
   }
-  if (is_test_function(s.name)) {
-    const TestFunction tf = test_function(s.name);
-    if (tf.dim != 0 && requested != 0 && requested != tf.dim) {
-      problem.refuse("dim", "auto or " + std::to_string(tf.dim) + " (" + s.name + " is " +
-                                std::to_string(tf.dim) + "-dimensional)");
-    }
-    s.dim = tf.dim != 0 ? tf.dim : (requested != 0 ? requested : 2);
-  } else {
-    s.dim = requested != 0 ? requested : 2;
-  }
+  return tf.dim != 0 ? tf.dim : (o.dim != 0 ? o.dim : 2);
+}
 
-  if (s.kind() == ProblemKind::independent) {
-    s.arm_means = cfg.get<std::vector<double>>("problem.means");
-    if (s.arms_type != "random") {
-      arms.refuse("type", "random (" + s.name +
-                              " has independent arms without coordinates; give problem.means or "
-                              "arms.count)");
-    }
-    for (std::size_t i = 0; i < s.arm_means.size(); ++i) {
-      const double m = s.arm_means[i];
-      // Rewards, their squares and T-step regret sums must stay finite and exact enough:
-      // |mean| <= 1e12 keeps squared sums over any feasible horizon far below overflow.
-      constexpr double kMaxMean = 1e12;
-      const bool ok = std::isfinite(m) && std::abs(m) <= kMaxMean &&
-                      (s.noise() == RewardNoise::gaussian || (m >= 0 && m <= 1));
-      if (!ok) {
-        usage_fail("config key 'problem.means[" + std::to_string(i) + "]': expected " +
-                   (s.noise() == RewardNoise::bernoulli
-                        ? "a mean in [0, 1] (Bernoulli means must lie in [0, 1])"
-                        : "a Gaussian mean, finite with |mean| <= 1e12") +
-                   ", got '" + format_double(m) + "'");
-      }
-    }
-    const std::int64_t K = s.arm_means.empty() ? s.arm_count : std::int64_t(s.arm_means.size());
-    // Checked before any arm exists: each policy keeps statistics per arm and scans them all
-    // every step, so 10^8 arms took gigabytes before anything else could fail.
-    if (s.arm_means.empty() && K > kMaxIndependentArms) {
-      arms.refuse("count", "at most " + std::to_string(kMaxIndependentArms) + " arms (" + s.name +
-                               ": every policy keeps and scans statistics for each arm)");
-    }
-    if (K < 2) {
-      if (s.arm_means.empty()) arms.refuse("count", "at least 2 arms (a bandit needs K >= 2)");
-      problem.refuse("means", "at least 2 means (a bandit needs K >= 2 arms)");
-    }
-    if (!s.arm_means.empty()) s.arm_count = K;
-    return s;
+// Independent arms: their means (or count) and the arm type they allow.
+void check_independent(ProblemSettings& s, const core::OptionsReader& problem,
+                       const core::OptionsReader& arms) {
+  if (s.arms_type != "random") {
+    arms.refuse("type", "random (" + s.name +
+                            " has independent arms without coordinates; give problem.means or "
+                            "arms.count)");
   }
-  if (!s.arm_means.empty() || cfg.get<std::vector<double>>("problem.means").size() > 0) {
-    problem.refuse("means", "an empty list (only gaussian-arms and bernoulli-arms take means)");
+  for (std::size_t i = 0; i < s.arm_means.size(); ++i) {
+    const double m = s.arm_means[i];
+    // Rewards, their squares and T-step regret sums must stay finite and exact enough:
+    // |mean| <= 1e12 keeps squared sums over any feasible horizon far below overflow.
+    constexpr double kMaxMean = 1e12;
+    const bool ok = std::isfinite(m) && std::abs(m) <= kMaxMean &&
+                    (s.noise() == RewardNoise::gaussian || (m >= 0 && m <= 1));
+    if (!ok) {
+      usage_fail("config key 'problem.means[" + std::to_string(i) + "]': expected " +
+                 (s.noise() == RewardNoise::bernoulli
+                      ? "a mean in [0, 1] (Bernoulli means must lie in [0, 1])"
+                      : "a Gaussian mean, finite with |mean| <= 1e12") +
+                 ", got '" + format_double(m) + "'");
+    }
   }
+  const std::int64_t K = s.arm_means.empty() ? s.arm_count : std::int64_t(s.arm_means.size());
+  // Checked before any arm exists: each policy keeps statistics per arm and scans them all
+  // every step, so 10^8 arms took gigabytes before anything else could fail.
+  if (s.arm_means.empty() && K > kMaxIndependentArms) {
+    arms.refuse("count", "at most " + std::to_string(kMaxIndependentArms) + " arms (" + s.name +
+                             ": every policy keeps and scans statistics for each arm)");
+  }
+  if (K < 2) {
+    if (s.arm_means.empty()) arms.refuse("count", "at least 2 arms (a bandit needs K >= 2)");
+    problem.refuse("means", "at least 2 means (a bandit needs K >= 2 arms)");
+  }
+  if (!s.arm_means.empty()) s.arm_count = K;
+}
 
-  // The generating kernel (gp-sample, rkhs).
-  const gp::KernelType type = gp::parse_kernel_type(cfg.get<std::string>("problem.kernel"));
-  const YAML::Node ls = cfg.node("problem.lengthscale");
-  Eigen::VectorXd lengthscales(s.dim);
-  if (ls.IsSequence()) {
-    const auto v = cfg.get<std::vector<double>>("problem.lengthscale");
-    if (static_cast<int>(v.size()) != s.dim) {
-      problem.refuse("lengthscale", "one lengthscale per dimension (" + std::to_string(s.dim) +
-                                        "), or one number");
-    }
-    for (int j = 0; j < s.dim; ++j) lengthscales[j] = v[j];
-  } else {
-    lengthscales.setConstant(cfg.get<double>("problem.lengthscale"));
-  }
-  for (int j = 0; j < s.dim; ++j) {
-    if (!(lengthscales[j] > 0) || !std::isfinite(lengthscales[j]))
-      problem.refuse("lengthscale", "a number > 0, or a list of them");
-  }
-  const double outputscale = problem.positive("outputscale");
-  s.kernel = gp::Kernel(type, lengthscales, outputscale);
-  s.rkhs_norm = problem.positive("rkhs_norm");
-  // The centres' Gram matrix (c x c doubles) is built: 10000 centres are 800 MB.
-  s.rkhs_centers = problem.integer("rkhs_centers", 1, kMaxRkhsCenters);
-
+// Kernel problems' arms: their count, grid or file against the dimension, and the box.
+void check_kernel_arms(ProblemSettings& s, const ProblemOptions& o, const Eigen::VectorXd& ls,
+                       const core::OptionsReader& arms) {
   if (s.arms_type == "random" && s.arm_count < 2)
     arms.refuse("count", "at least 2 arms (a bandit needs K >= 2)");
   if (s.arms_type == "random" && s.arm_count > 20000) {
@@ -250,7 +380,7 @@ ProblemSettings parse_problem(const core::Config& cfg) {
                 "at most 20000 arms (the GP cache holds K x T values; use arms.type=continuous)");
   }
   if (s.arms_type == "grid") {
-    s.grid_per_axis = arms.integer("per_axis", 2);
+    if (s.grid_per_axis < 2) arms.refuse("per_axis", "an integer >= 2");
     const double K = std::pow(static_cast<double>(s.grid_per_axis), s.dim);
     if (K > 20000) {
       arms.refuse("per_axis", "at most 20000 arms in all (per_axis^d = " + format_double(K) +
@@ -259,7 +389,7 @@ ProblemSettings parse_problem(const core::Config& cfg) {
   }
   if (s.arms_type == "file") {
     const Eigen::MatrixXd X = read_arm_file(s.arms_file);  // validated once here
-    if (requested != 0 && X.cols() != s.dim) {
+    if (o.dim != 0 && X.cols() != s.dim) {
       usage_fail(s.arms_file + ": " + std::to_string(X.cols()) + " coordinate columns, but " +
                  "problem.dim is " + std::to_string(s.dim));
     }
@@ -268,9 +398,8 @@ ProblemSettings parse_problem(const core::Config& cfg) {
                  s.name + " is " + std::to_string(s.dim) + "-dimensional");
     }
     s.dim = static_cast<int>(X.cols());
-    if (s.dim != s.kernel.dim()) {
-      s.kernel = gp::Kernel::isotropic(type, s.dim, lengthscales[0], outputscale);
-    }
+    if (s.dim != s.kernel.dim())
+      s.kernel = gp::Kernel::isotropic(o.kernel, s.dim, ls[0], o.outputscale);
     if (is_test_function(s.name) && ((X.array() < 0).any() || (X.array() > 1).any())) {
       usage_fail(s.arms_file + ": " + s.name + " is defined on [0,1]^" + std::to_string(s.dim) +
                  " but some arm coordinates lie outside it");
@@ -284,6 +413,26 @@ ProblemSettings parse_problem(const core::Config& cfg) {
                             " (the continuous mode needs a test function with a known maximum: " +
                             functions + ")");
   }
+}
+
+}  // namespace
+
+ProblemSettings parse_problem(const core::Config& cfg) {
+  const ProblemOptions o = problem_options().parse(cfg.root(), "");
+  const core::OptionsReader problem(cfg.root()["problem"], "problem"),
+      arms(cfg.root()["arms"], "arms");
+  ProblemSettings s = o.s;
+  s.dim = resolve_dim(o, problem);
+  if (s.kind() == ProblemKind::independent) {
+    check_independent(s, problem, arms);
+    return s;
+  }
+  if (!s.arm_means.empty())
+    problem.refuse("means", "an empty list (only gaussian-arms and bernoulli-arms take means)");
+  const Eigen::VectorXd ls =
+      lengthscales_of(o.lengthscale, s.dim, problem, "lengthscale", std::to_string(s.dim));
+  s.kernel = gp::Kernel(o.kernel, ls, o.outputscale);
+  check_kernel_arms(s, o, ls, arms);
   return s;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "maxinfo/core/config.hpp"
+#include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/gp/kernel.hpp"
 
 namespace maxinfo::bandits {
@@ -55,10 +56,26 @@ struct ProblemFamily {
 /// The families gp-sample, rkhs, gaussian-arms and bernoulli-arms (names no test function takes).
 std::span<const ProblemFamily> problem_families();
 
+/// The config keys of `problem` and `arms`, dotted from the config's root ("problem.noise_sd"),
+/// each declared once: parse_problem reads them through the same declaration.
+std::vector<core::OptionDoc> problem_keys();
 /// The config keys of `problem` and `arms` with their defaults (part of `maxinfo bandit`'s config).
 YAML::Node problem_defaults();
 /// Reads and validates the `problem` and `arms` sections; errors name the key, value and range.
 ProblemSettings parse_problem(const core::Config& cfg);
+
+/// A lengthscale key as written: one number for every axis, or a list of d numbers (ARD).
+struct LengthscaleOption {
+  std::vector<double> values{0.2};
+  bool list = false;
+};
+/// Reads r's key: a number > 0, or a list of them; a list entry that is no number is refused
+/// as KEY[i].
+LengthscaleOption read_lengthscale(const core::OptionsReader& r, const std::string& key);
+/// The d lengthscales of l; a list of another length is refused as "expected one lengthscale
+/// per dimension (WHY), or one number".
+Eigen::VectorXd lengthscales_of(const LengthscaleOption& l, int d, const core::OptionsReader& r,
+                                const std::string& key, const std::string& why);
 /// Every problem name, with a one-line description, for `maxinfo list problems`.
 std::vector<std::pair<std::string, std::string>> list_problems();
 

@@ -12,13 +12,6 @@
 #include "maxinfo/core/statistics.hpp"
 
 namespace maxinfo::bandits {
-namespace {
-
-void merge_into(YAML::Node target, const YAML::Node& source) {
-  for (auto kv : source) target[kv.first.Scalar()] = kv.second;
-}
-
-}  // namespace
 
 std::uint64_t label_id(const std::string& label) {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
@@ -29,38 +22,55 @@ std::uint64_t label_id(const std::string& label) {
   return h;
 }
 
+const core::OptionSchema<BanditSettings>& bandit_options() {
+  static const core::OptionSchema<BanditSettings> schema = [] {
+    using S = BanditSettings;
+    core::OptionSchema<S> s;
+    s.option({.key = "experiment",
+              .accepts = "bandit",
+              .default_yaml = "bandit",
+              .doc = "which experiment the config is for (read by compare; `maxinfo bandit` "
+                     "refuses another value)"},
+             [](const core::OptionsReader& r, const std::string& k, S&) {
+               if (const std::string e = r.text(k); e != "bandit") {
+                 usage_fail("config key '" + r.dotted(k) + "' = '" + e +
+                            "': this config is for `maxinfo " + e + "`, not `maxinfo bandit`");
+               }
+             })
+        .seed("seed", &S::seed, "0",
+              "master seed: every problem draw, noise sequence and policy stream derives from it")
+        .integer("horizon", &S::horizon, "2000", "T, the steps of each run", 1, 1000000)
+        .integer("replicates", &S::replicates, "20",
+                 "independent problem draws; every policy sees the same draws and noise", 1, 100000)
+        .integer("continuous.candidates", &S::continuous_candidates, "1000",
+                 "continuous mode: the uniform points Boltzmann policies sample from per step", 2)
+        .integer("continuous.evaluations", &S::continuous_evaluations, "300",
+                 "continuous mode: DIRECT-L evaluations per step before the L-BFGS polish", 10,
+                 std::numeric_limits<int>::max());
+    return s;
+  }();
+  return schema;
+}
+
+std::vector<core::OptionDoc> bandit_config_keys() {
+  std::vector<core::OptionDoc> keys = bandit_options().docs();
+  for (const std::vector<core::OptionDoc>& part : {problem_keys(), model_keys()})
+    keys.insert(keys.end(), part.begin(), part.end());
+  keys.push_back(policies_key());
+  return keys;
+}
+
 YAML::Node bandit_defaults() {
-  YAML::Node d = YAML::Load(R"(
-experiment: bandit  # which experiment a config is for (maxinfo compare reads it)
-seed: 0             # master seed: every problem draw, noise sequence and policy stream derives from it
-horizon: 2000       # T, steps per run
-replicates: 20      # independent problem draws; every policy sees the same draws and noise
-continuous:
-  candidates: 1000  # continuous mode: Boltzmann policies sample from this many uniform points per step
-  evaluations: 300  # continuous mode: DIRECT-L evaluations per step before the L-BFGS polish
-)");
-  merge_into(d, problem_defaults());
-  merge_into(d, model_defaults());
-  merge_into(d, policy_defaults());
+  YAML::Node d = core::defaults_of(bandit_config_keys(), core::NestedStyle::block);
+  d["policy"] = policy_defaults()["policy"];
   return d;
 }
 
 BanditSettings parse_bandit_settings(const core::Config& cfg) {
-  BanditSettings s;
-  if (const auto e = cfg.get<std::string>("experiment"); e != "bandit") {
-    usage_fail("config key 'experiment' = '" + e + "': this config is for `maxinfo " + e +
-               "`, not `maxinfo bandit`");
-  }
-  s.seed = cfg.get<std::uint64_t>("seed");
-  s.horizon = cfg.get_integer("horizon", 1, 1000000);  // T
-  s.replicates = cfg.get_integer("replicates", 1, 100000);
+  BanditSettings s = bandit_options().parse(cfg.root(), "");
   s.problem = parse_problem(cfg);
   s.model = parse_model(cfg, s.problem);
   s.policies = parse_policies(cfg, s.problem.kind(), s.problem.continuous());
-  s.continuous_candidates =
-      cfg.get_integer("continuous.candidates", 2, std::numeric_limits<std::int64_t>::max());
-  s.continuous_evaluations = static_cast<int>(
-      cfg.get_integer("continuous.evaluations", 10, std::numeric_limits<int>::max()));
   return s;
 }
 

@@ -11,6 +11,7 @@
 #include "maxinfo/bandits/policy.hpp"
 #include "maxinfo/bandits/problem.hpp"
 #include "maxinfo/core/config.hpp"
+#include "maxinfo/core/option_schema.hpp"
 
 namespace maxinfo::bandits {
 
@@ -32,6 +33,12 @@ struct BanditSettings {
   int continuous_evaluations = 300;           // continuous mode: DIRECT-L budget per step
 };
 
+/// The experiment's own keys (experiment, seed, horizon, replicates, continuous.*), declared
+/// once; parse_bandit_settings reads them through it.
+const core::OptionSchema<BanditSettings>& bandit_options();
+/// Every config key of `maxinfo bandit` but the policies' parameters (`policy.NAME.PARAM`: the
+/// policies' own tables), dotted from the root, in the order of bandit_defaults.
+std::vector<core::OptionDoc> bandit_config_keys();
 /// Every key `maxinfo bandit` accepts, with its default (the built-in experiment).
 YAML::Node bandit_defaults();
 /// Reads and validates a resolved config; errors name the key, the value and what is allowed.

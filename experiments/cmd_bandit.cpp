@@ -10,6 +10,7 @@
 #include "experiments/bandit_report.hpp"
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"
+#include "experiments/key_tables.hpp"
 #include "maxinfo/bandits/runner.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/parallel.hpp"
@@ -17,6 +18,13 @@
 
 namespace maxinfo::experiments {
 namespace {
+
+const bool key_table_registered =
+    register_key_table({.name = "bandit",
+                        .description = "maxinfo bandit (and compare's bandit experiment): the "
+                                       "run, problem, arms and model keys (policy.*: maxinfo list "
+                                       "policies)",
+                        .keys = bandits::bandit_config_keys});
 
 // Runs a resolved config, already parsed into settings, into an empty folder: the one code path
 // of `bandit` and compare.
@@ -91,10 +99,9 @@ Experiment bandit_experiment() {
             // x 2000 steps on K = 500 arms), scaled by the arm count; continuous mode 9 ms
             // (hartmann6, T = 200, 1000 candidates, refits every 10 steps; docs/performance.md).
             const bandits::BanditSettings s = bandits::parse_bandit_settings(cfg);
-            const double arms = cfg.has("arms.count") ? cfg.get<double>("arms.count") : 500.0;
-            const double per_step = cfg.get<std::string>("arms.type") == "continuous"
-                                        ? 9e-3
-                                        : 65e-6 * std::max(1.0, arms / 500.0);
+            const double arms = static_cast<double>(s.problem.arm_count);
+            const double per_step =
+                s.problem.continuous() ? 9e-3 : 65e-6 * std::max(1.0, arms / 500.0);
             return per_step * static_cast<double>(s.policies.size()) *
                    static_cast<double>(s.replicates) * static_cast<double>(s.horizon);
           }};
@@ -108,7 +115,8 @@ void add_bandit_command(CLI::App& app, CommandRunner& runner,
       "With no arguments it runs the built-in experiment: gp-sample (RBF, d = 2, K = 500 arms,\n"
       "sigma_n = 0.1), T = 2000, 20 replicates, policies eps-maxinfo, boltzmann-maxinfo, gp-ucb,\n"
       "gp-ts, eps-greedy, boltzmann, greedy.\n"
-      "Config sections (--config FILE.yaml or --set KEY=VALUE; docs/bandits.md has every key):\n"
+      "Config sections (--config FILE.yaml or --set KEY=VALUE; 'maxinfo list keys bandit'\n"
+      "prints every key with its default, what it accepts and what it means):\n"
       "  seed horizon replicates  problem.{name,dim,noise_sd,kernel,lengthscale,...}\n"
       "  arms.{type,count,per_axis,file}  model.{kernel,noise_sd,refit_every,...}\n"
       "  policies: [NAME | {name: NAME, label: LABEL, PARAM: VALUE}]\n"

@@ -1,6 +1,9 @@
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "maxinfo/bandits/runner.hpp"
 #include "test_helpers.hpp"
@@ -89,3 +92,92 @@ TEST(BanditRunner, SummaryStatisticsOfKnownTraces) {
 }
 
 }  // namespace
+
+// ------------------------------------------------------------------- the declared config keys
+
+// The keys of a defaults tree, dotted ("problem.noise_sd"), leaving out the policies' own map.
+void dotted_keys(const YAML::Node& node, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& kv : node) {
+    const std::string key = prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar();
+    if (key == "policy") continue;
+    if (kv.second.IsMap() && kv.second.Tag() != "!open")
+      dotted_keys(kv.second, key, out);
+    else
+      out.push_back(key);
+  }
+}
+
+TEST(BanditConfigKeys, TheDefaultsAreTheDeclaredKeysInOrder) {
+  std::vector<std::string> declared, defaults;
+  for (const core::OptionDoc& d : bandit_config_keys()) declared.push_back(d.key);
+  dotted_keys(bandit_defaults(), "", defaults);
+  EXPECT_EQ(declared, defaults);
+  EXPECT_TRUE(bandit_defaults()["policy"]["eps-maxinfo"].IsMap());
+  for (const core::OptionDoc& d : bandit_config_keys()) {
+    EXPECT_FALSE(d.accepts.empty()) << d.key;
+    EXPECT_FALSE(d.doc.empty()) << d.key;
+  }
+}
+
+// Parsing the declared defaults gives the settings structs' own initial values: the
+// declaration and the structs cannot drift apart unnoticed.
+TEST(BanditConfigKeys, TheDeclaredDefaultsParseToTheSettingsInitialValues) {
+  const BanditSettings parsed = settings_with({});
+  const BanditSettings init;
+  EXPECT_EQ(parsed.seed, init.seed);
+  EXPECT_EQ(parsed.horizon, init.horizon);
+  EXPECT_EQ(parsed.replicates, init.replicates);
+  EXPECT_EQ(parsed.continuous_candidates, init.continuous_candidates);
+  EXPECT_EQ(parsed.continuous_evaluations, init.continuous_evaluations);
+  const ProblemSettings &p = parsed.problem, &q = init.problem;
+  EXPECT_EQ(p.name, "gp-sample");
+  EXPECT_EQ(p.dim, q.dim);
+  EXPECT_EQ(p.noise_sd, q.noise_sd);
+  EXPECT_EQ(p.kernel.type(), q.kernel.type());
+  EXPECT_EQ(p.kernel.lengthscales(), q.kernel.lengthscales());
+  EXPECT_EQ(p.kernel.outputscale(), q.kernel.outputscale());
+  EXPECT_EQ(p.rkhs_norm, q.rkhs_norm);
+  EXPECT_EQ(p.rkhs_centers, q.rkhs_centers);
+  EXPECT_EQ(p.arm_means, q.arm_means);
+  EXPECT_EQ(p.arms_type, q.arms_type);
+  EXPECT_EQ(p.arm_count, q.arm_count);
+  EXPECT_EQ(p.grid_per_axis, q.grid_per_axis);
+  EXPECT_EQ(p.arms_file, q.arms_file);
+  const ModelSettings &m = parsed.model, &n = init.model;
+  EXPECT_EQ(m.gp.kernel.type(), n.gp.kernel.type());
+  EXPECT_EQ(m.gp.kernel.lengthscales(), n.gp.kernel.lengthscales());
+  EXPECT_EQ(m.gp.kernel.outputscale(), n.gp.kernel.outputscale());
+  EXPECT_DOUBLE_EQ(m.gp.noise_variance, n.gp.noise_variance);
+  EXPECT_EQ(m.gp.prior_mean, n.gp.prior_mean);
+  EXPECT_EQ(m.refit_every, n.refit_every);
+  EXPECT_EQ(m.representation, n.representation);
+  EXPECT_EQ(m.refit_restarts, n.refit_restarts);
+  EXPECT_EQ(m.arm_prior_mean, n.arm_prior_mean);
+  EXPECT_EQ(m.arm_prior_count, n.arm_prior_count);
+  EXPECT_EQ(m.arm_noise_sd, n.arm_noise_sd);
+  // the model keys the default (kernel: problem on gp-sample) leaves aside, on a test function
+  const BanditSettings branin = settings_with({"problem.name=branin"});
+  EXPECT_EQ(branin.model.gp.kernel.lengthscales(), n.gp.kernel.lengthscales());
+  EXPECT_EQ(branin.model.gp.kernel.outputscale(), n.gp.kernel.outputscale());
+}
+
+// Every declared key is read: a bad value of each is refused naming the full key, and each
+// integer refuses 2.5.
+TEST(BanditConfigKeys, EveryKeyRefusesABadValueNamingIt) {
+  using maxinfo::bandits::testing::usage_message;
+  for (const core::OptionDoc& d : bandit_config_keys()) {
+    const std::string bad = d.key == "arms.file" ? "[1]" : "x";
+    EXPECT_THAT(usage_message({d.key + "=" + bad}),
+                ::testing::HasSubstr("config key '" + d.key + "'"))
+        << d.key;
+    if (d.accepts.find("integer") == std::string::npos) continue;
+    const std::string msg = usage_message({d.key + "=2.5"});
+    EXPECT_THAT(msg, ::testing::HasSubstr("config key '" + d.key + "'")) << d.key;
+    EXPECT_THAT(msg, ::testing::HasSubstr("got '2.5'")) << d.key;
+  }
+  EXPECT_EQ(usage_message({"problem.kernel=cosine"}),
+            "config key 'problem.kernel': unknown kernel 'cosine'; valid kernels: rbf, matern12, "
+            "matern32, matern52");
+  EXPECT_EQ(usage_message({"model.lengthscale=-1"}),
+            "config key 'model.lengthscale': expected a number > 0, or a list of them, got '-1'");
+}

@@ -226,5 +226,27 @@ TEST(CliBandit, APolicyRegisteredFromATestFileRunsEndToEnd) {
   EXPECT_THAT(run_maxinfo("list policies").output, ::testing::Not(HasSubstr("round-robin")));
 }
 
+// `maxinfo list keys bandit` prints the declared keys: the table docs/bandits.md holds.
+TEST(CliBandit, ListKeysBanditPrintsEveryConfigKey) {
+  const CommandOutput names = run_maxinfo("list keys");
+  ASSERT_EQ(names.exit_code, 0) << names.output;
+  EXPECT_THAT(names.output, HasSubstr("bandit\n    maxinfo bandit"));
+  const CommandOutput md = run_maxinfo("list keys bandit --markdown");
+  ASSERT_EQ(md.exit_code, 0) << md.output;
+  EXPECT_EQ(md.output.rfind("| key | default | accepts | meaning |\n|---|---|---|---|\n", 0), 0u);
+  EXPECT_THAT(md.output, HasSubstr("| `horizon` | 2000 | an integer in [1, 1000000] |"));
+  EXPECT_THAT(md.output, HasSubstr("| `problem.lengthscale` | 0.2 | a number > 0, or a list"));
+  EXPECT_THAT(md.output, HasSubstr("| `model.noise_sd` | problem | problem, or a number > 0 |"));
+  EXPECT_THAT(md.output, HasSubstr("| `policies` | default |"));
+  std::size_t rows = 0;
+  for (std::size_t at = md.output.find("\n| `"); at != std::string::npos;
+       at = md.output.find("\n| `", at + 1))
+    ++rows;
+  EXPECT_EQ(rows, 30u);  // experiment .. continuous.*, problem.*, arms.*, model.*, policies
+  const CommandOutput text = run_maxinfo("list keys bandit");
+  EXPECT_THAT(text.output, HasSubstr("arms.count (default 500): an integer >= 2"));
+  EXPECT_THAT(run_maxinfo("bandit --help").output, HasSubstr("maxinfo list keys bandit"));
+}
+
 }  // namespace
 }  // namespace maxinfo::testing
