@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <yaml-cpp/yaml.h>
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "../cli/cli_helpers.hpp"
 #include "maxinfo/core/csv.hpp"
@@ -423,6 +425,57 @@ TEST(CliTabular, SweepReportsTheLargestSolvedSize) {
   ASSERT_EQ(s.rows.size(), 2u);
   EXPECT_EQ(s.rows[0][s.column("largest_size_solved")], "8");
   EXPECT_TRUE(fs::exists(dir.path() / "s/sweep.png"));
+}
+
+// The leaf keys of a config map, dotted, in order.
+void leaf_keys(const YAML::Node& map, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& kv : map) {
+    const std::string key = prefix + kv.first.Scalar();
+    if (kv.second.IsMap() && kv.second.size() > 0)
+      leaf_keys(kv.second, key + ".", out);
+    else
+      out.push_back(key);
+  }
+}
+
+// The keys of `maxinfo list keys NAME --markdown`, in its order.
+std::vector<std::string> table_keys(const std::string& name) {
+  const CommandOutput out = run_maxinfo("list keys " + name + " --markdown");
+  EXPECT_EQ(out.exit_code, 0) << out.output;
+  std::vector<std::string> keys;
+  std::istringstream lines(out.output);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("| `", 0) == 0) keys.push_back(line.substr(3, line.find('`', 3) - 3));
+  return keys;
+}
+
+// The key tables and the config.yaml a run writes come from one declaration: every key of
+// `list keys tabular-run` is in config.yaml (a ~ schedule as it ran), in the same order, and
+// every agent of `list tabular-agents` has its agent.NAME.* rows there.
+TEST(CliTabular, TheKeyTablesAreTheKeysTheRunsRecord) {
+  TempDir dir("tab-keys");
+  ASSERT_EQ(run_maxinfo("tabular run --quiet --episodes 3 --replicates 1 --agents psrl --out " +
+                        dir.str("r"))
+                .exit_code,
+            0);
+  std::vector<std::string> recorded;
+  leaf_keys(YAML::LoadFile(dir.str("r") + "/config.yaml"), "", recorded);
+  EXPECT_EQ(table_keys("tabular-run"), recorded);
+  ASSERT_EQ(run_maxinfo("tabular check --quiet --set pairs=3 --out " + dir.str("c")).exit_code, 0);
+  recorded.clear();
+  leaf_keys(YAML::LoadFile(dir.str("c") + "/config.yaml"), "", recorded);
+  EXPECT_EQ(table_keys("tabular-check"), recorded);
+  const CommandOutput agents = run_maxinfo("list tabular-agents --markdown");
+  ASSERT_EQ(agents.exit_code, 0) << agents.output;
+  const std::vector<std::string> run_keys = table_keys("tabular-run");
+  for (const char* a : {"q-learning", "soft-q", "maxinfo-soft", "eps-maxinfo", "psrl", "ucbvi"}) {
+    EXPECT_THAT(agents.output, HasSubstr(std::string("| `") + a + "` | ")) << a;
+    const std::string prefix = std::string("agent.") + a + ".";
+    EXPECT_TRUE(std::any_of(run_keys.begin(), run_keys.end(), [&](const std::string& k) {
+      return k.rfind(prefix, 0) == 0;
+    })) << a;
+  }
+  EXPECT_THAT(agents.output, HasSubstr("`plan_max_sweeps` (5000)"));
 }
 
 }  // namespace

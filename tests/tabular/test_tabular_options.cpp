@@ -220,6 +220,7 @@ TEST(TabularOptions, EnvKeysParseToTheEnvsDefaultsAndRefuseBadValuesByKey) {
             "got '0'");
   EXPECT_EQ(refusal("fail_prob", "2"),
             "config key 'env.fail_prob': expected 0 <= fail_prob <= 1, got '2'");
+  EXPECT_EQ(refusal("slip", "1.5"), "config key 'env.slip': expected 0 <= slip <= 1, got '1.5'");
   EXPECT_THAT(refusal("mapping_seed", "-1"), HasSubstr("config key 'env.mapping_seed': expected"));
   EXPECT_THAT(refusal("randomize_actions", "maybe"),
               HasSubstr("config key 'env.randomize_actions': expected true or false"));
