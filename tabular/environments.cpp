@@ -383,8 +383,8 @@ const core::OptionSchema<EnvParams>& env_options() {
            "a registered one",
            "a registered environment");
     positive_or_default(s, "size", &P::size,
-                        "~ = the env's default (riverswim 6, deepsea 10, chain 5, garnet 50, "
-                        "gridworld 6)");
+                        "chain length, DeepSea N, Garnet S, gridworld side; ~ = the env's default "
+                        "(riverswim 6, deepsea 10, chain 5, garnet 50, gridworld 6)");
     positive_or_default(s, "actions", &P::actions, "garnet: actions (~ = 4)");
     positive_or_default(s, "branching", &P::branching, "garnet: successors per (s, a) (~ = 3)");
     s.number("fail_prob", &P::fail_prob, "0.1",
