@@ -580,49 +580,110 @@ const char* kTauDefault = "!open {type: power, c: 1.0, alpha: 0.5}";
 const char* kEntropyDefault = "!open {type: power, c: 1.0, alpha: 0.3333333333333333}";
 const char* kTunerDefault = "{initial: 1.0, learning_rate: 0.01, optimizer: adam}";
 
-std::vector<PolicyParam> boltzmann_params(bool maxinfo) {
-  std::vector<PolicyParam> p = {
-      {.name = "tau",
-       .default_yaml = kTauDefault,
-       .description = "temperature tau_t: a schedule, or 'auto' (dual descent to entropy_target)"},
-      {.name = "entropy_target",
-       .default_yaml = kEntropyDefault,
-       .description = "with tau: auto, the target entropy is log(K) times this schedule"},
-      {.name = "tau_tuner",
-       .default_yaml = kTunerDefault,
-       .description = "with tau: auto, the dual-descent settings for log tau"},
-  };
-  if (maxinfo) {
-    p.push_back({.name = "lambda",
-                 .default_yaml = "same",
-                 .description = "information weight lambda_t: 'same' (= tau_t, paper eq. 7: "
-                                "exp(mu/tau + I)), a schedule, or 'auto' (dual descent on log "
-                                "lambda against a Polyak policy)"});
-    p.push_back({.name = "lambda_tuner",
-                 .default_yaml = kTunerDefault,
-                 .description = "with lambda: auto, the dual-descent settings"});
-    p.push_back({.name = "polyak",
-                 .default_yaml = "0.005",
-                 .description = "with lambda: auto, the Polyak rate of the target logits"});
-  }
-  return p;
+using Reader = core::OptionsReader;
+using Key = std::string;
+
+const char* kTunerAccepts = "dual-descent settings {initial, learning_rate, optimizer}";
+
+// Boltzmann's temperature, for Boltzmann and Boltzmann-MaxInfo (O derives from BoltzmannOptions).
+// Functions, not namespace-scope schemas: a policy registered from another file's static
+// initialiser builds the built-in entries first, possibly before such an object is constructed.
+template <class O>
+void add_boltzmann_options(core::OptionSchema<O>& s) {
+  s.option({.key = "tau",
+            .accepts = "a schedule, or auto",
+            .default_yaml = kTauDefault,
+            .doc = "temperature tau_t: a schedule, or 'auto' (dual descent to entropy_target)"},
+           [](const Reader& r, const Key& k, O& o) {
+             o.tau = r.is(k, "auto") ? nullptr : r.schedule(k);
+           })
+      .option({.key = "entropy_target",
+               .accepts = "a schedule",
+               .default_yaml = kEntropyDefault,
+               .doc = "with tau: auto, the target entropy is log(K) times this schedule"},
+              [](const Reader& r, const Key& k, O& o) { o.entropy_target = r.schedule(k); })
+      .option({.key = "tau_tuner",
+               .accepts = kTunerAccepts,
+               .default_yaml = kTunerDefault,
+               .doc = "with tau: auto, the dual-descent settings for log tau"},
+              [](const Reader& r, const Key& k, O& o) { o.tau_tuner = r.tuner(k); });
 }
 
-// A function, not a namespace-scope vector: a policy registered from another file's static
-// initialiser builds the built-in entries first, possibly before such a vector is constructed.
-std::vector<PolicyParam> confidence_params() {
-  return {{.name = "beta",
-           .default_yaml = "srinivas",
-           .description = "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
-          {.name = "delta",
-           .default_yaml = "0.1",
-           .description = "confidence level delta in (0, 1) of the Srinivas schedule"}};
+core::OptionSchema<BoltzmannOptions> boltzmann_options() {
+  core::OptionSchema<BoltzmannOptions> s;
+  add_boltzmann_options(s);
+  return s;
 }
 
-std::vector<PolicyParam> epsilon_params() {
-  return {{.name = "epsilon",
-           .default_yaml = kEpsilonDefault,
-           .description = "exploration rate eps_t (a schedule)"}};
+core::OptionSchema<BoltzmannMaxInfoOptions> boltzmann_maxinfo_options() {
+  using O = BoltzmannMaxInfoOptions;
+  core::OptionSchema<O> s;
+  add_boltzmann_options(s);
+  s.option({.key = "lambda",
+            .accepts = "same, auto or a schedule",
+            .default_yaml = "same",
+            .doc = "information weight lambda_t: 'same' (= tau_t, paper eq. 7: exp(mu/tau + I)), a "
+                   "schedule, or 'auto' (dual descent on log lambda against a Polyak policy)"},
+           [](const Reader& r, const Key& k, O& o) {
+             if (r.is(k, "same")) {
+               o.lambda_rule = LambdaRule::same;
+             } else if (r.is(k, "auto")) {
+               o.lambda_rule = LambdaRule::tuned;
+             } else {
+               o.lambda_rule = LambdaRule::schedule;
+               o.lambda = r.schedule(k);
+             }
+           })
+      .option({.key = "lambda_tuner",
+               .accepts = kTunerAccepts,
+               .default_yaml = kTunerDefault,
+               .doc = "with lambda: auto, the dual-descent settings"},
+              [](const Reader& r, const Key& k, O& o) { o.lambda_tuner = r.tuner(k); })
+      .number("polyak", &O::polyak, "0.005",
+              "with lambda: auto, the Polyak rate of the target logits", "a number in (0, 1]",
+              [](double x) { return x > 0 && x <= 1; });
+  return s;
+}
+
+core::OptionSchema<ConfidenceOptions> confidence_options() {
+  using O = ConfidenceOptions;
+  core::OptionSchema<O> s;
+  s.option({.key = "beta",
+            .accepts = "srinivas, or a number > 0",
+            .default_yaml = "srinivas",
+            .doc = "'srinivas' (2 log(K t^2 pi^2 / (6 delta))) or a fixed beta > 0"},
+           [](const Reader& r, const Key& k, O& o) {
+             if (!r.is(k, "srinivas")) o.beta = r.positive(k);
+           })
+      .number("delta", &O::delta, "0.1",
+              "confidence level delta in (0, 1) of the Srinivas schedule", "a number in (0, 1)",
+              [](double x) { return x > 0 && x < 1; });
+  return s;
+}
+
+core::OptionSchema<EpsilonOptions> epsilon_options() {
+  core::OptionSchema<EpsilonOptions> s;
+  s.probability_schedule("epsilon", &EpsilonOptions::epsilon, kEpsilonDefault,
+                         "exploration rate eps_t (a schedule)");
+  return s;
+}
+
+// A noise-scaled parameter: 'auto' (NaN, resolved by the maker) or a number > 0.
+template <class O>
+core::OptionSchema<O> auto_or_positive(const Key& key, double O::*member, const std::string& doc) {
+  core::OptionSchema<O> s;
+  s.option({.key = key, .accepts = "auto, or a number > 0", .default_yaml = "auto", .doc = doc},
+           [member](const Reader& r, const Key& k, O& o) {
+             if (!r.is(k, "auto")) o.*member = r.positive(k);
+           });
+  return s;
+}
+
+core::OptionSchema<KlUcbOptions> kl_ucb_options() {
+  core::OptionSchema<KlUcbOptions> s;
+  s.number("c", &KlUcbOptions::c, "0.0", "coefficient of ln ln t (0 is the usual practical choice)",
+           "a number >= 0", [](double x) { return x >= 0; });
+  return s;
 }
 
 // Auto-tuned temperatures follow an entropy over a fixed candidate set.
@@ -632,48 +693,6 @@ void refuse_auto_on_box(const core::OptionsReader& r, const PolicyContext& c, co
                "' = auto: auto-tuned temperatures need a fixed arm set; in the continuous mode "
                "give a schedule");
   }
-}
-
-BoltzmannOptions parse_boltzmann(const core::OptionsReader& r, const PolicyContext& c) {
-  refuse_auto_on_box(r, c, "tau");
-  BoltzmannOptions o;
-  o.tau = r.is("tau", "auto") ? nullptr : r.schedule("tau");
-  o.entropy_target = r.schedule("entropy_target");
-  o.tau_tuner = r.tuner("tau_tuner");
-  return o;
-}
-
-BoltzmannMaxInfoOptions parse_boltzmann_maxinfo(const core::OptionsReader& r,
-                                                const PolicyContext& c) {
-  BoltzmannMaxInfoOptions o;
-  static_cast<BoltzmannOptions&>(o) = parse_boltzmann(r, c);
-  refuse_auto_on_box(r, c, "lambda");
-  if (r.is("lambda", "same")) {
-    o.lambda_rule = LambdaRule::same;
-  } else if (r.is("lambda", "auto")) {
-    o.lambda_rule = LambdaRule::tuned;
-  } else {
-    o.lambda_rule = LambdaRule::schedule;
-    o.lambda = r.schedule("lambda");
-  }
-  o.lambda_tuner = r.tuner("lambda_tuner");
-  o.polyak = r.number(
-      "polyak", [](double x) { return x > 0 && x <= 1; }, "a number in (0, 1]");
-  return o;
-}
-
-ConfidenceOptions parse_confidence(const core::OptionsReader& r, const PolicyContext&) {
-  ConfidenceOptions o;
-  if (!r.is("beta", "srinivas")) o.beta = r.positive("beta");
-  o.delta = r.number(
-      "delta", [](double x) { return x > 0 && x < 1; }, "a number in (0, 1)");
-  return o;
-}
-
-EpsilonOptions parse_epsilon(const core::OptionsReader& r, const PolicyContext&) {
-  EpsilonOptions o;
-  o.epsilon = r.probability_schedule("epsilon");
-  return o;
 }
 
 NoOptions parse_nothing(const core::OptionsReader&, const PolicyContext&) {
@@ -699,58 +718,70 @@ std::vector<PolicyEntry> builtin_policies() {
                                        .continuous = true},
                                       parse_nothing, plain_maker<Greedy>()));
   e.push_back(policy_entry<EpsilonOptions>(
-      {.name = "eps-greedy",
-       .rule = "with prob. eps_t a uniform random arm, else greedy",
-       .citation = "Auer et al. 2002",
-       .kernel_problems = true,
-       .independent_problems = true,
-       .continuous = true,
-       .params = epsilon_params()},
-      parse_epsilon, [](const EpsilonOptions& o, const BanditInstance&) {
+      {
+          .name = "eps-greedy",
+          .rule = "with prob. eps_t a uniform random arm, else greedy",
+          .citation = "Auer et al. 2002",
+          .kernel_problems = true,
+          .independent_problems = true,
+          .continuous = true,
+      },
+      epsilon_options(), [](const EpsilonOptions& o, const BanditInstance&) {
         return std::make_unique<EpsGreedy>(o);
       }));
   e.push_back(policy_entry<EpsilonOptions>(
-      {.name = "eps-maxinfo",
-       .rule = "with prob. eps_t argmax_x I(y_x; f | D) (= max variance), else greedy",
-       .citation = "Sukhija et al. 2025 (MaxInfoRL)",
-       .kernel_problems = true,
-       .independent_problems = true,
-       .continuous = true,
-       .params = epsilon_params()},
-      parse_epsilon, [](const EpsilonOptions& o, const BanditInstance&) {
+      {
+          .name = "eps-maxinfo",
+          .rule = "with prob. eps_t argmax_x I(y_x; f | D) (= max variance), else greedy",
+          .citation = "Sukhija et al. 2025 (MaxInfoRL)",
+          .kernel_problems = true,
+          .independent_problems = true,
+          .continuous = true,
+      },
+      epsilon_options(), [](const EpsilonOptions& o, const BanditInstance&) {
         return std::make_unique<EpsMaxInfo>(o);
       }));
   e.push_back(policy_entry<BoltzmannOptions>(
-      {.name = "boltzmann",
-       .rule = "sample x with prob. proportional to exp(mu(x) / tau_t)",
-       .citation = "Cesa-Bianchi et al. 2017",
-       .kernel_problems = true,
-       .independent_problems = true,
-       .continuous = true,
-       .params = boltzmann_params(false)},
-      parse_boltzmann, [](const BoltzmannOptions& o, const BanditInstance&) {
+      {
+          .name = "boltzmann",
+          .rule = "sample x with prob. proportional to exp(mu(x) / tau_t)",
+          .citation = "Cesa-Bianchi et al. 2017",
+          .kernel_problems = true,
+          .independent_problems = true,
+          .continuous = true,
+      },
+      boltzmann_options(),
+      [](const BoltzmannOptions& o, const BanditInstance&) {
         return std::make_unique<Boltzmann>(o);
-      }));
+      },
+      [](const Reader& r, const PolicyContext& c) { refuse_auto_on_box(r, c, "tau"); }));
   e.push_back(policy_entry<BoltzmannMaxInfoOptions>(
-      {.name = "boltzmann-maxinfo",
-       .rule = "sample x with prob. proportional to exp((mu(x) + lambda_t I(x)) / tau_t)",
-       .citation = "Sukhija et al. 2025 (MaxInfoRL), eq. 7",
-       .kernel_problems = true,
-       .independent_problems = true,
-       .continuous = true,
-       .params = boltzmann_params(true)},
-      parse_boltzmann_maxinfo, [](const BoltzmannMaxInfoOptions& o, const BanditInstance&) {
+      {
+          .name = "boltzmann-maxinfo",
+          .rule = "sample x with prob. proportional to exp((mu(x) + lambda_t I(x)) / tau_t)",
+          .citation = "Sukhija et al. 2025 (MaxInfoRL), eq. 7",
+          .kernel_problems = true,
+          .independent_problems = true,
+          .continuous = true,
+      },
+      boltzmann_maxinfo_options(),
+      [](const BoltzmannMaxInfoOptions& o, const BanditInstance&) {
         return std::make_unique<Boltzmann>(o);
+      },
+      [](const Reader& r, const PolicyContext& c) {
+        refuse_auto_on_box(r, c, "tau");
+        refuse_auto_on_box(r, c, "lambda");
       }));
   e.push_back(policy_entry<ConfidenceOptions>(
-      {.name = "gp-ucb",
-       .rule = "argmax mu + sqrt(beta_t) sigma",
-       .citation = "Srinivas et al. 2010, Thm 1",
-       .kernel_problems = true,
-       .independent_problems = false,
-       .continuous = true,
-       .params = confidence_params()},
-      parse_confidence, [](const ConfidenceOptions& o, const BanditInstance&) {
+      {
+          .name = "gp-ucb",
+          .rule = "argmax mu + sqrt(beta_t) sigma",
+          .citation = "Srinivas et al. 2010, Thm 1",
+          .kernel_problems = true,
+          .independent_problems = false,
+          .continuous = true,
+      },
+      confidence_options(), [](const ConfidenceOptions& o, const BanditInstance&) {
         return std::make_unique<GpUcb>(o);
       }));
   e.push_back(policy_entry<NoOptions>(
@@ -769,15 +800,16 @@ std::vector<PolicyEntry> builtin_policies() {
                                .continuous = true},
                               parse_nothing, plain_maker<MaxVariance>()));
   e.push_back(policy_entry<ConfidenceOptions>(
-      {.name = "ids",
-       .rule = "information-directed sampling: the distribution on two arms minimising "
-               "(expected gap)^2 / (expected gain), gaps from the UCB/LCB bounds",
-       .citation = "Russo & Van Roy 2014; Kirschner & Krause 2018",
-       .kernel_problems = true,
-       .independent_problems = true,
-       .continuous = false,
-       .params = confidence_params()},
-      parse_confidence, [](const ConfidenceOptions& o, const BanditInstance&) {
+      {
+          .name = "ids",
+          .rule = "information-directed sampling: the distribution on two arms minimising "
+                  "(expected gap)^2 / (expected gain), gaps from the UCB/LCB bounds",
+          .citation = "Russo & Van Roy 2014; Kirschner & Krause 2018",
+          .kernel_problems = true,
+          .independent_problems = true,
+          .continuous = false,
+      },
+      confidence_options(), [](const ConfidenceOptions& o, const BanditInstance&) {
         return std::make_unique<InformationDirected>(o);
       }));
   e.push_back(policy_entry<Ucb1Options>(
@@ -786,16 +818,10 @@ std::vector<PolicyEntry> builtin_policies() {
        .citation = "Auer et al. 2002",
        .kernel_problems = false,
        .independent_problems = true,
-       .continuous = false,
-       .params = {{.name = "scale",
-                   .default_yaml = "auto",
-                   .description =
-                       "'auto' = 1 for Bernoulli arms, the noise sd for Gaussian arms"}}},
-      [](const core::OptionsReader& r, const PolicyContext&) {
-        Ucb1Options o;
-        if (!r.is("scale", "auto")) o.scale = r.positive("scale");
-        return o;
-      },
+       .continuous = false},
+      auto_or_positive<Ucb1Options>(
+          "scale", &Ucb1Options::scale,
+          "'auto' = 1 for Bernoulli arms, the noise sd for Gaussian arms"),
       [](Ucb1Options o, const BanditInstance& instance) {
         if (std::isnan(o.scale))
           o.scale = instance.noise == RewardNoise::bernoulli ? 1.0 : noise_scale(instance);
@@ -807,16 +833,8 @@ std::vector<PolicyEntry> builtin_policies() {
        .citation = "Garivier & Cappe 2011",
        .kernel_problems = false,
        .independent_problems = true,
-       .continuous = false,
-       .params = {{.name = "c",
-                   .default_yaml = "0.0",
-                   .description = "coefficient of ln ln t (0 is the usual practical choice)"}}},
-      [](const core::OptionsReader& r, const PolicyContext&) {
-        KlUcbOptions o;
-        o.c = r.number(
-            "c", [](double x) { return x >= 0; }, "a number >= 0");
-        return o;
-      },
+       .continuous = false},
+      kl_ucb_options(),
       [](const KlUcbOptions& o, const BanditInstance&) { return std::make_unique<KlUcb>(o); }));
   e.push_back(policy_entry<NoOptions>(
       {.name = "ts",
@@ -832,16 +850,10 @@ std::vector<PolicyEntry> builtin_policies() {
        .citation = "Cesa-Bianchi et al. 2017",
        .kernel_problems = false,
        .independent_problems = true,
-       .continuous = false,
-       .params = {{.name = "C",
-                   .default_yaml = "auto",
-                   .description = "'auto' = the noise sd (0.5 for Bernoulli arms), or a positive "
-                                  "number"}}},
-      [](const core::OptionsReader& r, const PolicyContext&) {
-        BoltzmannGumbelOptions o;
-        if (!r.is("C", "auto")) o.C = r.positive("C");
-        return o;
-      },
+       .continuous = false},
+      auto_or_positive<BoltzmannGumbelOptions>(
+          "C", &BoltzmannGumbelOptions::C,
+          "'auto' = the noise sd (0.5 for Bernoulli arms), or a positive number"),
       [](BoltzmannGumbelOptions o, const BanditInstance& instance) {
         if (std::isnan(o.C)) o.C = noise_scale(instance);
         return std::make_unique<BoltzmannGumbel>(o);
@@ -914,7 +926,7 @@ YAML::Node policy_defaults() {
       continue;
     }
     text += "  " + p.name + ":\n";
-    for (const PolicyParam& q : p.params) text += "    " + q.name + ": " + q.default_yaml + "\n";
+    for (const core::OptionDoc& q : p.params) text += "    " + q.key + ": " + q.default_yaml + "\n";
   }
   return YAML::Load(text);
 }
@@ -985,7 +997,7 @@ std::vector<PolicySpec> parse_policies(const core::Config& cfg, ProblemKind kind
         }
         if (!spec.params[k]) {
           std::vector<std::string> known = {"name", "label"};
-          for (const PolicyParam& p : info.params) known.push_back(p.name);
+          for (const core::OptionDoc& p : info.params) known.push_back(p.key);
           usage_fail("config key 'policies[" + std::to_string(i) + "]." + k +
                      "': " + core::unknown_name_message(spec.name + " parameter", k, known));
         }

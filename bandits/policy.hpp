@@ -19,6 +19,7 @@
 #include "maxinfo/bandits/domain.hpp"
 #include "maxinfo/bandits/problem.hpp"
 #include "maxinfo/core/config.hpp"
+#include "maxinfo/core/error.hpp"
 #include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/core/rng.hpp"
@@ -311,11 +312,6 @@ class BoltzmannGumbel final : public Policy {
 
 // ---------------------------------------------------------------------------- the registry
 
-/// One tunable parameter of a policy: its name, default (YAML text) and meaning.
-struct PolicyParam {
-  std::string name{}, default_yaml{}, description{};
-};
-
 /// A registry entry's description, printed by `maxinfo list policies`. Written with designated
 /// initialisers; the `{}` initialisers let an entry leave out a citation or its parameters.
 struct PolicyInfo {
@@ -323,7 +319,9 @@ struct PolicyInfo {
   bool kernel_problems = true;       // runs on gp-sample, rkhs and the test functions
   bool independent_problems = true;  // runs on gaussian-arms and bernoulli-arms
   bool continuous = true;            // runs on the box (arms.type: continuous)
-  std::vector<PolicyParam> params{};
+  /// Its parameters (`policy.NAME.KEY`): key, what it accepts, default YAML and meaning; an
+  /// entry made from a core::OptionSchema has its docs() here.
+  std::vector<core::OptionDoc> params{};
 };
 
 /// Where a policy is about to run, for parse-time checks.
@@ -354,6 +352,29 @@ PolicyEntry policy_entry(PolicyInfo info, Parse parse, Make make) {
       [make](const PolicyOptions& o, const BanditInstance& instance) -> std::unique_ptr<Policy> {
         return make(static_cast<const Options&>(o), instance);
       }};
+}
+
+/// An entry whose parameters are one declaration: info.params becomes schema.docs() and the
+/// parse reads `policy.NAME` through the schema (its keys undotted, each a key of that map),
+/// after check(reader, context) (context-dependent refusals; may be empty).
+template <class Options, class Make>
+PolicyEntry policy_entry(
+    PolicyInfo info, core::OptionSchema<Options> schema, Make make,
+    std::function<void(const core::OptionsReader&, const PolicyContext&)> check = {}) {
+  info.params = schema.docs();
+  for (const core::OptionDoc& d : info.params)
+    if (d.key.find('.') != std::string::npos)
+      fail("policy '" + info.name + "': parameter '" + d.key + "' is dotted");
+  return policy_entry<Options>(
+      std::move(info),
+      [schema = std::move(schema), check = std::move(check)](const core::OptionsReader& r,
+                                                             const PolicyContext& c) {
+        if (check) check(r, c);
+        Options o;
+        for (const auto& row : schema.rows()) row.read(r, row.doc.key, o);
+        return o;
+      },
+      std::move(make));
 }
 
 /// Adds a policy to the registry (e.g. from a program's or a test's start-up); a name already

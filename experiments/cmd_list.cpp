@@ -89,7 +89,7 @@ std::string policy_scope(const bandits::PolicyInfo& p) {
 }
 
 // A parameter's default as printed: a schedule's `!open ` tag dropped.
-std::string shown_default(const bandits::PolicyParam& q) {
+std::string shown_default(const core::OptionDoc& q) {
   return q.default_yaml.rfind("!open ", 0) == 0 ? q.default_yaml.substr(6) : q.default_yaml;
 }
 
@@ -100,8 +100,8 @@ int list_policies(bool markdown) {
     for (const bandits::PolicyInfo& p : bandits::policy_registry())
       std::cout << "| `" << p.name << "` | " << cell(p.rule) << " | " << policy_scope(p) << " | "
                 << parameter_cell(p.params,
-                                  [](const bandits::PolicyParam& q) {
-                                    return "`" + q.name + "` (" + cell(shown_default(q)) + ")";
+                                  [](const core::OptionDoc& q) {
+                                    return "`" + q.key + "` (" + cell(shown_default(q)) + ")";
                                   })
                 << " | " << (p.citation.empty() ? "—" : cell(p.citation)) << " |\n";
     return 0;
@@ -109,9 +109,9 @@ int list_policies(bool markdown) {
   for (const bandits::PolicyInfo& p : bandits::policy_registry()) {
     std::cout << p.name << "    [" << policy_scope(p) << "]"
               << (p.citation.empty() ? "" : "  " + p.citation) << "\n    " << p.rule << "\n";
-    for (const bandits::PolicyParam& q : p.params)
-      std::cout << "    " << q.name << " (default " << shown_default(q) << ")\n        "
-                << q.description << "\n";
+    for (const core::OptionDoc& q : p.params)
+      std::cout << "    " << q.key << " (default " << shown_default(q) << ")\n        " << q.doc
+                << "\n";
   }
   std::cout << "Set a parameter with --set policy.NAME.PARAM=VALUE; schedules are listed by "
                "'maxinfo list schedules'.\n";

@@ -104,10 +104,10 @@ py::dict policy_info(const bandits::PolicyInfo& p) {
   d["independent_problems"] = p.independent_problems;
   d["continuous"] = p.continuous;
   py::dict params;
-  for (const bandits::PolicyParam& q : p.params) {
+  for (const core::OptionDoc& q : p.params) {
     std::string def = q.default_yaml;
     if (def.rfind("!open ", 0) == 0) def = def.substr(6);
-    params[py::str(q.name)] = from_yaml(YAML::Load(def));
+    params[py::str(q.key)] = from_yaml(YAML::Load(def));
   }
   d["params"] = params;
   return d;

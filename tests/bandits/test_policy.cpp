@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "maxinfo/bandits/policy.hpp"
 #include "maxinfo/core/error.hpp"
@@ -377,6 +379,84 @@ TEST(BanditFormulas, IdsMixtureMinimisesTheInformationRatio) {
   }
   // A zero-gap arm with any information is chosen outright: the ratio is 0.
   EXPECT_DOUBLE_EQ(ids_mixture(0.0, 0.1, 0.5, 0.5).first, 1.0);
+}
+
+// ----------------------------------------------------- each policy's parameters, declared once
+
+// The options a list of one policy parses to, on a problem it runs on.
+template <class Options>
+Options parsed_options(const std::string& name, std::vector<std::string> sets = {}) {
+  const PolicyEntry* e = find_policy(name);
+  EXPECT_NE(e, nullptr) << name;
+  if (e != nullptr && !e->info.kernel_problems) sets.push_back("problem.name=gaussian-arms");
+  sets.push_back("policies=[" + name + "]");
+  const BanditSettings s = settings_with(sets);
+  const Options* o = s.policies.at(0).options_as<Options>();
+  EXPECT_NE(o, nullptr) << name;
+  return o != nullptr ? *o : Options{};
+}
+
+void expect_same_schedule(const std::shared_ptr<const core::Schedule>& a,
+                          const std::shared_ptr<const core::Schedule>& b, const std::string& what) {
+  ASSERT_TRUE(a && b) << what;
+  for (std::int64_t t : {1, 2, 10, 1000}) EXPECT_EQ(a->value(t, 2000), b->value(t, 2000)) << what;
+}
+
+// Parsing each policy's declared defaults gives its options struct's own initial values.
+TEST(PolicyOptionSchemas, TheDeclaredDefaultsParseToTheOptionsInitialValues) {
+  for (const char* name : {"eps-greedy", "eps-maxinfo"})
+    expect_same_schedule(parsed_options<EpsilonOptions>(name).epsilon, EpsilonOptions{}.epsilon,
+                         name);
+  const BoltzmannOptions b = parsed_options<BoltzmannOptions>("boltzmann"), b0;
+  expect_same_schedule(b.tau, b0.tau, "tau");
+  expect_same_schedule(b.entropy_target, b0.entropy_target, "entropy_target");
+  EXPECT_EQ(b.tau_tuner.initial, b0.tau_tuner.initial);
+  EXPECT_EQ(b.tau_tuner.learning_rate, b0.tau_tuner.learning_rate);
+  EXPECT_EQ(b.tau_tuner.optimizer, b0.tau_tuner.optimizer);
+  const BoltzmannMaxInfoOptions m = parsed_options<BoltzmannMaxInfoOptions>("boltzmann-maxinfo"),
+                                m0;
+  expect_same_schedule(m.tau, m0.tau, "maxinfo tau");
+  EXPECT_EQ(m.lambda_rule, m0.lambda_rule);
+  EXPECT_EQ(m.lambda_tuner.learning_rate, m0.lambda_tuner.learning_rate);
+  EXPECT_EQ(m.polyak, m0.polyak);
+  for (const char* name : {"gp-ucb", "ids"}) {
+    const ConfidenceOptions c = parsed_options<ConfidenceOptions>(name);
+    EXPECT_TRUE(std::isnan(c.beta)) << name;
+    EXPECT_EQ(c.delta, ConfidenceOptions{}.delta) << name;
+  }
+  EXPECT_TRUE(std::isnan(parsed_options<Ucb1Options>("ucb1").scale));
+  EXPECT_EQ(parsed_options<KlUcbOptions>("kl-ucb").c, KlUcbOptions{}.c);
+  EXPECT_TRUE(std::isnan(parsed_options<BoltzmannGumbelOptions>("boltzmann-gumbel").C));
+  // and a value set is the value read
+  EXPECT_EQ(parsed_options<ConfidenceOptions>("gp-ucb", {"policy.gp-ucb.beta=4"}).beta, 4.0);
+  EXPECT_EQ(parsed_options<KlUcbOptions>("kl-ucb", {"policy.kl-ucb.c=3"}).c, 3.0);
+}
+
+// Every declared parameter is the config's `policy.NAME.KEY` and is read: a bad value of each
+// is refused naming its full key.
+TEST(PolicyOptionSchemas, EveryParameterIsAConfigKeyAndRefusesABadValue) {
+  const YAML::Node defaults = policy_defaults()["policy"];
+  for (const PolicyInfo& p : policy_registry()) {
+    std::vector<std::string> declared, config;
+    for (const core::OptionDoc& d : p.params) {
+      declared.push_back(d.key);
+      EXPECT_FALSE(d.accepts.empty()) << p.name << "." << d.key;
+    }
+    for (const auto& kv : defaults[p.name]) config.push_back(kv.first.Scalar());
+    EXPECT_EQ(declared, config) << p.name;
+    for (const core::OptionDoc& d : p.params) {
+      // a map default (the tuners) is merged key by key: its first field gets the bad value
+      const YAML::Node def = YAML::Load(d.default_yaml);
+      const std::string field =
+          def.IsMap() && def.Tag() != "!open" ? "." + def.begin()->first.Scalar() : "";
+      std::vector<std::string> sets = {"policies=[" + p.name + "]",
+                                       "policy." + p.name + "." + d.key + field + "=x"};
+      if (!p.kernel_problems) sets.push_back("problem.name=gaussian-arms");
+      EXPECT_THAT(usage_message(sets),
+                  HasSubstr("config key 'policy." + p.name + "." + d.key + field + "'"))
+          << p.name << "." << d.key;
+    }
+  }
 }
 
 }  // namespace

@@ -36,13 +36,9 @@ const bool registered = mb::register_policy(mb::policy_entry<RoundRobinOptions>(
      .citation = "a test-only policy",
      .kernel_problems = true,
      .independent_problems = true,
-     .continuous = false,
-     .params = {{.name = "offset", .default_yaml = "0", .description = "the arm played at t = 1"}}},
-    [](const maxinfo::core::OptionsReader& r, const mb::PolicyContext&) {
-      RoundRobinOptions o;
-      o.offset = r.integer("offset", 0);
-      return o;
-    },
+     .continuous = false},
+    maxinfo::core::OptionSchema<RoundRobinOptions>().integer("offset", &RoundRobinOptions::offset,
+                                                             "0", "the arm played at t = 1", 0),
     [](const RoundRobinOptions& o, const mb::BanditInstance&) {
       return std::make_unique<RoundRobin>(o);
     }));
