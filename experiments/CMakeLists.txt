@@ -1,5 +1,5 @@
 # Everything but the deep commands: no libtorch, so `maxinfo` starts in milliseconds.
-add_library(maxinfo_experiments STATIC common.cpp plot.cpp cmd_gp.cpp cmd_list.cpp key_tables.cpp
+add_library(maxinfo_experiments STATIC common.cpp plot.cpp cmd_gp.cpp gp_options.cpp cmd_list.cpp key_tables.cpp
   bandit_report.cpp cmd_bandit.cpp cmd_compare.cpp cmd_plot.cpp
   cmd_tabular.cpp deep_report.cpp deep_handoff.cpp sweep_file.cpp sweep_plan.cpp sweep_cell.cpp
   sweep_report.cpp slurm.cpp cmd_sweep.cpp)

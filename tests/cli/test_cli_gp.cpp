@@ -1,5 +1,5 @@
 // End-to-end: `maxinfo gp` as a user runs it; and, in process, its keys' declaration
-// (gp_options in cmd_gp.cpp) against its parse.
+// (gp_options, experiments/gp_options.cpp) against its parse.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "cli_helpers.hpp"
+#include "experiments/gp_options.hpp"
+#include "experiments/key_tables.hpp"
+#include "maxinfo/core/config.hpp"
 #include "maxinfo/core/csv.hpp"
 #include "maxinfo/core/error.hpp"
-// The command's option schema and settings are file-local to cmd_gp.cpp (a command declares its
-// keys in its own file); its unit tests below compile that file in to reach them.
-#include "experiments/cmd_gp.cpp"  // NOLINT(bugprone-suspicious-include)
 
 namespace maxinfo::testing {
 namespace {
