@@ -1088,10 +1088,10 @@ def render_ci(r):
     tot = [sum(ph["seconds"][i] or 0 for ph in r["phases"]) for i in range(len(cols))]
     rows.append(["**total**"] + [f"**{t}** ({t // 60} min {t % 60} s)" for t in tot])
     out.append(table(["phase"] + [c["label"] for c in cols], rows))
-    if len(cols) == 2 and tot[0]:
-        out += ["", f"The second column is {pct(1 - tot[1] / tot[0])} shorter than the first "
+    if len(cols) >= 2 and tot[0]:
+        out += ["", f"The last column is {pct(1 - tot[-1] / tot[0])} shorter than the first "
                     f"(target: the whole run under 40 minutes on a fresh 2-core machine: "
-                    f"{'met' if tot[1] < 2400 else 'missed'} in the second)."]
+                    f"{'met' if tot[-1] < 2400 else 'missed'} in the last)."]
     out += ["", "### The cuts, and where the time goes", "",
             "Measured one translation unit at a time with nothing else running (its command from "
             "`build/ci/compile_commands.json`, under `/usr/bin/time -f %e`, as it is and with `-g` "
@@ -1118,10 +1118,11 @@ def import_ci_phases(log, label):
     r["columns"].append({"label": label})
     for ph in r["phases"]:
         ph["seconds"].append(found.get(ph["phase"]))
-    if len(r["columns"]) > 2:
-        r["columns"] = r["columns"][-2:]
+    # The first column (the run before the cuts) stays as the baseline, beside the last two.
+    if len(r["columns"]) > 3:
+        r["columns"] = r["columns"][:1] + r["columns"][-2:]
         for ph in r["phases"]:
-            ph["seconds"] = ph["seconds"][-2:]
+            ph["seconds"] = ph["seconds"][:1] + ph["seconds"][-2:]
     write_result("ci_phases", r)
 
 
