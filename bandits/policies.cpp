@@ -191,7 +191,7 @@ void KlUcbArgmax::solve(std::size_t i) {
 }
 
 // Its loops are sensitive to code placement: the same machine code starting 16 bytes past a
-// 64-byte boundary ran 10-15% slower per kl-ucb step (docs/performance.md, "Library").
+// 64-byte boundary ran measurably slower per kl-ucb step (docs/performance.md, "Library").
 [[gnu::aligned(64)]] Eigen::Index KlUcbArgmax::select(const std::vector<std::int64_t>& counts,
                                                       const Eigen::VectorXd& sums, double bound) {
   const std::size_t K = counts.size();

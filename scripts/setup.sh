@@ -18,9 +18,10 @@ packages=(
   slurm-wlm munge
   pybind11-dev python3-pybind11 python3-numpy python3-pytest
 )
-# `scripts/setup.sh --bench` adds what benchmarks/deep/run.sh compares against (PyTorch-Python)
-# and what benchmarks/sweeps/sweep_bench.sh uses (bc, GNU time).
-if [ "${1:-}" = "--bench" ]; then packages+=(python3-torch bc time); fi
+# `scripts/setup.sh --bench` adds the anchors benchmarks/performance_page.py --run measures
+# against (PyTorch-Python, scikit-learn) and what benchmarks/sweeps/sweep_bench.sh uses (bc,
+# GNU time).
+if [ "${1:-}" = "--bench" ]; then packages+=(python3-torch python3-sklearn bc time); fi
 
 missing=()
 for p in "${packages[@]}"; do
