@@ -159,7 +159,7 @@ int list_tabular_agents(bool markdown) {
 void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list_deep,
                       bool has_deep) {
   // Whether the deep module's tables live in maxinfo-deep beside this binary (maxinfo built
-  // without libtorch): the list of tables is then that binary's, which holds every one.
+  // without libtorch): a deep table is then printed by that binary.
   const bool deep_elsewhere = MAXINFO_DEEP_BUILT && !has_deep;
   auto* cmd = app.add_subcommand(
       "list",
@@ -182,8 +182,14 @@ void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list
       usage_fail("list " + *what + ": only 'list keys' takes a name, got '" + *table + "'");
     runner = [what, table, markdown, list_deep, deep_elsewhere] {
       if (*what == "keys") {
-        if (table->empty())
-          return deep_elsewhere ? list_deep("keys", *markdown) : print_key_table_names();
+        if (table->empty()) {
+          print_key_table_names();
+          // Not handed off: the list must print where maxinfo-deep is not built (sanitizers).
+          if (deep_elsewhere)
+            std::cout << "The deep module's tables (maxinfo list keys deep) are printed by "
+                         "maxinfo-deep.\n";
+          return 0;
+        }
         // A table this binary lacks may be the deep module's: maxinfo hands it to maxinfo-deep,
         // whose lister prints it or refuses the name.
         if (find_key_table(*table) == nullptr) return list_deep("keys " + *table, *markdown);

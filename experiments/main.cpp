@@ -88,7 +88,6 @@ int main(int argc, char** argv) {
   experiments::add_list_command(
       app, runner,
       [](const std::string& what, bool markdown) {
-        if (what == "keys") return experiments::print_key_table_names();
         if (what.rfind("keys ", 0) == 0)
           return experiments::print_key_table(what.substr(5), markdown);
         return markdown ? experiments::list_deep_markdown(what)
