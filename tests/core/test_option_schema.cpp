@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "maxinfo/core/error.hpp"
+#include "refusal.hpp"
 
 namespace maxinfo::core {
 namespace {
@@ -63,14 +64,7 @@ OptionSchema<Options> schema() {
   return s;
 }
 
-std::string refusal(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing::refusal;
 
 YAML::Node with(const std::string& key, const std::string& value) {
   YAML::Node d = schema().defaults();

@@ -12,20 +12,14 @@
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
+#include "refusal.hpp"
 
 namespace maxinfo::core {
 namespace {
 
 using ::testing::HasSubstr;
 
-std::string refusal(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const UsageError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing::refusal;
 
 const YAML::Node kBlock = YAML::Load(R"(
 rate: 0.5
