@@ -2,6 +2,7 @@
 // evaluation, logs, checkpoints, resume and plots (docs/deep.md).
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -19,6 +20,7 @@
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/core/statistics.hpp"
+#include "maxinfo/deep/agents/bonus.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
 #include "maxinfo/deep/nets/device.hpp"
@@ -393,9 +395,25 @@ int list_agents() {
   return 0;
 }
 
+int list_bonuses() {
+  for (const deep::BonusInfo& b : deep::bonus_infos()) {
+    std::cout << b.name << (b.transition ? "  (stored transitions only)" : "") << "\n    "
+              << b.description << "\n    keys:";
+    for (const std::string& k : b.keys) std::cout << " agent." << k;
+    std::cout << "\n";
+  }
+  std::cout << "Set with --set agent.bonus=NAME on an agent that takes one:";
+  for (const deep::AgentInfo& a : deep::agent_infos())
+    if (std::find(a.keys.begin(), a.keys.end(), "bonus") != a.keys.end())
+      std::cout << " " << a.name;
+  std::cout << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int list_deep_topic(const std::string& what) {
+  if (what == "bonuses") return list_bonuses();
   return what == "agents" ? list_agents() : list_envs();
 }
 

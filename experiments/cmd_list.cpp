@@ -164,15 +164,16 @@ void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list
   auto* cmd = app.add_subcommand(
       "list",
       "List what the registries hold: kernels, schedules, policies, problems, envs, agents, "
-      "tabular-agents, and each command's config keys (keys NAME)");
+      "bonuses, tabular-agents, and each command's config keys (keys NAME)");
   auto what = std::make_shared<std::string>();
   auto table = std::make_shared<std::string>();
   auto markdown = std::make_shared<bool>(false);
   cmd->add_option("what", *what,
-                  "kernels, schedules, policies, problems, envs, agents, tabular-agents or keys")
+                  "kernels, schedules, policies, problems, envs, agents, bonuses, tabular-agents "
+                  "or keys")
       ->required()
       ->check(CLI::IsMember({"kernels", "schedules", "policies", "problems", "envs", "agents",
-                             "tabular-agents", "keys"}));
+                             "bonuses", "tabular-agents", "keys"}));
   cmd->add_option("name", *table,
                   "with keys: whose config keys (bandit, tabular-run, deep, ...; none: the list)");
   cmd->add_flag("--markdown", *markdown,
@@ -199,7 +200,8 @@ void add_list_command(CLI::App& app, CommandRunner& runner, DeepTopicLister list
       if (*what == "policies") return list_policies(*markdown);
       if (*what == "problems") return list_problems(*markdown);
       if (*what == "tabular-agents") return list_tabular_agents(*markdown);
-      if (*what == "envs" || *what == "agents") return list_deep(*what, *markdown);
+      if (*what == "envs" || *what == "agents" || *what == "bonuses")
+        return list_deep(*what, *markdown);
       return list_schedules(*markdown);
     };
   });

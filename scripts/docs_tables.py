@@ -48,7 +48,7 @@ def main():
 
         def replace(m):
             nonlocal tables
-            if a.without_deep and re.match(r"maxinfo list (envs|agents)\b", m.group(2)):
+            if a.without_deep and re.match(r"maxinfo list (envs|agents|bonuses)\b", m.group(2)):
                 return m.group(0)
             tables += 1
             fresh = render(a.binary, m.group(2))

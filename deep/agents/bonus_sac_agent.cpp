@@ -4,27 +4,27 @@
 
 namespace maxinfo::deep {
 
-BonusSacAgent::BonusSacAgent(const SacSettings& sac, const EnsembleOptions& ensemble,
-                             std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
-                             std::uint64_t seed, std::optional<core::DualTemperatureOptions> tuning,
-                             double weight, int threads)
+BonusSacAgent::BonusSacAgent(const SacSettings& sac, const BonusSpec& bonus, std::int64_t obs_dim,
+                             std::int64_t act_dim, c10::Device device, std::uint64_t seed,
+                             std::optional<core::DualTemperatureOptions> tuning, double weight,
+                             int threads)
     : learner_(obs_dim, act_dim, sac, device, seed),
-      bonus_(ensemble, device, core::splitmix64(seed + 1), tuning, weight, learner_.actor(),
-             learner_.settings().tau, learner_.generator()),
+      bonus_(bonus, obs_dim, act_dim, device, core::splitmix64(seed + 1), tuning, weight,
+             learner_.actor(), learner_.settings().tau, learner_.generator()),
       parallel_(threads >= 2 && device.is_cpu()) {}
 
-SacStepStats BonusSacAgent::update_learner_and_ensemble(const TransitionBatch& batch,
-                                                        torch::Tensor& ensemble_loss) {
+SacStepStats BonusSacAgent::update_learner_and_bonus(const TransitionBatch& batch,
+                                                     torch::Tensor& model_loss) {
   SacStepStats stats;
-  EnsembleImpl::PendingStep pending;
+  BonusStep pending;
   side_by_side(
       parallel_,
       [&] {
         stats = learner_.update(batch, &bonus_);
         bonus_.after_actor_step(learner_.actor());
       },
-      [&] { pending = bonus_.ensemble_gradient(batch); });
-  ensemble_loss = bonus_.apply_ensemble_step(pending);
+      [&] { pending = bonus_.model_gradient(batch); });
+  model_loss = bonus_.apply_model_step(pending);
   return stats;
 }
 

@@ -1,14 +1,15 @@
 // MaxInfoSAC (Sukhija et al. 2025, docs/theory.md §5): SAC whose soft value carries β times the
-// dynamics ensemble's standardised information gain, in the critic target at (s', a' ~ π) and in
-// the actor loss at (s, a ~ π) with the gradient flowing through the ensemble into a. β is tuned
-// against a Polyak target actor; α exactly as in SAC. Per update, in the official JAX order:
-// critic, target critic, actor (with the 2B information-gain pass), α, β and the target actor,
-// then one ensemble step on the same batch.
+// standardised bonus u (by default the dynamics ensemble's information gain), in the critic
+// target at (s', a' ~ π) and in the actor loss at (s, a ~ π) with the gradient flowing through
+// the bonus's model into a. β is tuned against a Polyak target actor; α exactly as in SAC. Per
+// update, in the official JAX order: critic, target critic, actor (with the 2B bonus pass), α, β
+// and the target actor, then one step of the bonus's model on the same batch.
 
 #include <torch/torch.h>
 
 #include "maxinfo/deep/agents/maxinfosac.hpp"
 
+#include "maxinfo/core/error.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/deep/agents/bonus_sac_agent.hpp"
 
@@ -30,15 +31,15 @@ class MaxInfoSac : public BonusSacAgent {
  public:
   MaxInfoSac(const MaxInfoSacOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
              c10::Device device, std::uint64_t seed, int threads)
-      : BonusSacAgent(o.sac, o.ensemble, obs_dim, act_dim, device, seed, beta_tuning(o),
+      : BonusSacAgent(o.sac, o.bonus, obs_dim, act_dim, device, seed, beta_tuning(o),
                       o.beta_initial, threads) {}
 
   std::string name() const override { return kName; }
 
   std::vector<double> update(const TransitionBatch& batch, bool want_metrics) override {
     const double beta = bonus_.beta();
-    torch::Tensor ensemble_loss;
-    const SacStepStats s = update_learner_and_ensemble(batch, ensemble_loss);
+    torch::Tensor model_loss;
+    const SacStepStats s = update_learner_and_bonus(batch, model_loss);
     if (!want_metrics) return {};
     return {scalar(s.critic_loss),
             scalar(s.actor_loss),
@@ -46,14 +47,17 @@ class MaxInfoSac : public BonusSacAgent {
             beta,
             scalar(s.entropy),
             scalar(s.q_mean),
-            scalar(bonus_.last_info_gain()),
-            scalar(bonus_.last_target_info_gain()),
-            scalar(ensemble_loss)};
+            scalar(bonus_.last_value()),
+            scalar_or_nan(bonus_.last_target_value()),
+            scalar(model_loss)};
   }
 
+  // With the information gain: info_gain, target_info_gain, ensemble_mse; each bonus names its own.
   std::vector<std::string> metric_names() const override {
-    return {"critic_loss", "actor_loss",       "alpha",       "beta", "entropy", "q_mean",
-            "info_gain",   "target_info_gain", "ensemble_mse"};
+    const BonusInfo& b = bonus_.info();
+    return {"critic_loss", "actor_loss", "alpha",        "beta",
+            "entropy",     "q_mean",     b.value_column, "target_" + b.value_column,
+            b.loss_column};
   }
 };
 
@@ -63,7 +67,6 @@ const core::OptionSchema<MaxInfoSacOptions>& maxinfosac_options() {
   static const core::OptionSchema<MaxInfoSacOptions> schema = [] {
     core::OptionSchema<MaxInfoSacOptions> s;
     s.include(sac_options(), &MaxInfoSacOptions::sac)
-        .include(ensemble_options(), &MaxInfoSacOptions::ensemble)
         .positive("beta.initial", &MaxInfoSacOptions::beta_initial, "1.0",
                   "maxinfosac's information weight beta at the start")
         .flag("beta.tune", &MaxInfoSacOptions::tune_beta, "true",
@@ -81,23 +84,28 @@ const core::OptionSchema<MaxInfoSacOptions>& maxinfosac_options() {
 }
 
 MaxInfoSacOptions parse_maxinfosac_options(const YAML::Node& agent) {
-  return maxinfosac_options().parse(agent, "agent");
+  MaxInfoSacOptions o = maxinfosac_options().parse(agent, "agent");
+  o.bonus = parse_bonus(agent);
+  if (o.tune_beta && o.bonus.info.transition)
+    throw UsageError("config key 'agent.bonus': '" + o.bonus.info.name +
+                     "' is defined on stored transitions only, so maxinfosac cannot tune beta "
+                     "against a target policy; set agent.beta.tune=false, or use sac-intrinsic or "
+                     "eps-maxinfosac");
+  return o;
 }
 
 AgentSpec agent_spec(MaxInfoSacOptions options) {
   return {kName, [o = std::move(options)](std::int64_t obs_dim, std::int64_t act_dim,
                                           c10::Device device, std::uint64_t seed, int threads) {
-            MaxInfoSacOptions sized = o;
-            sized.ensemble.obs_dim = obs_dim;
-            sized.ensemble.act_dim = act_dim;
-            return std::make_unique<MaxInfoSac>(sized, obs_dim, act_dim, device, seed, threads);
+            return std::make_unique<MaxInfoSac>(o, obs_dim, act_dim, device, seed, threads);
           }};
 }
 
 AgentEntry maxinfosac_entry() {
   return {.info = {.name = kName,
-                   .description = "SAC + beta * ensemble information gain in critic target and "
-                                  "actor loss, beta auto-tuned"},
+                   .description = "SAC + beta * a standardised bonus (the ensemble's information "
+                                  "gain) in critic target and actor loss, beta auto-tuned"},
+          .takes_bonus = true,
           .options = maxinfosac_options().docs(),
           .parse = [](const YAML::Node& agent) {
             return agent_spec(parse_maxinfosac_options(agent)).make;

@@ -1,9 +1,11 @@
 #include "maxinfo/deep/agents/registry.hpp"
 
+#include <algorithm>
 #include <utility>
 
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/registry.hpp"
+#include "maxinfo/deep/agents/bonus.hpp"
 #include "maxinfo/deep/agents/eps_maxinfosac.hpp"
 #include "maxinfo/deep/agents/maxinfosac.hpp"
 #include "maxinfo/deep/agents/sac.hpp"
@@ -24,6 +26,24 @@ AgentEntry checked(AgentEntry entry) {
   }
   entry.info.keys = core::top_level_keys(entry.options);
   return entry;
+}
+
+// The keys an agent reads: its own, then, when it takes a bonus, the bonuses' (live, so a bonus
+// registered later is listed too).
+std::vector<std::string> keys_of(const AgentEntry& e) {
+  std::vector<std::string> keys = e.info.keys;
+  if (e.takes_bonus)
+    for (const std::string& k : core::top_level_keys(bonus_options()))
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+  return keys;
+}
+
+// The agents that take a bonus, for the refusal of one that does not.
+std::string bonus_takers(const core::Registry<AgentEntry>& r) {
+  std::string names;
+  for (const AgentEntry& e : r.entries())
+    if (e.takes_bonus) names += (names.empty() ? "" : ", ") + e.info.name;
+  return names;
 }
 
 // Every agent; a function-local static, so registrations from other files' static initialisers
@@ -50,7 +70,10 @@ const AgentEntry* find_agent(const std::string& name) {
 
 std::vector<AgentInfo> agent_infos() {
   std::vector<AgentInfo> infos;
-  for (const AgentEntry& e : registry().entries()) infos.push_back(e.info);
+  for (const AgentEntry& e : registry().entries()) {
+    infos.push_back(e.info);
+    infos.back().keys = keys_of(e);
+  }
   return infos;
 }
 
@@ -59,8 +82,12 @@ std::vector<core::OptionDoc> agent_options() {
                                        .accepts = "a registered agent (maxinfo list agents)",
                                        .default_yaml = "maxinfosac",  // the official code's agent
                                        .doc = "the agent to train"}};
-  for (const AgentEntry& e : registry().entries()) all = core::join_options(all, e.options);
-  return all;
+  bool bonus = false;
+  for (const AgentEntry& e : registry().entries()) {
+    all = core::join_options(all, e.options);
+    bonus = bonus || e.takes_bonus;
+  }
+  return bonus ? core::join_options(all, bonus_options()) : all;
 }
 
 YAML::Node agent_defaults() {
@@ -70,6 +97,12 @@ YAML::Node agent_defaults() {
 AgentSpec parse_agent(const YAML::Node& agent) {
   const std::string name = agent["name"].as<std::string>();
   const AgentEntry& entry = registry().get(name, "config key 'agent.name': ");
+  const YAML::Node bonus = agent["bonus"];
+  if (!entry.takes_bonus && bonus && !bonus.IsNull())
+    throw UsageError(
+        "config key 'agent.bonus': agent '" + name + "' takes no exploration bonus, got '" +
+        (bonus.IsScalar() ? bonus.Scalar() : std::string("a ") + (bonus.IsMap() ? "map" : "list")) +
+        "'; the agents that take one: " + bonus_takers(registry()));
   return {name, entry.parse(agent)};
 }
 

@@ -46,6 +46,9 @@ struct AgentSpec {
 // agent block (UsageError naming a bad key) into a maker.
 struct AgentEntry {
   AgentInfo info;  // its keys are filled in from options on registration
+  // Whether it reads agent.bonus (deep/agents/bonus.hpp) and the bonuses' keys; an agent that
+  // does not refuses a bonus set in its block.
+  bool takes_bonus = false;
   // The agent.* options it reads: its core::OptionSchema's docs(), the schema its parse uses. A
   // key another agent registered first (the SAC keys, ensemble) keeps that agent's default and
   // doc in agent_defaults() and agent_options().
@@ -66,7 +69,8 @@ const AgentEntry* find_agent(const std::string& name);
 std::vector<AgentInfo> agent_infos();
 
 // Every agent.* option once: name (maxinfosac), then every registered agent's options in
-// registration order, the first declaration of a key kept.
+// registration order, the first declaration of a key kept, then bonus_options() when an agent
+// takes a bonus.
 std::vector<core::OptionDoc> agent_options();
 
 // The agent block's keys with their defaults (core::defaults_of(agent_options())), as YAML.
@@ -74,7 +78,8 @@ YAML::Node agent_defaults();
 
 // Parses the resolved agent block once through its entry (building nothing); UsageError
 // "config key 'agent.name': unknown agent ..." (the Registry's wording) when agent.name is
-// unknown, or naming the key of a bad value.
+// unknown, "config key 'agent.bonus': ..." when a bonus is set for an agent that takes none, or
+// naming the key of a bad value.
 AgentSpec parse_agent(const YAML::Node& agent);
 
 // parse_agent(agent).make(obs_dim, act_dim, device, seed, threads): any registered agent.

@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <tuple>
 
@@ -113,11 +114,16 @@ SacStepStats SacLearner::update(const TransitionBatch& batch, ExplorationBonus* 
     torch::NoGradGuard no_grad;
     const ActorSample next = actor_->sample(batch.next_obs, generator_);
     torch::Tensor soft_extra = -alpha_now * next.log_prob;  // −α log π(a'|s') + b̄(s', a')
-    if (bonus != nullptr)
-      soft_extra = soft_extra + bonus->target_bonus(batch.next_obs, next.action);
+    torch::Tensor reward = batch.reward;                    // r, or r + b(s, a, s')
+    if (bonus != nullptr) {
+      const torch::Tensor extra = bonus->target_bonus(batch.next_obs, next.action);
+      if (extra.defined()) soft_extra = soft_extra + extra;
+      const torch::Tensor on_reward = bonus->reward_bonus(batch);
+      if (on_reward.defined()) reward = reward + on_reward;
+    }
     const auto [tq1, tq2] = target_critic_->forward(batch.next_obs, next.action);
-    target = batch.reward +
-             settings_.gamma * (1.0 - batch.terminated) * (torch::min(tq1, tq2) + soft_extra);
+    target =
+        reward + settings_.gamma * (1.0 - batch.terminated) * (torch::min(tq1, tq2) + soft_extra);
   }
   critic_opt_->zero_grad();
   const auto [q1, q2] = critic_->forward(batch.obs, batch.action);
@@ -132,7 +138,10 @@ SacStepStats SacLearner::update(const TransitionBatch& batch, ExplorationBonus* 
   // not trained, so their weight gradients would be wasted work).
   const ActorSample pi = actor_->sample(batch.obs, generator_);
   torch::Tensor value = critic_->min_q(batch.obs, pi.action);
-  if (bonus != nullptr) value = value + bonus->actor_bonus(batch.obs, pi.action);
+  if (bonus != nullptr) {
+    const torch::Tensor extra = bonus->actor_bonus(batch.obs, pi.action);
+    if (extra.defined()) value = value + extra;
+  }
   const torch::Tensor actor_loss = (alpha_now * pi.log_prob - value).mean();
   std::vector<torch::Tensor> params = actor_->parameters();
   std::vector<torch::Tensor> grads = torch::autograd::grad({actor_loss}, params);
@@ -194,6 +203,10 @@ Eigen::VectorXd to_vector(const torch::Tensor& t) {
 
 double scalar(const torch::Tensor& t) {
   return t.item<double>();
+}
+
+double scalar_or_nan(const torch::Tensor& t) {
+  return t.defined() ? scalar(t) : std::numeric_limits<double>::quiet_NaN();
 }
 
 Sac::Sac(const SacSettings& settings, std::int64_t obs_dim, std::int64_t act_dim,

@@ -47,10 +47,14 @@ const core::OptionSchema<SacSettings>& sac_options();
 // sac_options().parse(agent, "agent"): bad values throw UsageError naming the key.
 SacSettings parse_sac_settings(const YAML::Node& agent);
 
-// A term added to SAC's soft value: b̄(s', a') in the critic target and b(s, a) in the actor loss.
+// A term added to SAC's soft value: b̄(s', a') in the critic target and b(s, a) in the actor loss,
+// or, for a bonus defined on stored transitions only, b(s, a, s') added to the reward. Each
+// returns an undefined tensor where the bonus has no such term.
 class ExplorationBonus {
  public:
   virtual ~ExplorationBonus() = default;
+  // The (weighted) bonus of the batch's stored transitions, [B], added to r; no gradient.
+  virtual torch::Tensor reward_bonus(const TransitionBatch&) { return {}; }
   // The (weighted) bonus at next states and actions sampled from π, [B]; no gradient.
   virtual torch::Tensor target_bonus(const torch::Tensor& next_obs,
                                      const torch::Tensor& next_action) = 0;
@@ -114,6 +118,8 @@ torch::Tensor to_batch_tensor(const Eigen::VectorXd& v, c10::Device device);
 Eigen::VectorXd to_vector(const torch::Tensor& t);
 // The host value of a scalar tensor.
 double scalar(const torch::Tensor& t);
+// scalar(t), or NaN when t is undefined (a metric the configuration does not compute).
+double scalar_or_nan(const torch::Tensor& t);
 
 // Plain SAC as an Agent.
 class Sac : public Agent {

@@ -21,8 +21,8 @@ EnsembleImpl::EnsembleImpl(EnsembleOptions options, c10::Device device)
   if (o.obs_dim <= 0 || o.act_dim <= 0 || o.members <= 0) {
     usage_fail("Ensemble: obs_dim, act_dim and members must be positive");
   }
-  // One member has no variance to measure: the information gain would be identically zero.
-  if (o.members < 2) usage_fail("Ensemble: needs at least 2 members to estimate disagreement");
+  // One member is a single forward model (the curiosity bonus); its information gain is zero, so
+  // the information-gain schema asks for two or more.
   if (!(o.noise_std > 0.0) || !(o.learning_rate > 0.0)) {
     usage_fail("Ensemble: noise_std and learning_rate must be positive");
   }

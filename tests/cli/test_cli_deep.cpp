@@ -141,6 +141,13 @@ TEST(CliDeep, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
       {"--env pendulum --set env.model=x.xml", "takes no MuJoCo model"},
       {"--device cuda:7", "--device cuda:7"},
       {"--set 'agent.hidden=[0]'", "agent.hidden"},
+      {"--set agent.bonus=rdn",
+       "config key 'agent.bonus': unknown bonus 'rdn'; did you mean 'rnd'? known: "},
+      {"--agent sac --set agent.bonus=rnd",
+       "config key 'agent.bonus': agent 'sac' takes no exploration bonus, got 'rnd'"},
+      {"--set agent.bonus=curiosity", "set agent.beta.tune=false"},
+      {"--set agent.bonus=disagreement --set agent.disagreement.aggregate=median",
+       "config key 'agent.disagreement.aggregate': expected mean, sum or max, got 'median'"},
   };
   for (const Case& c : cases) {
     const CommandOutput r = run_maxinfo("deep train --quiet " + c.args + " --out " + dir.str("x"));
@@ -155,6 +162,59 @@ TEST(CliDeep, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
   const CommandOutput resume_none = run_maxinfo("deep train --resume " + dir.str());
   EXPECT_EQ(resume_none.exit_code, 2);
   EXPECT_THAT(resume_none.output, HasSubstr("no config.yaml"));
+}
+
+// Every bonus on every agent that takes one trains from the CLI and logs its own columns; a run
+// with a bonus other than the default, killed after its first checkpoint, resumes to the same
+// evaluations and episodes.
+TEST(CliDeep, EveryBonusTrainsOnEveryBonusAgentAndAKilledRndRunResumes) {
+  TempDir dir("deep-bonus");
+  const std::string tiny = kSmall +
+                           "--set 'agent.curiosity.hidden=[16]' --set 'agent.rnd.hidden=[16]' "
+                           "--set 'agent.rnd_disagreement.hidden=[16]' --steps 120 ";
+  const std::vector<std::pair<std::string, std::string>> bonuses = {
+      {"information-gain", "info_gain"},
+      {"disagreement", "disagreement"},
+      {"curiosity", "curiosity"},
+      {"rnd", "rnd_error"},
+      {"rnd-disagreement", "rnd_disagreement"}};
+  int n = 0;
+  for (const char* agent : {"maxinfosac", "sac-intrinsic", "eps-maxinfosac"})
+    for (const auto& [bonus, column] : bonuses) {
+      const std::string out = dir.str("run" + std::to_string(n++));
+      std::string args =
+          tiny + "--set log_every=50 --agent " + agent + " --set agent.bonus=" + bonus;
+      if (bonus == "curiosity" && std::string(agent) == "maxinfosac")
+        args += " --set agent.beta.tune=false";
+      const CommandOutput r = run_maxinfo(args + " --out " + out);
+      ASSERT_EQ(r.exit_code, 0) << agent << " " << bonus << "\n" << r.output;
+      EXPECT_THAT(read_file(fs::path(out) / "train.csv"), HasSubstr(column))
+          << agent << " " << bonus;
+      EXPECT_THAT(read_file(fs::path(out) / "config.yaml"), HasSubstr("bonus: " + bonus));
+    }
+
+  const std::string args = kSmall + "--set agent.bonus=rnd --steps 1500 ";
+  ASSERT_EQ(run_maxinfo(args + "--out " + dir.str("whole")).exit_code, 0);
+  const fs::path killed = dir.path() / "killed", pid_file = dir.path() / "pid";
+  const std::string cmd = std::string(MAXINFO_BINARY) + " " + args + "--out " + killed.string() +
+                          " > /dev/null 2>&1 & echo $! > " + pid_file.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto start = std::chrono::steady_clock::now();
+  while (!fs::exists(killed / "checkpoint.pt") &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(fs::exists(killed / "checkpoint.pt"));
+  pid_t pid = 0;
+  std::ifstream(pid_file) >> pid;
+  ASSERT_GT(pid, 0);
+  ::kill(pid, SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_THAT(read_file(killed / "meta.json"), HasSubstr("\"complete\": false"))
+      << "the run finished before it was killed";
+  const CommandOutput r = run_maxinfo("deep train --quiet --resume " + killed.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(read_file(dir.path() / "whole" / "eval.csv"), read_file(killed / "eval.csv"));
+  EXPECT_EQ(read_file(dir.path() / "whole" / "episodes.csv"), read_file(killed / "episodes.csv"));
 }
 
 TEST(CliDeep, CompareRanksScheduleVariantsByFinalReturnOverSeeds) {
@@ -189,6 +249,12 @@ TEST(CliDeep, ListShowsEnvironmentsAndAgents) {
   ASSERT_EQ(agents.exit_code, 0) << agents.output;
   for (const char* a : {"sac", "maxinfosac", "eps-maxinfosac", "sac-intrinsic", "hold_steps"})
     EXPECT_THAT(agents.output, HasSubstr(a));
+  const CommandOutput bonuses = run_maxinfo("list bonuses");
+  ASSERT_EQ(bonuses.exit_code, 0) << bonuses.output;
+  for (const char* b : {"information-gain", "disagreement", "curiosity  (stored transitions only)",
+                        "rnd", "rnd-disagreement", "agent.rnd.embedding",
+                        "agent that takes one: maxinfosac eps-maxinfosac sac-intrinsic"})
+    EXPECT_THAT(bonuses.output, HasSubstr(b));
 }
 
 TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) {

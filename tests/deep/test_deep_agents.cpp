@@ -15,6 +15,7 @@
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/core/statistics.hpp"
+#include "maxinfo/deep/agents/bonus.hpp"
 #include "maxinfo/deep/agents/eps_maxinfosac.hpp"
 #include "maxinfo/deep/agents/maxinfosac.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
@@ -164,7 +165,7 @@ TEST(AgentRegistry, TypedOptionsMakeTheParsedAgentAndNamesAreChecked) {
   const c10::Device cpu(c10::kCPU);
   const TransitionBatch batch = random_batch(32, 3, 1, 11);
   const SacIntrinsicOptions typed = parse_sac_intrinsic_options(tiny_agent("sac-intrinsic"));
-  EXPECT_EQ(typed.ensemble.obs_dim, 0);  // sized by the maker, from the environment
+  EXPECT_EQ(typed.bonus.info.name, "information-gain");  // agent.bonus: ~
   auto parsed = make_agent(tiny_agent("sac-intrinsic"), 3, 1, cpu, 4);
   auto built = agent_spec(typed).make(3, 1, cpu, 4, 1);
   SacIntrinsicOptions other = typed;
@@ -217,7 +218,7 @@ void expect_sac_settings_eq(const SacSettings& a, const SacSettings& b) {
   EXPECT_EQ(a.target_entropy_auto, b.target_entropy_auto);
 }
 
-void expect_ensemble_eq(const EnsembleOptions& a, const EnsembleOptions& b) {
+void expect_ensemble_eq(const EnsembleOptions& a, const EnsembleOptions& b = {}) {
   EXPECT_EQ(a.members, b.members);
   EXPECT_EQ(a.hidden, b.hidden);
   EXPECT_EQ(a.learning_rate, b.learning_rate);
@@ -233,20 +234,21 @@ TEST(AgentRegistry, EachAgentsStructDefaultsAreItsConfigDefaults) {
 
   const MaxInfoSacOptions m = parse_maxinfosac_options(defaults), m0;
   expect_sac_settings_eq(m.sac, m0.sac);
-  expect_ensemble_eq(m.ensemble, m0.ensemble);
+  EXPECT_EQ(m.bonus.info.name, m0.bonus.info.name);
+  expect_ensemble_eq(ensemble_options().parse(defaults, "agent"));
   EXPECT_EQ(m.beta_initial, m0.beta_initial);
   EXPECT_EQ(m.tune_beta, m0.tune_beta);
   EXPECT_EQ(m.beta_learning_rate, m0.beta_learning_rate);
 
   const EpsMaxInfoSacOptions e = parse_eps_maxinfosac_options(defaults), e0;
   expect_sac_settings_eq(e.sac, e0.sac);
-  expect_ensemble_eq(e.ensemble, e0.ensemble);
+  EXPECT_EQ(e.bonus.info.name, e0.bonus.info.name);
   EXPECT_EQ(YAML::Dump(e.epsilon->to_yaml()), YAML::Dump(e0.epsilon->to_yaml()));
   EXPECT_EQ(e.hold_steps, e0.hold_steps);
 
   const SacIntrinsicOptions i = parse_sac_intrinsic_options(defaults), i0;
   expect_sac_settings_eq(i.sac, i0.sac);
-  expect_ensemble_eq(i.ensemble, i0.ensemble);
+  EXPECT_EQ(i.bonus.info.name, i0.bonus.info.name);
   EXPECT_EQ(i.lambda, i0.lambda);
 
   const std::vector<std::string> sac_keys = {"hidden", "learning_rate", "gamma",
@@ -257,9 +259,20 @@ TEST(AgentRegistry, EachAgentsStructDefaultsAreItsConfigDefaults) {
     return k;
   };
   EXPECT_EQ(find_agent("sac")->info.keys, sac_keys);
-  EXPECT_EQ(find_agent("maxinfosac")->info.keys, keys({"ensemble", "beta"}));
-  EXPECT_EQ(find_agent("eps-maxinfosac")->info.keys, keys({"ensemble", "epsilon", "hold_steps"}));
-  EXPECT_EQ(find_agent("sac-intrinsic")->info.keys, keys({"ensemble", "lambda"}));
+  EXPECT_EQ(find_agent("maxinfosac")->info.keys, keys({"beta"}));
+  EXPECT_EQ(find_agent("eps-maxinfosac")->info.keys, keys({"epsilon", "hold_steps"}));
+  EXPECT_EQ(find_agent("sac-intrinsic")->info.keys, keys({"lambda"}));
+  // agent_infos() adds the bonuses' keys to the agents that take one.
+  const std::vector<std::string> bonus_keys = core::top_level_keys(bonus_options());
+  EXPECT_EQ(std::vector<std::string>(bonus_keys.begin(), bonus_keys.begin() + 6),
+            (std::vector<std::string>{"bonus", "ensemble", "disagreement", "curiosity", "rnd",
+                                      "rnd_disagreement"}));
+  for (const AgentInfo& a : agent_infos()) {
+    std::vector<std::string> expected = find_agent(a.name)->info.keys;
+    if (find_agent(a.name)->takes_bonus)
+      expected.insert(expected.end(), bonus_keys.begin(), bonus_keys.end());
+    EXPECT_EQ(a.keys, expected) << a.name;
+  }
 }
 
 // The dotted leaf keys of a defaults map ("alpha.initial"; a schedule node is one leaf).
@@ -309,7 +322,7 @@ TEST(RunOptions, TheDocRowsAreTheDefaultsKeysAndParseToTheStructsDefaults) {
   }
 }
 
-TEST(InformationBonus, BetaIsTunedInMaxInfoSacAndLambdaStaysFixed) {
+TEST(WeightedBonus, BetaIsTunedInMaxInfoSacAndLambdaStaysFixed) {
   torch::set_num_threads(1);
   const TransitionBatch batch = random_batch(32, 3, 1, 10);
   auto maxinfo = make_agent(tiny_agent("maxinfosac"), 3, 1, c10::Device(c10::kCPU), 1);

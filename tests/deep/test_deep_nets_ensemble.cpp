@@ -259,8 +259,16 @@ TEST_F(DeepNetsEnsemble, StateWithNormalisersRoundTripsAndPredictIsInRawUnits) {
   EXPECT_TRUE(torch::allclose(ens->output_normalizer()->normalize(raw), norm, 1e-4, 1e-5));
 }
 
-TEST_F(DeepNetsEnsemble, RejectsSettingsWithoutDisagreement) {
-  EXPECT_THROW(Ensemble(EnsembleOptions{.obs_dim = 3, .act_dim = 1, .members = 1}),
+// One member is allowed (a single forward model: the curiosity bonus), and its information gain
+// is zero; no member, or no noise, is refused.
+TEST_F(DeepNetsEnsemble, RejectsSettingsWithoutMembersOrNoise) {
+  Ensemble single(EnsembleOptions{.obs_dim = 3, .act_dim = 1, .members = 1, .hidden = {8}});
+  EXPECT_EQ(single->information_gain(torch::randn({4, 3}), torch::randn({4, 1}))
+                .abs()
+                .max()
+                .item<double>(),
+            0.0);
+  EXPECT_THROW(Ensemble(EnsembleOptions{.obs_dim = 3, .act_dim = 1, .members = 0}),
                maxinfo::UsageError);
   EXPECT_THROW(Ensemble(EnsembleOptions{.obs_dim = 3, .act_dim = 1, .noise_std = 0.0}),
                maxinfo::UsageError);
