@@ -387,7 +387,8 @@ int list_envs() {
 
 int list_agents() {
   for (const deep::AgentInfo& a : deep::agent_infos()) {
-    std::cout << a.name << "\n    " << a.description << "\n    keys:";
+    std::cout << a.name << "\n    " << a.description
+              << "\n    updates per step: " << a.updates_per_step << "\n    keys:";
     for (const std::string& k : a.keys) std::cout << " agent." << k;
     std::cout << "\n";
   }
@@ -399,7 +400,8 @@ int list_bonuses() {
   for (const deep::BonusInfo& b : deep::bonus_infos()) {
     std::cout << b.name << (b.transition ? "  (stored transitions only)" : "") << "\n    "
               << b.description << "\n    keys:";
-    for (const std::string& k : b.keys) std::cout << " agent." << k;
+    for (const core::OptionDoc& o : deep::find_bonus(b.name)->options)
+      std::cout << " agent." << o.key;
     std::cout << "\n";
   }
   std::cout << "Set with --set agent.bonus=NAME on an agent that takes one:";
@@ -437,8 +439,16 @@ Experiment deep_experiment() {
   e.estimate_cpu_seconds = [](const core::Config& cfg) {
     // agent steps/s on one core, as the agent's entry gives it (docs/deep.md)
     const deep::AgentEntry* agent = deep::find_agent(agent_name(cfg));
+    // the entry's rate is at its own updates_per_step; the config's may differ
+    const deep::AgentInfo info = agent != nullptr ? agent->info : deep::AgentInfo{};
+    const YAML::Node utd = cfg.node("agent")["updates_per_step"];
+    const double updates =
+        utd && !utd.IsNull()
+            ? static_cast<double>(
+                  core::OptionsReader(cfg.node("agent"), "agent").integer("updates_per_step", 1))
+            : static_cast<double>(info.updates_per_step);
     const double rate =
-        agent != nullptr ? agent->info.steps_per_second : deep::AgentInfo{}.steps_per_second;
+        info.steps_per_second * static_cast<double>(info.updates_per_step) / updates;
     return static_cast<double>(run_keys(cfg).integer("steps", 1)) *
            static_cast<double>(replicates_of(cfg)) / rate;
   };

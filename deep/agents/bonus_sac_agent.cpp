@@ -21,7 +21,7 @@ SacStepStats BonusSacAgent::update_learner_and_bonus(const TransitionBatch& batc
       parallel_,
       [&] {
         stats = learner_.update(batch, &bonus_);
-        bonus_.after_actor_step(learner_.actor());
+        if (stats.actor_updated) bonus_.after_actor_step(learner_.actor());
       },
       [&] { pending = bonus_.model_gradient(batch); });
   model_loss = bonus_.apply_model_step(pending);

@@ -30,35 +30,41 @@ std::optional<core::DualTemperatureOptions> beta_tuning(const MaxInfoSacOptions&
 class MaxInfoSac : public BonusSacAgent {
  public:
   MaxInfoSac(const MaxInfoSacOptions& o, std::int64_t obs_dim, std::int64_t act_dim,
-             c10::Device device, std::uint64_t seed, int threads)
+             c10::Device device, std::uint64_t seed, int threads, std::string name)
       : BonusSacAgent(o.sac, o.bonus, obs_dim, act_dim, device, seed, beta_tuning(o),
-                      o.beta_initial, threads) {}
+                      o.beta_initial, threads),
+        tuned_(o.tune_beta),
+        name_(std::move(name)) {}
 
-  std::string name() const override { return kName; }
+  std::string name() const override { return name_; }
 
   std::vector<double> update(const TransitionBatch& batch, bool want_metrics) override {
     const double beta = bonus_.beta();
     torch::Tensor model_loss;
     const SacStepStats s = update_learner_and_bonus(batch, model_loss);
     if (!want_metrics) return {};
-    return {scalar(s.critic_loss),
-            scalar(s.actor_loss),
-            s.alpha,
-            beta,
-            scalar(s.entropy),
-            scalar(s.q_mean),
-            scalar(bonus_.last_value()),
-            scalar_or_nan(bonus_.last_target_value()),
-            scalar(model_loss)};
+    std::vector<double> m = {
+        scalar(s.critic_loss), scalar(s.actor_loss),       s.alpha, beta, scalar(s.entropy),
+        scalar(s.q_mean),      scalar(bonus_.last_value())};
+    if (tuned_) m.push_back(scalar(bonus_.last_target_value()));
+    m.push_back(scalar(model_loss));
+    return m;
   }
 
-  // With the information gain: info_gain, target_info_gain, ensemble_mse; each bonus names its own.
+  // With the information gain: info_gain, target_info_gain (tuned β only), ensemble_mse; each
+  // bonus names its own.
   std::vector<std::string> metric_names() const override {
     const BonusInfo& b = bonus_.info();
-    return {"critic_loss", "actor_loss", "alpha",        "beta",
-            "entropy",     "q_mean",     b.value_column, "target_" + b.value_column,
-            b.loss_column};
+    std::vector<std::string> names = {"critic_loss", "actor_loss", "alpha",       "beta",
+                                      "entropy",     "q_mean",     b.value_column};
+    if (tuned_) names.push_back("target_" + b.value_column);
+    names.push_back(b.loss_column);
+    return names;
   }
+
+ private:
+  bool tuned_;
+  std::string name_;
 };
 
 }  // namespace
@@ -88,16 +94,19 @@ MaxInfoSacOptions parse_maxinfosac_options(const YAML::Node& agent) {
   o.bonus = parse_bonus(agent);
   if (o.tune_beta && o.bonus.info.transition)
     throw UsageError("config key 'agent.bonus': '" + o.bonus.info.name +
-                     "' is defined on stored transitions only, so maxinfosac cannot tune beta "
+                     "' is defined on stored transitions only, so " +
+                     agent["name"].as<std::string>(kName) +
+                     " cannot tune beta "
                      "against a target policy; set agent.beta.tune=false, or use sac-intrinsic or "
                      "eps-maxinfosac");
   return o;
 }
 
-AgentSpec agent_spec(MaxInfoSacOptions options) {
-  return {kName, [o = std::move(options)](std::int64_t obs_dim, std::int64_t act_dim,
-                                          c10::Device device, std::uint64_t seed, int threads) {
-            return std::make_unique<MaxInfoSac>(o, obs_dim, act_dim, device, seed, threads);
+AgentSpec agent_spec(MaxInfoSacOptions options, std::string name) {
+  return {name,
+          [o = std::move(options), name](std::int64_t obs_dim, std::int64_t act_dim,
+                                         c10::Device device, std::uint64_t seed, int threads) {
+            return std::make_unique<MaxInfoSac>(o, obs_dim, act_dim, device, seed, threads, name);
           }};
 }
 

@@ -27,8 +27,9 @@ const core::OptionSchema<MaxInfoSacOptions>& maxinfosac_options();
 // key, or agent.bonus when a transition bonus is asked to be tuned.
 MaxInfoSacOptions parse_maxinfosac_options(const YAML::Node& agent);
 
-// MaxInfoSAC of typed options as a spec, for deep::RunSettings::agent (built in code).
-AgentSpec agent_spec(MaxInfoSacOptions options);
+// MaxInfoSAC of typed options as a spec named name, for deep::RunSettings::agent (built in code)
+// and the entries of its variants (maxinforedq, maxinfodroq, maxinfooac: other SacSettings).
+AgentSpec agent_spec(MaxInfoSacOptions options, std::string name = "maxinfosac");
 
 // maxinfosac's registry entry (registry.cpp lists it among the built-ins).
 AgentEntry maxinfosac_entry();

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/core/options.hpp"
 #include "maxinfo/core/registry.hpp"
 #include "maxinfo/deep/agents/bonus.hpp"
 #include "maxinfo/deep/agents/eps_maxinfosac.hpp"
@@ -12,6 +13,15 @@
 #include "maxinfo/deep/agents/sac_intrinsic.hpp"
 
 namespace maxinfo::deep {
+
+// The built-ins beyond the first four, each in its own file (no header: the table below is their
+// one caller).
+AgentEntry redq_entry();
+AgentEntry maxinforedq_entry();
+AgentEntry droq_entry();
+AgentEntry maxinfodroq_entry();
+AgentEntry oac_entry();
+AgentEntry maxinfooac_entry();
 
 namespace {
 
@@ -31,7 +41,8 @@ AgentEntry checked(AgentEntry entry) {
 // The keys an agent reads: its own, then, when it takes a bonus, the bonuses' (live, so a bonus
 // registered later is listed too).
 std::vector<std::string> keys_of(const AgentEntry& e) {
-  std::vector<std::string> keys = e.info.keys;
+  std::vector<std::string> keys = {"updates_per_step"};
+  keys.insert(keys.end(), e.info.keys.begin(), e.info.keys.end());
   if (e.takes_bonus)
     for (const std::string& k : core::top_level_keys(bonus_options()))
       if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
@@ -53,7 +64,9 @@ core::Registry<AgentEntry>& registry() {
   static core::Registry<AgentEntry> r(
       "agent", [](const AgentEntry& e) -> const std::string& { return e.info.name; },
       {checked(sac_entry()), checked(maxinfosac_entry()), checked(eps_maxinfosac_entry()),
-       checked(sac_intrinsic_entry())});
+       checked(sac_intrinsic_entry()), checked(redq_entry()), checked(maxinforedq_entry()),
+       checked(droq_entry()), checked(maxinfodroq_entry()), checked(oac_entry()),
+       checked(maxinfooac_entry())});
   return r;
 }
 
@@ -78,10 +91,16 @@ std::vector<AgentInfo> agent_infos() {
 }
 
 std::vector<core::OptionDoc> agent_options() {
-  std::vector<core::OptionDoc> all = {{.key = "name",
-                                       .accepts = "a registered agent (maxinfo list agents)",
-                                       .default_yaml = "maxinfosac",  // the official code's agent
-                                       .doc = "the agent to train"}};
+  std::vector<core::OptionDoc> all = {
+      {.key = "name",
+       .accepts = "a registered agent (maxinfo list agents)",
+       .default_yaml = "maxinfosac",  // the official code's agent
+       .doc = "the agent to train"},
+      {.key = "updates_per_step",
+       .accepts = "a positive integer, or ~",
+       .default_yaml = "~",
+       .doc = "gradient updates per agent step (the update-to-data "
+              "ratio); ~ is the agent's own (maxinfo list agents)"}};
   bool bonus = false;
   for (const AgentEntry& e : registry().entries()) {
     all = core::join_options(all, e.options);
@@ -103,7 +122,10 @@ AgentSpec parse_agent(const YAML::Node& agent) {
         "config key 'agent.bonus': agent '" + name + "' takes no exploration bonus, got '" +
         (bonus.IsScalar() ? bonus.Scalar() : std::string("a ") + (bonus.IsMap() ? "map" : "list")) +
         "'; the agents that take one: " + bonus_takers(registry()));
-  return {name, entry.parse(agent)};
+  const core::OptionsReader r(agent, "agent");
+  const std::int64_t updates =
+      r.has("updates_per_step") ? r.integer("updates_per_step", 1) : entry.info.updates_per_step;
+  return {name, entry.parse(agent), updates};
 }
 
 std::unique_ptr<Agent> make_agent(const YAML::Node& agent, std::int64_t obs_dim,

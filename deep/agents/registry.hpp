@@ -2,8 +2,8 @@
 
 // Agents by name (the config's agent.name), on one core::Registry. Each agent's file holds its
 // entry: what it is, the keys it reads with their defaults, and its own parse into a maker; the
-// built-in four (sac.cpp, maxinfosac.cpp, eps_maxinfosac.cpp, sac_intrinsic.cpp) are listed in
-// registry.cpp's table, any other agent registers itself with register_agent. Nothing outside an
+// built-in ten (sac.cpp, maxinfosac.cpp, …, maxinfooac.cpp) are listed in registry.cpp's table,
+// any other agent registers itself with register_agent. Nothing outside an
 // entry looks at an agent's name.
 
 #include <c10/core/Device.h>
@@ -28,6 +28,9 @@ struct AgentInfo {
   // Agent steps per second on one core (docs/deep.md), for a sweep's CPU-time estimate; the
   // ensemble agents' rate unless an entry knows better.
   double steps_per_second = 28.0;
+  // Gradient updates per agent step when agent.updates_per_step is ~ (the agent's own
+  // update-to-data ratio).
+  std::int64_t updates_per_step = 1;
 };
 
 // Builds a parsed agent for an environment's dimensions: (obs_dim, act_dim, device, seed,
@@ -40,6 +43,8 @@ using AgentMaker = std::function<std::unique_ptr<Agent>(std::int64_t, std::int64
 struct AgentSpec {
   std::string name;
   AgentMaker make;
+  // Gradient updates per agent step (the update-to-data ratio), >= 1.
+  std::int64_t updates_per_step = 1;
 };
 
 // One registry entry: what the agent is, the options it reads, and one parse of the resolved
@@ -65,10 +70,11 @@ bool register_agent(AgentEntry entry);
 // The entry named name, or nullptr.
 const AgentEntry* find_agent(const std::string& name);
 
-// Every registered agent: the built-in four first, then in registration order.
+// Every registered agent: the built-ins first, then in registration order.
 std::vector<AgentInfo> agent_infos();
 
-// Every agent.* option once: name (maxinfosac), then every registered agent's options in
+// Every agent.* option once: name (maxinfosac), updates_per_step (~: the agent's own), then every
+// registered agent's options in
 // registration order, the first declaration of a key kept, then bonus_options() when an agent
 // takes a bonus.
 std::vector<core::OptionDoc> agent_options();

@@ -53,10 +53,10 @@ namespace {
 constexpr char kName[] = "sac";
 }  // namespace
 
-AgentSpec agent_spec(SacSettings settings) {
-  return {kName, [s = std::move(settings)](std::int64_t obs_dim, std::int64_t act_dim,
-                                           c10::Device device, std::uint64_t seed, int) {
-            return std::make_unique<Sac>(s, obs_dim, act_dim, device, seed);
+AgentSpec agent_spec(SacSettings settings, std::string name) {
+  return {name, [s = std::move(settings), name](std::int64_t obs_dim, std::int64_t act_dim,
+                                                c10::Device device, std::uint64_t seed, int) {
+            return std::make_unique<Sac>(s, obs_dim, act_dim, device, seed, name);
           }};
 }
 
@@ -86,12 +86,27 @@ SacLearner::SacLearner(std::int64_t obs_dim, std::int64_t act_dim, SacSettings s
   // the run's seed (the sampling generator below is separate, so later draws do not race it).
   torch::manual_seed(seed);
   actor_ = TanhGaussianActor(ActorOptions{obs_dim, act_dim, settings_.hidden}, device);
-  critic_ = TwinCritic(CriticOptions{obs_dim, act_dim, settings_.hidden}, device);
-  target_critic_ = make_target(critic_);
+  const CriticSettings& c = settings_.critic;
+  if (c.critics < 1 || c.target_subset < 1 || c.target_subset > c.critics || c.actor_every < 1)
+    fail("SacLearner: critic settings need 1 <= target_subset <= critics and actor_every >= 1");
+  if (settings_.optimism.on && !c.twin()) fail("SacLearner: OAC's optimism needs twin critics");
+  if (c.twin()) {
+    critic_ = TwinCritic(CriticOptions{obs_dim, act_dim, settings_.hidden}, device);
+    target_critic_ = make_target(critic_);
+  } else {
+    critics_ = CriticEnsemble(CriticEnsembleOptions{.obs_dim = obs_dim,
+                                                    .act_dim = act_dim,
+                                                    .critics = c.critics,
+                                                    .hidden = settings_.hidden,
+                                                    .dropout = c.dropout,
+                                                    .layer_norm = c.layer_norm},
+                              device);
+    target_critics_ = make_target(critics_);
+  }
   AdamSettings adam;
   adam.learning_rate = settings_.learning_rate;
   actor_opt_ = std::make_unique<FusedAdam>(actor_->parameters(), adam);
-  critic_opt_ = std::make_unique<FusedAdam>(critic_->parameters(), adam);
+  critic_opt_ = std::make_unique<FusedAdam>(critic_module().parameters(), adam);
   if (device.is_cpu()) {
     generator_ = at::make_generator<at::CPUGeneratorImpl>(core::splitmix64(seed ^ 0x5ac));
   }
@@ -107,37 +122,43 @@ SacStepStats SacLearner::update(const TransitionBatch& batch, ExplorationBonus* 
   stats.alpha = alpha_now;
 
   // Critic: the soft target under the current policy, no gradient anywhere in it; then one Adam
-  // step on Σ_i mean (Q_i − y)², one backward pass for both heads. (Computing the target on a
+  // step on Σ_i mean (Q_i − y)², one backward pass for all heads. (Computing the target on a
   // second thread beside the critic's forward pass was measured no faster: docs/performance.md.)
-  torch::Tensor target;
-  {
-    torch::NoGradGuard no_grad;
-    const ActorSample next = actor_->sample(batch.next_obs, generator_);
-    torch::Tensor soft_extra = -alpha_now * next.log_prob;  // −α log π(a'|s') + b̄(s', a')
-    torch::Tensor reward = batch.reward;                    // r, or r + b(s, a, s')
-    if (bonus != nullptr) {
-      const torch::Tensor extra = bonus->target_bonus(batch.next_obs, next.action);
-      if (extra.defined()) soft_extra = soft_extra + extra;
-      const torch::Tensor on_reward = bonus->reward_bonus(batch);
-      if (on_reward.defined()) reward = reward + on_reward;
-    }
-    const auto [tq1, tq2] = target_critic_->forward(batch.next_obs, next.action);
-    target =
-        reward + settings_.gamma * (1.0 - batch.terminated) * (torch::min(tq1, tq2) + soft_extra);
-  }
+  const torch::Tensor target = soft_target(batch, bonus);
   critic_opt_->zero_grad();
-  const auto [q1, q2] = critic_->forward(batch.obs, batch.action);
-  const torch::Tensor loss1 = (q1 - target).square().mean();
-  const torch::Tensor loss2 = (q2 - target).square().mean();
-  (loss1 + loss2).backward();
-  const torch::Tensor critic_loss = loss1.detach() + loss2.detach();
+  torch::Tensor critic_loss, q_first;
+  if (critic_) {
+    const auto [q1, q2] = critic_->forward(batch.obs, batch.action);
+    const torch::Tensor loss1 = (q1 - target).square().mean();
+    const torch::Tensor loss2 = (q2 - target).square().mean();
+    (loss1 + loss2).backward();
+    critic_loss = loss1.detach() + loss2.detach();
+    q_first = q1.detach();
+  } else {
+    // Σ_i mean_b (Q_i − y)², as the twin's loss1 + loss2.
+    const torch::Tensor q = critics_->forward(batch.obs, batch.action, generator_);
+    const torch::Tensor loss = (q - target.unsqueeze(0)).square().mean(1).sum();
+    loss.backward();
+    critic_loss = loss.detach();
+    q_first = q[0].detach();
+  }
   critic_opt_->step();
-  polyak_update(*target_critic_, *critic_, settings_.tau);
+  polyak_update(target_module(), critic_module(), settings_.tau);
+  stats.critic_loss = critic_loss;
+  stats.q_mean = q_first.mean();
+
+  // The actor and α every actor_every critic updates (REDQ's policy delay), on the new critics.
+  stats.actor_updated = ++updates_ % settings_.critic.actor_every == 0;
+  if (!stats.actor_updated) {
+    stats.actor_loss = last_actor_loss_;
+    stats.entropy = last_entropy_;
+    return stats;
+  }
 
   // Actor: gradients only for the actor's weights (the critic and any bonus network are read,
   // not trained, so their weight gradients would be wasted work).
   const ActorSample pi = actor_->sample(batch.obs, generator_);
-  torch::Tensor value = critic_->min_q(batch.obs, pi.action);
+  torch::Tensor value = actor_q(batch.obs, pi.action);
   if (bonus != nullptr) {
     const torch::Tensor extra = bonus->actor_bonus(batch.obs, pi.action);
     if (extra.defined()) value = value + extra;
@@ -152,14 +173,107 @@ SacStepStats SacLearner::update(const TransitionBatch& batch, ExplorationBonus* 
   const torch::Tensor entropy = -pi.log_prob.detach().mean();
   if (settings_.tune_alpha) alpha_.update(entropy.item<double>(), target_entropy_);
 
-  stats.critic_loss = critic_loss.detach();
-  stats.actor_loss = actor_loss.detach();
-  stats.q_mean = q1.detach().mean();
-  stats.entropy = entropy;
+  stats.actor_loss = last_actor_loss_ = actor_loss.detach();
+  stats.entropy = last_entropy_ = entropy;
   return stats;
 }
 
+torch::Tensor SacLearner::soft_target(const TransitionBatch& batch, ExplorationBonus* bonus) {
+  torch::NoGradGuard no_grad;
+  const double alpha_now = alpha();
+  const ActorSample next = actor_->sample(batch.next_obs, generator_);
+  torch::Tensor soft_extra = -alpha_now * next.log_prob;  // −α log π(a'|s') + b̄(s', a')
+  torch::Tensor reward = batch.reward;                    // r, or r + b(s, a, s')
+  if (bonus != nullptr) {
+    const torch::Tensor extra = bonus->target_bonus(batch.next_obs, next.action);
+    if (extra.defined()) soft_extra = soft_extra + extra;
+    const torch::Tensor on_reward = bonus->reward_bonus(batch);
+    if (on_reward.defined()) reward = reward + on_reward;
+  }
+  return reward + settings_.gamma * (1.0 - batch.terminated) *
+                      (target_min_q(batch.next_obs, next.action) + soft_extra);
+}
+
+torch::Tensor SacLearner::target_min_q(const torch::Tensor& next_obs,
+                                       const torch::Tensor& next_action) {
+  if (target_critic_) {
+    const auto [tq1, tq2] = target_critic_->forward(next_obs, next_action);
+    return torch::min(tq1, tq2);
+  }
+  // REDQ: M of the N target critics, drawn without replacement per update, shared by the batch.
+  const CriticSettings& c = settings_.critic;
+  torch::Tensor q = target_critics_->forward(next_obs, next_action, generator_);
+  if (c.target_subset < c.critics) {
+    const torch::Tensor subset =
+        torch::randperm(c.critics, generator_, torch::TensorOptions().dtype(torch::kLong))
+            .slice(0, 0, c.target_subset)
+            .to(q.device());
+    q = q.index_select(0, subset);
+  }
+  return std::get<0>(q.min(0));
+}
+
+torch::Tensor SacLearner::actor_q(const torch::Tensor& obs, const torch::Tensor& action) {
+  if (critic_) return critic_->min_q(obs, action);
+  const torch::Tensor q = critics_->forward(obs, action, generator_);
+  return settings_.critic.actor_mean ? q.mean(0) : std::get<0>(q.min(0));
+}
+
+const torch::nn::Module& SacLearner::critic_module() const {
+  if (critic_) return *critic_;
+  return *critics_;
+}
+
+torch::nn::Module& SacLearner::critic_module() {
+  if (critic_) return *critic_;
+  return *critics_;
+}
+
+const torch::nn::Module& SacLearner::target_module() const {
+  if (target_critic_) return *target_critic_;
+  return *target_critics_;
+}
+
+torch::nn::Module& SacLearner::target_module() {
+  if (target_critic_) return *target_critic_;
+  return *target_critics_;
+}
+
+torch::Tensor SacLearner::q_upper_bound(const torch::Tensor& obs,
+                                        const torch::Tensor& pre_tanh_mean) {
+  if (!critic_) fail("SacLearner::q_upper_bound needs twin critics");
+  const auto [q1, q2] = critic_->forward(obs, torch::tanh(pre_tanh_mean));
+  return 0.5 * (q1 + q2) + settings_.optimism.beta_ub * 0.5 * (q1 - q2).abs();
+}
+
+torch::Tensor optimistic_mean(const torch::Tensor& mean, const torch::Tensor& log_std,
+                              const torch::Tensor& gradient, double delta) {
+  const torch::Tensor variance = torch::exp(2.0 * log_std);
+  const torch::Tensor step = variance * gradient;  // Σ g
+  const torch::Tensor norm = (gradient * step).sum(-1, /*keepdim=*/true).sqrt();
+  return mean + std::sqrt(2.0 * delta) * step / (norm + 1e-5);
+}
+
+torch::Tensor SacLearner::optimistic_action(const torch::Tensor& obs) {
+  torch::Tensor mean, log_std;
+  {
+    torch::NoGradGuard no_grad;
+    std::tie(mean, log_std) = actor_->forward(obs);
+  }
+  torch::Tensor g;
+  {
+    torch::AutoGradMode grad_on(true);  // the caller may have gradients off
+    const torch::Tensor mu = mean.detach().requires_grad_(true);
+    g = torch::autograd::grad({q_upper_bound(obs, mu).sum()}, {mu})[0];
+  }
+  torch::NoGradGuard no_grad;
+  const torch::Tensor shifted = optimistic_mean(mean, log_std, g, settings_.optimism.delta);
+  const torch::Tensor eps = torch::randn(mean.sizes(), generator_, mean.options());
+  return torch::tanh(shifted + torch::exp(log_std) * eps);
+}
+
 torch::Tensor SacLearner::sample_action(const torch::Tensor& obs) {
+  if (settings_.optimism.on) return optimistic_action(obs);
   torch::NoGradGuard no_grad;
   return actor_->sample(obs, generator_).action;
 }
@@ -171,22 +285,39 @@ torch::Tensor SacLearner::deterministic_action(const torch::Tensor& obs) {
 
 void SacLearner::save(torch::serialize::OutputArchive& archive, const std::string& prefix) const {
   write_trainable(archive, prefix + "/actor", *actor_, *actor_opt_);
-  write_trainable(archive, prefix + "/critic", *critic_, *critic_opt_);
+  write_trainable(archive, prefix + "/critic", critic_module(), *critic_opt_);
   torch::serialize::OutputArchive t;
-  target_critic_->save(t);
+  target_module().save(t);
   archive.write(prefix + "/target_critic", t);
   write_temperature(archive, prefix + "/alpha", alpha_);
   if (generator_) write_generator(archive, prefix + "/generator", *generator_);
+  // Only a delayed actor needs the count and its last losses (SAC's checkpoints stay as they were).
+  if (settings_.critic.actor_every > 1) {
+    write_int(archive, prefix + "/updates", updates_);
+    if (last_actor_loss_.defined()) {
+      archive.write(prefix + "/last_actor_loss", last_actor_loss_, /*is_buffer=*/true);
+      archive.write(prefix + "/last_entropy", last_entropy_, /*is_buffer=*/true);
+    }
+  }
 }
 
 void SacLearner::load(torch::serialize::InputArchive& archive, const std::string& prefix) {
   read_trainable(archive, prefix + "/actor", *actor_, *actor_opt_);
-  read_trainable(archive, prefix + "/critic", *critic_, *critic_opt_);
+  read_trainable(archive, prefix + "/critic", critic_module(), *critic_opt_);
   torch::serialize::InputArchive t;
   archive.read(prefix + "/target_critic", t);
-  target_critic_->load(t);
+  target_module().load(t);
   read_temperature(archive, prefix + "/alpha", alpha_);
   if (generator_) read_generator(archive, prefix + "/generator", *generator_);
+  if (settings_.critic.actor_every > 1) {
+    updates_ = read_int(archive, prefix + "/updates");
+    torch::Tensor loss, entropy;
+    if (archive.try_read(prefix + "/last_actor_loss", loss, /*is_buffer=*/true) &&
+        archive.try_read(prefix + "/last_entropy", entropy, /*is_buffer=*/true)) {
+      last_actor_loss_ = loss;
+      last_entropy_ = entropy;
+    }
+  }
 }
 
 torch::Tensor to_batch_tensor(const Eigen::VectorXd& v, c10::Device device) {
@@ -205,13 +336,9 @@ double scalar(const torch::Tensor& t) {
   return t.item<double>();
 }
 
-double scalar_or_nan(const torch::Tensor& t) {
-  return t.defined() ? scalar(t) : std::numeric_limits<double>::quiet_NaN();
-}
-
 Sac::Sac(const SacSettings& settings, std::int64_t obs_dim, std::int64_t act_dim,
-         c10::Device device, std::uint64_t seed)
-    : learner_(obs_dim, act_dim, settings, device, seed) {}
+         c10::Device device, std::uint64_t seed, std::string name)
+    : learner_(obs_dim, act_dim, settings, device, seed), name_(std::move(name)) {}
 
 Eigen::VectorXd Sac::act(const Eigen::VectorXd& obs, std::int64_t, std::int64_t) {
   return to_vector(learner_.sample_action(to_batch_tensor(obs, learner_.device())));

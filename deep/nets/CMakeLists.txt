@@ -2,7 +2,8 @@
 # replay buffer, running normalisers, batched dynamics ensemble) on libtorch. A library of its own
 # so that maxinfo::deep (the environments) never pays libtorch's compile time.
 maxinfo_add_module(deep_nets COMPONENT deep
-  SOURCES device.cpp mlp.cpp tanh_gaussian_actor.cpp twin_critic.cpp replay_buffer.cpp
+  SOURCES device.cpp mlp.cpp tanh_gaussian_actor.cpp twin_critic.cpp critic_ensemble.cpp
+          replay_buffer.cpp
           running_normalizer.cpp ensemble.cpp fused_adam.cpp gemm.cpp
   PUBLIC maxinfo::core Eigen3::Eigen ${TORCH_LIBRARIES})
 # libtorch's headers warn under -Wall -Wextra -Wpedantic; as SYSTEM includes they cannot break the

@@ -293,6 +293,7 @@ struct LoopState {
   std::int64_t step = 0;     // agent steps done
   std::int64_t episode = 0;  // training episodes started
   std::int64_t evals = 0;    // evaluations done
+  std::int64_t updates = 0;  // gradient updates done (updates_per_step per agent step)
   std::int64_t next_checkpoint = 0;
   double last_return = NAN;                      // the last finished training episode's return
   core::Rng rng;                                 // replay sampling and random actions
@@ -362,6 +363,7 @@ void save_checkpoint(const fs::path& folder, const Agent& agent, const ReplayBuf
   write_int(archive, "loop/step", st.step);
   write_int(archive, "loop/episode", st.episode);
   write_int(archive, "loop/evals", st.evals);
+  write_int(archive, "loop/updates", st.updates);
   write_int(archive, "loop/next_checkpoint", st.next_checkpoint);
   write_double(archive, "loop/last_return", st.last_return);
   write_rng(archive, "loop/rng", st.rng);
@@ -455,6 +457,7 @@ void load_checkpoint(const fs::path& folder, Agent& agent, ReplayBuffer& buffer,
     st.step = read_int(archive, "loop/step");
     st.episode = read_int(archive, "loop/episode");
     st.evals = read_int(archive, "loop/evals");
+    st.updates = read_int(archive, "loop/updates");
     st.next_checkpoint = read_int(archive, "loop/next_checkpoint");
     st.last_return = read_double(archive, "loop/last_return");
     read_rng(archive, "loop/rng", st.rng);
@@ -515,10 +518,10 @@ TrainSummary train(const RunSettings& s, const fs::path& folder, bool resume,
   };
 
   const bool states = logs_pendulum_states(s.env_name);
-  Log train_log(
-      folder / "train.csv",
-      concat({"step", "episode", "episode_return", "steps_per_second"}, agent->metric_names()),
-      resume, st.step, expected("train.csv"));
+  Log train_log(folder / "train.csv",
+                concat({"step", "updates", "episode", "episode_return", "steps_per_second"},
+                       agent->metric_names()),
+                resume, st.step, expected("train.csv"));
   Log eval_log(folder / "eval.csv", {"step", "episode", "return"}, resume, st.step,
                expected("eval.csv"));
   Log episode_log(folder / "episodes.csv", {"step", "episode", "return", "length"}, resume, st.step,
@@ -597,8 +600,12 @@ TrainSummary train(const RunSettings& s, const fs::path& folder, bool resume,
         episode_end && (t >= st.next_checkpoint || t == s.steps || stopping);
     // Metrics cost device-to-host copies, so they are read only when logged or before a
     // checkpoint: a checkpoint is written only after an update whose losses were all finite.
-    const std::vector<double> metrics =
-        agent->update(buffer.sample(s.batch_size, st.rng), log_now || checkpoint_now);
+    // updates_per_step updates, each on its own batch; the last one's metrics are logged.
+    std::vector<double> metrics;
+    for (std::int64_t u = 1; u <= s.agent.updates_per_step; ++u)
+      metrics = agent->update(buffer.sample(s.batch_size, st.rng),
+                              u == s.agent.updates_per_step && (log_now || checkpoint_now));
+    st.updates += s.agent.updates_per_step;
     ++window_steps;
     progress.advance();
     for (std::size_t i = 0; i < metrics.size(); ++i) {
@@ -616,7 +623,8 @@ TrainSummary train(const RunSettings& s, const fs::path& folder, bool resume,
       window_steps = 0;
       // episode_return is empty until the first training episode has ended.
       std::vector<std::string> row{
-          core::CsvWriter::to_field(t), core::CsvWriter::to_field(st.episode),
+          core::CsvWriter::to_field(t), core::CsvWriter::to_field(st.updates),
+          core::CsvWriter::to_field(st.episode),
           std::isnan(st.last_return) ? std::string() : core::CsvWriter::to_field(st.last_return),
           core::CsvWriter::to_field(sps)};
       for (double m : metrics) row.push_back(core::CsvWriter::to_field(m));

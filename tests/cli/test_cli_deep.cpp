@@ -24,6 +24,32 @@ const std::string kSmall =
     "--set 'agent.ensemble.hidden=[32,32]' --set eval.every=250 --set eval.episodes=2 "
     "--set checkpoint_every=300 --set log_every=100 ";
 
+// Runs args into DIR/whole, then again into DIR/killed, SIGKILLed once its first checkpoint
+// exists, resumes that, and expects the same eval.csv and episodes.csv as the whole run.
+void expect_a_killed_run_resumes_as_whole(const TempDir& dir, const std::string& args) {
+  ASSERT_EQ(run_maxinfo(args + "--out " + dir.str("whole")).exit_code, 0);
+  const fs::path killed = dir.path() / "killed", pid_file = dir.path() / "pid";
+  const std::string cmd = std::string(MAXINFO_BINARY) + " " + args + "--out " + killed.string() +
+                          " > /dev/null 2>&1 & echo $! > " + pid_file.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const auto start = std::chrono::steady_clock::now();
+  while (!fs::exists(killed / "checkpoint.pt") &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(fs::exists(killed / "checkpoint.pt"));
+  pid_t pid = 0;
+  std::ifstream(pid_file) >> pid;
+  ASSERT_GT(pid, 0);
+  ::kill(pid, SIGKILL);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_THAT(read_file(killed / "meta.json"), HasSubstr("\"complete\": false"))
+      << "the run finished before it was killed";
+  const CommandOutput r = run_maxinfo("deep train --quiet --resume " + killed.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(read_file(dir.path() / "whole" / "eval.csv"), read_file(killed / "eval.csv"));
+  EXPECT_EQ(read_file(dir.path() / "whole" / "episodes.csv"), read_file(killed / "episodes.csv"));
+}
+
 // The product path is printed and recorded; MAXINFO_SGEMM=torch switches it, a bad value is
 // refused before any folder exists. The environment the suite runs in (CI runs the deep label a
 // second time with MAXINFO_SGEMM=torch) decides what the default run must report.
@@ -98,30 +124,7 @@ TEST(CliDeep, TrainWritesLogsCheckpointAndPlotsThenEvalAndPlotReadThem) {
 TEST(CliDeep, AKilledRunResumesToTheSameEvaluationReturns) {
   TempDir dir("deep-kill");
   const std::string args = kSmall + "--agent eps-maxinfosac --set agent.hold_steps=8 --steps 3000 ";
-  ASSERT_EQ(run_maxinfo(args + "--out " + dir.str("whole")).exit_code, 0);
-
-  // Start the same run in the background and SIGKILL it once its first checkpoint exists.
-  const fs::path killed = dir.path() / "killed", pid_file = dir.path() / "pid";
-  const std::string cmd = std::string(MAXINFO_BINARY) + " " + args + "--out " + killed.string() +
-                          " > /dev/null 2>&1 & echo $! > " + pid_file.string();
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
-  const auto start = std::chrono::steady_clock::now();
-  while (!fs::exists(killed / "checkpoint.pt") &&
-         std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_TRUE(fs::exists(killed / "checkpoint.pt"));
-  pid_t pid = 0;
-  std::ifstream(pid_file) >> pid;
-  ASSERT_GT(pid, 0);
-  ::kill(pid, SIGKILL);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_THAT(read_file(killed / "meta.json"), HasSubstr("\"complete\": false"))
-      << "the run finished before it was killed";
-
-  const CommandOutput r = run_maxinfo("deep train --quiet --resume " + killed.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(read_file(dir.path() / "whole" / "eval.csv"), read_file(killed / "eval.csv"));
-  EXPECT_EQ(read_file(dir.path() / "whole" / "episodes.csv"), read_file(killed / "episodes.csv"));
+  expect_a_killed_run_resumes_as_whole(dir, args);
 }
 
 TEST(CliDeep, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
@@ -141,6 +144,16 @@ TEST(CliDeep, BadInputExitsTwoNamingTheKeyAndLeavesNoFolder) {
       {"--env pendulum --set env.model=x.xml", "takes no MuJoCo model"},
       {"--device cuda:7", "--device cuda:7"},
       {"--set 'agent.hidden=[0]'", "agent.hidden"},
+      {"--agent redq --set agent.redq.target_subset=12",
+       "config key 'agent.redq.target_subset': expected an integer in [1, 10] (at most "
+       "agent.redq.critics), got '12'"},
+      {"--agent redq --set agent.redq.target_subset=0",
+       "config key 'agent.redq.target_subset': expected a positive integer, got '0'"},
+      {"--agent droq --set agent.droq.dropout=1",
+       "config key 'agent.droq.dropout': expected 0 <= p < 1, got '1'"},
+      {"--agent oac --set agent.bonus=rnd", "agent 'oac' takes no exploration bonus"},
+      {"--set agent.updates_per_step=0",
+       "config key 'agent.updates_per_step': expected a positive integer, got '0'"},
       {"--set agent.bonus=rdn",
        "config key 'agent.bonus': unknown bonus 'rdn'; did you mean 'rnd'? known: "},
       {"--agent sac --set agent.bonus=rnd",
@@ -194,27 +207,31 @@ TEST(CliDeep, EveryBonusTrainsOnEveryBonusAgentAndAKilledRndRunResumes) {
     }
 
   const std::string args = kSmall + "--set agent.bonus=rnd --steps 1500 ";
-  ASSERT_EQ(run_maxinfo(args + "--out " + dir.str("whole")).exit_code, 0);
-  const fs::path killed = dir.path() / "killed", pid_file = dir.path() / "pid";
-  const std::string cmd = std::string(MAXINFO_BINARY) + " " + args + "--out " + killed.string() +
-                          " > /dev/null 2>&1 & echo $! > " + pid_file.string();
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
-  const auto start = std::chrono::steady_clock::now();
-  while (!fs::exists(killed / "checkpoint.pt") &&
-         std::chrono::steady_clock::now() - start < std::chrono::seconds(120))
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_TRUE(fs::exists(killed / "checkpoint.pt"));
-  pid_t pid = 0;
-  std::ifstream(pid_file) >> pid;
-  ASSERT_GT(pid, 0);
-  ::kill(pid, SIGKILL);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_THAT(read_file(killed / "meta.json"), HasSubstr("\"complete\": false"))
-      << "the run finished before it was killed";
-  const CommandOutput r = run_maxinfo("deep train --quiet --resume " + killed.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(read_file(dir.path() / "whole" / "eval.csv"), read_file(killed / "eval.csv"));
-  EXPECT_EQ(read_file(dir.path() / "whole" / "episodes.csv"), read_file(killed / "episodes.csv"));
+  expect_a_killed_run_resumes_as_whole(dir, args);
+}
+
+// The learners MaxInfoRL is compared with and boosts train from the CLI at a reduced
+// update-to-data ratio, checkpoint, and load in deep eval; a redq run killed after its first
+// checkpoint resumes to the same evaluations and episodes.
+TEST(CliDeep, TheNewAgentsTrainAndEvaluateAndAKilledRedqRunResumes) {
+  TempDir dir("deep-new-agents");
+  for (const char* agent : {"redq", "maxinforedq", "droq", "maxinfodroq", "oac", "maxinfooac"}) {
+    const fs::path out = dir.path() / agent;
+    const CommandOutput r =
+        run_maxinfo(kSmall +
+                    "--steps 400 --set agent.updates_per_step=2 --set agent.redq.critics=4 "
+                    "--agent " +
+                    std::string(agent) + " --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << agent << "\n" << r.output;
+    EXPECT_THAT(read_file(out / "train.csv"), HasSubstr("step,updates,episode")) << agent;
+    EXPECT_TRUE(fs::exists(out / "checkpoint.pt")) << agent;
+    const CommandOutput e = run_maxinfo("deep eval --run " + out.string() + " --episodes 1");
+    EXPECT_EQ(e.exit_code, 0) << agent << "\n" << e.output;
+  }
+  const std::string args =
+      kSmall +
+      "--agent redq --set agent.updates_per_step=2 --set agent.redq.critics=4 --steps 1500 ";
+  expect_a_killed_run_resumes_as_whole(dir, args);
 }
 
 TEST(CliDeep, CompareRanksScheduleVariantsByFinalReturnOverSeeds) {
@@ -265,11 +282,11 @@ TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) 
   const CommandOutput list = run_shell(binary + " list agents");
   ASSERT_EQ(list.exit_code, 0) << list.output;
   EXPECT_THAT(list.output, HasSubstr("uniform-random\n    uniform random actions"));
-  EXPECT_THAT(list.output, HasSubstr("keys: agent.scale"));
+  EXPECT_THAT(list.output, HasSubstr("keys: agent.updates_per_step agent.scale"));
   EXPECT_THAT(list.output, HasSubstr("scale: 1.0"));
   const CommandOutput help = run_shell(binary + " deep train --help");
-  EXPECT_THAT(help.output, HasSubstr("sac-intrinsic | uniform-random (default maxinfosac)"));
-  EXPECT_THAT(help.output, HasSubstr(",hold_steps,lambda,scale}"));
+  EXPECT_THAT(help.output, HasSubstr("maxinfooac | uniform-random (default maxinfosac)"));
+  EXPECT_THAT(help.output, HasSubstr(",hold_steps,lambda,redq,droq,oac,scale,bonus,"));
   TempDir dir("deep-registered");
   const CommandOutput run = run_shell(binary + " " + kSmall +
                                       "--agent uniform-random --set agent.scale=0.25 --steps 400 "
@@ -305,6 +322,7 @@ TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) 
   const CommandOutput unknown =
       run_shell(binary + " " + kSmall + "--agent nope --out " + dir.str("bad"));
   EXPECT_THAT(unknown.output, HasSubstr("known: sac, maxinfosac, eps-maxinfosac, sac-intrinsic, "
+                                        "redq, maxinforedq, droq, maxinfodroq, oac, maxinfooac, "
                                         "uniform-random"));
   // A task registered the same way (short_pendulum_env.cpp: the gym pendulum, 50-step episodes).
   EXPECT_THAT(run_shell(binary + " list envs").output, HasSubstr("pendulum-short    obs 3, act 1"));

@@ -7,12 +7,12 @@ target_compile_definitions(test_deep PRIVATE
 # test_deep_nets (label deep): libtorch networks, replay buffer, normalisers, dynamics ensemble.
 maxinfo_add_test(test_deep_nets LABEL deep SERIAL_TESTS "DeepNetsSignals.*"
   SOURCES test_deep_nets_actor_critic.cpp test_deep_nets_buffers.cpp test_deep_nets_ensemble.cpp
-          test_deep_nets_gemm.cpp test_deep_nets_signals.cpp
+          test_deep_nets_gemm.cpp test_deep_nets_signals.cpp test_deep_nets_critic_ensemble.cpp
   LIBS maxinfo::deep_nets)
 maxinfo_use_torch_pch(test_deep_nets)
 # test_deep_agents (label deep): the agents, the trainer, checkpoints and resume.
 maxinfo_add_test(test_deep_agents LABEL deep
-  SOURCES test_deep_agents.cpp test_deep_bonuses.cpp
+  SOURCES test_deep_agents.cpp test_deep_bonuses.cpp test_deep_learners.cpp
   LIBS maxinfo::deep_train GTest::gmock)
 maxinfo_use_torch_pch(test_deep_agents)
 # deep_experiments (label slow, not in CI): the docs/deep.md experiments end to end (~70 min).

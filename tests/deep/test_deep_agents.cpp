@@ -194,9 +194,10 @@ TEST(AgentRegistry, TypedOptionsMakeTheParsedAgentAndNamesAreChecked) {
   } catch (const UsageError& e) {
     EXPECT_STREQ(e.what(),
                  "config key 'agent.name': unknown agent 'maxinfosca'; did you mean "
-                 "'maxinfosac'? known: sac, maxinfosac, eps-maxinfosac, sac-intrinsic");
+                 "'maxinfosac'? known: sac, maxinfosac, eps-maxinfosac, sac-intrinsic, redq, "
+                 "maxinforedq, droq, maxinfodroq, oac, maxinfooac");
   }
-  EXPECT_EQ(agent_infos().size(), 4u);  // this binary registers none of its own
+  EXPECT_EQ(agent_infos().size(), 10u);  // this binary registers none of its own
   // An agent without keys of its own (null defaults) registers, and is made through its entry.
   EXPECT_TRUE(register_agent({.info = {.name = "sac-again", .description = "sac, renamed"},
                               .parse = [](const YAML::Node& agent) {
@@ -268,7 +269,9 @@ TEST(AgentRegistry, EachAgentsStructDefaultsAreItsConfigDefaults) {
             (std::vector<std::string>{"bonus", "ensemble", "disagreement", "curiosity", "rnd",
                                       "rnd_disagreement"}));
   for (const AgentInfo& a : agent_infos()) {
-    std::vector<std::string> expected = find_agent(a.name)->info.keys;
+    std::vector<std::string> expected = {"updates_per_step"};  // every agent's
+    const std::vector<std::string>& own = find_agent(a.name)->info.keys;
+    expected.insert(expected.end(), own.begin(), own.end());
     if (find_agent(a.name)->takes_bonus)
       expected.insert(expected.end(), bonus_keys.begin(), bonus_keys.end());
     EXPECT_EQ(a.keys, expected) << a.name;
@@ -338,8 +341,9 @@ TEST(WeightedBonus, BetaIsTunedInMaxInfoSacAndLambdaStaysFixed) {
   EXPECT_EQ(lambda, 1.0);
 }
 
-// A small pendulum run for the trainer tests.
-core::Config small_run(const std::string& agent, std::int64_t steps) {
+// A small pendulum run for the trainer tests; "NAME@G" runs NAME with updates_per_step G.
+core::Config small_run(const std::string& agent_at, std::int64_t steps) {
+  const std::string agent = agent_at.substr(0, agent_at.find('@'));
   core::Config cfg(deep_defaults());
   cfg.set("env.name=pendulum");
   cfg.set("steps=" + std::to_string(steps));
@@ -350,6 +354,7 @@ core::Config small_run(const std::string& agent, std::int64_t steps) {
   cfg.set("log_every=100");
   YAML::Node a = tiny_agent(agent);
   if (agent == "eps-maxinfosac") a["hold_steps"] = 7;
+  if (agent != agent_at) a["updates_per_step"] = std::stoi(agent_at.substr(agent.size() + 1));
   YAML::Node over;
   over["agent"] = a;
   cfg.merge_node(over, "test");
@@ -393,6 +398,12 @@ TEST_P(ResumeTest, AKilledAndResumedRunReproducesTheUninterruptedOne) {
   for (const char* f : {"eval.csv", "episodes.csv", "states.csv"})
     EXPECT_EQ(slurp(a.path / f), slurp(b.path / f)) << f;
   EXPECT_EQ(train_log_without_timing(a.path), train_log_without_timing(b.path));
+  // train.csv counts the updates: updates_per_step per agent step, across the resume too.
+  const core::CsvTable log = core::read_csv(b.path / "train.csv");
+  const std::int64_t utd = parse_run_settings(cfg).agent.updates_per_step;
+  ASSERT_FALSE(log.rows.empty());
+  for (const auto& row : log.rows)
+    EXPECT_EQ(std::stoll(row[log.column("updates")]), utd * std::stoll(row[log.column("step")]));
 }
 
 TEST(Trainer, NonFiniteLossesStopTheRunAndLeaveTheLastCheckpointIntact) {
@@ -424,10 +435,13 @@ TEST(Trainer, NonFiniteLossesStopTheRunAndLeaveTheLastCheckpointIntact) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Agents, ResumeTest,
-                         ::testing::Values("sac", "maxinfosac", "eps-maxinfosac", "sac-intrinsic"),
+                         ::testing::Values("sac", "maxinfosac", "eps-maxinfosac", "sac-intrinsic",
+                                           "maxinfosac@3", "redq@2", "maxinforedq@2", "droq@2",
+                                           "maxinfodroq@2", "oac", "maxinfooac"),
                          [](const auto& info) {
                            std::string n = info.param;
                            std::replace(n.begin(), n.end(), '-', '_');
+                           std::replace(n.begin(), n.end(), '@', '_');
                            return n;
                          });
 

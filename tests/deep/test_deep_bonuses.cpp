@@ -335,7 +335,8 @@ TEST(Bonuses, BadBonusSettingsAreRefusedNamingTheKey) {
   YAML::Node sac = small_agent("sac", "rnd");
   EXPECT_EQ(refusal(sac),
             "config key 'agent.bonus': agent 'sac' takes no exploration bonus, got 'rnd'; the "
-            "agents that take one: maxinfosac, eps-maxinfosac, sac-intrinsic");
+            "agents that take one: maxinfosac, eps-maxinfosac, sac-intrinsic, maxinforedq, "
+            "maxinfodroq, maxinfooac");
   YAML::Node tuned = small_agent("maxinfosac", "curiosity");
   tuned["beta"]["tune"] = true;
   EXPECT_THAT(refusal(tuned),

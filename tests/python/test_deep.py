@@ -52,3 +52,16 @@ def test_bad_deep_input_raises_value_error(tmp_path):
         deep.train({"agent": {"name": "ppo"}}, tmp_path / "b")
     with pytest.raises(ValueError, match="config.yaml"):
         deep.load_run(tmp_path)
+
+
+@pytest.mark.parametrize("agent, extra", [
+    ("redq", {"updates_per_step": 2, "redq": {"critics": 4}}),
+    ("maxinfooac", {"bonus": "rnd", "rnd": {"hidden": [16]}}),
+])
+def test_the_new_agents_and_bonuses_train_from_python(tmp_path, agent, extra):
+    config = {**CONFIG, "steps": 120, "eval": {"every": 120, "episodes": 1}}
+    config["agent"] = {**CONFIG["agent"], "name": agent, **extra}
+    run = deep.load_run(deep.train(config, tmp_path / agent))
+    assert run["config"]["agent"]["name"] == agent
+    updates = run["config"]["agent"].get("updates_per_step") or 1
+    np.testing.assert_array_equal(run["train"]["updates"], updates * run["train"]["step"])

@@ -1,0 +1,73 @@
+#include "maxinfo/deep/nets/critic_ensemble.hpp"
+
+#include <torch/torch.h>
+
+#include <cmath>
+
+#include "maxinfo/core/error.hpp"
+
+namespace maxinfo::deep {
+
+CriticEnsembleImpl::CriticEnsembleImpl(CriticEnsembleOptions options, c10::Device device)
+    : options_(std::move(options)) {
+  const auto& o = options_;
+  if (o.obs_dim <= 0 || o.act_dim <= 0 || o.critics <= 0)
+    usage_fail("CriticEnsemble: obs_dim, act_dim and critics must be positive");
+  if (!(o.dropout >= 0.0 && o.dropout < 1.0))
+    usage_fail("CriticEnsemble: dropout must lie in [0, 1), got " + std::to_string(o.dropout));
+  std::vector<std::int64_t> widths{o.obs_dim + o.act_dim};
+  for (std::int64_t h : o.hidden) {
+    if (h <= 0) usage_fail("CriticEnsemble: hidden widths must be positive");
+    widths.push_back(h);
+  }
+  widths.push_back(1);
+  for (std::size_t l = 0; l + 1 < widths.size(); ++l) {
+    torch::Tensor w = torch::empty({o.critics, widths[l], widths[l + 1]});
+    {
+      torch::NoGradGuard no_grad;
+      // Each critic's [out, in] kernel as nn::Linear holds it, initialised as TwinCritic's.
+      for (std::int64_t n = 0; n < o.critics; ++n) {
+        torch::Tensor k = torch::empty({widths[l + 1], widths[l]});
+        torch::nn::init::orthogonal_(k, std::sqrt(2.0));
+        w[n].copy_(k.t());
+      }
+    }
+    const std::string id = std::to_string(l);
+    weights_.push_back(register_parameter("w" + id, w));
+    biases_.push_back(register_parameter("b" + id, torch::zeros({o.critics, 1, widths[l + 1]})));
+    if (o.layer_norm && l + 2 < widths.size()) {
+      gains_.push_back(
+          register_parameter("ln_gain" + id, torch::ones({o.critics, 1, widths[l + 1]})));
+      shifts_.push_back(
+          register_parameter("ln_bias" + id, torch::zeros({o.critics, 1, widths[l + 1]})));
+    }
+  }
+  to(device);
+}
+
+torch::Tensor CriticEnsembleImpl::forward(const torch::Tensor& obs, const torch::Tensor& action,
+                                          c10::optional<at::Generator> generator) {
+  const double p = options_.dropout;
+  torch::Tensor h = torch::cat({obs, action}, -1);  // [B, in], shared by the critics
+  for (std::size_t l = 0; l < weights_.size(); ++l) {
+    h = torch::matmul(h, weights_[l]) + biases_[l];  // [N, B, out]
+    if (l + 1 == weights_.size()) break;
+    if (p > 0.0) {
+      const torch::Tensor keep = torch::empty_like(h).bernoulli_(1.0 - p, generator);
+      h = h * keep / (1.0 - p);
+    }
+    if (options_.layer_norm)
+      h = torch::layer_norm(h, {h.size(-1)}, {}, {}, 1e-5) * gains_[l] + shifts_[l];
+    h = torch::relu(h);
+  }
+  return h.squeeze(-1);
+}
+
+CriticEnsemble make_target(const CriticEnsemble& critics) {
+  CriticEnsemble target(critics->options(), device_of(*critics));
+  hard_update(*target, *critics);
+  freeze_parameters(*target);
+  return target;
+}
+
+}  // namespace maxinfo::deep

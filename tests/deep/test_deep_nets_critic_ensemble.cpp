@@ -1,0 +1,109 @@
+// The batched critics of REDQ and DroQ (docs/theory.md §5.10): each critic is the MLP its weights
+// describe, dropout is active and drawn from the given generator, LayerNorm is applied.
+#include <ATen/CPUGeneratorImpl.h>
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/nets/critic_ensemble.hpp"
+
+namespace maxinfo::deep {
+namespace {
+
+// Critic n of the ensemble computed by hand from its named parameters, one row at a time.
+double by_hand(CriticEnsemble& c, std::int64_t n, const torch::Tensor& x) {
+  const auto params = c->named_parameters();
+  torch::Tensor h = x.unsqueeze(0);  // [1, in]
+  const std::size_t layers = c->options().hidden.size() + 1;
+  for (std::size_t l = 0; l < layers; ++l) {
+    const std::string id = std::to_string(l);
+    h = h.matmul(params["w" + id][n]) + params["b" + id][n];
+    if (l + 1 == layers) break;
+    if (c->options().layer_norm) {
+      const torch::Tensor mean = h.mean(-1, true);
+      const torch::Tensor var = (h - mean).square().mean(-1, true);
+      h = (h - mean) / (var + 1e-5).sqrt() * params["ln_gain" + id][n] + params["ln_bias" + id][n];
+    }
+    h = h.clamp_min(0.0);
+  }
+  return h.item<double>();
+}
+
+TEST(CriticEnsemble, EachCriticIsTheMlpOfItsWeightsAndTheyDiffer) {
+  at::set_num_threads(1);
+  torch::manual_seed(1);
+  for (bool ln : {false, true}) {
+    CriticEnsemble c(CriticEnsembleOptions{
+        .obs_dim = 3, .act_dim = 2, .critics = 4, .hidden = {8, 6}, .layer_norm = ln});
+    {  // LayerNorm's gain and bias away from 1 and 0, so the test sees them
+      torch::NoGradGuard no_grad;
+      for (auto& p : c->named_parameters())
+        if (p.key().rfind("ln_", 0) == 0) p.value().add_(torch::randn_like(p.value()) * 0.3);
+    }
+    const torch::Tensor obs = torch::randn({5, 3}), act = torch::rand({5, 2}) * 2 - 1;
+    const torch::Tensor q = c->forward(obs, act);
+    ASSERT_EQ(q.sizes(), (std::vector<std::int64_t>{4, 5}));
+    const torch::Tensor x = torch::cat({obs, act}, -1);
+    for (std::int64_t n = 0; n < 4; ++n)
+      for (std::int64_t b = 0; b < 5; ++b)
+        EXPECT_NEAR(q[n][b].item<double>(), by_hand(c, n, x[b]), 1e-5) << n << " " << b;
+    EXPECT_GT((q[0] - q[1]).abs().max().item<double>(), 1e-3);  // independent initialisations
+  }
+}
+
+// LayerNorm makes each critic invariant to a positive scale of its first layer (without it the
+// output changes): the property that says the normalisation is applied.
+TEST(CriticEnsemble, LayerNormIsAppliedAfterEachHiddenLayer) {
+  torch::manual_seed(2);
+  for (bool ln : {false, true}) {
+    CriticEnsemble c(CriticEnsembleOptions{
+        .obs_dim = 3, .act_dim = 1, .critics = 2, .hidden = {16, 16}, .layer_norm = ln});
+    const torch::Tensor obs = torch::randn({7, 3}), act = torch::rand({7, 1});
+    const torch::Tensor before = c->forward(obs, act);
+    {
+      torch::NoGradGuard no_grad;
+      c->named_parameters()["w0"].mul_(3.0);
+      c->named_parameters()["b0"].mul_(3.0);
+    }
+    const double change = (c->forward(obs, act) - before).abs().max().item<double>();
+    if (ln) {
+      EXPECT_LT(change, 1e-4);
+    } else {
+      EXPECT_GT(change, 1e-2);
+    }
+  }
+}
+
+// Dropout is active on every evaluation, its masks drawn from the generator (the same state gives
+// the same output; another state another), with the kept units scaled by 1 / (1 - p).
+TEST(CriticEnsemble, DropoutIsActiveAndDrawnFromTheGenerator) {
+  torch::manual_seed(3);
+  CriticEnsemble c(CriticEnsembleOptions{
+      .obs_dim = 3, .act_dim = 1, .critics = 2, .hidden = {64}, .dropout = 0.5});
+  const torch::Tensor obs = torch::randn({4, 3}), act = torch::rand({4, 1});
+  at::Generator g = at::make_generator<at::CPUGeneratorImpl>(7);
+  at::Generator same = g.clone();
+  const torch::Tensor a = c->forward(obs, act, g), b = c->forward(obs, act, same);
+  EXPECT_TRUE(torch::equal(a, b));
+  const torch::Tensor other = c->forward(obs, act, g);
+  EXPECT_GT((a - other).abs().max().item<double>(), 1e-4);
+  // The mean over many masks approaches the dropout-free network (inverted dropout's scaling) on
+  // the last layer's input; the output is linear in it, so its mean does too.
+  CriticEnsemble plain(CriticEnsembleOptions{
+      .obs_dim = 3, .act_dim = 1, .critics = 2, .hidden = {64}, .dropout = 0.0});
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : plain->named_parameters()) p.value().copy_(c->named_parameters()[p.key()]);
+  }
+  torch::Tensor sum = torch::zeros_like(a);
+  const int draws = 4000;
+  for (int i = 0; i < draws; ++i) sum += c->forward(obs, act, g).detach();
+  const torch::Tensor reference = plain->forward(obs, act);
+  EXPECT_LT((sum / draws - reference).abs().max().item<double>(),
+            0.05 * reference.abs().max().item<double>() + 0.02);
+  EXPECT_THROW(CriticEnsemble(CriticEnsembleOptions{.obs_dim = 3, .act_dim = 1, .dropout = 1.0}),
+               UsageError);
+}
+
+}  // namespace
+}  // namespace maxinfo::deep
