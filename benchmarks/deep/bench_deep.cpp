@@ -140,11 +140,36 @@ double eps_maxinfosac_flops(double b) {
   return fwd(kEnsemble.all, b) + 2 * sac_flops(b) + ensemble_train_flops(b);
 }
 
+// REDQ's update (N critics as one batched product per layer; kCritic is two of them): the target
+// (actor on s', all N target critics), the critic loss (forward and backward of all N), and, once
+// per actor_every updates, the actor loss (actor, N critics forward and backward to the action).
+double redq_flops(double b, double n, double actor_every) {
+  const double critics = n / 2.0;  // in units of kCritic
+  double f = fwd(kActor.all, b) + critics * fwd(kCritic.all, b);
+  f += critics * (2 * fwd(kCritic.all, b) + fwd(kCritic.all - kCritic.first, b));
+  const double actor = fwd(kActor.all, b) + critics * 2 * fwd(kCritic.all, b) + fwd(kActor.all, b) +
+                       fwd(kActor.all - kActor.first, b);
+  return f + actor / actor_every;
+}
+
+// The bonus's cost in a MaxInfo learner with the actor every actor_every updates: the target
+// bonus and the ensemble step every update, the tuned actor bonus with the actor.
+double maxinfo_bonus_flops(double b, double actor_every) {
+  const double actor_bonus = fwd(kActor.all, b) + fwd(kEnsemble.all, 2 * b) + fwd(kEnsemble.all, b);
+  return fwd(kEnsemble.all, b) + ensemble_train_flops(b) + actor_bonus / actor_every;
+}
+
 double agent_flops(const std::string& name) {
   if (name == "sac") return sac_flops(kBatch);
   if (name == "maxinfosac") return maxinfosac_flops(kBatch);
   if (name == "eps-maxinfosac") return eps_maxinfosac_flops(kBatch);
   if (name == "sac-intrinsic") return sac_intrinsic_flops(kBatch);
+  // DroQ's dropout and LayerNorm are elementwise: its products are SAC's (the actor maximises the
+  // mean of the two critics instead of their min). OAC's update is SAC's; its shift is in act().
+  if (name == "droq" || name == "oac") return sac_flops(kBatch);
+  if (name == "maxinfodroq" || name == "maxinfooac") return maxinfosac_flops(kBatch);
+  if (name == "redq") return redq_flops(kBatch, 10, 20);
+  if (name == "maxinforedq") return redq_flops(kBatch, 10, 20) + maxinfo_bonus_flops(kBatch, 20);
   return 0;
 }
 
@@ -378,7 +403,8 @@ void BM_EnvStep(benchmark::State& state, const std::string& name) {
 
 int main(int argc, char** argv) {
   // sac first: the other agents' vs_sac_flop_scaled counters divide by its time.
-  for (const char* agent : {"sac", "maxinfosac", "eps-maxinfosac", "sac-intrinsic"}) {
+  for (const char* agent : {"sac", "maxinfosac", "eps-maxinfosac", "sac-intrinsic", "redq",
+                            "maxinforedq", "droq", "maxinfodroq", "oac", "maxinfooac"}) {
     std::string id = agent;
     std::replace(id.begin(), id.end(), '-', '_');
     benchmark::RegisterBenchmark(("BM_Update/" + id).c_str(), BM_Update, std::string(agent))

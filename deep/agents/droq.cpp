@@ -32,7 +32,7 @@ AgentEntry droq_entry() {
   return {.info = {.name = "droq",
                    .description = "DroQ: SAC whose two critics use dropout and LayerNorm (active "
                                   "in the targets too), a mean-critic actor, UTD 20",
-                   .steps_per_second = 5.0,
+                   .steps_per_second = 4.5,
                    .updates_per_step = 20},
           .options = core::join_options(sac_options().docs(), droq_critic_options().docs()),
           .parse = [](const YAML::Node& agent) {

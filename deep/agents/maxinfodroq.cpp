@@ -12,7 +12,7 @@ AgentEntry maxinfodroq_entry() {
   return {.info = {.name = "maxinfodroq",
                    .description = "MaxInfoDroQ: DroQ + beta * a standardised bonus (the "
                                   "information gain), beta auto-tuned",
-                   .steps_per_second = 4.0,
+                   .steps_per_second = 1.65,
                    .updates_per_step = 20},
           .takes_bonus = true,
           .options = core::join_options(maxinfosac_options().docs(), droq_critic_options().docs()),

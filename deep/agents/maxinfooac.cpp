@@ -12,7 +12,7 @@ AgentEntry maxinfooac_entry() {
   return {.info = {.name = "maxinfooac",
                    .description = "MaxInfoOAC: maxinfosac exploring with OAC's optimistic mean "
                                   "shift; evaluation unshifted",
-                   .steps_per_second = 25.0,
+                   .steps_per_second = 28.0,
                    .updates_per_step = 1},
           .takes_bonus = true,
           .options = core::join_options(maxinfosac_options().docs(), oac_options().docs()),

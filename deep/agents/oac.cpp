@@ -46,7 +46,7 @@ AgentEntry oac_entry() {
   return {.info = {.name = "oac",
                    .description = "OAC: SAC exploring with the mean shifted along the gradient of "
                                   "an upper bound of Q; evaluation unshifted",
-                   .steps_per_second = 80.0},
+                   .steps_per_second = 90.0},
           .options = core::join_options(sac_options().docs(), oac_options().docs()),
           .parse = [](const YAML::Node& agent) {
             SacSettings s = parse_sac_settings(agent);

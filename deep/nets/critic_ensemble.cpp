@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "maxinfo/core/error.hpp"
+#include "maxinfo/deep/nets/gemm.hpp"
 
 namespace maxinfo::deep {
 
@@ -48,10 +49,15 @@ CriticEnsembleImpl::CriticEnsembleImpl(CriticEnsembleOptions options, c10::Devic
 torch::Tensor CriticEnsembleImpl::forward(const torch::Tensor& obs, const torch::Tensor& action,
                                           c10::optional<at::Generator> generator) {
   const double p = options_.dropout;
-  torch::Tensor h = torch::cat({obs, action}, -1);  // [B, in], shared by the critics
+  torch::Tensor h = torch::cat({obs, action}, -1);      // [B, in], shared by the critics
+  const bool plain = p == 0.0 && !options_.layer_norm;  // ReLU fused into the product
   for (std::size_t l = 0; l < weights_.size(); ++l) {
-    h = torch::matmul(h, weights_[l]) + biases_[l];  // [N, B, out]
-    if (l + 1 == weights_.size()) break;
+    const bool hidden = l + 1 < weights_.size();
+    // One batched product per layer for all N critics (deep/nets/gemm.hpp), [N, B, out].
+    h = batched_linear(h, weights_[l], biases_[l],
+                       hidden && plain ? Nonlinearity::relu : Nonlinearity::none);
+    if (!hidden) break;
+    if (plain) continue;
     if (p > 0.0) {
       const torch::Tensor keep = torch::empty_like(h).bernoulli_(1.0 - p, generator);
       h = h * keep / (1.0 - p);

@@ -192,7 +192,7 @@ TEST(CliDeepReliability, TrainCsvLeavesEpisodeReturnEmptyBeforeTheFirstEpisodeEn
   ASSERT_EQ(run_maxinfo(kSmall + "--steps 400 --out " + dir.str("a")).exit_code, 0);
   const std::string train = read_file(dir.path() / "a" / "train.csv");
   EXPECT_THAT(train, ::testing::Not(HasSubstr("nan")));
-  EXPECT_THAT(train, HasSubstr("\n100,1,,"));  // pendulum episodes are 200 steps long
+  EXPECT_THAT(train, HasSubstr("\n100,100,1,,"));  // pendulum episodes are 200 steps long
 }
 
 TEST(CliDeepReliability, AFullDiskStopsWithANoSpaceErrorAndKeepsTheLastCheckpoint) {
