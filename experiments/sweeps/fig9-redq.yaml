@@ -1,7 +1,8 @@
 # The paper's Fig. 9: MaxInfoRL on REDQ. sac, redq, maxinfosac and maxinforedq at the official
 # budgets (250k agent steps after action repeat 2) on the registered sparse DMC tasks (the
 # paper's hopper, walker and humanoid are not registered yet), 5 seeds. redq and maxinforedq run
-# 20 updates per step with 10 critics: each of their cells costs ~15-25x a sac cell. Meant for
+# 20 updates per step with 10 critics: each of their cells costs ~50x a sac cell (975 CPU-hours
+# in all, sweep plan). Meant for
 # Slurm:
 #   maxinfo sweep plan experiments/sweeps/fig9-redq.yaml --out runs/fig9
 #   maxinfo sweep submit runs/fig9 --partition P --time 7-00:00:00 --max-running 40
