@@ -15,7 +15,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "maxinfo/core/error.hpp"
 #include "maxinfo/core/options.hpp"
+#include "maxinfo/core/registry.hpp"
 
 namespace maxinfo::core {
 
@@ -41,6 +43,23 @@ std::vector<OptionDoc> join_options(std::vector<OptionDoc> docs,
 
 /// The top-level keys of docs ("alpha" for "alpha.initial"), each once, in order.
 std::vector<std::string> top_level_keys(const std::vector<OptionDoc>& docs);
+
+/// The checks of a registry entry with options that core::Registry does not know: a parse, and
+/// options that make one map of defaults (Error "registering A KIND: 'NAME' ..." otherwise); the
+/// entry's info.keys are set from its options. Entry has info.name, info.keys, options, parse.
+template <class Entry>
+Entry checked_entry(Entry entry, const std::string& kind) {
+  const std::string what =
+      "registering " + indefinite_article(kind) + " " + kind + ": '" + entry.info.name + "'";
+  if (!entry.parse) fail(what + " has no parse");
+  try {
+    defaults_of(entry.options);
+  } catch (const Error& e) {
+    fail(what + ": " + e.what());
+  }
+  entry.info.keys = top_level_keys(entry.options);
+  return entry;
+}
 
 /// What OptionsReader::integer accepts for [lo, hi], in its words ("a positive integer", ...).
 std::string integer_range_text(std::int64_t lo, std::int64_t hi);

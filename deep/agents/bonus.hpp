@@ -24,6 +24,7 @@
 
 #include "maxinfo/core/option_schema.hpp"
 #include "maxinfo/deep/nets/ensemble.hpp"
+#include "maxinfo/deep/nets/fused_adam.hpp"
 #include "maxinfo/deep/nets/replay_buffer.hpp"
 #include "maxinfo/deep/nets/running_normalizer.hpp"
 
@@ -60,6 +61,22 @@ class BonusModel {
   virtual void save(torch::serialize::OutputArchive& archive, const std::string& key) const = 0;
   // Restores what save() wrote; Error on a shape mismatch.
   virtual void load(torch::serialize::InputArchive& archive, const std::string& key) = 0;
+};
+
+// A BonusModel whose state is one module (its networks and normalisers) and one Adam: apply()
+// adopts step.stats into normalizers_ in order and steps the optimiser; save and load write both.
+class ModuleBonus : public BonusModel {
+ public:
+  torch::Tensor apply(const BonusStep& step) override;
+  void save(torch::serialize::OutputArchive& archive, const std::string& key) const override;
+  void load(torch::serialize::InputArchive& archive, const std::string& key) override;
+
+ protected:
+  // Set by the derived constructor: the module, the optimiser of its trained part, and the
+  // normalisers in the order gradient() fills BonusStep.stats.
+  std::shared_ptr<torch::nn::Module> module_;
+  std::unique_ptr<FusedAdam> optimizer_;
+  std::vector<RunningNormalizer> normalizers_;
 };
 
 // What `maxinfo list bonuses` says of a bonus, and how agents treat it.

@@ -56,13 +56,7 @@ BonusEntry curiosity_entry() {
           .parse = [](const YAML::Node& agent) -> BonusMaker {
             EnsembleOptions o = curiosity_options().parse(agent, "agent");
             o.members = 1;
-            return [o](std::int64_t obs_dim, std::int64_t act_dim, c10::Device device,
-                       std::uint64_t seed) -> std::unique_ptr<BonusModel> {
-              EnsembleOptions sized = o;
-              sized.obs_dim = obs_dim;
-              sized.act_dim = act_dim;
-              return std::make_unique<CuriosityBonus>(sized, device, seed);
-            };
+            return ensemble_maker<CuriosityBonus>(o);
           }};
 }
 

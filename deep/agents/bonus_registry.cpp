@@ -2,6 +2,7 @@
 
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/registry.hpp"
+#include "maxinfo/deep/agents/archive.hpp"
 #include "maxinfo/deep/agents/bonus.hpp"
 
 namespace maxinfo::deep {
@@ -29,20 +30,29 @@ torch::Tensor BonusModel::transition_value(const TransitionBatch& batch) {
   return value(batch.obs, batch.action);
 }
 
+torch::Tensor ModuleBonus::apply(const BonusStep& step) {
+  if (step.stats.size() != normalizers_.size())
+    fail("ModuleBonus::apply: the step carries the wrong number of statistics");
+  for (std::size_t i = 0; i < normalizers_.size(); ++i) normalizers_[i]->assign(step.stats[i]);
+  optimizer_->step();
+  return step.loss;
+}
+
+void ModuleBonus::save(torch::serialize::OutputArchive& archive, const std::string& key) const {
+  write_trainable(archive, key, *module_, *optimizer_);
+}
+
+void ModuleBonus::load(torch::serialize::InputArchive& archive, const std::string& key) {
+  read_trainable(archive, key, *module_, *optimizer_);
+}
+
 namespace {
 
 constexpr char kDefaultBonus[] = "information-gain";
 
-// The checks core::Registry does not know: a parse, and options that make one map of defaults.
+// core::checked_entry with this registry's noun.
 BonusEntry checked(BonusEntry entry) {
-  if (!entry.parse) fail("registering a bonus: '" + entry.info.name + "' has no parse");
-  try {
-    core::defaults_of(entry.options);
-  } catch (const Error& e) {
-    fail("registering a bonus: '" + entry.info.name + "': " + e.what());
-  }
-  entry.info.keys = core::top_level_keys(entry.options);
-  return entry;
+  return core::checked_entry(std::move(entry), "bonus");
 }
 
 // Every bonus; a function-local static, as the agents' registry.

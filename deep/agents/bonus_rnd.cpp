@@ -11,7 +11,6 @@
 
 #include <torch/torch.h>
 
-#include "maxinfo/deep/agents/archive.hpp"
 #include "maxinfo/deep/agents/bonus.hpp"
 #include "maxinfo/deep/nets/fused_adam.hpp"
 #include "maxinfo/deep/nets/mlp.hpp"
@@ -41,13 +40,15 @@ class RndNetsImpl : public torch::nn::Module {
 };
 TORCH_MODULE(RndNets);
 
-class RndBonus : public BonusModel {
+class RndBonus : public ModuleBonus {
  public:
   RndBonus(std::int64_t obs_dim, const RndOptions& o, c10::Device device, std::uint64_t seed) {
     torch::manual_seed(seed);
     nets_ = RndNets(obs_dim, o, device);
+    module_ = nets_.ptr();
     optimizer_ = std::make_unique<FusedAdam>(nets_->predictor->parameters(),
                                              AdamSettings{.learning_rate = o.learning_rate});
+    normalizers_ = {nets_->obs_stats, nets_->error_stats};
   }
 
   // The state's u; no gradient (u does not depend on the action).
@@ -75,24 +76,6 @@ class RndBonus : public BonusModel {
     return step;
   }
 
-  torch::Tensor apply(const BonusStep& step) override {
-    nets_->obs_stats->assign(step.stats.at(0));
-    nets_->error_stats->assign(step.stats.at(1));
-    optimizer_->step();
-    return step.loss;
-  }
-
-  void save(torch::serialize::OutputArchive& archive, const std::string& key) const override {
-    write_trainable(archive, key, *nets_, *optimizer_);
-  }
-
-  void load(torch::serialize::InputArchive& archive, const std::string& key) override {
-    read_trainable(archive, key, *nets_, *optimizer_);
-  }
-
-  // The networks and statistics (for tests).
-  RndNets& nets() { return nets_; }
-
  private:
   // Burda et al.'s clip of the whitened state.
   static torch::Tensor clipped(const torch::Tensor& x) { return x.clamp(-5.0, 5.0); }
@@ -108,7 +91,6 @@ class RndBonus : public BonusModel {
   }
 
   RndNets nets_{nullptr};
-  std::unique_ptr<FusedAdam> optimizer_;
 };
 
 const core::OptionSchema<RndOptions>& rnd_options() {

@@ -12,7 +12,6 @@
 
 #include <cmath>
 
-#include "maxinfo/deep/agents/archive.hpp"
 #include "maxinfo/deep/agents/bonus.hpp"
 #include "maxinfo/deep/nets/fused_adam.hpp"
 
@@ -76,14 +75,16 @@ class RndDisagreementNetsImpl : public torch::nn::Module {
 };
 TORCH_MODULE(RndDisagreementNets);
 
-class RndDisagreementBonus : public BonusModel {
+class RndDisagreementBonus : public ModuleBonus {
  public:
   RndDisagreementBonus(std::int64_t in, const RndDisagreementOptions& o, c10::Device device,
                        std::uint64_t seed) {
     torch::manual_seed(seed);
     nets_ = RndDisagreementNets(in, o, device);
+    module_ = nets_.ptr();
     optimizer_ = std::make_unique<FusedAdam>(nets_->heads->parameters(),
                                              AdamSettings{.learning_rate = o.learning_rate});
+    normalizers_ = {nets_->input_stats, nets_->output_stats};
   }
 
   torch::Tensor value(const torch::Tensor& obs, const torch::Tensor& action) override {
@@ -110,24 +111,8 @@ class RndDisagreementBonus : public BonusModel {
     return step;
   }
 
-  torch::Tensor apply(const BonusStep& step) override {
-    nets_->input_stats->assign(step.stats.at(0));
-    nets_->output_stats->assign(step.stats.at(1));
-    optimizer_->step();
-    return step.loss;
-  }
-
-  void save(torch::serialize::OutputArchive& archive, const std::string& key) const override {
-    write_trainable(archive, key, *nets_, *optimizer_);
-  }
-
-  void load(torch::serialize::InputArchive& archive, const std::string& key) override {
-    read_trainable(archive, key, *nets_, *optimizer_);
-  }
-
  private:
   RndDisagreementNets nets_{nullptr};
-  std::unique_ptr<FusedAdam> optimizer_;
 };
 
 const core::OptionSchema<RndDisagreementOptions>& rnd_disagreement_options() {

@@ -25,17 +25,9 @@ AgentEntry maxinfooac_entry();
 
 namespace {
 
-// The checks core::Registry does not know: a parse, and options that make one map of defaults;
-// the entry's keys come from its options.
+// core::checked_entry with this registry's noun.
 AgentEntry checked(AgentEntry entry) {
-  if (!entry.parse) fail("registering an agent: '" + entry.info.name + "' has no parse");
-  try {
-    core::defaults_of(entry.options);
-  } catch (const Error& e) {
-    fail("registering an agent: '" + entry.info.name + "': " + e.what());
-  }
-  entry.info.keys = core::top_level_keys(entry.options);
-  return entry;
+  return core::checked_entry(std::move(entry), "agent");
 }
 
 // The keys an agent reads: its own, then, when it takes a bonus, the bonuses' (live, so a bonus
