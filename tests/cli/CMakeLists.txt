@@ -47,10 +47,12 @@ endif()
 maxinfo_add_test(test_cli_deep LABEL deep SERIAL_TESTS "*Kill*:*Signal*:*Sigterm*"
   SOURCES test_cli_deep.cpp
   LIBS maxinfo::core nlohmann_json::nlohmann_json GTest::gmock)
-# The deep CLI with one more agent (uniform_random_agent.cpp) and task (short_pendulum_env.cpp)
-# registered from test files: adding one is one file and one registration call.
+# The deep CLI with one more agent (uniform_random_agent.cpp), task (short_pendulum_env.cpp) and
+# bonus (squared_action_bonus.cpp) registered from test files: adding one is one file and one
+# registration call.
 add_executable(maxinfo-deep-test-agent ${PROJECT_SOURCE_DIR}/experiments/main.cpp
-                                       uniform_random_agent.cpp short_pendulum_env.cpp)
+                                       uniform_random_agent.cpp short_pendulum_env.cpp
+                                       squared_action_bonus.cpp)
 target_compile_definitions(maxinfo-deep-test-agent PRIVATE MAXINFO_WITH_DEEP=1)
 target_link_libraries(maxinfo-deep-test-agent PRIVATE maxinfo_experiments_deep)
 maxinfo_use_torch_pch(maxinfo-deep-test-agent

@@ -324,6 +324,25 @@ TEST(CliDeep, AnAgentRegisteredFromATestFileTrainsEvaluatesAndChecksItsOptions) 
   EXPECT_THAT(unknown.output, HasSubstr("known: sac, maxinfosac, eps-maxinfosac, sac-intrinsic, "
                                         "redq, maxinforedq, droq, maxinfodroq, oac, maxinfooac, "
                                         "uniform-random"));
+  // A bonus registered the same way (squared_action_bonus.cpp: c |a|^2): listed, its key set
+  // from the command line, its column in train.csv, its bad value refused naming the key.
+  EXPECT_THAT(run_shell(binary + " list bonuses").output,
+              HasSubstr("squared-action\n    c * |a|^2 (a test-only bonus)\n    keys: "
+                        "agent.squared_action.scale"));
+  const CommandOutput bonus =
+      run_shell(binary + " " + kSmall +
+                "--steps 200 --agent sac-intrinsic --set agent.bonus=squared-action "
+                "--set agent.squared_action.scale=0.5 --out " +
+                dir.str("bonus"));
+  ASSERT_EQ(bonus.exit_code, 0) << bonus.output;
+  EXPECT_THAT(read_file(dir.path() / "bonus" / "train.csv"), HasSubstr(",squared_action,"));
+  const CommandOutput bad_scale = run_shell(binary + " " + kSmall +
+                                            "--agent maxinfosac --set agent.bonus=squared-action "
+                                            "--set agent.squared_action.scale=0 --out " +
+                                            dir.str("bad-scale"));
+  EXPECT_EQ(bad_scale.exit_code, 2);
+  EXPECT_THAT(bad_scale.output,
+              HasSubstr("config key 'agent.squared_action.scale': expected a number > 0, got '0'"));
   // A task registered the same way (short_pendulum_env.cpp: the gym pendulum, 50-step episodes).
   EXPECT_THAT(run_shell(binary + " list envs").output, HasSubstr("pendulum-short    obs 3, act 1"));
   std::string on_short = kSmall;

@@ -13,6 +13,7 @@ maxinfo_use_torch_pch(test_deep_nets)
 # test_deep_agents (label deep): the agents, the trainer, checkpoints and resume.
 maxinfo_add_test(test_deep_agents LABEL deep
   SOURCES test_deep_agents.cpp test_deep_bonuses.cpp test_deep_learners.cpp
+          ${PROJECT_SOURCE_DIR}/tests/cli/squared_action_bonus.cpp
   LIBS maxinfo::deep_train GTest::gmock)
 maxinfo_use_torch_pch(test_deep_agents)
 # deep_experiments (label slow, not in CI): the docs/deep.md experiments end to end (~70 min).

@@ -1,6 +1,7 @@
 // The exploration bonuses: each against a closed form or a property, every bonus on every agent
-// that takes one (trains, checkpoints, resumes bit for bit), the registry's refusals, and a
-// bonus registered from this file alone (one file, one registration).
+// that takes one (trains, checkpoints, resumes bit for bit), the registry's refusals, and the
+// test-only squared-action bonus registered from tests/cli/squared_action_bonus.cpp alone (one
+// file, one registration; the CLI tests run it through maxinfo-deep-test-agent too).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -18,47 +19,6 @@
 
 namespace maxinfo::deep {
 namespace {
-
-// A test-only bonus: u(s, a) = c · Σ a², with its own option. Nothing outside this file names it.
-struct SquaredActionOptions {
-  double scale = 2.0;
-};
-
-class SquaredActionBonus : public BonusModel {
- public:
-  explicit SquaredActionBonus(double scale) : scale_(scale) {}
-  torch::Tensor value(const torch::Tensor&, const torch::Tensor& action) override {
-    return scale_ * action.square().sum(-1);
-  }
-  BonusStep gradient(const TransitionBatch&) override { return {{}, torch::zeros({})}; }
-  torch::Tensor apply(const BonusStep& step) override { return step.loss; }
-  void save(torch::serialize::OutputArchive&, const std::string&) const override {}
-  void load(torch::serialize::InputArchive&, const std::string&) override {}
-
- private:
-  double scale_;
-};
-
-const core::OptionSchema<SquaredActionOptions>& squared_action_options() {
-  static const core::OptionSchema<SquaredActionOptions> schema = [] {
-    core::OptionSchema<SquaredActionOptions> s;
-    s.positive("squared_action.scale", &SquaredActionOptions::scale, "2.0", "the scale c");
-    return s;
-  }();
-  return schema;
-}
-
-const bool registered =
-    register_bonus({.info = {.name = "squared-action",
-                             .description = "c * |a|^2 (a test-only bonus)",
-                             .value_column = "squared_action"},
-                    .options = squared_action_options().docs(),
-                    .parse = [](const YAML::Node& agent) -> BonusMaker {
-                      const double c = squared_action_options().parse(agent, "agent").scale;
-                      return [c](std::int64_t, std::int64_t, c10::Device, std::uint64_t) {
-                        return std::make_unique<SquaredActionBonus>(c);
-                      };
-                    }});
 
 // A small agent block with bonus (networks too small to learn, large enough to test).
 YAML::Node small_agent(const std::string& agent, const std::string& bonus) {
@@ -299,7 +259,7 @@ TEST(Bonuses, TheDualTemperatureMovesOnActionBonusesAndNotOnAStateBonus) {
 // The test-only bonus is a full registry entry: listed, its key in the config's defaults (so
 // --set reaches it), parsed through its schema, and its value reaches train.csv's column.
 TEST(Bonuses, ABonusRegisteredFromOneFileIsListedConfiguredAndUsed) {
-  ASSERT_TRUE(registered);
+  ASSERT_NE(find_bonus("squared-action"), nullptr);
   const std::vector<BonusInfo> infos = bonus_infos();
   ASSERT_EQ(infos.size(), builtin_bonuses().size() + 1);
   for (std::size_t i = 0; i < builtin_bonuses().size(); ++i)
