@@ -404,18 +404,16 @@ TEST(CliDeep, ShippedConfigsRun) {
 // The figures' sweep files plan (every cell's config checked) and state their cell counts.
 TEST(CliDeep, TheBaselineFiguresSweepFilesPlan) {
   TempDir dir("deep-fig-sweeps");
-  const std::vector<std::pair<std::string, int>> files = {{"fig9-redq", 40},
-                                                          {"fig12-rnd", 40},
-                                                          {"fig13-15-eps", 50},
-                                                          {"fig17-oac", 40},
-                                                          {"fig5-action-cost", 75}};
+  const std::vector<std::pair<std::string, int>> files = {
+      {"fig9-redq", 40}, {"fig12-rnd", 40},        {"fig13-15-eps", 50},
+      {"fig17-oac", 40}, {"fig5-action-cost", 75}, {"fig12-rnd-small", 12}};
   for (const auto& [name, cells] : files) {
     const std::string file =
         std::string(MAXINFO_SOURCE_DIR) + "/experiments/sweeps/" + name + ".yaml";
     const CommandOutput r = run_maxinfo("sweep plan " + file + " --out " + dir.str(name));
     ASSERT_EQ(r.exit_code, 0) << name << "\n" << r.output;
     EXPECT_THAT(r.output, HasSubstr(std::to_string(cells) + " cells")) << name;
-    EXPECT_THAT(r.output, HasSubstr("CPU-hours")) << name;
+    EXPECT_THAT(r.output, HasSubstr("estimated CPU time: ")) << name;
   }
 }
 
