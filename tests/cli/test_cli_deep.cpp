@@ -405,8 +405,8 @@ TEST(CliDeep, ShippedConfigsRun) {
 TEST(CliDeep, TheBaselineFiguresSweepFilesPlan) {
   TempDir dir("deep-fig-sweeps");
   const std::vector<std::pair<std::string, int>> files = {
-      {"fig9-redq", 40}, {"fig12-rnd", 40},        {"fig13-15-eps", 50},
-      {"fig17-oac", 40}, {"fig5-action-cost", 75}, {"fig12-rnd-small", 12}};
+      {"fig9-redq", 40},        {"fig12-rnd", 40},       {"fig13-15-eps", 50},   {"fig17-oac", 40},
+      {"fig5-action-cost", 75}, {"fig12-rnd-small", 12}, {"fig17-oac-small", 12}};
   for (const auto& [name, cells] : files) {
     const std::string file =
         std::string(MAXINFO_SOURCE_DIR) + "/experiments/sweeps/" + name + ".yaml";
