@@ -406,6 +406,52 @@ TEST_P(ResumeTest, AKilledAndResumedRunReproducesTheUninterruptedOne) {
     EXPECT_EQ(std::stoll(row[log.column("updates")]), utd * std::stoll(row[log.column("step")]));
 }
 
+// An agent that only counts its update() calls (and the distinct batches they get).
+class UpdateCounter : public Agent {
+ public:
+  explicit UpdateCounter(std::shared_ptr<std::int64_t> calls) : calls_(std::move(calls)) {}
+  std::string name() const override { return "update-counter"; }
+  Eigen::VectorXd act(const Eigen::VectorXd&, std::int64_t, std::int64_t) override {
+    return Eigen::VectorXd::Zero(1);
+  }
+  Eigen::VectorXd evaluate(const Eigen::VectorXd&) override { return Eigen::VectorXd::Zero(1); }
+  std::vector<double> update(const TransitionBatch&, bool want_metrics) override {
+    ++*calls_;
+    if (!want_metrics) return {};
+    return {static_cast<double>(*calls_)};
+  }
+  std::vector<std::string> metric_names() const override { return {"calls"}; }
+  void save(torch::serialize::OutputArchive&) const override {}
+  void load(torch::serialize::InputArchive&) override {}
+
+ private:
+  std::shared_ptr<std::int64_t> calls_;
+};
+
+// updates_per_step G makes the loop call update() G times per agent step (not only count them),
+// and the logged metrics are the last call's.
+TEST(Trainer, UpdatesPerStepCallsTheAgentsUpdateThatManyTimesPerStep) {
+  for (const std::int64_t g : {1, 3}) {
+    RunSettings s = parse_run_settings(small_run("sac", 200));
+    auto calls = std::make_shared<std::int64_t>(0);
+    s.agent = {"update-counter",
+               [calls](std::int64_t, std::int64_t, c10::Device, std::uint64_t, int) {
+                 return std::make_unique<UpdateCounter>(calls);
+               },
+               g};
+    s.identity.clear();
+    Scratch dir("utd-" + std::to_string(g));
+    TrainHooks quiet;
+    quiet.quiet = true;
+    ASSERT_EQ(train(s, dir.path, false, quiet).steps_done, 200);
+    EXPECT_EQ(*calls, 200 * g);
+    const core::CsvTable log = core::read_csv(dir.path / "train.csv");
+    ASSERT_EQ(log.rows.size(), 2u);  // log_every 100
+    EXPECT_EQ(log.rows[1][log.column("updates")], std::to_string(200 * g));
+    EXPECT_EQ(std::stod(log.rows[1][log.column("calls")]), 200.0 * static_cast<double>(g));
+  }
+}
+
 TEST(Trainer, NonFiniteLossesStopTheRunAndLeaveTheLastCheckpointIntact) {
   torch::set_num_threads(1);
   const core::Config cfg = small_run("sac", 1000);
