@@ -1,6 +1,6 @@
 maxinfo_add_module(core COMPONENT core
   SOURCES error.cpp rng.cpp ziggurat.cpp schedule.cpp config.cpp registry.cpp run_folder.cpp progress.cpp csv.cpp
-          temperature.cpp options.cpp option_schema.cpp numeric_text.cpp statistics.cpp checksum.cpp signals.cpp files.cpp
+          temperature.cpp options.cpp option_schema.cpp numeric_text.cpp statistics.cpp score_aggregates.cpp checksum.cpp signals.cpp files.cpp
   PUBLIC yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 # Only run_folder.cpp reads the version and commit: a new commit recompiles that one file.
 set_source_files_properties(run_folder.cpp PROPERTIES COMPILE_DEFINITIONS
