@@ -2,7 +2,7 @@
 add_library(maxinfo_experiments STATIC common.cpp plot.cpp cmd_gp.cpp gp_options.cpp cmd_list.cpp key_tables.cpp
   bandit_report.cpp cmd_bandit.cpp cmd_compare.cpp cmd_plot.cpp
   cmd_tabular.cpp deep_report.cpp deep_handoff.cpp sweep_file.cpp sweep_plan.cpp sweep_cell.cpp
-  sweep_report.cpp slurm.cpp cmd_sweep.cpp)
+  sweep_report.cpp sweep_aggregate.cpp score_normalisation.cpp slurm.cpp cmd_sweep.cpp)
 target_include_directories(maxinfo_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(maxinfo_experiments PUBLIC maxinfo::core maxinfo::gp maxinfo::bandits maxinfo::tabular CLI11::CLI11)
 # Whether maxinfo-deep is built beside maxinfo (MAXINFO_WITH_DEEP): without it the deep commands

@@ -759,6 +759,9 @@ bool is_within(const fs::path& inner, const fs::path& outer) {
 
 struct CollectOptions {
   std::string dir, out;
+  std::vector<std::string> with;
+  std::size_t resamples = 2000;
+  std::uint64_t bootstrap_seed = 0;
   bool force = false, quiet = false;
   std::vector<std::string> command_line;
 };
@@ -766,6 +769,21 @@ struct CollectOptions {
 int run_collect(const CollectOptions& o) {
   const fs::path dir = o.dir;
   const SweepPlan plan = read_plan(dir);
+  // A deep sweep's runs are also aggregated across tasks (with the --with sweeps' runs).
+  std::optional<CollectAggregate> aggregate;
+  if (plan.spec.experiment == "deep") {
+    aggregate = CollectAggregate{{.resamples = o.resamples, .seed = o.bootstrap_seed, .normalize = {}},
+                                 {}};
+    for (const std::string& w : o.with) {
+      if (read_plan(w).spec.experiment != "deep")
+        usage_fail("--with '" + w + "': expected a deep sweep folder (its runs join the " +
+                   "aggregate), got a " + read_plan(w).spec.command + " sweep");
+      aggregate->with.emplace_back(w);
+    }
+  } else if (!o.with.empty()) {
+    usage_fail("--with: only a deep sweep is aggregated across tasks; '" + o.dir + "' is a " +
+               plan.spec.command + " sweep");
+  }
   const fs::path out = o.out.empty() ? dir / "report" : fs::path(o.out);
   // The report never overlaps the sweep: --force replaces the files a report folder lists, and
   // the sweep folder's own list holds cells/ and sweep.yaml. Only DIR/report lies inside.
@@ -799,7 +817,7 @@ int run_collect(const CollectOptions& o) {
   CollectSummary sum;
   run_in_folder(report, [&] {
     report.write_meta(incomplete);
-    sum = collect_sweep(dir, plan, report, o.quiet);
+    sum = collect_sweep(dir, plan, report, o.quiet, aggregate ? &*aggregate : nullptr);
     report.write_meta({{"command", "sweep collect"},
                        {"complete", true},
                        {"sweep", fs::absolute(dir).string()},
@@ -934,6 +952,16 @@ void add_sweep_collect(CLI::App& sweep, CommandRunner& runner,
       ->check(non_empty_validator("--out", "a folder"));
   cmd->add_flag("--force", o->force, "Overwrite a non-empty --out that is a run folder");
   cmd->add_flag("--quiet", o->quiet, "No ranking table");
+  cmd->add_option("--with", o->with,
+                  "Another deep sweep folder whose runs join the aggregate across tasks "
+                  "(repeatable; the per-variant tables stay DIR's)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--bootstrap", o->resamples,
+                  "Resamples of the aggregate's stratified bootstrap intervals")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}))
+      ->default_val(2000);
+  cmd->add_option("--bootstrap-seed", o->bootstrap_seed, "Seed of the aggregate's bootstrap")
+      ->default_val(0);
   cmd->callback([o, &runner] { runner = [o] { return run_collect(*o); }; });
 }
 

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <filesystem>
 
+#include "experiments/sweep_aggregate.hpp"
 #include "experiments/sweep_cell.hpp"
 #include "experiments/sweep_file.hpp"
 #include "experiments/sweep_plan.hpp"
@@ -18,6 +19,13 @@ namespace maxinfo::experiments {
 /// What collect prints and writes.
 struct CollectSummary {
   std::size_t cells_done = 0, cells_planned = 0;
+  AggregateSummary aggregate;
+};
+
+/// The aggregate across tasks collect adds for a deep sweep (sweep_aggregate.hpp).
+struct CollectAggregate {
+  AggregateSettings settings;  // bootstrap resamples and seed; ranges beyond the sweeps' own
+  std::vector<std::filesystem::path> with;  // other sweep folders whose runs join the aggregate
 };
 /// Pools every finished cell's result per (variant, method) over all its replicates and seeds
 /// (mean ± s.e. by exact pooling of each cell's mean, s.e. and count), reading one cell file at
@@ -25,8 +33,10 @@ struct CollectSummary {
 /// per-replicate value pooled: simple regret, final coverage, ...), paired.csv (each pair of
 /// methods compared on the same replicates: mean difference, s.e., t, two-sided p), cells.csv,
 /// summary.md (those tables as markdown), comparison.dat and the comparison plot into `report`;
-/// prints the ranking table to stdout.
+/// prints the ranking table to stdout. With `aggregate`, also the aggregate across tasks of this
+/// sweep's runs and those of aggregate->with (aggregate.csv, aggregate.md, ...).
 CollectSummary collect_sweep(const std::filesystem::path& sweep_dir, const SweepPlan& plan,
-                             const core::RunFolder& report, bool quiet);
+                             const core::RunFolder& report, bool quiet,
+                             const CollectAggregate* aggregate = nullptr);
 
 }  // namespace maxinfo::experiments

@@ -133,7 +133,7 @@ void read_sweep_command(const YAML::Node& doc, SweepSpec& spec) {
   if (!doc.IsMap()) usage_fail(spec.origin + ": expected a map (command, vary, seeds, ...)");
   static const std::vector<std::string> allowed = {
       "command", "config", "base",       "vary",      "zip",
-      "seeds",   "labels", "replicates", "resources", "description"};
+      "seeds",   "labels", "replicates", "resources", "description", "normalize"};
   for (const auto& kv : doc) {
     const std::string key = kv.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
@@ -293,6 +293,7 @@ SweepSpec read_sweep_file(const fs::path& file) {
   read_sweep_axes(doc, spec);
   read_sweep_labels_and_seeds(doc, spec);
   read_sweep_resources(doc, spec);
+  if (const YAML::Node n = doc["normalize"]) spec.normalize = parse_normalize(n, spec.origin);
   return spec;
 }
 

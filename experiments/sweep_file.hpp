@@ -4,10 +4,13 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
+
+#include "experiments/score_normalisation.hpp"
 
 namespace maxinfo::experiments {
 
@@ -40,6 +43,7 @@ struct SweepSpec {
   std::vector<std::uint64_t> seeds;  // empty: `replicates` seeds from the base's seed on
   std::int64_t replicates = 0;       // how many seeds when none are listed (0: one)
   SweepResources resources;
+  std::map<std::string, ScoreRange> normalize;  // per-task score ranges for collect's aggregate
   std::string origin;  // where it came from, for messages ("sweep file 'x.yaml'")
   std::string
       vary_flag;  // how a grid value is named in messages ("--vary"; default origin + " vary")

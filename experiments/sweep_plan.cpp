@@ -196,6 +196,13 @@ YAML::Node plan_to_yaml(const SweepPlan& plan) {
   y["resources"]["cpus"] = plan.spec.resources.cpus;
   y["resources"]["mem"] = plan.spec.resources.mem;
   y["resources"]["time"] = plan.spec.resources.time;
+  for (const auto& [task, r] : plan.spec.normalize) {
+    YAML::Node range(YAML::NodeType::Sequence);
+    range.SetStyle(YAML::EmitterStyle::Flow);
+    range.push_back(core::format_double(r.low));
+    range.push_back(core::format_double(r.high));
+    y["normalize"][task] = range;
+  }
   YAML::Node variants(YAML::NodeType::Sequence);
   for (const SweepVariant& v : plan.variants) {
     YAML::Node vn(YAML::NodeType::Map);
@@ -248,6 +255,8 @@ SweepSpec spec_from_plan_yaml(const YAML::Node& y, const fs::path& file) {
     check_slurm_memory(y["resources"]["mem"].Scalar(), file.string() + " key 'resources.mem'");
   spec.resources.mem = y["resources"]["mem"].Scalar();
   spec.resources.time = y["resources"]["time"].Scalar();
+  if (const YAML::Node n = y["normalize"])
+    spec.normalize = parse_normalize(n, file.string());
   return spec;
 }
 

@@ -87,29 +87,27 @@ void pool_one_cell(const nlohmann::json& j, std::size_t v, SweepPools& out) {
   }
 }
 
-// Reads every cell's result and writes cells.csv (one row per cell, done or not); a result that
-// is not one write_cell_result wrote (empty, damaged, a non-finite mean) is an unfinished cell,
-// left out with a note on stderr.
+// Reads every cell's result, writing one row per cell (done or not) to cells_csv when given; a
+// result that is not one write_cell_result wrote (empty, damaged, a non-finite mean) is an
+// unfinished cell, left out with a note on stderr.
 std::vector<std::optional<nlohmann::json>> read_cell_results(const fs::path& sweep_dir,
                                                              const SweepPlan& plan,
-                                                             const core::RunFolder& report) {
+                                                             core::CsvWriter* cells_csv) {
   std::vector<std::optional<nlohmann::json>> results;
-  core::AtomicFile cells_file(report.path() / "cells.csv");
-  core::CsvWriter cells_csv(cells_file.stream(), {"cell", "variant", "seed", "folder", "done"});
   for (const SweepCell& cell : plan.cells) {
     const fs::path file = sweep_dir / cell.folder / kCellResultFile;
     std::string problem;
     nlohmann::json j = read_cell_result(file, problem);
     const bool is_done = problem.empty();
-    cells_csv.write(cell.id, plan.variants[cell.variant].label, std::to_string(cell.seed),
-                    cell.folder, is_done);
+    if (cells_csv != nullptr)
+      cells_csv->write(cell.id, plan.variants[cell.variant].label, std::to_string(cell.seed),
+                       cell.folder, is_done);
     if (!is_done && problem != "missing")
       std::cerr << "note: cell " << cell.id << " is left out: " << file.string() << ": " << problem
                 << " (rerun the cell: maxinfo sweep cell " << sweep_dir.string() << " " << cell.id
                 << ")\n";
     results.push_back(is_done ? std::optional<nlohmann::json>(std::move(j)) : std::nullopt);
   }
-  cells_file.commit();
   return results;
 }
 
@@ -410,8 +408,17 @@ std::string summary_markdown(const SweepPlan& plan, const SweepPools& p, const S
 }
 
 CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
-                             const core::RunFolder& report, bool quiet) {
-  const SweepPools pools = pool_cell_results(plan, read_cell_results(sweep_dir, plan, report));
+                             const core::RunFolder& report, bool quiet,
+                             const CollectAggregate* aggregate) {
+  std::vector<std::optional<nlohmann::json>> results;
+  {
+    core::AtomicFile cells_file(report.path() / "cells.csv");
+    core::CsvWriter cells_csv(cells_file.stream(),
+                              {"cell", "variant", "seed", "folder", "done"});
+    results = read_cell_results(sweep_dir, plan, &cells_csv);
+    cells_file.commit();
+  }
+  const SweepPools pools = pool_cell_results(plan, results);
   const SweepRanking ranking = rank_pools(pools);
   write_compare_csv(report, plan, pools, ranking);
   const auto [dat, titles] = write_curves_csv(report, plan, ranking);
@@ -420,7 +427,33 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
   report.write_text("summary.md", summary_markdown(plan, pools, ranking));
   if (!ranking.rows.empty()) draw_comparison(report, plan, pools, dat, titles);
   if (!quiet) print_ranking(plan, pools, ranking);
-  return {pools.cells_done, pools.cells_planned};
+  CollectSummary sum{pools.cells_done, pools.cells_planned, {}};
+  if (aggregate != nullptr) {
+    std::vector<AggregateRun> runs = aggregate_runs(plan, results, sweep_dir);
+    AggregateSettings settings = aggregate->settings;
+    for (const auto& [task, r] : plan.spec.normalize) settings.normalize.emplace(task, r);
+    for (const fs::path& other : aggregate->with) {
+      const SweepPlan other_plan = read_plan(other);
+      for (const auto& [task, r] : other_plan.spec.normalize) settings.normalize.emplace(task, r);
+      std::vector<AggregateRun> more = aggregate_runs(
+          other_plan, read_cell_results(other, other_plan, nullptr), other);
+      runs.insert(runs.end(), more.begin(), more.end());
+    }
+    sum.aggregate = write_aggregate(report, runs, settings);
+    if (!sum.aggregate.unnormalised.empty()) {
+      std::string tasks;
+      for (const std::string& t : sum.aggregate.unnormalised)
+        tasks += (tasks.empty() ? "'" : ", '") + t + "'";
+      std::cerr << "note: no aggregate across tasks: no score range for task " << tasks
+                << " (give normalize: {TASK: [LOW, HIGH]} in the sweep file and plan it again)\n";
+    } else if (sum.aggregate.written && !quiet) {
+      std::cout << "aggregate across " << sum.aggregate.tasks.size() << " task"
+                << (sum.aggregate.tasks.size() == 1 ? "" : "s")
+                << ": aggregate.md (IQM, probability of improvement, ...)\n";
+      for (const std::string& n : sum.aggregate.notes) std::cout << "note: " << n << "\n";
+    }
+  }
+  return sum;
 }
 
 }  // namespace maxinfo::experiments

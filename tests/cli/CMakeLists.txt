@@ -2,7 +2,7 @@ maxinfo_add_test(test_cli LABEL unit
   SERIAL_TESTS "CliFaults.*:CliReliability.*:*Signal*:*Interrupt*:*Held*:*Kill*"
   SOURCES test_cli_gp.cpp test_cli_bandit.cpp test_cli_reliability.cpp test_cli_faults.cpp
           test_cli_sweep.cpp test_cli_sweep_hostile.cpp test_cli_registered.cpp test_cli_labels.cpp
-          test_cli_values.cpp test_sweep_report.cpp
+          test_cli_values.cpp test_sweep_report.cpp test_sweep_aggregate.cpp
   LIBS maxinfo::core maxinfo_experiments nlohmann_json::nlohmann_json GTest::gmock)
 # test_cli_common (label unit): what every command shares, the one CLI test the build without
 # deep/ runs (scripts/test.sh builds only it and maxinfo there).
