@@ -975,7 +975,8 @@ def render_sweeps(r):
            "loops of the same direct runs); the overhead of a cell beyond its own work (40 tiny "
            "cells through `sweep run` against the same 40 direct runs); and `sweep collect` over "
            "500 default-size bandit cells (one real cell, its sweep_result.json copied into the "
-           "other 499, since collect reads nothing else).", ""]
+           "other 499, since collect reads nothing else); and the same collect with the aggregate "
+           "across tasks over 500 made-up deep cells (5 tasks × 4 agents × 25 seeds).", ""]
     rows = []
     if med:
         rows.append(["local backend, CPU-bound cells: wall(`--jobs 2`) ÷ wall(`--jobs 1`) ≤ 0.55",
@@ -992,6 +993,15 @@ def render_sweeps(r):
         rows.append(["`sweep collect` over 500 default-size cells < 3 s, streaming",
                      f"{min(s for s, _ in col):.2f}–{worst:.2f} s, peak RSS "
                      f"{max(m for _, m in col)} MB", "met" if worst < 3 else "missed"])
+    agg = [(float(m[1]), int(m[2])) for m in
+           re.finditer(r"aggregate over 500 deep cells, round \d: ([\d.]+) s, peak RSS (\d+) MB",
+                       text)]
+    if agg:
+        worst = max(s for s, _ in agg)
+        rows.append(["`sweep collect` with the aggregate across tasks (2000 bootstrap resamples) "
+                     "over 500 deep cells < 3 s",
+                     f"{min(s for s, _ in agg):.2f}–{worst:.2f} s, peak RSS "
+                     f"{max(m for _, m in agg)} MB", "met" if worst < 3 else "missed"])
     out.append(table(["target", "measured", "status"], rows, "lll"))
     out += ["", "Its output:", "", "```", text, "```"]
     # the rate table

@@ -24,27 +24,23 @@ constexpr std::size_t kMinRuns = 5;          // rliable's advice: fewer runs per
 constexpr std::size_t kCurvePoints = 40;     // x values of the IQM-over-steps figure, at most
 constexpr std::size_t kProfilePoints = 101;  // taus of the performance profile
 
-// The method a variant stands for across tasks: its label without the task. A label built from
-// KEY=VALUE pairs drops the env.name pair; a given label drops a '/'-separated part equal to the
-// task; otherwise the values of the variant's other sets, joined by '/'.
+// The method a variant stands for across tasks: its label without the task. A default label
+// (the variant's KEY=VALUE sets) becomes the values of its sets other than env.name, joined by
+// ", " ("maxinfosac, rnd"); a given label loses a '/'-separated part equal to the task.
 std::string method_of_variant(const SweepVariant& v, const std::string& task) {
   const std::string prefix = std::string(kTaskKey) + "=";
-  std::vector<std::string> others;
-  bool varies_task = false;
-  for (const std::string& s : v.sets) {
-    if (s.rfind(prefix, 0) == 0)
-      varies_task = true;
-    else
-      others.push_back(s);
-  }
-  if (!varies_task) return v.label;
   auto join = [](const std::vector<std::string>& parts, const std::string& sep) {
     std::string out;
     for (const std::string& p : parts) out += (out.empty() ? "" : sep) + p;
     return out;
   };
-  // the default label is the sets joined (sweep.yaml keeps labels, not whether they were given)
-  if (v.label == join(v.sets, ", ")) return others.empty() ? "default" : join(others, ", ");
+  // sweep.yaml keeps the labels, not whether they were given: a default one is the sets joined
+  if (v.label == join(v.sets, ", ")) {
+    std::vector<std::string> values;
+    for (const std::string& s : v.sets)
+      if (s.rfind(prefix, 0) != 0) values.push_back(s.substr(s.find('=') + 1));
+    return values.empty() ? "default" : join(values, ", ");
+  }
   std::vector<std::string> parts;
   std::stringstream in(v.label);
   bool dropped = false;
@@ -53,10 +49,7 @@ std::string method_of_variant(const SweepVariant& v, const std::string& task) {
       dropped = true;
     else
       parts.push_back(p);
-  if (dropped && !parts.empty()) return join(parts, "/");
-  std::vector<std::string> values;
-  for (const std::string& s : others) values.push_back(s.substr(s.find('=') + 1));
-  return values.empty() ? "default" : join(values, "/");
+  return dropped && !parts.empty() ? join(parts, "/") : v.label;
 }
 
 // A fixed-point number for markdown; "–" for NaN.

@@ -101,3 +101,36 @@ for round in 1 2 3; do
   printf '   collect over 500 cells, round %d: %.2f s, peak RSS %d MB (target < 3 s)\n' \
     "$round" "$secs" $((kb / 1024))
 done
+
+# 4. collect with the aggregate across tasks over 500 deep cells (5 tasks x 4 agents x 25 seeds),
+# default 2000 bootstrap resamples: each cell's sweep_result.json (a final return and a 25-point
+# curve, as a 250k-step run evaluated every 10k steps writes) is made up here, since collect
+# reads nothing else.
+printf 'command: deep train\nvary:\n  env.name: [pendulum-swingup, cartpole-swingup, cartpole-swingup_sparse, reacher-hard, cheetah-run]\n  agent.name: [sac, maxinfosac, redq, maxinforedq]\nseeds: [%s]\n' \
+  "$(seq -s, 0 24)" > "$W/deep.yaml"
+"$M" sweep plan --quiet "$W/deep.yaml" --out "$W/deep" > /dev/null
+python3 - "$W/deep" <<'PY'
+import json, os, random, sys
+d = sys.argv[1]
+agents = ["sac", "maxinfosac", "redq", "maxinforedq"]  # the last axis, fastest; 25 seeds a variant
+rng = random.Random(0)
+for i, folder in enumerate(sorted(os.listdir(f"{d}/cells"))):
+    agent = agents[(i // 25) % 4]
+    final = rng.uniform(0, 1000)
+    xs = [10000.0 * (k + 1) for k in range(25)]
+    curve = [final * (k + 1) / 25 for k in range(25)]
+    json.dump({"metric": "final evaluation return", "x_label": "agent steps",
+               "y_label": "evaluation return", "higher_is_better": True,
+               "scores": [{"method": agent, "n": 1, "mean": final, "se": 0.0,
+                           "per_replicate": {"final_return": [final]}}],
+               "curves": [{"method": agent, "n": 1, "x": xs, "mean": curve,
+                           "se": [0.0] * 25}]},
+              open(f"{d}/cells/{folder}/sweep_result.json", "w"))
+PY
+sync
+for round in 1 2 3; do
+  /usr/bin/time -f '%e %M' -o "$W/time.txt" "$M" sweep collect --quiet "$W/deep" > /dev/null
+  read -r secs kb < "$W/time.txt"
+  printf '4. collect with the aggregate over 500 deep cells, round %d: %.2f s, peak RSS %d MB (target < 3 s)\n' \
+    "$round" "$secs" $((kb / 1024))
+done

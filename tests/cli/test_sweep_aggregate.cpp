@@ -63,18 +63,17 @@ TEST(SweepAggregate, RunsCarryTheirTaskAndTheVariantWithoutTheTask) {
                                        dir.path());
   ASSERT_EQ(runs.size(), 4u);
   EXPECT_EQ(runs[0].task, "cartpole-swingup");
-  EXPECT_EQ(runs[0].method, "agent.name=sac");
+  EXPECT_EQ(runs[0].method, "sac");
   EXPECT_EQ(runs[1].final_return, 300.0);
   // a cell of two replicates: its mean curve counts once, with its first replicate
   EXPECT_EQ(runs[0].curve.size(), 2u);
   EXPECT_TRUE(runs[1].curve.empty());
   EXPECT_TRUE(runs[0].mean_curve);
-  // no env.name in the variant: the base's task, and the method is the label
+  // no env.name in the variant: the base's task
   EXPECT_EQ(runs[2].task, "point_mass-easy");
-  EXPECT_EQ(runs[2].method, "agent.name=maxinfosac");
+  EXPECT_EQ(runs[2].method, "maxinfosac");
   EXPECT_EQ(runs[3].task, "reacher-hard");
   // a given label loses its part named by the task
-  plan.spec.labels = {"cartpole-swingup/sac", "maxinfosac", "redq"};
   plan.variants[0].label = "cartpole-swingup/sac";
   EXPECT_EQ(ex::aggregate_runs(plan, {deep_result("sac", {1}), std::nullopt, std::nullopt},
                                dir.path())[0]
