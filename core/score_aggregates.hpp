@@ -3,7 +3,7 @@
 // al. 2021, "Deep RL at the edge of the statistical precipice", and its library rliable): mean,
 // median, interquartile mean and optimality gap, the probability of improvement, performance
 // profiles, each with a stratified bootstrap interval (runs resampled within each task).
-// docs/theory.md §7 has the definitions.
+// docs/theory.md §6 has the definitions.
 #include <array>
 #include <cstddef>
 #include <cstdint>
