@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <tuple>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -20,6 +21,7 @@
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/core/statistics.hpp"
+#include "maxinfo/deep/render/episode_recorder.hpp"
 #include "maxinfo/deep/agents/bonus.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
@@ -332,24 +334,55 @@ int train_command(const CommonOptions& opts, const YAML::Node& flags, const std:
   return 0;
 }
 
-int eval_command(const std::string& run, std::int64_t episodes, std::uint64_t seed,
-                 std::size_t threads) {
-  set_compute_threads(threads);
-  if (episodes < 1) usage_fail("--episodes = " + std::to_string(episodes) + ": expected >= 1");
-  if (!is_deep_run(run)) usage_fail("--run " + run + ": not a deep run folder");
+// `deep eval`'s flags.
+struct EvalOptions {
+  std::string run, camera, size = "320x240", out;
+  std::int64_t episodes = 10;
+  std::uint64_t seed = 12345;
+  std::size_t threads = 0;
+  bool video = false, force = false;
+};
+
+int eval_command(const EvalOptions& o) {
+  set_compute_threads(o.threads);
+  if (o.episodes < 1) usage_fail("--episodes = " + std::to_string(o.episodes) + ": expected >= 1");
+  if (!is_deep_run(o.run)) usage_fail("--run " + o.run + ": not a deep run folder");
   core::Config cfg(deep_config_defaults());
-  cfg.merge_file((fs::path(run) / "config.yaml").string());
+  cfg.merge_file((fs::path(o.run) / "config.yaml").string());
+  const deep::RunSettings settings = deep::parse_run_settings(cfg);
+  fs::path video_folder;
+  deep::RecordingSettings video;
+  if (o.video) {
+    std::tie(video.width, video.height) = deep::parse_frame_size(o.size, "--size");
+    video.camera = o.camera;
+    video_folder = o.out.empty() ? fs::path(o.run) / "video" : fs::path(o.out);
+    // earlier episode videos are results: replaced only with --force
+    std::error_code ec;
+    for (std::int64_t e = 0; e < o.episodes && !o.force; ++e)
+      for (const char* ext : {".mp4", ""})
+        if (fs::exists(video_folder / ("episode-" + std::to_string(e) + ext), ec))
+          usage_fail("--video: " + (video_folder / ("episode-" + std::to_string(e) + ext)).string() +
+                     " exists; pass --force to replace it, or --out another folder");
+  } else if (!o.camera.empty() || !o.out.empty() || o.size != "320x240") {
+    usage_fail("--camera, --size and --out need --video");
+  }
   const deep::EvalResult r =
-      deep::evaluate_checkpoint(deep::parse_run_settings(cfg), run, episodes, seed);
-  const DeepRun info = read_deep_run(run);
+      deep::evaluate_checkpoint(settings, o.run, o.episodes, o.seed, video_folder, video);
+  const DeepRun info = read_deep_run(o.run);
   std::cout << info.agent << " on " << info.env << ", checkpoint at step " << r.step << ", "
-            << episodes << " deterministic episodes (seed " << seed << "):\n";
+            << o.episodes << " deterministic episodes (seed " << o.seed << "):\n";
   for (std::size_t i = 0; i < r.returns.size(); ++i)
     std::cout << "  episode " << i << ": " << std::fixed << std::setprecision(2) << r.returns[i]
-              << "\n";
+              << (i < r.videos.size() ? "  " + r.videos[i].string() : "") << "\n";
   std::cout << "mean return " << core::mean(r.returns);
   if (r.returns.size() > 1) std::cout << " +- " << core::standard_error(r.returns) << " (s.e.)";
   std::cout << "\n";
+  if (o.video)
+    std::cout << "videos: " << r.videos.size() << " in " << video_folder.string() << " ("
+              << (deep::find_ffmpeg().empty()
+                      ? "PNG frames: no ffmpeg on PATH (install Debian's ffmpeg for MP4)"
+                      : "H.264 MP4 through " + deep::find_ffmpeg())
+              << ")\n";
   return 0;
 }
 
@@ -512,16 +545,19 @@ void add_train_subcommand(CLI::App& deep_cmd, CommandRunner& runner,
 // `deep eval`: its flags and runner.
 void add_eval_subcommand(CLI::App& deep_cmd, CommandRunner& runner) {
   auto* cmd = deep_cmd.add_subcommand("eval", "Evaluate a run's checkpoint deterministically");
-  auto run = std::make_shared<std::string>();
-  auto episodes = std::make_shared<std::int64_t>(10);
-  auto seed = std::make_shared<std::uint64_t>(12345);
-  auto threads = std::make_shared<std::size_t>(0);
-  cmd->add_option("--run", *run, "A deep train run folder")->required();
-  cmd->add_option("--episodes", *episodes, "Episodes (default 10)");
-  add_seed_option(*cmd, *seed, "Seed of the evaluation episodes (default 12345)");
-  add_threads_option(*cmd, *threads, "Compute threads (default: all cores)");
-  cmd->callback(
-      [=, &runner] { runner = [=] { return eval_command(*run, *episodes, *seed, *threads); }; });
+  auto o = std::make_shared<EvalOptions>();
+  cmd->add_option("--run", o->run, "A deep train run folder")->required();
+  cmd->add_option("--episodes", o->episodes, "Episodes (default 10)");
+  add_seed_option(*cmd, o->seed, "Seed of the evaluation episodes (default 12345)");
+  add_threads_option(*cmd, o->threads, "Compute threads (default: all cores)");
+  cmd->add_flag("--video", o->video,
+                "Render every episode offscreen (MuJoCo tasks) to OUT/episode-N.mp4 through "
+                "ffmpeg, or OUT/episode-N/frame-*.png without it");
+  cmd->add_option("--camera", o->camera, "--video: a camera of the task's model (default: its first)");
+  cmd->add_option("--size", o->size, "--video: the frame size WIDTHxHEIGHT, both even (default 320x240)");
+  cmd->add_option("--out", o->out, "--video: the folder of the videos (default: RUN/video)");
+  cmd->add_flag("--force", o->force, "--video: replace episode videos already there");
+  cmd->callback([o, &runner] { runner = [o] { return eval_command(*o); }; });
 }
 
 }  // namespace

@@ -15,6 +15,9 @@
   </default>
   <worldbody>
     <light name="light" pos="0 0 6"/>
+    <!-- cameras as dm_control's (the first one is the video default) -->
+    <camera name="fixed" pos="0 -4 1" zaxis="0 -1 0"/>
+    <camera name="lookatcart" mode="targetbody" target="cart" pos="0 -2 2"/>
     <geom name="floor" type="plane" pos="0 0 -0.05" size="4 4 0.2"/>
     <geom name="rail1" type="capsule" pos="0 0.07 1" zaxis="1 0 0" size="0.02 2"/>
     <geom name="rail2" type="capsule" pos="0 -0.07 1" zaxis="1 0 0" size="0.02 2"/>

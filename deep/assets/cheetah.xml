@@ -31,6 +31,9 @@
     <geom name="ground" type="plane" size="200 1 0.1" contype="1" conaffinity="1" condim="3"
           friction="0.4 0.1 0.1"/>
     <body name="torso" pos="0 0 0.7" childclass="cheetah">
+      <!-- tracking cameras as dm_control's (the first one is the video default) -->
+      <camera name="side" pos="0 -3 0" quat="0.707 0.707 0 0" mode="trackcom"/>
+      <camera name="back" pos="-1.8 -1.3 0.8" xyaxes="0.45 -0.9 0 0.3 0.15 0.94" mode="trackcom"/>
       <joint name="rootx" class="root" type="slide" axis="1 0 0"/>
       <joint name="rootz" class="root" type="slide" axis="0 0 1"/>
       <joint name="rooty" class="root" type="hinge" axis="0 1 0"/>

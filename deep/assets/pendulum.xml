@@ -9,6 +9,9 @@
   </option>
   <worldbody>
     <light name="light" pos="0 0 2"/>
+    <!-- cameras as dm_control's (the first one is the video default) -->
+    <camera name="fixed" pos="0 -1.5 2" xyaxes="1 0 0 0 1 1"/>
+    <camera name="lookat" mode="targetbodycom" target="pole" pos="0 -2 1"/>
     <geom name="floor" type="plane" size="2 2 0.2"/>
     <body name="pole" pos="0 0 0.6">
       <joint name="hinge" type="hinge" axis="0 1 0" damping="0.1" limited="false"/>

@@ -14,6 +14,8 @@
   </default>
   <worldbody>
     <light name="light" pos="0 0 1"/>
+    <!-- cameras as dm_control's (the first one is the video default) -->
+    <camera name="fixed" pos="0 0 .75" quat="1 0 0 0"/>
     <geom name="ground" type="plane" size="0.3 0.3 0.1"/>
     <body name="arm" pos="0 0 0.01">
       <geom name="arm" type="capsule" fromto="0 0 0 0.12 0 0" size="0.01"/>
@@ -22,11 +24,13 @@
         <geom name="hand" type="capsule" fromto="0 0 0 0.1 0 0" size="0.01"/>
         <joint name="wrist" limited="true" range="-160 160"/>
         <body name="finger" pos="0.12 0 0">
+          <camera name="hand" pos="0 0 .2" mode="track"/>
           <geom name="finger" type="sphere" size="0.01" contype="0" conaffinity="0"/>
         </body>
       </body>
     </body>
-    <geom name="target" type="sphere" pos="0 0 0.01" size="0.05" contype="0" conaffinity="0"/>
+    <geom name="target" type="sphere" pos="0 0 0.01" size="0.05" contype="0" conaffinity="0"
+          rgba="0.6 0.3 0.3 0.6"/>
   </worldbody>
   <actuator>
     <motor name="shoulder" joint="shoulder"/>

@@ -12,6 +12,7 @@
 #include <map>
 #include <numbers>
 #include <sstream>
+#include <tuple>
 
 #include "maxinfo/core/checksum.hpp"
 #include "maxinfo/core/csv.hpp"
@@ -26,6 +27,7 @@
 #include "maxinfo/deep/agents/archive.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
 #include "maxinfo/deep/envs/environment.hpp"
+#include "maxinfo/deep/envs/mujoco_env.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
 #include "maxinfo/deep/nets/device.hpp"
 #include "maxinfo/deep/nets/gemm.hpp"
@@ -73,6 +75,24 @@ const core::OptionSchema<RunSettings>& run_options() {
                  "agent steps between deterministic evaluations (and one at the end)", 1)
         .integer("eval.episodes", &S::eval_episodes, "5",
                  "episodes per evaluation (tanh of the mean action, seeded per evaluation)", 1)
+        .integer("eval.video_every", &S::video_every, "0",
+                 "record the first episode of every N-th evaluation to video/step-S.mp4 (0: "
+                 "never; MuJoCo tasks; ffmpeg, else PNG frames)",
+                 0)
+        .option({.key = "eval.video_size",
+                 .accepts = "WIDTHxHEIGHT, both even, 2 to 4096",
+                 .default_yaml = "320x240",
+                 .doc = "the frame size of eval.video_every's videos"},
+                [](const core::OptionsReader& r, const std::string& k, S& o) {
+                  std::tie(o.video.width, o.video.height) = parse_frame_size(r.text(k), k);
+                })
+        .option({.key = "eval.video_camera",
+                 .accepts = "a camera of the task's model, or empty",
+                 .default_yaml = "\"\"",
+                 .doc = "the camera of eval.video_every's videos (empty: the model's first)"},
+                [](const core::OptionsReader& r, const std::string& k, S& o) {
+                  o.video.camera = r.text(k);
+                })
         .integer("log_every", &S::log_every, "1000", "agent steps between train.csv rows", 1)
         .integer("checkpoint_every", &S::checkpoint_every, "10000",
                  "a checkpoint at the first episode end after each multiple", 1);
@@ -176,24 +196,39 @@ void check_finite(const Eigen::VectorXd& v, const std::string& what, std::int64_
   }
 }
 
-// Deterministic returns of agent on env over episodes episodes seeded from (seed, index).
-std::vector<double> run_evaluation(Agent& agent, Environment& env, std::int64_t episodes,
-                                   std::uint64_t seed, std::uint64_t index) {
-  std::vector<double> returns;
+// What an evaluation records: episodes [0, episodes) as videos at stem(e), by recorder.
+struct EvalVideos {
+  EpisodeRecorder* recorder = nullptr;
+  std::int64_t episodes = 0;
+  std::function<fs::path(std::int64_t)> stem;
+};
+
+// Deterministic returns of agent on env over episodes episodes seeded from (seed, index), and
+// the videos of the episodes `videos` asks for.
+EvalResult run_evaluation(Agent& agent, Environment& env, std::int64_t episodes,
+                          std::uint64_t seed, std::uint64_t index, const EvalVideos& videos = {}) {
+  EvalResult result;
   for (std::int64_t e = 0; e < episodes; ++e) {
     Eigen::VectorXd obs = env.reset(core::derive_seed(
         seed, {core::stream_id(core::StreamPurpose::eval), index, static_cast<std::uint64_t>(e)}));
+    const bool record = videos.recorder != nullptr && e < videos.episodes;
+    if (record) {
+      videos.recorder->begin(videos.stem(e));
+      videos.recorder->frame(env);
+    }
     double total = 0.0;
     for (;;) {
       const StepResult r = env.step(agent.evaluate(obs));
+      if (record) videos.recorder->frame(env);
       total += r.reward;
       obs = r.observation;
       if (r.terminated || r.truncated) break;
     }
+    if (record) result.videos.push_back(videos.recorder->end());
     if (!std::isfinite(total)) fail("evaluation return is not finite");
-    returns.push_back(total);
+    result.returns.push_back(total);
   }
-  return returns;
+  return result;
 }
 
 // A CSV log appended as the run goes; on resume it is cut back to the rows at or before the
@@ -312,7 +347,9 @@ std::string config_identity(const YAML::Node& node, const std::string& prefix = 
     std::sort(keys.begin(), keys.end());
     for (const std::string& k : keys) {
       const std::string key = prefix.empty() ? k : prefix + "." + k;
-      if (key != "steps") out += config_identity(node[k], key);
+      // the step budget and the videos change no result: a resumed run may change them
+      if (key != "steps" && key.rfind("eval.video", 0) != 0)
+        out += config_identity(node[k], key);
     }
     return out;
   }
@@ -484,7 +521,19 @@ std::string eval_status(const std::vector<double>& returns) {
 RunSettings parse_run_settings(const core::Config& cfg) {
   sgemm_default_is_onednn();  // a bad MAXINFO_SGEMM is refused here
   RunSettings s = read_loop_settings(cfg);
-  make_environment(s.env_name, s.env_model);  // an unknown task or a bad model file, refused now
+  // an unknown task or a bad model file, refused now
+  const std::unique_ptr<Environment> env = make_environment(s.env_name, s.env_model);
+  if (s.video_every > 0) {
+    const MujocoEnvironment* m = find_mujoco_environment(*env);
+    if (m == nullptr)
+      usage_fail("eval.video_every = " + std::to_string(s.video_every) + ": task '" + s.env_name +
+                 "' has no MuJoCo model to render (videos are of MuJoCo tasks only)");
+    try {
+      camera_id(m->model(), s.video.camera);
+    } catch (const UsageError& e) {
+      usage_fail(std::string("eval.video_camera: ") + e.what());
+    }
+  }
   choose_device(s.device);
   s.agent = parse_agent(cfg.node("agent"));
   s.identity = config_identity(cfg.root());
@@ -499,6 +548,12 @@ TrainSummary train(const RunSettings& s, const fs::path& folder, bool resume,
   const c10::Device device = choose_device(s.device);
   std::unique_ptr<Environment> env = make_run_env(s);
   std::unique_ptr<Environment> eval_env = make_run_env(s);
+  // eval.video_every: the GL context is made now, so a machine that cannot render fails first
+  std::unique_ptr<EpisodeRecorder> recorder;
+  if (s.video_every > 0) {
+    recorder = std::make_unique<EpisodeRecorder>(*eval_env, s.video);
+    fs::create_directories(folder / "video");
+  }
   const auto obs_dim = static_cast<std::int64_t>(env->observation_spec().size());
   const auto act_dim = static_cast<std::int64_t>(env->action_spec().size());
   std::unique_ptr<Agent> agent = s.agent.make(
@@ -549,8 +604,14 @@ TrainSummary train(const RunSettings& s, const fs::path& folder, bool resume,
   bool stop = false;
   auto evaluate_now = [&]() {
     ++st.evals;
-    EvalResult r{st.step, run_evaluation(*agent, *eval_env, s.eval_episodes, s.seed,
-                                         static_cast<std::uint64_t>(st.evals))};
+    EvalVideos videos;
+    if (recorder && st.evals % s.video_every == 0)
+      videos = {recorder.get(), 1, [&](std::int64_t) {
+                  return folder / "video" / ("step-" + std::to_string(st.step));
+                }};
+    EvalResult r = run_evaluation(*agent, *eval_env, s.eval_episodes, s.seed,
+                                  static_cast<std::uint64_t>(st.evals), videos);
+    r.step = st.step;
     for (std::size_t e = 0; e < r.returns.size(); ++e) {
       eval_log.write(st.step, static_cast<std::int64_t>(e), r.returns[e]);
     }
@@ -667,7 +728,8 @@ TrainSummary train(const RunSettings& s, const fs::path& folder, bool resume,
 }
 
 EvalResult evaluate_checkpoint(const RunSettings& s, const fs::path& folder, std::int64_t episodes,
-                               std::uint64_t seed) {
+                               std::uint64_t seed, const fs::path& video_folder,
+                               const RecordingSettings& video) {
   const c10::Device device = choose_device(s.device);
   std::unique_ptr<Environment> env = make_run_env(s);
   const auto obs_dim = static_cast<std::int64_t>(env->observation_spec().size());
@@ -676,7 +738,18 @@ EvalResult evaluate_checkpoint(const RunSettings& s, const fs::path& folder, std
   ReplayBuffer buffer(s.buffer_size, obs_dim, act_dim, device);
   LoopState st;
   load_checkpoint(folder, *agent, buffer, st, s.identity);
-  return {st.step, run_evaluation(*agent, *env, episodes, seed, 0)};
+  std::unique_ptr<EpisodeRecorder> recorder;
+  EvalVideos videos;
+  if (!video_folder.empty()) {
+    recorder = std::make_unique<EpisodeRecorder>(*env, video);
+    fs::create_directories(video_folder);
+    videos = {recorder.get(), episodes, [&](std::int64_t e) {
+                return video_folder / ("episode-" + std::to_string(e));
+              }};
+  }
+  EvalResult r = run_evaluation(*agent, *env, episodes, seed, 0, videos);
+  r.step = st.step;
+  return r;
 }
 
 }  // namespace maxinfo::deep

@@ -18,6 +18,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "maxinfo/deep/render/episode_recorder.hpp"
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/deep/agents/maxinfosac.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
@@ -47,6 +48,8 @@ struct EvalResult {
   std::int64_t step = 0;
   // The undiscounted return of each episode, in episode order.
   std::vector<double> returns;
+  // The videos recorded of it (deep eval --video, eval.video_every), in episode order.
+  std::vector<std::filesystem::path> videos;
 };
 
 // What a finished (or stopped) train() call reports.
@@ -82,6 +85,8 @@ struct RunSettings {
   std::int64_t random_steps = 0;          // uniform random actions first, >= 0
   std::int64_t eval_every = 10000;        // agent steps between evaluations, >= 1
   std::int64_t eval_episodes = 5;         // deterministic episodes per evaluation, >= 1
+  std::int64_t video_every = 0;  // record the first episode of every N-th evaluation; 0: never
+  RecordingSettings video;       // eval.video_size and eval.video_camera
   std::int64_t log_every = 1000;          // agent steps between train.csv rows, >= 1
   std::int64_t checkpoint_every = 10000;  // checkpoint at the first episode end past each multiple
   AgentSpec agent = agent_spec(MaxInfoSacOptions{});  // the parsed agent (parse_agent, agent_spec)
@@ -103,8 +108,11 @@ TrainSummary train(const RunSettings& settings, const std::filesystem::path& fol
                    const TrainHooks& hooks = {});
 
 // Evaluates the checkpoint in folder (a run of settings) over episodes episodes seeded from
-// seed, and returns the returns.
+// seed, and returns the returns. With video_folder, every episode is also recorded, as
+// video_folder/episode-E.mp4 (or the PNG frames of episode-E/), with the settings in `video`.
 EvalResult evaluate_checkpoint(const RunSettings& settings, const std::filesystem::path& folder,
-                               std::int64_t episodes, std::uint64_t seed);
+                               std::int64_t episodes, std::uint64_t seed,
+                               const std::filesystem::path& video_folder = {},
+                               const RecordingSettings& video = {});
 
 }  // namespace maxinfo::deep
