@@ -2,8 +2,9 @@
 # Installs every Debian package the whole toolkit needs (idempotent; as root, no prompts);
 # clang and libclang-rt-14-dev are for the fuzz preset (libFuzzer, LeakSanitizer); slurm-wlm and
 # munge are the single-node Slurm of scripts/slurm.sh (the cluster tests); pybind11, numpy and
-# pytest build and test the Python module (Debian's /usr/bin/python3); --bench also installs
-# the benchmarks' comparison packages.
+# pytest build and test the Python module (Debian's /usr/bin/python3); EGL, Mesa's GL drivers
+# (llvmpipe renders on the CPU) and ffmpeg make `deep eval --video`'s videos; --bench also
+# installs the benchmarks' comparison packages.
 set -euo pipefail
 
 packages=(
@@ -14,6 +15,7 @@ packages=(
   libmujoco-dev libqhull-dev
   libtorch-dev libopenblas0-pthread
   gnuplot-nox
+  libegl-dev libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri ffmpeg
   clang libclang-rt-14-dev
   slurm-wlm munge
   pybind11-dev python3-pybind11 python3-numpy python3-pytest

@@ -37,7 +37,7 @@ EpisodeRecorder::EpisodeRecorder(const Environment& env, const RecordingSettings
     usage_fail("task '" + env.name() +
                "' has no MuJoCo model to render; videos are made of MuJoCo tasks only (maxinfo "
                "list envs)");
-  camera_ = camera_id(m->model(), settings.camera);
+  camera_ = camera_id(m->model(), settings.camera, settings.camera_key + " " + settings.camera);
   fps_ = 1.0 / (m->model()->opt.timestep * env.physics_steps_per_step());
   renderer_ = std::make_unique<OffscreenRenderer>(m->model(), settings.width, settings.height);
 }

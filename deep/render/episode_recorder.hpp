@@ -25,6 +25,7 @@ const MujocoEnvironment* find_mujoco_environment(const Environment& env);
 struct RecordingSettings {
   int width = 320, height = 240;
   std::string camera;  // a camera of the model; "" for its first (the free camera if none)
+  std::string camera_key = "--camera";  // how an unknown camera's message names the setting
 };
 
 /// Records episodes of one environment. Makes its GL context at construction, so a machine that

@@ -6,6 +6,7 @@
 #include <EGL/eglext.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 
 namespace maxinfo::deep {
@@ -37,10 +38,12 @@ struct Egl {
       throw RenderUnavailable(std::string("libEGL.so.1 has no ") + name + " (" + kPackages + ")");
   }
   Egl() {
-    lib = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
+    // $MAXINFO_EGL names another libEGL (tests use it to see the message of a machine without)
+    const char* forced = std::getenv("MAXINFO_EGL");
+    const std::string name = forced != nullptr ? forced : "libEGL.so.1";
+    lib = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (lib == nullptr)
-      throw RenderUnavailable(std::string("cannot render: no libEGL.so.1 (") + dlerror() + "); " +
-                              kPackages);
+      throw RenderUnavailable("cannot render: no " + name + " (" + dlerror() + "); " + kPackages);
     load(get_proc, "eglGetProcAddress");
     load(get_error, "eglGetError");
     load(get_display, "eglGetDisplay");
@@ -99,14 +102,14 @@ EGLDisplay open_display(Egl& egl, std::string& platform) {
 
 }  // namespace
 
-int camera_id(const mjModel* model, const std::string& name) {
+int camera_id(const mjModel* model, const std::string& name, const std::string& where) {
   if (name.empty()) return model->ncam > 0 ? 0 : -1;
   const int id = mj_name2id(model, mjOBJ_CAMERA, name.c_str());
   if (id >= 0) return id;
   std::string names;
   for (int i = 0; i < model->ncam; ++i)
     names += (names.empty() ? "" : ", ") + std::string(mj_id2name(model, mjOBJ_CAMERA, i));
-  usage_fail("--camera " + name + ": the model has no such camera; its cameras: " +
+  usage_fail(where + ": the model has no such camera; its cameras: " +
              (names.empty() ? "none (the free camera is used without --camera)" : names));
 }
 

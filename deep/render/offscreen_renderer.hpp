@@ -1,8 +1,9 @@
 #pragma once
 // Offscreen rendering of a MuJoCo model with MuJoCo's own renderer (mjr_*), headless through EGL:
 // Mesa's surfaceless platform (llvmpipe on the CPU, or a GPU's driver), else the first EGL device,
-// else the default display. libEGL is opened at run time, so nothing that does not render needs
-// GL; where no context can be made, RenderUnavailable names the Debian packages to install.
+// else the default display. libEGL is opened at run time ($MAXINFO_EGL names another), so nothing
+// that does not render needs GL; where no context can be made, RenderUnavailable names the Debian
+// packages to install.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -27,8 +28,9 @@ struct Frame {
 };
 
 /// The id of camera `name` in model; "" picks the model's first camera (-1, MuJoCo's free
-/// camera, when it has none). An unknown name is a UsageError that lists the model's cameras.
-int camera_id(const mjModel* model, const std::string& name);
+/// camera, when it has none). An unknown name is a UsageError that starts with `where` (e.g.
+/// "--camera side") and lists the model's cameras.
+int camera_id(const mjModel* model, const std::string& name, const std::string& where);
 
 /// One offscreen GL context and MuJoCo scene for frames of width × height of one model. Not
 /// thread-safe: its context is current on the thread that made it.

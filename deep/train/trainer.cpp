@@ -92,6 +92,7 @@ const core::OptionSchema<RunSettings>& run_options() {
                  .doc = "the camera of eval.video_every's videos (empty: the model's first)"},
                 [](const core::OptionsReader& r, const std::string& k, S& o) {
                   o.video.camera = r.text(k);
+                  o.video.camera_key = k + " =";
                 })
         .integer("log_every", &S::log_every, "1000", "agent steps between train.csv rows", 1)
         .integer("checkpoint_every", &S::checkpoint_every, "10000",
@@ -528,11 +529,7 @@ RunSettings parse_run_settings(const core::Config& cfg) {
     if (m == nullptr)
       usage_fail("eval.video_every = " + std::to_string(s.video_every) + ": task '" + s.env_name +
                  "' has no MuJoCo model to render (videos are of MuJoCo tasks only)");
-    try {
-      camera_id(m->model(), s.video.camera);
-    } catch (const UsageError& e) {
-      usage_fail(std::string("eval.video_camera: ") + e.what());
-    }
+    camera_id(m->model(), s.video.camera, "eval.video_camera = " + s.video.camera);
   }
   choose_device(s.device);
   s.agent = parse_agent(cfg.node("agent"));

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <thread>
 
@@ -406,7 +407,9 @@ TEST(CliDeep, TheBaselineFiguresSweepFilesPlan) {
   TempDir dir("deep-fig-sweeps");
   const std::vector<std::pair<std::string, int>> files = {
       {"fig9-redq", 40},        {"fig12-rnd", 40},       {"fig13-15-eps", 50},   {"fig17-oac", 40},
-      {"fig5-action-cost", 75}, {"fig12-rnd-small", 12}, {"fig17-oac-small", 12}};
+      {"fig5-action-cost", 75}, {"fig12-rnd-small", 12}, {"fig17-oac-small", 12},
+      {"fig13-15-eps-small", 12}, {"fig5-action-cost-small", 15}, {"fig1-state", 40},
+      {"fig1-state-small", 18}};
   for (const auto& [name, cells] : files) {
     const std::string file =
         std::string(MAXINFO_SOURCE_DIR) + "/experiments/sweeps/" + name + ".yaml";
@@ -415,6 +418,166 @@ TEST(CliDeep, TheBaselineFiguresSweepFilesPlan) {
     EXPECT_THAT(r.output, HasSubstr(std::to_string(cells) + " cells")) << name;
     EXPECT_THAT(r.output, HasSubstr("estimated CPU time: ")) << name;
   }
+}
+
+// A short sac run of task with a checkpoint (600 steps: one 500-step episode ends first).
+std::string tiny_video_run(const std::string& task, const std::string& extra = "") {
+  return "deep train --quiet --env " + task +
+         " --set agent.name=sac --set batch_size=32 --set 'agent.hidden=[32,32]' --set steps=600 "
+         "--set eval.every=200 --set eval.episodes=1 --set checkpoint_every=100 " +
+         extra + " --out ";
+}
+
+// The RGB frames of a video decoded by ffmpeg, each of w x h.
+std::vector<std::string> decoded_frames(const fs::path& video, int w, int h) {
+  const fs::path raw = video.string() + ".rgb";
+  const CommandOutput d = run_shell("ffmpeg -v error -y -i " + video.string() +
+                                    " -f rawvideo -pix_fmt rgb24 " + raw.string());
+  EXPECT_EQ(d.exit_code, 0) << d.output;
+  const std::string bytes = read_file(raw);
+  fs::remove(raw);
+  const std::size_t size = 3 * static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  EXPECT_EQ(bytes.size() % size, 0u);
+  std::vector<std::string> frames;
+  for (std::size_t at = 0; at + size <= bytes.size(); at += size)
+    frames.push_back(bytes.substr(at, size));
+  return frames;
+}
+
+double pixel_sd(const std::string& f) {
+  double m = 0.0, ss = 0.0;
+  for (unsigned char c : f) m += c;
+  m /= static_cast<double>(f.size());
+  for (unsigned char c : f) ss += (c - m) * (c - m);
+  return std::sqrt(ss / static_cast<double>(f.size()));
+}
+
+double mean_abs_difference(const std::string& a, const std::string& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    d += std::abs(static_cast<int>(static_cast<unsigned char>(a[i])) -
+                  static_cast<int>(static_cast<unsigned char>(b[i])));
+  return d / static_cast<double>(a.size());
+}
+
+TEST(CliDeepVideo, EvalVideosDecodeToEveryStepAndRepeatWithTheSeed) {
+  TempDir dir("deep-video");
+  for (const std::string task : {"pendulum-swingup", "cartpole-swingup"}) {
+    const std::string run = dir.str(task);
+    ASSERT_EQ(run_maxinfo(tiny_video_run(task) + run).exit_code, 0) << task;
+    const CommandOutput e =
+        run_maxinfo("deep eval --run " + run + " --episodes 1 --video --size 64x48");
+    ASSERT_EQ(e.exit_code, 0) << e.output;
+    EXPECT_THAT(e.output, HasSubstr("H.264 MP4 through"));
+    const std::vector<std::string> frames =
+        decoded_frames(fs::path(run) / "video" / "episode-0.mp4", 64, 48);
+    // 500 agent steps and the state after reset
+    ASSERT_EQ(frames.size(), 501u) << task;
+    EXPECT_GT(pixel_sd(frames[0]), 5.0) << task << ": a blank first frame";
+    EXPECT_GT(pixel_sd(frames[250]), 5.0) << task;
+    EXPECT_GT(mean_abs_difference(frames[0], frames[500]), 0.05) << task << ": a still video";
+    // the same seed gives the same frames; another seed starts elsewhere
+    ASSERT_EQ(run_maxinfo("deep eval --run " + run + " --episodes 1 --video --size 64x48 --out " +
+                          dir.str(task + "-again"))
+                  .exit_code,
+              0);
+    EXPECT_EQ(decoded_frames(dir.path() / (task + "-again") / "episode-0.mp4", 64, 48), frames);
+    ASSERT_EQ(run_maxinfo("deep eval --run " + run + " --episodes 1 --seed 7 --video --size "
+                          "64x48 --out " + dir.str(task + "-seed7"))
+                  .exit_code,
+              0);
+    EXPECT_NE(decoded_frames(dir.path() / (task + "-seed7") / "episode-0.mp4", 64, 48)[0],
+              frames[0]);
+  }
+}
+
+TEST(CliDeepVideo, WithoutFfmpegFramesArePngsAndWithoutEglTheMessageNamesThePackages) {
+  TempDir dir("deep-video-fallback");
+  const std::string run = dir.str("run");
+  ASSERT_EQ(run_maxinfo(tiny_video_run("cartpole-swingup") + run).exit_code, 0);
+  const CommandOutput png = run_maxinfo_env(
+      "MAXINFO_FFMPEG=", "deep eval --run " + run + " --episodes 1 --video --size 32x24 --camera "
+                         "lookatcart");
+  ASSERT_EQ(png.exit_code, 0) << png.output;
+  EXPECT_THAT(png.output, HasSubstr("PNG frames: no ffmpeg on PATH"));
+  const fs::path frames = fs::path(run) / "video" / "episode-0";
+  std::size_t count = 0;
+  for (const auto& f : fs::directory_iterator(frames)) {
+    ++count;
+    EXPECT_EQ(read_file(f.path()).substr(1, 3), "PNG");
+  }
+  EXPECT_EQ(count, 501u);
+  EXPECT_TRUE(fs::exists(frames / "frame-00500.png"));
+  // the same folder again needs --force
+  const CommandOutput again =
+      run_maxinfo_env("MAXINFO_FFMPEG=", "deep eval --run " + run + " --episodes 1 --video");
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_THAT(again.output, HasSubstr("episode-0 exists; pass --force"));
+  // no libEGL: exit 1, naming what to install, and no video left behind
+  const CommandOutput no_gl = run_maxinfo_env(
+      "MAXINFO_EGL=/nonexistent/libEGL.so.1",
+      "deep eval --run " + run + " --episodes 1 --video --out " + dir.str("none"));
+  EXPECT_EQ(no_gl.exit_code, 1);
+  EXPECT_THAT(no_gl.output, HasSubstr("cannot render: no /nonexistent/libEGL.so.1"));
+  EXPECT_THAT(no_gl.output, HasSubstr("libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri"));
+  EXPECT_FALSE(fs::exists(dir.path() / "none" / "episode-0.mp4"));
+  // training without video never opens GL
+  EXPECT_EQ(run_maxinfo_env("MAXINFO_EGL=/nonexistent/libEGL.so.1",
+                            tiny_video_run("cartpole-swingup") + dir.str("plain"))
+                .exit_code,
+            0);
+}
+
+TEST(CliDeepVideo, TrainingRecordsEveryNthEvaluationAndChangesNoResult) {
+  TempDir dir("deep-video-train");
+  ASSERT_EQ(run_maxinfo(tiny_video_run("pendulum-swingup") + dir.str("plain")).exit_code, 0);
+  const CommandOutput v = run_maxinfo(
+      tiny_video_run("pendulum-swingup",
+                     "--set eval.video_every=2 --set eval.video_size=32x32 "
+                     "--set eval.video_camera=lookat") +
+      dir.str("video"));
+  ASSERT_EQ(v.exit_code, 0) << v.output;
+  // evaluations at steps 200, 400, 600: the second is recorded
+  std::vector<std::string> videos;
+  for (const auto& f : fs::directory_iterator(dir.path() / "video" / "video"))
+    videos.push_back(f.path().filename().string());
+  EXPECT_EQ(videos, std::vector<std::string>{"step-400.mp4"});
+  EXPECT_EQ(decoded_frames(dir.path() / "video" / "video" / "step-400.mp4", 32, 32).size(), 501u);
+  for (const char* log : {"eval.csv", "episodes.csv", "train.csv"})
+    EXPECT_EQ(read_file(dir.path() / "video" / log), read_file(dir.path() / "plain" / log))
+        << log;
+}
+
+TEST(CliDeepVideo, BadVideoRequestsExitTwoNamingWhatIsWrong) {
+  TempDir dir("deep-video-bad");
+  const std::string run = dir.str("run");
+  ASSERT_EQ(run_maxinfo(tiny_video_run("cartpole-swingup") + run).exit_code, 0);
+  struct Case {
+    std::string args, expect;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"--video --size 85x84", "--size: expected WIDTHxHEIGHT with even numbers"},
+           {"--video --camera side", "--camera side: the model has no such camera; its cameras: "
+                                     "fixed, lookatcart"},
+           {"--camera fixed", "--camera, --size and --out need --video"}}) {
+    const CommandOutput r = run_maxinfo("deep eval --run " + run + " --episodes 1 " + c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.expect)) << c.args;
+  }
+  // a gym task has no MuJoCo model: refused before the run folder exists
+  const CommandOutput gym = run_maxinfo(
+      "deep train --quiet --env pendulum --set steps=10 --set eval.video_every=1 --out " +
+      dir.str("gym"));
+  EXPECT_EQ(gym.exit_code, 2);
+  EXPECT_THAT(gym.output, HasSubstr("eval.video_every = 1: task 'pendulum' has no MuJoCo model"));
+  EXPECT_FALSE(fs::exists(dir.path() / "gym"));
+  const CommandOutput cam = run_maxinfo(tiny_video_run("cartpole-swingup",
+                                                       "--set eval.video_every=1 "
+                                                       "--set eval.video_camera=nope") +
+                                        dir.str("cam"));
+  EXPECT_EQ(cam.exit_code, 2);
+  EXPECT_THAT(cam.output, HasSubstr("eval.video_camera = nope: the model has no such camera; its cameras: fixed, "
+                                     "lookatcart"));
 }
 
 }  // namespace
