@@ -27,6 +27,8 @@ const std::vector<ScoreRange>& score_ranges() {
       {"reacher-easy", 0.0, 1000.0, dmc},
       {"reacher-hard", 0.0, 1000.0, dmc},
       {"cheetah-run", 0.0, 1000.0, dmc},
+      {"acrobot-swingup", 0.0, 1000.0, dmc},
+      {"acrobot-swingup_sparse", 0.0, 1000.0, dmc},
   };
   return table;
 }

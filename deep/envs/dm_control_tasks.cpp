@@ -266,4 +266,53 @@ double CheetahRun::reward() const {
                    kCheetahRunSpeed, Sigmoid::linear, 0.0);
 }
 
+// ---------------------------------------------------------------------------- acrobot
+
+Acrobot::Acrobot(ModelPtr model, std::string model_file, bool sparse)
+    : MujocoEnvironment(sparse ? "acrobot-swingup_sparse" : "acrobot-swingup", std::move(model),
+                        std::move(model_file),
+                        {.joints = {"shoulder", "elbow"},
+                         .actuators = {"elbow"},
+                         .bodies = {"upper_arm", "lower_arm"},
+                         .sites = {"tip", "target"}},
+                        6),
+      sparse_(sparse) {
+  const mjModel* m = this->model();
+  shoulder_qpos_ = m->jnt_qposadr[object_id(m, mjOBJ_JOINT, "shoulder")];
+  elbow_qpos_ = m->jnt_qposadr[object_id(m, mjOBJ_JOINT, "elbow")];
+  upper_body_ = object_id(m, mjOBJ_BODY, "upper_arm");
+  lower_body_ = object_id(m, mjOBJ_BODY, "lower_arm");
+  tip_site_ = object_id(m, mjOBJ_SITE, "tip");
+  target_site_ = object_id(m, mjOBJ_SITE, "target");
+}
+
+void Acrobot::initialize_episode(core::Rng& rng) {
+  mutable_data()->qpos[shoulder_qpos_] = uniform(rng, -std::numbers::pi, std::numbers::pi);
+  mutable_data()->qpos[elbow_qpos_] = uniform(rng, -std::numbers::pi, std::numbers::pi);
+}
+
+Eigen::VectorXd Acrobot::observation() const {
+  const mjData* d = data();
+  Eigen::VectorXd obs(6);
+  // dm_control's orientations: the horizontal (xz) then the vertical (zz) parts of both z-axes
+  obs << d->xmat[9 * upper_body_ + kXZ], d->xmat[9 * lower_body_ + kXZ],
+      d->xmat[9 * upper_body_ + kZZ], d->xmat[9 * lower_body_ + kZZ], d->qvel[0], d->qvel[1];
+  return obs;
+}
+
+double Acrobot::to_target() const {
+  const mjData* d = data();
+  double sq = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double diff = d->site_xpos[3 * target_site_ + k] - d->site_xpos[3 * tip_site_ + k];
+    sq += diff * diff;
+  }
+  return std::sqrt(sq);
+}
+
+double Acrobot::reward() const {
+  const double radius = model()->site_size[3 * target_site_];
+  return tolerance(to_target(), 0.0, radius, sparse_ ? 0.0 : 1.0);
+}
+
 }  // namespace maxinfo::deep

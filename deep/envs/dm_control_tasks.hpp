@@ -80,6 +80,27 @@ class Reacher : public MujocoEnvironment {
   Eigen::Vector2d target_ = Eigen::Vector2d::Zero();
 };
 
+// acrobot-swingup[_sparse]: obs (xz of upper_arm and lower_arm, zz of both, qvel); reward
+// tolerance(|target − tip|, (0, target radius), margin 1) dense, margin 0 sparse. Episodes start
+// with shoulder and elbow ~ U(−π, π).
+class Acrobot : public MujocoEnvironment {
+ public:
+  // The task on model (needs joints shoulder and elbow, actuator elbow, bodies upper_arm and
+  // lower_arm, sites tip and target).
+  Acrobot(ModelPtr model, std::string model_file, bool sparse);
+  // The tip's distance to the target.
+  double to_target() const;
+
+ protected:
+  void initialize_episode(core::Rng& rng) override;
+  Eigen::VectorXd observation() const override;
+  double reward() const override;
+
+ private:
+  bool sparse_;
+  int shoulder_qpos_, elbow_qpos_, upper_body_, lower_body_, tip_site_, target_site_;
+};
+
 // cheetah-run: reward tolerance(torso subtree x velocity, (10, inf), margin 10, linear, value 0)
 // = clip(v / 10, 0, 1), read from the model's subtreelinvel sensor on the torso; obs (qpos[1:],
 // qvel). Episodes start with the limited joints ~ U(range), then 200 physics steps (ctrl 0) to

@@ -92,6 +92,7 @@ void check_model_names(const mjModel* model, const ModelRequirements& needs,
   check(mjOBJ_ACTUATOR, "actuator", needs.actuators);
   check(mjOBJ_BODY, "body", needs.bodies);
   check(mjOBJ_GEOM, "geom", needs.geoms);
+  check(mjOBJ_SITE, "site", needs.sites);
   if (!missing.empty()) {
     usage_fail("env.model '" + file + "' cannot serve task " + task + ": it lacks " + missing);
   }

@@ -47,6 +47,7 @@ struct ModelRequirements {
   std::vector<std::string> actuators = {};  // actuator names
   std::vector<std::string> bodies = {};     // body names
   std::vector<std::string> geoms = {};      // geom names
+  std::vector<std::string> sites = {};      // site names
 };
 
 // UsageError listing every required name missing from model (loaded from file) for task.

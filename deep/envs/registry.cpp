@@ -113,6 +113,24 @@ std::vector<Entry> mujoco_entries() {
            [](ModelPtr m, std::string f) {
              return std::make_unique<Reacher>(std::move(m), std::move(f), "reacher-hard", 0.015);
            }},
+      {.info = {.name = "acrobot-swingup",
+                .source = "dm_control acrobot swingup",
+                .reward = "tolerance(‖target − tip‖, (0, .2), margin 1)",
+                .asset = "acrobot.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Acrobot>(std::move(m), std::move(f), false);
+           }},
+      {.info = {.name = "acrobot-swingup_sparse",
+                .source = "dm_control acrobot swingup_sparse",
+                .reward = "1 iff the tip is within .2 of the target",
+                .asset = "acrobot.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Acrobot>(std::move(m), std::move(f), true);
+           }},
       {.info = {.name = "cheetah-run",
                 .source = "dm_control cheetah run",
                 .reward = "clip(v_torso / 10, 0, 1)",

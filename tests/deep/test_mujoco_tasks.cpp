@@ -1,9 +1,11 @@
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -26,7 +28,9 @@ const std::vector<std::string> kMujocoTasks = {"pendulum-swingup",
                                                "point_mass-easy",
                                                "reacher-easy",
                                                "reacher-hard",
-                                               "cheetah-run"};
+                                               "cheetah-run",
+                                               "acrobot-swingup",
+                                               "acrobot-swingup_sparse"};
 
 std::string read(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -81,6 +85,9 @@ TEST(MujocoTasks, DeterministicUnderASeed) {
   EXPECT_EQ(make_environment("point_mass-easy")->action_spec().size(), 2);
   EXPECT_EQ(make_environment("reacher-hard")->observation_spec().size(), 6);
   EXPECT_EQ(make_environment("cheetah-run")->observation_spec().size(), 17);
+  // dm_control's acrobot: orientations (4) and velocity (2); one actuator, the elbow
+  EXPECT_EQ(make_environment("acrobot-swingup")->observation_spec().size(), 6);
+  EXPECT_EQ(make_environment("acrobot-swingup")->action_spec().size(), 1);
 }
 
 // dm_control's 1000-step limit truncates (bootstrap), never terminates; then step() refuses.
@@ -455,6 +462,78 @@ TEST(MujocoTasks, CheetahRunModelOverrideErrors) {
   EXPECT_NO_THROW(make_environment(
       "cheetah-run", variant("cheetah.xml", "size=\"0.046 0.15\"/>",
                              "size=\"0.046 0.15\" mass=\"2\"/>", "maxinfo_cheetah_head.xml")));
+}
+
+// The acrobot's observation is (sin q1, sin(q1 + q2), cos q1, cos(q1 + q2), q̇) for hinges about
+// y; its dense reward is dm_control's gaussian tolerance of the tip's distance d to the target,
+// 0.1^((d − .2)²) outside the radius and 1 inside; the sparse one the indicator d ≤ .2.
+TEST(MujocoTasks, AcrobotObservationAndRewardAtKnownPoses) {
+  const auto model = load_mujoco_model(std::filesystem::path(MAXINFO_TEST_ASSET_DIR) / "acrobot.xml");
+  Acrobot dense(model, "acrobot.xml", false), sparse(model, "acrobot.xml", true);
+  for (Acrobot* env : {&dense, &sparse}) env->reset(0);
+  // straight up: the tip on the target, an equilibrium (no gravity torque), reward 1
+  for (Acrobot* env : {&dense, &sparse}) {
+    env->set_state(Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+    EXPECT_NEAR(env->to_target(), 0.0, 1e-12);
+    EXPECT_EQ(env->step(Eigen::VectorXd::Zero(1)).reward, 1.0);
+  }
+  // hanging down: d = 4, dense reward 0.1^(3.8²)
+  dense.set_state(Eigen::Vector2d(std::numbers::pi, 0.0), Eigen::Vector2d::Zero());
+  EXPECT_NEAR(dense.to_target(), 4.0, 1e-12);
+  StepResult r = dense.step(Eigen::VectorXd::Zero(1));
+  EXPECT_NEAR(r.reward / std::pow(0.1, 3.8 * 3.8), 1.0, 1e-6);
+  sparse.set_state(Eigen::Vector2d(std::numbers::pi, 0.0), Eigen::Vector2d::Zero());
+  EXPECT_EQ(sparse.step(Eigen::VectorXd::Zero(1)).reward, 0.0);
+  // upper arm horizontal, elbow bent back up: tip at (1, 0, 3), d = √2
+  dense.set_state(Eigen::Vector2d(std::numbers::pi / 2, -std::numbers::pi / 2),
+                  Eigen::Vector2d(0.3, -0.2));
+  EXPECT_NEAR(dense.to_target(), std::sqrt(2.0), 1e-12);
+  r = dense.step(Eigen::VectorXd::Constant(1, 0.5));
+  const double d = dense.to_target();
+  EXPECT_NEAR(r.reward, std::pow(0.1, (d - 0.2) * (d - 0.2)), 1e-15);
+  const double q1 = dense.data()->qpos[0], q2 = dense.data()->qpos[1];
+  EXPECT_NEAR(r.observation[0], std::sin(q1), 1e-12);
+  EXPECT_NEAR(r.observation[1], std::sin(q1 + q2), 1e-12);
+  EXPECT_NEAR(r.observation[2], std::cos(q1), 1e-12);
+  EXPECT_NEAR(r.observation[3], std::cos(q1 + q2), 1e-12);
+  EXPECT_EQ(r.observation[4], dense.data()->qvel[0]);
+  EXPECT_EQ(r.observation[5], dense.data()->qvel[1]);
+  // a model without the tip site cannot serve the task
+  try {
+    make_environment("acrobot-swingup", variant("acrobot.xml", "<site name=\"tip\"",
+                                                 "<site name=\"hand\"", "acrobot-no-tip.xml"));
+    ADD_FAILURE() << "a model without the tip accepted";
+  } catch (const UsageError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("cannot serve task acrobot-swingup: it lacks site 'tip'"));
+  }
+}
+
+// A golden rollout of acrobot-swingup: seed 3, the elbow driven at +1 and −1 for 20 steps
+// each. The values are our model's, which equal those of dm_control's own acrobot.xml (with its
+// includes, through env.model) to the last digit over whole episodes (docs/deep.md).
+TEST(MujocoTasks, AcrobotGoldenRollout) {
+  auto env = make_environment("acrobot-swingup");
+  const Eigen::VectorXd first = env->reset(3);
+  const std::vector<double> reset = {0.88764348945649829, -0.23122849207476417,
+                                     -0.46053125369022618, -0.97289947294303303, 0, 0};
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(first[i], reset[i], 1e-12) << i;
+  const std::map<int, std::vector<double>> golden = {
+      {100, {-0.33501209584727237, -0.91642378518461343, -0.94221382691829469,
+             -0.40020925270151564, -1.7357273256089194, 7.8887588444277652,
+             4.4639885746286317e-12}},
+      {500, {0.41012519583622498, 0.75133595442194923, -0.91202923403819569,
+             -0.6599199069530024, -1.8126150299632771, 7.7614973819507593,
+             2.2625701993538812e-13}},
+      {1000, {0.1607433561456886, 0.62314773052118766, -0.98699623781198909,
+              -0.78210415287626078, 1.3924950948241803, -0.52318287799269825,
+              4.7785755875656877e-14}}};
+  for (int t = 1; t <= 1000; ++t) {
+    const StepResult r = env->step(Eigen::VectorXd::Constant(1, t % 40 < 20 ? 1.0 : -1.0));
+    if (const auto it = golden.find(t); it != golden.end()) {
+      for (int i = 0; i < 6; ++i) EXPECT_NEAR(r.observation[i], it->second[i], 1e-9) << t << " " << i;
+      EXPECT_NEAR(r.reward / it->second[6], 1.0, 1e-6) << t;
+    }
+  }
 }
 
 }  // namespace
