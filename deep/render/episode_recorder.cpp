@@ -10,7 +10,8 @@ namespace maxinfo::deep {
 std::pair<int, int> parse_frame_size(const std::string& text, const std::string& key) {
   const auto x = text.find('x');
   auto fail = [&] {
-    usage_fail(key + ": expected WIDTHxHEIGHT with even numbers from 2 to 4096 (e.g. 320x240), got '" +
+    usage_fail(key +
+               ": expected WIDTHxHEIGHT with even numbers from 2 to 4096 (e.g. 320x240), got '" +
                text + "'");
   };
   if (x == std::string::npos) fail();

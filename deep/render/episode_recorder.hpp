@@ -44,7 +44,9 @@ class EpisodeRecorder {
   /// Finishes the video begun and returns its path.
   std::filesystem::path end();
   /// The format the videos are written in.
-  VideoFormat format() const { return ffmpeg_.empty() ? VideoFormat::png_frames : VideoFormat::mp4; }
+  VideoFormat format() const {
+    return ffmpeg_.empty() ? VideoFormat::png_frames : VideoFormat::mp4;
+  }
   /// Frames per second: one frame per agent step of timestep × physics steps per step.
   double fps() const { return fps_; }
   /// The GL context's platform and renderer.

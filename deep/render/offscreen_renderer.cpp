@@ -63,8 +63,8 @@ EGLDisplay open_display(Egl& egl, std::string& platform) {
   const char* ext = egl.query_string(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   const std::string client = ext != nullptr ? ext : "";
   auto has = [&](const char* e) { return client.find(e) != std::string::npos; };
-  auto get_platform = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
-      egl.get_proc("eglGetPlatformDisplayEXT"));
+  auto get_platform =
+      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(egl.get_proc("eglGetPlatformDisplayEXT"));
   EGLint major = 0, minor = 0;
   if (get_platform != nullptr && has("EGL_MESA_platform_surfaceless")) {
     EGLDisplay d = get_platform(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
@@ -91,13 +91,11 @@ EGLDisplay open_display(Egl& egl, std::string& platform) {
     platform = "default display";
     return d;
   }
-  throw RenderUnavailable("cannot render: no EGL display could be initialised (EGL error 0x" +
-                          [&] {
-                            char b[16];
-                            std::snprintf(b, sizeof b, "%x", egl.get_error());
-                            return std::string(b);
-                          }() +
-                          "); " + kPackages);
+  throw RenderUnavailable("cannot render: no EGL display could be initialised (EGL error 0x" + [&] {
+    char b[16];
+    std::snprintf(b, sizeof b, "%x", egl.get_error());
+    return std::string(b);
+  }() + "); " + kPackages);
 }
 
 }  // namespace
@@ -146,15 +144,24 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height
   p.height = height;
   std::string platform;
   p.display = open_display(p.egl, platform);
-  const EGLint attributes[] = {EGL_RED_SIZE,        8,
-                               EGL_GREEN_SIZE,      8,
-                               EGL_BLUE_SIZE,       8,
-                               EGL_ALPHA_SIZE,      8,
-                               EGL_DEPTH_SIZE,      24,
-                               EGL_STENCIL_SIZE,    8,
-                               EGL_COLOR_BUFFER_TYPE, EGL_RGB_BUFFER,
-                               EGL_SURFACE_TYPE,    EGL_PBUFFER_BIT,
-                               EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+  const EGLint attributes[] = {EGL_RED_SIZE,
+                               8,
+                               EGL_GREEN_SIZE,
+                               8,
+                               EGL_BLUE_SIZE,
+                               8,
+                               EGL_ALPHA_SIZE,
+                               8,
+                               EGL_DEPTH_SIZE,
+                               24,
+                               EGL_STENCIL_SIZE,
+                               8,
+                               EGL_COLOR_BUFFER_TYPE,
+                               EGL_RGB_BUFFER,
+                               EGL_SURFACE_TYPE,
+                               EGL_PBUFFER_BIT,
+                               EGL_RENDERABLE_TYPE,
+                               EGL_OPENGL_BIT,
                                EGL_NONE};
   EGLConfig config;
   EGLint n = 0;
@@ -176,9 +183,10 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height
   const unsigned char* renderer = get_string != nullptr ? get_string(0x1F01) : nullptr;  // RENDERER
   void* libgl = dlopen("libGL.so.1", RTLD_NOW | RTLD_GLOBAL);
   if (renderer == nullptr || libgl == nullptr)
-    throw RenderUnavailable("cannot render: the OpenGL context does not answer (no libGL.so.1 "
-                            "or GL driver); " +
-                            std::string(kPackages));
+    throw RenderUnavailable(
+        "cannot render: the OpenGL context does not answer (no libGL.so.1 "
+        "or GL driver); " +
+        std::string(kPackages));
   p.description = platform + ", " + reinterpret_cast<const char*>(renderer);
 
   // The offscreen buffer's size is the model's vis.global.off{width,height}: set on a copy, so
@@ -223,8 +231,9 @@ Frame OffscreenRenderer::render(const mjModel* model, const mjData* data, int ca
                   &p.scene);
   const mjrRect viewport = {0, 0, p.width, p.height};
   mjr_render(viewport, &p.scene, &p.gl);
-  Frame f{p.width, p.height, std::vector<std::uint8_t>(3 * static_cast<std::size_t>(p.width) *
-                                                        static_cast<std::size_t>(p.height))};
+  Frame f{p.width, p.height,
+          std::vector<std::uint8_t>(3 * static_cast<std::size_t>(p.width) *
+                                    static_cast<std::size_t>(p.height))};
   std::vector<std::uint8_t> bottom_up(f.rgb.size());
   mjr_readPixels(bottom_up.data(), nullptr, viewport, &p.gl);
   const std::size_t row = 3 * static_cast<std::size_t>(p.width);

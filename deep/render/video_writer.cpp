@@ -155,16 +155,40 @@ VideoWriter::VideoWriter(fs::path stem, int width, int height, double fps, std::
   temporary_ = stem_.string() + ".mp4.tmp-" + pid;
   const std::string log = temporary_.string() + ".log";
   int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) throw Error("cannot make a pipe to ffmpeg: " + std::string(std::strerror(errno)));
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw Error("cannot make a pipe to ffmpeg: " + std::string(std::strerror(errno)));
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.6g", fps);
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
-  std::vector<std::string> args = {ffmpeg,     "-hide_banner", "-loglevel", "error", "-y",
-                                   "-f",       "rawvideo",     "-pix_fmt",  "rgb24", "-s",
-                                   size,       "-r",           rate,        "-i",    "-",
-                                   "-an",      "-c:v",         "libx264",   "-preset", "veryfast",
-                                   "-crf",     "18",           "-pix_fmt",  "yuv420p", "-threads",
-                                   "1",        "-f",           "mp4",       temporary_.string()};
+  std::vector<std::string> args = {ffmpeg,
+                                   "-hide_banner",
+                                   "-loglevel",
+                                   "error",
+                                   "-y",
+                                   "-f",
+                                   "rawvideo",
+                                   "-pix_fmt",
+                                   "rgb24",
+                                   "-s",
+                                   size,
+                                   "-r",
+                                   rate,
+                                   "-i",
+                                   "-",
+                                   "-an",
+                                   "-c:v",
+                                   "libx264",
+                                   "-preset",
+                                   "veryfast",
+                                   "-crf",
+                                   "18",
+                                   "-pix_fmt",
+                                   "yuv420p",
+                                   "-threads",
+                                   "1",
+                                   "-f",
+                                   "mp4",
+                                   temporary_.string()};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -210,8 +234,8 @@ void VideoWriter::add(const Frame& f) {
     out << encode_png(f);
     if (!out) throw Error("cannot write " + (temporary_ / name).string());
   } else if (!write_all(pipe_, f.rgb.data(), f.rgb.size())) {
-    throw Error("ffmpeg stopped while encoding " + stem_.string() + ".mp4: " +
-                read_tail(temporary_.string() + ".log", 600));
+    throw Error("ffmpeg stopped while encoding " + stem_.string() +
+                ".mp4: " + read_tail(temporary_.string() + ".log", 600));
   }
   ++frames_;
 }

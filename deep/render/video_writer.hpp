@@ -2,10 +2,10 @@
 // One video from rendered frames: an H.264 MP4 through ffmpeg, or, where there is no ffmpeg,
 // numbered PNG files in a folder. Nothing appears at the final name before finish(): the frames
 // go to a temporary name beside it, removed if the writer is dropped unfinished.
+#include <sys/types.h>
 #include <cstdint>
 #include <filesystem>
 #include <string>
-#include <sys/types.h>
 
 #include "maxinfo/deep/render/offscreen_renderer.hpp"
 

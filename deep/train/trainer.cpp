@@ -206,8 +206,8 @@ struct EvalVideos {
 
 // Deterministic returns of agent on env over episodes episodes seeded from (seed, index), and
 // the videos of the episodes `videos` asks for.
-EvalResult run_evaluation(Agent& agent, Environment& env, std::int64_t episodes,
-                          std::uint64_t seed, std::uint64_t index, const EvalVideos& videos = {}) {
+EvalResult run_evaluation(Agent& agent, Environment& env, std::int64_t episodes, std::uint64_t seed,
+                          std::uint64_t index, const EvalVideos& videos = {}) {
   EvalResult result;
   for (std::int64_t e = 0; e < episodes; ++e) {
     Eigen::VectorXd obs = env.reset(core::derive_seed(
@@ -349,8 +349,7 @@ std::string config_identity(const YAML::Node& node, const std::string& prefix = 
     for (const std::string& k : keys) {
       const std::string key = prefix.empty() ? k : prefix + "." + k;
       // the step budget and the videos change no result: a resumed run may change them
-      if (key != "steps" && key.rfind("eval.video", 0) != 0)
-        out += config_identity(node[k], key);
+      if (key != "steps" && key.rfind("eval.video", 0) != 0) out += config_identity(node[k], key);
     }
     return out;
   }
@@ -740,9 +739,8 @@ EvalResult evaluate_checkpoint(const RunSettings& s, const fs::path& folder, std
   if (!video_folder.empty()) {
     recorder = std::make_unique<EpisodeRecorder>(*env, video);
     fs::create_directories(video_folder);
-    videos = {recorder.get(), episodes, [&](std::int64_t e) {
-                return video_folder / ("episode-" + std::to_string(e));
-              }};
+    videos = {recorder.get(), episodes,
+              [&](std::int64_t e) { return video_folder / ("episode-" + std::to_string(e)); }};
   }
   EvalResult r = run_evaluation(*agent, *env, episodes, seed, 0, videos);
   r.step = st.step;

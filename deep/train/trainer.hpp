@@ -18,10 +18,10 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "maxinfo/deep/render/episode_recorder.hpp"
 #include "maxinfo/core/config.hpp"
 #include "maxinfo/deep/agents/maxinfosac.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
+#include "maxinfo/deep/render/episode_recorder.hpp"
 
 namespace maxinfo::deep {
 
@@ -77,17 +77,17 @@ struct RunSettings {
   std::string device = "cpu";                 // cpu | cuda | cuda:N
   std::string env_name = "pendulum-swingup";  // a registered task
   std::string env_model;                      // a user MJCF replacing the task's, or empty
-  int action_repeat = 2;                  // env steps per agent step (the task's default resolved)
-  double action_cost = 0.0;               // r -= action_cost ||a||_2 per physics step, >= 0
-  std::int64_t steps = 50000;             // agent steps, >= 1
-  std::int64_t batch_size = 256;          // transitions per update, >= 1
-  std::int64_t buffer_size = 50000;       // replay capacity, 1 <= buffer_size <= steps
-  std::int64_t random_steps = 0;          // uniform random actions first, >= 0
-  std::int64_t eval_every = 10000;        // agent steps between evaluations, >= 1
-  std::int64_t eval_episodes = 5;         // deterministic episodes per evaluation, >= 1
-  std::int64_t video_every = 0;  // record the first episode of every N-th evaluation; 0: never
-  RecordingSettings video;       // eval.video_size and eval.video_camera
-  std::int64_t log_every = 1000;          // agent steps between train.csv rows, >= 1
+  int action_repeat = 2;             // env steps per agent step (the task's default resolved)
+  double action_cost = 0.0;          // r -= action_cost ||a||_2 per physics step, >= 0
+  std::int64_t steps = 50000;        // agent steps, >= 1
+  std::int64_t batch_size = 256;     // transitions per update, >= 1
+  std::int64_t buffer_size = 50000;  // replay capacity, 1 <= buffer_size <= steps
+  std::int64_t random_steps = 0;     // uniform random actions first, >= 0
+  std::int64_t eval_every = 10000;   // agent steps between evaluations, >= 1
+  std::int64_t eval_episodes = 5;    // deterministic episodes per evaluation, >= 1
+  std::int64_t video_every = 0;      // record the first episode of every N-th evaluation; 0: never
+  RecordingSettings video;           // eval.video_size and eval.video_camera
+  std::int64_t log_every = 1000;     // agent steps between train.csv rows, >= 1
   std::int64_t checkpoint_every = 10000;  // checkpoint at the first episode end past each multiple
   AgentSpec agent = agent_spec(MaxInfoSacOptions{});  // the parsed agent (parse_agent, agent_spec)
   // The resolved config as sorted "key: value" lines without steps: what a resumed checkpoint

@@ -406,10 +406,10 @@ TEST(CliDeep, ShippedConfigsRun) {
 TEST(CliDeep, TheBaselineFiguresSweepFilesPlan) {
   TempDir dir("deep-fig-sweeps");
   const std::vector<std::pair<std::string, int>> files = {
-      {"fig9-redq", 40},        {"fig12-rnd", 40},       {"fig13-15-eps", 50},   {"fig17-oac", 40},
-      {"fig5-action-cost", 75}, {"fig12-rnd-small", 12}, {"fig17-oac-small", 12},
-      {"fig13-15-eps-small", 12}, {"fig5-action-cost-small", 15}, {"fig1-state", 40},
-      {"fig1-state-small", 18}};
+      {"fig9-redq", 40},       {"fig12-rnd", 40},          {"fig13-15-eps", 50},
+      {"fig17-oac", 40},       {"fig5-action-cost", 75},   {"fig12-rnd-small", 12},
+      {"fig17-oac-small", 12}, {"fig13-15-eps-small", 12}, {"fig5-action-cost-small", 15},
+      {"fig1-state", 40},      {"fig1-state-small", 18}};
   for (const auto& [name, cells] : files) {
     const std::string file =
         std::string(MAXINFO_SOURCE_DIR) + "/experiments/sweeps/" + name + ".yaml";
@@ -482,8 +482,10 @@ TEST(CliDeepVideo, EvalVideosDecodeToEveryStepAndRepeatWithTheSeed) {
                   .exit_code,
               0);
     EXPECT_EQ(decoded_frames(dir.path() / (task + "-again") / "episode-0.mp4", 64, 48), frames);
-    ASSERT_EQ(run_maxinfo("deep eval --run " + run + " --episodes 1 --seed 7 --video --size "
-                          "64x48 --out " + dir.str(task + "-seed7"))
+    ASSERT_EQ(run_maxinfo("deep eval --run " + run +
+                          " --episodes 1 --seed 7 --video --size "
+                          "64x48 --out " +
+                          dir.str(task + "-seed7"))
                   .exit_code,
               0);
     EXPECT_NE(decoded_frames(dir.path() / (task + "-seed7") / "episode-0.mp4", 64, 48)[0],
@@ -495,9 +497,10 @@ TEST(CliDeepVideo, WithoutFfmpegFramesArePngsAndWithoutEglTheMessageNamesThePack
   TempDir dir("deep-video-fallback");
   const std::string run = dir.str("run");
   ASSERT_EQ(run_maxinfo(tiny_video_run("cartpole-swingup") + run).exit_code, 0);
-  const CommandOutput png = run_maxinfo_env(
-      "MAXINFO_FFMPEG=", "deep eval --run " + run + " --episodes 1 --video --size 32x24 --camera "
-                         "lookatcart");
+  const CommandOutput png =
+      run_maxinfo_env("MAXINFO_FFMPEG=", "deep eval --run " + run +
+                                             " --episodes 1 --video --size 32x24 --camera "
+                                             "lookatcart");
   ASSERT_EQ(png.exit_code, 0) << png.output;
   EXPECT_THAT(png.output, HasSubstr("PNG frames: no ffmpeg on PATH"));
   const fs::path frames = fs::path(run) / "video" / "episode-0";
@@ -514,9 +517,9 @@ TEST(CliDeepVideo, WithoutFfmpegFramesArePngsAndWithoutEglTheMessageNamesThePack
   EXPECT_EQ(again.exit_code, 2);
   EXPECT_THAT(again.output, HasSubstr("episode-0 exists; pass --force"));
   // no libEGL: exit 1, naming what to install, and no video left behind
-  const CommandOutput no_gl = run_maxinfo_env(
-      "MAXINFO_EGL=/nonexistent/libEGL.so.1",
-      "deep eval --run " + run + " --episodes 1 --video --out " + dir.str("none"));
+  const CommandOutput no_gl =
+      run_maxinfo_env("MAXINFO_EGL=/nonexistent/libEGL.so.1",
+                      "deep eval --run " + run + " --episodes 1 --video --out " + dir.str("none"));
   EXPECT_EQ(no_gl.exit_code, 1);
   EXPECT_THAT(no_gl.output, HasSubstr("cannot render: no /nonexistent/libEGL.so.1"));
   EXPECT_THAT(no_gl.output, HasSubstr("libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri"));
@@ -531,11 +534,11 @@ TEST(CliDeepVideo, WithoutFfmpegFramesArePngsAndWithoutEglTheMessageNamesThePack
 TEST(CliDeepVideo, TrainingRecordsEveryNthEvaluationAndChangesNoResult) {
   TempDir dir("deep-video-train");
   ASSERT_EQ(run_maxinfo(tiny_video_run("pendulum-swingup") + dir.str("plain")).exit_code, 0);
-  const CommandOutput v = run_maxinfo(
-      tiny_video_run("pendulum-swingup",
-                     "--set eval.video_every=2 --set eval.video_size=32x32 "
-                     "--set eval.video_camera=lookat") +
-      dir.str("video"));
+  const CommandOutput v =
+      run_maxinfo(tiny_video_run("pendulum-swingup",
+                                 "--set eval.video_every=2 --set eval.video_size=32x32 "
+                                 "--set eval.video_camera=lookat") +
+                  dir.str("video"));
   ASSERT_EQ(v.exit_code, 0) << v.output;
   // evaluations at steps 200, 400, 600: the second is recorded
   std::vector<std::string> videos;
@@ -544,8 +547,7 @@ TEST(CliDeepVideo, TrainingRecordsEveryNthEvaluationAndChangesNoResult) {
   EXPECT_EQ(videos, std::vector<std::string>{"step-400.mp4"});
   EXPECT_EQ(decoded_frames(dir.path() / "video" / "video" / "step-400.mp4", 32, 32).size(), 501u);
   for (const char* log : {"eval.csv", "episodes.csv", "train.csv"})
-    EXPECT_EQ(read_file(dir.path() / "video" / log), read_file(dir.path() / "plain" / log))
-        << log;
+    EXPECT_EQ(read_file(dir.path() / "video" / log), read_file(dir.path() / "plain" / log)) << log;
 }
 
 TEST(CliDeepVideo, BadVideoRequestsExitTwoNamingWhatIsWrong) {
@@ -557,8 +559,9 @@ TEST(CliDeepVideo, BadVideoRequestsExitTwoNamingWhatIsWrong) {
   };
   for (const Case& c : std::vector<Case>{
            {"--video --size 85x84", "--size: expected WIDTHxHEIGHT with even numbers"},
-           {"--video --camera side", "--camera side: the model has no such camera; its cameras: "
-                                     "fixed, lookatcart"},
+           {"--video --camera side",
+            "--camera side: the model has no such camera; its cameras: "
+            "fixed, lookatcart"},
            {"--camera fixed", "--camera, --size and --out need --video"}}) {
     const CommandOutput r = run_maxinfo("deep eval --run " + run + " --episodes 1 " + c.args);
     EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
@@ -576,8 +579,10 @@ TEST(CliDeepVideo, BadVideoRequestsExitTwoNamingWhatIsWrong) {
                                                        "--set eval.video_camera=nope") +
                                         dir.str("cam"));
   EXPECT_EQ(cam.exit_code, 2);
-  EXPECT_THAT(cam.output, HasSubstr("eval.video_camera = nope: the model has no such camera; its cameras: fixed, "
-                                     "lookatcart"));
+  EXPECT_THAT(
+      cam.output,
+      HasSubstr("eval.video_camera = nope: the model has no such camera; its cameras: fixed, "
+                "lookatcart"));
 }
 
 }  // namespace

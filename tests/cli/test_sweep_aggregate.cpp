@@ -57,10 +57,10 @@ TEST(SweepAggregate, RunsCarryTheirTaskAndTheVariantWithoutTheTask) {
   // cell 2's run wrote its resolved config: its env.name wins
   fs::create_directories(dir.path() / "cells/2");
   std::ofstream(dir.path() / "cells/2/config.yaml") << "env: {name: reacher-hard}\n";
-  const auto runs = ex::aggregate_runs(plan,
-                                       {deep_result("sac", {100, 300}),
-                                        deep_result("maxinfosac", {700}), deep_result("redq", {5})},
-                                       dir.path());
+  const auto runs = ex::aggregate_runs(
+      plan,
+      {deep_result("sac", {100, 300}), deep_result("maxinfosac", {700}), deep_result("redq", {5})},
+      dir.path());
   ASSERT_EQ(runs.size(), 4u);
   EXPECT_EQ(runs[0].task, "cartpole-swingup");
   EXPECT_EQ(runs[0].method, "sac");
@@ -75,10 +75,10 @@ TEST(SweepAggregate, RunsCarryTheirTaskAndTheVariantWithoutTheTask) {
   EXPECT_EQ(runs[3].task, "reacher-hard");
   // a given label loses its part named by the task
   plan.variants[0].label = "cartpole-swingup/sac";
-  EXPECT_EQ(ex::aggregate_runs(plan, {deep_result("sac", {1}), std::nullopt, std::nullopt},
-                               dir.path())[0]
-                .method,
-            "sac");
+  EXPECT_EQ(
+      ex::aggregate_runs(plan, {deep_result("sac", {1}), std::nullopt, std::nullopt}, dir.path())[0]
+          .method,
+      "sac");
 }
 
 TEST(SweepAggregate, FilesMatchHandComputedAggregates) {
@@ -218,10 +218,9 @@ TEST(SweepAggregate, CollectAggregatesADeepSweepAcrossTasksAndWithAnotherSweep) 
   const std::string first = read_file(report / "aggregate.csv");
   ASSERT_EQ(run_maxinfo("sweep collect --quiet --bootstrap 500 " + dir.str("sw")).exit_code, 0);
   EXPECT_EQ(read_file(report / "aggregate.csv"), first);
-  ASSERT_EQ(
-      run_maxinfo("sweep collect --quiet --bootstrap 500 --bootstrap-seed 9 " + dir.str("sw"))
-          .exit_code,
-      0);
+  ASSERT_EQ(run_maxinfo("sweep collect --quiet --bootstrap 500 --bootstrap-seed 9 " + dir.str("sw"))
+                .exit_code,
+            0);
   EXPECT_NE(read_file(report / "aggregate.csv"), first);
 
   // a second sweep on a task of its own (normalised by its sweep file) joins with --with
@@ -230,27 +229,27 @@ TEST(SweepAggregate, CollectAggregatesADeepSweepAcrossTasksAndWithAnotherSweep) 
                     "vary: {agent.name: [sac, maxinfosac]}\nlabels: [sac, maxinfosac]\n"
                     "seeds: [0, 1, 2]\nnormalize: {pendulum: [-1000, 0]}\n",
                     [](std::size_t v, std::uint64_t) { return v == 1 ? -100.0 : -900.0; });
-  const CommandOutput both = run_maxinfo("sweep collect --quiet --bootstrap 200 " +
-                                         dir.str("sw") + " --with " + dir.str("other"));
+  const CommandOutput both = run_maxinfo("sweep collect --quiet --bootstrap 200 " + dir.str("sw") +
+                                         " --with " + dir.str("other"));
   ASSERT_EQ(both.exit_code, 0) << both.output;
   const std::string md3 = read_file(report / "aggregate.md");
   EXPECT_THAT(md3, HasSubstr("across 3 tasks"));
   EXPECT_THAT(md3, HasSubstr("| pendulum | -1000 | 0 | the sweep's normalize: |"));
   EXPECT_THAT(md3, HasSubstr("maxinfosac has 3 runs on pendulum (fewer than 5"));
   // a folder that is not a sweep is refused
-  EXPECT_EQ(run_maxinfo("sweep collect " + dir.str("sw") + " --with " + dir.path().string())
-                .exit_code,
-            2);
+  EXPECT_EQ(
+      run_maxinfo("sweep collect " + dir.str("sw") + " --with " + dir.path().string()).exit_code,
+      2);
 }
 
 TEST(SweepAggregate, ABadNormalizeInASweepFileExitsTwoNamingTheKey) {
   TempDir dir("aggregate-bad");
   std::ofstream(dir.path() / "s.yaml") << "command: deep train\nvary: {agent.name: [sac]}\n"
                                           "normalize: {pendulum: [0, -5]}\n";
-  const CommandOutput r =
-      run_maxinfo("sweep plan " + dir.str("s.yaml") + " --out " + dir.str("s"));
+  const CommandOutput r = run_maxinfo("sweep plan " + dir.str("s.yaml") + " --out " + dir.str("s"));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("key 'normalize.pendulum': expected finite LOW < HIGH, got [0, -5]"));
+  EXPECT_THAT(r.output,
+              HasSubstr("key 'normalize.pendulum': expected finite LOW < HIGH, got [0, -5]"));
 }
 
 }  // namespace

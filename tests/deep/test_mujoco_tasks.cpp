@@ -327,9 +327,9 @@ TEST(MujocoTasks, CheetahRunDeterministicUnderASeed) {
   EXPECT_NE(a->reset(21), a->reset(22));
 }
 
-// reset: every limited joint inside its range, time 0 after the 200 settling steps, the torso
-// let down from its .7 m start, and the pose differs between seeds; the limited joints are
-// drawn ~ U(range) and rooty is left at 0.
+// reset: every limited joint inside its range (up to its soft limit's give), time 0 after the 200
+// settling steps, the torso let down from its .7 m start, and the pose differs between seeds; the
+// limited joints are drawn ~ U(range) and rooty is left at 0.
 TEST(MujocoTasks, CheetahRunResetSettlesInsideTheJointRanges) {
   auto env = make_environment("cheetah-run");
   auto& cheetah = dynamic_cast<CheetahRun&>(*env);
@@ -346,8 +346,10 @@ TEST(MujocoTasks, CheetahRunResetSettlesInsideTheJointRanges) {
       lo[j] = std::min(lo[j], q);
       hi[j] = std::max(hi[j], q);
       if (!m->jnt_limited[j]) continue;
-      EXPECT_GE(q, m->jnt_range[2 * j]) << mj_id2name(m, mjOBJ_JOINT, j);
-      EXPECT_LE(q, m->jnt_range[2 * j + 1]) << mj_id2name(m, mjOBJ_JOINT, j);
+      // MuJoCo's joint limits are soft: a joint resting on one (fthigh's upper bound is 0.4°)
+      // sinks into it by about a milliradian
+      EXPECT_GE(q, m->jnt_range[2 * j] - 5e-3) << mj_id2name(m, mjOBJ_JOINT, j);
+      EXPECT_LE(q, m->jnt_range[2 * j + 1] + 5e-3) << mj_id2name(m, mjOBJ_JOINT, j);
     }
   }
   for (int j = 0; j < m->njnt; ++j) EXPECT_GT(hi[j] - lo[j], 1e-3) << mj_id2name(m, mjOBJ_JOINT, j);
@@ -390,7 +392,7 @@ TEST(MujocoTasks, CheetahRunRewardIsTheClippedTorsoSubtreeSpeed) {
   const int torso = mj_name2id(m, mjOBJ_BODY, "torso");
   core::Rng rng = core::make_rng(9, {2});
   int inside = 0, capped = 0, zero = 0;
-  for (double push : {0.0, 4.0, 7.5, 12.0, -3.0}) {
+  for (double push : {0.0, 4.0, 7.5, 12.0, 20.0, -3.0}) {
     SCOPED_TRACE(push);
     env->reset(static_cast<std::uint64_t>(push + 10));
     Eigen::VectorXd qpos(9), qvel(9);
@@ -468,7 +470,8 @@ TEST(MujocoTasks, CheetahRunModelOverrideErrors) {
 // y; its dense reward is dm_control's gaussian tolerance of the tip's distance d to the target,
 // 0.1^((d − .2)²) outside the radius and 1 inside; the sparse one the indicator d ≤ .2.
 TEST(MujocoTasks, AcrobotObservationAndRewardAtKnownPoses) {
-  const auto model = load_mujoco_model(std::filesystem::path(MAXINFO_TEST_ASSET_DIR) / "acrobot.xml");
+  const auto model =
+      load_mujoco_model(std::filesystem::path(MAXINFO_TEST_ASSET_DIR) / "acrobot.xml");
   Acrobot dense(model, "acrobot.xml", false), sparse(model, "acrobot.xml", true);
   for (Acrobot* env : {&dense, &sparse}) env->reset(0);
   // straight up: the tip on the target, an equilibrium (no gravity torque), reward 1
@@ -501,10 +504,11 @@ TEST(MujocoTasks, AcrobotObservationAndRewardAtKnownPoses) {
   // a model without the tip site cannot serve the task
   try {
     make_environment("acrobot-swingup", variant("acrobot.xml", "<site name=\"tip\"",
-                                                 "<site name=\"hand\"", "acrobot-no-tip.xml"));
+                                                "<site name=\"hand\"", "acrobot-no-tip.xml"));
     ADD_FAILURE() << "a model without the tip accepted";
   } catch (const UsageError& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("cannot serve task acrobot-swingup: it lacks site 'tip'"));
+    EXPECT_THAT(e.what(),
+                ::testing::HasSubstr("cannot serve task acrobot-swingup: it lacks site 'tip'"));
   }
 }
 
@@ -514,25 +518,58 @@ TEST(MujocoTasks, AcrobotObservationAndRewardAtKnownPoses) {
 TEST(MujocoTasks, AcrobotGoldenRollout) {
   auto env = make_environment("acrobot-swingup");
   const Eigen::VectorXd first = env->reset(3);
-  const std::vector<double> reset = {0.88764348945649829, -0.23122849207476417,
-                                     -0.46053125369022618, -0.97289947294303303, 0, 0};
+  const std::vector<double> reset = {
+      0.88764348945649829, -0.23122849207476417, -0.46053125369022618, -0.97289947294303303, 0, 0};
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(first[i], reset[i], 1e-12) << i;
   const std::map<int, std::vector<double>> golden = {
-      {100, {-0.33501209584727237, -0.91642378518461343, -0.94221382691829469,
-             -0.40020925270151564, -1.7357273256089194, 7.8887588444277652,
-             4.4639885746286317e-12}},
-      {500, {0.41012519583622498, 0.75133595442194923, -0.91202923403819569,
-             -0.6599199069530024, -1.8126150299632771, 7.7614973819507593,
-             2.2625701993538812e-13}},
-      {1000, {0.1607433561456886, 0.62314773052118766, -0.98699623781198909,
-              -0.78210415287626078, 1.3924950948241803, -0.52318287799269825,
-              4.7785755875656877e-14}}};
+      {100,
+       {-0.33501209584727237, -0.91642378518461343, -0.94221382691829469, -0.40020925270151564,
+        -1.7357273256089194, 7.8887588444277652, 4.4639885746286317e-12}},
+      {500,
+       {0.41012519583622498, 0.75133595442194923, -0.91202923403819569, -0.6599199069530024,
+        -1.8126150299632771, 7.7614973819507593, 2.2625701993538812e-13}},
+      {1000,
+       {0.1607433561456886, 0.62314773052118766, -0.98699623781198909, -0.78210415287626078,
+        1.3924950948241803, -0.52318287799269825, 4.7785755875656877e-14}}};
   for (int t = 1; t <= 1000; ++t) {
     const StepResult r = env->step(Eigen::VectorXd::Constant(1, t % 40 < 20 ? 1.0 : -1.0));
     if (const auto it = golden.find(t); it != golden.end()) {
-      for (int i = 0; i < 6; ++i) EXPECT_NEAR(r.observation[i], it->second[i], 1e-9) << t << " " << i;
+      for (int i = 0; i < 6; ++i)
+        EXPECT_NEAR(r.observation[i], it->second[i], 1e-9) << t << " " << i;
       EXPECT_NEAR(r.reward / it->second[6], 1.0, 1e-6) << t;
     }
+  }
+}
+
+// A golden rollout of cheetah-run: seed 3, each motor driven at ±0.8 in 20-step blocks, offset
+// by 7 steps per motor. The values are our model's, which equal those of dm_control's own
+// cheetah.xml (through env.model) to the last digit (docs/deep.md).
+TEST(MujocoTasks, CheetahRunGoldenRollout) {
+  auto env = make_environment("cheetah-run");
+  const Eigen::VectorXd first = env->reset(3);
+  EXPECT_NEAR(first[0], -0.088481004446064437, 1e-12);
+  EXPECT_NEAR(first[16], -0.082079351550420454, 1e-12);
+  const std::map<int, std::vector<double>> golden = {
+      {100,
+       {-0.20261752657521415, 0.1028339477012756, 0.53707384057194241, -0.33185759518895913,
+        -0.44989781793060035, -0.70084943898884211, -0.1058041071173218, 0.17692116278753828,
+        -0.93153286272261626, 0.56631226552773906, -0.34674292415621433, -1.5851679271042527,
+        0.95207273900893163, -1.2076947879386366, 4.3756318999202248, -1.877349611004669,
+        -10.393832255233493}},
+      {500,
+       {0.31340651757135357, 1.0513498634430238, 0.42847635814940027, -0.48111797286215091,
+        -0.43490237790274139, -0.50251190479878727, 0.24666888768495512, 0.27909513959625576,
+        0.22332633700249341, 1.1161424101884443, 0.15655217140306607, -4.9273293611349365,
+        -7.3189011034748184, 3.9069913149540723, 3.9449931028485068, 2.9696896692348669,
+        -3.6393154200093121}}};
+  for (int t = 1; t <= 500; ++t) {
+    Eigen::VectorXd a(6);
+    for (int k = 0; k < 6; ++k) a[k] = (t + 7 * k) % 40 < 20 ? 0.8 : -0.8;
+    const StepResult r = env->step(a);
+    const auto it = golden.find(t);
+    if (it == golden.end()) continue;
+    for (int i = 0; i < 17; ++i)
+      EXPECT_NEAR(r.observation[i], it->second[i], 1e-8) << t << " " << i;
   }
 }
 
