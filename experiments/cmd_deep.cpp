@@ -6,12 +6,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <tuple>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
+#include <tuple>
 
 #include "experiments/commands.hpp"
 #include "experiments/common.hpp"
@@ -21,12 +21,12 @@
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/options.hpp"
 #include "maxinfo/core/statistics.hpp"
-#include "maxinfo/deep/render/episode_recorder.hpp"
 #include "maxinfo/deep/agents/bonus.hpp"
 #include "maxinfo/deep/agents/registry.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
 #include "maxinfo/deep/nets/device.hpp"
 #include "maxinfo/deep/nets/gemm.hpp"
+#include "maxinfo/deep/render/episode_recorder.hpp"
 #include "maxinfo/deep/train/trainer.hpp"
 
 namespace maxinfo::experiments {
@@ -361,8 +361,9 @@ int eval_command(const EvalOptions& o) {
     for (std::int64_t e = 0; e < o.episodes && !o.force; ++e)
       for (const char* ext : {".mp4", ""})
         if (fs::exists(video_folder / ("episode-" + std::to_string(e) + ext), ec))
-          usage_fail("--video: " + (video_folder / ("episode-" + std::to_string(e) + ext)).string() +
-                     " exists; pass --force to replace it, or --out another folder");
+          usage_fail(
+              "--video: " + (video_folder / ("episode-" + std::to_string(e) + ext)).string() +
+              " exists; pass --force to replace it, or --out another folder");
   } else if (!o.camera.empty() || !o.out.empty() || o.size != "320x240") {
     usage_fail("--camera, --size and --out need --video");
   }
@@ -553,8 +554,10 @@ void add_eval_subcommand(CLI::App& deep_cmd, CommandRunner& runner) {
   cmd->add_flag("--video", o->video,
                 "Render every episode offscreen (MuJoCo tasks) to OUT/episode-N.mp4 through "
                 "ffmpeg, or OUT/episode-N/frame-*.png without it");
-  cmd->add_option("--camera", o->camera, "--video: a camera of the task's model (default: its first)");
-  cmd->add_option("--size", o->size, "--video: the frame size WIDTHxHEIGHT, both even (default 320x240)");
+  cmd->add_option("--camera", o->camera,
+                  "--video: a camera of the task's model (default: its first)");
+  cmd->add_option("--size", o->size,
+                  "--video: the frame size WIDTHxHEIGHT, both even (default 320x240)");
   cmd->add_option("--out", o->out, "--video: the folder of the videos (default: RUN/video)");
   cmd->add_flag("--force", o->force, "--video: replace episode videos already there");
   cmd->callback([o, &runner] { runner = [o] { return eval_command(*o); }; });

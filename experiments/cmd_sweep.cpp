@@ -772,8 +772,8 @@ int run_collect(const CollectOptions& o) {
   // A deep sweep's runs are also aggregated across tasks (with the --with sweeps' runs).
   std::optional<CollectAggregate> aggregate;
   if (plan.spec.experiment == "deep") {
-    aggregate = CollectAggregate{{.resamples = o.resamples, .seed = o.bootstrap_seed, .normalize = {}},
-                                 {}};
+    aggregate =
+        CollectAggregate{{.resamples = o.resamples, .seed = o.bootstrap_seed, .normalize = {}}, {}};
     for (const std::string& w : o.with) {
       if (read_plan(w).spec.experiment != "deep")
         usage_fail("--with '" + w + "': expected a deep sweep folder (its runs join the " +

@@ -135,13 +135,14 @@ std::string mean_se_bands(const BandStyle& style, const std::vector<std::string>
   for (std::size_t i = 0; i < titles.size(); ++i) {
     const std::string lc = style.colors.empty() ? "linecolor " + std::to_string(i + 1)
                                                 : style.colors[i % style.colors.size()];
-    const std::string band = style.upper_col > 0 ? std::to_string(style.lower_col) + ":" +
-                                                       std::to_string(style.upper_col)
-                                                 : "($" + m + "-$" + e + "):($" + m + "+$" + e + ")";
-    s << (i ? ", \\\n     " : "") << gnuplot_quote(style.data) << " index " << i << " using 1:"
-      << band << " with filledcurves fillstyle transparent solid " << style.opacity << " noborder " << lc
-      << " notitle, \\\n     '' index " << i << " using 1:" << m << " with " << style.line
-      << " linewidth 2 " << lc << " title " << gnuplot_quote(titles[i])
+    const std::string band =
+        style.upper_col > 0
+            ? std::to_string(style.lower_col) + ":" + std::to_string(style.upper_col)
+            : "($" + m + "-$" + e + "):($" + m + "+$" + e + ")";
+    s << (i ? ", \\\n     " : "") << gnuplot_quote(style.data) << " index " << i
+      << " using 1:" << band << " with filledcurves fillstyle transparent solid " << style.opacity
+      << " noborder " << lc << " notitle, \\\n     '' index " << i << " using 1:" << m << " with "
+      << style.line << " linewidth 2 " << lc << " title " << gnuplot_quote(titles[i])
       << (style.noenhanced_titles ? " noenhanced" : "");
   }
   s << "\n";

@@ -29,10 +29,10 @@ struct BandStyle {
   std::string data;  // the gnuplot data file, e.g. "curves.dat"
   int mean_col = 2, se_col = 3;
   int lower_col = 0, upper_col = 0;  // when set, the band spans these columns (an interval)
-  double opacity = 0.2;             // of the ± s.e. band
-  std::string line = "lines";       // or "linespoints"
-  bool noenhanced_titles = false;   // titles as typed (no gnuplot markup)
-  std::vector<std::string> colors;  // e.g. "linecolor rgb '#1f77b4'"; empty: linecolor i+1
+  double opacity = 0.2;              // of the ± s.e. band
+  std::string line = "lines";        // or "linespoints"
+  bool noenhanced_titles = false;    // titles as typed (no gnuplot markup)
+  std::vector<std::string> colors;   // e.g. "linecolor rgb '#1f77b4'"; empty: linecolor i+1
 };
 
 /// The `plot` command of mean ± standard-error bands, one band and line per title: the same

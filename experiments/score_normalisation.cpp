@@ -17,7 +17,8 @@ const std::vector<ScoreRange>& score_ranges() {
        "gym Pendulum-v1: the reward's bounds (|θ| ≤ π, |θ̇| ≤ 8, |u| ≤ 2) over 200 steps"},
       // at worst −.1 u² with |u| ≤ 1 on all 999 steps; at best the goal's 100
       {"mountaincar-continuous", -99.9, 100.0,
-       "gym MountainCarContinuous-v0: −.1 per step at full throttle for 999 steps, 100 at the goal"},
+       "gym MountainCarContinuous-v0: −.1 per step at full throttle for 999 steps, 100 at the "
+       "goal"},
       {"pendulum-swingup", 0.0, 1000.0, dmc},
       {"cartpole-balance", 0.0, 1000.0, dmc},
       {"cartpole-balance_sparse", 0.0, 1000.0, dmc},
@@ -29,6 +30,7 @@ const std::vector<ScoreRange>& score_ranges() {
       {"cheetah-run", 0.0, 1000.0, dmc},
       {"acrobot-swingup", 0.0, 1000.0, dmc},
       {"acrobot-swingup_sparse", 0.0, 1000.0, dmc},
+      {"ball_in_cup-catch", 0.0, 1000.0, dmc},
   };
   return table;
 }
@@ -52,10 +54,10 @@ std::map<std::string, ScoreRange> parse_normalize(const YAML::Node& node,
     if (!v.IsSequence() || v.size() != 2)
       usage_fail(key + ": expected [LOW, HIGH] (the returns that map to 0 and 1), got " +
                  sweep_yaml_text(v));
-    const std::optional<double> lo_v = v[0].IsScalar() ? core::parse_double(v[0].Scalar())
-                                                       : std::nullopt;
-    const std::optional<double> hi_v = v[1].IsScalar() ? core::parse_double(v[1].Scalar())
-                                                       : std::nullopt;
+    const std::optional<double> lo_v =
+        v[0].IsScalar() ? core::parse_double(v[0].Scalar()) : std::nullopt;
+    const std::optional<double> hi_v =
+        v[1].IsScalar() ? core::parse_double(v[1].Scalar()) : std::nullopt;
     if (!lo_v || !hi_v)
       usage_fail(key + ": expected two numbers [LOW, HIGH], got " + sweep_yaml_text(v));
     const double lo = *lo_v, hi = *hi_v;

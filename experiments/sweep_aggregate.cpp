@@ -1,17 +1,17 @@
 #include "experiments/sweep_aggregate.hpp"
 
 #include <algorithm>
-#include <filesystem>
-#include <iostream>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
+#include <iostream>
 #include <set>
 #include <sstream>
 
-#include "experiments/sweep_file.hpp"
-#include "maxinfo/core/error.hpp"
 #include "experiments/plot.hpp"
+#include "experiments/sweep_file.hpp"
 #include "maxinfo/core/csv.hpp"
+#include "maxinfo/core/error.hpp"
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/core/score_aggregates.hpp"
@@ -143,7 +143,8 @@ std::vector<CurvePoint> iqm_curve(const MethodRuns& g, const std::map<std::strin
     }
   std::vector<double> xs(common.begin(), common.end());
   std::vector<double> picks;
-  const std::size_t stride = std::max<std::size_t>(1, (xs.size() + kCurvePoints - 1) / kCurvePoints);
+  const std::size_t stride =
+      std::max<std::size_t>(1, (xs.size() + kCurvePoints - 1) / kCurvePoints);
   for (std::size_t k = 0; k < xs.size(); ++k)
     if ((xs.size() - 1 - k) % stride == 0) picks.push_back(xs[k]);
   std::vector<CurvePoint> out;
@@ -420,8 +421,7 @@ AggregateSummary write_aggregate(const core::RunFolder& report,
       for (const CurvePoint& c : curves.back()) {
         ccsv.write(groups[m].method, c.x, c.iqm.value, c.iqm.lower, c.iqm.upper, c.runs);
         dat << core::format_double(c.x) << " " << core::format_double(c.iqm.value) << " "
-            << core::format_double(c.iqm.lower) << " " << core::format_double(c.iqm.upper)
-            << "\n";
+            << core::format_double(c.iqm.lower) << " " << core::format_double(c.iqm.upper) << "\n";
       }
       dat << "\n\n";
       titles.push_back(groups[m].method);

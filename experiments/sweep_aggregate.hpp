@@ -13,8 +13,8 @@
 #include <utility>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "experiments/score_normalisation.hpp"
 #include "experiments/sweep_plan.hpp"
@@ -42,8 +42,8 @@ std::vector<AggregateRun> aggregate_runs(const SweepPlan& plan,
 
 /// How the aggregate is computed.
 struct AggregateSettings {
-  std::size_t resamples = 2000;  // bootstrap resamples
-  std::uint64_t seed = 0;        // the bootstrap's master seed
+  std::size_t resamples = 2000;                 // bootstrap resamples
+  std::uint64_t seed = 0;                       // the bootstrap's master seed
   std::map<std::string, ScoreRange> normalize;  // per-task ranges over the built-in table
 };
 

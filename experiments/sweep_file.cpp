@@ -132,8 +132,8 @@ namespace {
 void read_sweep_command(const YAML::Node& doc, SweepSpec& spec) {
   if (!doc.IsMap()) usage_fail(spec.origin + ": expected a map (command, vary, seeds, ...)");
   static const std::vector<std::string> allowed = {
-      "command", "config", "base",       "vary",      "zip",
-      "seeds",   "labels", "replicates", "resources", "description", "normalize"};
+      "command", "config",     "base",      "vary",        "zip",      "seeds",
+      "labels",  "replicates", "resources", "description", "normalize"};
   for (const auto& kv : doc) {
     const std::string key = kv.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {

@@ -255,8 +255,7 @@ SweepSpec spec_from_plan_yaml(const YAML::Node& y, const fs::path& file) {
     check_slurm_memory(y["resources"]["mem"].Scalar(), file.string() + " key 'resources.mem'");
   spec.resources.mem = y["resources"]["mem"].Scalar();
   spec.resources.time = y["resources"]["time"].Scalar();
-  if (const YAML::Node n = y["normalize"])
-    spec.normalize = parse_normalize(n, file.string());
+  if (const YAML::Node n = y["normalize"]) spec.normalize = parse_normalize(n, file.string());
   return spec;
 }
 

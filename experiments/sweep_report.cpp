@@ -413,8 +413,7 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
   std::vector<std::optional<nlohmann::json>> results;
   {
     core::AtomicFile cells_file(report.path() / "cells.csv");
-    core::CsvWriter cells_csv(cells_file.stream(),
-                              {"cell", "variant", "seed", "folder", "done"});
+    core::CsvWriter cells_csv(cells_file.stream(), {"cell", "variant", "seed", "folder", "done"});
     results = read_cell_results(sweep_dir, plan, &cells_csv);
     cells_file.commit();
   }
@@ -435,8 +434,8 @@ CollectSummary collect_sweep(const fs::path& sweep_dir, const SweepPlan& plan,
     for (const fs::path& other : aggregate->with) {
       const SweepPlan other_plan = read_plan(other);
       for (const auto& [task, r] : other_plan.spec.normalize) settings.normalize.emplace(task, r);
-      std::vector<AggregateRun> more = aggregate_runs(
-          other_plan, read_cell_results(other, other_plan, nullptr), other);
+      std::vector<AggregateRun> more =
+          aggregate_runs(other_plan, read_cell_results(other, other_plan, nullptr), other);
       runs.insert(runs.end(), more.begin(), more.end());
     }
     sum.aggregate = write_aggregate(report, runs, settings);

@@ -315,4 +315,61 @@ double Acrobot::reward() const {
   return tolerance(to_target(), 0.0, radius, sparse_ ? 0.0 : 1.0);
 }
 
+// ---------------------------------------------------------------------------- ball in cup
+
+BallInCup::BallInCup(ModelPtr model, std::string model_file)
+    : MujocoEnvironment("ball_in_cup-catch", std::move(model), std::move(model_file),
+                        {.joints = {"cup_x", "cup_z", "ball_x", "ball_z"},
+                         .actuators = {"x", "z"},
+                         .bodies = {"ball"},
+                         .geoms = {"ball"},
+                         .sites = {"target"}},
+                        8, 10) {
+  const mjModel* m = this->model();
+  if (m->nq != 4 || m->nv != 4)
+    usage_fail("env.model '" + this->model_file() +
+               "' cannot serve task ball_in_cup-catch: it has nq = " + std::to_string(m->nq) +
+               ", nv = " + std::to_string(m->nv) + " (needs 4 and 4)");
+  ball_x_qpos_ = m->jnt_qposadr[object_id(m, mjOBJ_JOINT, "ball_x")];
+  ball_z_qpos_ = m->jnt_qposadr[object_id(m, mjOBJ_JOINT, "ball_z")];
+  ball_body_ = object_id(m, mjOBJ_BODY, "ball");
+  ball_geom_ = object_id(m, mjOBJ_GEOM, "ball");
+  target_site_ = object_id(m, mjOBJ_SITE, "target");
+}
+
+void BallInCup::initialize_episode(core::Rng& rng) {
+  const mjModel* m = model();
+  mjData* d = mutable_data();
+  // dm_control draws the ball again until the forward pass finds no contact
+  do {
+    d->qpos[ball_x_qpos_] = uniform(rng, -0.2, 0.2);
+    d->qpos[ball_z_qpos_] = uniform(rng, 0.2, 0.5);
+    mj_forward(m, d);
+  } while (d->ncon > 0);
+}
+
+Eigen::VectorXd BallInCup::observation() const {
+  const mjData* d = data();
+  Eigen::VectorXd obs(8);
+  for (int i = 0; i < 4; ++i) obs[i] = d->qpos[i];
+  for (int i = 0; i < 4; ++i) obs[4 + i] = d->qvel[i];
+  return obs;
+}
+
+double BallInCup::reward() const {
+  return in_target() ? 1.0 : 0.0;
+}
+
+bool BallInCup::in_target() const {
+  const mjModel* m = model();
+  const mjData* d = data();
+  const double ball = m->geom_size[3 * ball_geom_];
+  // x and z of the target site minus the ball body's, against the box's x and z half-sizes
+  for (int k : {0, 2}) {
+    const double gap = std::abs(d->site_xpos[3 * target_site_ + k] - d->xpos[3 * ball_body_ + k]);
+    if (!(gap < m->site_size[3 * target_site_ + k] - ball)) return false;
+  }
+  return true;
+}
+
 }  // namespace maxinfo::deep

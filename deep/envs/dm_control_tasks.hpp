@@ -101,6 +101,27 @@ class Acrobot : public MujocoEnvironment {
   int shoulder_qpos_, elbow_qpos_, upper_body_, lower_body_, tip_site_, target_site_;
 };
 
+// ball_in_cup-catch: obs (qpos, qvel) of cup_x, cup_z, ball_x, ball_z (8); reward 1 iff the
+// ball's centre lies inside the cup's target box shrunk by the ball's radius, in x and z. 10
+// physics steps of 0.002 s per control step. Episodes start with the ball ~ (U(−.2, .2),
+// U(.2, .5)), drawn again until nothing touches.
+class BallInCup : public MujocoEnvironment {
+ public:
+  // The task on model (needs joints cup_x, cup_z, ball_x, ball_z, actuators x and z, body ball,
+  // geom ball, site target).
+  BallInCup(ModelPtr model, std::string model_file);
+  // Whether the ball is in the target (the reward, for the current state).
+  bool in_target() const;
+
+ protected:
+  void initialize_episode(core::Rng& rng) override;
+  Eigen::VectorXd observation() const override;
+  double reward() const override;
+
+ private:
+  int ball_x_qpos_, ball_z_qpos_, ball_body_, ball_geom_, target_site_;
+};
+
 // cheetah-run: reward tolerance(torso subtree x velocity, (10, inf), margin 10, linear, value 0)
 // = clip(v / 10, 0, 1), read from the model's subtreelinvel sensor on the torso; obs (qpos[1:],
 // qvel). Episodes start with the limited joints ~ U(range), then 200 physics steps (ctrl 0) to

@@ -131,6 +131,15 @@ std::vector<Entry> mujoco_entries() {
            [](ModelPtr m, std::string f) {
              return std::make_unique<Acrobot>(std::move(m), std::move(f), true);
            }},
+      {.info = {.name = "ball_in_cup-catch",
+                .source = "dm_control ball_in_cup catch",
+                .reward = "1 iff the ball is inside the cup's target box",
+                .asset = "ball_in_cup.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<BallInCup>(std::move(m), std::move(f));
+           }},
       {.info = {.name = "cheetah-run",
                 .source = "dm_control cheetah run",
                 .reward = "clip(v_torso / 10, 0, 1)",

@@ -30,7 +30,8 @@ const std::vector<std::string> kMujocoTasks = {"pendulum-swingup",
                                                "reacher-hard",
                                                "cheetah-run",
                                                "acrobot-swingup",
-                                               "acrobot-swingup_sparse"};
+                                               "acrobot-swingup_sparse",
+                                               "ball_in_cup-catch"};
 
 std::string read(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -88,6 +89,9 @@ TEST(MujocoTasks, DeterministicUnderASeed) {
   // dm_control's acrobot: orientations (4) and velocity (2); one actuator, the elbow
   EXPECT_EQ(make_environment("acrobot-swingup")->observation_spec().size(), 6);
   EXPECT_EQ(make_environment("acrobot-swingup")->action_spec().size(), 1);
+  // dm_control's ball in cup: position (4) and velocity (4); motors x and z
+  EXPECT_EQ(make_environment("ball_in_cup-catch")->observation_spec().size(), 8);
+  EXPECT_EQ(make_environment("ball_in_cup-catch")->action_spec().size(), 2);
 }
 
 // dm_control's 1000-step limit truncates (bootstrap), never terminates; then step() refuses.
@@ -570,6 +574,65 @@ TEST(MujocoTasks, CheetahRunGoldenRollout) {
     if (it == golden.end()) continue;
     for (int i = 0; i < 17; ++i)
       EXPECT_NEAR(r.observation[i], it->second[i], 1e-8) << t << " " << i;
+  }
+}
+
+// Ball in cup: the ball is in the target when its centre is within the box's half-sizes (.05)
+// less its radius (.025) of the target's centre in x and in z; with the cup at rest at (0, .6)
+// the target's centre is (0, .55), the ball's (ball_x, .2 + ball_z). Resets never start in
+// contact, and each control step is 10 physics steps of 0.002 s.
+TEST(MujocoTasks, BallInCupTargetAndReset) {
+  auto env = make_environment("ball_in_cup-catch");
+  auto& cup = dynamic_cast<BallInCup&>(*env);
+  env->reset(0);
+  auto at = [&](double x, double z) {
+    Eigen::VectorXd qpos(4);
+    qpos << 0.0, 0.0, x, z - 0.2;
+    cup.set_state(qpos, Eigen::VectorXd::Zero(4));
+    return cup.in_target();
+  };
+  EXPECT_TRUE(at(0.0, 0.55));
+  EXPECT_TRUE(at(0.0249, 0.55));
+  EXPECT_FALSE(at(0.0251, 0.55));
+  EXPECT_TRUE(at(-0.02, 0.55 - 0.0249));
+  EXPECT_FALSE(at(0.0, 0.55 + 0.0251));
+  EXPECT_FALSE(at(0.1, 0.3));
+  // in the cup and at rest, the ball stays: reward 1 on the next step, 0.02 s later
+  at(0.0, 0.55);
+  const StepResult r = env->step(Eigen::VectorXd::Zero(2));
+  EXPECT_EQ(r.reward, 1.0);
+  EXPECT_NEAR(cup.data()->time, 0.02, 1e-12);
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    const Eigen::VectorXd obs = env->reset(seed);
+    EXPECT_EQ(cup.data()->ncon, 0) << seed;
+    EXPECT_GE(obs[2], -0.2);
+    EXPECT_LE(obs[2], 0.2);
+    EXPECT_GE(obs[3], 0.2);  // ball_z ~ U(.2, .5): the ball's centre at z .4 to .7
+    EXPECT_LE(obs[3], 0.5);
+  }
+}
+
+// A golden rollout of ball_in_cup-catch (seed 3, the motors at ±1 and ±0.7 in blocks); our
+// model's values, which equal those of dm_control's own ball_in_cup.xml to the last digit.
+TEST(MujocoTasks, BallInCupGoldenRollout) {
+  auto env = make_environment("ball_in_cup-catch");
+  const Eigen::VectorXd first = env->reset(3);
+  EXPECT_NEAR(first[2], 0.13046821516200841, 1e-12);
+  EXPECT_NEAR(first[3], 0.41329001279162986, 1e-12);
+  const std::map<int, std::vector<double>> golden = {
+      {50,
+       {0.0834829087352255, -0.062953474430078607, -0.041958564981200382, 0.51623778979268831,
+        0.97988199215412952, -0.73556162756269483, 3.8057919604961659, 0.4632552263848681}},
+      {300,
+       {0.27234155447735542, -0.13104705887145301, 0.54695561093481149, -0.0028442136313534538,
+        -0.072936691943676232, 0.19674717121090565, -2.2092496940498432, -3.7032528839076608}}};
+  for (int t = 1; t <= 300; ++t) {
+    Eigen::VectorXd a(2);
+    a << (t % 40 < 20 ? 1.0 : -1.0), (t % 30 < 15 ? 0.7 : -0.7);
+    const StepResult r = env->step(a);
+    const auto it = golden.find(t);
+    if (it == golden.end()) continue;
+    for (int i = 0; i < 8; ++i) EXPECT_NEAR(r.observation[i], it->second[i], 1e-8) << t << " " << i;
   }
 }
 
