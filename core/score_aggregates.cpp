@@ -105,9 +105,8 @@ double interpolated_quantile(std::vector<double> x, double q) {
   const std::size_t hi = std::min(lo + 1, x.size() - 1);
   std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(lo), x.end());
   const double a = x[lo];
-  const double b = hi == lo ? a
-                            : *std::min_element(x.begin() + static_cast<std::ptrdiff_t>(hi),
-                                                x.end());
+  const double b =
+      hi == lo ? a : *std::min_element(x.begin() + static_cast<std::ptrdiff_t>(hi), x.end());
   return a + (pos - static_cast<double>(lo)) * (b - a);
 }
 
@@ -170,8 +169,10 @@ Estimate probability_of_improvement_interval(const TaskScores& x, const TaskScor
   draws.reserve(o.resamples);
   for (std::size_t b = 0; b < o.resamples; ++b) {
     for (std::size_t t = 0; t < x.size(); ++t) {
-      for (std::size_t i = 0; i < x[t].size(); ++i) rx[t][i] = x[t][uniform_index(rng, x[t].size())];
-      for (std::size_t i = 0; i < y[t].size(); ++i) ry[t][i] = y[t][uniform_index(rng, y[t].size())];
+      for (std::size_t i = 0; i < x[t].size(); ++i)
+        rx[t][i] = x[t][uniform_index(rng, x[t].size())];
+      for (std::size_t i = 0; i < y[t].size(); ++i)
+        ry[t][i] = y[t][uniform_index(rng, y[t].size())];
     }
     draws.push_back(probability_of_improvement(rx, ry));
   }
