@@ -166,40 +166,24 @@ std::vector<CurvePoint> iqm_curve(const MethodRuns& g, const std::map<std::strin
   return out;
 }
 
-// The plot of the performance profiles (fraction of runs above tau, with bands).
-void draw_profiles(const core::RunFolder& report, const std::vector<std::string>& titles,
-                   const std::string& dat) {
-  report.write_text("aggregate_profiles.dat", dat);
+// One plot of lines with their interval bands (block i of the data: x, value, lower, upper).
+struct BandPlot {
+  std::string stem, x_label, y_label, title, extra;  // extra: gnuplot lines before the plot
+};
+void draw_interval_bands(const core::RunFolder& report, const BandPlot& p,
+                         const std::vector<std::string>& titles, const std::string& dat) {
+  report.write_text(p.stem + ".dat", dat);
   std::ostringstream body;
   body << "set key outside right top box noenhanced\nset grid\nset xlabel "
-       << gnuplot_quote("normalised score τ") << "\nset ylabel "
-       << gnuplot_quote("fraction of runs with score > τ") << "\nset yrange [0:1.02]\nset title "
-       << gnuplot_quote("performance profiles (95% stratified bootstrap bands)") << " noenhanced\n";
+       << gnuplot_quote(p.x_label) << "\nset ylabel " << gnuplot_quote(p.y_label) << "\n"
+       << p.extra << "set title " << gnuplot_quote(p.title) << " noenhanced\n";
   BandStyle style;
-  style.data = "aggregate_profiles.dat";
+  style.data = p.stem + ".dat";
   style.lower_col = 3;
   style.upper_col = 4;
   style.opacity = 0.15;
   body << mean_se_bands(style, titles);
-  render_plot(report, "aggregate_profiles", body.str(), 1100, 650);
-}
-
-void draw_iqm(const core::RunFolder& report, const std::vector<std::string>& titles,
-              const std::string& dat, const std::string& x_label) {
-  report.write_text("aggregate_iqm.dat", dat);
-  std::ostringstream body;
-  body << "set key outside right top box noenhanced\nset grid\nset xlabel "
-       << gnuplot_quote(x_label) << "\nset ylabel " << gnuplot_quote("IQM of normalised return")
-       << "\nset title "
-       << gnuplot_quote("interquartile mean over runs and tasks (95% stratified bootstrap band)")
-       << " noenhanced\n";
-  BandStyle style;
-  style.data = "aggregate_iqm.dat";
-  style.lower_col = 3;
-  style.upper_col = 4;
-  style.opacity = 0.15;
-  body << mean_se_bands(style, titles);
-  render_plot(report, "aggregate_iqm", body.str(), 1100, 650);
+  render_plot(report, p.stem, body.str(), 1100, 650);
 }
 
 // A cell's task: env.name of the config.yaml its run wrote, else of the variant's sets, else of
@@ -406,7 +390,11 @@ AggregateSummary write_aggregate(const core::RunFolder& report,
       titles.push_back(groups[m].method);
     }
     pf.commit();
-    draw_profiles(report, titles, dat.str());
+    draw_interval_bands(
+        report,
+        {"aggregate_profiles", "normalised score τ", "fraction of runs with score > τ",
+         "performance profiles (95% stratified bootstrap bands)", "set yrange [0:1.02]\n"},
+        titles, dat.str());
   }
   {
     core::AtomicFile cf(report.path() / "aggregate_curves.csv");
@@ -427,7 +415,12 @@ AggregateSummary write_aggregate(const core::RunFolder& report,
       titles.push_back(groups[m].method);
     }
     cf.commit();
-    if (!titles.empty()) draw_iqm(report, titles, dat.str(), "agent steps");
+    if (!titles.empty())
+      draw_interval_bands(
+          report,
+          {"aggregate_iqm", "agent steps", "IQM of normalised return",
+           "interquartile mean over runs and tasks (95% stratified bootstrap band)", ""},
+          titles, dat.str());
     // the IQM at up to 6 x of the longest curve, for aggregate.md
     std::size_t longest = 0;
     for (std::size_t m = 0; m < curves.size(); ++m)
