@@ -283,12 +283,14 @@ AggregateSummary write_aggregate(const core::RunFolder& report,
 
   const std::vector<MethodRuns> groups = group_runs(runs, sum.tasks, sum.methods, ranges);
   for (const MethodRuns& g : groups) {
+    std::string few;
     for (std::size_t t = 0; t < g.tasks.size(); ++t)
       if (g.scores[t].size() < kMinRuns)
-        sum.notes.push_back(g.method + " has " + std::to_string(g.scores[t].size()) + " run" +
-                            (g.scores[t].size() == 1 ? "" : "s") + " on " + g.tasks[t] +
-                            " (fewer than " + std::to_string(kMinRuns) +
-                            "; the intervals are wide and unreliable)");
+        few += (few.empty() ? "" : ", ") + g.tasks[t] + " (" + std::to_string(g.scores[t].size()) +
+               ")";
+    if (!few.empty())
+      sum.notes.push_back(g.method + " has fewer than " + std::to_string(kMinRuns) + " runs on " +
+                          few + ": the intervals are wide and unreliable");
     if (g.tasks.size() < sum.tasks.size())
       sum.notes.push_back(g.method + " has runs on " + std::to_string(g.tasks.size()) + " of " +
                           std::to_string(sum.tasks.size()) +

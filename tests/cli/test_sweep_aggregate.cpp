@@ -128,7 +128,7 @@ TEST(SweepAggregate, FilesMatchHandComputedAggregates) {
   EXPECT_EQ(std::stod(p.rows[0][p.column("fraction")]), 1.0);
   const std::string md = read_file(dir.path() / "report" / "aggregate.md");
   EXPECT_THAT(md, HasSubstr("| a | 2 | 5 |"));
-  EXPECT_THAT(md, HasSubstr("a has 3 runs on t1 (fewer than 5"));
+  EXPECT_THAT(md, HasSubstr("a has fewer than 5 runs on t1 (3), t2 (2): the intervals"));
   EXPECT_TRUE(fs::exists(dir.path() / "report" / "aggregate_profiles.png"));
   EXPECT_TRUE(fs::exists(dir.path() / "report" / "aggregate_iqm.svg"));
 }
@@ -235,7 +235,7 @@ TEST(SweepAggregate, CollectAggregatesADeepSweepAcrossTasksAndWithAnotherSweep) 
   const std::string md3 = read_file(report / "aggregate.md");
   EXPECT_THAT(md3, HasSubstr("across 3 tasks"));
   EXPECT_THAT(md3, HasSubstr("| pendulum | -1000 | 0 | the sweep's normalize: |"));
-  EXPECT_THAT(md3, HasSubstr("maxinfosac has 3 runs on pendulum (fewer than 5"));
+  EXPECT_THAT(md3, HasSubstr("maxinfosac has fewer than 5 runs on pendulum (3):"));
   // a folder that is not a sweep is refused
   EXPECT_EQ(
       run_maxinfo("sweep collect " + dir.str("sw") + " --with " + dir.path().string()).exit_code,
