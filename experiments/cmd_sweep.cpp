@@ -18,6 +18,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -766,24 +767,29 @@ struct CollectOptions {
   std::vector<std::string> command_line;
 };
 
+// A deep sweep's runs are also aggregated across tasks (with the --with sweeps' runs).
+std::optional<CollectAggregate> collect_aggregate(const CollectOptions& o, const SweepPlan& plan) {
+  if (plan.spec.experiment != "deep") {
+    if (!o.with.empty())
+      usage_fail("--with: only a deep sweep is aggregated across tasks; '" + o.dir + "' is a " +
+                 plan.spec.command + " sweep");
+    return std::nullopt;
+  }
+  CollectAggregate aggregate{{.resamples = o.resamples, .seed = o.bootstrap_seed, .normalize = {}},
+                             {}};
+  for (const std::string& w : o.with) {
+    if (read_plan(w).spec.experiment != "deep")
+      usage_fail("--with '" + w + "': expected a deep sweep folder (its runs join the " +
+                 "aggregate), got a " + read_plan(w).spec.command + " sweep");
+    aggregate.with.emplace_back(w);
+  }
+  return aggregate;
+}
+
 int run_collect(const CollectOptions& o) {
   const fs::path dir = o.dir;
   const SweepPlan plan = read_plan(dir);
-  // A deep sweep's runs are also aggregated across tasks (with the --with sweeps' runs).
-  std::optional<CollectAggregate> aggregate;
-  if (plan.spec.experiment == "deep") {
-    aggregate =
-        CollectAggregate{{.resamples = o.resamples, .seed = o.bootstrap_seed, .normalize = {}}, {}};
-    for (const std::string& w : o.with) {
-      if (read_plan(w).spec.experiment != "deep")
-        usage_fail("--with '" + w + "': expected a deep sweep folder (its runs join the " +
-                   "aggregate), got a " + read_plan(w).spec.command + " sweep");
-      aggregate->with.emplace_back(w);
-    }
-  } else if (!o.with.empty()) {
-    usage_fail("--with: only a deep sweep is aggregated across tasks; '" + o.dir + "' is a " +
-               plan.spec.command + " sweep");
-  }
+  const std::optional<CollectAggregate> aggregate = collect_aggregate(o, plan);
   const fs::path out = o.out.empty() ? dir / "report" : fs::path(o.out);
   // The report never overlaps the sweep: --force replaces the files a report folder lists, and
   // the sweep folder's own list holds cells/ and sweep.yaml. Only DIR/report lies inside.

@@ -186,6 +186,191 @@ void draw_interval_bands(const core::RunFolder& report, const BandPlot& p,
   render_plot(report, p.stem, body.str(), 1100, 650);
 }
 
+// The notes of aggregate.md: few runs on a task, missing tasks, mean curves.
+std::vector<std::string> aggregate_notes(const std::vector<MethodRuns>& groups, std::size_t tasks) {
+  std::vector<std::string> notes;
+  for (const MethodRuns& g : groups) {
+    std::string few;
+    for (std::size_t t = 0; t < g.tasks.size(); ++t)
+      if (g.scores[t].size() < kMinRuns)
+        few += (few.empty() ? "" : ", ") + g.tasks[t] + " (" + std::to_string(g.scores[t].size()) +
+               ")";
+    if (!few.empty())
+      notes.push_back(g.method + " has fewer than " + std::to_string(kMinRuns) + " runs on " + few +
+                      ": the intervals are wide and unreliable");
+    if (g.tasks.size() < tasks)
+      notes.push_back(g.method + " has runs on " + std::to_string(g.tasks.size()) + " of " +
+                      std::to_string(tasks) +
+                      " tasks: its aggregates cover those only, its probabilities of "
+                      "improvement the tasks it shares");
+    bool mean_curves = false;
+    for (const auto& task_runs : g.runs)
+      for (const AggregateRun* r : task_runs) mean_curves = mean_curves || r->mean_curve;
+    if (mean_curves)
+      notes.push_back(g.method +
+                      ": a cell of several replicates contributes its mean learning curve as "
+                      "one run to the IQM over steps");
+  }
+  return notes;
+}
+
+// aggregate.csv and aggregate.md's tables of the four aggregates and the probabilities of
+// improvement.
+void write_aggregate_table(const core::RunFolder& report, const std::vector<MethodRuns>& groups,
+                           const AggregateSettings& settings, const core::BootstrapOptions& base,
+                           std::size_t tasks, std::ostringstream& md) {
+  core::AtomicFile file(report.path() / "aggregate.csv");
+  core::CsvWriter csv(file.stream(), {"statistic", "method", "versus", "value", "ci_lower",
+                                      "ci_upper", "tasks", "runs", "resamples"});
+  md << "Aggregates of the normalised final evaluation return across " << tasks << " task"
+     << (tasks == 1 ? "" : "s") << ", with 95% stratified bootstrap intervals ("
+     << settings.resamples << " resamples of the runs within each task, seed " << settings.seed
+     << "). Higher is better, except the optimality gap:\n\n"
+        "| method | tasks | runs | mean | median | IQM | optimality gap |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (std::size_t m = 0; m < groups.size(); ++m) {
+    const MethodRuns& g = groups[m];
+    core::BootstrapOptions o = base;
+    o.seed = core::derive_seed(base.seed, {1, m});
+    const auto est = core::aggregates_with_intervals(g.scores, o);
+    md << "| " << g.method << " | " << g.tasks.size() << " | " << g.count;
+    for (std::size_t k = 0; k < core::kAggregates; ++k) {
+      csv.write(std::string(core::aggregate_name(static_cast<core::Aggregate>(k))), g.method, "",
+                est[k].value, est[k].lower, est[k].upper, g.tasks.size(), g.count,
+                settings.resamples);
+      md << " | " << interval(est[k]);
+    }
+    md << " |\n";
+  }
+  if (groups.size() > 1) {
+    md << "\nProbability of improvement P(row > column): the chance that a run of the row's "
+          "method on a task scores higher than one of the column's, averaged over the tasks both "
+          "hold, with its 95% interval:\n\n| P(row > column) |";
+    for (const MethodRuns& g : groups) md << " " << g.method << " |";
+    md << "\n|---|";
+    for (std::size_t j = 0; j < groups.size(); ++j) md << "---|";
+    md << "\n";
+    for (std::size_t i = 0; i < groups.size(); ++i) {
+      md << "| " << groups[i].method << " |";
+      for (std::size_t j = 0; j < groups.size(); ++j) {
+        const auto [x, y] = shared_tasks(groups[i], groups[j]);
+        if (i == j || x.empty()) {
+          md << " – |";
+          continue;
+        }
+        core::BootstrapOptions o = base;
+        o.seed = core::derive_seed(base.seed, {2, i, j});
+        const core::Estimate e = core::probability_of_improvement_interval(x, y, o);
+        std::size_t n = 0;
+        for (const auto& t : x) n += t.size();
+        csv.write("probability_of_improvement", groups[i].method, groups[j].method, e.value,
+                  e.lower, e.upper, x.size(), n, settings.resamples);
+        md << " " << interval(e) << " |";
+      }
+      md << "\n";
+    }
+  }
+  file.commit();
+}
+
+// aggregate_profiles.csv and its plot, over a tau grid spanning [0, 1] and every score.
+void write_profiles(const core::RunFolder& report, const std::vector<MethodRuns>& groups,
+                    const core::BootstrapOptions& base) {
+  double lo = 0.0, hi = 1.0;
+  for (const MethodRuns& g : groups)
+    for (const auto& t : g.scores)
+      for (double v : t) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+  std::vector<double> taus;
+  for (std::size_t k = 0; k < kProfilePoints; ++k)
+    taus.push_back(lo + (hi - lo) * static_cast<double>(k) / (kProfilePoints - 1));
+  {
+    core::AtomicFile pf(report.path() / "aggregate_profiles.csv");
+    core::CsvWriter pcsv(pf.stream(), {"method", "tau", "fraction", "ci_lower", "ci_upper"});
+    std::ostringstream dat;
+    std::vector<std::string> titles;
+    for (std::size_t m = 0; m < groups.size(); ++m) {
+      core::BootstrapOptions o = base;
+      o.seed = core::derive_seed(base.seed, {3, m});
+      const auto p = core::performance_profile(groups[m].scores, taus, o);
+      dat << "# " << gnuplot_line(groups[m].method) << "\n";
+      for (std::size_t k = 0; k < taus.size(); ++k) {
+        pcsv.write(groups[m].method, taus[k], p[k].value, p[k].lower, p[k].upper);
+        dat << core::format_double(taus[k]) << " " << core::format_double(p[k].value) << " "
+            << core::format_double(p[k].lower) << " " << core::format_double(p[k].upper) << "\n";
+      }
+      dat << "\n\n";
+      titles.push_back(groups[m].method);
+    }
+    pf.commit();
+    draw_interval_bands(
+        report,
+        {"aggregate_profiles", "normalised score τ", "fraction of runs with score > τ",
+         "performance profiles (95% stratified bootstrap bands)", "set yrange [0:1.02]\n"},
+        titles, dat.str());
+  }
+}
+
+// aggregate_curves.csv, its plot, and aggregate.md's table of the IQM at up to 6 steps.
+void write_iqm_curves(const core::RunFolder& report, const std::vector<MethodRuns>& groups,
+                      const std::map<std::string, ScoreRange>& ranges,
+                      const core::BootstrapOptions& base, std::ostringstream& md) {
+  {
+    core::AtomicFile cf(report.path() / "aggregate_curves.csv");
+    core::CsvWriter ccsv(cf.stream(), {"method", "x", "iqm", "ci_lower", "ci_upper", "runs"});
+    std::ostringstream dat;
+    std::vector<std::string> titles;
+    std::vector<std::vector<CurvePoint>> curves;
+    for (std::size_t m = 0; m < groups.size(); ++m) {
+      curves.push_back(iqm_curve(groups[m], ranges, base, m));
+      if (curves.back().empty()) continue;
+      dat << "# " << gnuplot_line(groups[m].method) << "\n";
+      for (const CurvePoint& c : curves.back()) {
+        ccsv.write(groups[m].method, c.x, c.iqm.value, c.iqm.lower, c.iqm.upper, c.runs);
+        dat << core::format_double(c.x) << " " << core::format_double(c.iqm.value) << " "
+            << core::format_double(c.iqm.lower) << " " << core::format_double(c.iqm.upper) << "\n";
+      }
+      dat << "\n\n";
+      titles.push_back(groups[m].method);
+    }
+    cf.commit();
+    if (!titles.empty())
+      draw_interval_bands(
+          report,
+          {"aggregate_iqm", "agent steps", "IQM of normalised return",
+           "interquartile mean over runs and tasks (95% stratified bootstrap band)", ""},
+          titles, dat.str());
+    // the IQM at up to 6 x of the longest curve, for aggregate.md
+    std::size_t longest = 0;
+    for (std::size_t m = 0; m < curves.size(); ++m)
+      if (curves[m].size() > curves[longest].size()) longest = m;
+    if (!curves.empty() && !curves[longest].empty()) {
+      std::vector<double> xs;
+      const auto& c = curves[longest];
+      const std::size_t stride = std::max<std::size_t>(1, (c.size() + 5) / 6);
+      for (std::size_t k = 0; k < c.size(); ++k)
+        if ((c.size() - 1 - k) % stride == 0) xs.push_back(c[k].x);
+      md << "\nIQM of the normalised evaluation return at agent steps (95% interval):\n\n"
+            "| method |";
+      for (double x : xs) md << " " << core::format_double(x) << " |";
+      md << "\n|---|";
+      for (std::size_t k = 0; k < xs.size(); ++k) md << "---|";
+      md << "\n";
+      for (std::size_t m = 0; m < groups.size(); ++m) {
+        md << "| " << groups[m].method << " |";
+        for (double x : xs) {
+          const auto it = std::find_if(curves[m].begin(), curves[m].end(),
+                                       [&](const CurvePoint& p) { return p.x == x; });
+          md << " " << (it == curves[m].end() ? "–" : interval(it->iqm)) << " |";
+        }
+        md << "\n";
+      }
+    }
+  }
+}
+
 // A cell's task: env.name of the config.yaml its run wrote, else of the variant's sets, else of
 // the sweep's sets and base layers (the last one that names it); "" when none does.
 std::string task_of_cell(const std::filesystem::path& sweep_dir, const SweepPlan& plan,
@@ -282,174 +467,13 @@ AggregateSummary write_aggregate(const core::RunFolder& report,
   if (!sum.unnormalised.empty()) return sum;
 
   const std::vector<MethodRuns> groups = group_runs(runs, sum.tasks, sum.methods, ranges);
-  for (const MethodRuns& g : groups) {
-    std::string few;
-    for (std::size_t t = 0; t < g.tasks.size(); ++t)
-      if (g.scores[t].size() < kMinRuns)
-        few += (few.empty() ? "" : ", ") + g.tasks[t] + " (" + std::to_string(g.scores[t].size()) +
-               ")";
-    if (!few.empty())
-      sum.notes.push_back(g.method + " has fewer than " + std::to_string(kMinRuns) + " runs on " +
-                          few + ": the intervals are wide and unreliable");
-    if (g.tasks.size() < sum.tasks.size())
-      sum.notes.push_back(g.method + " has runs on " + std::to_string(g.tasks.size()) + " of " +
-                          std::to_string(sum.tasks.size()) +
-                          " tasks: its aggregates cover those only, its probabilities of "
-                          "improvement the tasks it shares");
-    bool mean_curves = false;
-    for (const auto& task_runs : g.runs)
-      for (const AggregateRun* r : task_runs) mean_curves = mean_curves || r->mean_curve;
-    if (mean_curves)
-      sum.notes.push_back(g.method +
-                          ": a cell of several replicates contributes its mean learning curve as "
-                          "one run to the IQM over steps");
-  }
+  sum.notes = aggregate_notes(groups, sum.tasks.size());
   const core::BootstrapOptions base{
       .resamples = settings.resamples, .seed = settings.seed, .confidence = 0.95};
-
-  core::AtomicFile file(report.path() / "aggregate.csv");
-  core::CsvWriter csv(file.stream(), {"statistic", "method", "versus", "value", "ci_lower",
-                                      "ci_upper", "tasks", "runs", "resamples"});
   std::ostringstream md;
-  md << "Aggregates of the normalised final evaluation return across " << sum.tasks.size()
-     << " task" << (sum.tasks.size() == 1 ? "" : "s")
-     << ", with 95% stratified bootstrap intervals (" << settings.resamples
-     << " resamples of the runs within each task, seed " << settings.seed
-     << "). Higher is better, except the optimality gap:\n\n"
-        "| method | tasks | runs | mean | median | IQM | optimality gap |\n"
-        "|---|---|---|---|---|---|---|\n";
-  for (std::size_t m = 0; m < groups.size(); ++m) {
-    const MethodRuns& g = groups[m];
-    core::BootstrapOptions o = base;
-    o.seed = core::derive_seed(base.seed, {1, m});
-    const auto est = core::aggregates_with_intervals(g.scores, o);
-    md << "| " << g.method << " | " << g.tasks.size() << " | " << g.count;
-    for (std::size_t k = 0; k < core::kAggregates; ++k) {
-      csv.write(std::string(core::aggregate_name(static_cast<core::Aggregate>(k))), g.method, "",
-                est[k].value, est[k].lower, est[k].upper, g.tasks.size(), g.count,
-                settings.resamples);
-      md << " | " << interval(est[k]);
-    }
-    md << " |\n";
-  }
-  if (groups.size() > 1) {
-    md << "\nProbability of improvement P(row > column): the chance that a run of the row's "
-          "method on a task scores higher than one of the column's, averaged over the tasks both "
-          "hold, with its 95% interval:\n\n| P(row > column) |";
-    for (const MethodRuns& g : groups) md << " " << g.method << " |";
-    md << "\n|---|";
-    for (std::size_t j = 0; j < groups.size(); ++j) md << "---|";
-    md << "\n";
-    for (std::size_t i = 0; i < groups.size(); ++i) {
-      md << "| " << groups[i].method << " |";
-      for (std::size_t j = 0; j < groups.size(); ++j) {
-        const auto [x, y] = shared_tasks(groups[i], groups[j]);
-        if (i == j || x.empty()) {
-          md << " – |";
-          continue;
-        }
-        core::BootstrapOptions o = base;
-        o.seed = core::derive_seed(base.seed, {2, i, j});
-        const core::Estimate e = core::probability_of_improvement_interval(x, y, o);
-        std::size_t n = 0;
-        for (const auto& t : x) n += t.size();
-        csv.write("probability_of_improvement", groups[i].method, groups[j].method, e.value,
-                  e.lower, e.upper, x.size(), n, settings.resamples);
-        md << " " << interval(e) << " |";
-      }
-      md << "\n";
-    }
-  }
-  file.commit();
-
-  // performance profiles over a tau grid spanning [0, 1] and every score
-  double lo = 0.0, hi = 1.0;
-  for (const MethodRuns& g : groups)
-    for (const auto& t : g.scores)
-      for (double v : t) {
-        lo = std::min(lo, v);
-        hi = std::max(hi, v);
-      }
-  std::vector<double> taus;
-  for (std::size_t k = 0; k < kProfilePoints; ++k)
-    taus.push_back(lo + (hi - lo) * static_cast<double>(k) / (kProfilePoints - 1));
-  {
-    core::AtomicFile pf(report.path() / "aggregate_profiles.csv");
-    core::CsvWriter pcsv(pf.stream(), {"method", "tau", "fraction", "ci_lower", "ci_upper"});
-    std::ostringstream dat;
-    std::vector<std::string> titles;
-    for (std::size_t m = 0; m < groups.size(); ++m) {
-      core::BootstrapOptions o = base;
-      o.seed = core::derive_seed(base.seed, {3, m});
-      const auto p = core::performance_profile(groups[m].scores, taus, o);
-      dat << "# " << gnuplot_line(groups[m].method) << "\n";
-      for (std::size_t k = 0; k < taus.size(); ++k) {
-        pcsv.write(groups[m].method, taus[k], p[k].value, p[k].lower, p[k].upper);
-        dat << core::format_double(taus[k]) << " " << core::format_double(p[k].value) << " "
-            << core::format_double(p[k].lower) << " " << core::format_double(p[k].upper) << "\n";
-      }
-      dat << "\n\n";
-      titles.push_back(groups[m].method);
-    }
-    pf.commit();
-    draw_interval_bands(
-        report,
-        {"aggregate_profiles", "normalised score τ", "fraction of runs with score > τ",
-         "performance profiles (95% stratified bootstrap bands)", "set yrange [0:1.02]\n"},
-        titles, dat.str());
-  }
-  {
-    core::AtomicFile cf(report.path() / "aggregate_curves.csv");
-    core::CsvWriter ccsv(cf.stream(), {"method", "x", "iqm", "ci_lower", "ci_upper", "runs"});
-    std::ostringstream dat;
-    std::vector<std::string> titles;
-    std::vector<std::vector<CurvePoint>> curves;
-    for (std::size_t m = 0; m < groups.size(); ++m) {
-      curves.push_back(iqm_curve(groups[m], ranges, base, m));
-      if (curves.back().empty()) continue;
-      dat << "# " << gnuplot_line(groups[m].method) << "\n";
-      for (const CurvePoint& c : curves.back()) {
-        ccsv.write(groups[m].method, c.x, c.iqm.value, c.iqm.lower, c.iqm.upper, c.runs);
-        dat << core::format_double(c.x) << " " << core::format_double(c.iqm.value) << " "
-            << core::format_double(c.iqm.lower) << " " << core::format_double(c.iqm.upper) << "\n";
-      }
-      dat << "\n\n";
-      titles.push_back(groups[m].method);
-    }
-    cf.commit();
-    if (!titles.empty())
-      draw_interval_bands(
-          report,
-          {"aggregate_iqm", "agent steps", "IQM of normalised return",
-           "interquartile mean over runs and tasks (95% stratified bootstrap band)", ""},
-          titles, dat.str());
-    // the IQM at up to 6 x of the longest curve, for aggregate.md
-    std::size_t longest = 0;
-    for (std::size_t m = 0; m < curves.size(); ++m)
-      if (curves[m].size() > curves[longest].size()) longest = m;
-    if (!curves.empty() && !curves[longest].empty()) {
-      std::vector<double> xs;
-      const auto& c = curves[longest];
-      const std::size_t stride = std::max<std::size_t>(1, (c.size() + 5) / 6);
-      for (std::size_t k = 0; k < c.size(); ++k)
-        if ((c.size() - 1 - k) % stride == 0) xs.push_back(c[k].x);
-      md << "\nIQM of the normalised evaluation return at agent steps (95% interval):\n\n"
-            "| method |";
-      for (double x : xs) md << " " << core::format_double(x) << " |";
-      md << "\n|---|";
-      for (std::size_t k = 0; k < xs.size(); ++k) md << "---|";
-      md << "\n";
-      for (std::size_t m = 0; m < groups.size(); ++m) {
-        md << "| " << groups[m].method << " |";
-        for (double x : xs) {
-          const auto it = std::find_if(curves[m].begin(), curves[m].end(),
-                                       [&](const CurvePoint& p) { return p.x == x; });
-          md << " " << (it == curves[m].end() ? "–" : interval(it->iqm)) << " |";
-        }
-        md << "\n";
-      }
-    }
-  }
+  write_aggregate_table(report, groups, settings, base, sum.tasks.size(), md);
+  write_profiles(report, groups, base);
+  write_iqm_curves(report, groups, ranges, base, md);
   md << "\nScores are normalised per task as (return − low) / (high − low):\n\n"
         "| task | low | high | source |\n|---|---|---|---|\n";
   for (const std::string& t : sum.tasks)

@@ -161,6 +161,21 @@ core::Config cell_config(const SweepPlan& plan, const SweepCell& cell, YAML::Nod
   return cfg;
 }
 
+namespace {
+
+// The spec's normalize: ranges into sweep.yaml y, as [LOW, HIGH] per task.
+void add_normalize_yaml(const SweepSpec& spec, YAML::Node& y) {
+  for (const auto& [task, r] : spec.normalize) {
+    YAML::Node range(YAML::NodeType::Sequence);
+    range.SetStyle(YAML::EmitterStyle::Flow);
+    range.push_back(core::format_double(r.low));
+    range.push_back(core::format_double(r.high));
+    y["normalize"][task] = range;
+  }
+}
+
+}  // namespace
+
 YAML::Node plan_to_yaml(const SweepPlan& plan) {
   YAML::Node y(YAML::NodeType::Map);
   y["format"] = "maxinfo sweep 1";
@@ -196,13 +211,7 @@ YAML::Node plan_to_yaml(const SweepPlan& plan) {
   y["resources"]["cpus"] = plan.spec.resources.cpus;
   y["resources"]["mem"] = plan.spec.resources.mem;
   y["resources"]["time"] = plan.spec.resources.time;
-  for (const auto& [task, r] : plan.spec.normalize) {
-    YAML::Node range(YAML::NodeType::Sequence);
-    range.SetStyle(YAML::EmitterStyle::Flow);
-    range.push_back(core::format_double(r.low));
-    range.push_back(core::format_double(r.high));
-    y["normalize"][task] = range;
-  }
+  add_normalize_yaml(plan.spec, y);
   YAML::Node variants(YAML::NodeType::Sequence);
   for (const SweepVariant& v : plan.variants) {
     YAML::Node vn(YAML::NodeType::Map);
