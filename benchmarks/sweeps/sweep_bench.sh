@@ -13,6 +13,16 @@ M="$(realpath "${1:-build/ci/bin/maxinfo}")"
 W="$(mktemp -d /tmp/maxinfo-sweep-bench.XXXXXX)"
 trap 'rm -rf "$W"' EXIT
 now() { date +%s.%N; }
+# time_collect TEXT DIR: `sweep collect DIR` three times under GNU time, a line "TEXT, round N:
+# S s, peak RSS M MB" each (performance_page.py reads these lines).
+time_collect() {
+  for round in 1 2 3; do
+    /usr/bin/time -f '%e %M' -o "$W/time.txt" "$M" sweep collect --quiet "$2" > /dev/null
+    read -r secs kb < "$W/time.txt"
+    printf '%s, round %d: %.2f s, peak RSS %d MB (target < 3 s)\n' "$1" "$round" "$secs" \
+      $((kb / 1024))
+  done
+}
 echo "maxinfo: $M ($("$M" --version)); $(nproc) cores; $(date -u +%FT%TZ)"
 
 # 1. parallel efficiency: 8 cells, 3 rounds alternating --jobs 1 and --jobs 2, median ratio.
@@ -95,12 +105,7 @@ for d in "$W"/big/cells/*; do
   [ -e "$d/sweep_result.json" ] || cp "$W/big/cells/000/sweep_result.json" "$d/"
 done
 sync
-for round in 1 2 3; do
-  /usr/bin/time -f '%e %M' -o "$W/time.txt" "$M" sweep collect --quiet "$W/big" > /dev/null
-  read -r secs kb < "$W/time.txt"
-  printf '   collect over 500 cells, round %d: %.2f s, peak RSS %d MB (target < 3 s)\n' \
-    "$round" "$secs" $((kb / 1024))
-done
+time_collect "   collect over 500 cells" "$W/big"
 
 # 4. collect with the aggregate across tasks over 500 deep cells (5 tasks x 4 agents x 25 seeds),
 # default 2000 bootstrap resamples: each cell's sweep_result.json (a final return and a 25-point
@@ -128,9 +133,4 @@ for i, folder in enumerate(sorted(os.listdir(f"{d}/cells"))):
               open(f"{d}/cells/{folder}/sweep_result.json", "w"))
 PY
 sync
-for round in 1 2 3; do
-  /usr/bin/time -f '%e %M' -o "$W/time.txt" "$M" sweep collect --quiet "$W/deep" > /dev/null
-  read -r secs kb < "$W/time.txt"
-  printf '4. collect with the aggregate over 500 deep cells, round %d: %.2f s, peak RSS %d MB (target < 3 s)\n' \
-    "$round" "$secs" $((kb / 1024))
-done
+time_collect "4. collect with the aggregate over 500 deep cells" "$W/deep"
