@@ -161,6 +161,8 @@ TEST(SweepAggregate, BadNormalizeEntriesAreRefusedNamingTheKey) {
   EXPECT_EQ(ex::parse_normalize(YAML::Load("{t: [-1, 1.5]}"), "f").at("t").low, -1.0);
 }
 
+// Planning a deep sweep hands over to maxinfo-deep, which the sanitizer build does not build.
+#if MAXINFO_TEST_DEEP_BINARY
 // Plans a deep sweep from `text` into dir/name and writes every cell's result with final
 // returns finals(variant, seed).
 template <class Finals>
@@ -241,6 +243,8 @@ TEST(SweepAggregate, CollectAggregatesADeepSweepAcrossTasksAndWithAnotherSweep) 
       run_maxinfo("sweep collect " + dir.str("sw") + " --with " + dir.path().string()).exit_code,
       2);
 }
+
+#endif  // MAXINFO_TEST_DEEP_BINARY
 
 TEST(SweepAggregate, ABadNormalizeInASweepFileExitsTwoNamingTheKey) {
   TempDir dir("aggregate-bad");
