@@ -9,29 +9,23 @@
 namespace maxinfo::experiments {
 
 const std::vector<ScoreRange>& score_ranges() {
-  // dm_control: a reward in [0, 1] on each of 1000 physics steps, whatever the action repeat.
-  static const std::string dmc = "dm_control: reward in [0, 1] per physics step, 1000 steps";
-  static const std::vector<ScoreRange> table = {
-      // −(θ² + .1 θ̇² + .001 u²) ≥ −(π² + .1·8² + .001·2²) = −16.2736 per step, 200 steps
-      {"pendulum", -3254.7392, 0.0,
-       "gym Pendulum-v1: the reward's bounds (|θ| ≤ π, |θ̇| ≤ 8, |u| ≤ 2) over 200 steps"},
-      // at worst −.1 u² with |u| ≤ 1 on all 999 steps; at best the goal's 100
-      {"mountaincar-continuous", -99.9, 100.0,
-       "gym MountainCarContinuous-v0: −.1 per step at full throttle for 999 steps, 100 at the "
-       "goal"},
-      {"pendulum-swingup", 0.0, 1000.0, dmc},
-      {"cartpole-balance", 0.0, 1000.0, dmc},
-      {"cartpole-balance_sparse", 0.0, 1000.0, dmc},
-      {"cartpole-swingup", 0.0, 1000.0, dmc},
-      {"cartpole-swingup_sparse", 0.0, 1000.0, dmc},
-      {"point_mass-easy", 0.0, 1000.0, dmc},
-      {"reacher-easy", 0.0, 1000.0, dmc},
-      {"reacher-hard", 0.0, 1000.0, dmc},
-      {"cheetah-run", 0.0, 1000.0, dmc},
-      {"acrobot-swingup", 0.0, 1000.0, dmc},
-      {"acrobot-swingup_sparse", 0.0, 1000.0, dmc},
-      {"ball_in_cup-catch", 0.0, 1000.0, dmc},
-  };
+  static const std::vector<ScoreRange> table = [] {
+    std::vector<ScoreRange> t = {
+        // −(θ² + .1 θ̇² + .001 u²) ≥ −(π² + .1·8² + .001·2²) = −16.2736 per step, 200 steps
+        {"pendulum", -3254.7392, 0.0,
+         "gym Pendulum-v1: the reward's bounds (|θ| ≤ π, |θ̇| ≤ 8, |u| ≤ 2) over 200 steps"},
+        // at worst −.1 u² with |u| ≤ 1 on all 999 steps; at best the goal's 100
+        {"mountaincar-continuous", -99.9, 100.0,
+         "gym MountainCarContinuous-v0: −.1 per step at full throttle for 999 steps, 100 at the "
+         "goal"}};
+    // dm_control: a reward in [0, 1] on each of 1000 physics steps, whatever the action repeat
+    for (const char* task :
+         {"pendulum-swingup", "cartpole-balance", "cartpole-balance_sparse", "cartpole-swingup",
+          "cartpole-swingup_sparse", "point_mass-easy", "reacher-easy", "reacher-hard",
+          "acrobot-swingup", "acrobot-swingup_sparse", "ball_in_cup-catch", "cheetah-run"})
+      t.push_back({task, 0.0, 1000.0, "dm_control: reward in [0, 1] per physics step, 1000 steps"});
+    return t;
+  }();
   return table;
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "cli_helpers.hpp"
 #include "experiments/sweep.hpp"
@@ -244,6 +245,20 @@ TEST(SweepAggregate, CollectAggregatesADeepSweepAcrossTasksAndWithAnotherSweep) 
       2);
 }
 
+// Every registered task has a score range, so a sweep over it gets its aggregate.
+TEST(SweepAggregate, EveryRegisteredTaskHasAScoreRange) {
+  const CommandOutput list = run_maxinfo("list envs --markdown");
+  ASSERT_EQ(list.exit_code, 0) << list.output;
+  std::size_t tasks = 0;
+  std::istringstream rows(list.output);
+  for (std::string row; std::getline(rows, row);) {
+    if (row.rfind("| `", 0) != 0) continue;
+    const std::string task = row.substr(3, row.find('`', 3) - 3);
+    ++tasks;
+    EXPECT_TRUE(ex::find_score_range(task).has_value()) << task;
+  }
+  EXPECT_EQ(tasks, ex::score_ranges().size());
+}
 #endif  // MAXINFO_TEST_DEEP_BINARY
 
 TEST(SweepAggregate, ABadNormalizeInASweepFileExitsTwoNamingTheKey) {
