@@ -1,7 +1,8 @@
 # maxinfo::deep: environments (classic control and dm_control-style MuJoCo tasks) so far.
 maxinfo_add_module(deep COMPONENT deep
   SOURCES envs/environment.cpp envs/rewards.cpp envs/classic_control.cpp envs/mujoco_env.cpp
-          envs/dm_control_tasks.cpp envs/registry.cpp render/offscreen_renderer.cpp
+          envs/dm_control_tasks.cpp envs/humanoid.cpp envs/quadruped.cpp
+          envs/registry.cpp render/offscreen_renderer.cpp
           render/video_writer.cpp render/episode_recorder.cpp
   PUBLIC maxinfo::core Eigen3::Eigen mujoco::mujoco)
 # The tasks' default MJCF files: found at run time in share/maxinfo/assets beside or above the

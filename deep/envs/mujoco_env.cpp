@@ -93,6 +93,7 @@ void check_model_names(const mjModel* model, const ModelRequirements& needs,
   check(mjOBJ_BODY, "body", needs.bodies);
   check(mjOBJ_GEOM, "geom", needs.geoms);
   check(mjOBJ_SITE, "site", needs.sites);
+  check(mjOBJ_SENSOR, "sensor", needs.sensors);
   if (!missing.empty()) {
     usage_fail("env.model '" + file + "' cannot serve task " + task + ": it lacks " + missing);
   }
@@ -102,6 +103,10 @@ int object_id(const mjModel* model, mjtObj type, const std::string& name) {
   const int id = mj_name2id(model, type, name.c_str());
   if (id < 0) fail("MuJoCo model has no object named '" + name + "'");
   return id;
+}
+
+int sensor_address(const mjModel* model, const std::string& name) {
+  return model->sensor_adr[object_id(model, mjOBJ_SENSOR, name)];
 }
 
 MujocoEnvironment::MujocoEnvironment(std::string name, ModelPtr model, std::string model_file,
@@ -116,17 +121,19 @@ MujocoEnvironment::MujocoEnvironment(std::string name, ModelPtr model, std::stri
   if (n_sub_steps < 1 || step_limit < 1) fail(name_ + ": n_sub_steps and step_limit must be >= 1");
   check_model_names(model_.get(), needs, name_, model_file_);
   const mjModel* m = model_.get();
-  // actions in [-1, 1] go straight to ctrl, so every actuator must have exactly that range
+  // actions in [-1, 1] map onto each actuator's ctrlrange, so every actuator needs one
+  ctrl_mid_.resize(m->nu);
+  ctrl_half_.resize(m->nu);
   for (int i = 0; i < m->nu; ++i) {
     const char* an = mj_id2name(m, mjOBJ_ACTUATOR, i);
-    if (!m->actuator_ctrllimited[i] || m->actuator_ctrlrange[2 * i] != -1.0 ||
-        m->actuator_ctrlrange[2 * i + 1] != 1.0) {
+    const double lo = m->actuator_ctrlrange[2 * i], hi = m->actuator_ctrlrange[2 * i + 1];
+    if (!m->actuator_ctrllimited[i] || !(lo < hi)) {
       usage_fail("env.model '" + model_file_ + "': actuator '" + (an ? an : "?") +
-                 "' must have ctrllimited=\"true\" ctrlrange=\"-1 1\" (actions are in [-1, 1])");
+                 "' must have ctrllimited=\"true\" and a ctrlrange LOW < HIGH (actions in [-1, 1] " +
+                 "are mapped onto it)");
     }
-  }
-  if (m->na != 0) {
-    usage_fail("env.model '" + model_file_ + "': actuators with activation state are unsupported");
+    ctrl_mid_[i] = 0.5 * (lo + hi);
+    ctrl_half_[i] = 0.5 * (hi - lo);
   }
   data_.reset(mj_makeData(m));
   if (!data_) fail(name_ + ": mj_makeData failed");
@@ -136,6 +143,16 @@ MujocoEnvironment::MujocoEnvironment(std::string name, ModelPtr model, std::stri
 }
 
 MujocoEnvironment::~MujocoEnvironment() = default;
+
+mjModel* MujocoEnvironment::own_model() {
+  if (own_ == nullptr) {
+    mjModel* copy = mj_copyModel(nullptr, model_.get());
+    if (copy == nullptr) fail(name_ + ": mj_copyModel failed");
+    model_ = ModelPtr(copy, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
+    own_ = copy;
+  }
+  return own_;
+}
 
 Eigen::VectorXd MujocoEnvironment::reset(std::uint64_t seed) {
   const mjModel* m = model_.get();
@@ -159,7 +176,7 @@ StepResult MujocoEnvironment::step(const Eigen::VectorXd& action) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   const Eigen::VectorXd a = checked_clipped_action(act_spec_, action, name_);
-  for (int i = 0; i < m->nu; ++i) d->ctrl[i] = a[i];
+  for (int i = 0; i < m->nu; ++i) d->ctrl[i] = ctrl_mid_[i] + ctrl_half_[i] * a[i];
 
   constexpr std::array<int, 3> kBad{mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC};
   std::array<int, 3> before{};
@@ -204,6 +221,16 @@ void MujocoEnvironment::set_state(const Eigen::VectorXd& qpos, const Eigen::Vect
 void MujocoEnvironment::randomize_limited_and_rotational_joints(core::Rng& rng) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
+  // a quaternion from four draws, normalised in place
+  auto quaternion = [](double* q, auto&& draw) {
+    double norm = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      q[k] = draw();
+      norm += q[k] * q[k];
+    }
+    norm = std::sqrt(norm);
+    for (int k = 0; k < 4; ++k) q[k] /= norm;
+  };
   for (int j = 0; j < m->njnt; ++j) {
     const int type = m->jnt_type[j];
     const int adr = m->jnt_qposadr[j];
@@ -213,8 +240,13 @@ void MujocoEnvironment::randomize_limited_and_rotational_joints(core::Rng& rng) 
       } else if (type == mjJNT_HINGE) {
         d->qpos[adr] = uniform(rng, -std::numbers::pi, std::numbers::pi);
       }
+    } else if (type == mjJNT_BALL && !m->jnt_limited[j]) {
+      quaternion(d->qpos + adr, [&] { return core::standard_normal(rng); });
+    } else if (type == mjJNT_FREE) {
+      // dm_control draws the free joint's quaternion from U[0, 1)^4, not uniformly on S^3
+      quaternion(d->qpos + adr + 3, [&] { return core::uniform01(rng); });
     } else {
-      fail(name_ + ": ball and free joints are not randomised by this port");
+      fail(name_ + ": limited ball joints are not randomised by this port");
     }
   }
 }

@@ -6,8 +6,10 @@
 // shared by several environments (tasks keep per-episode choices such as reacher's target in
 // the task, never in the model); each environment owns its mutable mjData.
 //
-// step(a): a is checked and clipped to [-1, 1] and written to ctrl (MuJoCo >= 2.2.1 does not
-// clamp ctrl in place, and rewards read ctrl); then n sub-steps: with RK4 mj_step n times,
+// step(a): a is checked and clipped to [-1, 1] and mapped affinely onto each actuator's
+// ctrlrange (the identity for [-1, 1]; the official code's action-rescaling wrapper), then
+// written to ctrl (MuJoCo >= 2.2.1 does not clamp ctrl in place, and rewards read ctrl); then
+// n sub-steps: with RK4 mj_step n times,
 // otherwise mj_step2 once (the previous step left the position/velocity stages computed) and
 // mj_step n-1 times; then mj_step1, so that xmat, xpos, geom_xpos and sensordata describe the
 // new qpos/qvel before the reward and observation are read. After step_limit steps the episode
@@ -15,8 +17,11 @@
 // warning from MuJoCo (it silently resets the state) is an Error.
 //
 // reset(seed): mj_resetData (ctrl = 0), mj_forward, the task's initialize_episode, mj_forward.
-// dm_control runs both forwards with actuation disabled; with ctrl = 0 and motor actuators
-// without activation state this is the same and keeps the model read-only.
+// dm_control runs both forwards with actuation disabled; a forward pass integrates nothing, so
+// with ctrl = 0 and act = 0 this is the same and keeps the model read-only.
+//
+// A task that changes its model per episode (finger's target site, its spinner's damping) calls
+// own_model(): the environment then works on its own copy, and the shared model stays as loaded.
 
 #include <filesystem>
 #include <memory>
@@ -48,6 +53,7 @@ struct ModelRequirements {
   std::vector<std::string> bodies = {};     // body names
   std::vector<std::string> geoms = {};      // geom names
   std::vector<std::string> sites = {};      // site names
+  std::vector<std::string> sensors = {};    // sensor names
 };
 
 // UsageError listing every required name missing from model (loaded from file) for task.
@@ -56,6 +62,9 @@ void check_model_names(const mjModel* model, const ModelRequirements& needs,
 
 // Id of the named object, which must exist (check_model_names first).
 int object_id(const mjModel* model, mjtObj type, const std::string& name);
+
+// The first sensordata index of the named sensor, which must exist (check_model_names first).
+int sensor_address(const mjModel* model, const std::string& name);
 
 // Base of the dm_control-style MuJoCo tasks.
 class MujocoEnvironment : public Environment {
@@ -76,7 +85,7 @@ class MujocoEnvironment : public Environment {
   StepResult step(const Eigen::VectorXd& action) override;
   // n_sub_steps.
   int physics_steps_per_step() const override { return n_sub_steps_; }
-  // The read-only model.
+  // The read-only model (the environment's own copy once the task called own_model()).
   const mjModel* model() const { return model_.get(); }
   // The current state, read-only.
   const mjData* data() const { return data_.get(); }
@@ -100,8 +109,13 @@ class MujocoEnvironment : public Environment {
   virtual double reward() const = 0;
   // Mutable state, for initialize_episode.
   mjData* mutable_data() { return data_.get(); }
-  // dm_control's randomize_limited_and_rotational_joints for hinge and slide joints: limited ~
-  // U(range), unlimited hinge ~ U(-pi, pi); ball and free joints are an Error (none in our tasks).
+  // The environment's own mutable copy of the model (made on the first call), for tasks that
+  // change model values per episode; model() returns it from then on.
+  mjModel* own_model();
+  // dm_control's randomize_limited_and_rotational_joints: limited hinge and slide ~ U(range),
+  // unlimited hinge ~ U(-pi, pi), unlimited ball joint a normalised N(0, I_4) quaternion, free
+  // joint's quaternion a normalised U[0, 1)^4 (dm_control's draw; its position is kept); a
+  // limited ball joint is an Error (no task here has one).
   void randomize_limited_and_rotational_joints(core::Rng& rng);
 
  private:
@@ -112,7 +126,9 @@ class MujocoEnvironment : public Environment {
   ModelPtr model_;
   std::string model_file_;
   std::unique_ptr<mjData, DataDeleter> data_;
+  mjModel* own_ = nullptr;  // model_ once own_model() made the copy
   BoxSpec obs_spec_, act_spec_;
+  Eigen::VectorXd ctrl_mid_, ctrl_half_;  // ctrl = mid + half * action
   int n_sub_steps_;
   int step_limit_;
   int steps_ = 0;

@@ -8,6 +8,8 @@
 #include "maxinfo/core/registry.hpp"
 #include "maxinfo/deep/envs/classic_control.hpp"
 #include "maxinfo/deep/envs/dm_control_tasks.hpp"
+#include "maxinfo/deep/envs/humanoid.hpp"
+#include "maxinfo/deep/envs/quadruped.hpp"
 
 namespace maxinfo::deep {
 namespace {
@@ -155,7 +157,8 @@ std::vector<Entry> mujoco_entries() {
 // The built-in tasks: gym classic control first, then the MuJoCo tasks.
 std::vector<Entry> builtin_entries() {
   std::vector<Entry> all = classic_control_entries();
-  for (Entry& e : mujoco_entries()) all.push_back(std::move(e));
+  for (auto* entries : {&mujoco_entries, &humanoid_entries, &quadruped_entries})
+    for (Entry& e : (*entries)()) all.push_back(std::move(e));
   return all;
 }
 
@@ -200,7 +203,7 @@ std::unique_ptr<Environment> make_environment(const std::string& name,
     return e.make(nullptr, "");
   }
   const std::string file = model_file.empty() ? (asset_dir() / e.info.asset).string() : model_file;
-  return e.make(load_mujoco_model(file), file);
+  return e.make(e.load ? e.load(file) : load_mujoco_model(file), file);
 }
 
 }  // namespace maxinfo::deep

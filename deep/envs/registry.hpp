@@ -28,6 +28,9 @@ struct EnvironmentInfo {
 struct EnvironmentEntry {
   EnvironmentInfo info;
   std::function<std::unique_ptr<Environment>(ModelPtr model, std::string file)> make{};
+  // Loads the task's MJCF file (ours or env.model's); empty: load_mujoco_model. For tasks whose
+  // model dm_control edits before compiling it.
+  std::function<ModelPtr(const std::string& file)> load{};
 };
 
 // Adds a task to the one core::Registry of tasks (call it from a static initialiser of its

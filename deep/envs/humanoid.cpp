@@ -1,0 +1,9 @@
+#include "maxinfo/deep/envs/humanoid.hpp"
+
+namespace maxinfo::deep {
+
+std::vector<EnvironmentEntry> humanoid_entries() {
+  return {};
+}
+
+}  // namespace maxinfo::deep

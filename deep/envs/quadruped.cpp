@@ -1,0 +1,9 @@
+#include "maxinfo/deep/envs/quadruped.hpp"
+
+namespace maxinfo::deep {
+
+std::vector<EnvironmentEntry> quadruped_entries() {
+  return {};
+}
+
+}  // namespace maxinfo::deep
