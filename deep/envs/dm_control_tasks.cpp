@@ -372,4 +372,222 @@ bool BallInCup::in_target() const {
   return true;
 }
 
+// ---------------------------------------------------------------------------- finger
+
+namespace {
+
+constexpr double kFingerSpinVelocity = 15.0;  // dm_control finger _SPIN_VELOCITY
+constexpr double kFingerSpinDamping = 0.03;   // the spinner's damping in finger-spin
+constexpr int kFingerMaxResets = 1000;        // dm_control's _set_random_joint_angles attempts
+
+// UsageError unless model (from file) has nq and nv as task needs.
+void require_dofs(const mjModel* m, const std::string& file, const std::string& task, int nq,
+                  int nv) {
+  if (m->nq != nq || m->nv != nv)
+    usage_fail("env.model '" + file + "' cannot serve task " + task +
+               ": it has nq = " + std::to_string(m->nq) + ", nv = " + std::to_string(m->nv) +
+               " (needs " + std::to_string(nq) + " and " + std::to_string(nv) + ")");
+}
+
+}  // namespace
+
+Finger::Finger(ModelPtr model, std::string model_file, std::string name, double target_radius)
+    : MujocoEnvironment(
+          std::move(name), std::move(model), std::move(model_file),
+          {.joints = {"proximal", "distal", "hinge"},
+           .actuators = {"proximal", "distal"},
+           .geoms = {"cap1"},
+           .sites = {"tip", "target", "touchtop", "touchbottom"},
+           .sensors = {"proximal", "distal", "proximal_velocity", "distal_velocity",
+                       "hinge_velocity", "tip", "target", "spinner", "touchtop", "touchbottom"}},
+          target_radius > 0.0 ? 12 : 9, 2),
+      target_radius_(target_radius) {
+  // the copy is made here, before anyone (a renderer) holds the model
+  mjModel* m = own_model();
+  hinge_joint_ = object_id(m, mjOBJ_JOINT, "hinge");
+  target_site_ = object_id(m, mjOBJ_SITE, "target");
+  cap1_geom_ = object_id(m, mjOBJ_GEOM, "cap1");
+  proximal_adr_ = sensor_address(m, "proximal");
+  distal_adr_ = sensor_address(m, "distal");
+  proximal_vel_adr_ = sensor_address(m, "proximal_velocity");
+  distal_vel_adr_ = sensor_address(m, "distal_velocity");
+  hinge_vel_adr_ = sensor_address(m, "hinge_velocity");
+  tip_adr_ = sensor_address(m, "tip");
+  target_adr_ = sensor_address(m, "target");
+  spinner_adr_ = sensor_address(m, "spinner");
+  touchtop_adr_ = sensor_address(m, "touchtop");
+  touchbottom_adr_ = sensor_address(m, "touchbottom");
+  if (target_radius_ == 0.0) {
+    // spin: a freer spinner, and neither the target nor the tip is drawn
+    m->dof_damping[m->jnt_dofadr[hinge_joint_]] = kFingerSpinDamping;
+    m->site_rgba[4 * target_site_ + 3] = 0.0f;
+    m->site_rgba[4 * object_id(m, mjOBJ_SITE, "tip") + 3] = 0.0f;
+  }
+}
+
+void Finger::initialize_episode(core::Rng& rng) {
+  mjModel* m = own_model();
+  mjData* d = mutable_data();
+  if (target_radius_ > 0.0) {
+    // the target on the circle the tip sweeps: radius = cap1's size summed, as dm_control
+    const double angle = uniform(rng, -std::numbers::pi, std::numbers::pi);
+    const double hinge_x = d->xanchor[3 * hinge_joint_], hinge_z = d->xanchor[3 * hinge_joint_ + 2];
+    const double radius = m->geom_size[3 * cap1_geom_] + m->geom_size[3 * cap1_geom_ + 1] +
+                          m->geom_size[3 * cap1_geom_ + 2];
+    m->site_pos[3 * target_site_] = hinge_x + radius * std::sin(angle);
+    m->site_pos[3 * target_site_ + 2] = hinge_z + radius * std::cos(angle);
+    m->site_size[3 * target_site_] = target_radius_;
+  }
+  for (int attempt = 0; attempt < kFingerMaxResets; ++attempt) {
+    randomize_limited_and_rotational_joints(rng);
+    mj_forward(m, d);
+    if (d->ncon == 0) return;
+  }
+  fail(name() + ": no contact-free initial state in " + std::to_string(kFingerMaxResets) +
+       " draws");
+}
+
+Eigen::VectorXd Finger::observation() const {
+  const double* s = data()->sensordata;
+  Eigen::VectorXd obs(observation_spec().size());
+  obs.head(9) << s[proximal_adr_], s[distal_adr_], s[tip_adr_] - s[spinner_adr_],
+      s[tip_adr_ + 2] - s[spinner_adr_ + 2], s[proximal_vel_adr_], s[distal_vel_adr_],
+      s[hinge_vel_adr_], std::log1p(s[touchtop_adr_]), std::log1p(s[touchbottom_adr_]);
+  if (target_radius_ > 0.0) {
+    obs.tail(3) << s[target_adr_] - s[spinner_adr_], s[target_adr_ + 2] - s[spinner_adr_ + 2],
+        dist_to_target();
+  }
+  return obs;
+}
+
+double Finger::dist_to_target() const {
+  const double* s = data()->sensordata;
+  // dm_control's (target − spinner) − (tip − spinner), in x and z
+  const double dx = (s[target_adr_] - s[spinner_adr_]) - (s[tip_adr_] - s[spinner_adr_]);
+  const double dz =
+      (s[target_adr_ + 2] - s[spinner_adr_ + 2]) - (s[tip_adr_ + 2] - s[spinner_adr_ + 2]);
+  return std::sqrt(dx * dx + dz * dz) - model()->site_size[3 * target_site_];
+}
+
+double Finger::reward() const {
+  if (target_radius_ > 0.0) return dist_to_target() <= 0.0 ? 1.0 : 0.0;
+  return data()->sensordata[hinge_vel_adr_] <= -kFingerSpinVelocity ? 1.0 : 0.0;
+}
+
+// ---------------------------------------------------------------------------- hopper
+
+namespace {
+
+constexpr double kHopperStandHeight = 0.6;  // dm_control hopper _STAND_HEIGHT
+constexpr double kHopperHopSpeed = 2.0;     // dm_control hopper _HOP_SPEED
+
+}  // namespace
+
+Hopper::Hopper(ModelPtr model, std::string model_file, bool hopping)
+    : MujocoEnvironment(hopping ? "hopper-hop" : "hopper-stand", std::move(model),
+                        std::move(model_file),
+                        {.joints = {"rootx", "rootz", "rooty", "waist", "hip", "knee", "ankle"},
+                         .actuators = {"waist", "hip", "knee", "ankle"},
+                         .bodies = {"torso", "foot"},
+                         .sensors = {"torso_subtreelinvel", "touch_toe", "touch_heel"}},
+                        15, 4),
+      hopping_(hopping) {
+  const mjModel* m = this->model();
+  require_dofs(m, this->model_file(), name(), 7, 7);
+  torso_body_ = object_id(m, mjOBJ_BODY, "torso");
+  foot_body_ = object_id(m, mjOBJ_BODY, "foot");
+  speed_adr_ = sensor_address(m, "torso_subtreelinvel");
+  toe_adr_ = sensor_address(m, "touch_toe");
+  heel_adr_ = sensor_address(m, "touch_heel");
+}
+
+void Hopper::initialize_episode(core::Rng& rng) {
+  randomize_limited_and_rotational_joints(rng);
+}
+
+Eigen::VectorXd Hopper::observation() const {
+  const mjData* d = data();
+  Eigen::VectorXd obs(15);
+  for (int i = 1; i < 7; ++i) obs[i - 1] = d->qpos[i];
+  for (int i = 0; i < 7; ++i) obs[6 + i] = d->qvel[i];
+  obs[13] = std::log1p(d->sensordata[toe_adr_]);
+  obs[14] = std::log1p(d->sensordata[heel_adr_]);
+  return obs;
+}
+
+double Hopper::height() const {
+  return data()->xipos[3 * torso_body_ + 2] - data()->xipos[3 * foot_body_ + 2];
+}
+
+double Hopper::reward() const {
+  const mjData* d = data();
+  const double standing = tolerance(height(), kHopperStandHeight, 2.0);
+  if (hopping_) {
+    return standing * tolerance(d->sensordata[speed_adr_], kHopperHopSpeed,
+                                std::numeric_limits<double>::infinity(), kHopperHopSpeed / 2,
+                                Sigmoid::linear, 0.5);
+  }
+  double control = 0.0;
+  for (int i = 0; i < model()->nu; ++i) control += small_control_term(d->ctrl[i]);
+  return standing * (control / model()->nu + 4.0) / 5.0;
+}
+
+// ---------------------------------------------------------------------------- walker
+
+namespace {
+
+constexpr double kWalkerStandHeight = 1.2;  // dm_control walker _STAND_HEIGHT
+constexpr int kXX = 0;                      // row-major xmat entry xx
+
+}  // namespace
+
+Walker::Walker(ModelPtr model, std::string model_file, std::string name, double move_speed)
+    : MujocoEnvironment(std::move(name), std::move(model), std::move(model_file),
+                        {.joints = {"rootz", "rootx", "rooty", "right_hip", "right_knee",
+                                    "right_ankle", "left_hip", "left_knee", "left_ankle"},
+                         .actuators = {"right_hip", "right_knee", "right_ankle", "left_hip",
+                                       "left_knee", "left_ankle"},
+                         .bodies = {"torso"},
+                         .sensors = {"torso_subtreelinvel"}},
+                        24, 10),
+      move_speed_(move_speed) {
+  const mjModel* m = this->model();
+  require_dofs(m, this->model_file(), this->name(), 9, 9);
+  if (m->nbody != 8)
+    usage_fail("env.model '" + this->model_file() + "' cannot serve task " + this->name() +
+               ": it has " + std::to_string(m->nbody - 1) + " bodies (needs 7: the observation " +
+               "holds two entries of each one's orientation)");
+  torso_body_ = object_id(m, mjOBJ_BODY, "torso");
+  speed_adr_ = sensor_address(m, "torso_subtreelinvel");
+}
+
+void Walker::initialize_episode(core::Rng& rng) {
+  randomize_limited_and_rotational_joints(rng);
+}
+
+Eigen::VectorXd Walker::observation() const {
+  const mjData* d = data();
+  Eigen::VectorXd obs(24);
+  for (int b = 1; b < 8; ++b) {
+    obs[2 * (b - 1)] = d->xmat[9 * b + kXX];
+    obs[2 * (b - 1) + 1] = d->xmat[9 * b + kXZ];
+  }
+  obs[14] = d->xpos[3 * torso_body_ + 2];
+  for (int i = 0; i < 9; ++i) obs[15 + i] = d->qvel[i];
+  return obs;
+}
+
+double Walker::reward() const {
+  const mjData* d = data();
+  const double inf = std::numeric_limits<double>::infinity();
+  const double standing =
+      tolerance(d->xpos[3 * torso_body_ + 2], kWalkerStandHeight, inf, kWalkerStandHeight / 2);
+  const double upright = (1.0 + d->xmat[9 * torso_body_ + kZZ]) / 2.0;
+  const double stand = (3.0 * standing + upright) / 4.0;
+  if (move_speed_ == 0.0) return stand;
+  const double move =
+      tolerance(d->sensordata[speed_adr_], move_speed_, inf, move_speed_ / 2, Sigmoid::linear, 0.5);
+  return stand * (5.0 * move + 1.0) / 6.0;
+}
+
 }  // namespace maxinfo::deep

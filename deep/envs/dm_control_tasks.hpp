@@ -143,4 +143,81 @@ class CheetahRun : public MujocoEnvironment {
   int speed_adr_;  // sensordata index of the torso subtreelinvel x
 };
 
+// finger-spin and finger-turn_{easy,hard}: 2 physics steps of 0.01 s per control step. obs
+// (proximal and distal angles, the spinner tip's x and z from the hinge, the three joint
+// velocities, log1p of the two touch sensors) and, for turn, the target's x and z from the hinge
+// and the signed distance tip to target surface; all read from the model's sensors. spin:
+// reward 1 iff the hinge turns at <= −15 rad/s; the spinner's damping is .03 (the model's .5
+// otherwise). turn: reward 1 iff the tip is inside the target (radius .07 easy, .03 hard),
+// placed each episode at angle ~ U(−π, π) on the circle of radius .13 around the hinge. Episodes
+// start from joint angles drawn (randomize_limited_and_rotational_joints) until nothing touches.
+// The environment changes its own copy of the model (damping, target site), never the shared one.
+class Finger : public MujocoEnvironment {
+ public:
+  // The spin task (target_radius 0) or a turn task on model (needs joints proximal, distal and
+  // hinge, actuators proximal and distal, geom cap1, sites tip, target, touchtop and touchbottom,
+  // and dm_control's sensors proximal, distal, proximal_velocity, distal_velocity,
+  // hinge_velocity, tip, target, spinner, touchtop, touchbottom).
+  Finger(ModelPtr model, std::string model_file, std::string name, double target_radius);
+  // The signed distance of the tip to the target's surface (negative inside).
+  double dist_to_target() const;
+
+ protected:
+  void initialize_episode(core::Rng& rng) override;
+  Eigen::VectorXd observation() const override;
+  double reward() const override;
+
+ private:
+  double target_radius_;  // 0: spin
+  int hinge_joint_, target_site_, cap1_geom_;
+  int proximal_adr_, distal_adr_, proximal_vel_adr_, distal_vel_adr_, hinge_vel_adr_;
+  int tip_adr_, target_adr_, spinner_adr_, touchtop_adr_, touchbottom_adr_;
+};
+
+// hopper-stand and hopper-hop: 4 physics steps of 0.005 s per control step; obs (qpos[1:],
+// qvel, log1p of the toe and heel touch sensors). standing = 1 iff the torso's centre of mass is
+// .6 to 2 above the foot's; stand: standing · (4 + small control)/5; hop: standing ·
+// tolerance(torso subtree x velocity, (2, inf), margin 1, linear, value .5). Episodes start
+// with the limited joints ~ U(range) and rooty ~ U(−π, π).
+class Hopper : public MujocoEnvironment {
+ public:
+  // The task on model (needs joints rootx, rootz, rooty, waist, hip, knee, ankle, actuators
+  // waist, hip, knee, ankle, bodies torso and foot, sensors torso_subtreelinvel, touch_toe,
+  // touch_heel; nq = nv = 7).
+  Hopper(ModelPtr model, std::string model_file, bool hopping);
+  // The torso's centre-of-mass height above the foot's.
+  double height() const;
+
+ protected:
+  void initialize_episode(core::Rng& rng) override;
+  Eigen::VectorXd observation() const override;
+  double reward() const override;
+
+ private:
+  bool hopping_;
+  int torso_body_, foot_body_, speed_adr_, toe_adr_, heel_adr_;
+};
+
+// walker-stand, walker-walk and walker-run: 10 physics steps of 0.0025 s per control step; obs
+// (xx and xz of every body's frame but the world's, the torso's height, qvel). stand reward
+// (3 · tolerance(torso z, (1.2, inf), margin .6) + (1 + torso zz)/2)/4; walk (speed 1) and run
+// (8) multiply it by (5 · tolerance(torso subtree x velocity, (speed, inf), margin speed/2,
+// linear, value .5) + 1)/6. Episodes start with the limited joints ~ U(range), rooty ~ U(−π, π).
+class Walker : public MujocoEnvironment {
+ public:
+  // The task (move_speed 0: stand) on model (needs joints rootz, rootx, rooty, right_hip,
+  // right_knee, right_ankle, left_hip, left_knee, left_ankle, the six actuators of those joints,
+  // body torso, sensor torso_subtreelinvel; nq = nv = 9, 8 bodies).
+  Walker(ModelPtr model, std::string model_file, std::string name, double move_speed);
+
+ protected:
+  void initialize_episode(core::Rng& rng) override;
+  Eigen::VectorXd observation() const override;
+  double reward() const override;
+
+ private:
+  double move_speed_;
+  int torso_body_, speed_adr_;
+};
+
 }  // namespace maxinfo::deep

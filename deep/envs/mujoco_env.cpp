@@ -128,9 +128,10 @@ MujocoEnvironment::MujocoEnvironment(std::string name, ModelPtr model, std::stri
     const char* an = mj_id2name(m, mjOBJ_ACTUATOR, i);
     const double lo = m->actuator_ctrlrange[2 * i], hi = m->actuator_ctrlrange[2 * i + 1];
     if (!m->actuator_ctrllimited[i] || !(lo < hi)) {
-      usage_fail("env.model '" + model_file_ + "': actuator '" + (an ? an : "?") +
-                 "' must have ctrllimited=\"true\" and a ctrlrange LOW < HIGH (actions in [-1, 1] " +
-                 "are mapped onto it)");
+      usage_fail(
+          "env.model '" + model_file_ + "': actuator '" + (an ? an : "?") +
+          "' must have ctrllimited=\"true\" and a ctrlrange LOW < HIGH (actions in [-1, 1] " +
+          "are mapped onto it)");
     }
     ctrl_mid_[i] = 0.5 * (lo + hi);
     ctrl_half_[i] = 0.5 * (hi - lo);

@@ -151,6 +151,78 @@ std::vector<Entry> mujoco_entries() {
            [](ModelPtr m, std::string f) {
              return std::make_unique<CheetahRun>(std::move(m), std::move(f));
            }},
+      {.info = {.name = "finger-spin",
+                .source = "dm_control finger spin",
+                .reward = "1 iff the spinner turns at ≤ −15 rad/s",
+                .asset = "finger.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Finger>(std::move(m), std::move(f), "finger-spin", 0.0);
+           }},
+      {.info = {.name = "finger-turn_easy",
+                .source = "dm_control finger turn_easy",
+                .reward = "1 iff the spinner's tip is inside the target (radius .07)",
+                .asset = "finger.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Finger>(std::move(m), std::move(f), "finger-turn_easy", 0.07);
+           }},
+      {.info = {.name = "finger-turn_hard",
+                .source = "dm_control finger turn_hard",
+                .reward = "1 iff the spinner's tip is inside the target (radius .03)",
+                .asset = "finger.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Finger>(std::move(m), std::move(f), "finger-turn_hard", 0.03);
+           }},
+      {.info = {.name = "hopper-stand",
+                .source = "dm_control hopper stand",
+                .reward = "[torso .6 to 2 above the foot] · (4 + small_control)/5",
+                .asset = "hopper.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Hopper>(std::move(m), std::move(f), false);
+           }},
+      {.info = {.name = "hopper-hop",
+                .source = "dm_control hopper hop",
+                .reward = "[torso .6 to 2 above the foot] · tolerance(v, (2, ∞), margin 1, linear)",
+                .asset = "hopper.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Hopper>(std::move(m), std::move(f), true);
+           }},
+      {.info = {.name = "walker-stand",
+                .source = "dm_control walker stand",
+                .reward = "(3 · tolerance(torso z, (1.2, ∞), margin .6) + (1 + upright)/2)/4",
+                .asset = "walker.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Walker>(std::move(m), std::move(f), "walker-stand", 0.0);
+           }},
+      {.info = {.name = "walker-walk",
+                .source = "dm_control walker walk",
+                .reward = "stand · (5 · tolerance(v, (1, ∞), margin .5, linear) + 1)/6",
+                .asset = "walker.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Walker>(std::move(m), std::move(f), "walker-walk", 1.0);
+           }},
+      {.info = {.name = "walker-run",
+                .source = "dm_control walker run",
+                .reward = "stand · (5 · tolerance(v, (8, ∞), margin 4, linear) + 1)/6",
+                .asset = "walker.xml",
+                .default_action_repeat = 2},
+       .make =
+           [](ModelPtr m, std::string f) {
+             return std::make_unique<Walker>(std::move(m), std::move(f), "walker-run", 8.0);
+           }},
   };
 }
 

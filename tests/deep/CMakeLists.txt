@@ -1,7 +1,7 @@
 # test_deep (label deep): environments, wrappers, dm_control's tolerance, MuJoCo tasks.
 maxinfo_add_test(test_deep LABEL deep
   SOURCES test_rewards.cpp test_environment.cpp test_mujoco_tasks.cpp test_render.cpp
-          test_humanoid_task.cpp test_quadruped_task.cpp
+          test_humanoid_task.cpp test_quadruped_task.cpp test_finger_hopper_walker.cpp
   LIBS maxinfo::deep GTest::gmock)
 target_compile_definitions(test_deep PRIVATE
   MAXINFO_TEST_ASSET_DIR="${PROJECT_SOURCE_DIR}/deep/assets")

@@ -31,7 +31,15 @@ const std::vector<std::string> kMujocoTasks = {"pendulum-swingup",
                                                "cheetah-run",
                                                "acrobot-swingup",
                                                "acrobot-swingup_sparse",
-                                               "ball_in_cup-catch"};
+                                               "ball_in_cup-catch",
+                                               "finger-spin",
+                                               "finger-turn_easy",
+                                               "finger-turn_hard",
+                                               "hopper-stand",
+                                               "hopper-hop",
+                                               "walker-stand",
+                                               "walker-walk",
+                                               "walker-run"};
 
 std::string read(const std::filesystem::path& p) {
   std::ifstream in(p);
