@@ -17,7 +17,7 @@ set_target_properties(maxinfo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINA
 install(TARGETS maxinfo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
 
 if(MAXINFO_WITH_DEEP)
-  add_library(maxinfo_experiments_deep STATIC cmd_deep.cpp deep_list.cpp)
+  add_library(maxinfo_experiments_deep STATIC cmd_deep.cpp deep_list.cpp deep_compare_model.cpp)
   target_link_libraries(maxinfo_experiments_deep PUBLIC maxinfo_experiments maxinfo::deep_train)
   if(MAXINFO_TORCH_PCH)
     target_precompile_headers(maxinfo_experiments_deep REUSE_FROM maxinfo_deep_nets)

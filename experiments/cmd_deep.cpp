@@ -573,6 +573,7 @@ void add_deep_command(CLI::App& app, CommandRunner& runner,
                    "Docs: docs/deep.md");
   add_train_subcommand(*deep_cmd, runner, command_line);
   add_eval_subcommand(*deep_cmd, runner);
+  add_compare_model_subcommand(*deep_cmd, runner);
 }
 
 }  // namespace maxinfo::experiments

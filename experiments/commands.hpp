@@ -53,6 +53,9 @@ void add_deep_command(CLI::App& app, CommandRunner& runner,
 Experiment deep_experiment();
 /// `maxinfo list envs|agents` from the deep registries.
 int list_deep_topic(const std::string& what);
+
+/// `maxinfo deep compare-model`: a task on its built-in MJCF against another MJCF, side by side.
+void add_compare_model_subcommand(CLI::App& deep_cmd, CommandRunner& runner);
 /// `maxinfo list envs|agents --markdown`: the tables of docs/deep.md (experiments/deep_list.cpp).
 int list_deep_markdown(const std::string& what);
 

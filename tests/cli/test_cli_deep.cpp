@@ -585,5 +585,35 @@ TEST(CliDeepVideo, BadVideoRequestsExitTwoNamingWhatIsWrong) {
                 "lookatcart"));
 }
 
+// `deep compare-model`: our hopper against a copy with other whitespace and no comments is
+// identical (exit 0); with one joint damping changed in the 7th digit it differs from the first
+// step (exit 1); a classic-control task has no model to compare (exit 2).
+TEST(CliDeepCompareModel, IdenticalCopyAgreesAndAChangedDampingDiffers) {
+  TempDir dir("deep-compare-model");
+  std::string text = read_file(fs::path(MAXINFO_SOURCE_DIR) / "deep" / "assets" / "hopper.xml");
+  text = text.substr(text.find("<mujoco"));
+  for (std::size_t at = 0; (at = text.find("\n  ", at)) != std::string::npos;)
+    text.replace(at, 3, "\n");
+  std::ofstream(dir.path() / "copy.xml") << text;
+  const std::string changed_damping = "damping=\".0500001\"";
+  const std::size_t damping = text.find("damping=\".05\"");
+  ASSERT_NE(damping, std::string::npos);
+  std::ofstream(dir.path() / "changed.xml")
+      << text.replace(damping, std::string("damping=\".05\"").size(), changed_damping);
+  const std::string cmd = "deep compare-model --env hopper-hop --episodes 2 --steps 60 --model ";
+  const CommandOutput same = run_maxinfo(cmd + dir.str("copy.xml"));
+  EXPECT_EQ(same.exit_code, 0) << same.output;
+  EXPECT_THAT(same.output, HasSubstr("episode 1: return"));
+  EXPECT_THAT(same.output, HasSubstr("identical: every observation and reward agrees"));
+  const CommandOutput other = run_maxinfo(cmd + dir.str("changed.xml"));
+  EXPECT_EQ(other.exit_code, 1) << other.output;
+  EXPECT_THAT(other.output, HasSubstr("first at step 1"));
+  EXPECT_THAT(other.output, HasSubstr("different: max |difference|"));
+  const CommandOutput classic =
+      run_maxinfo("deep compare-model --env pendulum --model " + dir.str("copy.xml"));
+  EXPECT_EQ(classic.exit_code, 2);
+  EXPECT_THAT(classic.output, HasSubstr("--env pendulum: a classic-control task has no MJCF"));
+}
+
 }  // namespace
 }  // namespace maxinfo::testing
