@@ -453,6 +453,45 @@ int list_deep_topic(const std::string& what) {
   return what == "agents" ? list_agents() : list_envs();
 }
 
+// Multiply-adds per batch row of an MLP with these hidden widths between a nominal 64-wide input
+// and output: how the estimate lets an update's cost grow with the networks' widths.
+double mlp_cost(const YAML::Node& widths) {
+  std::vector<double> w = {64.0};
+  if (widths && widths.IsSequence())
+    for (const YAML::Node& x : widths) w.push_back(x.as<double>());
+  w.push_back(64.0);
+  double cost = 0.0;
+  for (std::size_t i = 0; i + 1 < w.size(); ++i) cost += w[i] * w[i + 1];
+  return cost;
+}
+
+// How much slower than its entry's rate (measured with [256, 256] actor, critics and ensemble)
+// the config's widths make an agent: the ratio of mlp_costs, the ensemble's counted where the
+// bonus trains one (information-gain, disagreement).
+double width_slowdown(const core::Config& cfg) {
+  const YAML::Node agent = cfg.node("agent");
+  YAML::Node reference;
+  reference.push_back(256);
+  reference.push_back(256);
+  double cost = mlp_cost(agent["hidden"] ? agent["hidden"] : reference);
+  double base = mlp_cost(reference);
+  const std::string name = agent_name(cfg);
+  const auto infos = deep::agent_infos();
+  const auto info = std::find_if(infos.begin(), infos.end(),
+                                 [&](const deep::AgentInfo& i) { return i.name == name; });
+  const bool takes_bonus = info != infos.end() && std::find(info->keys.begin(), info->keys.end(),
+                                                            "bonus") != info->keys.end();
+  const YAML::Node bonus = agent["bonus"];
+  const std::string bonus_name =
+      bonus && bonus.IsScalar() ? bonus.Scalar() : std::string("information-gain");
+  if (takes_bonus && (bonus_name == "information-gain" || bonus_name == "disagreement")) {
+    const YAML::Node ensemble = agent["ensemble"];
+    cost += mlp_cost(ensemble && ensemble["hidden"] ? ensemble["hidden"] : reference);
+    base += mlp_cost(reference);
+  }
+  return cost / base;
+}
+
 Experiment deep_experiment() {
   Experiment e{"deep",
                kDeepExperimentDescription,
@@ -481,8 +520,8 @@ Experiment deep_experiment() {
             ? static_cast<double>(
                   core::OptionsReader(cfg.node("agent"), "agent").integer("updates_per_step", 1))
             : static_cast<double>(info.updates_per_step);
-    const double rate =
-        info.steps_per_second * static_cast<double>(info.updates_per_step) / updates;
+    const double rate = info.steps_per_second * static_cast<double>(info.updates_per_step) /
+                        updates / width_slowdown(cfg);
     return static_cast<double>(run_keys(cfg).integer("steps", 1)) *
            static_cast<double>(replicates_of(cfg)) / rate;
   };

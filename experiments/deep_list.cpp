@@ -18,14 +18,15 @@ namespace {
 using core::markdown_cell;
 
 int envs_markdown() {
-  std::cout
-      << "| name | source | obs | act | action repeat | reward |\n|---|---|---|---|---|---|\n";
+  std::cout << "| name | source | obs | act | physics steps per step | action repeat | reward |\n"
+               "|---|---|---|---|---|---|---|\n";
   for (const std::string& name : deep::environment_names()) {
     const deep::EnvironmentInfo& info = deep::environment_info(name);
     const auto env = deep::make_environment(name);
     std::cout << "| `" << name << "` | " << markdown_cell(info.source) << " | "
               << env->observation_spec().size() << " | " << env->action_spec().size() << " | "
-              << info.default_action_repeat << " | " << markdown_cell(info.reward) << " |\n";
+              << env->physics_steps_per_step() << " | " << info.default_action_repeat << " | "
+              << markdown_cell(info.reward) << " |\n";
   }
   return 0;
 }

@@ -17,8 +17,10 @@
 // warning from MuJoCo (it silently resets the state) is an Error.
 //
 // reset(seed): mj_resetData (ctrl = 0), mj_forward, the task's initialize_episode, mj_forward.
-// dm_control runs both forwards with actuation disabled; a forward pass integrates nothing, so
-// with ctrl = 0 and act = 0 this is the same and keeps the model read-only.
+// dm_control runs both forwards with actuation disabled. With ctrl = 0 and act = 0 the actuator
+// forces are zero unless an actuator has a bias (quadruped's position servos: bias −kp · length),
+// and those tasks start where every actuator length is 0; so this is the same, and keeps the model
+// read-only.
 //
 // A task that changes its model per episode (finger's target site, its spinner's damping) calls
 // own_model(): the environment then works on its own copy, and the shared model stays as loaded.

@@ -409,7 +409,7 @@ TEST(CliDeep, TheBaselineFiguresSweepFilesPlan) {
       {"fig9-redq", 40},       {"fig12-rnd", 40},          {"fig13-15-eps", 50},
       {"fig17-oac", 40},       {"fig5-action-cost", 75},   {"fig12-rnd-small", 12},
       {"fig17-oac-small", 12}, {"fig13-15-eps-small", 12}, {"fig5-action-cost-small", 15},
-      {"fig1-state", 40},      {"fig1-state-small", 18}};
+      {"fig1-state", 120},     {"fig1-state-small", 18}};
   for (const auto& [name, cells] : files) {
     const std::string file =
         std::string(MAXINFO_SOURCE_DIR) + "/experiments/sweeps/" + name + ".yaml";
@@ -418,6 +418,33 @@ TEST(CliDeep, TheBaselineFiguresSweepFilesPlan) {
     EXPECT_THAT(r.output, HasSubstr(std::to_string(cells) + " cells")) << name;
     EXPECT_THAT(r.output, HasSubstr("estimated CPU time: ")) << name;
   }
+}
+
+// The plan's CPU-time estimate grows with the networks' widths as their multiply-adds per row
+// between 64-wide ends: [1024, 1024] costs 12 times [256, 256]; maxinfosac's ensemble counts as
+// much as its actor and critics, so widening only those gives (12 + 1)/2 = 6.5.
+TEST(CliDeep, TheCpuEstimateScalesWithTheNetworkWidths) {
+  TempDir dir("deep-estimate-widths");
+  auto estimate = [&](const std::string& name, const std::string& agent) {
+    std::ofstream(dir.path() / (name + ".yaml"))
+        << "command: deep train\nbase: {steps: 100000" << agent
+        << "}\nvary: {eval.episodes: [1]}\nseeds: [0]\n";
+    const CommandOutput r =
+        run_maxinfo("sweep plan " + dir.str(name + ".yaml") + " --out " + dir.str(name));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    std::istringstream in(r.output.substr(r.output.find("estimated CPU time: ") + 20));
+    double value = 0.0;
+    std::string unit;
+    in >> value >> unit;
+    return value * (unit == "CPU-hours" ? 3600.0 : unit == "CPU-minutes" ? 60.0 : 1.0);
+  };
+  const double narrow = estimate("narrow", ", agent: {name: sac}");
+  const double wide = estimate("wide", ", agent: {name: sac, hidden: [1024, 1024]}");
+  EXPECT_NEAR(wide / narrow, 12.0, 0.6);
+  const double info = estimate("info", ", agent: {name: maxinfosac}");
+  const double info_wide =
+      estimate("info-wide", ", agent: {name: maxinfosac, hidden: [1024, 1024]}");
+  EXPECT_NEAR(info_wide / info, 6.5, 0.35);
 }
 
 // A short sac run of task with a checkpoint (600 steps: one 500-step episode ends first).

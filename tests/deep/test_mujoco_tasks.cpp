@@ -39,7 +39,12 @@ const std::vector<std::string> kMujocoTasks = {"pendulum-swingup",
                                                "hopper-hop",
                                                "walker-stand",
                                                "walker-walk",
-                                               "walker-run"};
+                                               "walker-run",
+                                               "humanoid-stand",
+                                               "humanoid-walk",
+                                               "humanoid-run",
+                                               "quadruped-walk",
+                                               "quadruped-run"};
 
 std::string read(const std::filesystem::path& p) {
   std::ifstream in(p);
