@@ -685,7 +685,8 @@ def render_tabular(r):
 # Deep: benchmarks/deep/run.sh (bench_deep four times, then sac_update.py).
 
 DEEP_TAGS = ["ob1", "ob2", "ob1-malloc", "torchmm"]
-AGENTS = ["sac", "maxinfosac", "eps_maxinfosac", "sac_intrinsic"]
+AGENTS = ["sac", "maxinfosac", "eps_maxinfosac", "sac_intrinsic", "redq", "maxinforedq", "droq",
+          "maxinfodroq", "oac", "maxinfooac"]
 
 
 def run_deep(build, a):
@@ -767,7 +768,7 @@ def render_deep(r):
             rows.append([agent.replace("_", "-"), f"torch {t}, task {k}",
                          f"{b['GFLOP_per_update']:.3f}", f"**{fmt(b['updates_per_s'])}**",
                          fmt(b["GFLOP/s"]), f"{b['GFLOP/s'] / dnnl:.2f}", f"{b['GFLOP/s'] / mm:.2f}",
-                         f"{vs:.2f}" if vs is not None else "1"])
+                         f"{vs:.2f}" if vs is not None else "1", fmt(b["updates_per_s"] / 20)])
     pb = python_best(r)
     if pb:
         u, t, ob = pb
@@ -776,11 +777,21 @@ def render_deep(r):
                    if f"BM_Update/sac/torch:{t_}/task:{k_}/real_time" in tuned)
         fl = sac1["GFLOP_per_update"]
         rows.append([f"PyTorch-Python SAC (best: torch {t}, OpenBLAS {ob})", "", f"{fl:.3f}",
-                     fmt(u), fmt(u * fl), f"{u * fl / dnnl:.2f}", f"{u * fl / mm:.2f}", ""])
+                     fmt(u), fmt(u * fl), f"{u * fl / dnnl:.2f}", f"{u * fl / mm:.2f}", "", ""])
     out.append(table(["agent", "threads", "GFLOP / update", "updates/s", "GFLOP/s",
-                      "÷ dnnl_sgemm", "÷ torch::mm", "time ÷ (sac time × FLOP ratio)"], rows,
-                     "ll" + "r" * 6))
-    lines = []
+                      "÷ dnnl_sgemm", "÷ torch::mm", "time ÷ (sac time × FLOP ratio)",
+                      "agent steps/s at UTD 20"], rows, "ll" + "r" * 7))
+    lines = ["- **agent steps/s at UTD 20** is updates/s ÷ 20: what `maxinfo deep train` reaches with "
+             "20 updates per agent step (the default of redq, droq and their MaxInfo versions); "
+             "the environment step and the replay sample (below) cost well under 1% of that."]
+    redq = tuned.get("BM_Update/redq/torch:1/task:1/real_time")
+    if redq and redq.get("vs_sac_flop_scaled") is not None:
+        v = redq["vs_sac_flop_scaled"]
+        lines.append(f"- **REDQ's update (N = 10, M = 2)** takes {v:.2f} times SAC's time scaled by "
+                     f"their FLOP ratio ({redq['GFLOP_per_update']:.3f} against "
+                     f"{sac1['GFLOP_per_update']:.3f} GFLOP; target ≤ 1.0: "
+                     f"{'met' if v <= 1.0 else 'missed'}): its 10 critics run as one batched "
+                     "product per layer.")
     if pb:
         lines.append(f"- **Our SAC against PyTorch-Python**, best against best: {fmt(ours)} / "
                      f"{fmt(u)} = **{ours / u:.2f}×** (target ≥ 1.5×: "
@@ -822,7 +833,13 @@ def render_deep(r):
                  if rs else "") +
             f"The slowest task ({slow_name}, {fmt(slow)} steps/s) steps **{slow / fastest:.0f}×** "
             f"faster than the fastest update of the same process ({fast_name.replace('_', '-')}, "
-            f"{fmt(fastest)} updates/s; target ≥ 50×: {'met' if slow / fastest >= 50 else 'missed'})."]
+            f"{fmt(fastest)} updates/s; target ≥ 50×: {'met' if slow / fastest >= 50 else 'missed'})."
+            + (" Below 50×: " + ", ".join(f"{n} ({b['steps_per_s'] / fastest:.0f}×)"
+                                          for n, b in envs.items()
+                                          if b["steps_per_s"] / fastest < 50)
+               + "; MuJoCo's own step of these models (several physics steps per control step), "
+               "against a 256-wide update (the official configs run humanoid and quadruped 1024 wide)."
+               if slow / fastest < 50 else "")]
     modes = {1: "as the agent runs it (2B-row forward, B-row backward)",
              2: "autograd on all 2B rows", 0: "B rows with gradient plus B rows without"}
     mrows = [[c, how, f"{fmt(secs(tuned[k], 'real_time') * 1e3)} ms"] for c, how in modes.items()

@@ -406,7 +406,7 @@ TEST(CliDeep, ShippedConfigsRun) {
 TEST(CliDeep, TheBaselineFiguresSweepFilesPlan) {
   TempDir dir("deep-fig-sweeps");
   const std::vector<std::pair<std::string, int>> files = {
-      {"fig9-redq", 40},       {"fig12-rnd", 40},          {"fig13-15-eps", 50},
+      {"fig9-redq", 60},       {"fig12-rnd", 40},          {"fig13-15-eps", 50},
       {"fig17-oac", 40},       {"fig5-action-cost", 75},   {"fig12-rnd-small", 12},
       {"fig17-oac-small", 12}, {"fig13-15-eps-small", 12}, {"fig5-action-cost-small", 15},
       {"fig1-state", 120},     {"fig1-state-small", 18}};
