@@ -594,7 +594,8 @@ void add_eval_subcommand(CLI::App& deep_cmd, CommandRunner& runner) {
                 "Render every episode offscreen (MuJoCo tasks) to OUT/episode-N.mp4 through "
                 "ffmpeg, or OUT/episode-N/frame-*.png without it");
   cmd->add_option("--camera", o->camera,
-                  "--video: a camera of the task's model (default: its first)");
+                  "--video: a camera of the task's model (default: the task's view, quadruped's y; "
+                  "else the model's first)");
   cmd->add_option("--size", o->size,
                   "--video: the frame size WIDTHxHEIGHT, both even (default 320x240)");
   cmd->add_option("--out", o->out, "--video: the folder of the videos (default: RUN/video)");

@@ -427,7 +427,8 @@ std::vector<EnvironmentEntry> quadruped_entries() {
                  .source = source,
                  .reward = reward,
                  .asset = "quadruped.xml",
-                 .default_action_repeat = 2},
+                 .default_action_repeat = 2,
+                 .video_camera = "y"},
         .make =
             [name = std::string(name), speed](ModelPtr m, std::string f) {
               return std::make_unique<QuadrupedMove>(std::move(m), std::move(f), name, speed);

@@ -21,6 +21,8 @@ struct EnvironmentInfo {
   std::string asset{};   // its default MJCF file in the asset folder; empty: gym task
   int default_action_repeat = 2;      // env.action_repeat 0 means this (dm_control tasks 2, gym 1)
   bool logs_pendulum_states = false;  // (θ, θ̇) go to states.csv for the coverage plot
+  // The camera videos use when none is named, if the model has it; empty: the model's first.
+  std::string video_camera{};
 };
 
 // A task's registry entry: its metadata and a maker. make(model, file) builds the task on the

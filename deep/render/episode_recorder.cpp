@@ -4,6 +4,7 @@
 
 #include "maxinfo/core/numeric_text.hpp"
 #include "maxinfo/deep/envs/mujoco_env.hpp"
+#include "maxinfo/deep/envs/registry.hpp"
 
 namespace maxinfo::deep {
 
@@ -31,6 +32,17 @@ const MujocoEnvironment* find_mujoco_environment(const Environment& env) {
   return nullptr;
 }
 
+int video_camera_id(const MujocoEnvironment& env, const std::string& name,
+                    const std::string& where) {
+  if (name.empty()) {
+    // the task's preferred view where its model has that camera (quadruped's "y")
+    const std::string& preferred = environment_info(env.name()).video_camera;
+    if (!preferred.empty() && mj_name2id(env.model(), mjOBJ_CAMERA, preferred.c_str()) >= 0)
+      return camera_id(env.model(), preferred, where);
+  }
+  return camera_id(env.model(), name, where);
+}
+
 EpisodeRecorder::EpisodeRecorder(const Environment& env, const RecordingSettings& settings)
     : settings_(settings), ffmpeg_(find_ffmpeg()) {
   const MujocoEnvironment* m = find_mujoco_environment(env);
@@ -38,7 +50,7 @@ EpisodeRecorder::EpisodeRecorder(const Environment& env, const RecordingSettings
     usage_fail("task '" + env.name() +
                "' has no MuJoCo model to render; videos are made of MuJoCo tasks only (maxinfo "
                "list envs)");
-  camera_ = camera_id(m->model(), settings.camera, settings.camera_key + " " + settings.camera);
+  camera_ = video_camera_id(*m, settings.camera, settings.camera_key + " " + settings.camera);
   fps_ = 1.0 / (m->model()->opt.timestep * env.physics_steps_per_step());
   renderer_ = std::make_unique<OffscreenRenderer>(m->model(), settings.width, settings.height);
 }

@@ -31,6 +31,11 @@ struct RecordingSettings {
 /// Records episodes of one environment. Makes its GL context at construction, so a machine that
 /// cannot render fails before any work (RenderUnavailable); a task without MuJoCo, or an unknown
 /// camera, is a UsageError.
+/// camera_id of the named camera of env's model; with name empty, the task's video_camera
+/// (EnvironmentInfo) where its model has that camera, else the model's first.
+int video_camera_id(const MujocoEnvironment& env, const std::string& name,
+                    const std::string& where);
+
 class EpisodeRecorder {
  public:
   /// A recorder of env's frames; ffmpeg from find_ffmpeg() (none: PNG frames).

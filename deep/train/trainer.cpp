@@ -89,7 +89,8 @@ const core::OptionSchema<RunSettings>& run_options() {
         .option({.key = "eval.video_camera",
                  .accepts = "a camera of the task's model, or empty",
                  .default_yaml = "\"\"",
-                 .doc = "the camera of eval.video_every's videos (empty: the model's first)"},
+                 .doc = "the camera of eval.video_every's videos (empty: the task's view, else the "
+                        "model's first)"},
                 [](const core::OptionsReader& r, const std::string& k, S& o) {
                   o.video.camera = r.text(k);
                   o.video.camera_key = k + " =";
@@ -528,7 +529,7 @@ RunSettings parse_run_settings(const core::Config& cfg) {
     if (m == nullptr)
       usage_fail("eval.video_every = " + std::to_string(s.video_every) + ": task '" + s.env_name +
                  "' has no MuJoCo model to render (videos are of MuJoCo tasks only)");
-    camera_id(m->model(), s.video.camera, "eval.video_camera = " + s.video.camera);
+    video_camera_id(*m, s.video.camera, "eval.video_camera = " + s.video.camera);
   }
   choose_device(s.device);
   s.agent = parse_agent(cfg.node("agent"));

@@ -134,5 +134,16 @@ TEST(Render, CamerasAndTheMujocoTaskInsideWrappersAreFound) {
   EXPECT_EQ(find_mujoco_environment(*make_environment("pendulum", "")), nullptr);
 }
 
+// A video's default camera: the task's view where the registry names one (quadruped's "y",
+// dm_control's camera 2, the one pixel-based agents train on), else the model's first.
+TEST(Render, TheDefaultVideoCameraIsTheTasks) {
+  const auto quadruped = make_environment("quadruped-run", "");
+  const MujocoEnvironment& q = dynamic_cast<const MujocoEnvironment&>(*quadruped);
+  EXPECT_EQ(video_camera_id(q, "", "--camera"), 2);
+  EXPECT_EQ(video_camera_id(q, "global", "--camera global"), 0);
+  const auto walker = make_environment("walker-walk", "");
+  EXPECT_EQ(video_camera_id(dynamic_cast<const MujocoEnvironment&>(*walker), "", "--camera"), 0);
+}
+
 }  // namespace
 }  // namespace maxinfo::deep
