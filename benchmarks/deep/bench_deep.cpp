@@ -141,11 +141,12 @@ double eps_maxinfosac_flops(double b) {
 }
 
 // REDQ's update (N critics as one batched product per layer; kCritic is two of them): the target
-// (actor on s', all N target critics), the critic loss (forward and backward of all N), and, once
-// per actor_every updates, the actor loss (actor, N critics forward and backward to the action).
-double redq_flops(double b, double n, double actor_every) {
+// (actor on s', the M drawn target critics only), the critic loss (forward and backward of all
+// N), and, once per actor_every updates, the actor loss (actor, N critics forward and backward to
+// the action).
+double redq_flops(double b, double n, double m, double actor_every) {
   const double critics = n / 2.0;  // in units of kCritic
-  double f = fwd(kActor.all, b) + critics * fwd(kCritic.all, b);
+  double f = fwd(kActor.all, b) + m / 2.0 * fwd(kCritic.all, b);
   f += critics * (2 * fwd(kCritic.all, b) + fwd(kCritic.all - kCritic.first, b));
   const double actor = fwd(kActor.all, b) + critics * 2 * fwd(kCritic.all, b) + fwd(kActor.all, b) +
                        fwd(kActor.all - kActor.first, b);
@@ -168,8 +169,8 @@ double agent_flops(const std::string& name) {
   // mean of the two critics instead of their min). OAC's update is SAC's; its shift is in act().
   if (name == "droq" || name == "oac") return sac_flops(kBatch);
   if (name == "maxinfodroq" || name == "maxinfooac") return maxinfosac_flops(kBatch);
-  if (name == "redq") return redq_flops(kBatch, 10, 20);
-  if (name == "maxinforedq") return redq_flops(kBatch, 10, 20) + maxinfo_bonus_flops(kBatch, 20);
+  if (name == "redq") return redq_flops(kBatch, 10, 2, 20);
+  if (name == "maxinforedq") return redq_flops(kBatch, 10, 2, 20) + maxinfo_bonus_flops(kBatch, 20);
   return 0;
 }
 

@@ -202,6 +202,14 @@ torch::Tensor SacLearner::target_min_q(const torch::Tensor& next_obs,
   }
   // REDQ: M of the N target critics, drawn without replacement per update, shared by the batch.
   const CriticSettings& c = settings_.critic;
+  if (c.target_subset < c.critics && target_critics_->options().dropout == 0.0) {
+    // only the M drawn critics are evaluated; the same values as all N then a selection
+    const torch::Tensor subset =
+        torch::randperm(c.critics, generator_, torch::TensorOptions().dtype(torch::kLong))
+            .slice(0, 0, c.target_subset)
+            .to(next_obs.device());
+    return std::get<0>(target_critics_->forward_members(next_obs, next_action, subset).min(0));
+  }
   torch::Tensor q = target_critics_->forward(next_obs, next_action, generator_);
   if (c.target_subset < c.critics) {
     const torch::Tensor subset =

@@ -48,13 +48,29 @@ CriticEnsembleImpl::CriticEnsembleImpl(CriticEnsembleOptions options, c10::Devic
 
 torch::Tensor CriticEnsembleImpl::forward(const torch::Tensor& obs, const torch::Tensor& action,
                                           c10::optional<at::Generator> generator) {
+  return run(obs, action, generator, [](const torch::Tensor& p) { return p; });
+}
+
+torch::Tensor CriticEnsembleImpl::forward_members(const torch::Tensor& obs,
+                                                  const torch::Tensor& action,
+                                                  const torch::Tensor& members) {
+  if (options_.dropout > 0.0)
+    usage_fail("CriticEnsemble::forward_members: dropout masks would depend on the members");
+  // each critic's products are its own, so the chosen rows equal forward's
+  return run(obs, action, c10::nullopt,
+             [&](const torch::Tensor& p) { return p.index_select(0, members); });
+}
+
+torch::Tensor CriticEnsembleImpl::run(
+    const torch::Tensor& obs, const torch::Tensor& action, c10::optional<at::Generator> generator,
+    const std::function<torch::Tensor(const torch::Tensor&)>& take) {
   const double p = options_.dropout;
   torch::Tensor h = torch::cat({obs, action}, -1);      // [B, in], shared by the critics
   const bool plain = p == 0.0 && !options_.layer_norm;  // ReLU fused into the product
   for (std::size_t l = 0; l < weights_.size(); ++l) {
     const bool hidden = l + 1 < weights_.size();
     // One batched product per layer for all N critics (deep/nets/gemm.hpp), [N, B, out].
-    h = batched_linear(h, weights_[l], biases_[l],
+    h = batched_linear(h, take(weights_[l]), take(biases_[l]),
                        hidden && plain ? Nonlinearity::relu : Nonlinearity::none);
     if (!hidden) break;
     if (plain) continue;
@@ -63,7 +79,7 @@ torch::Tensor CriticEnsembleImpl::forward(const torch::Tensor& obs, const torch:
       h = h * keep / (1.0 - p);
     }
     if (options_.layer_norm)
-      h = torch::layer_norm(h, {h.size(-1)}, {}, {}, 1e-5) * gains_[l] + shifts_[l];
+      h = torch::layer_norm(h, {h.size(-1)}, {}, {}, 1e-5) * take(gains_[l]) + take(shifts_[l]);
     h = torch::relu(h);
   }
   return h.squeeze(-1);

@@ -11,6 +11,7 @@
 #include <torch/nn/module.h>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "maxinfo/deep/nets/mlp.hpp"
@@ -36,10 +37,20 @@ class CriticEnsembleImpl : public torch::nn::Module {
   // Q_i(s, a) of every critic, [N, B]; dropout masks (when p > 0) come from generator.
   torch::Tensor forward(const torch::Tensor& obs, const torch::Tensor& action,
                         c10::optional<at::Generator> generator = c10::nullopt);
+  // Q_i(s, a) of the critics listed in members (a 1-d long tensor of indices), [len(members), B]:
+  // each row equals forward's row of that critic, computed without the others (REDQ's target
+  // reads M of N). No dropout: UsageError when p > 0, whose masks would depend on N.
+  torch::Tensor forward_members(const torch::Tensor& obs, const torch::Tensor& action,
+                                const torch::Tensor& members);
   // The options it was built with.
   const CriticEnsembleOptions& options() const { return options_; }
 
  private:
+  // The layers on [N', B, in] from concat(s, a), with layer l's parameters from take(l, tensor).
+  torch::Tensor run(const torch::Tensor& obs, const torch::Tensor& action,
+                    c10::optional<at::Generator> generator,
+                    const std::function<torch::Tensor(const torch::Tensor&)>& take);
+
   CriticEnsembleOptions options_;
   std::vector<torch::Tensor> weights_, biases_, gains_, shifts_;  // gains, shifts: LayerNorm's
 };

@@ -105,5 +105,25 @@ TEST(CriticEnsemble, DropoutIsActiveAndDrawnFromTheGenerator) {
                UsageError);
 }
 
+// REDQ's target evaluates only the M drawn critics: forward_members' rows equal forward's rows of
+// those critics bit for bit (each critic's products are its own), at REDQ's sizes; a dropout
+// ensemble refuses (its masks would depend on how many critics run).
+TEST(CriticEnsemble, MembersAreForwardsRowsBitForBit) {
+  torch::manual_seed(4);
+  CriticEnsemble c(CriticEnsembleOptions{.obs_dim = 5, .act_dim = 2, .critics = 10});
+  const torch::Tensor obs = torch::randn({256, 5}), act = torch::randn({256, 2});
+  torch::NoGradGuard no_grad;
+  const torch::Tensor all = c->forward(obs, act);
+  const torch::Tensor members = torch::tensor(std::vector<std::int64_t>{7, 2});
+  const torch::Tensor some = c->forward_members(obs, act, members);
+  ASSERT_EQ(some.sizes(), (std::vector<std::int64_t>{2, 256}));
+  EXPECT_TRUE(torch::equal(some[0], all[7]));
+  EXPECT_TRUE(torch::equal(some[1], all[2]));
+  EXPECT_FALSE(torch::equal(some[0], all[2]));
+  CriticEnsemble dropped(
+      CriticEnsembleOptions{.obs_dim = 5, .act_dim = 2, .critics = 10, .dropout = 0.1});
+  EXPECT_THROW(dropped->forward_members(obs, act, members), UsageError);
+}
+
 }  // namespace
 }  // namespace maxinfo::deep
