@@ -41,7 +41,8 @@ AgentEntry redq_entry() {
   return {.info = {.name = "redq",
                    .description = "REDQ: SAC with N batched critics, the target's min over a "
                                   "random M of them, an ensemble-mean actor, UTD 20",
-                   .steps_per_second = 1.7,
+                   // `deep train --threads 1` on pendulum-swingup with the M-of-N target
+                   .steps_per_second = 2.4,
                    .updates_per_step = 20},
           .options = core::join_options(sac_options().docs(), redq_critic_options().docs()),
           .parse = [](const YAML::Node& agent) {
