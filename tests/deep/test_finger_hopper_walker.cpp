@@ -46,6 +46,28 @@ Eigen::VectorXd qpos_of(const MujocoEnvironment& env) {
   return Eigen::Map<const Eigen::VectorXd>(env.data()->qpos, env.model()->nq);
 }
 
+// Each task of rewards from seed under the block actions: the observations at golden's steps
+// (1e-8) and the task's reward there (relative 1e-6, absolute 1e-12 where it is 0).
+void expect_golden(std::uint64_t seed, const std::map<int, std::vector<double>>& golden,
+                   const std::map<std::string, std::map<int, double>>& rewards) {
+  for (const auto& [name, at] : rewards) {
+    SCOPED_TRACE(name);
+    auto env = make_environment(name);
+    env->reset(seed);
+    const int last = golden.rbegin()->first;
+    for (int t = 1; t <= last; ++t) {
+      const StepResult r = env->step(block_action(t, env->action_spec().size()));
+      const auto it = golden.find(t);
+      if (it == golden.end()) continue;
+      for (std::size_t i = 0; i < it->second.size(); ++i)
+        EXPECT_NEAR(r.observation[static_cast<Eigen::Index>(i)], it->second[i], 1e-8)
+            << t << " " << i;
+      const double expected = at.at(t);
+      EXPECT_NEAR(r.reward, expected, expected == 0.0 ? 1e-12 : 1e-6 * expected) << t;
+    }
+  }
+}
+
 // Sizes as dm_control's: finger position 4, velocity 3, touch 2, turn's target 2 and distance
 // 1; hopper qpos[1:] 6, qvel 7, touch 2; walker 7 bodies × (xx, xz), height, qvel 9.
 TEST(FingerHopperWalker, SizesAsDmControl) {
@@ -258,20 +280,7 @@ TEST(FingerHopperWalker, HopperGoldenRollout) {
   const std::map<std::string, std::map<int, double>> rewards = {
       {"hopper-stand", {{20, 0.87199999999999989}, {200, 0.0}}},
       {"hopper-hop", {{20, 0.13279295500140242}, {200, 0.0}}}};
-  for (const auto& [name, at] : rewards) {
-    SCOPED_TRACE(name);
-    auto env = make_environment(name);
-    env->reset(7);
-    for (int t = 1; t <= 200; ++t) {
-      const StepResult r = env->step(block_action(t, 4));
-      const auto it = golden.find(t);
-      if (it == golden.end()) continue;
-      for (std::size_t i = 0; i < it->second.size(); ++i)
-        EXPECT_NEAR(r.observation[static_cast<Eigen::Index>(i)], it->second[i], 1e-8)
-            << t << " " << i;
-      EXPECT_NEAR(r.reward, at.at(t), 1e-12) << t;
-    }
-  }
+  expect_golden(7, golden, rewards);
 }
 
 // Walker orientations against the joint angles: a body's frame is turned about y by rooty minus
@@ -364,20 +373,7 @@ TEST(FingerHopperWalker, WalkerGoldenRollout) {
       {"walker-stand", {{5, 0.81508051624448585}, {200, 0.029966985047258969}}},
       {"walker-walk", {{5, 0.14496750511777021}, {200, 0.0049944975078764949}}},
       {"walker-run", {{5, 0.13698684675870876}, {200, 0.0049944975078764949}}}};
-  for (const auto& [name, at] : rewards) {
-    SCOPED_TRACE(name);
-    auto env = make_environment(name);
-    env->reset(3);
-    for (int t = 1; t <= 200; ++t) {
-      const StepResult r = env->step(block_action(t, 6));
-      const auto it = golden.find(t);
-      if (it == golden.end()) continue;
-      for (std::size_t i = 0; i < it->second.size(); ++i)
-        EXPECT_NEAR(r.observation[static_cast<Eigen::Index>(i)], it->second[i], 1e-8)
-            << t << " " << i;
-      EXPECT_NEAR(r.reward / at.at(t), 1.0, 1e-6) << t;
-    }
-  }
+  expect_golden(3, golden, rewards);
 }
 
 // A model without what a task needs is refused, naming the missing sensor or the dimensions.
