@@ -163,7 +163,8 @@ TEST(FingerHopperWalker, FingerTouchIsLog1pOfTheSensors) {
   EXPECT_GT(most, 0.0);
 }
 
-// Golden rollouts: finger-spin and finger-turn_hard, seed 3, block actions.
+// Golden rollouts: finger-spin, finger-turn_easy and finger-turn_hard, seed 3, block actions
+// (the turn tasks draw the same target and differ in its radius: .07 against .03).
 TEST(FingerHopperWalker, FingerGoldenRollouts) {
   const std::map<std::string, std::map<int, std::vector<double>>> golden = {
       {"finger-spin",
@@ -173,6 +174,15 @@ TEST(FingerHopperWalker, FingerGoldenRollouts) {
         {300,
          {1.8774044154860059, 1.3081573445481176, -0.029467707005259747, -0.12661616896689054,
           -6.1573499728169869, -3.9601859881978672, 0, 0, 0}}}},
+      {"finger-turn_easy",
+       {{100,
+         {1.8651939206943957, 1.3239684635523612, -0.05006590848375736, 0.11997251688489341,
+          -5.8475949744254461, -3.8505709378659487, 0, 0, 0, 0.11539365362934478,
+          -0.059869062979729382, 0.17437647297328562}},
+        {300,
+         {1.886824195380183, 1.3124071064849003, -0.013521927547644669, -0.12929484705662575,
+          -6.3132427612408222, -4.0180098885603357, 0, 0, 0, 0.11539365362934478,
+          -0.059869062979729382, 0.076421195750112608}}}},
       {"finger-turn_hard",
        {{100,
          {1.8651939206943957, 1.3239684635523612, -0.05006590848375736, 0.11997251688489341,
