@@ -19,13 +19,31 @@ const std::vector<ScoreRange>& score_ranges() {
          "gym MountainCarContinuous-v0: −.1 per step at full throttle for 999 steps, 100 at the "
          "goal"}};
     // dm_control: a reward in [0, 1] on each of 1000 physics steps, whatever the action repeat
-    for (const char* task :
-         {"pendulum-swingup", "cartpole-balance", "cartpole-balance_sparse", "cartpole-swingup",
-          "cartpole-swingup_sparse", "point_mass-easy", "reacher-easy", "reacher-hard",
-          "acrobot-swingup", "acrobot-swingup_sparse", "ball_in_cup-catch", "cheetah-run", "finger-spin",
-          "finger-turn_easy", "finger-turn_hard", "hopper-stand", "hopper-hop", "walker-stand",
-          "walker-walk", "walker-run", "humanoid-stand", "humanoid-walk", "humanoid-run",
-          "quadruped-walk", "quadruped-run"})
+    for (const char* task : {"pendulum-swingup",
+                             "cartpole-balance",
+                             "cartpole-balance_sparse",
+                             "cartpole-swingup",
+                             "cartpole-swingup_sparse",
+                             "point_mass-easy",
+                             "reacher-easy",
+                             "reacher-hard",
+                             "acrobot-swingup",
+                             "acrobot-swingup_sparse",
+                             "ball_in_cup-catch",
+                             "cheetah-run",
+                             "finger-spin",
+                             "finger-turn_easy",
+                             "finger-turn_hard",
+                             "hopper-stand",
+                             "hopper-hop",
+                             "walker-stand",
+                             "walker-walk",
+                             "walker-run",
+                             "humanoid-stand",
+                             "humanoid-walk",
+                             "humanoid-run",
+                             "quadruped-walk",
+                             "quadruped-run"})
       t.push_back({task, 0.0, 1000.0, "dm_control: reward in [0, 1] per physics step, 1000 steps"});
     return t;
   }();
