@@ -13,6 +13,7 @@
 
 #include <Eigen/Geometry>
 
+#include "asset_variant.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/deep/envs/humanoid.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
@@ -29,16 +30,7 @@ std::filesystem::path asset(const std::string& name) {
 // humanoid.xml with `from` replaced by `to`, written to the temp file `file`; returns its path.
 std::string humanoid_variant(const std::string& from, const std::string& to,
                              const std::string& file) {
-  std::ifstream in(asset("humanoid.xml"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  const auto path = std::filesystem::temp_directory_path() / file;
-  std::ofstream(path) << text;
-  return path.string();
+  return asset_variant("humanoid.xml", from, to, std::filesystem::temp_directory_path() / file);
 }
 
 // The task with its reward and observation open to the tests.

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "asset_variant.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/core/rng.hpp"
 #include "maxinfo/deep/envs/dm_control_tasks.hpp"
@@ -20,49 +21,18 @@
 namespace maxinfo::deep {
 namespace {
 
-const std::vector<std::string> kMujocoTasks = {"pendulum-swingup",
-                                               "cartpole-balance",
-                                               "cartpole-balance_sparse",
-                                               "cartpole-swingup",
-                                               "cartpole-swingup_sparse",
-                                               "point_mass-easy",
-                                               "reacher-easy",
-                                               "reacher-hard",
-                                               "cheetah-run",
-                                               "acrobot-swingup",
-                                               "acrobot-swingup_sparse",
-                                               "ball_in_cup-catch",
-                                               "finger-spin",
-                                               "finger-turn_easy",
-                                               "finger-turn_hard",
-                                               "hopper-stand",
-                                               "hopper-hop",
-                                               "walker-stand",
-                                               "walker-walk",
-                                               "walker-run",
-                                               "humanoid-stand",
-                                               "humanoid-walk",
-                                               "humanoid-run",
-                                               "quadruped-walk",
-                                               "quadruped-run"};
-
-std::string read(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+// Every registered MuJoCo task (those with an MJCF asset).
+std::vector<std::string> mujoco_tasks() {
+  std::vector<std::string> out;
+  for (const std::string& name : environment_names())
+    if (!environment_info(name).asset.empty()) out.push_back(name);
+  return out;
 }
 
-// Writes text (one of our assets with `from` replaced by `to`) to a temp file; returns its path.
+// One of our assets with `from` replaced by `to`, written to the temp file `file`; its path.
 std::string variant(const std::string& asset, const std::string& from, const std::string& to,
                     const std::string& file) {
-  std::string text = read(std::filesystem::path(MAXINFO_TEST_ASSET_DIR) / asset);
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  const auto path = std::filesystem::temp_directory_path() / file;
-  std::ofstream(path) << text;
-  return path.string();
+  return asset_variant(asset, from, to, std::filesystem::temp_directory_path() / file);
 }
 
 // Observations and rewards of a seeded episode prefix under fixed random actions.
@@ -85,7 +55,9 @@ std::vector<double> rollout(Environment& env, std::uint64_t seed, int steps) {
 
 // Every task: bit-identical under one seed, different under another; specs as dm_control.
 TEST(MujocoTasks, DeterministicUnderASeed) {
-  for (const std::string& name : kMujocoTasks) {
+  const std::vector<std::string> tasks = mujoco_tasks();
+  EXPECT_EQ(tasks.size(), 25u);  // the dm_control tasks
+  for (const std::string& name : tasks) {
     SCOPED_TRACE(name);
     auto a = make_environment(name);
     auto b = make_environment(name);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "asset_variant.hpp"
 #include "maxinfo/core/error.hpp"
 #include "maxinfo/deep/envs/quadruped.hpp"
 #include "maxinfo/deep/envs/registry.hpp"
@@ -32,13 +33,6 @@ constexpr int kImu = 48, kForceTorque = 54, kObsDim = 78;
 
 const std::string kOurFile = (fs::path(MAXINFO_TEST_ASSET_DIR) / "quadruped.xml").string();
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // A folder of this process's own under the temp folder, emptied first.
 fs::path scratch(const std::string& name) {
   const fs::path dir =
@@ -50,13 +44,7 @@ fs::path scratch(const std::string& name) {
 
 // Our quadruped.xml with `from` replaced by `to`, written to a scratch file; returns its path.
 std::string variant(const std::string& from, const std::string& to, const std::string& name) {
-  std::string text = read(kOurFile);
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  const fs::path path = scratch(name) / "quadruped.xml";
-  std::ofstream(path) << text;
-  return path.string();
+  return asset_variant("quadruped.xml", from, to, scratch(name) / "quadruped.xml");
 }
 
 // The task's environment as the registry makes it.
