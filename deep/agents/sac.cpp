@@ -134,8 +134,12 @@ SacStepStats SacLearner::update(const TransitionBatch& batch, ExplorationBonus* 
     (loss1 + loss2).backward();
     critic_loss = loss1.detach() + loss2.detach();
     q_first = q1.detach();
+  } else if (critics_->options().dropout == 0.0) {
+    // REDQ: the same sum, critic by critic while each one's activations are in cache (equal bit
+    // for bit to the batched graph below; N = 10 critics' activations overflow L2 otherwise).
+    critic_loss = critics_->backward_squared_error(batch.obs, batch.action, target, &q_first).sum();
   } else {
-    // Σ_i mean_b (Q_i − y)², as the twin's loss1 + loss2.
+    // Σ_i mean_b (Q_i − y)², as the twin's loss1 + loss2; DroQ's dropout masks span the N.
     const torch::Tensor q = critics_->forward(batch.obs, batch.action, generator_);
     const torch::Tensor loss = (q - target.unsqueeze(0)).square().mean(1).sum();
     loss.backward();

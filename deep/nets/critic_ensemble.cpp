@@ -61,6 +61,46 @@ torch::Tensor CriticEnsembleImpl::forward_members(const torch::Tensor& obs,
              [&](const torch::Tensor& p) { return p.index_select(0, members); });
 }
 
+torch::Tensor CriticEnsembleImpl::backward_squared_error(const torch::Tensor& obs,
+                                                         const torch::Tensor& action,
+                                                         const torch::Tensor& target,
+                                                         torch::Tensor* first_q) {
+  if (options_.dropout > 0.0)
+    usage_fail("CriticEnsemble::backward_squared_error: dropout masks span all critics");
+  const torch::Tensor y = target.detach().unsqueeze(0);
+  std::vector<torch::Tensor> terms;
+  // Gradients undefined on entry are written, as autograd hands over a fresh one; defined ones
+  // are added to. In the order run() takes the parameters, recorded at the first critic.
+  std::vector<bool> fresh;
+  for (std::int64_t n = 0; n < options_.critics; ++n) {
+    // Critic n's parameters as leaves sharing their memory, so that its gradient is its own
+    // [1, ...] block rather than a full-size one per critic.
+    std::vector<torch::Tensor> params, leaves;
+    const torch::Tensor q = run(obs, action, c10::nullopt, [&](const torch::Tensor& p) {
+      params.push_back(p);
+      leaves.push_back(p.narrow(0, n, 1).detach().requires_grad_(true));
+      return leaves.back();
+    });
+    // The same operations as forward's Σ_i mean_b (Q_i − y)², on row n alone.
+    const torch::Tensor term = (q - y).square().mean(1);
+    const auto grads = torch::autograd::grad({term.sum()}, leaves);
+    torch::NoGradGuard no_grad;
+    for (std::size_t k = 0; k < params.size(); ++k) {
+      if (n == 0) fresh.push_back(!params[k].grad().defined());
+      torch::Tensor& g = params[k].mutable_grad();
+      if (!g.defined()) g = torch::empty_like(params[k]);
+      if (fresh[k]) {
+        g.narrow(0, n, 1).copy_(grads[k]);
+      } else {
+        g.narrow(0, n, 1).add_(grads[k]);
+      }
+    }
+    terms.push_back(term.detach());
+    if (n == 0 && first_q != nullptr) *first_q = q[0].detach();
+  }
+  return torch::cat(terms);
+}
+
 torch::Tensor CriticEnsembleImpl::run(
     const torch::Tensor& obs, const torch::Tensor& action, c10::optional<at::Generator> generator,
     const std::function<torch::Tensor(const torch::Tensor&)>& take) {

@@ -42,6 +42,13 @@ class CriticEnsembleImpl : public torch::nn::Module {
   // reads M of N). No dropout: UsageError when p > 0, whose masks would depend on N.
   torch::Tensor forward_members(const torch::Tensor& obs, const torch::Tensor& action,
                                 const torch::Tensor& members);
+  // Adds the gradient of Σ_i mean_b (Q_i(s, a) − y_b)² to the parameters' .grad (allocated when
+  // undefined) and returns the N terms, [N]; target y is [B] and carries no gradient. Critic by
+  // critic, each forward then backward while its activations are in cache: the same values as
+  // forward's graph (equal bit for bit), without N critics' activations in memory at once. *first_q
+  // receives Q_0(s, a) detached. No dropout: UsageError when p > 0 (its masks span all N).
+  torch::Tensor backward_squared_error(const torch::Tensor& obs, const torch::Tensor& action,
+                                       const torch::Tensor& target, torch::Tensor* first_q);
   // The options it was built with.
   const CriticEnsembleOptions& options() const { return options_; }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,32 @@ void bias_activation(float* z, float* y, const float* b, std::int64_t rows, std:
       break;
     }
   }
+}
+
+// o[i] = t[i] > 0 ? g[i] : 0 without a branch per element. The signs of a layer's outputs are
+// random, so the branch Eigen's select compiles to mispredicted on about half of them: it took a
+// quarter of REDQ's update (perf, docs/performance.md). GCC/Clang vector extensions as wide as
+// the target's registers (wider ones are split element by element) compile to SSE2 or AVX
+// compares and masks. o may be g.
+void relu_backward(const float* g, const float* t, float* o, std::int64_t n) {
+#ifdef __AVX__
+  constexpr int kBytes = 32;
+#else
+  constexpr int kBytes = 16;
+#endif
+  using Lanes = float __attribute__((vector_size(kBytes)));
+  using Mask = std::int32_t __attribute__((vector_size(kBytes)));
+  constexpr std::int64_t kLanes = sizeof(Lanes) / sizeof(float);
+  std::int64_t i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    Lanes gv, tv;
+    std::memcpy(&gv, g + i, sizeof gv);
+    std::memcpy(&tv, t + i, sizeof tv);
+    const Mask keep = tv > 0.0f;  // all ones where t > 0
+    const Lanes ov = reinterpret_cast<Lanes>(reinterpret_cast<Mask>(gv) & keep);
+    std::memcpy(o + i, &ov, sizeof ov);
+  }
+  for (; i < n; ++i) o[i] = t[i] > 0.0f ? g[i] : 0.0f;
 }
 
 // torch's own ops for the same thing (other devices and dtypes).
@@ -336,7 +363,7 @@ torch::Tensor activation_backward(torch::Tensor g, const torch::Tensor& saved, N
   const Eigen::Map<const Eigen::ArrayXf> gm(cptr(gc), n), t(cptr(sc), n);
   Eigen::Map<Eigen::ArrayXf> o(ptr(out), n);
   if (act == Nonlinearity::relu) {
-    o = (t > 0.0f).select(gm, 0.0f);
+    relu_backward(cptr(gc), cptr(sc), ptr(out), n);
   } else {
     // d silu(z)/dz = σ(z)(1 + z(1 − σ(z))), σ kept per block of 256 so that exp runs once per
     // element and o may be g's own memory.

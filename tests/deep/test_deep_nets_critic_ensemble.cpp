@@ -125,5 +125,44 @@ TEST(CriticEnsemble, MembersAreForwardsRowsBitForBit) {
   EXPECT_THROW(dropped->forward_members(obs, act, members), UsageError);
 }
 
+// REDQ's critic step (deep/agents/sac.cpp) runs critic by critic; its gradients and losses must
+// be the batched graph's, bit for bit, or resumed and fresh REDQ runs would drift apart.
+TEST(CriticEnsemble, CriticByCriticSquaredErrorIsTheBatchedGraphsBitForBit) {
+  for (const bool layer_norm : {false, true}) {
+    torch::manual_seed(5);
+    CriticEnsemble c(
+        CriticEnsembleOptions{.obs_dim = 5, .act_dim = 2, .critics = 10, .layer_norm = layer_norm});
+    const torch::Tensor obs = torch::randn({256, 5}), act = torch::randn({256, 2});
+    const torch::Tensor y = torch::randn({256});
+    const torch::Tensor batched_loss = (c->forward(obs, act) - y.unsqueeze(0)).square().mean(1);
+    batched_loss.sum().backward();
+    std::vector<torch::Tensor> expected;
+    for (const torch::Tensor& p : c->parameters()) {
+      expected.push_back(p.grad().clone());
+      p.mutable_grad().reset();
+    }
+    torch::Tensor q0;
+    const torch::Tensor terms = c->backward_squared_error(obs, act, y, &q0);
+    ASSERT_EQ(terms.sizes(), (std::vector<std::int64_t>{10}));
+    EXPECT_TRUE(torch::equal(terms, batched_loss.detach())) << "layer_norm " << layer_norm;
+    EXPECT_TRUE(torch::equal(terms.sum(), batched_loss.detach().sum()));
+    EXPECT_TRUE(torch::equal(q0, c->forward(obs, act)[0].detach()));
+    const auto params = c->parameters();
+    for (std::size_t k = 0; k < params.size(); ++k) {
+      EXPECT_TRUE(torch::equal(params[k].grad(), expected[k])) << "parameter " << k;
+    }
+    // A second call adds to the gradients already there, as backward() does.
+    c->backward_squared_error(obs, act, y, nullptr);
+    for (std::size_t k = 0; k < params.size(); ++k) {
+      EXPECT_TRUE(torch::equal(params[k].grad(), expected[k] + expected[k])) << "parameter " << k;
+    }
+  }
+  CriticEnsemble dropped(
+      CriticEnsembleOptions{.obs_dim = 5, .act_dim = 2, .critics = 3, .dropout = 0.1});
+  EXPECT_THROW(dropped->backward_squared_error(torch::randn({4, 5}), torch::randn({4, 2}),
+                                               torch::randn({4}), nullptr),
+               UsageError);
+}
+
 }  // namespace
 }  // namespace maxinfo::deep

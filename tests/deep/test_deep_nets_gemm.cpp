@@ -197,6 +197,32 @@ TEST_F(DeepNetsGemm, BatchedLinearMatchesBaddbmmForSharedAndPerMemberInputs) {
   }
 }
 
+TEST_F(DeepNetsGemm, ReluBackwardEqualsTorchsThresholdBackwardBitForBit) {
+  // Every length from 0 to 37 covers the vector lanes and the scalar tail; the saved outputs
+  // hold +0, -0 and denormals besides both signs, the upstream gradient NaN and ±inf. (Without
+  // oneDNN the torch path runs, which is threshold_backward itself.)
+  if (onednn_sgemm_available()) use_onednn_sgemm(true);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const float tiny = std::numeric_limits<float>::denorm_min();
+  for (std::int64_t n = 0; n <= 37; ++n) {
+    torch::Tensor t = torch::randn({n});
+    torch::Tensor g = torch::randn({n});
+    const float specials_t[] = {0.0f, -0.0f, tiny, -tiny};
+    const float specials_g[] = {nan, inf, -inf, -0.0f};
+    for (std::int64_t i = 0; i < n; i += 3) t[i] = specials_t[(i / 3) % 4];
+    for (std::int64_t i = 1; i < n; i += 4) g[i] = specials_g[(i / 4) % 4];
+    const torch::Tensor expected = at::threshold_backward(g, t, 0);
+    // Into a new tensor (g still held here), and in g's own memory (its only handle moved in).
+    const torch::Tensor copy = activation_backward(g, t, Nonlinearity::relu);
+    const torch::Tensor moved = activation_backward(g.clone(), t, Nonlinearity::relu);
+    for (const torch::Tensor& got : {copy, moved}) {
+      ASSERT_EQ(got.sizes(), expected.sizes());
+      EXPECT_TRUE(torch::equal(got.view(torch::kInt32), expected.view(torch::kInt32))) << "n " << n;
+    }
+  }
+}
+
 TEST_F(DeepNetsGemm, ProductsAreBitIdenticalAtOneAndTwoThreads) {
   // oneDNN is pinned to one OpenMP thread per call, so the thread count cannot change the order
   // of its sums (reproducibility: results identical for any thread count).
