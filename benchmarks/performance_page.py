@@ -790,8 +790,13 @@ def render_deep(r):
         lines.append(f"- **REDQ's update (N = 10, M = 2)** takes {v:.2f} times SAC's time scaled by "
                      f"their FLOP ratio ({redq['GFLOP_per_update']:.3f} against "
                      f"{sac1['GFLOP_per_update']:.3f} GFLOP; target ≤ 1.0: "
-                     f"{'met' if v <= 1.0 else 'missed'}): its 10 critics run as one batched "
-                     "product per layer.")
+                     f"{'met' if v <= 1.0 else 'missed'}). Its critic step runs critic by "
+                     "critic, each one's forward then backward while its activations are in cache "
+                     "(`CriticEnsemble::backward_squared_error`, bit-identical to the batched "
+                     "graph); the batched graph kept all 10 critics' activations (2.6 MB a layer) "
+                     "at once. ReLU's backward is branch-free: the branch Eigen's select "
+                     "compiled to mispredicted on about half the elements and took a quarter of "
+                     "REDQ's update under perf.")
     if pb:
         lines.append(f"- **Our SAC against PyTorch-Python**, best against best: {fmt(ours)} / "
                      f"{fmt(u)} = **{ours / u:.2f}×** (target ≥ 1.5×: "

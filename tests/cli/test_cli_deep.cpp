@@ -409,7 +409,7 @@ TEST(CliDeep, TheBaselineFiguresSweepFilesPlan) {
       {"fig9-redq", 60},       {"fig12-rnd", 40},          {"fig13-15-eps", 50},
       {"fig17-oac", 40},       {"fig5-action-cost", 75},   {"fig12-rnd-small", 12},
       {"fig17-oac-small", 12}, {"fig13-15-eps-small", 12}, {"fig5-action-cost-small", 15},
-      {"fig1-state", 120},     {"fig1-state-small", 18}};
+      {"fig1-state", 120},     {"fig1-state-small", 18},   {"fig9-redq-small", 12}};
   for (const auto& [name, cells] : files) {
     const std::string file =
         std::string(MAXINFO_SOURCE_DIR) + "/experiments/sweeps/" + name + ".yaml";
