@@ -12,7 +12,8 @@ AgentEntry maxinforedq_entry() {
   return {.info = {.name = "maxinforedq",
                    .description = "MaxInfoREDQ: REDQ + beta * a standardised bonus (the "
                                   "information gain), beta auto-tuned",
-                   .steps_per_second = 1.3,
+                   // `deep train --threads 1` on pendulum-swingup (ci build)
+                   .steps_per_second = 1.9,
                    .updates_per_step = 20},
           .takes_bonus = true,
           .options = core::join_options(maxinfosac_options().docs(), redq_critic_options().docs()),

@@ -1,8 +1,10 @@
 #pragma once
 
-// N soft Q-functions evaluated as one batched computation (REDQ's ensemble of critics, Chen et al.
+// N soft Q-functions held as one batched computation (REDQ's ensemble of critics, Chen et al.
 // 2021; DroQ's dropout critics, Hiraoka et al. 2022; docs/theory.md §5.10): layer l of all N
-// critics is one [N, in, out] weight tensor and one batched product, not a loop over N networks.
+// critics is one [N, in, out] weight tensor and forward one batched product, not N networks. The
+// critic step without dropout (backward_squared_error) runs the same products critic by critic
+// over that tensor, so that each one's activations stay in cache (measured: docs/performance.md).
 // Each hidden layer is Linear → Dropout(p) → LayerNorm → ReLU (DroQ's order; p = 0 and no
 // LayerNorm for REDQ). Dropout masks are drawn from the caller's generator, so results depend on
 // the run's seed only; it is active wherever the critics are evaluated, targets included.
