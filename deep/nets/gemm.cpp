@@ -360,11 +360,11 @@ torch::Tensor activation_backward(torch::Tensor g, const torch::Tensor& saved, N
       gc.is_contiguous() && gc.use_count() <= 2 && !gc.is_view() && gc.storage().use_count() == 1;
   torch::Tensor out = own ? gc : torch::empty_like(gc);
   const std::int64_t n = gc.numel();
-  const Eigen::Map<const Eigen::ArrayXf> gm(cptr(gc), n), t(cptr(sc), n);
-  Eigen::Map<Eigen::ArrayXf> o(ptr(out), n);
   if (act == Nonlinearity::relu) {
     relu_backward(cptr(gc), cptr(sc), ptr(out), n);
   } else {
+    const Eigen::Map<const Eigen::ArrayXf> gm(cptr(gc), n), t(cptr(sc), n);
+    Eigen::Map<Eigen::ArrayXf> o(ptr(out), n);
     // d silu(z)/dz = σ(z)(1 + z(1 − σ(z))), σ kept per block of 256 so that exp runs once per
     // element and o may be g's own memory.
     constexpr Eigen::Index kBlock = 256;
